@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.25)
+project(jumpopt VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Optimal jumping trajectories for planar legged robots")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(JUMPOPT_BUILD_TESTS "Build the tests" ON)
+option(JUMPOPT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(JUMPOPT_BUILD_IPOPT "Build the IPOPT solver adapter (jumpopt::ipopt)" ON)
+option(JUMPOPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Warnings for our own targets only (not for consumers of the installed package).
+add_library(jumpopt_warnings INTERFACE)
+target_compile_options(jumpopt_warnings INTERFACE -Wall -Wextra -Wpedantic
+  # Eigen's fixed-capacity storage triggers false positives at -O2 with g++ 12.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-array-bounds -Wno-stringop-overflow>)
+
+if(JUMPOPT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+
+add_subdirectory(src)
+add_subdirectory(apps/jumpopt)
+
+if(JUMPOPT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(JUMPOPT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# --- installable CMake package: find_package(jumpopt) -------------------------------------------
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/jumpopt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(JUMPOPT_INSTALL_ROBOTSDIR ${CMAKE_INSTALL_DATADIR}/jumpopt/robots)
+install(DIRECTORY robots/ DESTINATION ${JUMPOPT_INSTALL_ROBOTSDIR} FILES_MATCHING PATTERN "*.yaml")
+install(EXPORT jumpoptTargets NAMESPACE jumpopt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/jumpopt)
+configure_package_config_file(cmake/jumpoptConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/jumpoptConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/jumpopt
+  PATH_VARS JUMPOPT_INSTALL_ROBOTSDIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/jumpoptConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/jumpoptConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/jumpoptConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/jumpopt)

@@ -1,0 +1,20 @@
+#pragma once
+// The CLI's subcommands. Each add*Commands() registers its CLI11 subcommands on the application;
+// when one of them is chosen on the command line, its parse callback stores the work to do in
+// `action`, which main() runs after parsing (so that every error of the work itself is reported
+// the same way, with exit code 1). A new subcommand family (simulate, solve, search, sweep,
+// report) goes in its own file with its own add*Commands().
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace jumpopt::cli {
+
+/// The work of the chosen subcommand; returns the process exit code.
+using Action = std::function<int()>;
+
+/// `jumpopt model describe ROBOT.yaml` and `jumpopt model check ROBOT.yaml`.
+void addModelCommands(CLI::App& app, Action& action);
+
+}  // namespace jumpopt::cli

@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(source ${bench_sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE jumpopt::core benchmark::benchmark jumpopt_warnings)
+  target_compile_definitions(${name} PRIVATE JUMPOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -1,0 +1,117 @@
+#pragma once
+/// @file
+/// Torque laws for the simulator, and the motor envelope every torque is clamped to.
+///
+/// A controller maps the time since the start of its phase and the robot's state to the torques
+/// it asks of the actuated joints. The simulator always clamps that request to what the motor can
+/// give at the joint's current speed (paper Fig. 2 and eq. 17): |τ| ≤ γ τ_max and
+/// |τ| ≤ b (ω_max − γ |θ̇|), b = γ τ_max / (ω_max − ω_c). Controllers must not allocate: they are
+/// called at every stage of every integration step.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "jumpopt/model/model.hpp"
+
+namespace jumpopt::sim {
+
+struct State {
+  DofVector<double> q;
+  DofVector<double> qd;
+};
+
+/// The largest torque magnitude each actuator can give at the current joint speeds.
+ActuatorVector<double> motorTorqueLimits(const Model& model, const DofVector<double>& qd);
+/// Clamps requested torques into the motors' speed–torque envelope.
+ActuatorVector<double> clampToMotors(const Model& model, const ActuatorVector<double>& tau,
+                                     const DofVector<double>& qd);
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /// Requested torques (before the motor clamp) at `phase_time` seconds into the phase.
+  virtual ActuatorVector<double> torque(double phase_time, const State& state) const = 0;
+  /// One line for reports, for example "max torque (+1, -1)".
+  virtual std::string describe() const = 0;
+};
+
+/// All motors off.
+class ZeroTorque final : public Controller {
+ public:
+  explicit ZeroTorque(const Model& model) : actuators_(model.actuatorCount()) {}
+  ActuatorVector<double> torque(double, const State&) const override {
+    return ActuatorVector<double>::Zero(actuators_);
+  }
+  std::string describe() const override { return "zero torque"; }
+
+ private:
+  int actuators_;
+};
+
+/// The paper's maximum-torque strategy (Sec. IV-B): each motor gives at every instant the largest
+/// torque its speed–torque curve allows, with a fixed sign per actuator (the push direction).
+class MaxTorque final : public Controller {
+ public:
+  /// `directions`: +1 or -1 per actuator.
+  MaxTorque(const Model& model, std::vector<double> directions);
+  ActuatorVector<double> torque(double phase_time, const State& state) const override;
+  std::string describe() const override;
+
+ private:
+  const Model* model_;
+  std::vector<double> directions_;
+};
+
+/// The push direction of each actuator for a maximum-torque jump: the sign of the torque that
+/// accelerates the body (or, without a body z coordinate, the centre of mass) upward at the
+/// given stance state, each actuator tested alone.
+std::vector<double> pushDirections(const Model& model, const State& stance_state,
+                                   const std::vector<int>& stance_feet);
+
+/// Open-loop torque from samples, linear between them; after the last sample the last value is
+/// held (or zero, as chosen), before the first the first value.
+class SampledTorque final : public Controller {
+ public:
+  /// `values`: one row per sample time, one column per actuator. Times strictly increasing.
+  SampledTorque(std::vector<double> times, Eigen::MatrixXd values, bool zero_after_end = false);
+  ActuatorVector<double> torque(double phase_time, const State& state) const override;
+  std::string describe() const override;
+
+ private:
+  std::vector<double> times_;
+  Eigen::MatrixXd values_;
+  bool zero_after_end_;
+};
+
+/// Open-loop polynomial torque τ_k(t) = Σ_i c_{k,i} (t / T)^i for t in [0, T] (time scaled by the
+/// stance duration T to keep the basis well conditioned); after T it is zero or held at τ(T).
+class PolynomialTorque final : public Controller {
+ public:
+  /// `coefficients`: one row per actuator, one column per power 0..S.
+  PolynomialTorque(Eigen::MatrixXd coefficients, double duration, bool zero_after_end = true);
+  ActuatorVector<double> torque(double phase_time, const State& state) const override;
+  std::string describe() const override;
+
+ private:
+  Eigen::MatrixXd coefficients_;
+  double duration_;
+  bool zero_after_end_;
+};
+
+/// Joint PD control of the actuated joints toward a target posture (the paper's flight
+/// controller): τ = feedforward + K_p (θ* − θ) − K_d θ̇.
+class JointPd final : public Controller {
+ public:
+  JointPd(const Model& model, Eigen::VectorXd target, double kp, double kd);
+  ActuatorVector<double> torque(double phase_time, const State& state) const override;
+  std::string describe() const override;
+
+ private:
+  const Model* model_;
+  Eigen::VectorXd target_;
+  double kp_;
+  double kd_;
+};
+
+}  // namespace jumpopt::sim

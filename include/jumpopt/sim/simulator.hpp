@@ -1,0 +1,169 @@
+#pragma once
+/// @file
+/// Forward simulation of a planar robot through stance and flight phases (the paper's ode45
+/// verification, Sec. IV-B, V-B).
+///
+/// Integration: adaptive Dormand–Prince 5(4) with error control and its 4th-order dense output
+/// (Boost.Odeint), on a fixed-capacity state, so the loop allocates nothing.
+///
+/// Phases: in stance the stance feet are held where they touched down and the guides hold their
+/// coordinates; q̈ and the forces d come from eq. (28). In flight only the guides act, and guide
+/// friction opposes sliding. Both are the same constrained dynamics with different row sets.
+///
+/// Constraint drift: during a phase, Baumgarte stabilization asks the constraint rows for
+/// ḧ = −2ω J q̇ − ω² (h − p) instead of 0 (ω = baumgarte_omega), which makes drift decay instead of
+/// grow while leaving the exact solution unchanged. At every phase change the state is projected
+/// exactly onto the new constraint manifold (Newton on h(q) = p, then the mass-weighted velocity
+/// projection). Projection at every step would be exact too, but it breaks the dense output
+/// that events are located on.
+///
+/// Events (located by Illinois regula falsi on the dense output to `event_time_tolerance`):
+///  - lift-off: a stance foot's normal force reaches zero; the last one is the take-off;
+///  - touch-down: a foot in the air reaches the ground; perfectly plastic impact (eq. 35);
+///  - apex: the body's vertical velocity reaches zero in flight (and the CoM's, recorded);
+///  - slip: a stance foot's tangential force leaves the friction cone μ (then the run stops:
+///    sliding contact is not modelled, and hiding it would give a wrong answer);
+///  - pull: a foot that would need a negative normal force right at touch-down is let go;
+///  - guide friction reversal: the sliding speed of a rail with friction changes sign.
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "jumpopt/model/dynamics.hpp"
+#include "jumpopt/sim/controllers.hpp"
+
+namespace jumpopt::sim {
+
+/// A plane through the origin inclined by `slope` (rad, rising toward +x).
+struct Ground {
+  double slope = 0.0;
+  /// Coulomb friction coefficient for the friction-cone check of feet without a rail;
+  /// infinity disables the check.
+  double mu = std::numeric_limits<double>::infinity();
+
+  Vec2<double> normal() const;
+  Vec2<double> tangent() const;
+  /// Signed distance of a point above the ground.
+  double height(const Vec2<double>& point) const { return normal().dot(point); }
+};
+
+enum class StopAt {
+  Apex,       ///< the first body apex after the last take-off
+  Touchdowns, ///< the `jumps`-th touch-down after a flight
+  Time        ///< `end_time`
+};
+
+struct SimulationOptions {
+  double relative_tolerance = 1e-8;
+  double absolute_tolerance = 1e-10;
+  double event_time_tolerance = 1e-10;  ///< [s]
+  double initial_step = 1e-4;           ///< [s]
+  double max_step = 5e-3;               ///< [s]
+  double baumgarte_omega = 100.0;       ///< [rad/s], 0 disables stabilization
+  StopAt stop = StopAt::Apex;
+  int jumps = 1;
+  double end_time = 2.0;                ///< [s]; with Apex and Touchdowns: the time limit
+  int max_steps = 200000;
+  Ground ground;
+  bool record_history = true;           ///< false: only phases and events (grid searches)
+};
+
+enum class PhaseKind { Stance, Flight };
+
+struct PhaseSummary {
+  PhaseKind kind = PhaseKind::Stance;
+  std::vector<int> stance_feet;
+  double start_time = 0.0;
+  double end_time = 0.0;
+  State start;
+  State end;
+  double body_apex_height = std::numeric_limits<double>::quiet_NaN();  ///< flight only [m]
+  double body_apex_time = std::numeric_limits<double>::quiet_NaN();
+  double com_apex_height = std::numeric_limits<double>::quiet_NaN();
+  Eigen::VectorXd motor_energy;      ///< ∫ |τ θ̇| dt per actuator [J]
+  Eigen::VectorXd motor_net_work;    ///< ∫ τ θ̇ dt per actuator [J]
+  double friction_work = 0.0;        ///< work of guide friction (≤ 0) [J]
+  double duration() const { return end_time - start_time; }
+};
+
+enum class EventKind { LiftOff, TakeOff, TouchDown, Apex, ComApex, Slip, Pull, FrictionReversal };
+const char* toString(EventKind kind);
+
+struct Event {
+  EventKind kind;
+  double time;
+  int foot = -1;       ///< the foot concerned, -1 if none
+  std::string detail;  ///< human-readable, e.g. "normal force 0 N, tangential 3.1 N"
+};
+
+enum class SimulationStatus {
+  Completed,     ///< reached the stop condition
+  Slipped,       ///< a foot left its friction cone
+  Singular,      ///< the constraint rows became dependent (e.g. a stretched leg on a rail)
+  StepFailure,   ///< the integrator could not meet the tolerance, or the step limit was hit
+  TimeLimit,     ///< end_time reached before the Apex / Touchdowns condition
+  NotFinite      ///< NaN or infinity in the state
+};
+const char* toString(SimulationStatus status);
+
+/// One row of the time history (at every accepted step and at every event).
+struct Sample {
+  double time;
+  int phase;  ///< index into SimulationResult::phases
+  DofVector<double> q;
+  DofVector<double> qd;
+  ActuatorVector<double> tau;      ///< applied (clamped) torques
+  Eigen::VectorXd foot_forces;     ///< (f_x, f_z) per foot, zero in the air [N]
+  Eigen::VectorXd guide_forces;    ///< reaction per guided body coordinate and rail [N]
+  double kinetic_energy;
+  double potential_energy;
+};
+
+struct SimulationResult {
+  SimulationStatus status = SimulationStatus::Completed;
+  std::string message;
+  std::vector<PhaseSummary> phases;
+  std::vector<Event> events;
+  std::vector<Sample> history;
+  int steps = 0;
+  int rhs_evaluations = 0;
+
+  bool ok() const { return status == SimulationStatus::Completed; }
+  /// The first stance phase that ended in a take-off, or nullptr.
+  const PhaseSummary* firstStance() const;
+  /// The first flight phase, or nullptr.
+  const PhaseSummary* firstFlight() const;
+  /// Highest body height over all flights (NaN if there was no flight).
+  double bodyApex() const;
+  double comApex() const;
+};
+
+/// Simulates from `initial` with the listed feet in stance (they are held where they are; use
+/// placeStance... helpers to put them on the ground first). The stance controller's clock
+/// restarts at every touch-down, the flight controller's at every take-off.
+SimulationResult simulate(const Model& model, const State& initial,
+                          const std::vector<int>& initial_stance, const Controller& stance,
+                          const Controller& flight, const SimulationOptions& options = {});
+
+/// Ballistic apex of the body from a take-off state: z + ż² / (2 g_eff), with g_eff = g +
+/// d_f / m_total for a body rail friction d_f (the paper's eq. 11 with its friction correction).
+double ballisticBodyApex(const Model& model, const State& take_off);
+
+/// Plastic impact (eq. 35): the post-impact velocity for which the rows of `constraints` have zero
+/// velocity, and the impulse ξ (one per row) with M (q̇⁺ − q̇⁻) = Jᵀ ξ.
+struct ImpactResult {
+  DofVector<double> qd_plus;
+  ConstraintVector<double> impulse;
+  bool ok = false;
+};
+ImpactResult plasticImpact(const Model& model, const DofVector<double>& q,
+                           const DofVector<double>& qd_minus, const ConstraintSet& constraints);
+
+/// Joint angles that put the feet of `stance_feet` at `foot_targets` (one 2D point each) with the
+/// body coordinates held at their values in `seed`; Newton from the seed, which selects the
+/// branch (for the paper's leg: knee up or down). Returns false if it does not converge to 1e-12.
+bool solveStancePosture(const Model& model, const std::vector<int>& stance_feet,
+                        const std::vector<Vec2<double>>& foot_targets, DofVector<double>& q);
+
+}  // namespace jumpopt::sim

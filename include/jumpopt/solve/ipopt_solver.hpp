@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// The IPOPT adapter (target jumpopt::ipopt). It adds no functionality to IPOPT, it only
+/// delegates: NlpProblem callbacks become IPOPT's TNLP callbacks, SolverOptions become IPOPT
+/// options, IPOPT's return codes become a SolveResult. IPOPT headers stay inside the library.
+///
+/// What it guarantees on top of a bare IPOPT call:
+/// - options are passed in code only; a stray ./ipopt.opt in the working directory is not read;
+/// - nothing is printed unless SolverOptions::print_level > 0, and never the banner;
+/// - an exception thrown by a problem callback stops the solve with SolveStatus::CallbackError and
+///   its message; it never propagates through IPOPT;
+/// - a NaN or Inf from a callback is rejected (IPOPT may then shorten the step and recover); if
+///   the solve fails, the message says where the first one appeared;
+/// - objective and constraint violation of the final x are evaluated here, not taken from IPOPT;
+/// - the best evaluated point is returned, for failed solves in particular.
+
+#include <memory>
+
+#include "jumpopt/solve/nlp.hpp"
+#include "jumpopt/solve/result.hpp"
+#include "jumpopt/solve/solver_options.hpp"
+
+namespace jumpopt {
+
+/// A reusable IPOPT solver. Keep one per problem for sweeps: resolve() restarts IPOPT from the
+/// previous solution (warm start) and reuses IPOPT's internal structures (ReOptimizeTNLP).
+class IpoptSolver {
+ public:
+  explicit IpoptSolver(SolverOptions options = {});
+  ~IpoptSolver();
+  IpoptSolver(IpoptSolver&&) noexcept;
+  IpoptSolver& operator=(IpoptSolver&&) noexcept;
+  IpoptSolver(const IpoptSolver&) = delete;
+  IpoptSolver& operator=(const IpoptSolver&) = delete;
+
+  const SolverOptions& options() const;
+  /// New options take effect at the next solve() or resolve().
+  void setOptions(SolverOptions options);
+
+  /// Solves from the problem's initial point (warm-started with the option's multipliers if
+  /// SolverOptions::warm_start is set). Never throws for solver or callback failures: these are
+  /// reported in the result. Calls problem.finalizeSolution(result) before returning.
+  SolveResult solve(NlpProblem& problem);
+
+  /// Solves again from the last result of this solver (x and all multipliers, warm start), after
+  /// the problem's data changed (bounds, parameters), but not its sizes or sparsity. Reuses
+  /// IPOPT's structures when the problem is the one of the last solve and its fixed variables and
+  /// equality rows are unchanged; otherwise does a fresh IPOPT solve from the same warm point.
+  /// Without a previous result it is solve(). Throws std::invalid_argument if the number of
+  /// variables or constraints differs from the last solve's.
+  SolveResult resolve(NlpProblem& problem);
+
+  /// The result of the last solve() or resolve() (status NotSolved before the first).
+  const SolveResult& lastResult() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// One-shot convenience: IpoptSolver(options).solve(problem).
+SolveResult solveWithIpopt(NlpProblem& problem, const SolverOptions& options = {});
+
+}  // namespace jumpopt

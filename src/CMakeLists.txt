@@ -1,0 +1,19 @@
+# jumpopt::core — robot model, kinematics, dynamics, simulation, file input. No solver headers here.
+add_library(jumpopt_core
+  model/dynamics.cpp
+  sim/controllers.cpp
+  sim/simulator.cpp
+  io/robot_file.cpp
+  io/yaml_reader.cpp
+)
+add_library(jumpopt::core ALIAS jumpopt_core)
+set_target_properties(jumpopt_core PROPERTIES EXPORT_NAME core OUTPUT_NAME jumpopt_core)
+target_include_directories(jumpopt_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(jumpopt_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt Boost::headers jumpopt_warnings)
+install(TARGETS jumpopt_core jumpopt_warnings EXPORT jumpoptTargets)
+
+if(JUMPOPT_BUILD_IPOPT)
+  add_subdirectory(solve/ipopt)
+endif()

@@ -1,0 +1,138 @@
+#include "jumpopt/sim/controllers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "jumpopt/model/dynamics.hpp"
+
+namespace jumpopt::sim {
+
+ActuatorVector<double> motorTorqueLimits(const Model& model, const DofVector<double>& qd) {
+  ActuatorVector<double> limits(model.actuatorCount());
+  for (int k = 0; k < model.actuatorCount(); ++k) {
+    const Joint<double>& joint = model.joints[model.actuatedJoints()[k]];
+    limits[k] = joint.motor->maxJointTorqueAt(qd[joint.index]);
+  }
+  return limits;
+}
+
+ActuatorVector<double> clampToMotors(const Model& model, const ActuatorVector<double>& tau,
+                                     const DofVector<double>& qd) {
+  const ActuatorVector<double> limits = motorTorqueLimits(model, qd);
+  // NaN requests become zero rather than passing through std::clamp unchanged.
+  ActuatorVector<double> out(tau.size());
+  for (int k = 0; k < tau.size(); ++k)
+    out[k] = std::isnan(tau[k]) ? 0.0 : std::clamp(tau[k], -limits[k], limits[k]);
+  return out;
+}
+
+MaxTorque::MaxTorque(const Model& model, std::vector<double> directions)
+    : model_(&model), directions_(std::move(directions)) {
+  if (static_cast<int>(directions_.size()) != model.actuatorCount())
+    throw std::invalid_argument("max torque: expected one direction per actuator");
+  for (double& d : directions_) d = d >= 0 ? 1.0 : -1.0;
+}
+
+ActuatorVector<double> MaxTorque::torque(double, const State& state) const {
+  ActuatorVector<double> tau = motorTorqueLimits(*model_, state.qd);
+  for (int k = 0; k < tau.size(); ++k) tau[k] *= directions_[k];
+  return tau;
+}
+
+std::string MaxTorque::describe() const {
+  std::ostringstream out;
+  out << "maximum torque, directions (";
+  for (std::size_t k = 0; k < directions_.size(); ++k) out << (k ? ", " : "") << directions_[k];
+  out << ")";
+  return out.str();
+}
+
+std::vector<double> pushDirections(const Model& model, const State& stance_state,
+                                   const std::vector<int>& stance_feet) {
+  const ConstraintSet constraints(model, stance_feet);
+  const FrameKinematics<double> kin = forwardKinematics(model, stance_state.q, stance_state.qd);
+  const int z_index = model.bodyIndex(BodyAxis::Z);
+  auto upward_acceleration = [&](const ActuatorVector<double>& tau) {
+    const Acceleration<double> acc = forwardDynamics(model, kin, tau, constraints);
+    if (z_index >= 0) return acc.qdd[z_index];
+    return (comJacobian(model, kin) * acc.qdd)[1];
+  };
+  const ActuatorVector<double> none = ActuatorVector<double>::Zero(model.actuatorCount());
+  const double passive = upward_acceleration(none);
+  std::vector<double> directions(model.actuatorCount(), 1.0);
+  for (int k = 0; k < model.actuatorCount(); ++k) {
+    ActuatorVector<double> probe = none;
+    probe[k] = 1.0;
+    directions[k] = upward_acceleration(probe) >= passive ? 1.0 : -1.0;
+  }
+  return directions;
+}
+
+SampledTorque::SampledTorque(std::vector<double> times, Eigen::MatrixXd values, bool zero_after_end)
+    : times_(std::move(times)), values_(std::move(values)), zero_after_end_(zero_after_end) {
+  if (times_.empty() || static_cast<Eigen::Index>(times_.size()) != values_.rows())
+    throw std::invalid_argument("sampled torque: expected one row of values per sample time");
+  for (std::size_t i = 1; i < times_.size(); ++i)
+    if (!(times_[i] > times_[i - 1]))
+      throw std::invalid_argument("sampled torque: sample times must increase strictly");
+}
+
+ActuatorVector<double> SampledTorque::torque(double t, const State&) const {
+  if (t >= times_.back())
+    return zero_after_end_ && t > times_.back() ? ActuatorVector<double>::Zero(values_.cols())
+                                                : ActuatorVector<double>(values_.row(values_.rows() - 1).transpose());
+  if (t <= times_.front()) return values_.row(0).transpose();
+  const auto upper = std::upper_bound(times_.begin(), times_.end(), t);
+  const auto i = static_cast<Eigen::Index>(upper - times_.begin());
+  const double w = (t - times_[i - 1]) / (times_[i] - times_[i - 1]);
+  return ((1.0 - w) * values_.row(i - 1) + w * values_.row(i)).transpose();
+}
+
+std::string SampledTorque::describe() const {
+  return "sampled torque (" + std::to_string(times_.size()) + " samples, linear)";
+}
+
+PolynomialTorque::PolynomialTorque(Eigen::MatrixXd coefficients, double duration,
+                                   bool zero_after_end)
+    : coefficients_(std::move(coefficients)), duration_(duration), zero_after_end_(zero_after_end) {
+  if (!(duration_ > 0)) throw std::invalid_argument("polynomial torque: duration must be > 0");
+}
+
+ActuatorVector<double> PolynomialTorque::torque(double t, const State&) const {
+  if (t > duration_ && zero_after_end_) return ActuatorVector<double>::Zero(coefficients_.rows());
+  const double s = std::min(std::max(t, 0.0), duration_) / duration_;
+  ActuatorVector<double> tau = ActuatorVector<double>::Zero(coefficients_.rows());
+  for (Eigen::Index i = coefficients_.cols() - 1; i >= 0; --i)  // Horner
+    tau = tau * s + coefficients_.col(i);
+  return tau;
+}
+
+std::string PolynomialTorque::describe() const {
+  return "polynomial torque of order " + std::to_string(coefficients_.cols() - 1) + " over " +
+         std::to_string(duration_) + " s";
+}
+
+JointPd::JointPd(const Model& model, Eigen::VectorXd target, double kp, double kd)
+    : model_(&model), target_(std::move(target)), kp_(kp), kd_(kd) {
+  if (target_.size() != model.actuatorCount())
+    throw std::invalid_argument("PD: expected one target angle per actuated joint");
+}
+
+ActuatorVector<double> JointPd::torque(double, const State& state) const {
+  ActuatorVector<double> tau(model_->actuatorCount());
+  for (int k = 0; k < tau.size(); ++k) {
+    const int index = model_->joints[model_->actuatedJoints()[k]].index;
+    tau[k] = kp_ * (target_[k] - state.q[index]) - kd_ * state.qd[index];
+  }
+  return tau;
+}
+
+std::string JointPd::describe() const {
+  std::ostringstream out;
+  out << "joint PD (kp " << kp_ << " N m/rad, kd " << kd_ << " N m s/rad)";
+  return out.str();
+}
+
+}  // namespace jumpopt::sim

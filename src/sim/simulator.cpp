@@ -1,0 +1,655 @@
+#include "jumpopt/sim/simulator.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <algorithm>
+#include <boost/numeric/odeint.hpp>
+#include <boost/numeric/odeint/external/eigen/eigen.hpp>
+#include <cmath>
+#include <sstream>
+
+namespace jumpopt::sim {
+
+namespace odeint = boost::numeric::odeint;
+
+Vec2<double> Ground::normal() const { return {-std::sin(slope), std::cos(slope)}; }
+Vec2<double> Ground::tangent() const { return {std::cos(slope), std::sin(slope)}; }
+
+const char* toString(EventKind kind) {
+  switch (kind) {
+    case EventKind::LiftOff: return "lift-off";
+    case EventKind::TakeOff: return "take-off";
+    case EventKind::TouchDown: return "touch-down";
+    case EventKind::Apex: return "apex";
+    case EventKind::ComApex: return "com-apex";
+    case EventKind::Slip: return "slip";
+    case EventKind::Pull: return "pull";
+    case EventKind::FrictionReversal: return "friction-reversal";
+  }
+  return "?";
+}
+
+const char* toString(SimulationStatus status) {
+  switch (status) {
+    case SimulationStatus::Completed: return "completed";
+    case SimulationStatus::Slipped: return "slipped";
+    case SimulationStatus::Singular: return "singular";
+    case SimulationStatus::StepFailure: return "step-failure";
+    case SimulationStatus::TimeLimit: return "time-limit";
+    case SimulationStatus::NotFinite: return "not-finite";
+  }
+  return "?";
+}
+
+const PhaseSummary* SimulationResult::firstStance() const {
+  for (std::size_t i = 0; i + 1 < phases.size(); ++i)
+    if (phases[i].kind == PhaseKind::Stance && phases[i + 1].kind == PhaseKind::Flight)
+      return &phases[i];
+  return nullptr;
+}
+
+const PhaseSummary* SimulationResult::firstFlight() const {
+  for (const auto& phase : phases)
+    if (phase.kind == PhaseKind::Flight) return &phase;
+  return nullptr;
+}
+
+double SimulationResult::bodyApex() const {
+  double best = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& phase : phases)
+    if (phase.kind == PhaseKind::Flight && !(phase.body_apex_height <= best))
+      best = phase.body_apex_height;
+  return best;
+}
+
+double SimulationResult::comApex() const {
+  double best = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& phase : phases)
+    if (phase.kind == PhaseKind::Flight && !(phase.com_apex_height <= best))
+      best = phase.com_apex_height;
+  return best;
+}
+
+double ballisticBodyApex(const Model& model, const State& take_off) {
+  const int z = model.bodyIndex(BodyAxis::Z);
+  const double friction = model.body.coordinates[static_cast<int>(BodyAxis::Z)].friction;
+  const double g = model.gravity + friction / model.totalMass();
+  const double up = std::max(take_off.qd[z], 0.0);
+  return take_off.q[z] + up * up / (2.0 * g);
+}
+
+ImpactResult plasticImpact(const Model& model, const DofVector<double>& q,
+                           const DofVector<double>& qd_minus, const ConstraintSet& constraints) {
+  ImpactResult result;
+  result.qd_plus = qd_minus;
+  result.impulse = ConstraintVector<double>::Zero(constraints.size());
+  const FrameKinematics<double> kin = forwardKinematics(model, q, qd_minus);
+  const Eigen::LLT<DofMatrix<double>> mass(massMatrix(model, kin));
+  if (mass.info() != Eigen::Success) return result;
+  result.ok = true;
+  if (constraints.size() == 0) return result;
+  const ConstraintMatrix<double> jac = constraintJacobian(model, kin, constraints);
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxConstraints> minv_jt =
+      mass.solve(jac.transpose());
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxConstraints, kMaxConstraints>
+      schur = jac * minv_jt;
+  const Eigen::LLT<decltype(schur)::PlainObject> schur_llt(schur);
+  if (schur_llt.info() != Eigen::Success) {
+    result.ok = false;
+    return result;
+  }
+  result.impulse = schur_llt.solve(-(jac * qd_minus));
+  result.qd_plus = qd_minus + minv_jt * result.impulse;
+  return result;
+}
+
+bool solveStancePosture(const Model& model, const std::vector<int>& stance_feet,
+                        const std::vector<Vec2<double>>& foot_targets, DofVector<double>& q) {
+  if (stance_feet.size() != foot_targets.size()) return false;
+  const int joints = static_cast<int>(model.joints.size());
+  const int first_joint = model.dof() - joints;  // joint angles follow the body coordinates
+  const DofVector<double> zero = DofVector<double>::Zero(model.dof());
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    const FrameKinematics<double> kin = forwardKinematics(model, q, zero);
+    Eigen::VectorXd residual(2 * stance_feet.size());
+    Eigen::MatrixXd jac(2 * stance_feet.size(), joints);
+    for (std::size_t k = 0; k < stance_feet.size(); ++k) {
+      const FramePoint<double> foot = footPoint(model, stance_feet[k]);
+      residual.segment<2>(2 * k) = pointPosition(kin, foot) - foot_targets[k];
+      jac.middleRows<2>(2 * k) = pointJacobian(model, kin, foot).rightCols(joints);
+    }
+    if (residual.norm() < 1e-12) return true;
+    // Minimum-norm Newton step (the system may be under-determined, e.g. a three-joint leg).
+    const Eigen::VectorXd step =
+        jac.transpose() * (jac * jac.transpose()).fullPivLu().solve(residual);
+    const double largest = step.cwiseAbs().maxCoeff();
+    const double scale = largest > 0.5 ? 0.5 / largest : 1.0;  // at most ~30° per iteration
+    q.segment(first_joint, joints) -= scale * step;
+    if (!q.allFinite()) return false;
+  }
+  return false;
+}
+
+namespace {
+
+constexpr int kMaxOdeState = 2 * kMaxDof + 2 * kMaxDof + 1;
+using OdeState = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxOdeState, 1>;
+using Stepper = odeint::runge_kutta_dopri5<OdeState, double, OdeState, double,
+                                           odeint::vector_space_algebra>;
+
+/// Everything the dynamics give at one state of one phase.
+struct Evaluation {
+  FrameKinematics<double> kin;
+  ActuatorVector<double> tau;
+  DofVector<double> friction;
+  Acceleration<double> acc;
+};
+
+/// One watched event function: the value whose sign change is the event.
+struct Watch {
+  EventKind kind;
+  int foot = -1;
+  bool armed = true;  ///< a function starting at (numerically) zero arms once clearly positive
+};
+
+class Run {
+ public:
+  Run(const Model& model, const Controller& stance, const Controller& flight,
+      const SimulationOptions& options)
+      : model_(model), stance_controller_(stance), flight_controller_(flight), options_(options) {
+    n_ = model.dof();
+    na_ = model.actuatorCount();
+    state_size_ = 2 * n_ + 2 * na_ + 1;
+  }
+
+  SimulationResult run(const State& initial, const std::vector<int>& initial_stance);
+
+ private:
+  // --- state layout: [q, q̇, ∫|τθ̇|, ∫τθ̇, friction work] ---
+  State unpack(const OdeState& x) const { return {x.head(n_), x.segment(n_, n_)}; }
+
+  Evaluation evaluate(const OdeState& x, double t) const;
+  void rhs(const OdeState& x, OdeState& dxdt, double t) const;
+  double watchValue(const Watch& watch, const OdeState& x, const Evaluation& e) const;
+  std::vector<double> watchValues(const OdeState& x, double t) const;
+
+  void startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, OdeState& x,
+                  const std::vector<int>& just_lifted);
+  void endPhase(double t, const OdeState& x);
+  void record(double t, const OdeState& x);
+  /// Returns true if the run continues.
+  bool handleEvent(const Watch& watch, double t, OdeState& x);
+  bool touchDown(int foot, double t, OdeState& x);
+  template <class DenseStepper>
+  double locate(const Watch& watch, double t0, double v0, double t1, double v1,
+                DenseStepper& stepper) const;
+  void fail(SimulationStatus status, std::string message) {
+    result_.status = status;
+    result_.message = std::move(message);
+  }
+  std::string forceDetail(const Evaluation& e, int foot) const;
+
+  const Model& model_;
+  const Controller& stance_controller_;
+  const Controller& flight_controller_;
+  const SimulationOptions& options_;
+  int n_, na_, state_size_;
+
+  // the current phase
+  PhaseKind kind_ = PhaseKind::Stance;
+  ConstraintSet constraints_;
+  ConstraintVector<double> targets_;
+  double phase_start_ = 0.0;
+  const Controller* controller_ = nullptr;
+  std::vector<Watch> watches_;
+  std::vector<Vec2<double>> rail_positions_;  ///< per foot: the held coordinate's value
+  mutable int evaluations_ = 0;
+  bool phase_open_ = false;
+  int touchdowns_after_flight_ = 0;
+
+  SimulationResult result_;
+};
+
+Evaluation Run::evaluate(const OdeState& x, double t) const {
+  ++evaluations_;
+  const State s = unpack(x);
+  Evaluation e;
+  e.kin = forwardKinematics(model_, s.q, s.qd);
+  e.tau = clampToMotors(model_, controller_->torque(t - phase_start_, s), s.qd);
+  e.friction = guideFrictionForces(model_, e.kin, constraints_);
+  ConstraintVector<double> desired = ConstraintVector<double>::Zero(constraints_.size());
+  if (options_.baumgarte_omega > 0 && constraints_.size() > 0) {
+    const double w = options_.baumgarte_omega;
+    desired = -2.0 * w * constraintVelocities(model_, e.kin, constraints_) -
+              w * w * (constraintValues(model_, e.kin, constraints_) - targets_);
+  }
+  e.acc = forwardDynamics(model_, e.kin, e.tau, constraints_, e.friction, desired);
+  return e;
+}
+
+void Run::rhs(const OdeState& x, OdeState& dxdt, double t) const {
+  const Evaluation e = evaluate(x, t);
+  dxdt.resize(state_size_);
+  dxdt.head(n_) = x.segment(n_, n_);
+  dxdt.segment(n_, n_) = e.acc.qdd;
+  for (int k = 0; k < na_; ++k) {
+    const double power = e.tau[k] * x[n_ + model_.joints[model_.actuatedJoints()[k]].index];
+    dxdt[2 * n_ + k] = std::abs(power);
+    dxdt[2 * n_ + na_ + k] = power;
+  }
+  dxdt[2 * n_ + 2 * na_] = e.friction.dot(x.segment(n_, n_));
+}
+
+double Run::watchValue(const Watch& watch, const OdeState& x, const Evaluation& e) const {
+  const Ground& ground = options_.ground;
+  switch (watch.kind) {
+    case EventKind::LiftOff:
+    case EventKind::Slip: {
+      const int row = 2 * static_cast<int>(std::find(constraints_.stanceFeet().begin(),
+                                                     constraints_.stanceFeet().end(), watch.foot) -
+                                           constraints_.stanceFeet().begin());
+      const Vec2<double> force(e.acc.force[row], e.acc.force[row + 1]);
+      const double normal = ground.normal().dot(force);
+      if (watch.kind == EventKind::LiftOff) return normal;
+      return ground.mu * normal - std::abs(ground.tangent().dot(force));
+    }
+    case EventKind::TouchDown:
+      return ground.height(pointPosition(e.kin, footPoint(model_, watch.foot)));
+    case EventKind::Apex: {
+      const int z = model_.bodyIndex(BodyAxis::Z);
+      return z >= 0 ? x[n_ + z] : comVelocity(model_, e.kin).y();
+    }
+    case EventKind::ComApex:
+      return comVelocity(model_, e.kin).y();
+    case EventKind::FrictionReversal: {
+      if (watch.foot < 0) return x[n_ + model_.bodyIndex(BodyAxis::Z)];
+      const int along = model_.feet[watch.foot].rail->held == BodyAxis::X ? 1 : 0;
+      return pointVelocity(e.kin, footPoint(model_, watch.foot))[along];
+    }
+    case EventKind::TakeOff:
+    case EventKind::Pull:
+      break;
+  }
+  return 1.0;
+}
+
+std::vector<double> Run::watchValues(const OdeState& x, double t) const {
+  const Evaluation e = evaluate(x, t);
+  std::vector<double> values(watches_.size());
+  for (std::size_t i = 0; i < watches_.size(); ++i) values[i] = watchValue(watches_[i], x, e);
+  return values;
+}
+
+std::string Run::forceDetail(const Evaluation& e, int foot) const {
+  const auto& feet = constraints_.stanceFeet();
+  const auto it = std::find(feet.begin(), feet.end(), foot);
+  if (it == feet.end()) return "";
+  const int row = 2 * static_cast<int>(it - feet.begin());
+  const Vec2<double> force(e.acc.force[row], e.acc.force[row + 1]);
+  std::ostringstream out;
+  out << "normal force " << options_.ground.normal().dot(force) << " N, tangential "
+      << options_.ground.tangent().dot(force) << " N";
+  return out.str();
+}
+
+void Run::startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, OdeState& x,
+                     const std::vector<int>& just_lifted) {
+  kind_ = kind;
+  constraints_ = ConstraintSet(model_, stance_feet);
+  controller_ = kind == PhaseKind::Stance ? &stance_controller_ : &flight_controller_;
+  phase_start_ = t;
+
+  // Targets: stance feet stay where they are now, guides at their values, rails where they began.
+  const FrameKinematics<double> kin = forwardKinematics(model_, unpack(x).q, unpack(x).qd);
+  targets_ = constraintValues(model_, kin, constraints_);
+  for (int r = 0; r < constraints_.size(); ++r) {
+    const ConstraintRow& row = constraints_.rows()[r];
+    if (row.kind == ConstraintRow::Kind::BodyGuide)
+      targets_[r] = model_.body.coordinates[static_cast<int>(row.axis)].value;
+    else if (row.kind == ConstraintRow::Kind::FootRail)
+      targets_[r] = rail_positions_[row.foot][static_cast<int>(row.axis)];
+  }
+  // Exact projection onto the new manifold: positions by Newton, velocities by the
+  // mass-weighted projection (the plastic impact map; a no-op at a take-off).
+  DofVector<double> q = unpack(x).q;
+  for (int iteration = 0; iteration < 20 && constraints_.size() > 0; ++iteration) {
+    const FrameKinematics<double> k = forwardKinematics(model_, q, DofVector<double>::Zero(n_));
+    const ConstraintVector<double> error = constraintValues(model_, k, constraints_) - targets_;
+    if (error.cwiseAbs().maxCoeff() < 1e-14) break;
+    const ConstraintMatrix<double> jac = constraintJacobian(model_, k, constraints_);
+    q -= jac.transpose() * (jac * jac.transpose()).ldlt().solve(error);
+  }
+  x.head(n_) = q;
+  const ImpactResult projected = plasticImpact(model_, q, unpack(x).qd, constraints_);
+  if (projected.ok) x.segment(n_, n_) = projected.qd_plus;
+
+  phase_open_ = true;
+  PhaseSummary summary;
+  summary.kind = kind;
+  summary.stance_feet = stance_feet;
+  summary.start_time = t;
+  summary.start = unpack(x);
+  summary.motor_energy = x.segment(2 * n_, na_);    // offsets, replaced by the differences
+  summary.motor_net_work = x.segment(2 * n_ + na_, na_);
+  summary.friction_work = x[2 * n_ + 2 * na_];
+  result_.phases.push_back(summary);
+
+  watches_.clear();
+  for (int foot : stance_feet) {
+    watches_.push_back({EventKind::LiftOff, foot});
+    const auto& rail = model_.feet[foot].rail;
+    if (std::isfinite(options_.ground.mu) && !rail) watches_.push_back({EventKind::Slip, foot});
+  }
+  for (int foot = 0; foot < static_cast<int>(model_.feet.size()); ++foot) {
+    if (constraints_.inStance(foot)) continue;
+    const bool lifted = std::count(just_lifted.begin(), just_lifted.end(), foot) > 0;
+    watches_.push_back({EventKind::TouchDown, foot, !lifted});
+    const auto& rail = model_.feet[foot].rail;
+    if (rail && rail->friction > 0) watches_.push_back({EventKind::FrictionReversal, foot});
+  }
+  const BodyCoordinate& body_z = model_.body.coordinates[static_cast<int>(BodyAxis::Z)];
+  if (body_z.mode == CoordinateMode::Free && body_z.friction > 0)
+    watches_.push_back({EventKind::FrictionReversal, -1});
+  if (kind == PhaseKind::Flight) {
+    watches_.push_back({EventKind::Apex});
+    watches_.push_back({EventKind::ComApex});
+    // A flight that starts already falling has its apex at its start.
+    const std::vector<double> values = watchValues(x, t);
+    PhaseSummary& phase = result_.phases.back();
+    const FrameKinematics<double> k = forwardKinematics(model_, unpack(x).q, unpack(x).qd);
+    const int z = model_.bodyIndex(BodyAxis::Z);
+    if (values[values.size() - 2] <= 0) {
+      phase.body_apex_height = z >= 0 ? x[z] : comPosition(model_, k).y();
+      phase.body_apex_time = t;
+    }
+    if (values.back() <= 0) phase.com_apex_height = comPosition(model_, k).y();
+  }
+}
+
+void Run::endPhase(double t, const OdeState& x) {
+  if (!phase_open_) return;
+  phase_open_ = false;
+  PhaseSummary& phase = result_.phases.back();
+  phase.end_time = t;
+  phase.end = unpack(x);
+  phase.motor_energy = x.segment(2 * n_, na_) - phase.motor_energy;
+  phase.motor_net_work = x.segment(2 * n_ + na_, na_) - phase.motor_net_work;
+  phase.friction_work = x[2 * n_ + 2 * na_] - phase.friction_work;
+}
+
+void Run::record(double t, const OdeState& x) {
+  if (!options_.record_history) return;
+  const Evaluation e = evaluate(x, t);
+  Sample sample;
+  sample.time = t;
+  sample.phase = static_cast<int>(result_.phases.size()) - 1;
+  sample.q = x.head(n_);
+  sample.qd = x.segment(n_, n_);
+  sample.tau = e.tau;
+  sample.foot_forces = Eigen::VectorXd::Zero(2 * model_.feet.size());
+  int guides = 0;
+  for (const auto& c : model_.body.coordinates) guides += c.mode == CoordinateMode::Guided;
+  for (const auto& foot : model_.feet) guides += foot.rail.has_value();
+  sample.guide_forces = Eigen::VectorXd::Zero(guides);
+  int guide = 0;
+  for (int r = 0; r < constraints_.size(); ++r) {
+    const ConstraintRow& row = constraints_.rows()[r];
+    if (row.kind == ConstraintRow::Kind::FootContact)
+      sample.foot_forces[2 * row.foot + static_cast<int>(row.axis)] = e.acc.force[r];
+  }
+  // Guide reactions in a fixed order: guided body coordinates, then rails (zero in stance).
+  for (int a = 0; a < 3; ++a) {
+    if (model_.body.coordinates[a].mode != CoordinateMode::Guided) continue;
+    for (int r = 0; r < constraints_.size(); ++r)
+      if (constraints_.rows()[r].kind == ConstraintRow::Kind::BodyGuide &&
+          static_cast<int>(constraints_.rows()[r].axis) == a)
+        sample.guide_forces[guide] = e.acc.force[r];
+    ++guide;
+  }
+  for (int foot = 0; foot < static_cast<int>(model_.feet.size()); ++foot) {
+    if (!model_.feet[foot].rail) continue;
+    for (int r = 0; r < constraints_.size(); ++r)
+      if (constraints_.rows()[r].kind == ConstraintRow::Kind::FootRail && constraints_.rows()[r].foot == foot)
+        sample.guide_forces[guide] = e.acc.force[r];
+    ++guide;
+  }
+  sample.kinetic_energy = kineticEnergy(model_, e.kin);
+  sample.potential_energy = potentialEnergy(model_, e.kin);
+  result_.history.push_back(std::move(sample));
+}
+
+bool Run::touchDown(int foot, double t, OdeState& x) {
+  std::vector<int> stance = constraints_.stanceFeet();
+  const bool from_flight = kind_ == PhaseKind::Flight;
+  stance.push_back(foot);
+  const DofVector<double> q = x.head(n_);
+  const DofVector<double> qd_minus = x.segment(n_, n_);
+  result_.events.push_back({EventKind::TouchDown, t, foot, ""});
+  // Plastic impact with every foot that stays down; a foot whose impulse or subsequent force
+  // would have to pull on the ground is let go and the impact solved again without it.
+  std::vector<int> released;
+  for (;;) {
+    const ConstraintSet set(model_, stance);
+    const ImpactResult impact = plasticImpact(model_, q, qd_minus, set);
+    if (!impact.ok) {
+      fail(SimulationStatus::Singular, "the constraint rows are dependent at touch-down");
+      return false;
+    }
+    int puller = -1;
+    for (std::size_t k = 0; k < stance.size() && puller < 0; ++k) {
+      const Vec2<double> xi(impact.impulse[2 * k], impact.impulse[2 * k + 1]);
+      const double normal = options_.ground.normal().dot(xi);
+      if (normal < 0) puller = stance[k];
+      const bool checks_cone = std::isfinite(options_.ground.mu) && !model_.feet[stance[k]].rail;
+      if (puller < 0 && checks_cone &&
+          std::abs(options_.ground.tangent().dot(xi)) > options_.ground.mu * normal) {
+        std::ostringstream detail;
+        detail << "impulse outside the friction cone: normal " << normal << " N s, tangential "
+               << options_.ground.tangent().dot(xi) << " N s";
+        result_.events.push_back({EventKind::Slip, t, stance[k], detail.str()});
+        fail(SimulationStatus::Slipped, "foot '" + model_.feet[stance[k]].name +
+                                            "' slips at touch-down: " + detail.str());
+        return false;
+      }
+    }
+    if (puller < 0) {
+      x.segment(n_, n_) = impact.qd_plus;
+      break;
+    }
+    result_.events.push_back({EventKind::Pull, t, puller, "negative impulse at touch-down"});
+    stance.erase(std::find(stance.begin(), stance.end(), puller));
+    released.push_back(puller);
+  }
+  endPhase(t, x);
+  startPhase(stance.empty() ? PhaseKind::Flight : PhaseKind::Stance, stance, t, x, released);
+  if (from_flight && !stance.empty()) ++touchdowns_after_flight_;
+  return true;
+}
+
+bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
+  switch (watch.kind) {
+    case EventKind::LiftOff: {
+      std::vector<int> stance = constraints_.stanceFeet();
+      stance.erase(std::find(stance.begin(), stance.end(), watch.foot));
+      result_.events.push_back({stance.empty() ? EventKind::TakeOff : EventKind::LiftOff, t,
+                                watch.foot, forceDetail(evaluate(x, t), watch.foot)});
+      endPhase(t, x);
+      startPhase(stance.empty() ? PhaseKind::Flight : PhaseKind::Stance, stance, t, x, {watch.foot});
+      return true;
+    }
+    case EventKind::Slip: {
+      const std::string detail = forceDetail(evaluate(x, t), watch.foot);
+      result_.events.push_back({EventKind::Slip, t, watch.foot, detail});
+      fail(SimulationStatus::Slipped,
+           "foot '" + model_.feet[watch.foot].name + "' leaves the friction cone: " + detail);
+      return false;
+    }
+    case EventKind::TouchDown:
+      return touchDown(watch.foot, t, x);
+    case EventKind::Apex: {
+      PhaseSummary& phase = result_.phases.back();
+      const int z = model_.bodyIndex(BodyAxis::Z);
+      const FrameKinematics<double> k = forwardKinematics(model_, unpack(x).q, unpack(x).qd);
+      const double height = z >= 0 ? x[z] : comPosition(model_, k).y();
+      if (!(phase.body_apex_height >= height)) {
+        phase.body_apex_height = height;
+        phase.body_apex_time = t;
+      }
+      result_.events.push_back({EventKind::Apex, t, -1, "body height " + std::to_string(height) + " m"});
+      return options_.stop != StopAt::Apex;
+    }
+    case EventKind::ComApex: {
+      const FrameKinematics<double> k = forwardKinematics(model_, unpack(x).q, unpack(x).qd);
+      const double height = comPosition(model_, k).y();
+      PhaseSummary& phase = result_.phases.back();
+      if (!(phase.com_apex_height >= height)) phase.com_apex_height = height;
+      result_.events.push_back({EventKind::ComApex, t, -1, "CoM height " + std::to_string(height) + " m"});
+      return true;
+    }
+    case EventKind::FrictionReversal:
+      result_.events.push_back({EventKind::FrictionReversal, t, watch.foot, ""});
+      return true;
+    case EventKind::TakeOff:
+    case EventKind::Pull:
+      break;
+  }
+  return true;
+}
+
+template <class DenseStepper>
+double Run::locate(const Watch& watch, double t0, double v0, double t1, double v1,
+                   DenseStepper& stepper) const {
+  // Illinois regula falsi: superlinear, and the bracket [t0, t1] always holds the root.
+  OdeState x(state_size_);
+  int side = 0;
+  while (t1 - t0 > options_.event_time_tolerance) {
+    double t = (t0 * v1 - t1 * v0) / (v1 - v0);
+    if (!(t > t0 && t < t1)) t = 0.5 * (t0 + t1);
+    stepper.calc_state(t, x);
+    const double v = watchValue(watch, x, evaluate(x, t));
+    if ((v > 0) == (v0 > 0)) {
+      t0 = t, v0 = v;
+      if (side == -1) v1 *= 0.5;
+      side = -1;
+    } else {
+      t1 = t, v1 = v;
+      if (side == 1) v0 *= 0.5;
+      side = 1;
+    }
+  }
+  return t1;  // the first time known to be past the crossing
+}
+
+SimulationResult Run::run(const State& initial, const std::vector<int>& initial_stance) {
+  OdeState x = OdeState::Zero(state_size_);
+  x.head(n_) = initial.q;
+  x.segment(n_, n_) = initial.qd;
+  {
+    const FrameKinematics<double> kin = forwardKinematics(model_, initial.q, initial.qd);
+    rail_positions_.clear();
+    for (int foot = 0; foot < static_cast<int>(model_.feet.size()); ++foot)
+      rail_positions_.push_back(pointPosition(kin, footPoint(model_, foot)));
+  }
+  double t = 0.0;
+  startPhase(initial_stance.empty() ? PhaseKind::Flight : PhaseKind::Stance, initial_stance, t, x, {});
+  record(t, x);
+
+  auto stepper = odeint::make_dense_output(options_.absolute_tolerance, options_.relative_tolerance,
+                                           options_.max_step, Stepper());
+  auto system = [this](const OdeState& s, OdeState& ds, double time) { rhs(s, ds, time); };
+  stepper.initialize(x, t, options_.initial_step);
+  std::vector<double> values = watchValues(x, t);
+  const double end_time = options_.end_time;
+  OdeState last = x;  // the latest state reached, to close the open phase with
+
+  while (result_.ok()) {
+    if (result_.steps >= options_.max_steps) {
+      fail(SimulationStatus::StepFailure, "step limit of " + std::to_string(options_.max_steps) + " reached");
+      break;
+    }
+    std::pair<double, double> interval;
+    try {
+      interval = stepper.do_step(system);
+    } catch (const std::exception& e) {
+      fail(SimulationStatus::StepFailure, std::string("integrator: ") + e.what());
+      break;
+    }
+    ++result_.steps;
+    const auto [t0, t1] = interval;
+    const OdeState& x1 = stepper.current_state();
+    if (!x1.allFinite()) {
+      fail(SimulationStatus::NotFinite, "the state became NaN or infinite at t = " + std::to_string(t1));
+      break;
+    }
+    const Evaluation check = evaluate(x1, t1);
+    if (!check.acc.ok) {
+      fail(SimulationStatus::Singular,
+           "the constraint rows became dependent at t = " + std::to_string(t1));
+      break;
+    }
+    std::vector<double> next(watches_.size());
+    for (std::size_t i = 0; i < watches_.size(); ++i) next[i] = watchValue(watches_[i], x1, check);
+
+    // The earliest sign change among the armed watches, located on the dense output.
+    int fired = -1;
+    double fire_time = t1;
+    for (std::size_t i = 0; i < watches_.size(); ++i) {
+      Watch& watch = watches_[i];
+      if (!watch.armed) {
+        watch.armed = next[i] > 1e-9;
+        continue;
+      }
+      const bool crossing = watch.kind == EventKind::FrictionReversal
+                                ? (values[i] > 0) != (next[i] > 0) && values[i] != 0
+                                : values[i] > 0 && next[i] <= 0;
+      if (!crossing) continue;
+      const double te = locate(watch, t0, values[i], t1, next[i], stepper);
+      if (te < fire_time || fired < 0) fired = static_cast<int>(i), fire_time = te;
+    }
+    const bool past_end = fire_time > end_time || (fired < 0 && t1 >= end_time);
+    if (past_end) {
+      OdeState xe(state_size_);
+      stepper.calc_state(std::min(end_time, t1), xe);
+      t = std::min(end_time, t1);
+      record(t, xe);
+      last = xe;
+      if (options_.stop != StopAt::Time)
+        fail(SimulationStatus::TimeLimit, "no stop event before t = " + std::to_string(end_time) + " s");
+      break;
+    }
+    if (fired < 0) {
+      t = t1;
+      record(t, x1);
+      last = x1;
+      values = std::move(next);
+      continue;
+    }
+    OdeState xe(state_size_);
+    stepper.calc_state(fire_time, xe);
+    t = fire_time;
+    record(t, xe);
+    const Watch watch = watches_[fired];
+    const std::size_t phases_before = result_.phases.size();
+    const bool go_on = handleEvent(watch, t, xe);
+    const bool stop_here = options_.stop == StopAt::Touchdowns && touchdowns_after_flight_ >= options_.jumps;
+    if (result_.phases.size() != phases_before) record(t, xe);  // the post-event state
+    last = xe;
+    if (!go_on || stop_here || !result_.ok()) break;
+    stepper.initialize(xe, t, std::max(1e-3 * options_.max_step, std::min(stepper.current_time_step(), options_.max_step)));
+    values = watchValues(xe, t);
+  }
+  endPhase(t, last);
+  result_.rhs_evaluations = evaluations_;
+  return std::move(result_);
+}
+
+}  // namespace
+
+SimulationResult simulate(const Model& model, const State& initial,
+                          const std::vector<int>& initial_stance, const Controller& stance,
+                          const Controller& flight, const SimulationOptions& options) {
+  Run run(model, stance, flight, options);
+  return run.run(initial, initial_stance);
+}
+
+}  // namespace jumpopt::sim

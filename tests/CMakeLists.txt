@@ -1,0 +1,35 @@
+# One GoogleTest executable per test_*.cpp file. Files under ipopt/ also link the IPOPT adapter.
+find_package(GTest REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+include(GoogleTest)
+
+function(jumpopt_add_test_file source)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE jumpopt::core GTest::gtest_main Boost::headers jumpopt_warnings ${ARGN})
+  target_compile_definitions(${name} PRIVATE
+    JUMPOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" JUMPOPT_CLI="$<TARGET_FILE:jumpopt>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(source ${core_tests})
+  jumpopt_add_test_file(${source})
+endforeach()
+
+if(JUMPOPT_BUILD_IPOPT)
+  file(GLOB ipopt_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ipopt/test_*.cpp)
+  foreach(source ${ipopt_tests})
+    jumpopt_add_test_file(${source} jumpopt::ipopt)
+  endforeach()
+endif()
+
+# Packaging: install this build tree into a fresh prefix and build tests/consumer against it with
+# find_package(jumpopt). See tests/consumer/run_consumer_test.cmake.
+add_test(NAME install_and_find_package
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_BINARY_DIR} -DCONFIG=$<CONFIG>
+    -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
