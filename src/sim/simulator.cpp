@@ -70,10 +70,23 @@ double SimulationResult::comApex() const {
   return best;
 }
 
+double verticalGuideFriction(const Model& model) {
+  double friction = model.body.coordinates[static_cast<int>(BodyAxis::Z)].friction;
+  for (const auto& foot : model.feet)
+    if (foot.rail && foot.rail->held == BodyAxis::X) friction += foot.rail->friction;
+  return friction;
+}
+
+double ballisticComApex(const Model& model, const State& take_off) {
+  const FrameKinematics<double> kin = forwardKinematics(model, take_off.q, take_off.qd);
+  const double g = model.gravity + verticalGuideFriction(model) / model.totalMass();
+  const double up = std::max(comVelocity(model, kin).y(), 0.0);
+  return comPosition(model, kin).y() + up * up / (2.0 * g);
+}
+
 double ballisticBodyApex(const Model& model, const State& take_off) {
   const int z = model.bodyIndex(BodyAxis::Z);
-  const double friction = model.body.coordinates[static_cast<int>(BodyAxis::Z)].friction;
-  const double g = model.gravity + friction / model.totalMass();
+  const double g = model.gravity + verticalGuideFriction(model) / model.totalMass();
   const double up = std::max(take_off.qd[z], 0.0);
   return take_off.q[z] + up * up / (2.0 * g);
 }
@@ -177,6 +190,9 @@ class Run {
                   const std::vector<int>& just_lifted);
   void endPhase(double t, const OdeState& x);
   void record(double t, const OdeState& x);
+  /// At a phase start, a stance foot that already needs a pulling force is let go, and one
+  /// already outside its friction cone slips. Returns false if the run ends.
+  bool settleAtPhaseStart(double t, OdeState& x);
   /// Returns true if the run continues.
   bool handleEvent(const Watch& watch, double t, OdeState& x);
   bool touchDown(int foot, double t, OdeState& x);
@@ -474,6 +490,10 @@ bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
       result_.events.push_back({stance.empty() ? EventKind::TakeOff : EventKind::LiftOff, t,
                                 watch.foot, forceDetail(evaluate(x, t), watch.foot)});
       endPhase(t, x);
+      if (stance.empty() && options_.stop == StopAt::TakeOff) {
+        endPhase(t, x);
+        return false;
+      }
       startPhase(stance.empty() ? PhaseKind::Flight : PhaseKind::Stance, stance, t, x, {watch.foot});
       return true;
     }
@@ -496,7 +516,7 @@ bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
         phase.body_apex_time = t;
       }
       result_.events.push_back({EventKind::Apex, t, -1, "body height " + std::to_string(height) + " m"});
-      return options_.stop != StopAt::Apex;
+      return options_.stop != StopAt::Apex || std::isnan(phase.com_apex_height);
     }
     case EventKind::ComApex: {
       const FrameKinematics<double> k = forwardKinematics(model_, unpack(x).q, unpack(x).qd);
@@ -504,7 +524,7 @@ bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
       PhaseSummary& phase = result_.phases.back();
       if (!(phase.com_apex_height >= height)) phase.com_apex_height = height;
       result_.events.push_back({EventKind::ComApex, t, -1, "CoM height " + std::to_string(height) + " m"});
-      return true;
+      return options_.stop != StopAt::Apex || std::isnan(phase.body_apex_height);
     }
     case EventKind::FrictionReversal:
       result_.events.push_back({EventKind::FrictionReversal, t, watch.foot, ""});
@@ -512,6 +532,24 @@ bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
     case EventKind::TakeOff:
     case EventKind::Pull:
       break;
+  }
+  return true;
+}
+
+bool Run::settleAtPhaseStart(double t, OdeState& x) {
+  for (int guard = 0; guard < 64; ++guard) {
+    const std::vector<double> values = watchValues(x, t);
+    int offender = -1;
+    for (std::size_t i = 0; i < watches_.size() && offender < 0; ++i)
+      if ((watches_[i].kind == EventKind::LiftOff || watches_[i].kind == EventKind::Slip) &&
+          values[i] < 0)
+        offender = static_cast<int>(i);
+    if (offender < 0) return true;
+    const Watch watch = watches_[offender];
+    if (watch.kind == EventKind::LiftOff)
+      result_.events.push_back({EventKind::Pull, t, watch.foot,
+                                "would pull on the ground: " + forceDetail(evaluate(x, t), watch.foot)});
+    if (!handleEvent(watch, t, x)) return false;
   }
   return true;
 }
@@ -553,6 +591,11 @@ SimulationResult Run::run(const State& initial, const std::vector<int>& initial_
   double t = 0.0;
   startPhase(initial_stance.empty() ? PhaseKind::Flight : PhaseKind::Stance, initial_stance, t, x, {});
   record(t, x);
+  if (!settleAtPhaseStart(t, x)) {
+    endPhase(t, x);
+    result_.rhs_evaluations = evaluations_;
+    return std::move(result_);
+  }
 
   auto stepper = odeint::make_dense_output(options_.absolute_tolerance, options_.relative_tolerance,
                                            options_.max_step, Stepper());
@@ -631,10 +674,16 @@ SimulationResult Run::run(const State& initial, const std::vector<int>& initial_
     const Watch watch = watches_[fired];
     const std::size_t phases_before = result_.phases.size();
     const bool go_on = handleEvent(watch, t, xe);
-    const bool stop_here = options_.stop == StopAt::Touchdowns && touchdowns_after_flight_ >= options_.jumps;
+    const bool stop_here =
+        (options_.stop == StopAt::Touchdowns && touchdowns_after_flight_ >= options_.jumps) ||
+        (options_.stop == StopAt::Apex && touchdowns_after_flight_ > 0);
     if (result_.phases.size() != phases_before) record(t, xe);  // the post-event state
     last = xe;
     if (!go_on || stop_here || !result_.ok()) break;
+    if (result_.phases.size() != phases_before && !settleAtPhaseStart(t, xe)) {
+      last = xe;
+      break;
+    }
     stepper.initialize(xe, t, std::max(1e-3 * options_.max_step, std::min(stepper.current_time_step(), options_.max_step)));
     values = watchValues(xe, t);
   }

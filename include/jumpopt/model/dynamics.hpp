@@ -35,7 +35,14 @@ struct FrameKinematics {
   Eigen::Matrix<Scalar, 2, Eigen::Dynamic, 0, 2, kMaxFrames> origin_velocity;  ///< [m/s]
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, kMaxFrames, 1> angle;            ///< pitch [rad]
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, kMaxFrames, 1> angular_velocity; ///< [rad/s]
+  /// cos and sin of each frame's pitch, computed once (trigonometry dominated the cost).
+  Eigen::Matrix<Scalar, 2, Eigen::Dynamic, 0, 2, kMaxFrames> cos_sin;
   DofVector<Scalar> qd;  ///< the generalized velocity the velocities were computed from
+
+  /// A vector given in `frame` expressed in the world.
+  Vec2<Scalar> toWorld(int frame, const Vec2<Scalar>& v) const {
+    return rotateBy<Scalar>(cos_sin(0, frame), cos_sin(1, frame), v);
+  }
 };
 
 template <class Scalar>
@@ -97,6 +104,10 @@ DofMatrix<Scalar> massMatrix(const ModelTpl<Scalar>& model, const FrameKinematic
 template <class Scalar>
 DofVector<Scalar> nonlinearEffects(const ModelTpl<Scalar>& model,
                                    const FrameKinematics<Scalar>& kin);
+/// M(q) and C(q, q̇) together, sharing the bodies' Jacobians (what forward dynamics needs).
+template <class Scalar>
+void massMatrixAndNonlinearEffects(const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin,
+                                   DofMatrix<Scalar>& mass, DofVector<Scalar>& nonlinear);
 /// The gravity part of C alone, ∂V/∂q.
 template <class Scalar>
 DofVector<Scalar> gravityForces(const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin);

@@ -16,6 +16,8 @@
   PREFIX template PointJacobian<S> comJacobian(const ModelTpl<S>&, const FrameKinematics<S>&);     \
   PREFIX template DofMatrix<S> massMatrix(const ModelTpl<S>&, const FrameKinematics<S>&);          \
   PREFIX template DofVector<S> nonlinearEffects(const ModelTpl<S>&, const FrameKinematics<S>&);    \
+  PREFIX template void massMatrixAndNonlinearEffects(const ModelTpl<S>&, const FrameKinematics<S>&, \
+                                                     DofMatrix<S>&, DofVector<S>&);               \
   PREFIX template DofVector<S> gravityForces(const ModelTpl<S>&, const FrameKinematics<S>&);       \
   PREFIX template DofVector<S> actuationForces(const ModelTpl<S>&, const ActuatorVector<S>&);      \
   PREFIX template S kineticEnergy(const ModelTpl<S>&, const FrameKinematics<S>&);                  \

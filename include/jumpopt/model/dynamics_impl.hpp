@@ -24,6 +24,54 @@ Scalar bodyRate(const ModelTpl<Scalar>& model, const DofVector<Scalar>& qd, Body
   return index >= 0 ? qd[index] : Scalar(0.0);
 }
 
+/// Cholesky factorization A = L Lᵀ for the small matrices of this library, in plain loops:
+/// Eigen's general LLT costs several times more at a dozen rows (its overhead is sized for
+/// large matrices), and these factorizations run at every stage of every integration step.
+template <class Scalar, int MaxSize>
+class SmallCholesky {
+ public:
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, MaxSize, MaxSize>;
+
+  /// Factors a symmetric matrix (reads its lower triangle). False if not positive definite.
+  template <class Derived>
+  bool factor(const Eigen::MatrixBase<Derived>& a) {
+    using std::sqrt;
+    const int n = static_cast<int>(a.rows());
+    l_.resize(n, n);
+    for (int j = 0; j < n; ++j) {
+      Scalar diagonal = a(j, j);
+      for (int k = 0; k < j; ++k) diagonal -= l_(j, k) * l_(j, k);
+      if (!(diagonal > Scalar(0.0))) return false;
+      l_(j, j) = sqrt(diagonal);
+      for (int i = j + 1; i < n; ++i) {
+        Scalar value = a(i, j);
+        for (int k = 0; k < j; ++k) value -= l_(i, k) * l_(j, k);
+        l_(i, j) = value / l_(j, j);
+      }
+    }
+    return true;
+  }
+
+  /// Overwrites b with A⁻¹ b.
+  template <class Derived>
+  void solveInPlace(Eigen::MatrixBase<Derived>& b) const {
+    const int n = static_cast<int>(l_.rows());
+    for (int i = 0; i < n; ++i) {  // L y = b
+      Scalar value = b[i];
+      for (int k = 0; k < i; ++k) value -= l_(i, k) * b[k];
+      b[i] = value / l_(i, i);
+    }
+    for (int i = n - 1; i >= 0; --i) {  // Lᵀ x = y
+      Scalar value = b[i];
+      for (int k = i + 1; k < n; ++k) value -= l_(k, i) * b[k];
+      b[i] = value / l_(i, i);
+    }
+  }
+
+ private:
+  Matrix l_;
+};
+
 /// Sign with sign(0) = 0, usable for AD scalars (whose derivative it does not carry).
 template <class Scalar>
 double signOf(const Scalar& v) {
@@ -43,7 +91,10 @@ FrameKinematics<Scalar> forwardKinematics(const ModelTpl<Scalar>& model,
   kin.origin_velocity.resize(2, frames);
   kin.angle.resize(frames);
   kin.angular_velocity.resize(frames);
+  kin.cos_sin.resize(2, frames);
   kin.qd = qd;
+  using std::cos;
+  using std::sin;
 
   kin.origin.col(0) << detail::bodyCoordinate(model, q, BodyAxis::X),
       detail::bodyCoordinate(model, q, BodyAxis::Z);
@@ -51,29 +102,31 @@ FrameKinematics<Scalar> forwardKinematics(const ModelTpl<Scalar>& model,
       detail::bodyRate(model, qd, BodyAxis::Z);
   kin.angle[0] = detail::bodyCoordinate(model, q, BodyAxis::Alpha);
   kin.angular_velocity[0] = detail::bodyRate(model, qd, BodyAxis::Alpha);
+  kin.cos_sin.col(0) << cos(kin.angle[0]), sin(kin.angle[0]);
 
   // Joints are ordered parents first, so each parent frame is complete when its child is reached.
   for (int f = 1; f < frames; ++f) {
     const Joint<Scalar>& joint = model.joints[f - 1];
     const int parent = joint.parent_frame;
-    const Vec2<Scalar> arm = rotate<Scalar>(kin.angle[parent], joint.position);
+    const Vec2<Scalar> arm = kin.toWorld(parent, joint.position);
     kin.origin.col(f) = kin.origin.col(parent) + arm;
     kin.origin_velocity.col(f) =
         kin.origin_velocity.col(parent) + kin.angular_velocity[parent] * perpendicular<Scalar>(arm);
     kin.angle[f] = kin.angle[parent] + q[joint.index];
     kin.angular_velocity[f] = kin.angular_velocity[parent] + qd[joint.index];
+    kin.cos_sin.col(f) << cos(kin.angle[f]), sin(kin.angle[f]);
   }
   return kin;
 }
 
 template <class Scalar>
 Vec2<Scalar> pointPosition(const FrameKinematics<Scalar>& kin, const FramePoint<Scalar>& point) {
-  return kin.origin.col(point.frame) + rotate<Scalar>(kin.angle[point.frame], point.local);
+  return kin.origin.col(point.frame) + kin.toWorld(point.frame, point.local);
 }
 
 template <class Scalar>
 Vec2<Scalar> pointVelocity(const FrameKinematics<Scalar>& kin, const FramePoint<Scalar>& point) {
-  const Vec2<Scalar> arm = rotate<Scalar>(kin.angle[point.frame], point.local);
+  const Vec2<Scalar> arm = kin.toWorld(point.frame, point.local);
   return kin.origin_velocity.col(point.frame) +
          kin.angular_velocity[point.frame] * perpendicular<Scalar>(arm);
 }
@@ -130,25 +183,54 @@ PointJacobian<Scalar> comJacobian(const ModelTpl<Scalar>& model, const FrameKine
   return weighted / model.totalMass();
 }
 
+namespace detail {
+
+/// Adds a body's rotational inertia: its pitch is the sum of the angles on its chain, so J_φ
+/// has ones there and I J_φᵀ J_φ adds I to every pair of chain angles.
+template <class Scalar>
+void addRotationalInertia(const ModelTpl<Scalar>& model, int frame, const Scalar& inertia,
+                          DofMatrix<Scalar>& mass) {
+  for (int a = frame; a >= 0; a = model.parentFrame(a)) {
+    const int ia = model.angleIndex(a);
+    if (ia < 0) continue;
+    for (int b = frame; b >= 0; b = model.parentFrame(b)) {
+      const int ib = model.angleIndex(b);
+      if (ib >= 0) mass(ia, ib) += inertia;
+    }
+  }
+}
+
+}  // namespace detail
+
 template <class Scalar>
 DofMatrix<Scalar> massMatrix(const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin) {
   const int n = model.dof();
   DofMatrix<Scalar> mass = DofMatrix<Scalar>::Zero(n, n);
   for (int f = 0; f < model.frameCount(); ++f) {
     const PointJacobian<Scalar> jac = pointJacobian(model, kin, centreOfMassPoint(model, f));
-    mass.noalias() += frameMass(model, f) * (jac.transpose() * jac);
-    // The link's pitch is the sum of the angles on its chain: J_phi has ones there.
-    const Scalar inertia = frameInertia(model, f);
-    for (int a = f; a >= 0; a = model.parentFrame(a)) {
-      const int ia = model.angleIndex(a);
-      if (ia < 0) continue;
-      for (int b = f; b >= 0; b = model.parentFrame(b)) {
-        const int ib = model.angleIndex(b);
-        if (ib >= 0) mass(ia, ib) += inertia;
-      }
-    }
+    // Coefficient-wise (lazy) products: for a dozen coordinates they beat Eigen's blocked GEMM.
+    mass.noalias() += frameMass(model, f) * jac.transpose().lazyProduct(jac);
+    detail::addRotationalInertia(model, f, frameInertia(model, f), mass);
   }
   return mass;
+}
+
+template <class Scalar>
+void massMatrixAndNonlinearEffects(const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin,
+                                   DofMatrix<Scalar>& mass, DofVector<Scalar>& nonlinear) {
+  const int n = model.dof();
+  mass.setZero(n, n);
+  nonlinear.setZero(n);
+  for (int f = 0; f < model.frameCount(); ++f) {
+    const FramePoint<Scalar> com = centreOfMassPoint(model, f);
+    const PointJacobian<Scalar> jac = pointJacobian(model, kin, com);
+    const Scalar m = frameMass(model, f);
+    mass.noalias() += m * jac.transpose().lazyProduct(jac);
+    detail::addRotationalInertia(model, f, frameInertia(model, f), mass);
+    Vec2<Scalar> acceleration = pointBiasAcceleration(model, kin, com);
+    acceleration.y() += model.gravity;
+    nonlinear.noalias() += m * jac.transpose().lazyProduct(acceleration);
+  }
 }
 
 template <class Scalar>
@@ -168,7 +250,7 @@ DofVector<Scalar> nonlinearEffects(const ModelTpl<Scalar>& model,
     const FramePoint<Scalar> com = centreOfMassPoint(model, f);
     Vec2<Scalar> acceleration = pointBiasAcceleration(model, kin, com);
     acceleration.y() += model.gravity;
-    forces += frameMass(model, f) * (pointJacobian(model, kin, com).transpose() * acceleration);
+    forces.noalias() += frameMass(model, f) * pointJacobian(model, kin, com).transpose().lazyProduct(acceleration);
   }
   return forces;
 }
@@ -293,38 +375,44 @@ Acceleration<Scalar> forwardDynamics(const ModelTpl<Scalar>& model, const FrameK
                                      const std::type_identity_t<DofVector<Scalar>>& external_force,
                                      const std::type_identity_t<ConstraintVector<Scalar>>&
                                          desired_constraint_acceleration) {
-  const int n = model.dof();
   const int m = constraints.size();
-  DofVector<Scalar> rhs = actuationForces(model, tau) - nonlinearEffects(model, kin);
+  DofMatrix<Scalar> mass;
+  DofVector<Scalar> rhs;
+  massMatrixAndNonlinearEffects(model, kin, mass, rhs);
+  rhs = actuationForces(model, tau) - rhs;
   if (external_force.size() > 0) rhs += external_force;
 
   Acceleration<Scalar> result;
-  const Eigen::LLT<DofMatrix<Scalar>> mass_llt(massMatrix(model, kin));
-  if (mass_llt.info() != Eigen::Success) {
-    result.qdd = DofVector<Scalar>::Zero(n);
-    result.force = ConstraintVector<Scalar>::Zero(m);
+  result.force = ConstraintVector<Scalar>::Zero(m);
+  result.qdd = rhs;
+  detail::SmallCholesky<Scalar, kMaxDof> mass_cholesky;
+  if (!mass_cholesky.factor(mass)) {
+    result.qdd.setZero();
     return result;
   }
-  result.qdd = mass_llt.solve(rhs);
-  result.force = ConstraintVector<Scalar>::Zero(m);
+  mass_cholesky.solveInPlace(result.qdd);
   result.ok = true;
   if (m == 0) return result;
 
   const ConstraintMatrix<Scalar> jac = constraintJacobian(model, kin, constraints);
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxConstraints> minv_jt =
+      jac.transpose();
+  for (int r = 0; r < m; ++r) {
+    auto column = minv_jt.col(r);
+    mass_cholesky.solveInPlace(column);
+  }
   // Schur complement J M⁻¹ Jᵀ, positive definite when the rows are independent.
-  using SchurMatrix =
-      Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxConstraints, kMaxConstraints>;
-  const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxConstraints>
-      minv_jt = mass_llt.solve(jac.transpose());
-  ConstraintVector<Scalar> target = -constraintBiasAcceleration(model, kin, constraints) - jac * result.qdd;
+  ConstraintVector<Scalar> target = -constraintBiasAcceleration(model, kin, constraints);
+  target.noalias() -= jac.lazyProduct(result.qdd);
   if (desired_constraint_acceleration.size() > 0) target += desired_constraint_acceleration;
-  const Eigen::LLT<SchurMatrix> schur_llt(SchurMatrix(jac * minv_jt));
-  if (schur_llt.info() != Eigen::Success) {
+  detail::SmallCholesky<Scalar, kMaxConstraints> schur_cholesky;
+  if (!schur_cholesky.factor(jac.lazyProduct(minv_jt))) {
     result.ok = false;
     return result;
   }
-  result.force = schur_llt.solve(target);
-  result.qdd += minv_jt * result.force;
+  result.force = target;
+  schur_cholesky.solveInPlace(result.force);
+  result.qdd.noalias() += minv_jt.lazyProduct(result.force);
   return result;
 }
 

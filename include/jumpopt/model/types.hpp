@@ -64,6 +64,12 @@ Vec2<Scalar> rotate(const Scalar& phi, const Vec2<Scalar>& v) {
   return Vec2<Scalar>(c * v.x() + s * v.y(), -s * v.x() + c * v.y());
 }
 
+/// rotate() with the cosine and sine of the angle already known.
+template <class Scalar>
+Vec2<Scalar> rotateBy(const Scalar& c, const Scalar& s, const Vec2<Scalar>& v) {
+  return Vec2<Scalar>(c * v.x() + s * v.y(), -s * v.x() + c * v.y());
+}
+
 /// d/dphi of rotate(phi, v) expressed on the rotated vector w = R(phi) v: (w_z, -w_x).
 template <class Scalar>
 Vec2<Scalar> perpendicular(const Vec2<Scalar>& w) {

@@ -49,7 +49,8 @@ struct Ground {
 };
 
 enum class StopAt {
-  Apex,       ///< the first body apex after the last take-off
+  TakeOff,    ///< the first take-off (all feet in the air): stance-only runs, grid searches
+  Apex,       ///< the first flight's apexes of both the body and the CoM (or its touch-down)
   Touchdowns, ///< the `jumps`-th touch-down after a flight
   Time        ///< `end_time`
 };
@@ -149,6 +150,12 @@ SimulationResult simulate(const Model& model, const State& initial,
 /// Ballistic apex of the body from a take-off state: z + ż² / (2 g_eff), with g_eff = g +
 /// d_f / m_total for a body rail friction d_f (the paper's eq. 11 with its friction correction).
 double ballisticBodyApex(const Model& model, const State& take_off);
+/// Ballistic apex of the centre of mass from a take-off state: z_c + ż_c² / (2 g_eff) with g_eff =
+/// g + (sum of the vertical rails' friction) / m_total. Exact without friction, since guides push
+/// only horizontally (paper eq. 10, with eq. 26's friction correction).
+double ballisticComApex(const Model& model, const State& take_off);
+/// The total Coulomb friction of the rails along z (body z coordinate and foot rails holding x).
+double verticalGuideFriction(const Model& model);
 
 /// Plastic impact (eq. 35): the post-impact velocity for which the rows of `constraints` have zero
 /// velocity, and the impulse ξ (one per row) with M (q̇⁺ − q̇⁻) = Jᵀ ξ.
