@@ -11,7 +11,8 @@ name: quadruped
 gravity: 9.81
 body:
   name: body
-  # Assumption: a 0.5 m (along x) x 0.1 m box of 3 kg, I = m (a^2 + b^2) / 12 = 3 (0.25 + 0.01) / 12.
+  # Assumption: a 0.5 m (along x) x 0.1 m box of 3 kg,
+  # I = m (a^2 + b^2) / 12 = 3 (0.25 + 0.01) / 12.
   mass: 3.0
   inertia: 0.065
   com: [0, 0]                # assumption: the centre of mass midway between the hips

@@ -27,7 +27,7 @@ body:
 joints:
   - name: hip                # theta_1, the femur joint, actuated by the only motor
     parent: body
-    position: [0, 0]         # assumption: the hip axis at the body point (x, z), as eq. (24) implies
+    position: [0, 0]         # the hip axis at the body point (x, z), as eq. (24) implies
     # Limits (assumptions, the paper gives none): the knee stays in [0, 180] deg, which for a foot
     # ahead of the hip (p > 0, the paper's p = 8.09 cm) is the inverse-kinematics branch with the
     # knee above the ground (knee on the upper side of the hip-foot line). At the paper's start

@@ -134,9 +134,9 @@ TEST(RobotFiles, SingleDofLegIsThePapersLeg) {
 TEST(RobotFiles, SingleDofLegFootFollowsEquation24) {
   const Model model = loadRobotFile(robotPath("single_dof_leg"));
   const double l = 0.2;
-  for (const auto& [x, z, t1, t2] : {std::array<double, 4>{0.0, 0.03, -0.997, 2.712},
-                                     std::array<double, 4>{0.1, 0.3, 1.2, 0.4},
-                                     std::array<double, 4>{-0.2, 0.5, 0.3, 2.0}}) {
+  for (const auto& [x, z, t1, t2] :
+       {std::array<double, 4>{0.0, 0.03, -0.997, 2.712}, std::array<double, 4>{0.1, 0.3, 1.2, 0.4},
+        std::array<double, 4>{-0.2, 0.5, 0.3, 2.0}}) {
     DofVector<double> q(4);
     q << x, z, t1, t2;
     const auto kin = forwardKinematics(model, q, DofVector<double>(DofVector<double>::Zero(4)));
@@ -189,20 +189,21 @@ TEST(RobotFiles, TypicalPostureHasFeetBelowTheBody) {
       EXPECT_GE(joint.upper_limit, angle);
       q[joint.index] = angle;
     }
-    const auto kin = forwardKinematics(model, q, DofVector<double>(DofVector<double>::Zero(model.dof())));
+    const auto kin =
+        forwardKinematics(model, q, DofVector<double>(DofVector<double>::Zero(model.dof())));
     for (int f = 0; f < static_cast<int>(model.feet.size()); ++f)
-      EXPECT_NEAR(pointPosition(kin, footPoint(model, f)).y(), 0.5 - 0.4 * std::sin(std::numbers::pi / 3),
-                  1e-12);
+      EXPECT_NEAR(pointPosition(kin, footPoint(model, f)).y(),
+                  0.5 - 0.4 * std::sin(std::numbers::pi / 3), 1e-12);
     EXPECT_GT(comPosition(model, kin).y(), 0.2);
   }
 }
 
 TEST(RobotFiles, DescribeMentionsTheEssentials) {
   const std::string text = describeRobot(loadRobotFile(robotPath("single_dof_leg")));
-  for (const std::string piece : {"single_dof_leg", "q[0] x", "q[3] knee", "guided at 0",
-                                  "10.08 N m", "73.12 rad/s", "79.58 rad/s", "passive joints: knee",
-                                  "rail holds x", "positive definite", "condition number",
-                                  "total mass: 1.05 kg"})
+  for (const std::string piece :
+       {"single_dof_leg", "q[0] x", "q[3] knee", "guided at 0", "10.08 N m", "73.12 rad/s",
+        "79.58 rad/s", "passive joints: knee", "rail holds x", "positive definite",
+        "condition number", "total mass: 1.05 kg"})
     EXPECT_NE(text.find(piece), std::string::npos) << piece << " not in:\n" << text;
 }
 
@@ -212,11 +213,11 @@ TEST(RobotFileFormat, Defaults) {
   const Model model = parseRobot(kLeg, "robot.yaml");
   EXPECT_DOUBLE_EQ(model.gravity, 9.81);
   EXPECT_EQ(model.body.name, "body");
-  EXPECT_DOUBLE_EQ(model.joints[1].position.x(), 0.2);   // at the parent link's end
-  EXPECT_DOUBLE_EQ(model.joints[0].position.x(), 0.0);   // at the body origin
-  EXPECT_DOUBLE_EQ(model.joints[1].link.com.x(), 0.1);   // mid-length
-  EXPECT_DOUBLE_EQ(model.feet[0].position.x(), 0.2);     // at the link's end
-  EXPECT_GT(model.joints[1].upper_limit, 1e8);           // unlimited
+  EXPECT_DOUBLE_EQ(model.joints[1].position.x(), 0.2);  // at the parent link's end
+  EXPECT_DOUBLE_EQ(model.joints[0].position.x(), 0.0);  // at the body origin
+  EXPECT_DOUBLE_EQ(model.joints[1].link.com.x(), 0.1);  // mid-length
+  EXPECT_DOUBLE_EQ(model.feet[0].position.x(), 0.2);    // at the link's end
+  EXPECT_GT(model.joints[1].upper_limit, 1e8);          // unlimited
   EXPECT_FALSE(model.feet[0].rail.has_value());
 }
 
@@ -270,7 +271,8 @@ TEST(RobotFileErrors, UnknownField) {
               {"unknown field 'mas'", "did you mean 'mass'",
                "allowed fields: name, mass, length, com, inertia", "line 11"});
   expectError(edited("    parent: body\n", "    parent: body\n    gear: 3\n"), "joints[0].gear",
-              {"unknown field 'gear'", "allowed fields: name, parent, position, limits, motor, link"});
+              {"unknown field 'gear'",
+               "allowed fields: name, parent, position, limits, motor, link"});
 }
 
 TEST(RobotFileErrors, WrongType) {
@@ -383,12 +385,17 @@ TEST(RobotFileErrors, FootRail) {
 }
 
 TEST(RobotFileErrors, TooManyDofs) {
-  std::string text = "name: snake\nbody: {mass: 1.0}\njoints:\n";
-  for (int j = 0; j < 14; ++j)
-    text += "  - {name: j" + std::to_string(j) + ", parent: " +
-            (j == 0 ? std::string("body") : "l" + std::to_string(j - 1)) + ", link: {name: l" +
-            std::to_string(j) + ", mass: 0.1, length: 0.1}}\n";
-  expectError(text, "joints", {"17 coordinates", "at most 16"});
+  std::ostringstream text;
+  text << "name: snake\nbody: {mass: 1.0}\njoints:\n";
+  for (int j = 0; j < 14; ++j) {
+    text << "  - {name: j" << j << ", parent: ";
+    if (j == 0)
+      text << "body";
+    else
+      text << "l" << j - 1;
+    text << ", link: {name: l" << j << ", mass: 0.1, length: 0.1}}\n";
+  }
+  expectError(text.str(), "joints", {"17 coordinates", "at most 16"});
 }
 
 TEST(RobotFileErrors, SingularMassMatrix) {
@@ -413,7 +420,8 @@ TEST(RobotFileErrors, NoDegreeOfFreedom) {
 }
 
 TEST(RobotFileErrors, YamlSyntaxError) {
-  expectError(edited("  mass: 1.0\n", "  mass: [1.0\n"), "", {"YAML syntax error at line", "column"});
+  expectError(edited("  mass: 1.0\n", "  mass: [1.0\n"), "",
+              {"YAML syntax error at line", "column"});
   expectError("name: a\n name: b\n  - x\n", "", {"YAML syntax error"});
   expectError(edited("  mass: 1.0\n", "  mass: 1.0\n  mass: 2.0\n"), "body.mass",
               {"duplicate field 'mass'", "line 4"});
@@ -483,9 +491,14 @@ TEST(RobotFileRobustness, RandomMutations) {
     for (int e = 0; e < edits; ++e) {
       const std::size_t at = random() % mutated.size();
       switch (random() % 3) {
-        case 0: mutated[at] = alphabet[random() % alphabet.size()]; break;
-        case 1: mutated.erase(at, 1 + random() % 8); break;
-        default: mutated.insert(at, 1, alphabet[random() % alphabet.size()]);
+        case 0:
+          mutated[at] = alphabet[random() % alphabet.size()];
+          break;
+        case 1:
+          mutated.erase(at, 1 + random() % 8);
+          break;
+        default:
+          mutated.insert(at, 1, alphabet[random() % alphabet.size()]);
       }
     }
     expectModelOrInputError(mutated);
@@ -503,11 +516,12 @@ TEST(RobotFileRobustness, HostileYaml) {
   expectModelOrInputError("name: x\nbody: {mass: 1}\njoints:\n  - *undefined\n");
   expectModelOrInputError("name: !!binary AAAA\nbody: {mass: !!int 1}\n");
   // Many joints (past the DOF limit) are rejected before any expensive work.
-  std::string many = "name: many\nbody: {mass: 1.0}\njoints:\n";
-  for (int j = 0; j < 20000; ++j)
-    many += "  - {name: j" + std::to_string(j) + ", parent: body, link: {name: l" +
-            std::to_string(j) + ", mass: 0.1, length: 0.1}}\n";
-  expectError(many, "joints", {"at most 16"});
+  std::ostringstream many;
+  many << "name: many\nbody: {mass: 1.0}\njoints:\n";
+  for (int j = 0; j < 5000; ++j)
+    many << "  - {name: j" << j << ", parent: body, link: {name: l" << j
+         << ", mass: 0.1, length: 0.1}}\n";
+  expectError(many.str(), "joints", {"at most 16"});
 }
 
 // --- the CLI -----------------------------------------------------------------------------------

@@ -5,11 +5,11 @@
 #include <numbers>
 #include <optional>
 
-#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
+#include <Eigen/Eigenvalues>
 
-#include "yaml_reader.hpp"
 #include "jumpopt/model/dynamics.hpp"
+#include "yaml_reader.hpp"
 
 namespace jumpopt {
 
@@ -108,8 +108,8 @@ RawJoint parseJoint(const YamlValue& value) {
   if (const auto limits = map.optional("limits")) {
     const auto [lower, upper] = limits->anglePair();
     if (!(lower < upper))
-      limits->fail(fmt::format("expected lower limit < upper limit, got [{}, {}] rad", lower,
-                               upper));
+      limits->fail(
+          fmt::format("expected lower limit < upper limit, got [{}, {}] rad", lower, upper));
     raw.joint.lower_limit = lower;
     raw.joint.upper_limit = upper;
   }
@@ -152,14 +152,14 @@ std::string frameList(const Body<double>& body, const std::vector<RawJoint>& joi
 
 /// Frame index of a body or link name: the body's name, a link name, or the alias "body".
 int resolveFrame(const YamlValue& value, const Body<double>& body,
-                 const std::map<std::string, int>& link_frames,
-                 const std::vector<RawJoint>& joints, const char* what) {
+                 const std::map<std::string, int>& link_frames, const std::vector<RawJoint>& joints,
+                 const char* what) {
   const std::string name = value.text();
   if (name == body.name) return 0;
   if (const auto it = link_frames.find(name); it != link_frames.end()) return it->second;
   if (name == kBodyAlias) return 0;
-  value.fail(fmt::format("no link named '{}'; expected {} ({})", name, what,
-                         frameList(body, joints)));
+  value.fail(
+      fmt::format("no link named '{}'; expected {} ({})", name, what, frameList(body, joints)));
 }
 
 void checkUnique(const std::vector<std::pair<std::string, const YamlValue*>>& names,
@@ -168,8 +168,8 @@ void checkUnique(const std::vector<std::pair<std::string, const YamlValue*>>& na
   for (const auto& [name, value] : names) {
     const auto [it, inserted] = seen.emplace(name, value->path());
     if (!inserted)
-      value->fail(fmt::format("duplicate {} name '{}' (already used at {})", what, name,
-                              it->second));
+      value->fail(
+          fmt::format("duplicate {} name '{}' (already used at {})", what, name, it->second));
   }
 }
 
@@ -222,7 +222,7 @@ Model buildModel(const YamlValue& root) {
   };
   for (auto& raw : joints) {
     const int parent = resolveFrame(raw.parent, model.body, link_frames, joints,
-                                     "the body or the link of another joint");
+                                    "the body or the link of another joint");
     raw.joint.parent_frame = parent;
     raw.joint.position = raw.position.value_or(Vec2<double>(frameLength(parent), 0.0));
     model.joints.push_back(raw.joint);
@@ -300,9 +300,9 @@ std::string modeText(const BodyCoordinate& c, bool angular) {
   const char* unit = angular ? "rad" : "m";
   switch (c.mode) {
     case CoordinateMode::Free:
-      return c.friction > 0 ? fmt::format("free, rail friction {:g} {}", c.friction,
-                                          angular ? "N m" : "N")
-                            : std::string("free");
+      return c.friction > 0
+                 ? fmt::format("free, rail friction {:g} {}", c.friction, angular ? "N m" : "N")
+                 : std::string("free");
     case CoordinateMode::Guided:
       return fmt::format("guided at {:g} {}", c.value, unit);
     case CoordinateMode::Fixed:

@@ -34,8 +34,7 @@ std::optional<double> parseNumber(std::string_view s) {
   if (s.empty() || s.front() == '+') return std::nullopt;
   double value = 0.0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(value))
-    return std::nullopt;
+  if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(value)) return std::nullopt;
   return value;
 }
 
@@ -144,8 +143,7 @@ double YamlValue::angle() const {
 }
 
 std::string YamlValue::text() const {
-  if (node_.IsDefined() && node_.IsScalar() && !trim(node_.Scalar()).empty())
-    return node_.Scalar();
+  if (node_.IsDefined() && node_.IsScalar() && !trim(node_.Scalar()).empty()) return node_.Scalar();
   fail("expected a name (text), got " + describe());
 }
 
@@ -193,7 +191,8 @@ YamlMap YamlValue::map(std::initializer_list<std::string_view> allowed) const {
     const YAML::Node key = it->first;
     const std::string key_name = key.IsScalar() ? key.Scalar() : std::string("?");
     const YamlValue key_value(key, path_.empty() ? key_name : path_ + "." + key_name, *file_);
-    if (!key.IsScalar()) fail("expected field names as keys, got a key that is " + key_value.describe());
+    if (!key.IsScalar())
+      fail("expected field names as keys, got a key that is " + key_value.describe());
     const std::string& name = key.Scalar();
     if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
       std::string suggestion;
