@@ -112,14 +112,15 @@ TEST(Simulator, UnactuatedFlightConservesEnergyWithGuides) {
 }
 
 TEST(Simulator, ConstraintDriftStaysBounded) {
-  // Baumgarte keeps the stance foot and the guide where they are: after the whole stance the
-  // foot has moved less than 1e-9 m (about the integration tolerance times the leg's size).
+  // Baumgarte keeps the stance foot and the guide where they are: over the whole stance the
+  // foot moves less than 1e-9 m and its speed stays below 1e-7 m/s: the relative tolerance
+  // (1e-8) times the leg's size (0.4 m) and times the body's speed scale (up to 6 m/s here).
   const Model model = test::paperLeg(true);
   SimulationOptions options;
   options.stop = StopAt::TakeOff;
   const SimulationResult result = maxTorqueJump(model, options);
   ASSERT_TRUE(result.ok());
-  double worst = 0.0;
+  double worst = 0.0, worst_speed = 0.0;
   const Vec2<double> foot0 = pointPosition(
       forwardKinematics(model, result.history.front().q, result.history.front().qd),
       footPoint(model, 0));
@@ -127,8 +128,11 @@ TEST(Simulator, ConstraintDriftStaysBounded) {
     const auto kin = forwardKinematics(model, sample.q, sample.qd);
     worst = std::max(worst, (pointPosition(kin, footPoint(model, 0)) - foot0).norm());
     worst = std::max(worst, std::abs(sample.q[0]));
+    worst_speed = std::max(worst_speed, pointVelocity(kin, footPoint(model, 0)).norm());
+    worst_speed = std::max(worst_speed, std::abs(sample.qd[0]));
   }
   EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(worst_speed, 1e-7);
 }
 
 TEST(Simulator, TouchDownTimeOfAFallMatchesClosedForm) {

@@ -6,6 +6,7 @@
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
 #include <cmath>
+#include <functional>
 #include <sstream>
 
 namespace jumpopt::sim {
@@ -25,6 +26,8 @@ const char* toString(EventKind kind) {
     case EventKind::Slip: return "slip";
     case EventKind::Pull: return "pull";
     case EventKind::FrictionReversal: return "friction-reversal";
+    case EventKind::Stick: return "stick";
+    case EventKind::GroundCollision: return "ground-collision";
   }
   return "?";
 }
@@ -37,14 +40,22 @@ const char* toString(SimulationStatus status) {
     case SimulationStatus::StepFailure: return "step-failure";
     case SimulationStatus::TimeLimit: return "time-limit";
     case SimulationStatus::NotFinite: return "not-finite";
+    case SimulationStatus::Stuck: return "stuck";
+    case SimulationStatus::Collided: return "collided";
   }
   return "?";
 }
 
 const PhaseSummary* SimulationResult::firstStance() const {
-  for (std::size_t i = 0; i + 1 < phases.size(); ++i)
-    if (phases[i].kind == PhaseKind::Stance && phases[i + 1].kind == PhaseKind::Flight)
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    if (phases[i].kind != PhaseKind::Stance) continue;
+    if (i + 1 < phases.size() && phases[i + 1].kind == PhaseKind::Flight) return &phases[i];
+    // A run stopped at take-off has no flight after its stance, but its last event says it.
+    const bool last = i + 1 == phases.size();
+    if (last && !events.empty() && events.back().kind == EventKind::TakeOff &&
+        events.back().time == phases[i].end_time)
       return &phases[i];
+  }
   return nullptr;
 }
 
@@ -204,6 +215,9 @@ class Run {
     result_.message = std::move(message);
   }
   std::string forceDetail(const Evaluation& e, int foot) const;
+  /// Non-empty (the explanation) if the friction of the rail (a foot's, or the body's z for -1)
+  /// can hold it at rest in the state reached at a friction reversal.
+  std::string stickingDetail(int foot, double t, const OdeState& x) const;
 
   const Model& model_;
   const Controller& stance_controller_;
@@ -282,8 +296,11 @@ double Run::watchValue(const Watch& watch, const OdeState& x, const Evaluation& 
       const int along = model_.feet[watch.foot].rail->held == BodyAxis::X ? 1 : 0;
       return pointVelocity(e.kin, footPoint(model_, watch.foot))[along];
     }
+    case EventKind::GroundCollision:
+      return ground.height(Vec2<double>(e.kin.origin.col(watch.foot)));
     case EventKind::TakeOff:
     case EventKind::Pull:
+    case EventKind::Stick:
       break;
   }
   return 1.0;
@@ -366,6 +383,14 @@ void Run::startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, Ode
   const BodyCoordinate& body_z = model_.body.coordinates[static_cast<int>(BodyAxis::Z)];
   if (body_z.mode == CoordinateMode::Free && body_z.friction > 0)
     watches_.push_back({EventKind::FrictionReversal, -1});
+  // Only feet may touch the ground: the body point and every joint are watched. A point that
+  // starts on or below the ground (a joint on the ground line) arms once it is clearly above.
+  {
+    const FrameKinematics<double> k = forwardKinematics(model_, unpack(x).q, unpack(x).qd);
+    for (int f = 0; f < model_.frameCount(); ++f)
+      watches_.push_back({EventKind::GroundCollision, f,
+                          options_.ground.height(Vec2<double>(k.origin.col(f))) > 1e-9});
+  }
   if (kind == PhaseKind::Flight) {
     watches_.push_back({EventKind::Apex});
     watches_.push_back({EventKind::ComApex});
@@ -526,14 +551,68 @@ bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
       result_.events.push_back({EventKind::ComApex, t, -1, "CoM height " + std::to_string(height) + " m"});
       return options_.stop != StopAt::Apex || std::isnan(phase.body_apex_height);
     }
-    case EventKind::FrictionReversal:
+    case EventKind::FrictionReversal: {
       result_.events.push_back({EventKind::FrictionReversal, t, watch.foot, ""});
-      return true;
+      const std::string holding = stickingDetail(watch.foot, t, x);
+      if (holding.empty()) return true;
+      result_.events.push_back({EventKind::Stick, t, watch.foot, holding});
+      fail(SimulationStatus::Stuck, holding);
+      return false;
+    }
+    case EventKind::GroundCollision: {
+      const std::string what = watch.foot == 0 ? "the body point" : "joint '" + model_.joints[watch.foot - 1].name + "'";
+      result_.events.push_back({EventKind::GroundCollision, t, watch.foot, what + " reaches the ground"});
+      fail(SimulationStatus::Collided, what + " reaches the ground at t = " + std::to_string(t) +
+                                           " s (only feet may touch it)");
+      return false;
+    }
     case EventKind::TakeOff:
     case EventKind::Pull:
+    case EventKind::Stick:
       break;
   }
   return true;
+}
+
+std::string Run::stickingDetail(int foot, double t, const OdeState& x) const {
+  // At rest on the rail, the rail sticks if the rest of the forces, acting alone, would
+  // accelerate it by less than friction can resist: |a₀| ≤ f · (acceleration per newton).
+  const State s = unpack(x);
+  const FrameKinematics<double> kin = forwardKinematics(model_, s.q, s.qd);
+  const ActuatorVector<double> tau = clampToMotors(model_, controller_->torque(t - phase_start_, s), s.qd);
+  DofVector<double> direction = DofVector<double>::Zero(n_);  // the rail's generalized force per newton
+  double friction = 0.0;
+  std::function<double(const Acceleration<double>&)> sliding;
+  if (foot < 0) {
+    const int z = model_.bodyIndex(BodyAxis::Z);
+    direction[z] = 1.0;
+    friction = model_.body.coordinates[static_cast<int>(BodyAxis::Z)].friction;
+    sliding = [z](const Acceleration<double>& a) { return a.qdd[z]; };
+  } else {
+    const int along = model_.feet[foot].rail->held == BodyAxis::X ? 1 : 0;
+    const FramePoint<double> point = footPoint(model_, foot);
+    const PointJacobian<double> jac = pointJacobian(model_, kin, point);
+    direction = jac.row(along).transpose();
+    friction = model_.feet[foot].rail->friction;
+    const Vec2<double> bias = pointBiasAcceleration(model_, kin, point);
+    sliding = [jac, bias, along](const Acceleration<double>& a) {
+      return (jac * a.qdd)[along] + bias[along];
+    };
+  }
+  // The other rails' friction stays; this rail's own term is what is being decided.
+  DofVector<double> others = guideFrictionForces(model_, kin, constraints_);
+  const double v = direction.dot(s.qd);
+  if (v != 0.0) others += friction * (v > 0 ? 1.0 : -1.0) * direction;
+  const double free_acceleration = sliding(forwardDynamics(model_, kin, tau, constraints_, others));
+  const double per_newton =
+      sliding(forwardDynamics(model_, kin, tau, constraints_, DofVector<double>(others + direction))) -
+      free_acceleration;
+  if (std::abs(free_acceleration) > friction * per_newton) return "";
+  const std::string rail = foot < 0 ? "the body's z rail" : "the rail of foot '" + model_.feet[foot].name + "'";
+  std::ostringstream out;
+  out << "friction of " << rail << " (" << friction << " N) holds it at rest at t = " << t
+      << " s: static friction is not modelled";
+  return out.str();
 }
 
 bool Run::settleAtPhaseStart(double t, OdeState& x) {
@@ -633,9 +712,8 @@ SimulationResult Run::run(const State& initial, const std::vector<int>& initial_
     std::vector<double> next(watches_.size());
     for (std::size_t i = 0; i < watches_.size(); ++i) next[i] = watchValue(watches_[i], x1, check);
 
-    // The earliest sign change among the armed watches, located on the dense output.
-    int fired = -1;
-    double fire_time = t1;
+    // Every sign change among the armed watches, located on the dense output.
+    std::vector<std::pair<double, int>> crossings;  // (time, watch)
     for (std::size_t i = 0; i < watches_.size(); ++i) {
       Watch& watch = watches_[i];
       if (!watch.armed) {
@@ -645,35 +723,50 @@ SimulationResult Run::run(const State& initial, const std::vector<int>& initial_
       const bool crossing = watch.kind == EventKind::FrictionReversal
                                 ? (values[i] > 0) != (next[i] > 0) && values[i] != 0
                                 : values[i] > 0 && next[i] <= 0;
-      if (!crossing) continue;
-      const double te = locate(watch, t0, values[i], t1, next[i], stepper);
-      if (te < fire_time || fired < 0) fired = static_cast<int>(i), fire_time = te;
+      if (crossing)
+        crossings.emplace_back(locate(watch, t0, values[i], t1, next[i], stepper), static_cast<int>(i));
     }
-    const bool past_end = fire_time > end_time || (fired < 0 && t1 >= end_time);
-    if (past_end) {
+    std::sort(crossings.begin(), crossings.end());
+    const double fire_time = crossings.empty() ? t1 : crossings.front().first;
+    if (fire_time > end_time || (crossings.empty() && t1 >= end_time)) {
       OdeState xe(state_size_);
-      stepper.calc_state(std::min(end_time, t1), xe);
       t = std::min(end_time, t1);
+      stepper.calc_state(t, xe);
       record(t, xe);
       last = xe;
       if (options_.stop != StopAt::Time)
         fail(SimulationStatus::TimeLimit, "no stop event before t = " + std::to_string(end_time) + " s");
       break;
     }
-    if (fired < 0) {
+    if (crossings.empty()) {
       t = t1;
       record(t, x1);
       last = x1;
       values = std::move(next);
       continue;
     }
+    // The watches that cross together (one function can drive two, e.g. the body's vertical
+    // speed is both its apex and its rail's friction reversal): those that only record first,
+    // then at most one that changes the phase or ends the run.
+    std::vector<Watch> simultaneous;
+    for (const auto& [time, index] : crossings)
+      if (time <= fire_time + 10 * options_.event_time_tolerance) simultaneous.push_back(watches_[index]);
+    std::stable_sort(simultaneous.begin(), simultaneous.end(), [](const Watch& a, const Watch& b) {
+      auto recording = [](const Watch& w) {
+        return w.kind == EventKind::Apex || w.kind == EventKind::ComApex;
+      };
+      return recording(a) && !recording(b);
+    });
     OdeState xe(state_size_);
     stepper.calc_state(fire_time, xe);
     t = fire_time;
     record(t, xe);
-    const Watch watch = watches_[fired];
     const std::size_t phases_before = result_.phases.size();
-    const bool go_on = handleEvent(watch, t, xe);
+    bool go_on = true;
+    for (const Watch& watch : simultaneous) {
+      go_on = handleEvent(watch, t, xe);
+      if (!go_on || result_.phases.size() != phases_before) break;
+    }
     const bool stop_here =
         (options_.stop == StopAt::Touchdowns && touchdowns_after_flight_ >= options_.jumps) ||
         (options_.stop == StopAt::Apex && touchdowns_after_flight_ > 0);
@@ -684,7 +777,8 @@ SimulationResult Run::run(const State& initial, const std::vector<int>& initial_
       last = xe;
       break;
     }
-    stepper.initialize(xe, t, std::max(1e-3 * options_.max_step, std::min(stepper.current_time_step(), options_.max_step)));
+    stepper.initialize(xe, t, std::clamp(stepper.current_time_step(), 1e-3 * options_.max_step,
+                                         options_.max_step));
     values = watchValues(xe, t);
   }
   endPhase(t, last);

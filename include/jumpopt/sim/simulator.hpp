@@ -24,7 +24,12 @@
 ///  - slip: a stance foot's tangential force leaves the friction cone μ (then the run stops:
 ///    sliding contact is not modelled, and hiding it would give a wrong answer);
 ///  - pull: a foot that would need a negative normal force right at touch-down is let go;
-///  - guide friction reversal: the sliding speed of a rail with friction changes sign.
+///  - guide friction reversal: the sliding speed of a rail with friction changes sign; if the
+///    friction could then hold the rail at rest, the run stops as Stuck (static friction is not
+///    modelled, and integrating on would chatter);
+///  - ground collision: the body point or a joint reaches the ground (stops the run).
+/// Watches that cross within the event tolerance of each other are all handled, the ones that only
+/// record (apex, friction reversal) before the one that changes the phase.
 
 #include <limits>
 #include <string>
@@ -88,13 +93,17 @@ struct PhaseSummary {
   double duration() const { return end_time - start_time; }
 };
 
-enum class EventKind { LiftOff, TakeOff, TouchDown, Apex, ComApex, Slip, Pull, FrictionReversal };
+enum class EventKind {
+  LiftOff, TakeOff, TouchDown, Apex, ComApex, Slip, Pull, FrictionReversal,
+  Stick,           ///< a rail's friction can hold it at rest: the run stops (sticking not modelled)
+  GroundCollision  ///< the body point or a joint reaches the ground: the run stops
+};
 const char* toString(EventKind kind);
 
 struct Event {
   EventKind kind;
   double time;
-  int foot = -1;       ///< the foot concerned, -1 if none
+  int foot = -1;       ///< the foot concerned, -1 if none (the frame, for GroundCollision)
   std::string detail;  ///< human-readable, e.g. "normal force 0 N, tangential 3.1 N"
 };
 
@@ -104,7 +113,9 @@ enum class SimulationStatus {
   Singular,      ///< the constraint rows became dependent (e.g. a stretched leg on a rail)
   StepFailure,   ///< the integrator could not meet the tolerance, or the step limit was hit
   TimeLimit,     ///< end_time reached before the Apex / Touchdowns condition
-  NotFinite      ///< NaN or infinity in the state
+  NotFinite,     ///< NaN or infinity in the state
+  Stuck,         ///< a guide rail's friction would hold it at rest (not modelled)
+  Collided       ///< the body or a joint hit the ground (only feet may touch it)
 };
 const char* toString(SimulationStatus status);
 
