@@ -3,8 +3,11 @@ add_library(jumpopt_core
   model/dynamics.cpp
   sim/controllers.cpp
   sim/simulator.cpp
+  sim/grid_search.cpp
   io/robot_file.cpp
   io/yaml_reader.cpp
+  io/atomic_file.cpp
+  io/trajectory_io.cpp
 )
 add_library(jumpopt::core ALIAS jumpopt_core)
 set_target_properties(jumpopt_core PROPERTIES EXPORT_NAME core OUTPUT_NAME jumpopt_core)
@@ -12,6 +15,10 @@ target_include_directories(jumpopt_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(jumpopt_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt Boost::headers jumpopt_warnings)
+# nlohmann_json is header-only and private (result files): BUILD_INTERFACE keeps it out of the
+# installed package's link interface, so consumers need not find it.
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(jumpopt_core PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 install(TARGETS jumpopt_core jumpopt_warnings EXPORT jumpoptTargets)
 
 if(JUMPOPT_BUILD_IPOPT)

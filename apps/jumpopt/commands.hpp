@@ -17,4 +17,10 @@ using Action = std::function<int()>;
 /// `jumpopt model describe ROBOT.yaml` and `jumpopt model check ROBOT.yaml`.
 void addModelCommands(CLI::App& app, Action& action);
 
+/// `jumpopt simulate ROBOT.yaml ...`: one forward simulation (simulate_command.cpp).
+void addSimulateCommand(CLI::App& app, Action& action);
+
+/// `jumpopt search ROBOT.yaml ...`: the max-torque grid search over (p, z1) (search_command.cpp).
+void addSearchCommand(CLI::App& app, Action& action);
+
 }  // namespace jumpopt::cli
