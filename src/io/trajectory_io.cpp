@@ -193,10 +193,14 @@ std::string simulationJson(const Model& model, const sim::SimulationResult& resu
 
   json events = json::array();
   for (const sim::Event& e : result.events) {
-    events.push_back({{"kind", sim::toString(e.kind)},
-                      {"time", number(e.time)},
-                      {"foot", e.foot >= 0 ? json(model.feet[e.foot].name) : json(nullptr)},
-                      {"detail", e.detail}});
+    // A ground collision names a frame (the body or a link), every other event a foot.
+    const bool names_frame = e.kind == sim::EventKind::GroundCollision;
+    const bool valid = e.foot >= 0 && (names_frame ? e.foot < model.frameCount()
+                                                   : e.foot < static_cast<int>(model.feet.size()));
+    json event = {{"kind", sim::toString(e.kind)}, {"time", number(e.time)}, {"detail", e.detail}};
+    event[names_frame ? "frame" : "foot"] =
+        !valid ? json(nullptr) : json(names_frame ? model.frameName(e.foot) : model.feet[e.foot].name);
+    events.push_back(event);
   }
 
   json history = json::object();

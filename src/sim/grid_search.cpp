@@ -207,7 +207,17 @@ std::vector<JumpPoint> evaluateJumps(const Model& model,
                         [&] { return done.load() >= total || failed.load(); });
       const std::size_t now = done.load();
       lock.unlock();
-      if (!failed.load()) progress(now, total);
+      // A throwing callback must not leave the workers joinable (std::terminate): stop them,
+      // join, and rethrow below.
+      if (!failed.load()) {
+        try {
+          progress(now, total);
+        } catch (...) {
+          const std::lock_guard<std::mutex> error_lock(mutex);
+          if (!error) error = std::current_exception();
+          failed = true;
+        }
+      }
       lock.lock();
       if (now >= total || failed.load()) break;
     }
@@ -283,6 +293,10 @@ GridSearchResult gridSearch(const Model& model, const GridRange& p, const GridRa
   result.z1 = z1;
   const int np = p.count();
   const int nz = z1.count();
+  // Each point keeps a result of ~100 bytes: 1e8 points is already 10 GB.
+  if (static_cast<double>(np) * nz > 1e8)
+    throw std::invalid_argument("grid search: " + std::to_string(np) + " x " + std::to_string(nz) +
+                                " points is more than 1e8; use coarser steps");
   std::vector<std::pair<double, double>> points;
   points.reserve(static_cast<std::size_t>(np) * static_cast<std::size_t>(nz));
   for (int i = 0; i < np; ++i)

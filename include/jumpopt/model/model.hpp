@@ -118,7 +118,8 @@ class ModelTpl {
   std::vector<Foot<Scalar>> feet;
 
   /// Orders joints parents-first, assigns coordinate indices and checks the topology.
-  /// Throws std::invalid_argument naming the offending element. Call after filling the fields.
+  /// Throws InputError (a std::invalid_argument) whose field names the offending element by its
+  /// index before sorting, e.g. "joints[1].parent". Call after filling the fields.
   void finalize();
 
   int dof() const { return dof_; }
