@@ -2,7 +2,8 @@
 // (robots/single_dof_leg.yaml):
 //   BM_StanceToTakeOff  one max-torque stance simulation from p = 7.75 cm, z1 = 3 cm to take-off
 //                       (rtol 1e-8, record_history = false); counters: steps and right-hand-side
-//                       evaluations per simulation
+//                       evaluations per simulation (those computed: a repeated (t, x) reuses the
+//                       last one)
 //   BM_EvaluateJump     the same through evaluateJump(): inverse kinematics, push directions,
 //                       simulation, ballistic apexes (one grid point)
 //   BM_FullJump         stance, take-off and flight to the apexes of body and CoM, with history

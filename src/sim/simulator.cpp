@@ -6,6 +6,7 @@
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <sstream>
 
@@ -192,7 +193,9 @@ class Run {
   // --- state layout: [q, q̇, ∫|τθ̇|, ∫τθ̇, friction work] ---
   State unpack(const OdeState& x) const { return {x.head(n_), x.segment(n_, n_)}; }
 
-  Evaluation evaluate(const OdeState& x, double t) const;
+  /// The dynamics at (t, x) in the current phase. The reference stays valid until the next call
+  /// (it is the cache below).
+  const Evaluation& evaluate(const OdeState& x, double t) const;
   void rhs(const OdeState& x, OdeState& dxdt, double t) const;
   double watchValue(const Watch& watch, const OdeState& x, const Evaluation& e) const;
   std::vector<double> watchValues(const OdeState& x, double t) const;
@@ -234,16 +237,35 @@ class Run {
   std::vector<Watch> watches_;
   std::vector<Vec2<double>> rail_positions_;  ///< per foot: the held coordinate's value
   mutable int evaluations_ = 0;
+
+  /// The latest evaluation and the point it was made at. Dormand–Prince is FSAL: its last stage
+  /// is evaluated at the end (t1, x1) of every step, which is exactly where the event watches
+  /// look next; and each step after an (re)initialization starts where the watches just looked.
+  /// Reusing it saves one evaluation per step. Only an identical (t, x) in the same phase hits.
+  struct EvaluationCache {
+    Evaluation e;
+    OdeState x;
+    double t = 0.0;
+    bool valid = false;
+  };
+  mutable EvaluationCache cache_;
   bool phase_open_ = false;
   int touchdowns_after_flight_ = 0;
 
   SimulationResult result_;
 };
 
-Evaluation Run::evaluate(const OdeState& x, double t) const {
+const Evaluation& Run::evaluate(const OdeState& x, double t) const {
+  // Bitwise comparison: any difference at all (even 0.0 against -0.0) recomputes.
+  if (cache_.valid && cache_.t == t && cache_.x.size() == x.size() &&
+      std::memcmp(cache_.x.data(), x.data(), sizeof(double) * x.size()) == 0)
+    return cache_.e;
   ++evaluations_;
+  cache_.valid = false;
+  cache_.x = x;
+  cache_.t = t;
+  Evaluation& e = cache_.e;
   const State s = unpack(x);
-  Evaluation e;
   e.kin = forwardKinematics(model_, s.q, s.qd);
   e.tau = clampToMotors(model_, controller_->torque(t - phase_start_, s), s.qd);
   e.friction = guideFrictionForces(model_, e.kin, constraints_);
@@ -254,11 +276,12 @@ Evaluation Run::evaluate(const OdeState& x, double t) const {
               w * w * (constraintValues(model_, e.kin, constraints_) - targets_);
   }
   e.acc = forwardDynamics(model_, e.kin, e.tau, constraints_, e.friction, desired);
+  cache_.valid = true;
   return e;
 }
 
 void Run::rhs(const OdeState& x, OdeState& dxdt, double t) const {
-  const Evaluation e = evaluate(x, t);
+  const Evaluation& e = evaluate(x, t);
   dxdt.resize(state_size_);
   dxdt.head(n_) = x.segment(n_, n_);
   dxdt.segment(n_, n_) = e.acc.qdd;
@@ -307,7 +330,7 @@ double Run::watchValue(const Watch& watch, const OdeState& x, const Evaluation& 
 }
 
 std::vector<double> Run::watchValues(const OdeState& x, double t) const {
-  const Evaluation e = evaluate(x, t);
+  const Evaluation& e = evaluate(x, t);
   std::vector<double> values(watches_.size());
   for (std::size_t i = 0; i < watches_.size(); ++i) values[i] = watchValue(watches_[i], x, e);
   return values;
@@ -328,6 +351,7 @@ std::string Run::forceDetail(const Evaluation& e, int foot) const {
 void Run::startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, OdeState& x,
                      const std::vector<int>& just_lifted) {
   kind_ = kind;
+  cache_.valid = false;  // the dynamics change with the phase
   constraints_ = ConstraintSet(model_, stance_feet);
   controller_ = kind == PhaseKind::Stance ? &stance_controller_ : &flight_controller_;
   phase_start_ = t;
@@ -420,7 +444,7 @@ void Run::endPhase(double t, const OdeState& x) {
 
 void Run::record(double t, const OdeState& x) {
   if (!options_.record_history) return;
-  const Evaluation e = evaluate(x, t);
+  const Evaluation& e = evaluate(x, t);
   Sample sample;
   sample.time = t;
   sample.phase = static_cast<int>(result_.phases.size()) - 1;
@@ -703,7 +727,7 @@ SimulationResult Run::run(const State& initial, const std::vector<int>& initial_
       fail(SimulationStatus::NotFinite, "the state became NaN or infinite at t = " + std::to_string(t1));
       break;
     }
-    const Evaluation check = evaluate(x1, t1);
+    const Evaluation& check = evaluate(x1, t1);  // usually the step's own last stage
     if (!check.acc.ok) {
       fail(SimulationStatus::Singular,
            "the constraint rows became dependent at t = " + std::to_string(t1));
