@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/sim/simulator.hpp"
 #include "paper_robots.hpp"
@@ -241,6 +242,101 @@ TEST(Simulator, NeverAppliesMoreTorqueThanTheMotorGives) {
   ASSERT_FALSE(result.history.empty());
   for (const Sample& sample : result.history)
     EXPECT_LE(std::abs(sample.tau[0]), motor.maxJointTorqueAt(sample.qd[2]) + 1e-12);
+}
+
+TEST(Simulator, ModestRailFrictionStillReachesBothApexes) {
+  // 3 N on the body rail (a third of the weight): after the body apex the swinging leg reverses
+  // the body's sliding; friction may hold it briefly (stick) until the leg pulls harder
+  // (release). The run must reach both apexes, not end at the first reversal.
+  Model model = test::paperLeg(true);
+  model.body.coordinates[static_cast<int>(BodyAxis::Z)].friction = 3.0;
+  SimulationOptions options;
+  options.stop = StopAt::Apex;
+  const SimulationResult result = maxTorqueJump(model, options);
+  ASSERT_TRUE(result.ok()) << result.message;
+  EXPECT_TRUE(std::isfinite(result.bodyApex()));
+  EXPECT_TRUE(std::isfinite(result.comApex()));
+  int sticks = 0, releases = 0;
+  for (const Event& e : result.events) {
+    sticks += e.kind == EventKind::Stick;
+    releases += e.kind == EventKind::Release;
+  }
+  EXPECT_GE(sticks, releases);
+  EXPECT_LE(sticks - releases, 1);
+}
+
+TEST(Simulator, StaticRailFrictionHoldsTheBodyAtRest) {
+  // 20 N of rail friction against a 10.3 N weight: the body released at rest in the air must
+  // stay where it is (it sticks at once), not creep or chatter.
+  Model model = test::paperLeg(true);
+  model.body.coordinates[static_cast<int>(BodyAxis::Z)].friction = 20.0;
+  State s = crouchedSingleLeg(model);
+  s.q[1] = 0.5;  // lift the whole leg 47 cm: its foot is in the air, on its rail
+  SimulationOptions options;
+  options.stop = StopAt::Time;
+  options.end_time = 0.2;
+  const ZeroTorque off(model);
+  const SimulationResult result = simulate(model, s, {}, off, off, options);
+  ASSERT_TRUE(result.ok()) << result.message;
+  ASSERT_FALSE(result.events.empty());
+  EXPECT_EQ(result.events.front().kind, EventKind::FrictionReversal);
+  bool stuck = false;
+  for (const Event& e : result.events) stuck = stuck || e.kind == EventKind::Stick;
+  EXPECT_TRUE(stuck);
+  EXPECT_NEAR(result.phases.back().end.q[1], 0.5, 1e-9);
+  EXPECT_LT(result.steps, 1000);
+}
+
+TEST(Simulator, FrictionOnAFreeHorizontalCoordinateStopsTheSlide) {
+  // A body x friction of 5 N decelerates a 1.05 kg robot sliding at 0.5 m/s in flight: the slide
+  // stops after ~0.1 s and then sticks, without chattering into the step limit.
+  Model model = test::paperLeg(false);
+  model.body.coordinates[static_cast<int>(BodyAxis::X)].friction = 5.0;
+  State s{Vector::Zero(4), Vector::Zero(4)};
+  s.q << 0.0, 2.0, 1.2, 0.6;
+  s.qd << 0.5, 0.0, 0.0, 0.0;
+  SimulationOptions options;
+  options.stop = StopAt::Time;
+  options.end_time = 0.3;
+  const ZeroTorque off(model);
+  const SimulationResult result = simulate(model, s, {}, off, off, options);
+  ASSERT_TRUE(result.ok()) << result.message;
+  EXPECT_LT(result.steps, 5000);
+  EXPECT_NEAR(result.phases.back().end.qd[0], 0.0, 1e-9);
+}
+
+TEST(Simulator, SymmetricBipedLandsOnBothFeetAtOnce) {
+  Model model = loadRobotFile(std::string(JUMPOPT_SOURCE_DIR) + "/robots/biped.yaml");
+  State s{Vector::Zero(model.dof()), Vector::Zero(model.dof())};
+  s.q << 0.0, 0.5, 0.0, 1.2, 0.6, 1.2, 0.6;  // both legs alike: the feet reach the ground together
+  SimulationOptions options;
+  options.stop = StopAt::Touchdowns;
+  const ZeroTorque off(model);
+  const SimulationResult result = simulate(model, s, {}, off, off, options);
+  ASSERT_TRUE(result.ok()) << result.message;
+  int touchdowns = 0;
+  for (const Event& e : result.events) touchdowns += e.kind == EventKind::TouchDown;
+  EXPECT_EQ(touchdowns, 2);
+  EXPECT_EQ(result.phases.back().stance_feet.size(), 2u);
+  const auto kin = forwardKinematics(model, result.phases.back().end.q, result.phases.back().end.qd);
+  for (int foot = 0; foot < 2; ++foot) {
+    EXPECT_GT(pointPosition(kin, footPoint(model, foot)).y(), -1e-9);
+    EXPECT_LT(pointVelocity(kin, footPoint(model, foot)).norm(), 1e-9);  // plastic: at rest
+  }
+}
+
+TEST(Simulator, RejectsOptionsOutOfRange) {
+  const Model model = test::paperLeg(true);
+  const ZeroTorque off(model);
+  const State s = crouchedSingleLeg(model);
+  SimulationOptions options;
+  options.event_time_tolerance = 0.0;
+  EXPECT_THROW(simulate(model, s, {0}, off, off, options), std::invalid_argument);
+  options = {};
+  options.jumps = 0;
+  EXPECT_THROW(simulate(model, s, {0}, off, off, options), std::invalid_argument);
+  const ZeroTorque wrong(test::paperLeg(false));  // two torques for a one-motor robot
+  EXPECT_THROW(simulate(model, s, {0}, wrong, off, {}), std::invalid_argument);
 }
 
 TEST(ImpactMap, PlasticImpactStopsTheFootAndLosesEnergy) {

@@ -23,7 +23,8 @@ std::string ConstraintRow::label(const Model& model) const {
   return model.feet[foot].name + "." + axis_name;
 }
 
-ConstraintSet::ConstraintSet(const Model& model, const std::vector<int>& stance_feet)
+ConstraintSet::ConstraintSet(const Model& model, const std::vector<int>& stance_feet,
+                             const std::vector<ConstraintRow>& extra_rows)
     : stance_feet_(stance_feet) {
   const int foot_count = static_cast<int>(model.feet.size());
   for (std::size_t k = 0; k < stance_feet.size(); ++k) {
@@ -41,6 +42,7 @@ ConstraintSet::ConstraintSet(const Model& model, const std::vector<int>& stance_
   for (int foot = 0; foot < foot_count; ++foot)
     if (model.feet[foot].rail && !inStance(foot))
       rows_.push_back({ConstraintRow::Kind::FootRail, foot, model.feet[foot].rail->held});
+  rows_.insert(rows_.end(), extra_rows.begin(), extra_rows.end());
   if (size() > kMaxConstraints)
     throw std::invalid_argument("the constraint set has " + std::to_string(size()) +
                                 " rows; at most " + std::to_string(kMaxConstraints) +
@@ -61,6 +63,12 @@ ConstraintSet ConstraintSet::allFeet(const Model& model) {
   std::vector<int> feet(model.feet.size());
   for (std::size_t f = 0; f < feet.size(); ++f) feet[f] = static_cast<int>(f);
   return ConstraintSet(model, feet);
+}
+
+bool ConstraintSet::holds(ConstraintRow::Kind kind, int foot, BodyAxis axis) const {
+  return std::any_of(rows_.begin(), rows_.end(), [&](const ConstraintRow& row) {
+    return row.kind == kind && row.axis == axis && (kind == ConstraintRow::Kind::BodyGuide || row.foot == foot);
+  });
 }
 
 bool ConstraintSet::inStance(int foot) const {

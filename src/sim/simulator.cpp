@@ -28,6 +28,7 @@ const char* toString(EventKind kind) {
     case EventKind::Pull: return "pull";
     case EventKind::FrictionReversal: return "friction-reversal";
     case EventKind::Stick: return "stick";
+    case EventKind::Release: return "release";
     case EventKind::GroundCollision: return "ground-collision";
   }
   return "?";
@@ -41,7 +42,6 @@ const char* toString(SimulationStatus status) {
     case SimulationStatus::StepFailure: return "step-failure";
     case SimulationStatus::TimeLimit: return "time-limit";
     case SimulationStatus::NotFinite: return "not-finite";
-    case SimulationStatus::Stuck: return "stuck";
     case SimulationStatus::Collided: return "collided";
   }
   return "?";
@@ -98,6 +98,7 @@ double ballisticComApex(const Model& model, const State& take_off) {
 
 double ballisticBodyApex(const Model& model, const State& take_off) {
   const int z = model.bodyIndex(BodyAxis::Z);
+  if (z < 0) return std::numeric_limits<double>::quiet_NaN();  // the body cannot move vertically
   const double g = model.gravity + verticalGuideFriction(model) / model.totalMass();
   const double up = std::max(take_off.qd[z], 0.0);
   return take_off.q[z] + up * up / (2.0 * g);
@@ -173,9 +174,21 @@ struct Evaluation {
 /// One watched event function: the value whose sign change is the event.
 struct Watch {
   EventKind kind;
-  int foot = -1;
+  int foot = -1;      ///< a foot, or a frame (GroundCollision), or -1 for a body coordinate
   bool armed = true;  ///< a function starting at (numerically) zero arms once clearly positive
+  BodyAxis axis = BodyAxis::Z;  ///< the sliding direction (FrictionReversal, Release)
+  int row = -1;                 ///< the stuck constraint row (Release)
 };
+
+/// The constraint row that holds a rail at rest: a BodyGuide row on the body coordinate, or a
+/// FootRail row along the foot's free direction.
+ConstraintRow stuckRow(int foot, BodyAxis axis) {
+  return {foot < 0 ? ConstraintRow::Kind::BodyGuide : ConstraintRow::Kind::FootRail, foot, axis};
+}
+
+bool sameRow(const ConstraintRow& a, const ConstraintRow& b) {
+  return a.kind == b.kind && a.foot == b.foot && a.axis == b.axis;
+}
 
 class Run {
  public:
@@ -220,7 +233,9 @@ class Run {
   std::string forceDetail(const Evaluation& e, int foot) const;
   /// Non-empty (the explanation) if the friction of the rail (a foot's, or the body's z for -1)
   /// can hold it at rest in the state reached at a friction reversal.
-  std::string stickingDetail(int foot, double t, const OdeState& x) const;
+  std::string stickingDetail(int foot, BodyAxis axis, double t, const OdeState& x) const;
+  /// Restarts the current phase (same kind and stance feet) after the stuck rows changed.
+  void restartPhase(double t, OdeState& x);
 
   const Model& model_;
   const Controller& stance_controller_;
@@ -237,6 +252,7 @@ class Run {
   std::vector<Watch> watches_;
   std::vector<Vec2<double>> rail_positions_;  ///< per foot: the held coordinate's value
   mutable int evaluations_ = 0;
+  std::vector<ConstraintRow> stuck_;  ///< rails held at rest by their static friction
 
   /// The latest evaluation and the point it was made at. Dormand–Prince is FSAL: its last stage
   /// is evaluated at the end (t1, x1) of every step, which is exactly where the event watches
@@ -315,9 +331,14 @@ double Run::watchValue(const Watch& watch, const OdeState& x, const Evaluation& 
     case EventKind::ComApex:
       return comVelocity(model_, e.kin).y();
     case EventKind::FrictionReversal: {
-      if (watch.foot < 0) return x[n_ + model_.bodyIndex(BodyAxis::Z)];
-      const int along = model_.feet[watch.foot].rail->held == BodyAxis::X ? 1 : 0;
-      return pointVelocity(e.kin, footPoint(model_, watch.foot))[along];
+      if (watch.foot < 0) return x[n_ + model_.bodyIndex(watch.axis)];
+      return pointVelocity(e.kin, footPoint(model_, watch.foot))[static_cast<int>(watch.axis)];
+    }
+    case EventKind::Release: {
+      const double friction = watch.foot < 0
+                                  ? model_.body.coordinates[static_cast<int>(watch.axis)].friction
+                                  : model_.feet[watch.foot].rail->friction;
+      return friction - std::abs(e.acc.force[watch.row]);
     }
     case EventKind::GroundCollision:
       return ground.height(Vec2<double>(e.kin.origin.col(watch.foot)));
@@ -352,14 +373,22 @@ void Run::startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, Ode
                      const std::vector<int>& just_lifted) {
   kind_ = kind;
   cache_.valid = false;  // the dynamics change with the phase
-  constraints_ = ConstraintSet(model_, stance_feet);
+  // A stance foot holds its rail's coordinates itself: drop stuck rows of stance feet.
+  stuck_.erase(std::remove_if(stuck_.begin(), stuck_.end(),
+                              [&](const ConstraintRow& row) {
+                                return row.foot >= 0 && std::count(stance_feet.begin(),
+                                                                   stance_feet.end(), row.foot);
+                              }),
+               stuck_.end());
+  constraints_ = ConstraintSet(model_, stance_feet, stuck_);
   controller_ = kind == PhaseKind::Stance ? &stance_controller_ : &flight_controller_;
   phase_start_ = t;
 
   // Targets: stance feet stay where they are now, guides at their values, rails where they began.
   const FrameKinematics<double> kin = forwardKinematics(model_, unpack(x).q, unpack(x).qd);
   targets_ = constraintValues(model_, kin, constraints_);
-  for (int r = 0; r < constraints_.size(); ++r) {
+  const int base_rows = constraints_.size() - static_cast<int>(stuck_.size());
+  for (int r = 0; r < base_rows; ++r) {  // stuck rows stay where they stuck
     const ConstraintRow& row = constraints_.rows()[r];
     if (row.kind == ConstraintRow::Kind::BodyGuide)
       targets_[r] = model_.body.coordinates[static_cast<int>(row.axis)].value;
@@ -397,16 +426,27 @@ void Run::startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, Ode
     const auto& rail = model_.feet[foot].rail;
     if (std::isfinite(options_.ground.mu) && !rail) watches_.push_back({EventKind::Slip, foot});
   }
+  // Rails with friction: a sliding one is watched for reversals, a stuck one for its release.
+  auto watch_rail = [&](int foot, BodyAxis axis) {
+    const ConstraintRow held = stuckRow(foot, axis);
+    for (int r = base_rows; r < constraints_.size(); ++r)
+      if (sameRow(constraints_.rows()[r], held)) {
+        watches_.push_back({EventKind::Release, foot, true, axis, r});
+        return;
+      }
+    watches_.push_back({EventKind::FrictionReversal, foot, true, axis});
+  };
   for (int foot = 0; foot < static_cast<int>(model_.feet.size()); ++foot) {
     if (constraints_.inStance(foot)) continue;
     const bool lifted = std::count(just_lifted.begin(), just_lifted.end(), foot) > 0;
     watches_.push_back({EventKind::TouchDown, foot, !lifted});
     const auto& rail = model_.feet[foot].rail;
-    if (rail && rail->friction > 0) watches_.push_back({EventKind::FrictionReversal, foot});
+    if (rail && rail->friction > 0) watch_rail(foot, rail->held == BodyAxis::X ? BodyAxis::Z : BodyAxis::X);
   }
-  const BodyCoordinate& body_z = model_.body.coordinates[static_cast<int>(BodyAxis::Z)];
-  if (body_z.mode == CoordinateMode::Free && body_z.friction > 0)
-    watches_.push_back({EventKind::FrictionReversal, -1});
+  for (int a = 0; a < 3; ++a) {
+    const BodyCoordinate& c = model_.body.coordinates[a];
+    if (c.mode == CoordinateMode::Free && c.friction > 0) watch_rail(-1, static_cast<BodyAxis>(a));
+  }
   // Only feet may touch the ground: the body point and every joint are watched. A point that
   // starts on or below the ground (a joint on the ground line) arms once it is clearly above.
   {
@@ -490,6 +530,21 @@ bool Run::touchDown(int foot, double t, OdeState& x) {
   const DofVector<double> q = x.head(n_);
   const DofVector<double> qd_minus = x.segment(n_, n_);
   result_.events.push_back({EventKind::TouchDown, t, foot, ""});
+  // Other feet on (or, within the event tolerance, below) the ground and approaching it land in
+  // the same impact: a symmetric landing puts two feet down at once.
+  {
+    const FrameKinematics<double> kin = forwardKinematics(model_, q, qd_minus);
+    for (int other = 0; other < static_cast<int>(model_.feet.size()); ++other) {
+      if (other == foot || constraints_.inStance(other)) continue;
+      const FramePoint<double> point = footPoint(model_, other);
+      const double height = options_.ground.height(pointPosition(kin, point));
+      const double approach = options_.ground.normal().dot(pointVelocity(kin, point));
+      if (height <= 1e-9 && approach < 0) {
+        stance.push_back(other);
+        result_.events.push_back({EventKind::TouchDown, t, other, "together with foot '" + model_.feet[foot].name + "'"});
+      }
+    }
+  }
   // Plastic impact with every foot that stays down; a foot whose impulse or subsequent force
   // would have to pull on the ground is let go and the impact solved again without it.
   std::vector<int> released;
@@ -534,16 +589,27 @@ bool Run::touchDown(int foot, double t, OdeState& x) {
 bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
   switch (watch.kind) {
     case EventKind::LiftOff: {
-      std::vector<int> stance = constraints_.stanceFeet();
-      stance.erase(std::find(stance.begin(), stance.end(), watch.foot));
-      result_.events.push_back({stance.empty() ? EventKind::TakeOff : EventKind::LiftOff, t,
-                                watch.foot, forceDetail(evaluate(x, t), watch.foot)});
+      // Feet whose normal force is zero at the same instant (a symmetric robot) lift together,
+      // rather than through a zero-length stance phase.
+      const Evaluation& e = evaluate(x, t);
+      const double weight = model_.totalMass() * model_.gravity;
+      std::vector<int> stance;
+      std::vector<int> lifted;
+      for (std::size_t k = 0; k < constraints_.stanceFeet().size(); ++k) {
+        const int foot = constraints_.stanceFeet()[k];
+        const Vec2<double> force(e.acc.force[2 * k], e.acc.force[2 * k + 1]);
+        const bool zero = std::abs(options_.ground.normal().dot(force)) <= 1e-9 * weight;
+        (foot == watch.foot || zero ? lifted : stance).push_back(foot);
+      }
+      for (int foot : lifted)
+        result_.events.push_back({stance.empty() ? EventKind::TakeOff : EventKind::LiftOff, t, foot,
+                                  forceDetail(e, foot)});
       endPhase(t, x);
       if (stance.empty() && options_.stop == StopAt::TakeOff) {
         endPhase(t, x);
         return false;
       }
-      startPhase(stance.empty() ? PhaseKind::Flight : PhaseKind::Stance, stance, t, x, {watch.foot});
+      startPhase(stance.empty() ? PhaseKind::Flight : PhaseKind::Stance, stance, t, x, lifted);
       return true;
     }
     case EventKind::Slip: {
@@ -577,11 +643,23 @@ bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
     }
     case EventKind::FrictionReversal: {
       result_.events.push_back({EventKind::FrictionReversal, t, watch.foot, ""});
-      const std::string holding = stickingDetail(watch.foot, t, x);
+      const std::string holding = stickingDetail(watch.foot, watch.axis, t, x);
       if (holding.empty()) return true;
       result_.events.push_back({EventKind::Stick, t, watch.foot, holding});
-      fail(SimulationStatus::Stuck, holding);
-      return false;
+      stuck_.push_back(stuckRow(watch.foot, watch.axis));
+      restartPhase(t, x);
+      return true;
+    }
+    case EventKind::Release: {
+      std::ostringstream detail;
+      detail << "reaction " << std::abs(evaluate(x, t).acc.force[watch.row]) << " N exceeds the friction";
+      result_.events.push_back({EventKind::Release, t, watch.foot, detail.str()});
+      const ConstraintRow held = stuckRow(watch.foot, watch.axis);
+      stuck_.erase(std::remove_if(stuck_.begin(), stuck_.end(),
+                                  [&](const ConstraintRow& r) { return sameRow(r, held); }),
+                   stuck_.end());
+      restartPhase(t, x);
+      return true;
     }
     case EventKind::GroundCollision: {
       const std::string what = watch.foot == 0 ? "the body point" : "joint '" + model_.joints[watch.foot - 1].name + "'";
@@ -598,7 +676,14 @@ bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
   return true;
 }
 
-std::string Run::stickingDetail(int foot, double t, const OdeState& x) const {
+void Run::restartPhase(double t, OdeState& x) {
+  const PhaseKind kind = kind_;
+  const std::vector<int> stance = constraints_.stanceFeet();
+  endPhase(t, x);
+  startPhase(kind, stance, t, x, {});
+}
+
+std::string Run::stickingDetail(int foot, BodyAxis axis, double t, const OdeState& x) const {
   // At rest on the rail, the rail sticks if the rest of the forces, acting alone, would
   // accelerate it by less than friction can resist: |a₀| ≤ f · (acceleration per newton).
   const State s = unpack(x);
@@ -608,12 +693,12 @@ std::string Run::stickingDetail(int foot, double t, const OdeState& x) const {
   double friction = 0.0;
   std::function<double(const Acceleration<double>&)> sliding;
   if (foot < 0) {
-    const int z = model_.bodyIndex(BodyAxis::Z);
-    direction[z] = 1.0;
-    friction = model_.body.coordinates[static_cast<int>(BodyAxis::Z)].friction;
-    sliding = [z](const Acceleration<double>& a) { return a.qdd[z]; };
+    const int index = model_.bodyIndex(axis);
+    direction[index] = 1.0;
+    friction = model_.body.coordinates[static_cast<int>(axis)].friction;
+    sliding = [index](const Acceleration<double>& a) { return a.qdd[index]; };
   } else {
-    const int along = model_.feet[foot].rail->held == BodyAxis::X ? 1 : 0;
+    const int along = static_cast<int>(axis);
     const FramePoint<double> point = footPoint(model_, foot);
     const PointJacobian<double> jac = pointJacobian(model_, kin, point);
     direction = jac.row(along).transpose();
@@ -632,10 +717,11 @@ std::string Run::stickingDetail(int foot, double t, const OdeState& x) const {
       sliding(forwardDynamics(model_, kin, tau, constraints_, DofVector<double>(others + direction))) -
       free_acceleration;
   if (std::abs(free_acceleration) > friction * per_newton) return "";
-  const std::string rail = foot < 0 ? "the body's z rail" : "the rail of foot '" + model_.feet[foot].name + "'";
+  const std::string rail = foot < 0 ? std::string("the body's ") + kBodyAxisNames[static_cast<int>(axis)] + " rail"
+                                     : "the rail of foot '" + model_.feet[foot].name + "'";
   std::ostringstream out;
-  out << "friction of " << rail << " (" << friction << " N) holds it at rest at t = " << t
-      << " s: static friction is not modelled";
+  out << "the friction of " << rail << " (" << friction << " N) holds it at rest (the other forces "
+      << "would accelerate it at " << free_acceleration << ")";
   return out.str();
 }
 
@@ -646,6 +732,12 @@ bool Run::settleAtPhaseStart(double t, OdeState& x) {
     for (std::size_t i = 0; i < watches_.size() && offender < 0; ++i)
       if ((watches_[i].kind == EventKind::LiftOff || watches_[i].kind == EventKind::Slip) &&
           values[i] < 0)
+        offender = static_cast<int>(i);
+    // A sliding rail at rest (|v| below rounding) that its friction can hold sticks now: its
+    // reversal watch would never see a sign change.
+    for (std::size_t i = 0; i < watches_.size() && offender < 0; ++i)
+      if (watches_[i].kind == EventKind::FrictionReversal && std::abs(values[i]) < 1e-12 &&
+          !stickingDetail(watches_[i].foot, watches_[i].axis, t, x).empty())
         offender = static_cast<int>(i);
     if (offender < 0) return true;
     const Watch watch = watches_[offender];
@@ -663,7 +755,9 @@ double Run::locate(const Watch& watch, double t0, double v0, double t1, double v
   // Illinois regula falsi: superlinear, and the bracket [t0, t1] always holds the root.
   OdeState x(state_size_);
   int side = 0;
-  while (t1 - t0 > options_.event_time_tolerance) {
+  // 200 iterations bound the loop even where the tolerance is below the floating-point spacing
+  // of t (bisection alone would reach 2^-200 of the step).
+  for (int iteration = 0; iteration < 200 && t1 - t0 > options_.event_time_tolerance; ++iteration) {
     double t = (t0 * v1 - t1 * v0) / (v1 - v0);
     if (!(t > t0 && t < t1)) t = 0.5 * (t0 + t1);
     stepper.calc_state(t, x);
@@ -812,9 +906,42 @@ SimulationResult Run::run(const State& initial, const std::vector<int>& initial_
 
 }  // namespace
 
+namespace {
+
+void validate(const Model& model, const State& initial, const Controller& stance,
+              const Controller& flight, const SimulationOptions& o) {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string("simulation option ") + name + " must be a positive number");
+  };
+  positive(o.relative_tolerance, "relative_tolerance");
+  positive(o.absolute_tolerance, "absolute_tolerance");
+  positive(o.event_time_tolerance, "event_time_tolerance");
+  positive(o.initial_step, "initial_step");
+  positive(o.max_step, "max_step");
+  positive(o.end_time, "end_time");
+  if (o.jumps < 1) throw std::invalid_argument("simulation option jumps must be at least 1");
+  if (o.max_steps < 1) throw std::invalid_argument("simulation option max_steps must be at least 1");
+  if (!(o.baumgarte_omega >= 0)) throw std::invalid_argument("simulation option baumgarte_omega must be >= 0");
+  if (initial.q.size() != model.dof() || initial.qd.size() != model.dof())
+    throw std::invalid_argument("the initial state has " + std::to_string(initial.q.size()) +
+                                " coordinates; the robot has " + std::to_string(model.dof()));
+  if (!initial.q.allFinite() || !initial.qd.allFinite())
+    throw std::invalid_argument("the initial state is not finite");
+  for (const Controller* controller : {&stance, &flight})
+    if (controller->torque(0.0, initial).size() != model.actuatorCount())
+      throw std::invalid_argument("controller '" + controller->describe() + "' gives " +
+                                  std::to_string(controller->torque(0.0, initial).size()) +
+                                  " torques; the robot has " + std::to_string(model.actuatorCount()) +
+                                  " actuators");
+}
+
+}  // namespace
+
 SimulationResult simulate(const Model& model, const State& initial,
                           const std::vector<int>& initial_stance, const Controller& stance,
                           const Controller& flight, const SimulationOptions& options) {
+  validate(model, initial, stance, flight, options);
   Run run(model, stance, flight, options);
   return run.run(initial, initial_stance);
 }

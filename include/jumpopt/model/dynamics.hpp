@@ -146,7 +146,10 @@ class ConstraintSet {
   /// No constraint at all: the free robot, guides released too.
   ConstraintSet() = default;
   /// Throws std::invalid_argument on an unknown or repeated foot, or too many rows.
-  ConstraintSet(const Model& model, const std::vector<int>& stance_feet);
+  /// `extra_rows` are appended last: a simulator holds a rail stuck by its static friction
+  /// with a BodyGuide row on a free coordinate, or a FootRail row along a rail's free direction.
+  ConstraintSet(const Model& model, const std::vector<int>& stance_feet,
+                const std::vector<ConstraintRow>& extra_rows = {});
   /// Feet given by name; throws std::invalid_argument naming an unknown foot.
   static ConstraintSet forFeet(const Model& model, const std::vector<std::string>& stance_feet);
   /// Every foot of the model in stance.
@@ -158,6 +161,8 @@ class ConstraintSet {
   const std::vector<ConstraintRow>& rows() const { return rows_; }
   const std::vector<int>& stanceFeet() const { return stance_feet_; }
   bool inStance(int foot) const;
+  /// Whether a row of this kind, foot and axis is in the set.
+  bool holds(ConstraintRow::Kind kind, int foot, BodyAxis axis) const;
 
  private:
   std::vector<ConstraintRow> rows_;

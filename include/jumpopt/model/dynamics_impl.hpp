@@ -37,16 +37,23 @@ class SmallCholesky {
  public:
   using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, MaxSize, MaxSize>;
 
-  /// Factors a symmetric matrix (reads its lower triangle). False if not positive definite.
+  /// Factors a symmetric matrix (reads its lower triangle). False if it is not positive
+  /// definite, or so close to singular (a pivot below 1e-12 of the largest diagonal entry, i.e.
+  /// a condition number past ~1e12) that its solution would be noise: dependent constraint
+  /// rows must be reported, not turned into huge forces.
   bool factor(const Matrix& a) {
     using std::sqrt;
     n_ = static_cast<int>(a.rows());
     const Scalar* const in = a.data();
+    Scalar largest(0.0);
+    for (int j = 0; j < n_; ++j)
+      if (in[j + j * n_] > largest) largest = in[j + j * n_];
+    const Scalar smallest_pivot = 1e-12 * largest;
     for (int j = 0; j < n_; ++j) {
       const Scalar* const uj = column(j);
       Scalar diagonal = in[j + j * n_];
       for (int k = 0; k < j; ++k) diagonal -= uj[k] * uj[k];
-      if (!(diagonal > Scalar(0.0))) return false;
+      if (!(diagonal > smallest_pivot)) return false;
       const Scalar root = sqrt(diagonal);
       column(j)[j] = root;
       inverse_diagonal_[j] = Scalar(1.0) / root;
@@ -446,13 +453,19 @@ DofVector<Scalar> guideFrictionForces(const ModelTpl<Scalar>& model,
                                       const FrameKinematics<Scalar>& kin,
                                       const ConstraintSet& constraints) {
   DofVector<Scalar> forces = DofVector<Scalar>::Zero(model.dof());
-  for (const BodyCoordinate& c : model.body.coordinates)
-    if (c.mode == CoordinateMode::Free && c.friction > 0.0)
+  // A rail held by a row of the set (stuck by static friction) does not slide: its friction is
+  // part of that row's reaction.
+  for (int a = 0; a < 3; ++a) {
+    const BodyCoordinate& c = model.body.coordinates[a];
+    if (c.mode == CoordinateMode::Free && c.friction > 0.0 &&
+        !constraints.holds(ConstraintRow::Kind::BodyGuide, -1, static_cast<BodyAxis>(a)))
       forces[c.index] -= c.friction * detail::signOf(kin.qd[c.index]);
+  }
   for (int foot = 0; foot < static_cast<int>(model.feet.size()); ++foot) {
     const auto& rail = model.feet[foot].rail;
     if (!rail || rail->friction <= 0.0 || constraints.inStance(foot)) continue;
     const int along = rail->held == BodyAxis::X ? 1 : 0;  // the rail's free direction
+    if (constraints.holds(ConstraintRow::Kind::FootRail, foot, static_cast<BodyAxis>(along))) continue;
     const FramePoint<Scalar> point = footPoint(model, foot);
     const double sign = detail::signOf(pointVelocity(kin, point)[along]);
     forces -= (rail->friction * sign) * pointJacobian(model, kin, point).row(along).transpose();

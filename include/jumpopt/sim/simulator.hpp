@@ -24,9 +24,10 @@
 ///  - slip: a stance foot's tangential force leaves the friction cone μ (then the run stops:
 ///    sliding contact is not modelled, and hiding it would give a wrong answer);
 ///  - pull: a foot that would need a negative normal force right at touch-down is let go;
-///  - guide friction reversal: the sliding speed of a rail with friction changes sign; if the
-///    friction could then hold the rail at rest, the run stops as Stuck (static friction is not
-///    modelled, and integrating on would chatter);
+///  - guide friction reversal: the sliding speed of a rail with friction changes sign; if its
+///    friction can then hold the rail at rest (the other forces alone would accelerate it by
+///    less than the friction can resist), the rail sticks: it becomes a constraint row whose
+///    reaction is the static friction, until that reaction exceeds the friction (release);
 ///  - ground collision: the body point or a joint reaches the ground (stops the run).
 /// Watches that cross within the event tolerance of each other are all handled, the ones that only
 /// record (apex, friction reversal) before the one that changes the phase.
@@ -95,7 +96,8 @@ struct PhaseSummary {
 
 enum class EventKind {
   LiftOff, TakeOff, TouchDown, Apex, ComApex, Slip, Pull, FrictionReversal,
-  Stick,           ///< a rail's friction can hold it at rest: the run stops (sticking not modelled)
+  Stick,           ///< a rail's static friction holds it at rest: it becomes a constraint row
+  Release,         ///< a stuck rail's reaction exceeds its friction: it slides again
   GroundCollision  ///< the body point or a joint reaches the ground: the run stops
 };
 const char* toString(EventKind kind);
@@ -114,7 +116,6 @@ enum class SimulationStatus {
   StepFailure,   ///< the integrator could not meet the tolerance, or the step limit was hit
   TimeLimit,     ///< end_time reached before the Apex / Touchdowns condition
   NotFinite,     ///< NaN or infinity in the state
-  Stuck,         ///< a guide rail's friction would hold it at rest (not modelled)
   Collided       ///< the body or a joint hit the ground (only feet may touch it)
 };
 const char* toString(SimulationStatus status);
@@ -151,6 +152,8 @@ struct SimulationResult {
   double comApex() const;
 };
 
+/// Throws std::invalid_argument for options out of range (tolerances and steps must be > 0,
+/// jumps ≥ 1) and for controllers whose torque vector does not match the robot's actuators.
 /// Simulates from `initial` with the listed feet in stance (they are held where they are; use
 /// placeStance... helpers to put them on the ground first). The stance controller's clock
 /// restarts at every touch-down, the flight controller's at every take-off.
