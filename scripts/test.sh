@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Sets up the machine and runs every test, in two stages:
+#   1. Release build in build/ (tests and benchmarks built), ctest;
+#   2. AddressSanitizer + UBSan build in build-asan/ (benchmarks off), ctest. Debug at -O1 -g1:
+#      asserts are on, reports have file and line, and -g1 compiles about 40 % faster than -g.
+# Fails at the first failing step. Re-runs reuse the build directories (incremental).
+# JOBS sets the build and ctest parallelism (default 2).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+jobs=${JOBS:-2}
+start=${SECONDS}
+stage_start=${SECONDS}
+stage() {
+  echo
+  echo "==== test.sh: $* ===="
+  stage_start=${SECONDS}
+}
+stage_done() {
+  echo "==== test.sh: $1 done in $((SECONDS - stage_start)) s ===="
+}
+
+stage "setup (scripts/setup.sh)"
+bash scripts/setup.sh
+stage_done setup
+
+stage "stage 1/2: Release build in build/"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DJUMPOPT_BUILD_TESTS=ON -DJUMPOPT_BUILD_BENCHMARKS=ON -DJUMPOPT_BUILD_IPOPT=ON \
+  -DJUMPOPT_SANITIZE=OFF
+cmake --build build -j "${jobs}"
+stage_done "Release build"
+
+stage "stage 1/2: Release tests (ctest --test-dir build)"
+ctest --test-dir build --output-on-failure -j "${jobs}"
+stage_done "Release tests"
+
+stage "stage 2/2: sanitized build (ASan + UBSan, Debug -O1 -g1) in build-asan/"
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+  -DJUMPOPT_BUILD_TESTS=ON -DJUMPOPT_BUILD_BENCHMARKS=OFF -DJUMPOPT_BUILD_IPOPT=ON \
+  -DJUMPOPT_SANITIZE=ON
+cmake --build build-asan -j "${jobs}"
+stage_done "sanitized build"
+
+stage "stage 2/2: sanitized tests (ctest --test-dir build-asan)"
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+ctest --test-dir build-asan --output-on-failure -j "${jobs}"
+stage_done "sanitized tests"
+
+echo
+echo "==== test.sh: all stages passed in $((SECONDS - start)) s ===="
