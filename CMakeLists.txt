@@ -12,6 +12,7 @@ endif()
 option(JUMPOPT_BUILD_TESTS "Build the tests" ON)
 option(JUMPOPT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(JUMPOPT_BUILD_IPOPT "Build the IPOPT solver adapter (jumpopt::ipopt)" ON)
+option(JUMPOPT_BUILD_EXAMPLES "Build the example programs (examples/)" ON)
 option(JUMPOPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 # Warnings for our own targets only (not for consumers of the installed package).
@@ -39,6 +40,9 @@ if(JUMPOPT_BUILD_TESTS)
 endif()
 if(JUMPOPT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(JUMPOPT_BUILD_EXAMPLES)
+  add_subdirectory(examples)
 endif()
 
 # --- installable CMake package: find_package(jumpopt) -------------------------------------------
