@@ -1,0 +1,46 @@
+#include "text_parsing.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <sstream>
+
+#include "jumpopt/input_error.hpp"
+
+namespace jumpopt::cli {
+
+double parseNumber(const std::string& text, const std::string& what) {
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  while (used < text.size() && std::isspace(static_cast<unsigned char>(text[used]))) ++used;
+  if (used == 0 || used != text.size() || !std::isfinite(value))
+    throw InputError("", what, "expected a finite number, got '" + text + "'");
+  return value;
+}
+
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(text);
+  while (std::getline(in, part, separator)) parts.push_back(part);
+  if (!text.empty() && text.back() == separator) parts.emplace_back();
+  return parts;
+}
+
+std::string trim(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return "";
+  return text.substr(first, text.find_last_not_of(" \t\r") - first + 1);
+}
+
+std::vector<double> parseList(const std::string& text, const std::string& what) {
+  std::vector<double> values;
+  for (const std::string& part : split(text, ',')) values.push_back(parseNumber(trim(part), what));
+  return values;
+}
+
+}  // namespace jumpopt::cli

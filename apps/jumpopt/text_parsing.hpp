@@ -1,0 +1,19 @@
+#pragma once
+// Parsing of the command line's numbers and lists, shared by the subcommands. Errors are
+// InputError naming the option (`what`) and quoting the text.
+
+#include <string>
+#include <vector>
+
+namespace jumpopt::cli {
+
+/// The whole string as a finite double (surrounding blanks allowed).
+double parseNumber(const std::string& text, const std::string& what);
+/// Splits at every separator; "a,,b," gives {"a", "", "b", ""}.
+std::vector<std::string> split(const std::string& text, char separator);
+/// Without leading and trailing blanks (space, tab, CR).
+std::string trim(const std::string& text);
+/// Comma-separated finite numbers.
+std::vector<double> parseList(const std::string& text, const std::string& what);
+
+}  // namespace jumpopt::cli
