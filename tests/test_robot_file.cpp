@@ -1,6 +1,7 @@
 // Robot files: the shipped robots, every kind of input error, robustness, and the CLI.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <sys/wait.h>
 
@@ -533,8 +534,11 @@ struct CliResult {
 };
 
 CliResult runCli(const std::string& arguments) {
-  const std::string out = ::testing::TempDir() + "/jumpopt_cli_out.txt";
-  const std::string err = ::testing::TempDir() + "/jumpopt_cli_err.txt";
+  // CTest runs the tests of this file as parallel processes: each needs its own output files.
+  const std::string stem = ::testing::TempDir() + "/jumpopt_cli_" + std::to_string(::getpid()) +
+                           "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string out = stem + ".out";
+  const std::string err = stem + ".err";
   const std::string command = "'" + kCli + "' " + arguments + " >'" + out + "' 2>'" + err + "'";
   const int status = std::system(command.c_str());
   CliResult result;
