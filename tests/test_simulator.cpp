@@ -28,6 +28,15 @@ double mechanicalEnergy(const Model& model, const State& s) {
   return kineticEnergy(model, kin) + potentialEnergy(model, kin);
 }
 
+/// Options stopping at `stop` with tolerances tight enough (1e-10 relative) for balances to 1e-6.
+SimulationOptions tightOptions(StopAt stop) {
+  SimulationOptions options;
+  options.stop = stop;
+  options.relative_tolerance = 1e-10;
+  options.absolute_tolerance = 1e-12;
+  return options;
+}
+
 SimulationResult maxTorqueJump(const Model& model, const SimulationOptions& options) {
   const State start = crouchedSingleLeg(model);
   const MaxTorque push(model, pushDirections(model, start, {0}));
@@ -58,10 +67,7 @@ TEST(Simulator, StanceMotorWorkEqualsMechanicalEnergyGain) {
   // integrated to a relative tolerance of 1e-10 of ~20 J; 1e-6 J leaves room for the Baumgarte
   // term, which works only against the drift (≲ 1e-10 m).
   const Model model = test::paperLeg(true);
-  SimulationOptions options;
-  options.stop = StopAt::TakeOff;
-  options.relative_tolerance = 1e-10;
-  options.absolute_tolerance = 1e-12;
+  const SimulationOptions options = tightOptions(StopAt::TakeOff);
   const SimulationResult result = maxTorqueJump(model, options);
   ASSERT_TRUE(result.ok()) << result.message;
   const PhaseSummary& stance = result.phases.front();
@@ -77,10 +83,7 @@ TEST(Simulator, GuideFrictionLossIsForceTimesDistance) {
   Model model = test::paperLeg(true);
   const double friction = 2.0;  // [N]
   model.body.coordinates[static_cast<int>(BodyAxis::Z)].friction = friction;
-  SimulationOptions options;
-  options.stop = StopAt::TakeOff;
-  options.relative_tolerance = 1e-10;
-  options.absolute_tolerance = 1e-12;
+  const SimulationOptions options = tightOptions(StopAt::TakeOff);
   const SimulationResult result = maxTorqueJump(model, options);
   ASSERT_TRUE(result.ok()) << result.message;
   const PhaseSummary& stance = result.phases.front();
@@ -199,10 +202,7 @@ TEST(Simulator, CentreOfMassFlightIsBallistic) {
   // Rails push only horizontally and there is no friction: the CoM apex equals the ballistic
   // prediction from the take-off state to the integration accuracy.
   const Model model = test::paperLeg(true);
-  SimulationOptions options;
-  options.stop = StopAt::Apex;
-  options.relative_tolerance = 1e-10;
-  options.absolute_tolerance = 1e-12;
+  const SimulationOptions options = tightOptions(StopAt::Apex);
   const SimulationResult result = maxTorqueJump(model, options);
   ASSERT_TRUE(result.ok()) << result.message;
   const PhaseSummary* stance = result.firstStance();

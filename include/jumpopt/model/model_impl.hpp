@@ -165,10 +165,6 @@ Scalar ModelTpl<Scalar>::totalMass() const {
 }
 
 namespace detail {
-template <class Other, class Scalar>
-Vec2<Other> castVec(const Vec2<Scalar>& v) {
-  return Vec2<Other>(Other(v.x()), Other(v.y()));
-}
 template <class Other>
 Other castScalar(double v) {
   return Other(v);
@@ -183,7 +179,6 @@ template <class Scalar>
 template <class Other>
 ModelTpl<Other> ModelTpl<Scalar>::cast() const {
   using detail::castScalar;
-  using detail::castVec;
   ModelTpl<Other> out;
   out.name = name;
   out.gravity = castScalar<Other>(gravity);
