@@ -24,3 +24,4 @@ echo "== the jump at the paper's optimum, simulated to the apex"
 "${jumpopt}" simulate robots/single_dof_leg.yaml --p 0.0775 --z1 0.03 --until apex -o "${out}/jump"
 echo
 echo "results: ${out}/search/search.csv, ${out}/search/search.json, ${out}/jump/simulation.csv, ${out}/jump/simulation.json"
+echo "report of the paper's max-height jump (open in a browser): $(realpath "${out}/jump/report.html")"

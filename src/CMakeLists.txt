@@ -24,3 +24,17 @@ install(TARGETS jumpopt_core jumpopt_warnings EXPORT jumpoptTargets)
 if(JUMPOPT_BUILD_IPOPT)
   add_subdirectory(solve/ipopt)
 endif()
+
+# jumpopt_report — figures (gnuplot, run as a subprocess) and the HTML report of a result folder.
+# Used by the CLI; not part of the installed package.
+add_library(jumpopt_report STATIC
+  report/results.cpp
+  report/drawing.cpp
+  report/figures.cpp
+  report/gnuplot.cpp
+  report/html_page.cpp
+  report/report.cpp
+)
+add_library(jumpopt::report ALIAS jumpopt_report)
+target_link_libraries(jumpopt_report PUBLIC jumpopt_core
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json jumpopt_warnings)

@@ -14,7 +14,22 @@ endfunction()
 
 file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${core_tests})
+  if(source MATCHES "/test_report[^/]*\\.cpp$")
+    continue()  # below: they link the report library
+  endif()
   jumpopt_add_test_file(${source})
+endforeach()
+
+# The report tests (test_report*.cpp): the report library, fixtures in report/, and headless
+# Chromium for the page (Debian's chromium; scripts/setup.sh installs it).
+find_program(JUMPOPT_CHROMIUM NAMES chromium chromium-browser)
+file(GLOB report_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_report*.cpp)
+foreach(source ${report_tests})
+  jumpopt_add_test_file(${source} jumpopt::report)
+  get_filename_component(name ${source} NAME_WE)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    JUMPOPT_CHROMIUM="$<IF:$<BOOL:${JUMPOPT_CHROMIUM}>,${JUMPOPT_CHROMIUM},>")
 endforeach()
 
 if(JUMPOPT_BUILD_IPOPT)

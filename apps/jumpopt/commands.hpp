@@ -23,4 +23,11 @@ void addSimulateCommand(CLI::App& app, Action& action);
 /// `jumpopt search ROBOT.yaml ...`: the max-torque grid search over (p, z1) (search_command.cpp).
 void addSearchCommand(CLI::App& app, Action& action);
 
+/// `jumpopt report DIR`: the HTML report of a result folder (report_command.cpp).
+void addReportCommand(CLI::App& app, Action& action);
+
+/// Writes DIR/report.html for a command that produced results there (robot: the robot file, or
+/// empty for DIR/robot.yaml); prints its path. Throws as report::writeReport() does.
+int writeReportFor(const std::string& dir, const std::string& robot = "");
+
 }  // namespace jumpopt::cli

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
     jumpopt::cli::addModelCommands(app, action);
     jumpopt::cli::addSimulateCommand(app, action);
     jumpopt::cli::addSearchCommand(app, action);
+    jumpopt::cli::addReportCommand(app, action);
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // prints help, or the error and a usage hint

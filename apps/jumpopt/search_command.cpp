@@ -23,6 +23,7 @@
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/robot_file.hpp"
+#include "jumpopt/report/report.hpp"
 #include "jumpopt/sim/grid_search.hpp"
 
 namespace jumpopt::cli {
@@ -43,6 +44,7 @@ struct SearchArgs {
   double resolution = 1e-4;
   std::string seed;
   std::string output = ".";
+  bool no_report = false;
 };
 
 /// START:STOP:STEP, or a single value.
@@ -255,6 +257,8 @@ int runSearch(const SearchArgs& args) {
   io::writeFileAtomically(dir / "search.json", out.dump(2) + "\n");
   std::cout << "wrote " << (dir / "search.csv").string() << " and " << (dir / "search.json").string()
             << (args.calibrate_to ? " (and search_calibrated.csv)" : "") << "\n";
+  report::copyRobotFile(args.robot, dir);  // the folder is self-contained: `jumpopt report DIR`
+  if (!args.no_report) writeReportFor(dir.string());
   return 0;
 }
 
@@ -286,6 +290,8 @@ void addSearchCommand(CLI::App& app, Action& action) {
                   "Inverse-kinematics seed, one angle per joint [rad] (default -1,2.7)");
   cmd->add_option("-o,--output", args->output, "Output directory (created if missing)")
       ->capture_default_str();
+  cmd->add_flag("--no-report", args->no_report,
+                "Do not write OUTDIR/report.html and OUTDIR/figures/ (jumpopt report OUTDIR does)");
   cmd->callback([&action, args] {
     action = [args] { return runSearch(*args); };
   });

@@ -20,6 +20,7 @@
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/io/trajectory_io.hpp"
+#include "jumpopt/report/report.hpp"
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/sim/controllers.hpp"
 #include "jumpopt/sim/grid_search.hpp"
@@ -44,6 +45,7 @@ struct SimulateArgs {
   double rtol = 1e-8;
   std::optional<double> friction;
   std::string output = ".";
+  bool no_report = false;
 };
 
 /// A torque file: a header line (t, then one name per actuator), then rows of numbers.
@@ -255,6 +257,8 @@ int runSimulate(const SimulateArgs& args) {
   io::writeSimulationCsv(csv, model, result);
   io::writeSimulationJson(json, model, result);
   std::cout << "wrote " << csv.string() << " and " << json.string() << "\n";
+  report::copyRobotFile(args.robot, dir);  // the folder is self-contained: `jumpopt report DIR`
+  if (!args.no_report) writeReportFor(dir.string());
   if (!result.ok()) {
     std::cerr << "jumpopt: error: the simulation did not complete: " << sim::toString(result.status)
               << ": " << result.message << "\n";
@@ -298,6 +302,8 @@ void addSimulateCommand(CLI::App& app, Action& action) {
                   "Guide friction d_f [N], all of it on the body's vertical rail");
   cmd->add_option("-o,--output", args->output, "Output directory (created if missing)")
       ->capture_default_str();
+  cmd->add_flag("--no-report", args->no_report,
+                "Do not write OUTDIR/report.html and OUTDIR/figures/ (jumpopt report OUTDIR does)");
   cmd->callback([&action, args] {
     action = [args] { return runSimulate(*args); };
   });

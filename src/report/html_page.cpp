@@ -1,0 +1,246 @@
+#include "html_page.hpp"
+
+#include <fmt/format.h>
+
+namespace jumpopt::report {
+
+namespace {
+
+const char* kStyle = R"CSS(
+:root { --ink: #222; --muted: #666; --rule: #ddd; --accent: #0072B2; }
+* { box-sizing: border-box; }
+body { font: 15px/1.45 "DejaVu Sans", "Helvetica Neue", Arial, sans-serif; color: var(--ink);
+       margin: 0 auto; max-width: 1180px; padding: 24px 28px 60px; background: #fff; }
+h1 { font-size: 24px; margin: 0 0 2px; }
+h2 { font-size: 19px; margin: 34px 0 10px; border-bottom: 1px solid var(--rule); padding-bottom: 4px; }
+h3 { font-size: 16px; margin: 0 0 6px; }
+.sub { color: var(--muted); font-size: 13px; margin: 0 0 18px; word-break: break-all; }
+table.summary { border-collapse: collapse; width: 100%; font-size: 14px; }
+table.summary th, table.summary td { border: 1px solid var(--rule); padding: 5px 8px; text-align: left; vertical-align: top; }
+table.summary thead th { background: #f3f6f9; }
+table.summary tbody th { background: #fafafa; font-weight: 600; }
+.player { display: flex; flex-direction: column; align-items: center; gap: 8px; }
+canvas#anim { border: 1px solid var(--rule); background: #fff; max-width: 100%; }
+.controls { display: flex; gap: 12px; align-items: center; flex-wrap: wrap; width: 100%; max-width: 900px; }
+.controls input[type=range] { flex: 1; min-width: 200px; }
+.controls button { font: inherit; padding: 3px 14px; min-width: 80px; }
+#readout { font-variant-numeric: tabular-nums; min-width: 250px; }
+.figures { display: grid; grid-template-columns: repeat(auto-fill, minmax(520px, 1fr)); gap: 26px; }
+figure { margin: 0; }
+figure img { width: 100%; height: auto; border: 1px solid var(--rule); background: #fff; }
+figcaption { font-size: 13.5px; color: #333; margin-top: 4px; }
+figcaption .files { color: var(--muted); font-size: 12.5px; }
+.notes { color: #7a4b00; font-size: 13.5px; }
+footer { margin-top: 40px; color: var(--muted); font-size: 12px; }
+)CSS";
+
+// The animation player and the self-check. No network, no libraries.
+const char* kScript = R"JS(
+(function () {
+  'use strict';
+  const A = JSON.parse(document.getElementById('animation-data').textContent);
+  const canvas = document.getElementById('anim');
+  const state = { t: 0, playing: false, last: null, speed: 0.25 };
+  function phaseAt(t) {
+    if (!A || !A.phases) return '';
+    for (const p of A.phases) if (t >= p[0] - 1e-12 && t <= p[1] + 1e-12) return p[2];
+    return '';
+  }
+  function indexAt(t) {
+    const ts = A.t; let lo = 0, hi = ts.length - 1;
+    if (t <= ts[0]) return [0, 0];
+    if (t >= ts[hi]) return [hi, 0];
+    while (hi - lo > 1) { const mid = (lo + hi) >> 1; if (ts[mid] <= t) lo = mid; else hi = mid; }
+    const w = (t - ts[lo]) / Math.max(ts[hi] - ts[lo], 1e-15);
+    return [lo, w];
+  }
+  function pointsAt(t) {
+    const [i, w] = indexAt(t);
+    const a = A.points[i], b = A.points[Math.min(i + 1, A.points.length - 1)];
+    const out = new Array(a.length);
+    for (let k = 0; k < a.length; ++k) out[k] = a[k] + w * (b[k] - a[k]);
+    return out;
+  }
+  let view = null;
+  // The camera: the whole jump, or following the robot (its size fixed by the first posture).
+  function setupView() {
+    let [x0, x1, z0, z1] = A.bounds;
+    if (document.getElementById('camera').value === 'robot') {
+      const P0 = A.points[0]; let lo = 1e9, hi = -1e9, zl = 1e9, zh = -1e9;
+      for (let k = 0; k < P0.length; k += 2) { lo = Math.min(lo, P0[k]); hi = Math.max(hi, P0[k]); zl = Math.min(zl, P0[k + 1]); zh = Math.max(zh, P0[k + 1]); }
+      const size = 1.8 * Math.max(hi - lo, zh - zl, 0.05);
+      const P = pointsAt(state.t), bx = P[2 * A.body], bz = P[2 * A.body + 1];
+      x0 = bx - size; x1 = bx + size; z0 = Math.max(-0.1 * size, bz - 1.3 * size); z1 = z0 + 2 * size;
+    }
+    const pad = 0.06 * Math.max(x1 - x0, z1 - z0, 0.2);
+    const wx = (x1 - x0) + 2 * pad, wz = (z1 - z0) + 2 * pad;
+    const W = canvas.width, H = canvas.height, margin = 30;
+    const s = Math.min((W - 2 * margin) / wx, (H - 2 * margin) / wz);
+    const cx = (x0 + x1) / 2, cz = (z0 + z1) / 2;
+    view = { s: s, X: x => W / 2 + (x - cx) * s, Z: z => H / 2 - (z - cz) * s, x0: x0 - pad, x1: x1 + pad };
+  }
+  function line(ctx, x0, z0, x1, z1) { ctx.beginPath(); ctx.moveTo(view.X(x0), view.Z(z0)); ctx.lineTo(view.X(x1), view.Z(z1)); ctx.stroke(); }
+  function draw() {
+    setupView();
+    const ctx = canvas.getContext('2d');
+    const W = canvas.width, H = canvas.height;
+    ctx.fillStyle = '#ffffff'; ctx.fillRect(0, 0, W, H);
+    // ground
+    ctx.fillStyle = '#e4dccd'; ctx.fillRect(0, view.Z(0), W, H - view.Z(0));
+    ctx.strokeStyle = '#8c7b5e'; ctx.lineWidth = 2; line(ctx, view.x0 - 10, 0, view.x1 + 10, 0);
+    // height scale every 0.1 m (labels every 0.5 m)
+    ctx.font = '12px "DejaVu Sans", sans-serif'; ctx.fillStyle = '#777'; ctx.strokeStyle = '#eeeeee'; ctx.lineWidth = 1;
+    const step = view.s > 1500 ? 0.05 : 0.1, every = view.s > 1500 ? 0.1 : 0.5;
+    for (let i = 1; i * step <= A.bounds[3] + 0.05; ++i) {
+      const h = i * step;
+      line(ctx, view.x0 - 10, h, view.x1 + 10, h);
+      if (Math.abs(h / every - Math.round(h / every)) < 1e-6) ctx.fillText(h.toFixed(2) + ' m', 4, view.Z(h) - 3);
+    }
+    // guides
+    ctx.setLineDash([4, 4]); ctx.strokeStyle = '#aaaaaa'; ctx.lineWidth = 1;
+    for (const g of A.guides) { if (g[0]) line(ctx, g[1], -1, g[1], A.bounds[3] + 1); else line(ctx, -1e3, g[1], 1e3, g[1]); }
+    // predicted apex
+    if (A.predicted_apex !== null) {
+      ctx.strokeStyle = '#009E73'; ctx.lineWidth = 1.5; line(ctx, view.x0 - 10, A.predicted_apex, view.x1 + 10, A.predicted_apex);
+      ctx.fillStyle = '#007a5a'; ctx.fillText(A.predicted_label, W - 12 - ctx.measureText(A.predicted_label).width, view.Z(A.predicted_apex) - 5);
+    }
+    ctx.setLineDash([]);
+    // body and CoM paths so far
+    const [iNow] = indexAt(state.t);
+    for (const [idx, colour] of [[A.body, 'rgba(0,0,0,0.35)'], [A.com, 'rgba(213,94,0,0.45)']]) {
+      ctx.strokeStyle = colour; ctx.lineWidth = 1.5; ctx.beginPath();
+      for (let i = 0; i <= iNow; ++i) { const p = A.points[i]; const X = view.X(p[2 * idx]), Z = view.Z(p[2 * idx + 1]); if (i) ctx.lineTo(X, Z); else ctx.moveTo(X, Z); }
+      ctx.stroke();
+    }
+    // the robot
+    const P = pointsAt(state.t);
+    const stance = phaseAt(state.t) === 'stance';
+    ctx.strokeStyle = '#0b4f8a'; ctx.lineWidth = Math.max(3, 0.012 * view.s); ctx.lineCap = 'round';
+    for (const [a, b] of A.segments) line(ctx, P[2 * a], P[2 * a + 1], P[2 * b], P[2 * b + 1]);
+    ctx.fillStyle = '#ffffff'; ctx.strokeStyle = '#0b4f8a'; ctx.lineWidth = 2;
+    for (const j of A.joints) { ctx.beginPath(); ctx.arc(view.X(P[2 * j]), view.Z(P[2 * j + 1]), 4, 0, 2 * Math.PI); ctx.fill(); ctx.stroke(); }
+    const bs = Math.max(8, 0.03 * view.s);
+    ctx.fillStyle = '#333333'; ctx.fillRect(view.X(P[2 * A.body]) - bs, view.Z(P[2 * A.body + 1]) - bs / 1.5, 2 * bs, 2 * bs / 1.5);
+    for (const f of A.feet) {
+      ctx.fillStyle = stance ? '#009E73' : '#D55E00';
+      ctx.beginPath(); ctx.arc(view.X(P[2 * f]), view.Z(P[2 * f + 1]), 5, 0, 2 * Math.PI); ctx.fill();
+    }
+    const cx = view.X(P[2 * A.com]), cz = view.Z(P[2 * A.com + 1]);
+    ctx.strokeStyle = '#D55E00'; ctx.lineWidth = 2; ctx.beginPath(); ctx.moveTo(cx - 6, cz); ctx.lineTo(cx + 6, cz); ctx.moveTo(cx, cz - 6); ctx.lineTo(cx, cz + 6); ctx.stroke();
+    // legend
+    ctx.font = '13px "DejaVu Sans", sans-serif'; ctx.fillStyle = '#333';
+    ctx.fillText('\u25A0 body   + CoM (orange)   \u25CF foot: green in stance, orange in flight', 12, 20);
+    const z = P[2 * A.body + 1];
+    document.getElementById('readout').textContent =
+      't = ' + (1e3 * state.t).toFixed(1) + ' ms   ' + (phaseAt(state.t) || '') + '   body z = ' + z.toFixed(3) + ' m';
+    const slider = document.getElementById('slider');
+    slider.value = Math.round(1000 * (state.t - A.t[0]) / Math.max(A.t[A.t.length - 1] - A.t[0], 1e-12));
+  }
+  function tick(now) {
+    if (!state.playing) { state.last = null; return; }
+    if (state.last !== null) {
+      state.t += state.speed * (now - state.last) / 1000;
+      const end = A.t[A.t.length - 1];
+      if (state.t > end) state.t = document.getElementById('loop').checked ? A.t[0] : end;
+      if (state.t >= end && !document.getElementById('loop').checked) setPlaying(false);
+    }
+    state.last = now;
+    draw();
+    if (state.playing) requestAnimationFrame(tick);
+  }
+  function setPlaying(on) {
+    state.playing = on; state.last = null;
+    document.getElementById('play').textContent = on ? 'Pause' : 'Play';
+    if (on) requestAnimationFrame(tick);
+  }
+  function selfCheck() {
+    const problems = [];
+    let canvasInk = 0;
+    if (A) {
+      const d = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height).data;
+      for (let i = 0; i < d.length; i += 4) if (d[i] < 200 || d[i + 1] < 200 || d[i + 2] < 200) ++canvasInk;
+      if (canvasInk < 200) problems.push('animation canvas is blank');
+    }
+    const imgs = Array.from(document.querySelectorAll('figure img'));
+    let good = 0;
+    for (const img of imgs) {
+      if (!img.complete || img.naturalWidth === 0) { problems.push(img.dataset.name + ' did not load'); continue; }
+      const c = document.createElement('canvas'); c.width = 240; c.height = Math.max(1, Math.round(240 * img.naturalHeight / img.naturalWidth));
+      const ctx = c.getContext('2d'); ctx.fillStyle = '#fff'; ctx.fillRect(0, 0, c.width, c.height); ctx.drawImage(img, 0, 0, c.width, c.height);
+      let ink = 0;
+      try { const d = ctx.getImageData(0, 0, c.width, c.height).data; for (let i = 0; i < d.length; i += 4) if (d[i] < 220 || d[i + 1] < 220 || d[i + 2] < 220) ++ink; }
+      catch (e) { problems.push(img.dataset.name + ': ' + e.message); continue; }
+      if (ink < 0.01 * c.width * c.height) problems.push(img.dataset.name + ' is blank'); else ++good;
+    }
+    const status = (problems.length ? 'fail: ' + problems.join('; ') : 'ok') +
+      ' | figures ' + good + '/' + imgs.length + ' | canvas ' + (A ? canvasInk + ' px' : 'none');
+    document.body.dataset.selfcheck = status;
+    document.getElementById('selfcheck').textContent = 'self-check: ' + status;
+  }
+  window.addEventListener('load', function () {
+    if (A) {
+      state.t = A.t[0]; draw();
+      document.getElementById('play').addEventListener('click', () => setPlaying(!state.playing));
+      document.getElementById('slider').addEventListener('input', e => {
+        setPlaying(false); state.t = A.t[0] + (e.target.value / 1000) * (A.t[A.t.length - 1] - A.t[0]); draw(); });
+      document.getElementById('speed').addEventListener('change', e => { state.speed = parseFloat(e.target.value); });
+      document.getElementById('camera').addEventListener('change', () => draw());
+    }
+    const imgs = Array.from(document.querySelectorAll('figure img'));
+    Promise.all(imgs.map(i => i.decode().catch(() => null))).then(() => {
+      selfCheck();
+      if (A && !/[?&]paused/.test(location.search)) setPlaying(true);
+    });
+  });
+})();
+)JS";
+
+}  // namespace
+
+std::string renderPage(const PageContent& page) {
+  std::string html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+                     "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+                     "<title>" + page.title + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n";
+  html += "<h1>" + page.title + "</h1>\n<p class=\"sub\">" + page.subtitle + "</p>\n";
+  html += "<h2>Summary</h2>\n" + page.summary;
+  html += "<p class=\"sub\">h_max predicted: by the NLP, or the ballistic apex from the simulated "
+          "take-off state (eq. 11 for the body, eq. 10 for the centre of mass); simulated: the "
+          "highest point reached in the simulated flight. T: stance duration up to take-off.</p>\n";
+  if (page.animation_json != "null") {
+    html += "<h2>Animation</h2>\n<div class=\"player\">\n"
+            "<canvas id=\"anim\" width=\"900\" height=\"560\"></canvas>\n<div class=\"controls\">"
+            "<button id=\"play\" type=\"button\">Play</button>"
+            "<input id=\"slider\" type=\"range\" min=\"0\" max=\"1000\" value=\"0\" aria-label=\"time\">"
+            "<label>speed <select id=\"speed\"><option value=\"0.05\">0.05×</option>"
+            "<option value=\"0.1\">0.1×</option><option value=\"0.25\" selected>0.25×</option>"
+            "<option value=\"0.5\">0.5×</option><option value=\"1\">1× (real time)</option></select></label>"
+            "<label>view <select id=\"camera\"><option value=\"jump\" selected>whole jump</option>"
+            "<option value=\"robot\">follow the robot</option></select></label>"
+            "<label><input id=\"loop\" type=\"checkbox\" checked> loop</label>"
+            "<span id=\"readout\"></span></div>\n</div>\n";
+  }
+  if (!page.figures.empty()) {
+    html += "<h2>Figures</h2>\n<div class=\"figures\">\n";
+    for (const PageFigure& f : page.figures) {
+      html += fmt::format("<figure id=\"fig-{0}\"><h3>{1}</h3><img data-name=\"{0}\" alt=\"{1}\" "
+                          "width=\"{2}\" height=\"{3}\" src=\"{4}\"><figcaption>{5} <span "
+                          "class=\"files\">Files: <a href=\"figures/{0}.svg\">{0}.svg</a>{6}</span>"
+                          "</figcaption></figure>\n",
+                          f.name, f.title, f.width, f.height, f.data_uri, f.caption,
+                          f.png ? fmt::format(", <a href=\"figures/{0}.png\">{0}.png</a>", f.name) : "");
+    }
+    html += "</div>\n";
+  }
+  if (!page.notes.empty()) {
+    html += "<h2>Not shown</h2>\n<ul class=\"notes\">\n";
+    for (const std::string& n : page.notes) html += "<li>" + n + "</li>\n";
+    html += "</ul>\n";
+  }
+  html += "<footer>Written by jumpopt report. Self-contained: works offline. "
+          "<span id=\"selfcheck\"></span></footer>\n";
+  html += "<script type=\"application/json\" id=\"animation-data\">" + page.animation_json + "</script>\n";
+  html += std::string("<script>") + kScript + "</script>\n</body>\n</html>\n";
+  return html;
+}
+
+}  // namespace jumpopt::report

@@ -1,0 +1,394 @@
+#include "jumpopt/report/report.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "jumpopt/input_error.hpp"
+#include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/robot_file.hpp"
+#include "jumpopt/report/drawing.hpp"
+#include "jumpopt/report/figures.hpp"
+#include "jumpopt/report/gnuplot.hpp"
+#include "jumpopt/report/results.hpp"
+#include "html_page.hpp"
+
+namespace jumpopt::report {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+std::string readBytes(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read '" + file.string() + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// A temporary folder, removed with everything in it when this goes out of scope.
+class TempDir {
+ public:
+  explicit TempDir(const std::filesystem::path& parent) {
+    std::random_device device;
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      path_ = parent / fmt::format(".report-tmp-{}-{:08x}", ::getpid(), device());
+      std::error_code ec;
+      if (std::filesystem::create_directory(path_, ec)) return;
+      if (ec) throw std::runtime_error("cannot create a temporary folder in '" + parent.string() + "': " + ec.message());
+    }
+    throw std::runtime_error("cannot create a temporary folder in '" + parent.string() + "'");
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+std::string gnuplotPath(const std::filesystem::path& p) {
+  std::string out = "'";
+  for (char c : p.string()) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+const char* kFont = "DejaVu Sans";
+
+/// The whole script: the data once, then the figure for each terminal.
+std::string figureScript(const Figure& f, const std::filesystem::path& svg,
+                         const std::filesystem::path* png) {
+  std::string s = "set encoding utf8\nset datafile missing '?'\n" + f.data;
+  const std::string style =
+      "set border lw 1.2 lc rgb '#333333'\nset grid lc rgb '#e0e0e0' lw 1 dt 1\n"
+      "set tics out nomirror\nset key opaque box lc rgb '#cccccc' samplen 2.5 spacing 1.1\n";
+  s += fmt::format("set term svg size {},{} font '{},15' noenhanced background '#ffffff'\n", f.width,
+                   f.height, kFont);
+  s += "set output " + gnuplotPath(svg) + "\n" + style + f.script + "set output\n";
+  if (png) {
+    s += "reset\n";
+    s += fmt::format("set term pngcairo size {},{} font '{},15' fontscale 2 linewidth 2 noenhanced "
+                     "background '#ffffff'\n",
+                     2 * f.width, 2 * f.height, kFont);
+    s += "set output " + gnuplotPath(*png) + "\n" + style + f.script + "set output\n";
+  }
+  return s;
+}
+
+std::string base64(std::string_view bytes) {
+  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) |
+                       (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    out += table[(v >> 18) & 63];
+    out += table[(v >> 12) & 63];
+    out += table[(v >> 6) & 63];
+    out += table[v & 63];
+  }
+  if (i + 1 == bytes.size()) {
+    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    out += table[(v >> 18) & 63];
+    out += table[(v >> 12) & 63];
+    out += "==";
+  } else if (i + 2 == bytes.size()) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) |
+                       (static_cast<unsigned char>(bytes[i + 1]) << 8);
+    out += table[(v >> 18) & 63];
+    out += table[(v >> 12) & 63];
+    out += table[(v >> 6) & 63];
+    out += '=';
+  }
+  return out;
+}
+
+std::string escapeHtml(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+json rounded(double v, double scale = 1e5) {
+  return std::isfinite(v) ? json(std::round(v * scale) / scale) : json(nullptr);
+}
+
+std::string fmtOr(double v, const char* format_spec, const char* unit = "") {
+  if (!std::isfinite(v)) return "—";
+  return fmt::format(fmt::runtime(format_spec), v) + unit;
+}
+
+/// The animation: the robot's points at every sample (at most ~4000), its topology, the
+/// ground, the guides and the phases.
+json animationData(const Model& model, const std::vector<double>& t,
+                   const std::vector<std::vector<double>>& q, const SimulationData* sim,
+                   double predicted_apex, const std::string& predicted_label) {
+  const RobotTopology top = robotTopology(model);
+  json out;
+  json times = json::array(), points = json::array();
+  const std::size_t stride = std::max<std::size_t>(1, t.size() / 4000 + 1);
+  double xmin = 1e9, xmax = -1e9, zmin = 0, zmax = 0;
+  for (std::size_t k = 0; k < t.size(); k += (k + stride < t.size() || k + 1 == t.size()) ? stride : t.size() - 1 - k) {
+    const std::vector<Point2> pose = robotPose(model, q[k]);
+    json row = json::array();
+    for (const Point2& p : pose) {
+      row.push_back(rounded(p.x));
+      row.push_back(rounded(p.z));
+      xmin = std::min(xmin, p.x);
+      xmax = std::max(xmax, p.x);
+      zmin = std::min(zmin, p.z);
+      zmax = std::max(zmax, p.z);
+    }
+    times.push_back(rounded(t[k], 1e7));
+    points.push_back(row);
+    if (k + 1 == t.size()) break;
+  }
+  if (std::isfinite(predicted_apex)) zmax = std::max(zmax, predicted_apex);
+  json segments = json::array();
+  for (const auto& [a, b] : top.segments) segments.push_back({a, b});
+  json guides = json::array();
+  for (const auto& [vertical, value] : guideLines(model, q.front())) guides.push_back({vertical, value});
+  json phases = json::array(), events = json::array();
+  if (sim) {
+    for (const SimulationPhase& p : sim->phases) phases.push_back({p.start_time, p.end_time, p.kind});
+    for (const SimulationEvent& e : sim->events) events.push_back({e.time, e.kind});
+  }
+  out["t"] = times;
+  out["points"] = points;
+  out["segments"] = segments;
+  out["feet"] = top.feet;
+  out["body"] = top.body;
+  out["com"] = top.com;
+  out["joints"] = json::array();
+  for (int j = 0; j < static_cast<int>(model.joints.size()); ++j) out["joints"].push_back(1 + 2 * j);
+  out["guides"] = guides;
+  out["phases"] = phases;
+  out["events"] = events;
+  out["bounds"] = {xmin, xmax, zmin, zmax};
+  out["predicted_apex"] = rounded(predicted_apex);
+  out["predicted_label"] = predicted_label;
+  out["robot"] = model.name;
+  return out;
+}
+
+struct SummaryRow {
+  std::string source, status, objective, h_pred, h_sim, T, p, z1, iterations, time;
+};
+
+std::string summaryTable(const std::vector<SummaryRow>& rows) {
+  std::string html =
+      "<table class=\"summary\"><thead><tr><th>result</th><th>status</th><th>objective</th>"
+      "<th>h_max predicted</th><th>h_max simulated</th><th>T (stance)</th><th>p</th><th>z[1]</th>"
+      "<th>iterations</th><th>time</th></tr></thead><tbody>\n";
+  for (const SummaryRow& r : rows)
+    html += "<tr><th>" + r.source + "</th><td>" + escapeHtml(r.status) + "</td><td>" +
+            escapeHtml(r.objective) + "</td><td>" + r.h_pred + "</td><td>" + r.h_sim +
+            "</td><td>" + r.T + "</td><td>" + r.p + "</td><td>" + r.z1 + "</td><td>" +
+            r.iterations + "</td><td>" + r.time + "</td></tr>\n";
+  return html + "</tbody></table>\n";
+}
+
+}  // namespace
+
+void copyRobotFile(const std::filesystem::path& robot_file, const std::filesystem::path& dir) {
+  const std::filesystem::path target = dir / "robot.yaml";
+  std::error_code ec;
+  if (std::filesystem::exists(target, ec) && std::filesystem::equivalent(robot_file, target, ec)) return;
+  std::ifstream in(robot_file, std::ios::binary);
+  if (!in) throw InputError(robot_file.string(), "", "cannot read the robot file to copy it");
+  std::ostringstream text;
+  text << in.rdbuf();
+  io::writeFileAtomically(target, "# Copied by jumpopt from " + robot_file.string() + "\n" + text.str());
+}
+
+ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& options) {
+  const ResultFolder folder = loadResultFolder(dir);
+  if (folder.empty())
+    throw InputError(dir.string(), "",
+                     "no results to report: expected simulation.json, search.json, solution.json "
+                     "or sweep.csv in the folder");
+  ReportFiles files;
+  std::optional<Model> model;
+  std::filesystem::path robot_file = options.robot;
+  std::error_code ec;
+  if (robot_file.empty() && std::filesystem::is_regular_file(dir / "robot.yaml", ec)) robot_file = dir / "robot.yaml";
+  if (!robot_file.empty()) model = loadRobotFile(robot_file.string());
+  else files.notes.push_back("no robot file (DIR/robot.yaml or --robot): the robot is not drawn");
+  const SimulationData* sim = folder.simulation ? &*folder.simulation : nullptr;
+  const SolutionData* sol = folder.solution ? &*folder.solution : nullptr;
+  if (model) {
+    for (const std::string& robot : {sim ? sim->robot : std::string(), sol ? sol->robot : std::string()})
+      if (!robot.empty() && robot != model->name)
+        throw InputError(robot_file.string(), "name",
+                         "the results are of robot '" + robot + "', the robot file describes '" + model->name + "'");
+    if (sim && sim->coordinates != model->coordinateNames())
+      throw InputError(robot_file.string(), "", "the robot file's coordinates do not match simulation.json's");
+  }
+
+  // Figures: gnuplot renders into a temporary folder, each file then goes in whole.
+  std::vector<Figure> figures = buildFigures(folder, model ? &*model : nullptr, files.notes);
+  struct Rendered {
+    const Figure* figure;
+    std::string svg;
+  };
+  std::vector<Rendered> rendered;
+  if (!figures.empty()) {
+    const std::filesystem::path gnuplot = findGnuplot(options.gnuplot);
+    const std::filesystem::path figure_dir = dir / "figures";
+    std::filesystem::create_directories(figure_dir, ec);
+    if (ec) throw std::runtime_error("cannot create '" + figure_dir.string() + "': " + ec.message());
+    TempDir tmp(dir);
+    for (const Figure& f : figures) {
+      const std::filesystem::path svg = tmp.path() / (f.name + ".svg");
+      const std::filesystem::path png = tmp.path() / (f.name + ".png");
+      const std::filesystem::path script = tmp.path() / (f.name + ".gp");
+      io::writeFileAtomically(script, figureScript(f, svg, options.png ? &png : nullptr));
+      runGnuplot(gnuplot, script, tmp.path(), f.name);
+      rendered.push_back({&f, readBytes(svg)});
+      io::writeFileAtomically(figure_dir / (f.name + ".svg"), rendered.back().svg);
+      files.figures.push_back(figure_dir / (f.name + ".svg"));
+      if (options.png) {
+        io::writeFileAtomically(figure_dir / (f.name + ".png"), readBytes(png));
+        files.figures.push_back(figure_dir / (f.name + ".png"));
+      }
+    }
+  }
+
+  // Summary.
+  std::vector<SummaryRow> rows;
+  std::string robot_name = model ? model->name : sim ? sim->robot : sol ? sol->robot : folder.search ? folder.search->robot : "";
+  if (sol) {
+    rows.push_back({"optimized jump (NLP)", sol->status + (sol->message.empty() ? "" : " — " + sol->message),
+                    fmtOr(sol->objective, "{:.6g}") + (sol->objective_name.empty() ? "" : " (" + sol->objective_name + ")"),
+                    fmtOr(sol->h_max_predicted, "{:.4f}", " m"), fmtOr(sol->h_max_simulated, "{:.4f}", " m"),
+                    fmtOr(1e3 * sol->T, "{:.1f}", " ms"), fmtOr(1e2 * sol->p, "{:.2f}", " cm"),
+                    fmtOr(1e2 * sol->z1, "{:.2f}", " cm"), sol->iterations >= 0 ? std::to_string(sol->iterations) : "—",
+                    fmtOr(sol->solve_time_s, "{:.3g}", " s")});
+  }
+  double p0 = kNaN, z0 = kNaN;
+  if (sim && sim->samples()) {
+    if (const auto* z = sim->column("q.z")) z0 = z->front();
+    if (model && !model->feet.empty()) {
+      std::vector<double> q;
+      for (const std::string& c : sim->coordinates) q.push_back(sim->column("q." + c)->front());
+      p0 = robotPose(*model, q)[robotTopology(*model).feet[0]].x;
+    }
+  }
+  if (sim) {
+    const bool verification = sol != nullptr;
+    rows.push_back({verification ? "open-loop simulation of it" : "simulated jump", sim->status + (sim->message.empty() ? "" : " — " + sim->message),
+                    "—",
+                    fmtOr(sim->ballistic_body_apex, "{:.4f}", " m") + " body (eq. 11)<br>" + fmtOr(sim->ballistic_com_apex, "{:.4f}", " m") + " CoM (eq. 10)",
+                    fmtOr(sim->body_apex, "{:.4f}", " m") + " body<br>" + fmtOr(sim->com_apex, "{:.4f}", " m") + " CoM",
+                    fmtOr(1e3 * sim->take_off_time, "{:.1f}", " ms"), fmtOr(1e2 * p0, "{:.2f}", " cm"),
+                    fmtOr(1e2 * z0, "{:.2f}", " cm"), "—", "—"});
+  }
+  if (folder.search) {
+    const SearchData& s = *folder.search;
+    rows.push_back({"global search (grid + refinement)", fmt::format("{} of {} points feasible", s.feasible, s.points.size()),
+                    "h_max, " + std::string(s.metric == "body" ? "body (eq. 11)" : "CoM (eq. 10)"),
+                    fmtOr(s.height(s.refined), "{:.4f}", " m"), "—", fmtOr(1e3 * s.refined.take_off_time, "{:.1f}", " ms"),
+                    fmtOr(1e2 * s.refined.p, "{:.2f}", " cm"), fmtOr(1e2 * s.refined.z1, "{:.2f}", " cm"),
+                    std::to_string(s.points.size()) + " simulations",
+                    fmtOr(s.grid_seconds + (std::isfinite(s.refine_seconds) ? s.refine_seconds : 0.0), "{:.2f}", " s")});
+  }
+  if (folder.sweep) {
+    const SweepData& s = *folder.sweep;
+    int solved = 0;
+    const SweepData::Row* best = nullptr;
+    for (const auto& r : s.rows) {
+      solved += r.solved();
+      if (r.solved() && std::isfinite(r.eta) && (!best || r.eta < best->eta)) best = &r;
+    }
+    rows.push_back({"sweep of " + escapeHtml(s.parameter), fmt::format("{} of {} solved", solved, s.rows.size()),
+                    best ? fmt::format("min η = {:.4g} at {} = {:.4g}", best->eta, s.parameter, best->value) : "—",
+                    "—", best ? fmtOr(best->simulated_apex, "{:.4f}", " m") : "—", best ? fmtOr(1e3 * best->T, "{:.1f}", " ms") : "—",
+                    "—", "—", best && best->iterations >= 0 ? std::to_string(best->iterations) : "—",
+                    best ? fmtOr(best->time_s, "{:.3g}", " s") : "—"});
+  }
+
+  // Animation: the simulation's samples, else the NLP's knots.
+  json animation = nullptr;
+  if (model) {
+    std::vector<double> t;
+    std::vector<std::vector<double>> q;
+    if (sim && sim->samples()) {
+      t = *sim->column("t");
+      for (std::size_t k = 0; k < t.size(); ++k) {
+        std::vector<double> row;
+        for (const std::string& c : sim->coordinates) row.push_back((*sim->column("q." + c))[k]);
+        q.push_back(row);
+      }
+    } else if (sol && sol->coordinates == model->coordinateNames()) {
+      t = sol->t;
+      for (std::size_t k = 0; k < t.size(); ++k) {
+        std::vector<double> row;
+        for (const std::string& c : sol->coordinates) row.push_back(sol->q.at(c)[k]);
+        q.push_back(row);
+      }
+    }
+    if (!t.empty()) {
+      double apex = kNaN;
+      std::string label;
+      if (sol && std::isfinite(sol->h_max_predicted)) {
+        apex = sol->h_max_predicted;
+        label = fmt::format("NLP's predicted h_max {:.3f} m", apex);
+      } else if (sim && std::isfinite(sim->ballistic_body_apex)) {
+        apex = sim->ballistic_body_apex;
+        label = fmt::format("predicted body apex (eq. 11) {:.3f} m", apex);
+      }
+      animation = animationData(*model, t, q, sim && sim->samples() ? sim : nullptr, apex, label);
+    }
+  }
+  if (animation.is_null()) files.notes.push_back("animation: needs the robot file and a simulation (or solution) history");
+
+  // The page.
+  PageContent page;
+  page.title = "jumpopt report: " + escapeHtml(robot_name.empty() ? dir.filename().string() : robot_name);
+  page.subtitle = escapeHtml(std::filesystem::absolute(dir).lexically_normal().string());
+  page.summary = summaryTable(rows);
+  for (const Rendered& r : rendered) {
+    PageFigure pf;
+    pf.name = r.figure->name;
+    pf.title = escapeHtml(r.figure->title);
+    pf.caption = escapeHtml(r.figure->caption);
+    pf.data_uri = "data:image/svg+xml;base64," + base64(r.svg);
+    pf.width = r.figure->width;
+    pf.height = r.figure->height;
+    pf.png = options.png;
+    page.figures.push_back(pf);
+  }
+  for (const std::string& n : files.notes) page.notes.push_back(escapeHtml(n));
+  std::string anim = animation.is_null() ? std::string("null") : animation.dump();
+  // Keep "</script>" out of the inline JSON.
+  for (std::size_t at = anim.find("</"); at != std::string::npos; at = anim.find("</", at + 2)) anim.replace(at, 2, "<\\/");
+  page.animation_json = anim;
+  files.html = dir / "report.html";
+  io::writeFileAtomically(files.html, renderPage(page));
+  return files;
+}
+
+}  // namespace jumpopt::report
