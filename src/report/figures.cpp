@@ -506,9 +506,19 @@ Figure speedTorque(const SimulationData* sim, const SolutionData* sol, const Mod
       const auto& t = *col(*sim, "t");
       const auto& w = *col(*sim, "qd." + a);
       const auto& tau = *col(*sim, "tau." + a);
+      // The first stance phase only: its samples carry its phase index (the sample at the
+      // take-off instant that starts the flight, with the motor off, is not part of it).
+      const std::vector<double>* phase = col(*sim, "phase");
+      int stance_index = 0;
+      for (std::size_t p = 0; p < sim->phases.size(); ++p)
+        if (sim->phases[p].kind == "stance") { stance_index = static_cast<int>(p); break; }
       std::size_t last = 0;
       for (std::size_t k = 0; k < t.size(); ++k) {
-        if (std::isfinite(t_end) && t[k] > t_end + 1e-12) break;
+        if (phase && static_cast<int>((*phase)[k]) != stance_index) {
+          if (k > last && last > 0) break;
+          continue;
+        }
+        if (!phase && std::isfinite(t_end) && t[k] > t_end + 1e-12) break;
         b.row({w[k], tau[k], 1e3 * t[k]});
         last = k;
       }
