@@ -19,7 +19,7 @@ option(JUMPOPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 add_library(jumpopt_warnings INTERFACE)
 target_compile_options(jumpopt_warnings INTERFACE -Wall -Wextra -Wpedantic
   # Eigen's fixed-capacity storage triggers false positives at -O2 with g++ 12.
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-array-bounds -Wno-stringop-overflow>)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-array-bounds -Wno-stringop-overflow -Wno-restrict>)
 
 if(JUMPOPT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

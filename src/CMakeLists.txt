@@ -23,6 +23,7 @@ install(TARGETS jumpopt_core jumpopt_warnings EXPORT jumpoptTargets)
 
 if(JUMPOPT_BUILD_IPOPT)
   add_subdirectory(solve/ipopt)
+  add_subdirectory(trajopt)
 endif()
 
 # jumpopt_report — figures (gnuplot, run as a subprocess) and the HTML report of a result folder.

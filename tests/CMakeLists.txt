@@ -37,6 +37,10 @@ if(JUMPOPT_BUILD_IPOPT)
   foreach(source ${ipopt_tests})
     jumpopt_add_test_file(${source} jumpopt::ipopt)
   endforeach()
+  file(GLOB trajopt_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/trajopt/test_*.cpp)
+  foreach(source ${trajopt_tests})
+    jumpopt_add_test_file(${source} jumpopt::trajopt)
+  endforeach()
 endif()
 
 # Packaging: install this build tree into a fresh prefix and build tests/consumer against it with

@@ -26,6 +26,9 @@ void addSearchCommand(CLI::App& app, Action& action);
 /// `jumpopt report DIR`: the HTML report of a result folder (report_command.cpp).
 void addReportCommand(CLI::App& app, Action& action);
 
+/// `jumpopt solve TASK.yaml ...`: the trajectory optimizer (solve_command.cpp).
+void addSolveCommand(CLI::App& app, Action& action);
+
 /// Writes DIR/report.html for a command that produced results there (robot: the robot file, or
 /// empty for DIR/robot.yaml); prints its path. Throws as report::writeReport() does.
 int writeReportFor(const std::string& dir, const std::string& robot = "");

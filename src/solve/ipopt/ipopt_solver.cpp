@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -16,6 +17,13 @@
 #include <coin/IpTNLP.hpp>
 
 namespace jumpopt {
+namespace {
+std::mutex& mumpsMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+}  // namespace
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -606,6 +614,9 @@ struct IpoptSolver::Impl {
   /// `allow_reoptimize` lets IPOPT reuse its structures from the last solve if they still fit.
   SolveResult run(NlpProblem& problem, std::optional<StartPoint> start, bool warm,
                   bool allow_reoptimize) {
+    // MUMPS (Debian's sequential build) keeps state in Fortran module variables: two solves at
+    // once in one process crash in dmumps_load. Solves in threads therefore run one at a time.
+    const std::lock_guard<std::mutex> lock(mumpsMutex());
     const Clock::time_point start_time = Clock::now();
     SolveResult result;
     Ipopt::ApplicationReturnStatus app_status = Ipopt::Internal_Error;

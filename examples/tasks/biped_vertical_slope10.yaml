@@ -1,0 +1,12 @@
+# A vertical maximum-height jump of the biped with every foot in stance: the same NLP as the
+# paper's single leg, from this file alone (issue: the method is generic). CoM apex, eq. (10);
+# friction cone mu = 0.8 (eq. 20) on a 10 degree slope.
+robot: ../../robots/biped.yaml
+knots: 15
+order: 5
+objective: {com_height: 1.0}
+height_metric: com
+duration: {initial: 0.09, free: true, bounds: [0.03, 0.2]}
+initial_body_height: {initial: 0.1, free: true, bounds: [0.05, 0.35]}
+seed_posture: {z: 0.1, left_hip: -1.0, left_knee: 2.7, right_hip: -1.0, right_knee: 2.7}
+ground: {slope: 10 deg, mu: 0.8}

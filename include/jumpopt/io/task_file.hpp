@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// Task files: a jumping task in YAML. Every error is an InputError naming the file, the field
+/// and what was expected, as for robot files. Example (examples/tasks/single_leg_max_height.yaml):
+///
+///     robot: ../../robots/single_dof_leg.yaml   # relative to the task file
+///     knots: 15                                  # N
+///     order: 5                                   # S (S >= N-1: one free torque per knot)
+///     transcription: acceleration                # acceleration (default) | projected | paper
+///     objective: {body_height: 1.0}              # weights of eq. (11) and eq. (10) (com_height)
+///     height_metric: body                        # body | com: h_max, goal_height, verification
+///     goal_height: 0.8                           # optional: h_max = goal [m]
+///     stance_feet: [foot]                        # default: every foot
+///     feet: {foot: {x: 0.0775, free: true, bounds: [0.0, 0.3]}}   # foot x on the ground [m]
+///     duration: {initial: 0.09, free: true, bounds: [0.03, 0.2]}  # stance duration T [s]
+///     initial_body_height: {initial: 0.03, free: true, bounds: [0.03, 0.35]}  # z[1] [m]; its
+///                                                # lower bound holds at every knot
+///     seed_posture: {hip: -1.0, knee: 2.7}       # coordinates seeding the inverse kinematics
+///     guide_friction: 0.0                        # optional d_f [N] on the body's z rail
+///     ground: {slope: 0 deg, mu: 0.8}            # β and the friction cone's μ (default: none)
+///     min_takeoff_velocity: 0.0                  # eq. (22) [m/s]
+///     static_start: true                         # q̇[1] = 0
+///     solver: {tolerance: 1e-8, max_iterations: 3000, hessian: exact, print_level: 0}
+///     starts: 1                                  # multistart (the CLI's --starts overrides)
+#include <string>
+
+#include "jumpopt/solve/solver_options.hpp"
+#include "jumpopt/trajopt/jump_task.hpp"
+
+namespace jumpopt {
+
+/// A task file's contents: the task and how to solve it.
+struct TaskFile {
+  trajopt::JumpTask task;
+  std::string robot_path;  ///< resolved robot file path
+  SolverOptions solver;
+  int starts = 1;
+};
+
+TaskFile loadTaskFile(const std::string& path);
+/// `base_directory` resolves a relative robot path.
+TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_label,
+                       const std::string& base_directory);
+
+}  // namespace jumpopt

@@ -1,0 +1,80 @@
+#pragma once
+/// @file
+/// Solving a jumping task: IPOPT on the JumpProblem from one or several starts, then the
+/// optimized torque simulated open-loop to confirm the predicted height (the cycle Drake's
+/// examples run: transcribe, solve, reconstruct, simulate, compare).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "jumpopt/sim/simulator.hpp"
+#include "jumpopt/solve/result.hpp"
+#include "jumpopt/solve/solver_options.hpp"
+#include "jumpopt/trajopt/jump_problem.hpp"
+
+namespace jumpopt::trajopt {
+
+struct JumpSolveOptions {
+  SolverOptions solver;
+  /// Number of starts. Start 0 is the default guess (or the warm start); each other start draws
+  /// the free design values (T, foot x, z[1]) uniformly within ±`perturbation` of their range
+  /// around the default and builds its guess from a simulated push there.
+  int starts = 1;
+  double perturbation = 0.25;
+  unsigned seed = 1;
+  /// Worker threads for the starts (0: all cores). The guesses (simulations) run in parallel,
+  /// the IPOPT solves one at a time: Debian's MUMPS is not thread-safe (see ipopt_solver.cpp).
+  int threads = 1;
+  bool verify = true;  ///< simulate the optimized torque to the apex
+  std::optional<JumpTrajectory> warm_start;  ///< a previous result to start from
+};
+
+/// One start of a multistart.
+struct StartOutcome {
+  SolveStatus status = SolveStatus::NotSolved;
+  int iterations = 0;
+  double wall_time = 0.0;
+  double objective = 0.0;
+  double constraint_violation = 0.0;
+  double apex = 0.0;  ///< predicted h_max of the task's height metric [m]
+};
+
+/// The optimized torque simulated open-loop from the first knot's state.
+struct Verification {
+  bool ran = false;
+  sim::SimulationResult simulation;
+  double predicted_apex = 0.0;  ///< from the NLP's last knot (eq. 10 or 11) [m]
+  /// The same formula (eq. 10 or 11) at the simulated take-off state: what the NLP predicts, so
+  /// the two agree when the transcription reproduces the stance dynamics [m].
+  double simulated_apex = 0.0;
+  /// The highest point the simulated body (or CoM) reaches in flight. For the body this is lower
+  /// than eq. (11) says, since the legs' inertia brakes the body after take-off [m].
+  double simulated_flight_apex = 0.0;
+  double simulated_stance = 0.0;  ///< simulated stance duration [s]
+  /// (predicted − simulated) / simulated.
+  double relative_error() const { return (predicted_apex - simulated_apex) / simulated_apex; }
+};
+
+struct JumpSolution {
+  SolveResult result;         ///< of the best start
+  JumpTrajectory trajectory;  ///< of the best start (its last iterate if it failed)
+  int best_start = 0;
+  std::vector<StartOutcome> starts;
+  TranscriptionCounts counts;
+  /// Largest |h(q[k]) − p| over the knots: how far the transcription let the contact drift [m].
+  double max_constraint_drift = 0.0;
+  Verification verification;
+  bool success() const { return result.success(); }
+};
+
+/// Throws InputError for a task the transcription rejects. Solver failures are values
+/// (JumpSolution::result.status), with the best iterate in the trajectory.
+JumpSolution solveJump(const JumpTask& task, const JumpSolveOptions& options = {});
+
+/// The open-loop simulation of a trajectory's torque from its first knot, to the first apex.
+Verification verifyBySimulation(const JumpTask& task, const JumpTrajectory& trajectory);
+
+/// The predicted apex of the task's height metric.
+double predictedApex(const JumpTask& task, const JumpTrajectory& trajectory);
+
+}  // namespace jumpopt::trajopt

@@ -1,0 +1,99 @@
+#pragma once
+/// @file
+/// A jumping task: what the trajectory optimizer is asked to do (paper Sec. III), independent of
+/// how it is transcribed. Loaded from a task file by io/task_file.hpp, or filled in code.
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "jumpopt/model/model.hpp"
+
+namespace jumpopt::trajopt {
+
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// How the stance phase becomes an NLP.
+enum class Transcription {
+  /// The default, consistent transcription. Variables q, q̇, q̈ and the contact forces d at each
+  /// knot; the dynamics M q̈ + C = B τ + Jᵀ d and the constraint at acceleration level
+  /// J q̈ + J̇ q̇ = 0 hold at every knot, the position and velocity constraints h(q) = p and
+  /// J q̇ = 0 too, and each trapezoidal defect carries a projection slack along Jᵀ (Posa,
+  /// Kuindersma and Tedrake 2016) that absorbs the O(Δt²) drift of the integration rule off the
+  /// constraint manifold. The count of equations then matches the count of unknowns.
+  Consistent,
+  /// The paper's eq. (23) as written: d a polynomial of order S, h(q) = p and J q̇ = 0 at every
+  /// knot, trapezoidal defects without slack (q̈ enters as a variable with its dynamics rows,
+  /// which changes no count). Over-determined: see docs/transcription.md.
+  Paper,
+  /// The index-reduced form: the constraint at acceleration level at every knot, at position
+  /// and velocity level at the first knot only, per-knot d, no slack. Consistent too; the
+  /// position constraint drifts by O(Δt²) over the stance.
+  AccelerationLevel
+};
+
+/// The collocation rule of the defects.
+enum class Scheme {
+  Trapezoidal,    ///< paper eq. (14)
+  HermiteSimpson  ///< Hermite–Simpson with a midpoint state per interval (compressed form)
+};
+
+/// A scalar that the NLP may treat as a decision variable.
+struct DesignValue {
+  double initial = 0.0;
+  double lower = -kInfinity;
+  double upper = kInfinity;
+  bool free = false;  ///< false: held at `initial`
+};
+
+/// Weights of the objective terms (to be minimized: heights enter with a minus sign).
+struct ObjectiveWeights {
+  double body_height = 0.0;  ///< −(z + ż² / 2 g_eff) at take-off, eq. (11) with friction
+  double com_height = 0.0;   ///< −(z_c + ż_c² / 2 g_eff) at take-off, eq. (10)
+};
+
+/// What the goal-height constraint (and the reported h_max) measures.
+enum class HeightMetric { Body, CentreOfMass };
+
+struct JumpTask {
+  std::string name;
+  Model model;
+  std::vector<int> stance_feet;  ///< feet on the ground during stance (indices into model.feet)
+
+  int knots = 15;  ///< N
+  int order = 5;   ///< S: τ (and, for Paper, d) are polynomials of order S in t / T;
+                   ///< S = N − 1 gives one free value per knot instead
+  Transcription transcription = Transcription::AccelerationLevel;
+  Scheme scheme = Scheme::Trapezoidal;
+
+  ObjectiveWeights objective{1.0, 0.0};
+  HeightMetric height_metric = HeightMetric::Body;
+  /// h_max = goal (for minimum-energy tasks); none by default.
+  std::optional<double> goal_height;
+
+  DesignValue duration{0.09, 0.02, 0.5, true};  ///< T [s]
+  /// Foot positions along x on the ground, one per stance foot [m]. Feet stand on the ground
+  /// plane z = x tan β.
+  std::vector<DesignValue> foot_x;
+  /// Body height at the first knot: the lower bound is the paper's z[1] ≥ 3 cm.
+  DesignValue initial_body_height{0.03, 0.03, kInfinity, true};
+  /// The posture that seeds the inverse kinematics of the initial guess (and picks its branch);
+  /// body coordinates other than z are held at their values here.
+  DofVector<double> seed_posture;
+  bool static_start = true;  ///< q̇[1] = 0 (the leg at rest before the push)
+
+  double slope = 0.0;           ///< β [rad], the ground rises toward +x
+  double friction_mu = kInfinity;  ///< μ of the friction cone (eq. 20); infinity: no cone
+  /// The NLP uses μ (1 − margin): the cone is imposed at the knots only, and the optimum presses
+  /// against it, so without a margin the force between knots leaves the cone.
+  double friction_margin = 0.05;
+  /// Least normal velocity of the CoM at take-off (eq. 22 asks > 0) [m/s].
+  double min_takeoff_velocity = 0.0;
+  /// Width of the tanh that smooths the guides' Coulomb friction in stance [m/s].
+  double friction_smoothing = 1e-3;
+
+  int actuatorCount() const { return model.actuatorCount(); }
+  bool torquePerKnot() const { return order >= knots - 1; }
+};
+
+}  // namespace jumpopt::trajopt

@@ -1,0 +1,202 @@
+#include "jumpopt/io/task_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "jumpopt/io/robot_file.hpp"
+#include "jumpopt/model/dynamics.hpp"
+#include "yaml_reader.hpp"
+
+namespace jumpopt {
+
+namespace {
+
+using io::YamlMap;
+using io::YamlValue;
+using trajopt::DesignValue;
+
+DesignValue parseDesignValue(const YamlValue& value, const DesignValue& fallback, std::string_view unit) {
+  // A plain number holds the value; a map makes it a decision variable with bounds.
+  if (value.node().IsScalar()) return {value.number(unit), -trajopt::kInfinity, trajopt::kInfinity, false};
+  const YamlMap map = value.map({"initial", "x", "free", "bounds"});
+  DesignValue out = fallback;
+  if (auto v = map.optional("initial")) out.initial = v->number(unit);
+  if (auto v = map.optional("x")) out.initial = v->number(unit);
+  if (auto v = map.optional("free")) out.free = v->choice({"false", "true"}) == 1;
+  if (auto v = map.optional("bounds")) {
+    const Eigen::Vector2d b = v->vec2(unit);
+    if (!(b[0] <= b[1])) v->fail("expected [lower, upper] with lower <= upper");
+    out.lower = b[0];
+    out.upper = b[1];
+  }
+  if (out.free && !(out.initial >= out.lower && out.initial <= out.upper))
+    value.fail("the initial value " + std::to_string(out.initial) + " is outside its bounds");
+  return out;
+}
+
+void parseSolver(const YamlValue& value, SolverOptions& solver) {
+  const YamlMap map = value.map({"tolerance", "constraint_tolerance", "max_iterations", "hessian",
+                                 "print_level", "max_wall_time"});
+  if (auto v = map.optional("tolerance")) solver.tolerance = v->positive();
+  if (auto v = map.optional("constraint_tolerance")) solver.constraint_tolerance = v->positive();
+  if (auto v = map.optional("max_iterations")) {
+    const double n = v->positive();
+    if (n != std::floor(n) || n > 1e7) v->fail("expected a whole number of iterations");
+    solver.max_iterations = static_cast<int>(n);
+  }
+  if (auto v = map.optional("hessian"))
+    solver.hessian = v->choice({"exact", "limited-memory"}) == 0 ? HessianMode::Exact : HessianMode::LimitedMemory;
+  if (auto v = map.optional("print_level")) {
+    const double n = v->nonNegative();
+    if (n != std::floor(n) || n > 12) v->fail("expected a whole number from 0 to 12");
+    solver.print_level = static_cast<int>(n);
+  }
+  if (auto v = map.optional("max_wall_time")) solver.max_wall_time = v->positive("s");
+}
+
+int wholeNumber(const YamlValue& v, int lowest, int highest) {
+  const double n = v.number();
+  if (n != std::floor(n) || n < lowest || n > highest)
+    v.fail("expected a whole number from " + std::to_string(lowest) + " to " + std::to_string(highest));
+  return static_cast<int>(n);
+}
+
+}  // namespace
+
+TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_label,
+                       const std::string& base_directory) {
+  const YamlValue root = io::parseYamlDocument(yaml_text, file_label);
+  const YamlMap map = root.map({"name", "robot", "knots", "order", "transcription", "objective",
+                                "height_metric", "goal_height", "stance_feet", "feet", "duration",
+                                "initial_body_height", "seed_posture", "guide_friction", "ground",
+                                "min_takeoff_velocity", "static_start", "solver", "starts"});
+  TaskFile out;
+  trajopt::JumpTask& task = out.task;
+  const YamlValue robot = map.required("robot");
+  std::filesystem::path robot_path(robot.text());
+  if (robot_path.is_relative()) robot_path = std::filesystem::path(base_directory) / robot_path;
+  out.robot_path = robot_path.lexically_normal().string();
+  try {
+    task.model = loadRobotFile(out.robot_path);
+  } catch (const InputError& e) {
+    robot.fail(std::string("the robot file could not be loaded: ") + e.what());
+  }
+  const Model& model = task.model;
+  task.name = map.textOr("name", std::filesystem::path(file_label).stem().string());
+  if (auto v = map.optional("knots")) task.knots = wholeNumber(*v, 2, 2000);
+  if (auto v = map.optional("order")) task.order = wholeNumber(*v, 0, 2000);
+  if (auto v = map.optional("transcription")) {
+    static constexpr trajopt::Transcription kinds[] = {trajopt::Transcription::AccelerationLevel,
+                                                       trajopt::Transcription::Consistent,
+                                                       trajopt::Transcription::Paper};
+    task.transcription = kinds[v->choice({"acceleration", "projected", "paper"})];
+  }
+  if (auto v = map.optional("objective")) {
+    const YamlMap objective = v->map({"body_height", "com_height"});
+    task.objective.body_height = objective.numberOr("body_height", 0.0);
+    task.objective.com_height = objective.numberOr("com_height", 0.0);
+    if (task.objective.body_height == 0.0 && task.objective.com_height == 0.0 && !map.has("goal_height"))
+      v->fail("every weight is zero and there is no goal_height: nothing to optimize");
+  }
+  if (auto v = map.optional("height_metric"))
+    task.height_metric = v->choice({"body", "com"}) == 0 ? trajopt::HeightMetric::Body : trajopt::HeightMetric::CentreOfMass;
+  if (model.bodyIndex(BodyAxis::Z) < 0 && !map.has("height_metric")) task.height_metric = trajopt::HeightMetric::CentreOfMass;
+  if (auto v = map.optional("goal_height")) task.goal_height = v->number("m");
+
+  if (auto v = map.optional("stance_feet")) {
+    for (const YamlValue& item : v->list()) {
+      const int foot = model.findFoot(item.text());
+      if (foot < 0) item.fail("no foot named '" + item.text() + "' in " + out.robot_path);
+      if (std::count(task.stance_feet.begin(), task.stance_feet.end(), foot) > 0) item.fail("foot listed twice");
+      task.stance_feet.push_back(foot);
+    }
+    if (task.stance_feet.empty()) v->fail("expected at least one foot");
+  } else {
+    for (int f = 0; f < static_cast<int>(model.feet.size()); ++f) task.stance_feet.push_back(f);
+  }
+  if (task.stance_feet.empty()) root.fail("the robot has no foot to stand on");
+
+  // Feet x positions: default where the robot's seed posture puts them.
+  task.seed_posture = DofVector<double>::Zero(model.dof());
+  const std::vector<std::string> names = model.coordinateNames();
+  if (auto v = map.optional("seed_posture")) {
+    if (!v->node().IsMap()) v->fail("expected a map from coordinate names to values, got " + v->describe());
+    for (auto it = v->node().begin(); it != v->node().end(); ++it) {
+      const std::string key = it->first.Scalar();
+      const auto pos = std::find(names.begin(), names.end(), key);
+      const YamlValue item(it->second, v->path() + "." + key, v->file());
+      if (pos == names.end()) item.fail("no coordinate named '" + key + "' (the robot has: " + [&] {
+        std::string all;
+        for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+        return all;
+      }() + ")");
+      const int index = static_cast<int>(pos - names.begin());
+      const bool angle = key != "x" && key != "z";
+      task.seed_posture[index] = angle ? item.angle() : item.number("m");
+    }
+  }
+  for (int a = 0; a < 3; ++a) {
+    const int index = model.body.coordinates[a].index;
+    if (index >= 0 && model.body.coordinates[a].mode == CoordinateMode::Guided)
+      task.seed_posture[index] = model.body.coordinates[a].value;
+  }
+  if (auto v = map.optional("feet")) {
+    if (!v->node().IsMap()) v->fail("expected a map from foot names to positions, got " + v->describe());
+    for (auto it = v->node().begin(); it != v->node().end(); ++it) {
+      const std::string key = it->first.Scalar();
+      if (model.findFoot(key) < 0) YamlValue(it->second, v->path() + "." + key, v->file()).fail("no foot named '" + key + "'");
+    }
+  }
+  for (int foot : task.stance_feet) {
+    DesignValue x{0.0, -trajopt::kInfinity, trajopt::kInfinity, false};
+    bool given = false;
+    if (auto v = map.optional("feet")) {
+      for (auto it = v->node().begin(); it != v->node().end(); ++it)
+        if (it->first.Scalar() == model.feet[foot].name) {
+          x = parseDesignValue(YamlValue(it->second, v->path() + "." + model.feet[foot].name, v->file()), x, "m");
+          given = true;
+        }
+    }
+    if (!given) {
+      // Where the seed posture puts the foot.
+      const auto kin = forwardKinematics(model, task.seed_posture, DofVector<double>(DofVector<double>::Zero(model.dof())));
+      x.initial = pointPosition(kin, footPoint(model, foot)).x();
+    }
+    task.foot_x.push_back(x);
+  }
+  if (auto v = map.optional("duration")) task.duration = parseDesignValue(*v, task.duration, "s");
+  if (task.duration.initial <= 0 || task.duration.lower <= 0)
+    map.required("duration").fail("the stance duration must be positive");
+  if (auto v = map.optional("initial_body_height"))
+    task.initial_body_height = parseDesignValue(*v, task.initial_body_height, "m");
+  if (const int iz = model.bodyIndex(BodyAxis::Z); iz >= 0 && !map.has("initial_body_height")) {
+    task.initial_body_height = {task.seed_posture[iz], -trajopt::kInfinity, trajopt::kInfinity, false};
+  }
+  if (auto v = map.optional("guide_friction")) {
+    const int iz = model.bodyIndex(BodyAxis::Z);
+    if (iz < 0 || model.body.coordinates[1].mode != CoordinateMode::Free)
+      v->fail("the body's z is not a free coordinate: there is no z rail to have friction");
+    task.model.body.coordinates[1].friction = v->nonNegative("N");
+  }
+  if (auto v = map.optional("ground")) {
+    const YamlMap ground = v->map({"slope", "mu"});
+    if (auto s = ground.optional("slope")) {
+      task.slope = s->angle();
+      if (std::abs(task.slope) >= M_PI / 2) s->fail("expected a slope between -90 and 90 degrees");
+    }
+    if (auto m = ground.optional("mu")) task.friction_mu = m->positive();
+  }
+  task.min_takeoff_velocity = map.numberOr("min_takeoff_velocity", 0.0, "m/s");
+  if (auto v = map.optional("static_start")) task.static_start = v->choice({"false", "true"}) == 1;
+  if (auto v = map.optional("solver")) parseSolver(*v, out.solver);
+  if (auto v = map.optional("starts")) out.starts = wholeNumber(*v, 1, 10000);
+  return out;
+}
+
+TaskFile loadTaskFile(const std::string& path) {
+  const std::string directory = std::filesystem::path(path).parent_path().string();
+  return parseTaskFile(io::readTextFile(path), path, directory.empty() ? "." : directory);
+}
+
+}  // namespace jumpopt

@@ -1,0 +1,228 @@
+#include "initial_guess.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/QR>
+
+#include "jumpopt/input_error.hpp"
+#include "jumpopt/sim/controllers.hpp"
+#include "jumpopt/sim/simulator.hpp"
+
+namespace jumpopt::trajopt::detail {
+
+namespace {
+
+/// Knot samples of a stance trajectory, one column per knot.
+struct KnotSamples {
+  double duration = 0.0;
+  std::vector<double> foot_x;
+  Eigen::MatrixXd q, qd, qdd, force, tau;
+};
+
+/// Least-squares coefficients c (rows: items, cols: order + 1) of Σ_i c_i s^i through the
+/// columns of `values` at the knots' phases.
+Eigen::MatrixXd fitPolynomial(const Layout& layout, const Eigen::MatrixXd& values) {
+  const int knots = layout.knots();
+  const int terms = layout.order() + 1;
+  Eigen::MatrixXd basis(knots, terms);
+  for (int k = 0; k < knots; ++k)
+    for (int i = 0; i < terms; ++i) basis(k, i) = std::pow(layout.knotPhase(k), i);
+  return basis.completeOrthogonalDecomposition().solve(values.transpose()).transpose();
+}
+
+Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSamples& s) {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(layout.variables());
+  const int n = layout.dof();
+  for (int k = 0; k < layout.knots(); ++k)
+    for (int i = 0; i < n; ++i) {
+      x[layout.q(k, i)] = s.q(i, k);
+      x[layout.qd(k, i)] = s.qd(i, k);
+      x[layout.qdd(k, i)] = s.qdd(i, k);
+    }
+  if (layout.forcePerKnot()) {
+    for (int k = 0; k < layout.knots(); ++k)
+      for (int r = 0; r < layout.rows(); ++r) x[layout.force(k, r)] = s.force(r, k);
+  } else {
+    const Eigen::MatrixXd c = fitPolynomial(layout, s.force);
+    for (int i = 0; i <= layout.order(); ++i)
+      for (int r = 0; r < layout.rows(); ++r) x[layout.forceCoefficient(i, r)] = c(r, i);
+  }
+  if (layout.torquePerKnot()) {
+    for (int k = 0; k < layout.knots(); ++k)
+      for (int a = 0; a < layout.actuators(); ++a) x[layout.torqueAtKnot(k, a)] = s.tau(a, k);
+  } else {
+    const Eigen::MatrixXd c = fitPolynomial(layout, s.tau);
+    for (int i = 0; i <= layout.order(); ++i)
+      for (int a = 0; a < layout.actuators(); ++a) x[layout.torqueCoefficient(i, a)] = c(a, i);
+  }
+  if (layout.duration() >= 0)
+    x[layout.duration()] = std::clamp(s.duration, task.duration.lower, task.duration.upper);
+  for (std::size_t f = 0; f < task.foot_x.size(); ++f)
+    if (const int var = layout.footX(static_cast<int>(f)); var >= 0) x[var] = s.foot_x[f];
+  return x;
+}
+
+/// q̈ and d at a knot from the constrained forward dynamics (eq. 28).
+void completeKnot(const Model& model, const ConstraintSet& constraints, KnotSamples& s, int k) {
+  const DofVector<double> q = s.q.col(k);
+  const DofVector<double> qd = s.qd.col(k);
+  const ActuatorVector<double> tau = s.tau.col(k);
+  const auto acc = forwardDynamics(model, q, qd, tau, constraints);
+  if (!acc.ok) return;
+  s.qdd.col(k) = acc.qdd;
+  s.force.col(k) = acc.force;
+}
+
+KnotSamples emptySamples(const Layout& layout, const Model& model) {
+  KnotSamples s;
+  const int knots = layout.knots();
+  s.q.setZero(model.dof(), knots);
+  s.qd.setZero(model.dof(), knots);
+  s.qdd.setZero(model.dof(), knots);
+  s.force.setZero(layout.rows(), knots);
+  s.tau.setZero(model.actuatorCount(), knots);
+  return s;
+}
+
+/// Linear interpolation of the simulation history at time t (within the first stance).
+void sampleHistory(const sim::SimulationResult& result, double t, KnotSamples& s, int k) {
+  const auto& h = result.history;
+  std::size_t i = 1;
+  while (i + 1 < h.size() && h[i].time < t) ++i;
+  const auto& a = h[i - 1];
+  const auto& b = h[i];
+  const double w = b.time > a.time ? std::clamp((t - a.time) / (b.time - a.time), 0.0, 1.0) : 0.0;
+  s.q.col(k) = (1 - w) * a.q + w * b.q;
+  s.qd.col(k) = (1 - w) * a.qd + w * b.qd;
+  s.tau.col(k) = (1 - w) * a.tau + w * b.tau;
+}
+
+std::vector<double> footPositions(const JumpTask& task) {
+  std::vector<double> out;
+  for (const auto& x : task.foot_x) out.push_back(x.initial);
+  return out;
+}
+
+}  // namespace
+
+DofVector<double> crouchedPosture(const JumpTask& task) {
+  DofVector<double> q = task.seed_posture;
+  if (const int iz = task.model.bodyIndex(BodyAxis::Z); iz >= 0) q[iz] = task.initial_body_height.initial;
+  std::vector<Vec2<double>> targets;
+  for (const auto& x : task.foot_x) targets.emplace_back(x.initial, x.initial * std::tan(task.slope));
+  if (!sim::solveStancePosture(task.model, task.stance_feet, targets, q))
+    throw InputError("", "initial_posture",
+                     "no posture puts the stance feet at their initial x on the ground with the "
+                     "body at its initial height (check feet.x, initial_body_height, seed_posture)");
+  return q;
+}
+
+Eigen::VectorXd defaultInitialGuess(const JumpTask& task, const ConstraintSet& constraints,
+                                    const Layout& layout) {
+  const Model& model = task.model;
+  const DofVector<double> q0 = crouchedPosture(task);
+  sim::State start{q0, DofVector<double>::Zero(model.dof())};
+  KnotSamples s = emptySamples(layout, model);
+  s.foot_x = footPositions(task);
+
+  const sim::MaxTorque push(model, sim::pushDirections(model, start, task.stance_feet));
+  const sim::ZeroTorque flight(model);
+  sim::SimulationOptions options;
+  options.stop = sim::StopAt::TakeOff;
+  options.ground.slope = task.slope;
+  options.end_time = task.duration.upper;
+  options.max_step = 1e-3;
+  const sim::SimulationResult result = sim::simulate(model, start, task.stance_feet, push, flight, options);
+  const sim::PhaseSummary* stance = result.firstStance();
+  if (stance != nullptr && result.history.size() >= 2) {
+    s.duration = task.duration.free ? stance->duration() : task.duration.initial;
+    for (int k = 0; k < layout.knots(); ++k) {
+      sampleHistory(result, std::min(layout.knotPhase(k) * s.duration, stance->duration()), s, k);
+      completeKnot(model, constraints, s, k);
+    }
+  } else {
+    s.duration = task.duration.initial;
+    for (int k = 0; k < layout.knots(); ++k) {
+      s.q.col(k) = q0;
+      completeKnot(model, constraints, s, k);
+    }
+  }
+  return pack(task, layout, s);
+}
+
+Eigen::VectorXd guessFromTrajectory(const JumpTask& task, const ConstraintSet& constraints,
+                                    const Layout& layout, const JumpTrajectory& previous) {
+  (void)constraints;
+  const Model& model = task.model;
+  KnotSamples s = emptySamples(layout, model);
+  s.duration = task.duration.free ? previous.duration : task.duration.initial;
+  s.foot_x = previous.foot_x.size() == task.foot_x.size() ? previous.foot_x : footPositions(task);
+  const int old_knots = static_cast<int>(previous.time.size());
+  const bool same_shape = previous.q.rows() == model.dof() && previous.force.rows() == layout.rows() &&
+                          previous.tau.rows() == model.actuatorCount() && old_knots >= 2;
+  if (!same_shape)
+    throw InputError("", "initial_guess", "the previous result is for another robot or stance");
+  for (int k = 0; k < layout.knots(); ++k) {
+    const double position = layout.knotPhase(k) * (old_knots - 1);
+    const int i = std::min(static_cast<int>(position), old_knots - 2);
+    const double w = position - i;
+    const auto blend = [&](const Eigen::MatrixXd& m) { return ((1 - w) * m.col(i) + w * m.col(i + 1)).eval(); };
+    s.q.col(k) = blend(previous.q);
+    s.qd.col(k) = blend(previous.qd);
+    s.qdd.col(k) = blend(previous.qdd);
+    s.force.col(k) = blend(previous.force);
+    s.tau.col(k) = blend(previous.tau);
+  }
+  Eigen::VectorXd x = pack(task, layout, s);
+  if (!layout.torquePerKnot() && previous.tau_coefficients.cols() == layout.order() + 1)
+    for (int i = 0; i <= layout.order(); ++i)
+      for (int a = 0; a < layout.actuators(); ++a) x[layout.torqueCoefficient(i, a)] = previous.tau_coefficients(a, i);
+  return x;
+}
+
+JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& constraints,
+                                 const Layout& layout, const Eigen::Ref<const Eigen::VectorXd>& x) {
+  (void)constraints;
+  const Model& model = task.model;
+  const int knots = layout.knots();
+  const int n = layout.dof();
+  JumpTrajectory t;
+  t.duration = layout.duration() >= 0 ? x[layout.duration()] : task.duration.initial;
+  t.time.resize(knots);
+  t.q.resize(n, knots);
+  t.qd.resize(n, knots);
+  t.qdd.resize(n, knots);
+  t.force.resize(layout.rows(), knots);
+  t.tau.resize(layout.actuators(), knots);
+  const auto combine = [&x](const Combination& c) {
+    double value = 0.0;
+    for (const auto& [var, weight] : c) value += weight * x[var];
+    return value;
+  };
+  for (int k = 0; k < knots; ++k) {
+    t.time[k] = layout.knotPhase(k) * t.duration;
+    for (int i = 0; i < n; ++i) {
+      t.q(i, k) = x[layout.q(k, i)];
+      t.qd(i, k) = x[layout.qd(k, i)];
+      t.qdd(i, k) = x[layout.qdd(k, i)];
+    }
+    for (int r = 0; r < layout.rows(); ++r) t.force(r, k) = combine(layout.forceAt(k, r));
+    for (int a = 0; a < layout.actuators(); ++a) t.tau(a, k) = combine(layout.torqueAt(k, a));
+  }
+  if (!layout.torquePerKnot()) {
+    t.tau_coefficients.resize(layout.actuators(), layout.order() + 1);
+    for (int i = 0; i <= layout.order(); ++i)
+      for (int a = 0; a < layout.actuators(); ++a) t.tau_coefficients(a, i) = x[layout.torqueCoefficient(i, a)];
+  }
+  for (std::size_t f = 0; f < task.foot_x.size(); ++f) {
+    const int var = layout.footX(static_cast<int>(f));
+    t.foot_x.push_back(var >= 0 ? x[var] : task.foot_x[f].initial);
+  }
+  const sim::State take_off{t.q.col(knots - 1), t.qd.col(knots - 1)};
+  t.com_apex = sim::ballisticComApex(model, take_off);
+  t.body_apex = model.bodyIndex(BodyAxis::Z) >= 0 ? sim::ballisticBodyApex(model, take_off) : t.com_apex;
+  return t;
+}
+
+}  // namespace jumpopt::trajopt::detail

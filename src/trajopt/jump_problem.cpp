@@ -1,0 +1,747 @@
+#include "jumpopt/trajopt/jump_problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+#include <stdexcept>
+
+#include "initial_guess.hpp"
+#include "jumpopt/autodiff/jet_dynamics.hpp"
+#include "jumpopt/input_error.hpp"
+#include "jumpopt/sim/simulator.hpp"
+#include "layout.hpp"
+#include "terms.hpp"
+
+namespace jumpopt::trajopt {
+
+using detail::HessianEntry;
+using detail::JacobianEntry;
+using detail::kObjectiveRow;
+using detail::Layout;
+using detail::LinearRole;
+using detail::Term;
+using detail::TermContext;
+using detail::TermKind;
+
+namespace {
+
+/// Limits stored as ±1e9 in the model mean "none".
+double boundOrInfinity(double value) {
+  return std::abs(value) >= 1e8 ? std::copysign(kInfinity, value) : value;
+}
+
+/// The row and column blocks of one term's jets at a point: the row jets
+/// f + G w and G itself.
+template <class S>
+struct TermJets {
+  std::vector<S> inputs, rows, g;
+};
+
+template <class J>
+void evaluateJets(const TermContext<J>& ctx, const Term& term, const Eigen::VectorXd& x,
+                  TermJets<J>& out) {
+  const int k = static_cast<int>(term.nonlinear.size());
+  const int lin = static_cast<int>(term.linear.size());
+  const int rows = static_cast<int>(term.rows.size());
+  out.inputs.resize(k);
+  for (int i = 0; i < k; ++i) out.inputs[i] = J::variable(x[term.nonlinear[i]], i, k);
+  out.rows.assign(rows, J(0.0));
+  out.g.assign(static_cast<std::size_t>(rows) * lin, J(0.0));
+  detail::evaluateTerm(ctx, term, out.inputs.data(), out.rows.data(), out.g.data());
+  for (int r = 0; r < rows; ++r)
+    for (int j = 0; j < lin; ++j) {
+      const J& coefficient = out.g[r * lin + j];
+      if (coefficient.size() == 0 && coefficient.value() == 0.0) continue;
+      out.rows[r] += coefficient * x[term.linear[j]];
+    }
+}
+
+template <class J>
+double jacobianValue(const Term& term, const TermJets<J>& jets, const JacobianEntry& e) {
+  const int k = static_cast<int>(term.nonlinear.size());
+  const int lin = static_cast<int>(term.linear.size());
+  if (e.input < k) return jets.rows[e.local_row].gradient(e.input);
+  return jets.g[e.local_row * lin + (e.input - k)].value();
+}
+
+template <class J>
+double hessianValue(const Term& term, const TermJets<J>& jets, const HessianEntry& e) {
+  const int lin = static_cast<int>(term.linear.size());
+  if (!e.cross) return jets.rows[e.local_row].hessian(e.a, e.b);
+  return e.factor * jets.g[e.local_row * lin + e.b].gradient(e.a);
+}
+
+/// Derivatives through one jet type (chosen by the largest number of directions of a term).
+class DerivativeEngine {
+ public:
+  virtual ~DerivativeEngine() = default;
+  /// Finds each term's structurally nonzero Jacobian and Hessian entries by evaluating at two
+  /// points; fills Term::jacobian (slots = local candidate index for now) and Term::hessian.
+  virtual void analyze(std::vector<Term>& terms, const Eigen::VectorXd& x1,
+                       const Eigen::VectorXd& x2) const = 0;
+  /// Jacobian values, objective gradient and the Hessian coefficients of every term at x.
+  virtual void evaluate(const std::vector<Term>& terms, const Eigen::VectorXd& x,
+                        Eigen::VectorXd& jacobian, Eigen::VectorXd& gradient,
+                        std::vector<double>& hessian) const = 0;
+};
+
+template <class J>
+class JetEngine final : public DerivativeEngine {
+ public:
+  JetEngine(const Model& model, const TermContext<double>& constants)
+      : model_(model.cast<J>()) {
+    copyConstants(constants);
+  }
+
+  void analyze(std::vector<Term>& terms, const Eigen::VectorXd& x1,
+               const Eigen::VectorXd& x2) const override {
+    TermJets<J> a, b;
+    for (Term& term : terms) {
+      evaluateJets(ctx_, term, x1, a);
+      evaluateJets(ctx_, term, x2, b);
+      const int k = static_cast<int>(term.nonlinear.size());
+      const int lin = static_cast<int>(term.linear.size());
+      const int rows = static_cast<int>(term.rows.size());
+      term.jacobian.clear();
+      term.hessian.clear();
+      for (int r = 0; r < rows; ++r) {
+        for (int input = 0; input < k + lin; ++input) {
+          const JacobianEntry e{-1, r, input};
+          if (jacobianValue(term, a, e) != 0.0 || jacobianValue(term, b, e) != 0.0)
+            term.jacobian.push_back(e);
+        }
+        for (int i = 0; i < k; ++i) {
+          for (int j = 0; j <= i; ++j) {
+            const HessianEntry e{-1, r, i, j, false, 1.0};
+            if (hessianValue(term, a, e) != 0.0 || hessianValue(term, b, e) != 0.0)
+              term.hessian.push_back(e);
+          }
+          for (int j = 0; j < lin; ++j) {
+            const HessianEntry e{-1, r, i, j, true, 1.0};
+            if (hessianValue(term, a, e) != 0.0 || hessianValue(term, b, e) != 0.0)
+              term.hessian.push_back(e);
+          }
+        }
+      }
+    }
+  }
+
+  void evaluate(const std::vector<Term>& terms, const Eigen::VectorXd& x,
+                Eigen::VectorXd& jacobian, Eigen::VectorXd& gradient,
+                std::vector<double>& hessian) const override {
+    jacobian.setZero();
+    gradient.setZero();
+    TermJets<J> jets;
+    for (const Term& term : terms) {
+      evaluateJets(ctx_, term, x, jets);
+      for (const JacobianEntry& e : term.jacobian) {
+        const double value = jacobianValue(term, jets, e);
+        if (term.rows[e.local_row] == kObjectiveRow) gradient[e.slot] += value;
+        else jacobian[e.slot] += value;
+      }
+      for (std::size_t i = 0; i < term.hessian.size(); ++i)
+        hessian[term.hessian_offset + i] = hessianValue(term, jets, term.hessian[i]);
+    }
+  }
+
+ private:
+  void copyConstants(const TermContext<double>& c) {
+    ctx_.model = &model_;
+    ctx_.constraints = c.constraints;
+    ctx_.layout = c.layout;
+    ctx_.sin_slope = c.sin_slope;
+    ctx_.cos_slope = c.cos_slope;
+    ctx_.tan_slope = c.tan_slope;
+    ctx_.g_body = c.g_body;
+    ctx_.g_com = c.g_com;
+    ctx_.weight_body = c.weight_body;
+    ctx_.weight_com = c.weight_com;
+    ctx_.goal_row = c.goal_row;
+    ctx_.goal_on_com = c.goal_on_com;
+    ctx_.duration = c.duration;
+    ctx_.friction_smoothing = c.friction_smoothing;
+    ctx_.coordinate_friction = c.coordinate_friction;
+    ctx_.position_target = c.position_target;
+    ctx_.position_foot = c.position_foot;
+    ctx_.position_foot_coefficient = c.position_foot_coefficient;
+    ctx_.actuator_coordinate = c.actuator_coordinate;
+  }
+
+  ModelTpl<J> model_;
+  TermContext<J> ctx_;
+};
+
+}  // namespace
+
+struct JumpProblem::Impl {
+  JumpTask task;
+  ConstraintSet constraints;
+  Layout layout;
+  std::vector<std::string> coordinate_names, actuator_names, row_labels;
+  std::vector<Term> terms;
+  std::vector<double> row_lower, row_upper;
+  std::vector<std::string> row_names;
+  Eigen::VectorXd x_lower, x_upper, initial;
+  TermContext<double> ctx;
+  std::unique_ptr<DerivativeEngine> engine;
+  SparsityPattern jacobian_pattern, hessian_pattern;
+  std::vector<int> hessian_slot;  ///< per Hessian coefficient: its slot
+  std::vector<int> hessian_row;   ///< per Hessian coefficient: its global row
+  int hessian_coefficients = 0;
+
+  // Caches: values (f, g) and derivatives (Jacobian, gradient, Hessian coefficients) at the
+  // last points they were computed for.
+  Eigen::VectorXd value_x, g;
+  double f = 0.0;
+  Eigen::VectorXd derivative_x, jacobian, gradient;
+  std::vector<double> hessian;
+
+  Impl(JumpTask t)
+      : task(std::move(t)),
+        constraints(task.model, task.stance_feet),
+        layout(task, constraints) {}
+
+  int addRow(const std::string& name, double lower, double upper) {
+    row_names.push_back(name);
+    row_lower.push_back(lower);
+    row_upper.push_back(upper);
+    return static_cast<int>(row_names.size()) - 1;
+  }
+  int rowCount() const { return static_cast<int>(row_names.size()); }
+
+  void validate() const;
+  void buildContext();
+  void buildKnotTerms();
+  void buildDefectTerms();
+  void buildTakeOffTerm();
+  void buildMotorTerms();
+  void buildContactTerms();
+  void buildBounds();
+  void analyzeSparsity();
+  void ensureValues(const Eigen::VectorXd& x);
+  void ensureDerivatives(const Eigen::VectorXd& x);
+};
+
+void JumpProblem::Impl::validate() const {
+  if (task.knots < 2) throw InputError("", "knots", "need at least 2 knots, got " + std::to_string(task.knots));
+  if (task.order < 0) throw InputError("", "order", "the polynomial order must be >= 0");
+  if (task.stance_feet.empty()) throw InputError("", "stance_feet", "at least one foot must be in stance");
+  if (task.foot_x.size() != task.stance_feet.size())
+    throw InputError("", "feet", "one x position per stance foot is needed (" +
+                                     std::to_string(task.stance_feet.size()) + " feet, " +
+                                     std::to_string(task.foot_x.size()) + " positions)");
+  if (task.objective.body_height != 0.0 && task.model.bodyIndex(BodyAxis::Z) < 0)
+    throw InputError("", "objective.body_height", "the body's z is fixed: use com_height");
+  if (task.goal_height && task.height_metric == HeightMetric::Body &&
+      task.model.bodyIndex(BodyAxis::Z) < 0)
+    throw InputError("", "goal_height", "the body's z is fixed: measure the height at the CoM");
+  if (task.seed_posture.size() != task.model.dof())
+    throw InputError("", "seed_posture", "expected " + std::to_string(task.model.dof()) + " coordinates");
+}
+
+void JumpProblem::Impl::buildContext() {
+  const Model& model = task.model;
+  ctx.model = &task.model;
+  ctx.constraints = &constraints;
+  ctx.layout = &layout;
+  ctx.sin_slope = std::sin(task.slope);
+  ctx.cos_slope = std::cos(task.slope);
+  ctx.tan_slope = std::tan(task.slope);
+  const double total_mass = model.totalMass();
+  ctx.g_body = model.gravity + sim::verticalGuideFriction(model) / total_mass;
+  ctx.g_com = ctx.g_body;
+  ctx.weight_body = task.objective.body_height;
+  ctx.weight_com = task.objective.com_height;
+  ctx.goal_row = task.goal_height.has_value();
+  ctx.goal_on_com = task.height_metric == HeightMetric::CentreOfMass;
+  ctx.duration = task.duration.initial;
+  ctx.friction_smoothing = task.friction_smoothing;
+  for (int a = 0; a < 3; ++a) {
+    const BodyCoordinate& c = model.body.coordinates[a];
+    if (c.mode == CoordinateMode::Free && c.friction > 0.0) ctx.coordinate_friction.emplace_back(c.index, c.friction);
+  }
+  for (int j : model.actuatedJoints()) ctx.actuator_coordinate.push_back(model.joints[j].index);
+  const int m = constraints.size();
+  ctx.position_target.assign(m, 0.0);
+  ctx.position_foot.assign(m, -1);
+  ctx.position_foot_coefficient.assign(m, 0.0);
+  for (int r = 0; r < m; ++r) {
+    const ConstraintRow& row = constraints.rows()[r];
+    if (row.kind == ConstraintRow::Kind::BodyGuide) {
+      ctx.position_target[r] = model.body.coordinates[static_cast<int>(row.axis)].value;
+      continue;
+    }
+    const int s = static_cast<int>(std::find(task.stance_feet.begin(), task.stance_feet.end(), row.foot) -
+                                   task.stance_feet.begin());
+    const DesignValue& x = task.foot_x[s];
+    const double coefficient = row.axis == BodyAxis::X ? 1.0 : ctx.tan_slope;
+    if (x.free) {
+      ctx.position_foot[r] = s;
+      ctx.position_foot_coefficient[r] = coefficient;
+    } else {
+      ctx.position_target[r] = coefficient * x.initial;
+    }
+  }
+  for (const auto& c : model.coordinateNames()) coordinate_names.push_back(c);
+  for (int j : model.actuatedJoints()) actuator_names.push_back(model.joints[j].name);
+  for (const auto& row : constraints.rows()) row_labels.push_back(row.label(model));
+}
+
+void JumpProblem::Impl::buildKnotTerms() {
+  const int n = layout.dof();
+  const int m = layout.rows();
+  const bool acceleration_rows = task.transcription != Transcription::Paper;
+  for (int k = 0; k < layout.knots(); ++k) {
+    const bool kinematic_rows = k == 0 || task.transcription != Transcription::AccelerationLevel;
+    Term term;
+    term.kind = TermKind::Knot;
+    term.knot = k;
+    const std::string at = "[" + std::to_string(k) + "].";
+    term.knot_rows.dynamics = 0;
+    for (int i = 0; i < n; ++i) term.rows.push_back(addRow("dynamics" + at + coordinate_names[i], 0, 0));
+    int local = n;
+    if (acceleration_rows) {
+      term.knot_rows.acceleration = local;
+      for (int r = 0; r < m; ++r) term.rows.push_back(addRow("acceleration" + at + row_labels[r], 0, 0));
+      local += m;
+    }
+    if (kinematic_rows) {
+      term.knot_rows.position = local;
+      for (int r = 0; r < m; ++r) term.rows.push_back(addRow("position" + at + row_labels[r], 0, 0));
+      local += m;
+      term.knot_rows.velocity = local;
+      for (int r = 0; r < m; ++r) term.rows.push_back(addRow("velocity" + at + row_labels[r], 0, 0));
+    } else {
+      term.knot_rows.position = term.knot_rows.velocity = -1;
+    }
+    for (int i = 0; i < n; ++i) term.nonlinear.push_back(layout.q(k, i));
+    for (int i = 0; i < n; ++i) term.nonlinear.push_back(layout.qd(k, i));
+    for (int i = 0; i < n; ++i) {
+      term.linear.push_back(layout.qdd(k, i));
+      term.roles.push_back({LinearRole::Kind::Acceleration, i, 1.0});
+    }
+    for (int r = 0; r < m; ++r)
+      for (const auto& [var, weight] : layout.forceAt(k, r)) {
+        term.linear.push_back(var);
+        term.roles.push_back({LinearRole::Kind::Force, r, weight});
+      }
+    for (int a = 0; a < layout.actuators(); ++a)
+      for (const auto& [var, weight] : layout.torqueAt(k, a)) {
+        term.linear.push_back(var);
+        term.roles.push_back({LinearRole::Kind::Torque, a, weight});
+      }
+    for (std::size_t s = 0; s < task.stance_feet.size(); ++s)
+      if (layout.footX(static_cast<int>(s)) >= 0) {
+        term.linear.push_back(layout.footX(static_cast<int>(s)));
+        term.roles.push_back({LinearRole::Kind::FootX, static_cast<int>(s), 1.0});
+      }
+    terms.push_back(std::move(term));
+  }
+}
+
+void JumpProblem::Impl::buildDefectTerms() {
+  const int n = layout.dof();
+  const int m = layout.rows();
+  for (int k = 0; k + 1 < layout.knots(); ++k) {
+    Term term;
+    term.kind = TermKind::Defect;
+    term.knot = k;
+    const std::string at = "[" + std::to_string(k) + "].";
+    for (int i = 0; i < n; ++i) term.rows.push_back(addRow("defect_q" + at + coordinate_names[i], 0, 0));
+    for (int i = 0; i < n; ++i) term.rows.push_back(addRow("defect_qd" + at + coordinate_names[i], 0, 0));
+    term.defect_slack = layout.hasSlacks();
+    if (term.defect_slack)
+      for (int i = 0; i < n; ++i) term.nonlinear.push_back(layout.q(k + 1, i));
+    term.defect_duration = layout.duration() >= 0;
+    if (term.defect_duration) term.nonlinear.push_back(layout.duration());
+    const auto add = [&term](int var, LinearRole::Kind kind, int index) {
+      term.linear.push_back(var);
+      term.roles.push_back({kind, index, 1.0});
+    };
+    for (int i = 0; i < n; ++i) {
+      add(layout.q(k, i), LinearRole::Kind::Q0, i);
+      add(layout.q(k + 1, i), LinearRole::Kind::Q1, i);
+      add(layout.qd(k, i), LinearRole::Kind::V0, i);
+      add(layout.qd(k + 1, i), LinearRole::Kind::V1, i);
+      add(layout.qdd(k, i), LinearRole::Kind::A0, i);
+      add(layout.qdd(k + 1, i), LinearRole::Kind::A1, i);
+    }
+    if (term.defect_slack)
+      for (int r = 0; r < m; ++r) {
+        add(layout.slackQ(k, r), LinearRole::Kind::SlackQ, r);
+        add(layout.slackQd(k, r), LinearRole::Kind::SlackV, r);
+      }
+    terms.push_back(std::move(term));
+  }
+}
+
+void JumpProblem::Impl::buildTakeOffTerm() {
+  const int n = layout.dof();
+  const int last = layout.knots() - 1;
+  Term term;
+  term.kind = TermKind::TakeOff;
+  term.knot = last;
+  if (task.objective.body_height != 0.0 || task.objective.com_height != 0.0) term.rows.push_back(kObjectiveRow);
+  term.rows.push_back(addRow("takeoff_velocity", task.min_takeoff_velocity, kInfinity));
+  if (task.goal_height) term.rows.push_back(addRow("goal_height", *task.goal_height, *task.goal_height));
+  for (int i = 0; i < n; ++i) term.nonlinear.push_back(layout.q(last, i));
+  for (int i = 0; i < n; ++i) term.nonlinear.push_back(layout.qd(last, i));
+  terms.push_back(std::move(term));
+}
+
+/// A Linear term over the given variables, one row per call of `row`.
+struct LinearTermBuilder {
+  Term term;
+  std::map<int, int> column;
+  std::vector<std::map<int, double>> entries;
+  void add(int row_index, const detail::Combination& combination) {
+    term.rows.push_back(row_index);
+    entries.emplace_back();
+    for (const auto& [var, weight] : combination) entries.back()[var] += weight;
+  }
+  Term finish() {
+    for (const auto& row : entries)
+      for (const auto& [var, weight] : row)
+        if (column.emplace(var, static_cast<int>(term.linear.size())).second) {
+          term.linear.push_back(var);
+          term.roles.push_back({});
+        }
+    const int lin = static_cast<int>(term.linear.size());
+    term.constant.assign(entries.size() * lin, 0.0);
+    for (std::size_t r = 0; r < entries.size(); ++r)
+      for (const auto& [var, weight] : entries[r]) term.constant[r * lin + column[var]] = weight;
+    term.kind = TermKind::Linear;
+    return std::move(term);
+  }
+};
+
+detail::Combination scaled(detail::Combination c, double factor) {
+  for (auto& entry : c) entry.second *= factor;
+  return c;
+}
+
+detail::Combination plus(detail::Combination a, const detail::Combination& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+void JumpProblem::Impl::buildMotorTerms() {
+  const Model& model = task.model;
+  for (int k = 0; k < layout.knots(); ++k) {
+    LinearTermBuilder builder;
+    builder.term.knot = k;
+    for (int a = 0; a < layout.actuators(); ++a) {
+      const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
+      const Motor& motor = *joint.motor;
+      const std::string at = "[" + std::to_string(k) + "]." + joint.name;
+      const detail::Combination tau = layout.torqueAt(k, a);
+      const double peak = motor.gear_ratio * motor.tau_max;
+      builder.add(addRow("motor_torque" + at, -peak, peak), tau);
+      if (motor.omega_max > motor.omega_c) {
+        // eq. (17) with b = γ τ_max / (ω_max − ω_c) > 0 (NOTES.md): |τ ± γ b θ̇| ≤ b ω_max.
+        const double b = peak / (motor.omega_max - motor.omega_c);
+        const detail::Combination speed{{layout.qd(k, joint.index), motor.gear_ratio * b}};
+        builder.add(addRow("motor_speed+" + at, -b * motor.omega_max, b * motor.omega_max),
+                    plus(tau, speed));
+        builder.add(addRow("motor_speed-" + at, -b * motor.omega_max, b * motor.omega_max),
+                    plus(tau, scaled(speed, -1.0)));
+      }
+    }
+    if (!builder.entries.empty()) terms.push_back(builder.finish());
+  }
+}
+
+void JumpProblem::Impl::buildContactTerms() {
+  const Model& model = task.model;
+  const auto& rows = constraints.rows();
+  const int m = layout.rows();
+  const int last = layout.knots() - 1;
+  for (int k = 0; k < layout.knots(); ++k) {
+    LinearTermBuilder builder;
+    builder.term.knot = k;
+    for (int foot : task.stance_feet) {
+      int row_x = -1, row_z = -1;
+      for (int r = 0; r < m; ++r)
+        if (rows[r].kind == ConstraintRow::Kind::FootContact && rows[r].foot == foot)
+          (rows[r].axis == BodyAxis::X ? row_x : row_z) = r;
+      const std::string at = "[" + std::to_string(k) + "]." + model.feet[foot].name;
+      const bool on_rail = model.feet[foot].rail.has_value();
+      // Normal and tangential force on the inclined ground (eq. 20); a foot on a rail has only
+      // its normal force limited (the rail takes the tangential one).
+      const detail::Combination dx = layout.forceAt(k, row_x);
+      const detail::Combination dz = layout.forceAt(k, row_z);
+      const double sb = on_rail ? 0.0 : ctx.sin_slope;
+      const double cb = on_rail ? 1.0 : ctx.cos_slope;
+      const detail::Combination normal = plus(scaled(dx, -sb), scaled(dz, cb));
+      const detail::Combination tangent = plus(scaled(dx, cb), scaled(dz, sb));
+      if (k < last || !layout.forcePerKnot()) builder.add(addRow("normal_force" + at, 0.0, kInfinity), normal);
+      if (!on_rail && std::isfinite(task.friction_mu) && (k < last || !layout.forcePerKnot())) {
+        // The cone holds at the knots only, and an optimum sits on its edge: the margin keeps
+        // the force between knots (and in the simulator, which checks it continuously) inside.
+        const double mu = task.friction_mu * (1.0 - task.friction_margin);
+        builder.add(addRow("friction+" + at, -kInfinity, 0.0), plus(tangent, scaled(normal, -mu)));
+        builder.add(addRow("friction-" + at, -kInfinity, 0.0), plus(scaled(tangent, -1.0), scaled(normal, -mu)));
+      }
+      // Take-off (eq. 21): the contact force the flight does not keep is zero. Per-knot forces
+      // get this as a bound instead.
+      if (k == last && !layout.forcePerKnot()) {
+        for (int r : {row_x, row_z}) {
+          const bool rail_keeps = on_rail && model.feet[foot].rail->held == rows[r].axis;
+          if (!rail_keeps) builder.add(addRow("takeoff_force[" + row_labels[r] + "]", 0.0, 0.0), layout.forceAt(k, r));
+        }
+      }
+    }
+    if (!builder.entries.empty()) terms.push_back(builder.finish());
+  }
+}
+
+void JumpProblem::Impl::buildBounds() {
+  const Model& model = task.model;
+  const int nv = layout.variables();
+  x_lower = Eigen::VectorXd::Constant(nv, -kInfinity);
+  x_upper = Eigen::VectorXd::Constant(nv, kInfinity);
+  const int n = layout.dof();
+  for (int k = 0; k < layout.knots(); ++k)
+    for (const auto& joint : model.joints) {
+      x_lower[layout.q(k, joint.index)] = boundOrInfinity(joint.lower_limit);
+      x_upper[layout.q(k, joint.index)] = boundOrInfinity(joint.upper_limit);
+    }
+  if (const int iz = model.bodyIndex(BodyAxis::Z); iz >= 0) {
+    const DesignValue& z1 = task.initial_body_height;
+    // The paper's z[1] >= 3 cm keeps the body clear of the ground; it must stay clear at every
+    // knot, or the optimizer crouches below the start (and below the ground) to push longer.
+    for (int k = 1; k < layout.knots(); ++k) x_lower[layout.q(k, iz)] = z1.lower;
+    x_lower[layout.q(0, iz)] = z1.free ? z1.lower : z1.initial;
+    x_upper[layout.q(0, iz)] = z1.free ? z1.upper : z1.initial;
+  }
+  if (task.static_start)
+    for (int i = 0; i < n; ++i) x_lower[layout.qd(0, i)] = x_upper[layout.qd(0, i)] = 0.0;
+  if (layout.forcePerKnot()) {
+    const int last = layout.knots() - 1;
+    const auto& rows = constraints.rows();
+    for (int r = 0; r < layout.rows(); ++r) {
+      if (rows[r].kind != ConstraintRow::Kind::FootContact) continue;
+      const auto& rail = model.feet[rows[r].foot].rail;
+      if (rail && rail->held == rows[r].axis) continue;
+      x_lower[layout.force(last, r)] = x_upper[layout.force(last, r)] = 0.0;
+    }
+  }
+  if (layout.torquePerKnot())
+    for (int k = 0; k < layout.knots(); ++k)
+      for (int a = 0; a < layout.actuators(); ++a) {
+        const Motor& motor = *model.joints[model.actuatedJoints()[a]].motor;
+        x_lower[layout.torqueAtKnot(k, a)] = -motor.gear_ratio * motor.tau_max;
+        x_upper[layout.torqueAtKnot(k, a)] = motor.gear_ratio * motor.tau_max;
+      }
+  if (layout.duration() >= 0) {
+    x_lower[layout.duration()] = task.duration.lower;
+    x_upper[layout.duration()] = task.duration.upper;
+  }
+  for (std::size_t s = 0; s < task.foot_x.size(); ++s)
+    if (const int var = layout.footX(static_cast<int>(s)); var >= 0) {
+      x_lower[var] = task.foot_x[s].lower;
+      x_upper[var] = task.foot_x[s].upper;
+    }
+}
+
+void JumpProblem::Impl::analyzeSparsity() {
+  int max_directions = 0;
+  for (const Term& term : terms) max_directions = std::max<int>(max_directions, term.nonlinear.size());
+  if (max_directions <= SmallJet::kCapacity)
+    engine = std::make_unique<JetEngine<SmallJet>>(task.model, ctx);
+  else if (max_directions <= LargeJet::kCapacity)
+    engine = std::make_unique<JetEngine<LargeJet>>(task.model, ctx);
+  else
+    throw InputError("", "", "a knot of this robot has " + std::to_string(max_directions) +
+                                 " derivative directions; at most " +
+                                 std::to_string(LargeJet::kCapacity) + " are supported");
+  // Two generic points: structural zeros are exact zeros of the jet arithmetic at both, any
+  // other entry is nonzero at a random point with probability one. The second point is small,
+  // so that saturating functions (the tanh of the smoothed guide friction, flat to the last bit
+  // at speeds of 1 m/s) still show their derivatives.
+  std::mt19937 random(12345);
+  std::uniform_real_distribution<double> uniform(0.3, 1.3);
+  Eigen::VectorXd x1(layout.variables()), x2(layout.variables());
+  for (int i = 0; i < x1.size(); ++i) {
+    x1[i] = uniform(random);
+    x2[i] = 1e-4 * uniform(random);
+  }
+  engine->analyze(terms, x1, x2);
+  std::map<std::pair<int, int>, int> jacobian_slot, hessian_slots;
+  hessian_slot.clear();
+  hessian_row.clear();
+  for (Term& term : terms) {
+    const int k = static_cast<int>(term.nonlinear.size());
+    const auto variable = [&](int input) { return input < k ? term.nonlinear[input] : term.linear[input - k]; };
+    for (JacobianEntry& e : term.jacobian) {
+      const int row = term.rows[e.local_row];
+      const int col = variable(e.input);
+      if (row == kObjectiveRow) {
+        e.slot = col;
+        continue;
+      }
+      auto [it, inserted] = jacobian_slot.emplace(std::make_pair(row, col), jacobian_pattern.size());
+      if (inserted) jacobian_pattern.add(row, col);
+      e.slot = it->second;
+    }
+    term.hessian_offset = hessian_coefficients;
+    for (HessianEntry& e : term.hessian) {
+      const int va = term.nonlinear[e.a];
+      const int vb = e.cross ? term.linear[e.b] : term.nonlinear[e.b];
+      if (e.cross && va == vb) e.factor = 2.0;
+      const auto key = std::make_pair(std::max(va, vb), std::min(va, vb));
+      auto [it, inserted] = hessian_slots.emplace(key, hessian_pattern.size());
+      if (inserted) hessian_pattern.add(key.first, key.second);
+      e.slot = it->second;
+      hessian_slot.push_back(e.slot);
+      hessian_row.push_back(term.rows[e.local_row]);
+      ++hessian_coefficients;
+    }
+  }
+  hessian.assign(hessian_coefficients, 0.0);
+  jacobian.resize(jacobian_pattern.size());
+  gradient.resize(layout.variables());
+}
+
+void JumpProblem::Impl::ensureValues(const Eigen::VectorXd& x) {
+  if (value_x.size() == x.size() && value_x == x) return;
+  g = Eigen::VectorXd::Zero(rowCount());
+  f = 0.0;
+  std::vector<double> inputs, rows, coefficients;
+  for (const Term& term : terms) {
+    const int k = static_cast<int>(term.nonlinear.size());
+    const int lin = static_cast<int>(term.linear.size());
+    const int nrows = static_cast<int>(term.rows.size());
+    inputs.resize(k);
+    for (int i = 0; i < k; ++i) inputs[i] = x[term.nonlinear[i]];
+    rows.assign(nrows, 0.0);
+    coefficients.assign(static_cast<std::size_t>(nrows) * lin, 0.0);
+    detail::evaluateTerm(ctx, term, inputs.data(), rows.data(), coefficients.data());
+    for (int r = 0; r < nrows; ++r) {
+      double value = rows[r];
+      for (int j = 0; j < lin; ++j) value += coefficients[r * lin + j] * x[term.linear[j]];
+      if (term.rows[r] == kObjectiveRow) f += value;
+      else g[term.rows[r]] += value;
+    }
+  }
+  value_x = x;
+}
+
+void JumpProblem::Impl::ensureDerivatives(const Eigen::VectorXd& x) {
+  if (derivative_x.size() == x.size() && derivative_x == x) return;
+  engine->evaluate(terms, x, jacobian, gradient, hessian);
+  derivative_x = x;
+}
+
+// --- JumpProblem -----------------------------------------------------------------------------
+
+JumpProblem::JumpProblem(JumpTask task) : impl_(std::make_unique<Impl>(std::move(task))) {
+  Impl& p = *impl_;
+  p.validate();
+  p.buildContext();
+  p.buildKnotTerms();
+  p.buildDefectTerms();
+  p.buildTakeOffTerm();
+  p.buildMotorTerms();
+  p.buildContactTerms();
+  p.buildBounds();
+  p.analyzeSparsity();
+  p.initial = defaultInitialGuess();
+}
+
+JumpProblem::~JumpProblem() = default;
+JumpProblem::JumpProblem(JumpProblem&&) noexcept = default;
+
+const JumpTask& JumpProblem::task() const { return impl_->task; }
+
+Eigen::VectorXd JumpProblem::defaultInitialGuess() const {
+  return detail::defaultInitialGuess(impl_->task, impl_->constraints, impl_->layout);
+}
+
+Eigen::VectorXd JumpProblem::initialGuessFrom(const JumpTrajectory& previous) const {
+  return detail::guessFromTrajectory(impl_->task, impl_->constraints, impl_->layout, previous);
+}
+
+void JumpProblem::setInitialPoint(Eigen::VectorXd x) {
+  if (x.size() != impl_->layout.variables())
+    throw std::invalid_argument("JumpProblem::setInitialPoint: wrong size");
+  impl_->initial = std::move(x);
+}
+
+JumpTrajectory JumpProblem::trajectory(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  if (x.size() != impl_->layout.variables())
+    throw std::invalid_argument("JumpProblem::trajectory: x has size " + std::to_string(x.size()) +
+                                ", expected " + std::to_string(impl_->layout.variables()));
+  return detail::extractTrajectory(impl_->task, impl_->constraints, impl_->layout, x);
+}
+
+TranscriptionCounts JumpProblem::counts() const {
+  TranscriptionCounts c;
+  c.variables = impl_->layout.variables();
+  for (int i = 0; i < c.variables; ++i)
+    if (impl_->x_lower[i] == impl_->x_upper[i]) ++c.fixed_variables;
+  for (int r = 0; r < impl_->rowCount(); ++r)
+    (impl_->row_lower[r] == impl_->row_upper[r] ? c.equalities : c.inequalities) += 1;
+  return c;
+}
+
+std::string JumpProblem::variableName(int i) const {
+  return impl_->layout.name(i, impl_->coordinate_names, impl_->actuator_names, impl_->row_labels);
+}
+std::string JumpProblem::constraintName(int r) const { return impl_->row_names.at(r); }
+
+int JumpProblem::DoNumVariables() const { return impl_->layout.variables(); }
+int JumpProblem::DoNumConstraints() const { return impl_->rowCount(); }
+
+void JumpProblem::DoVariableBounds(Ref lower, Ref upper) const {
+  lower = impl_->x_lower;
+  upper = impl_->x_upper;
+}
+
+void JumpProblem::DoConstraintBounds(Ref lower, Ref upper) const {
+  for (int r = 0; r < impl_->rowCount(); ++r) {
+    lower[r] = impl_->row_lower[r];
+    upper[r] = impl_->row_upper[r];
+  }
+}
+
+void JumpProblem::DoInitialPoint(Ref x) const { x = impl_->initial; }
+
+double JumpProblem::DoObjective(const ConstRef& x) {
+  impl_->ensureValues(x);
+  return impl_->f;
+}
+
+void JumpProblem::DoObjectiveGradient(const ConstRef& x, Ref gradient) {
+  impl_->ensureDerivatives(x);
+  gradient = impl_->gradient;
+}
+
+void JumpProblem::DoConstraints(const ConstRef& x, Ref g) {
+  impl_->ensureValues(x);
+  g = impl_->g;
+}
+
+SparsityPattern JumpProblem::DoJacobianSparsity() const { return impl_->jacobian_pattern; }
+
+void JumpProblem::DoJacobianValues(const ConstRef& x, Ref values) {
+  impl_->ensureDerivatives(x);
+  values = impl_->jacobian;
+}
+
+SparsityPattern JumpProblem::DoHessianSparsity() const { return impl_->hessian_pattern; }
+
+void JumpProblem::DoHessianValues(const ConstRef& x, double sigma_f, const ConstRef& lambda,
+                                  Ref values) {
+  Impl& p = *impl_;
+  p.ensureDerivatives(x);
+  values.setZero();
+  for (int i = 0; i < p.hessian_coefficients; ++i) {
+    const int row = p.hessian_row[i];
+    const double weight = row == kObjectiveRow ? sigma_f : lambda[row];
+    values[p.hessian_slot[i]] += weight * p.hessian[i];
+  }
+}
+
+}  // namespace jumpopt::trajopt

@@ -1,0 +1,177 @@
+#include "jumpopt/trajopt/jump_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <random>
+#include <thread>
+
+#include "jumpopt/sim/controllers.hpp"
+#include "jumpopt/solve/ipopt_solver.hpp"
+
+namespace jumpopt::trajopt {
+
+namespace {
+
+/// The task with its free design values moved to a random point near their defaults: a
+/// different crouch, foot position and push duration give a different simulated guess.
+JumpTask perturbedTask(const JumpTask& task, double perturbation, std::mt19937& random) {
+  JumpTask out = task;
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const auto perturb = [&](DesignValue& v, double scale) {
+    if (!v.free) return;
+    const double range = std::isfinite(v.upper - v.lower) ? v.upper - v.lower : scale;
+    v.initial = std::clamp(v.initial + perturbation * range * unit(random), v.lower, v.upper);
+  };
+  perturb(out.duration, 0.1);
+  for (auto& x : out.foot_x) perturb(x, 0.05);
+  // The crouch: perturb upward only by a fraction of the range (higher starts fall first).
+  perturb(out.initial_body_height, 0.05);
+  return out;
+}
+
+double constraintDrift(const JumpTask& task, const JumpTrajectory& t) {
+  const Model& model = task.model;
+  const ConstraintSet cs(model, task.stance_feet);
+  double worst = 0.0;
+  for (int k = 0; k < t.q.cols(); ++k) {
+    const DofVector<double> q = t.q.col(k);
+    const auto kin = forwardKinematics(model, q, DofVector<double>(DofVector<double>::Zero(model.dof())));
+    const ConstraintVector<double> h = constraintValues(model, kin, cs);
+    for (int r = 0; r < cs.size(); ++r) {
+      const ConstraintRow& row = cs.rows()[r];
+      double target = 0.0;
+      if (row.kind == ConstraintRow::Kind::BodyGuide) {
+        target = model.body.coordinates[static_cast<int>(row.axis)].value;
+      } else {
+        const auto s = std::find(task.stance_feet.begin(), task.stance_feet.end(), row.foot) - task.stance_feet.begin();
+        const double x = t.foot_x[s];
+        target = row.axis == BodyAxis::X ? x : x * std::tan(task.slope);
+      }
+      worst = std::max(worst, std::abs(h[r] - target));
+    }
+  }
+  return worst;
+}
+
+struct StartResult {
+  SolveResult result;
+  JumpTrajectory trajectory;
+  double apex = 0.0;
+};
+
+StartResult solveStart(const JumpTask& task, const JumpSolveOptions& options, int start) {
+  std::mt19937 random(options.seed + 7919u * static_cast<unsigned>(start));
+  const JumpTask start_task = start == 0 ? task : perturbedTask(task, options.perturbation, random);
+  JumpProblem problem(start_task);
+  if (start == 0 && options.warm_start) problem.setInitialPoint(problem.initialGuessFrom(*options.warm_start));
+  StartResult out;
+  out.result = solveWithIpopt(problem, options.solver);
+  Eigen::VectorXd x = out.result.x;
+  if (x.size() != problem.numVariables()) {
+    x.resize(problem.numVariables());
+    problem.initialPoint(x);  // the solver never produced a point: report the guess
+  }
+  out.trajectory = problem.trajectory(x);
+  out.apex = predictedApex(task, out.trajectory);
+  return out;
+}
+
+/// Better of two starts: success first, then lower objective.
+bool better(const StartResult& a, const StartResult& b) {
+  if (a.result.success() != b.result.success()) return a.result.success();
+  return a.result.objective < b.result.objective;
+}
+
+}  // namespace
+
+double predictedApex(const JumpTask& task, const JumpTrajectory& trajectory) {
+  return task.height_metric == HeightMetric::Body ? trajectory.body_apex : trajectory.com_apex;
+}
+
+Verification verifyBySimulation(const JumpTask& task, const JumpTrajectory& t) {
+  const Model& model = task.model;
+  Verification v;
+  v.predicted_apex = predictedApex(task, t);
+  std::unique_ptr<sim::Controller> stance;
+  if (t.tau_coefficients.size() > 0) {
+    stance = std::make_unique<sim::PolynomialTorque>(t.tau_coefficients, t.duration, true);
+  } else {
+    std::vector<double> times(t.time.data(), t.time.data() + t.time.size());
+    stance = std::make_unique<sim::SampledTorque>(times, t.tau.transpose(), true);
+  }
+  const sim::ZeroTorque flight(model);
+  sim::SimulationOptions options;
+  options.stop = sim::StopAt::Apex;
+  options.ground.slope = task.slope;
+  options.ground.mu = task.friction_mu;
+  options.end_time = 5.0;
+  const sim::State start{t.q.col(0), t.qd.col(0)};
+  v.simulation = sim::simulate(model, start, task.stance_feet, *stance, flight, options);
+  v.ran = true;
+  const bool body = task.height_metric == HeightMetric::Body && model.bodyIndex(BodyAxis::Z) >= 0;
+  v.simulated_apex = std::numeric_limits<double>::quiet_NaN();
+  if (const sim::PhaseSummary* s = v.simulation.firstStance()) {
+    v.simulated_stance = s->duration();
+    v.simulated_apex = body ? sim::ballisticBodyApex(model, s->end) : sim::ballisticComApex(model, s->end);
+  }
+  v.simulated_flight_apex = body ? v.simulation.bodyApex() : v.simulation.comApex();
+  return v;
+}
+
+JumpSolution solveJump(const JumpTask& task, const JumpSolveOptions& options) {
+  const int starts = std::max(1, options.starts);
+  std::vector<StartResult> results(starts);
+  std::vector<std::string> errors(starts);
+  {
+    JumpProblem check(task);  // throws InputError for a bad task before any thread starts
+    (void)check;
+  }
+  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::clamp(threads, 1, starts);
+  std::mutex next_mutex;
+  int next = 0;
+  const auto worker = [&]() {
+    for (;;) {
+      int start;
+      {
+        std::lock_guard<std::mutex> lock(next_mutex);
+        if (next >= starts) return;
+        start = next++;
+      }
+      try {
+        results[start] = solveStart(task, options, start);
+      } catch (const std::exception& e) {
+        errors[start] = e.what();
+        results[start].result.status = SolveStatus::InternalError;
+        results[start].result.message = e.what();
+      }
+    }
+  };
+  if (threads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+  JumpSolution solution;
+  int best = -1;
+  for (int s = 0; s < starts; ++s) {
+    const StartResult& r = results[s];
+    solution.starts.push_back({r.result.status, r.result.iterations, r.result.wall_time, r.result.objective,
+                               r.result.constraint_violation, r.apex});
+    if (errors[s].empty() && (best < 0 || better(r, results[best]))) best = s;
+  }
+  if (best < 0) throw std::runtime_error("every start failed: " + errors[0]);
+  solution.best_start = best;
+  solution.result = std::move(results[best].result);
+  solution.trajectory = std::move(results[best].trajectory);
+  solution.counts = JumpProblem(task).counts();
+  solution.max_constraint_drift = constraintDrift(task, solution.trajectory);
+  if (options.verify) solution.verification = verifyBySimulation(task, solution.trajectory);
+  return solution;
+}
+
+}  // namespace jumpopt::trajopt

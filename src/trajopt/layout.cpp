@@ -1,0 +1,80 @@
+#include "layout.hpp"
+
+#include <cmath>
+
+namespace jumpopt::trajopt::detail {
+
+Layout::Layout(const JumpTask& task, const ConstraintSet& constraints)
+    : n_(task.model.dof()),
+      m_(constraints.size()),
+      knots_(task.knots),
+      actuators_(task.model.actuatorCount()),
+      order_(task.order),
+      torque_per_knot_(task.torquePerKnot()),
+      force_per_knot_(task.transcription != Transcription::Paper) {
+  stride_ = 3 * n_ + (force_per_knot_ ? m_ : 0);
+  int next = q_ + knots_ * stride_;
+  if (task.transcription == Transcription::Consistent) {
+    slack_q_ = next;
+    next += (knots_ - 1) * 2 * m_;
+  }
+  torque_ = next;
+  next += (torque_per_knot_ ? knots_ : order_ + 1) * actuators_;
+  if (!force_per_knot_) {
+    force_poly_ = next;
+    next += (order_ + 1) * m_;
+  }
+  if (task.duration.free) duration_ = next++;
+  for (const DesignValue& x : task.foot_x) foot_x_.push_back(x.free ? next++ : -1);
+  size_ = next;
+}
+
+Combination Layout::torqueAt(int k, int a) const {
+  if (torque_per_knot_) return {{torqueAtKnot(k, a), 1.0}};
+  Combination out;
+  const double s = knotPhase(k);
+  for (int i = 0; i <= order_; ++i) out.emplace_back(torqueCoefficient(i, a), std::pow(s, i));
+  return out;
+}
+
+Combination Layout::forceAt(int k, int r) const {
+  if (force_per_knot_) return {{force(k, r), 1.0}};
+  Combination out;
+  const double s = knotPhase(k);
+  for (int i = 0; i <= order_; ++i) out.emplace_back(forceCoefficient(i, r), std::pow(s, i));
+  return out;
+}
+
+std::string Layout::name(int index, const std::vector<std::string>& coordinates,
+                         const std::vector<std::string>& actuator_names,
+                         const std::vector<std::string>& row_names) const {
+  const auto at = [](const char* what, int k, const std::string& item) {
+    return std::string(what) + "[" + std::to_string(k) + "]." + item;
+  };
+  if (index < knots_ * stride_) {
+    const int k = index / stride_;
+    const int i = index % stride_;
+    if (i < n_) return at("q", k, coordinates[i]);
+    if (i < 2 * n_) return at("qd", k, coordinates[i - n_]);
+    if (i < 3 * n_) return at("qdd", k, coordinates[i - 2 * n_]);
+    return at("d", k, row_names[i - 3 * n_]);
+  }
+  if (slack_q_ >= 0 && index < torque_) {
+    const int k = (index - slack_q_) / (2 * m_);
+    const int i = (index - slack_q_) % (2 * m_);
+    return i < m_ ? at("slack_q", k, row_names[i]) : at("slack_qd", k, row_names[i - m_]);
+  }
+  const int torque_end = torque_ + (torque_per_knot_ ? knots_ : order_ + 1) * actuators_;
+  if (index < torque_end) {
+    const int k = (index - torque_) / actuators_;
+    return at(torque_per_knot_ ? "tau" : "tau_coef", k, actuator_names[(index - torque_) % actuators_]);
+  }
+  if (force_poly_ >= 0 && index < force_poly_ + (order_ + 1) * m_)
+    return at("d_coef", (index - force_poly_) / m_, row_names[(index - force_poly_) % m_]);
+  if (index == duration_) return "T";
+  for (std::size_t s = 0; s < foot_x_.size(); ++s)
+    if (foot_x_[s] == index) return "foot_x[" + std::to_string(s) + "]";
+  return "x[" + std::to_string(index) + "]";
+}
+
+}  // namespace jumpopt::trajopt::detail

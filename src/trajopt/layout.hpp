@@ -1,0 +1,66 @@
+#pragma once
+// Where every decision variable and constraint row of a JumpProblem lives (internal).
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "jumpopt/model/dynamics.hpp"
+#include "jumpopt/trajopt/jump_task.hpp"
+
+namespace jumpopt::trajopt::detail {
+
+/// A linear combination of variables: Σ weight · x[index].
+using Combination = std::vector<std::pair<int, double>>;
+
+/// The variable vector, in this order: per knot q, q̇, q̈ and (per-knot forces) d; per interval
+/// the projection slacks of the q and q̇ defects; τ (coefficients or per-knot values); the
+/// polynomial coefficients of d (Paper); T; the stance feet's x.
+class Layout {
+ public:
+  Layout(const JumpTask& task, const ConstraintSet& constraints);
+
+  int variables() const { return size_; }
+  int dof() const { return n_; }
+  int rows() const { return m_; }
+  int knots() const { return knots_; }
+  int actuators() const { return actuators_; }
+  int order() const { return order_; }
+  bool hasSlacks() const { return slack_q_ >= 0; }
+  bool forcePerKnot() const { return force_per_knot_; }
+  bool torquePerKnot() const { return torque_per_knot_; }
+
+  int q(int k, int i) const { return q_ + k * stride_ + i; }
+  int qd(int k, int i) const { return q_ + k * stride_ + n_ + i; }
+  int qdd(int k, int i) const { return q_ + k * stride_ + 2 * n_ + i; }
+  /// A per-knot force variable (forcePerKnot() only).
+  int force(int k, int r) const { return q_ + k * stride_ + 3 * n_ + r; }
+  int slackQ(int k, int r) const { return slack_q_ + k * 2 * m_ + r; }
+  int slackQd(int k, int r) const { return slack_q_ + k * 2 * m_ + m_ + r; }
+  int torqueCoefficient(int i, int a) const { return torque_ + i * actuators_ + a; }
+  int torqueAtKnot(int k, int a) const { return torque_ + k * actuators_ + a; }
+  int forceCoefficient(int i, int r) const { return force_poly_ + i * m_ + r; }
+  int duration() const { return duration_; }  ///< -1 when T is held
+  int footX(int s) const { return foot_x_.empty() ? -1 : foot_x_[s]; }
+
+  /// Normalized time s = t / T of knot k.
+  double knotPhase(int k) const { return static_cast<double>(k) / (knots_ - 1); }
+  /// τ_a at knot k as a combination of variables.
+  Combination torqueAt(int k, int a) const;
+  /// d_r at knot k as a combination of variables.
+  Combination forceAt(int k, int r) const;
+
+  std::string name(int index, const std::vector<std::string>& coordinates,
+                   const std::vector<std::string>& actuators,
+                   const std::vector<std::string>& rows) const;
+
+ private:
+  int n_ = 0, m_ = 0, knots_ = 0, actuators_ = 0, order_ = 0;
+  bool torque_per_knot_ = false;
+  bool force_per_knot_ = false;
+  int stride_ = 0;
+  int q_ = 0, slack_q_ = -1, torque_ = 0, force_poly_ = -1, duration_ = -1;
+  std::vector<int> foot_x_;
+  int size_ = 0;
+};
+
+}  // namespace jumpopt::trajopt::detail

@@ -1,0 +1,236 @@
+#pragma once
+// The terms of a JumpProblem and their evaluation, templated on the scalar (internal).
+//
+// A term adds f(u) + G(u) w to some rows: u are its `nonlinear` variables (the jet directions),
+// w its `linear` ones, each with a role that says which column of G it gets.
+#include <cmath>
+#include <vector>
+
+#include "jumpopt/autodiff/jet.hpp"
+#include "jumpopt/model/dynamics.hpp"
+#include "layout.hpp"
+
+namespace jumpopt::trajopt::detail {
+
+/// The row index that means "the objective".
+inline constexpr int kObjectiveRow = -1;
+
+enum class TermKind { Knot, Defect, TakeOff, Linear };
+
+/// What a linear variable multiplies.
+struct LinearRole {
+  enum class Kind {
+    Acceleration,  ///< q̈_i of the knot (Knot term)
+    Force,         ///< contributes `weight` · d_r (Knot term)
+    Torque,        ///< contributes `weight` · τ_a (Knot term)
+    FootX,         ///< the x of stance foot `index` (Knot term, position rows)
+    Q0, Q1, V0, V1, A0, A1,  ///< coordinate `index` at the interval's start (0) or end (1)
+    SlackQ, SlackV,          ///< projection slack of row `index` (Defect term)
+    Constant                 ///< Linear term: coefficients in Term::constant
+  };
+  Kind kind = Kind::Constant;
+  int index = 0;
+  double weight = 1.0;
+};
+
+/// The rows a Knot term fills, by block; -1 offsets for blocks it does not have.
+struct KnotRows {
+  int dynamics = 0, acceleration = -1, position = -1, velocity = -1;
+};
+
+struct JacobianEntry {
+  int slot;       ///< index into the Jacobian values, or the variable for the objective row
+  int local_row;
+  int input;      ///< < K: a nonlinear direction; otherwise linear input input - K
+};
+
+struct HessianEntry {
+  int slot;
+  int local_row;
+  int a, b;       ///< nonlinear directions (a >= b), or (direction a, linear input b)
+  bool cross;     ///< false: ∂²/∂u_a∂u_b; true: ∂/∂u_a of G's column b
+  double factor;  ///< 2 when both inputs are the same variable (a diagonal cross term)
+};
+
+struct Term {
+  TermKind kind = TermKind::Linear;
+  int knot = 0;
+  std::vector<int> rows;       ///< global row per local row (kObjectiveRow: the objective)
+  std::vector<int> nonlinear;  ///< variable per jet direction
+  std::vector<int> linear;     ///< variable per linear input
+  std::vector<LinearRole> roles;
+  KnotRows knot_rows;
+  bool defect_slack = false;   ///< Defect: nonlinear starts with q[k+1] (for J(q[k+1]))
+  bool defect_duration = false;  ///< Defect: the last nonlinear input is T
+  std::vector<double> constant;  ///< Linear: rows x linear coefficients, row-major
+  // Filled by the sparsity analysis:
+  std::vector<JacobianEntry> jacobian;
+  std::vector<HessianEntry> hessian;
+  int hessian_offset = 0;  ///< position of this term's coefficients in the workspace
+};
+
+/// What every term reads besides its inputs.
+template <class S>
+struct TermContext {
+  const ModelTpl<S>* model;
+  const ConstraintSet* constraints;
+  const Layout* layout;
+  // constants of the task
+  double sin_slope = 0, cos_slope = 1, tan_slope = 0;
+  double g_body = 9.81, g_com = 9.81;  ///< effective gravity of the apex formulas
+  double weight_body = 0, weight_com = 0;
+  bool goal_row = false;
+  bool goal_on_com = false;
+  double duration = 0.1;  ///< T when held
+  double friction_smoothing = 1e-3;
+  std::vector<std::pair<int, double>> coordinate_friction;  ///< (coordinate, Coulomb force)
+  std::vector<double> position_target;  ///< constant part of h(q) = target, per row
+  std::vector<int> position_foot;       ///< stance foot whose x a row depends on (-1 none)
+  std::vector<double> position_foot_coefficient;  ///< ∂target/∂x_foot of that row
+  std::vector<int> actuator_coordinate;  ///< q index of each actuator's joint
+};
+
+template <class S>
+DofVector<S> segment(const S* values, int offset, int size) {
+  DofVector<S> out(size);
+  for (int i = 0; i < size; ++i) out[i] = values[offset + i];
+  return out;
+}
+
+/// f and G of a Knot term: dynamics, kinematics at acceleration, position and velocity level.
+template <class S>
+void evaluateKnot(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* G) {
+  const ModelTpl<S>& model = *ctx.model;
+  const ConstraintSet& cs = *ctx.constraints;
+  const int n = model.dof();
+  const int m = cs.size();
+  const int lin = static_cast<int>(term.linear.size());
+  const DofVector<S> q = segment(u, 0, n);
+  const DofVector<S> v = segment(u, n, n);
+  const auto kin = forwardKinematics(model, q, v);
+  DofMatrix<S> mass;
+  DofVector<S> nonlinear;
+  massMatrixAndNonlinearEffects(model, kin, mass, nonlinear);
+  const ConstraintMatrix<S> jac = constraintJacobian(model, kin, cs);
+  const KnotRows& rows = term.knot_rows;
+  for (int i = 0; i < n; ++i) f[rows.dynamics + i] = nonlinear[i];
+  for (const auto& [index, coulomb] : ctx.coordinate_friction) {
+    using std::tanh;
+    f[rows.dynamics + index] += coulomb * tanh(v[index] / ctx.friction_smoothing);
+  }
+  if (rows.acceleration >= 0) {
+    const ConstraintVector<S> bias = constraintBiasAcceleration(model, kin, cs);
+    for (int r = 0; r < m; ++r) f[rows.acceleration + r] = bias[r];
+  }
+  if (rows.position >= 0) {
+    const ConstraintVector<S> h = constraintValues(model, kin, cs);
+    for (int r = 0; r < m; ++r) f[rows.position + r] = h[r] - ctx.position_target[r];
+  }
+  if (rows.velocity >= 0) {
+    const ConstraintVector<S> hd = jac * v;
+    for (int r = 0; r < m; ++r) f[rows.velocity + r] = hd[r];
+  }
+  const auto g = [&](int row, int j) -> S& { return G[row * lin + j]; };
+  for (int j = 0; j < lin; ++j) {
+    const LinearRole& role = term.roles[j];
+    switch (role.kind) {
+      case LinearRole::Kind::Acceleration:
+        for (int i = 0; i < n; ++i) g(rows.dynamics + i, j) = mass(i, role.index);
+        if (rows.acceleration >= 0)
+          for (int r = 0; r < m; ++r) g(rows.acceleration + r, j) = jac(r, role.index);
+        break;
+      case LinearRole::Kind::Force:
+        for (int i = 0; i < n; ++i) g(rows.dynamics + i, j) = jac(role.index, i) * -role.weight;
+        break;
+      case LinearRole::Kind::Torque:
+        g(rows.dynamics + ctx.actuator_coordinate[role.index], j) = S(-role.weight);
+        break;
+      case LinearRole::Kind::FootX:
+        if (rows.position < 0) break;
+        for (int r = 0; r < m; ++r)
+          if (ctx.position_foot[r] == role.index)
+            g(rows.position + r, j) = S(-ctx.position_foot_coefficient[r]);
+        break;
+      default:
+        break;
+    }
+  }
+}
+
+/// f and G of a trapezoidal Defect term between knots k and k + 1.
+template <class S>
+void evaluateDefect(const TermContext<S>& ctx, const Term& term, const S* u, S* /*f*/, S* G) {
+  const ModelTpl<S>& model = *ctx.model;
+  const int n = model.dof();
+  const int lin = static_cast<int>(term.linear.size());
+  const int k_nl = static_cast<int>(term.nonlinear.size());
+  const S duration = term.defect_duration ? u[k_nl - 1] : S(ctx.duration);
+  const S half_step = duration * (0.5 / (ctx.layout->knots() - 1));
+  ConstraintMatrix<S> jac;
+  if (term.defect_slack) {
+    const DofVector<S> q = segment(u, 0, n);
+    const auto kin = forwardKinematics(model, q, DofVector<S>(DofVector<S>::Zero(n)));
+    jac = constraintJacobian(model, kin, *ctx.constraints);
+  }
+  const auto g = [&](int row, int j) -> S& { return G[row * lin + j]; };
+  for (int j = 0; j < lin; ++j) {
+    const LinearRole& role = term.roles[j];
+    const int i = role.index;
+    switch (role.kind) {
+      case LinearRole::Kind::Q1: g(i, j) = S(1.0); break;
+      case LinearRole::Kind::Q0: g(i, j) = S(-1.0); break;
+      case LinearRole::Kind::V0:
+      case LinearRole::Kind::V1:
+        g(i, j) = -half_step;
+        if (role.kind == LinearRole::Kind::V1) g(n + i, j) = S(1.0);
+        else g(n + i, j) = S(-1.0);
+        break;
+      case LinearRole::Kind::A0:
+      case LinearRole::Kind::A1: g(n + i, j) = -half_step; break;
+      case LinearRole::Kind::SlackQ:
+        for (int c = 0; c < n; ++c) g(c, j) = -jac(i, c);
+        break;
+      case LinearRole::Kind::SlackV:
+        for (int c = 0; c < n; ++c) g(n + c, j) = -jac(i, c);
+        break;
+      default:
+        break;
+    }
+  }
+}
+
+/// The take-off term: objective (eqs. 10, 11), upward CoM velocity (eq. 22), goal height.
+template <class S>
+void evaluateTakeOff(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* /*G*/) {
+  const ModelTpl<S>& model = *ctx.model;
+  const int n = model.dof();
+  const DofVector<S> q = segment(u, 0, n);
+  const DofVector<S> v = segment(u, n, n);
+  const auto kin = forwardKinematics(model, q, v);
+  const Vec2<S> com = comPosition(model, kin);
+  const Vec2<S> com_velocity = comVelocity(model, kin);
+  const S com_apex = com.y() + com_velocity.y() * com_velocity.y() / (2.0 * ctx.g_com);
+  S body_apex(0.0);
+  if (const int iz = model.bodyIndex(BodyAxis::Z); iz >= 0)
+    body_apex = q[iz] + v[iz] * v[iz] / (2.0 * ctx.g_body);
+  int row = 0;
+  if (term.rows[row] == kObjectiveRow) {
+    f[row++] = body_apex * -ctx.weight_body + com_apex * -ctx.weight_com;
+  }
+  f[row++] = com_velocity.y() * ctx.cos_slope - com_velocity.x() * ctx.sin_slope;
+  if (ctx.goal_row) f[row++] = ctx.goal_on_com ? com_apex : body_apex;
+}
+
+template <class S>
+void evaluateTerm(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* G) {
+  switch (term.kind) {
+    case TermKind::Knot: evaluateKnot(ctx, term, u, f, G); return;
+    case TermKind::Defect: evaluateDefect(ctx, term, u, f, G); return;
+    case TermKind::TakeOff: evaluateTakeOff(ctx, term, u, f, G); return;
+    case TermKind::Linear:
+      for (std::size_t i = 0; i < term.constant.size(); ++i) G[i] = S(term.constant[i]);
+      return;
+  }
+}
+
+}  // namespace jumpopt::trajopt::detail
