@@ -1,0 +1,65 @@
+// The trajectory optimizer: the paper's single-leg max-height solve (Sec. IV-B, N = 15, S = 5)
+// and its growth with N, plus the cost of one derivative evaluation. Counters: IPOPT iterations,
+// time per iteration, and the problem size.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "jumpopt/io/task_file.hpp"
+#include "jumpopt/solve/ipopt_solver.hpp"
+#include "jumpopt/trajopt/jump_problem.hpp"
+
+namespace {
+
+using namespace jumpopt;
+
+trajopt::JumpTask paperTask(int knots) {
+  TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_max_height.yaml");
+  file.task.knots = knots;
+  return file.task;
+}
+
+/// One IPOPT solve from the default guess (the problem and its guess built outside the timing).
+void BM_SolveSingleLegMaxHeight(benchmark::State& state) {
+  trajopt::JumpProblem problem(paperTask(static_cast<int>(state.range(0))));
+  SolveResult result;
+  for (auto _ : state) {
+    result = solveWithIpopt(problem, {});
+    benchmark::DoNotOptimize(result.objective);
+  }
+  if (!result.success()) state.SkipWithError("the solve failed");
+  state.counters["iterations"] = result.iterations;
+  state.counters["ms_per_iteration"] = 1e3 * result.wall_time / std::max(1, result.iterations);
+  state.counters["variables"] = problem.numVariables();
+}
+BENCHMARK(BM_SolveSingleLegMaxHeight)->Arg(15)->Arg(30)->Arg(60)->Arg(120)->Arg(240)->Unit(benchmark::kMillisecond);
+
+/// Building the problem: terms, sparsity probing, and the simulated max-torque guess.
+void BM_BuildSingleLegProblem(benchmark::State& state) {
+  const trajopt::JumpTask task = paperTask(15);
+  for (auto _ : state) {
+    trajopt::JumpProblem problem(task);
+    benchmark::DoNotOptimize(problem.numVariables());
+  }
+}
+BENCHMARK(BM_BuildSingleLegProblem)->Unit(benchmark::kMillisecond);
+
+/// One evaluation of the Jacobian and the Hessian of the Lagrangian (the jets), N = 15.
+void BM_DerivativesSingleLeg(benchmark::State& state) {
+  trajopt::JumpProblem problem(paperTask(15));
+  Eigen::VectorXd x(problem.numVariables());
+  problem.initialPoint(x);
+  Eigen::VectorXd jac(problem.jacobianSparsity().size()), hess(problem.hessianSparsity().size());
+  const Eigen::VectorXd lambda = Eigen::VectorXd::Ones(problem.numConstraints());
+  for (auto _ : state) {
+    x[0] += 1e-12;  // a new point each time: no cache hit
+    problem.jacobianValues(x, jac);
+    problem.hessianValues(x, 1.0, lambda, hess);
+    benchmark::DoNotOptimize(hess.data());
+  }
+}
+BENCHMARK(BM_DerivativesSingleLeg)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
