@@ -58,7 +58,7 @@ Body<double> parseBody(const YamlValue& value) {
 }
 
 Motor parseMotor(const YamlValue& value) {
-  const YamlMap map = value.map({"gear_ratio", "tau_max", "omega_c", "omega_max"});
+  const YamlMap map = value.map({"gear_ratio", "tau_max", "omega_c", "omega_max", "torque_constant", "resistance"});
   Motor motor;
   motor.gear_ratio = map.required("gear_ratio").positive();
   motor.tau_max = map.required("tau_max").positive("N m");
@@ -70,6 +70,10 @@ Motor parseMotor(const YamlValue& value) {
                              "(the torque falls from the cut-off speed omega_c to zero at "
                              "omega_max)",
                              motor.omega_max, motor.omega_c));
+  if (const auto kt = map.optional("torque_constant")) motor.torque_constant = kt->positive("N m/A");
+  if (const auto r = map.optional("resistance")) motor.resistance = r->positive("ohm");
+  if (map.has("torque_constant") != map.has("resistance"))
+    value.fail("give both torque_constant and resistance (the electrical model needs both), or neither");
   return motor;
 }
 

@@ -70,7 +70,7 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   const YamlMap map = root.map({"name", "robot", "knots", "order", "transcription", "objective",
                                 "height_metric", "goal_height", "stance_feet", "feet", "duration",
                                 "initial_body_height", "seed_posture", "guide_friction", "ground",
-                                "min_takeoff_velocity", "static_start", "solver", "starts"});
+                                "min_takeoff_velocity", "static_start", "solver", "starts", "energy_model"});
   TaskFile out;
   trajopt::JumpTask& task = out.task;
   const YamlValue robot = map.required("robot");
@@ -93,16 +93,24 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.transcription = kinds[v->choice({"acceleration", "projected", "paper"})];
   }
   if (auto v = map.optional("objective")) {
-    const YamlMap objective = v->map({"body_height", "com_height"});
+    const YamlMap objective = v->map({"body_height", "com_height", "energy"});
     task.objective.body_height = objective.numberOr("body_height", 0.0);
     task.objective.com_height = objective.numberOr("com_height", 0.0);
-    if (task.objective.body_height == 0.0 && task.objective.com_height == 0.0 && !map.has("goal_height"))
+    task.objective.energy = objective.numberOr("energy", 0.0);
+    if (task.objective.body_height == 0.0 && task.objective.com_height == 0.0 && task.objective.energy == 0.0 &&
+        !map.has("goal_height"))
       v->fail("every weight is zero and there is no goal_height: nothing to optimize");
   }
   if (auto v = map.optional("height_metric"))
     task.height_metric = v->choice({"body", "com"}) == 0 ? trajopt::HeightMetric::Body : trajopt::HeightMetric::CentreOfMass;
   if (model.bodyIndex(BodyAxis::Z) < 0 && !map.has("height_metric")) task.height_metric = trajopt::HeightMetric::CentreOfMass;
   if (auto v = map.optional("goal_height")) task.goal_height = v->number("m");
+  if (auto v = map.optional("energy_model")) {
+    static constexpr trajopt::EnergyModel models[] = {trajopt::EnergyModel::Mechanical,
+                                                      trajopt::EnergyModel::MechanicalPaper,
+                                                      trajopt::EnergyModel::Electrical};
+    task.energy_model = models[v->choice({"mechanical", "paper", "electrical"})];
+  }
 
   if (auto v = map.optional("stance_feet")) {
     for (const YamlValue& item : v->list()) {

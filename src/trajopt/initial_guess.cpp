@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/QR>
 
@@ -58,6 +59,18 @@ Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSampl
   }
   if (layout.duration() >= 0)
     x[layout.duration()] = std::clamp(s.duration, task.duration.lower, task.duration.upper);
+  if (layout.hasPowerSplit()) {
+    const Model& model = task.model;
+    for (int k = 0; k < layout.knots(); ++k)
+      for (int a = 0; a < layout.actuators(); ++a) {
+        const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
+        const double tau = s.tau(a, k);
+        double power = tau * s.qd(joint.index, k);
+        if (task.energy_model == EnergyModel::Electrical) power += joint.motor->copperLossCoefficient() * tau * tau;
+        x[layout.powerPlus(k, a)] = std::max(power, 0.0);
+        x[layout.powerMinus(k, a)] = std::max(-power, 0.0);
+      }
+  }
   for (std::size_t f = 0; f < task.foot_x.size(); ++f)
     if (const int var = layout.footX(static_cast<int>(f)); var >= 0) x[var] = s.foot_x[f];
   return x;
@@ -218,6 +231,22 @@ JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& cons
   for (std::size_t f = 0; f < task.foot_x.size(); ++f) {
     const int var = layout.footX(static_cast<int>(f));
     t.foot_x.push_back(var >= 0 ? x[var] : task.foot_x[f].initial);
+  }
+  t.energy = 0.0;
+  t.electrical_energy = 0.0;
+  const double step = t.duration / (knots - 1);
+  for (int k = 0; k < knots; ++k) {
+    const double weight = (k == 0 || k == knots - 1) ? 0.5 * step : step;
+    for (int a = 0; a < layout.actuators(); ++a) {
+      const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
+      const double tau = t.tau(a, k);
+      const double power = tau * t.qd(joint.index, k);
+      t.energy += weight * std::abs(power);
+      if (joint.motor->hasElectricalModel())
+        t.electrical_energy += weight * std::max(0.0, power + joint.motor->copperLossCoefficient() * tau * tau);
+      else
+        t.electrical_energy = std::numeric_limits<double>::quiet_NaN();
+    }
   }
   const sim::State take_off{t.q.col(knots - 1), t.qd.col(knots - 1)};
   t.com_apex = sim::ballisticComApex(model, take_off);

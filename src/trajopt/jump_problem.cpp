@@ -217,6 +217,7 @@ struct JumpProblem::Impl {
   void buildTakeOffTerm();
   void buildMotorTerms();
   void buildContactTerms();
+  void buildEnergyTerms();
   void buildBounds();
   void analyzeSparsity();
   void ensureValues(const Eigen::VectorXd& x);
@@ -496,6 +497,83 @@ void JumpProblem::Impl::buildContactTerms() {
   }
 }
 
+void JumpProblem::Impl::buildEnergyTerms() {
+  if (task.objective.energy == 0.0) return;
+  const Model& model = task.model;
+  const int knots = layout.knots();
+  const int actuators = layout.actuators();
+  const bool smooth = task.energy_model != EnergyModel::MechanicalPaper;
+  const bool electrical = task.energy_model == EnergyModel::Electrical;
+  for (int a = 0; a < actuators && electrical; ++a) {
+    const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
+    if (!joint.motor->hasElectricalModel())
+      throw InputError("", "energy_model", "electrical energy needs torque_constant and resistance in the motor of joint '" +
+                                               joint.name + "'");
+  }
+  // The torque inputs and joint speeds of knot k, as nonlinear inputs of a Power or Energy term.
+  const auto addTorqueAndSpeeds = [&](Term& term, int k) {
+    term.actuators = actuators;
+    for (int a = 0; a < actuators; ++a) {
+      const detail::Combination tau = layout.torqueAt(k, a);
+      term.torque_inputs = static_cast<int>(tau.size());
+      for (const auto& [var, weight] : tau) {
+        term.nonlinear.push_back(var);
+        term.nonlinear_weight.push_back(weight);
+      }
+    }
+    for (int a = 0; a < actuators; ++a)
+      term.nonlinear.push_back(layout.qd(k, model.joints[model.actuatedJoints()[a]].index));
+  };
+  for (int k = 0; k < knots; ++k) {
+    if (smooth) {
+      Term power;
+      power.kind = TermKind::Power;
+      power.knot = k;
+      addTorqueAndSpeeds(power, k);
+      for (int a = 0; a < actuators; ++a) {
+        const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
+        power.rows.push_back(addRow("power[" + std::to_string(k) + "]." + joint.name, 0.0, 0.0));
+        power.copper.push_back(electrical ? joint.motor->copperLossCoefficient() : 0.0);
+      }
+      for (int a = 0; a < actuators; ++a) {
+        power.linear.push_back(layout.powerPlus(k, a));
+        power.linear.push_back(layout.powerMinus(k, a));
+        power.roles.push_back({});
+        power.roles.push_back({});
+      }
+      const int lin = static_cast<int>(power.linear.size());
+      power.constant.assign(actuators * lin, 0.0);
+      for (int a = 0; a < actuators; ++a) {
+        power.constant[a * lin + 2 * a] = -1.0;
+        power.constant[a * lin + 2 * a + 1] = 1.0;
+      }
+      terms.push_back(std::move(power));
+    }
+    Term energy;
+    energy.kind = TermKind::Energy;
+    energy.knot = k;
+    energy.rows.push_back(kObjectiveRow);
+    const double trapezoid = (k == 0 || k == knots - 1) ? 0.5 : 1.0;
+    energy.energy_scale = task.objective.energy * trapezoid / (knots - 1);
+    if (!smooth) addTorqueAndSpeeds(energy, k);
+    energy.energy_duration = layout.duration() >= 0;
+    if (energy.energy_duration) energy.nonlinear.push_back(layout.duration());
+    if (smooth) {
+      for (int a = 0; a < actuators; ++a) {
+        energy.linear.push_back(layout.powerPlus(k, a));
+        energy.roles.push_back({});
+        energy.constant.push_back(1.0);
+        if (!electrical) {  // the battery is not credited with regenerated energy
+          energy.linear.push_back(layout.powerMinus(k, a));
+          energy.roles.push_back({});
+          energy.constant.push_back(1.0);
+        }
+      }
+    }
+    terms.push_back(std::move(energy));
+  }
+}
+
 void JumpProblem::Impl::buildBounds() {
   const Model& model = task.model;
   const int nv = layout.variables();
@@ -543,6 +621,12 @@ void JumpProblem::Impl::buildBounds() {
       x_lower[var] = task.foot_x[s].lower;
       x_upper[var] = task.foot_x[s].upper;
     }
+  if (layout.hasPowerSplit())
+    for (int k = 0; k < layout.knots(); ++k)
+      for (int a = 0; a < layout.actuators(); ++a) {
+        x_lower[layout.powerPlus(k, a)] = 0.0;
+        x_lower[layout.powerMinus(k, a)] = 0.0;
+      }
 }
 
 void JumpProblem::Impl::analyzeSparsity() {
@@ -645,6 +729,7 @@ JumpProblem::JumpProblem(JumpTask task) : impl_(std::make_unique<Impl>(std::move
   p.buildTakeOffTerm();
   p.buildMotorTerms();
   p.buildContactTerms();
+  p.buildEnergyTerms();
   p.buildBounds();
   p.analyzeSparsity();
   p.initial = defaultInitialGuess();

@@ -94,12 +94,15 @@ Verification verifyBySimulation(const JumpTask& task, const JumpTrajectory& t) {
   const Model& model = task.model;
   Verification v;
   v.predicted_apex = predictedApex(task, t);
+  // Past T the stance torque is held at τ(T) until the simulated foot leaves: the NLP ends the
+  // stance where the normal force reaches zero, and cutting the torque there would press the foot
+  // back down (the force touches zero and rises again), delaying the take-off the plan has.
   std::unique_ptr<sim::Controller> stance;
   if (t.tau_coefficients.size() > 0) {
-    stance = std::make_unique<sim::PolynomialTorque>(t.tau_coefficients, t.duration, true);
+    stance = std::make_unique<sim::PolynomialTorque>(t.tau_coefficients, t.duration, false);
   } else {
     std::vector<double> times(t.time.data(), t.time.data() + t.time.size());
-    stance = std::make_unique<sim::SampledTorque>(times, t.tau.transpose(), true);
+    stance = std::make_unique<sim::SampledTorque>(times, t.tau.transpose(), false);
   }
   const sim::ZeroTorque flight(model);
   sim::SimulationOptions options;
@@ -114,6 +117,7 @@ Verification verifyBySimulation(const JumpTask& task, const JumpTrajectory& t) {
   v.simulated_apex = std::numeric_limits<double>::quiet_NaN();
   if (const sim::PhaseSummary* s = v.simulation.firstStance()) {
     v.simulated_stance = s->duration();
+    if (s->motor_energy.size() > 0) v.simulated_energy = s->motor_energy.sum();
     v.simulated_apex = body ? sim::ballisticBodyApex(model, s->end) : sim::ballisticComApex(model, s->end);
   }
   v.simulated_flight_apex = body ? v.simulation.bodyApex() : v.simulation.comApex();

@@ -26,6 +26,10 @@ Layout::Layout(const JumpTask& task, const ConstraintSet& constraints)
   }
   if (task.duration.free) duration_ = next++;
   for (const DesignValue& x : task.foot_x) foot_x_.push_back(x.free ? next++ : -1);
+  if (task.objective.energy != 0.0 && task.energy_model != EnergyModel::MechanicalPaper) {
+    power_ = next;
+    next += knots_ * actuators_ * 2;
+  }
   size_ = next;
 }
 
@@ -72,6 +76,10 @@ std::string Layout::name(int index, const std::vector<std::string>& coordinates,
   if (force_poly_ >= 0 && index < force_poly_ + (order_ + 1) * m_)
     return at("d_coef", (index - force_poly_) / m_, row_names[(index - force_poly_) % m_]);
   if (index == duration_) return "T";
+  if (power_ >= 0 && index >= power_) {
+    const int i = index - power_;
+    return at(i % 2 == 0 ? "power+" : "power-", i / 2 / actuators_, actuator_names[(i / 2) % actuators_]);
+  }
   for (std::size_t s = 0; s < foot_x_.size(); ++s)
     if (foot_x_[s] == index) return "foot_x[" + std::to_string(s) + "]";
   return "x[" + std::to_string(index) + "]";

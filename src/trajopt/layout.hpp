@@ -40,6 +40,10 @@ class Layout {
   int torqueAtKnot(int k, int a) const { return torque_ + k * actuators_ + a; }
   int forceCoefficient(int i, int r) const { return force_poly_ + i * m_ + r; }
   int duration() const { return duration_; }  ///< -1 when T is held
+  bool hasPowerSplit() const { return power_ >= 0; }
+  /// P⁺ and P⁻ of actuator a at knot k (the smooth energy: τ θ̇ = P⁺ − P⁻).
+  int powerPlus(int k, int a) const { return power_ + (k * actuators_ + a) * 2; }
+  int powerMinus(int k, int a) const { return power_ + (k * actuators_ + a) * 2 + 1; }
   int footX(int s) const { return foot_x_.empty() ? -1 : foot_x_[s]; }
 
   /// Normalized time s = t / T of knot k.
@@ -58,7 +62,7 @@ class Layout {
   bool torque_per_knot_ = false;
   bool force_per_knot_ = false;
   int stride_ = 0;
-  int q_ = 0, slack_q_ = -1, torque_ = 0, force_poly_ = -1, duration_ = -1;
+  int q_ = 0, slack_q_ = -1, torque_ = 0, force_poly_ = -1, duration_ = -1, power_ = -1;
   std::vector<int> foot_x_;
   int size_ = 0;
 };

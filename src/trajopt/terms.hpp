@@ -15,7 +15,7 @@ namespace jumpopt::trajopt::detail {
 /// The row index that means "the objective".
 inline constexpr int kObjectiveRow = -1;
 
-enum class TermKind { Knot, Defect, TakeOff, Linear };
+enum class TermKind { Knot, Defect, TakeOff, Linear, Power, Energy };
 
 /// What a linear variable multiplies.
 struct LinearRole {
@@ -62,7 +62,15 @@ struct Term {
   KnotRows knot_rows;
   bool defect_slack = false;   ///< Defect: nonlinear starts with q[k+1] (for J(q[k+1]))
   bool defect_duration = false;  ///< Defect: the last nonlinear input is T
-  std::vector<double> constant;  ///< Linear: rows x linear coefficients, row-major
+  std::vector<double> constant;  ///< Linear, Power: rows x linear coefficients, row-major
+  /// Power, Energy: τ_a = Σ weight · u over the first nonlinear inputs (one group per actuator,
+  /// `torque_inputs` each), then the actuators' joint speeds, then T if `energy_duration`.
+  std::vector<double> nonlinear_weight;
+  int torque_inputs = 0;
+  int actuators = 0;
+  std::vector<double> copper;    ///< per actuator, R / (γ k_t)² (Power, electrical)
+  double energy_scale = 0.0;     ///< Energy: weight × trapezoid weight / (N − 1), times T
+  bool energy_duration = false;  ///< Energy: T is the last nonlinear input (else held)
   // Filled by the sparsity analysis:
   std::vector<JacobianEntry> jacobian;
   std::vector<HessianEntry> hessian;
@@ -221,6 +229,46 @@ void evaluateTakeOff(const TermContext<S>& ctx, const Term& term, const S* u, S*
   if (ctx.goal_row) f[row++] = ctx.goal_on_com ? com_apex : body_apex;
 }
 
+/// τ_a of a Power or Energy term from its nonlinear inputs.
+template <class S>
+S termTorque(const Term& term, const S* u, int a) {
+  S tau(0.0);
+  for (int i = 0; i < term.torque_inputs; ++i) {
+    const int index = a * term.torque_inputs + i;
+    tau += u[index] * term.nonlinear_weight[index];
+  }
+  return tau;
+}
+
+/// Power balance τ θ̇ (+ copper loss) − P⁺ + P⁻ = 0, one row per actuator at a knot.
+template <class S>
+void evaluatePower(const Term& term, const S* u, S* f, S* G) {
+  const int speeds = term.actuators * term.torque_inputs;
+  for (int a = 0; a < term.actuators; ++a) {
+    const S tau = termTorque(term, u, a);
+    f[a] = tau * u[speeds + a];
+    if (!term.copper.empty() && term.copper[a] != 0.0) f[a] += tau * tau * term.copper[a];
+  }
+  for (std::size_t i = 0; i < term.constant.size(); ++i) G[i] = S(term.constant[i]);
+}
+
+/// Energy objective at a knot: the trapezoid weight × Δt times Σ (P⁺ + P⁻) (smooth, G), or
+/// times Σ |τ| |θ̇| (the paper's form, f).
+template <class S>
+void evaluateEnergy(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* G) {
+  const int k_nl = static_cast<int>(term.nonlinear.size());
+  const S duration = term.energy_duration ? u[k_nl - 1] : S(ctx.duration);
+  const S scale = duration * term.energy_scale;
+  if (term.torque_inputs > 0) {
+    using std::abs;
+    const int speeds = term.actuators * term.torque_inputs;
+    S sum(0.0);
+    for (int a = 0; a < term.actuators; ++a) sum += abs(termTorque(term, u, a)) * abs(u[speeds + a]);
+    f[0] = sum * scale;
+  }
+  for (std::size_t j = 0; j < term.linear.size(); ++j) G[j] = scale * term.constant[j];
+}
+
 template <class S>
 void evaluateTerm(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* G) {
   switch (term.kind) {
@@ -230,6 +278,8 @@ void evaluateTerm(const TermContext<S>& ctx, const Term& term, const S* u, S* f,
     case TermKind::Linear:
       for (std::size_t i = 0; i < term.constant.size(); ++i) G[i] = S(term.constant[i]);
       return;
+    case TermKind::Power: evaluatePower(term, u, f, G); return;
+    case TermKind::Energy: evaluateEnergy(ctx, term, u, f, G); return;
   }
 }
 

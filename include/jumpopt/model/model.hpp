@@ -49,6 +49,16 @@ struct Motor {
   double tau_max = 0.0;     ///< stall torque of the motor [N m]
   double omega_c = 0.0;     ///< motor speed up to which the full torque is available [rad/s]
   double omega_max = 0.0;   ///< no-load motor speed, where the torque falls to zero [rad/s]
+  /// Optional (0: unknown): torque constant k_t [N m/A] and winding resistance R [ohm], for the
+  /// electrical energy (copper loss R i², i = τ / (γ k_t) for a joint torque τ).
+  double torque_constant = 0.0;
+  double resistance = 0.0;
+
+  bool hasElectricalModel() const { return torque_constant > 0.0 && resistance > 0.0; }
+  /// Copper loss per squared joint torque, R / (γ k_t)² [W / (N m)²].
+  double copperLossCoefficient() const {
+    return resistance / ((gear_ratio * torque_constant) * (gear_ratio * torque_constant));
+  }
 
   double jointTorqueLimit() const { return gear_ratio * tau_max; }
   double jointSpeedLimit() const { return omega_max / gear_ratio; }

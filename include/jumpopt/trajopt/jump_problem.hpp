@@ -41,6 +41,11 @@ struct JumpTrajectory {
   std::vector<double> foot_x;  ///< stance feet positions [m]
   double body_apex = 0.0;  ///< predicted by eq. (11) from the last knot [m]
   double com_apex = 0.0;   ///< predicted by eq. (10) from the last knot [m]
+  /// Ẽ of eq. (13): the trapezoid rule of Σ |τ θ̇| over the knots [J].
+  double energy = 0.0;
+  /// The same for the positive electrical power τ θ̇ + R (τ / γ k_t)² (NaN without the motors'
+  /// electrical constants) [J].
+  double electrical_energy = 0.0;
 };
 
 /// Sizes of the transcription, for documentation and the consistency argument.

@@ -51,6 +51,8 @@ struct Verification {
   /// than eq. (11) says, since the legs' inertia brakes the body after take-off [m].
   double simulated_flight_apex = 0.0;
   double simulated_stance = 0.0;  ///< simulated stance duration [s]
+  /// ∫ |τ θ̇| dt over the simulated stance, summed over the actuators [J].
+  double simulated_energy = 0.0;
   /// (predicted − simulated) / simulated.
   double relative_error() const { return (predicted_apex - simulated_apex) / simulated_apex; }
 };

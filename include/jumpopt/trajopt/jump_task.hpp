@@ -50,6 +50,21 @@ struct DesignValue {
 struct ObjectiveWeights {
   double body_height = 0.0;  ///< −(z + ż² / 2 g_eff) at take-off, eq. (11) with friction
   double com_height = 0.0;   ///< −(z_c + ż_c² / 2 g_eff) at take-off, eq. (10)
+  double energy = 0.0;       ///< + the actuators' energy over the stance [J], see EnergyModel
+};
+
+/// What the energy objective measures.
+enum class EnergyModel {
+  /// ∫ |τ θ̇| dt by the trapezoid rule on the knots (eq. 13), through the exactly equivalent smooth
+  /// form: τ θ̇ = P⁺ − P⁻ with P⁺, P⁻ ≥ 0 at each knot, minimizing Σ (P⁺ + P⁻). At a minimum one of
+  /// the two is zero, so P⁺ + P⁻ = |τ θ̇|; the NLP stays smooth where τ θ̇ changes sign.
+  Mechanical,
+  /// Eq. (13) as the paper writes it, |τ| |θ̇| in the objective: not differentiable where τ or θ̇
+  /// is zero (kept for comparison).
+  MechanicalPaper,
+  /// What the battery pays: the positive part of the electrical power τ θ̇ + R (τ / γ k_t)², with
+  /// regeneration not credited (needs torque_constant and resistance in the robot file).
+  Electrical
 };
 
 /// What the goal-height constraint (and the reported h_max) measures.
@@ -66,7 +81,8 @@ struct JumpTask {
   Transcription transcription = Transcription::AccelerationLevel;
   Scheme scheme = Scheme::Trapezoidal;
 
-  ObjectiveWeights objective{1.0, 0.0};
+  ObjectiveWeights objective{1.0, 0.0, 0.0};
+  EnergyModel energy_model = EnergyModel::Mechanical;
   HeightMetric height_metric = HeightMetric::Body;
   /// h_max = goal (for minimum-energy tasks); none by default.
   std::optional<double> goal_height;
