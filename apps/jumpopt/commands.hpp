@@ -29,6 +29,10 @@ void addReportCommand(CLI::App& app, Action& action);
 /// `jumpopt solve TASK.yaml ...`: the trajectory optimizer (solve_command.cpp).
 void addSolveCommand(CLI::App& app, Action& action);
 
+/// `jumpopt sweep TASK.yaml --vary NAME=...` and `jumpopt sweep merge OUT DIR...`: parameter
+/// sweeps (sweep_command.cpp).
+void addSweepCommand(CLI::App& app, Action& action);
+
 /// Writes DIR/report.html for a command that produced results there (robot: the robot file, or
 /// empty for DIR/robot.yaml); prints its path. Throws as report::writeReport() does.
 int writeReportFor(const std::string& dir, const std::string& robot = "");

@@ -7,6 +7,7 @@ add_library(jumpopt_trajopt
   initial_guess.cpp
   jump_problem.cpp
   jump_solver.cpp
+  sweep.cpp
   ../io/task_file.cpp
 )
 add_library(jumpopt::trajopt ALIAS jumpopt_trajopt)

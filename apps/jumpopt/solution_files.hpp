@@ -1,0 +1,34 @@
+#pragma once
+// The optimizer's result files, shared by `jumpopt solve` and `jumpopt sweep`: solution.json
+// (format "jumpopt-solution", version 1, read by report::loadSolution and by --warm-start),
+// knots.csv, torque.csv and the verification's simulation.*.
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "jumpopt/io/task_file.hpp"
+#include "jumpopt/trajopt/jump_solver.hpp"
+
+namespace jumpopt::cli {
+
+/// "solved" or the SolveStatus name.
+std::string statusWord(const SolveResult& result);
+
+nlohmann::json solutionJson(const TaskFile& file, const trajopt::JumpSolution& solution);
+std::string knotsCsv(const TaskFile& file, const trajopt::JumpTrajectory& trajectory);
+/// τ's polynomial coefficients (only meaningful when the trajectory has them).
+std::string torqueCsv(const TaskFile& file, const trajopt::JumpTrajectory& trajectory);
+
+/// Writes DIR/solution.json, DIR/knots.csv, DIR/torque.csv (polynomial τ only) and, when the
+/// verification ran and `simulation` is true, DIR/simulation.{json,csv} (about 0.5 MB); each file
+/// atomically. DIR must exist.
+void writeSolutionFiles(const std::filesystem::path& dir, const TaskFile& file, const trajopt::JumpSolution& solution,
+                        bool simulation = true);
+
+/// A previous solution.json as a warm start for `task` (its robot and stance must match).
+/// Throws InputError naming the file.
+trajopt::JumpTrajectory readWarmStart(const std::string& path, const trajopt::JumpTask& task);
+
+}  // namespace jumpopt::cli

@@ -1,0 +1,456 @@
+// `jumpopt sweep TASK.yaml --vary NAME=START:STOP:STEP -o OUTDIR`: one task solved at every value
+// of a parameter, each point warm-started from its finished neighbour (paper Sec. IV-C, Fig. 8),
+// and `jumpopt sweep merge OUT DIR...`, which joins the outputs of shards.
+//
+// Crash safety. OUTDIR/sweep.csv is the record of finished points: after each point its folder
+// OUTDIR/points/<index>_<value>/ is written (each file atomically), and then the whole CSV is
+// rewritten atomically (io::writeFileAtomically: temporary file, fsync, rename). Rewriting, not
+// appending, because an append that is killed, or a machine that loses power, can leave a torn
+// last line, while a rename leaves the old file or the new one; the cost (the CSV of a thousand
+// points is 200 kB) is nothing beside one solve. A kill between a point's folder and its row
+// loses only that point, which --resume solves again.
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "jumpopt/input_error.hpp"
+#include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/task_file.hpp"
+#include "jumpopt/report/report.hpp"
+#include "jumpopt/trajopt/sweep.hpp"
+#include "solution_files.hpp"
+
+namespace jumpopt::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using trajopt::SweepRow;
+using trajopt::SweepTable;
+
+constexpr int kExitInterrupted = 130;
+
+struct SweepArgs {
+  std::string task;
+  std::string vary;
+  std::string output = "out/sweep";
+  std::string shard;
+  int knots = 0;
+  std::optional<double> friction;
+  int starts = 0;
+  int print_level = -1;
+  bool resume = false;
+  bool retry_failed = false;
+  bool overwrite = false;
+  bool cold = false;
+  bool primal_only = false;
+  bool simulation_files = false;
+  bool no_verify = false;
+  bool no_report = false;
+};
+
+struct MergeArgs {
+  std::string output;
+  std::vector<std::string> inputs;
+  bool overwrite = false;
+  bool no_report = false;
+};
+
+// SIGINT / SIGTERM: the first asks the sweep to stop after the current point; the handler then
+// restores the default action, so a second signal ends the process at once (which loses nothing
+// either, since every file is written atomically).
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void onStopSignal(int signal) {
+  g_stop_signal = signal;
+  std::signal(signal, SIG_DFL);
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string pointFolderName(int index, double value) { return fmt::format("{:03d}_{}", index, value); }
+
+std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("nan"); }
+
+
+/// Progress on stderr: one redrawn bar on a terminal, one line per point otherwise.
+class Progress {
+ public:
+  Progress(int total, int done) : total_(total), done_(done), tty_(::isatty(STDERR_FILENO) == 1) {}
+  void point(const std::string& parameter, const SweepRow& row, double elapsed_s) {
+    ++done_;
+    const std::string what = fmt::format("{} = {}: {}{}, {} it, {:.0f} ms ({})", parameter, row.value, row.status,
+                                         row.solved() && std::isfinite(row.eta) ? ", eta " + num(row.eta) : "",
+                                         row.iterations, 1e3 * row.time_s, row.start);
+    if (!tty_) {
+      std::cerr << fmt::format("[{}/{}] {}", done_, total_, what) << (row.solved() ? "" : ": " + row.message) << "\n";
+      return;
+    }
+    constexpr int kWidth = 30;
+    const int filled = total_ > 0 ? kWidth * done_ / total_ : kWidth;
+    const double eta_s = done_ > 0 ? elapsed_s / done_ * (total_ - done_) : 0.0;
+    std::cerr << fmt::format("\r\x1b[2K[{}{}] {}/{} {} | ETA {:.1f} s", std::string(filled, '#'),
+                             std::string(kWidth - filled, '.'), done_, total_, what, eta_s)
+              << std::flush;
+  }
+  void finish() {
+    if (tty_) std::cerr << "\n";
+  }
+
+ private:
+  int total_, done_;
+  bool tty_;
+};
+
+json summaryJson(const SweepTable& table, const fs::path& dir) {
+  json j;
+  j["format"] = "jumpopt-sweep-summary";
+  j["version"] = 1;
+  j["parameter"] = table.parameter;
+  j["task"] = table.task_fingerprint;
+  j["points"] = table.points;
+  int solved = 0;
+  json failed = json::array();
+  std::vector<const SweepRow*> by_value;
+  double worst_energy_mismatch = 0.0;
+  for (const SweepRow& r : table.rows) {
+    if (r.solved()) {
+      ++solved;
+      by_value.push_back(&r);
+      if (std::isfinite(r.energy) && std::isfinite(r.simulated_energy) && r.energy != 0)
+        worst_energy_mismatch = std::max(worst_energy_mismatch, std::abs(r.simulated_energy - r.energy) / std::abs(r.energy));
+    } else {
+      failed.push_back({{"index", r.index}, {"value", r.value}, {"status", r.status}, {"message", r.message}});
+    }
+  }
+  std::sort(by_value.begin(), by_value.end(), [](const SweepRow* a, const SweepRow* b) { return a->value < b->value; });
+  bool have_energy = !by_value.empty();
+  bool monotone = true;
+  for (std::size_t i = 0; i < by_value.size(); ++i) {
+    if (!std::isfinite(by_value[i]->energy)) have_energy = false;
+    if (i > 0 && by_value[i]->energy < by_value[i - 1]->energy) monotone = false;
+  }
+  j["finished"] = table.rows.size();
+  j["solved"] = solved;
+  j["missing"] = std::max<int>(0, table.points - static_cast<int>(table.rows.size()));
+  j["failed"] = failed;
+  j["energy_increasing_in_value"] = have_energy ? json(monotone) : json(nullptr);
+  j["energy_vs_simulation_max_relative_difference"] = have_energy ? json(worst_energy_mismatch) : json(nullptr);
+  const trajopt::SweepMinimum m = trajopt::findMinimumEta(table.rows);
+  if (m.found) {
+    j["min_eta"] = {{"grid", {{"index", m.index}, {"value", m.value}, {"eta", m.eta}}},
+                    {"refined", {{"value", m.refined_value}, {"eta", m.refined_eta}, {"refined", m.refined}}},
+                    {"method", m.note}};
+  } else {
+    j["min_eta"] = nullptr;
+    j["min_eta_note"] = m.note;
+  }
+  j["csv"] = (dir / "sweep.csv").string();
+  return j;
+}
+
+void printSummary(const SweepTable& table) {
+  int solved = 0;
+  for (const auto& r : table.rows) solved += r.solved() ? 1 : 0;
+  std::cout << fmt::format("points      {} of {} finished, {} solved, {} failed\n", table.rows.size(), table.points,
+                           solved, table.rows.size() - solved);
+  for (const auto& r : table.rows)
+    if (!r.solved()) std::cout << fmt::format("failed      {} = {}: {}: {}\n", table.parameter, r.value, r.status, r.message);
+  const trajopt::SweepMinimum m = trajopt::findMinimumEta(table.rows);
+  if (m.found) {
+    std::cout << fmt::format("min eta     {:.5g} at {} = {} (grid)", m.eta, table.parameter, m.value);
+    if (m.refined) std::cout << fmt::format("; refined {:.5g} at {:.5g} (parabola)", m.refined_eta, m.refined_value);
+    else std::cout << " (" << m.note << ")";
+    std::cout << "\n";
+  } else {
+    std::cout << "min eta     none (" << m.note << ")\n";
+  }
+}
+
+void writeTable(const fs::path& dir, const SweepTable& table) {
+  io::writeFileAtomically(dir / "sweep.csv", trajopt::sweepCsvText(table));
+}
+
+void writeSummary(const fs::path& dir, const SweepTable& table) {
+  io::writeFileAtomically(dir / "sweep_summary.json", summaryJson(table, dir).dump(2) + "\n");
+}
+
+/// The task file with the command line's overrides, and a fingerprint of everything that decides
+/// the points' results: the task and robot files' text, the overrides, the parameter and values.
+struct PreparedSweep {
+  TaskFile file;
+  trajopt::SweepSpec spec;
+  std::string fingerprint;
+};
+
+PreparedSweep prepare(const SweepArgs& args) {
+  PreparedSweep p;
+  p.file = loadTaskFile(args.task);
+  if (args.knots > 0) p.file.task.knots = args.knots;
+  if (args.friction) {
+    trajopt::applySweepParameter(p.file, "guide_friction", *args.friction);
+  }
+  if (args.vary.empty()) throw InputError("--vary", "", "expected NAME=START:STOP:STEP (see --help)");
+  p.spec = trajopt::parseSweepSpec(args.vary);
+  if (!args.shard.empty()) trajopt::parseShard(args.shard, p.spec);
+  trajopt::checkSweepParameter(p.file, p.spec.parameter);
+  std::string identity = readText(args.task) + "\n--robot--\n" + readText(p.file.robot_path);
+  identity += fmt::format("\n--knots {} --friction {} --starts {} --cold {} --primal {} --no-verify {}\n",
+                          args.knots, args.friction ? fmt::format("{}", *args.friction) : "none", args.starts,
+                          args.cold, args.primal_only, args.no_verify);
+  identity += p.spec.parameter + "=";
+  for (double v : p.spec.values) identity += fmt::format("{},", v);
+  p.fingerprint = trajopt::fingerprint(identity);
+  return p;
+}
+
+int runSweep(const SweepArgs& args) {
+  PreparedSweep p = prepare(args);
+  const trajopt::SweepSpec& spec = p.spec;
+  const fs::path dir(args.output);
+  fs::create_directories(dir / "points");
+
+  SweepTable table;
+  table.parameter = spec.parameter;
+  table.task_fingerprint = p.fingerprint;
+  table.points = static_cast<int>(spec.values.size());
+  const fs::path csv = dir / "sweep.csv";
+  if (fs::exists(csv)) {
+    if (args.resume) {
+      SweepTable old = trajopt::readSweepCsv(csv);
+      if (old.parameter != table.parameter || old.task_fingerprint != table.task_fingerprint || old.points != table.points)
+        throw InputError(csv.string(), "task",
+                         fmt::format("holds a different sweep ({} over {} points, task {}) than this command "
+                                     "({} over {} points, task {}): use another -o, or --overwrite",
+                                     old.parameter, old.points, old.task_fingerprint, table.parameter, table.points,
+                                     table.task_fingerprint));
+      for (const SweepRow& r : old.rows) {
+        if (r.index >= table.points || r.value != spec.values[r.index])
+          throw InputError(csv.string(), fmt::format("point {}", r.index), "does not match this sweep's values");
+        if (r.solved() || !args.retry_failed) table.rows.push_back(r);
+      }
+    } else if (args.overwrite) {
+      fs::remove(csv);
+      fs::remove(dir / "sweep_summary.json");
+      fs::remove_all(dir / "points");
+      fs::create_directories(dir / "points");
+    } else {
+      throw InputError(csv.string(), "", "exists: pass --resume to continue that sweep, or --overwrite to start again");
+    }
+  } else if (args.overwrite) {
+    fs::remove_all(dir / "points");
+    fs::create_directories(dir / "points");
+  }
+  std::map<int, const SweepRow*> finished;
+  for (const SweepRow& r : table.rows) finished[r.index] = &r;
+
+  const std::vector<int> mine = spec.shardPoints();
+  std::vector<int> todo;
+  for (int k : mine)
+    if (!finished.count(k)) todo.push_back(k);
+  if (args.resume && !table.rows.empty())
+    std::cerr << fmt::format("resuming: {} of this shard's {} points already finished\n", mine.size() - todo.size(),
+                             mine.size());
+
+  trajopt::SweepPointOptions options;
+  options.solver = p.file.solver;
+  if (args.print_level >= 0) options.solver->print_level = args.print_level;
+  if (args.starts > 0) options.starts = args.starts;
+  options.verify = !args.no_verify;
+  options.multipliers = !args.primal_only;
+
+  // The warm start of a point: the trajectory of the last solved point before it in this shard's
+  // run order. On resume it is read back from that point's solution.json (τ's coefficients
+  // included, so the resumed points equal the uninterrupted ones).
+  std::optional<trajopt::SweepWarmStart> warm;
+  const auto loadWarm = [&](int k) {
+    warm.reset();
+    if (args.cold) return;
+    for (int j = k - 1; j >= 0; --j) {
+      auto it = finished.find(j);
+      if (it == finished.end() || j % spec.shard_count != spec.shard_index - 1) continue;
+      if (!it->second->solved()) continue;
+      const fs::path solution = dir / "points" / pointFolderName(j, spec.values[j]) / "solution.json";
+      try {
+        TaskFile neighbour = p.file;
+        trajopt::applySweepParameter(neighbour, spec.parameter, spec.values[j]);
+        trajopt::SweepWarmStart start;
+        start.trajectory = readWarmStart(solution.string(), neighbour.task);
+        const fs::path multipliers = solution.parent_path() / "multipliers.txt";
+        if (fs::exists(multipliers)) trajopt::parseMultipliers(readText(multipliers.string()), multipliers.string(), start);
+        warm = std::move(start);
+      } catch (const std::exception& e) {
+        std::cerr << "warning: no warm start for point " << k << " from " << solution.string() << ": " << e.what()
+                  << "; starting cold\n";
+      }
+      return;
+    }
+  };
+
+  g_stop_signal = 0;
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
+  struct RestoreSignals {
+    ~RestoreSignals() {
+      std::signal(SIGINT, SIG_DFL);
+      std::signal(SIGTERM, SIG_DFL);
+    }
+  } restore_signals;
+
+  std::cout << fmt::format("sweep       {} over {} values ({} to {}), shard {}/{}: {} points to run\n", spec.parameter,
+                           spec.values.size(), spec.values.front(), spec.values.back(), spec.shard_index,
+                           spec.shard_count, todo.size());
+  Progress progress(static_cast<int>(mine.size()), static_cast<int>(mine.size() - todo.size()));
+  const auto started = std::chrono::steady_clock::now();
+  bool have_previous = false;
+  int previous = -1;
+  for (int k : todo) {
+    if (g_stop_signal != 0) break;
+    // The warm start comes from the last point of this run when it was the neighbour; else from
+    // the files (first point after a resume, or after a gap).
+    if (!have_previous || previous != k - spec.shard_count) loadWarm(k);
+    const double value = spec.values[k];
+    trajopt::SweepPointResult point =
+        trajopt::solveSweepPoint(p.file, spec.parameter, k, value, warm ? &*warm : nullptr, options);
+    if (point.solution) {
+      const fs::path folder = dir / "points" / pointFolderName(k, value);
+      fs::create_directories(folder);
+      writeSolutionFiles(folder, *point.file, *point.solution, args.simulation_files);
+      if (point.solution->result.lambda.size() > 0)
+        io::writeFileAtomically(folder / "multipliers.txt",
+                                trajopt::multipliersText(trajopt::warmStartFrom(*point.solution)));
+    }
+    if (point.row.solved() && !args.cold) warm = trajopt::warmStartFrom(*point.solution);
+    have_previous = true;
+    previous = k;
+    table.rows.push_back(point.row);
+    writeTable(dir, table);
+    progress.point(spec.parameter, point.row,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    finished.clear();  // push_back may have moved the rows
+    for (const SweepRow& r : table.rows) finished[r.index] = &r;
+  }
+  progress.finish();
+  std::sort(table.rows.begin(), table.rows.end(), [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
+  writeTable(dir, table);
+  writeSummary(dir, table);
+  printSummary(table);
+  std::cout << "results     " << (dir / "sweep.csv").string() << "\n";
+  if (g_stop_signal != 0) {
+    std::size_t left = 0;
+    for (int k : mine) left += finished.count(k) ? 0 : 1;
+    std::cerr << fmt::format("jumpopt: sweep interrupted by signal {}: {} of this shard's {} points left; run the same "
+                             "command with --resume to continue\n",
+                             static_cast<int>(g_stop_signal), left, mine.size());
+    return kExitInterrupted;
+  }
+  report::copyRobotFile(p.file.robot_path, dir);
+  if (!args.no_report) writeReportFor(dir.string(), "");
+  return 0;
+}
+
+int runMerge(const MergeArgs& args) {
+  if (args.inputs.empty()) throw InputError("sweep merge", "", "expected OUT and at least one DIR to merge");
+  std::vector<SweepTable> tables;
+  for (const auto& in : args.inputs) tables.push_back(trajopt::readSweepCsv(fs::path(in) / "sweep.csv"));
+  std::vector<std::string> labels;
+  for (const auto& in : args.inputs) labels.push_back((fs::path(in) / "sweep.csv").string());
+  const SweepTable merged = trajopt::mergeSweepTables(tables, labels);
+  const fs::path out(args.output);
+  for (const auto& in : args.inputs)
+    if (fs::exists(out) && fs::exists(in) && fs::equivalent(out, in))
+      throw InputError(args.output, "", "the output is one of the inputs: merge into a new folder");
+  if (fs::exists(out / "sweep.csv") && !args.overwrite)
+    throw InputError((out / "sweep.csv").string(), "", "exists: pass --overwrite to replace it");
+  fs::create_directories(out / "points");
+  // Each row's point folder from the input that holds it (copies, so the inputs can go).
+  for (std::size_t t = 0; t < tables.size(); ++t) {
+    for (const SweepRow& r : tables[t].rows) {
+      const fs::path from = fs::path(args.inputs[t]) / "points" / pointFolderName(r.index, r.value);
+      if (!fs::is_directory(from)) continue;  // an invalid point has no folder
+      const fs::path to = out / "points" / pointFolderName(r.index, r.value);
+      fs::create_directories(to);
+      for (const auto& entry : fs::directory_iterator(from))
+        if (entry.is_regular_file()) io::writeFileAtomically(to / entry.path().filename(), readText(entry.path().string()));
+    }
+    if (fs::exists(fs::path(args.inputs[t]) / "robot.yaml") && !fs::exists(out / "robot.yaml"))
+      io::writeFileAtomically(out / "robot.yaml", readText((fs::path(args.inputs[t]) / "robot.yaml").string()));
+  }
+  writeTable(out, merged);
+  writeSummary(out, merged);
+  printSummary(merged);
+  std::cout << "results     " << (out / "sweep.csv").string() << "\n";
+  if (!args.no_report) writeReportFor(out.string(), "");
+  return 0;
+}
+
+}  // namespace
+
+void addSweepCommand(CLI::App& app, Action& action) {
+  auto args = std::make_shared<SweepArgs>();
+  auto merge = std::make_shared<MergeArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep", "Solve a task at every value of a parameter, warm-starting each point from its neighbour (Fig. 8)");
+  cmd->add_option("task", args->task, "Task file (YAML)");
+  cmd->add_option("--vary", args->vary,
+                  "NAME=START:STOP:STEP (STOP included) or NAME=V1,V2,...; NAME is goal_height [m], guide_friction "
+                  "[N], slope [deg], mu, gear_ratio[.JOINT], link_length.LINK [m], body_mass [kg], "
+                  "link_mass.LINK [kg], knots, order, p [m], foot_x.FOOT [m], z1 [m], duration [s], gravity, "
+                  "min_takeoff_velocity");
+  cmd->add_option("-o,--output", args->output, "Output directory (created if missing)")->capture_default_str();
+  cmd->add_option("--shard", args->shard, "i/n: run every n-th point starting at the i-th (1 <= i <= n)");
+  cmd->add_flag("--resume", args->resume, "Continue the sweep in OUTDIR: skip its finished points");
+  cmd->add_flag("--retry-failed", args->retry_failed, "With --resume: solve the failed points again");
+  cmd->add_flag("--overwrite", args->overwrite, "Discard an existing sweep in OUTDIR");
+  cmd->add_option("--knots", args->knots, "Override the task's N");
+  cmd->add_option("--friction", args->friction, "Guide friction d_f on the body's z rail [N]");
+  cmd->add_option("--starts", args->starts, "Multistart per point (default: the task file's)");
+  cmd->add_option("--print-level", args->print_level, "IPOPT output level (0-12)");
+  cmd->add_flag("--cold", args->cold, "Start every point from the default guess (no warm start)");
+  cmd->add_flag("--primal-warm-start", args->primal_only,
+                "Warm-start from the neighbour's trajectory only, not its multipliers");
+  cmd->add_flag("--no-verify", args->no_verify, "Skip the open-loop simulations");
+  cmd->add_flag("--simulation-files", args->simulation_files,
+                "Also write each point's simulation.{json,csv} (about 0.5 MB a point)");
+  cmd->add_flag("--no-report", args->no_report, "Do not write report.html");
+  cmd->require_subcommand(0, 1);
+
+  CLI::App* merge_cmd = cmd->add_subcommand("merge", "Join the output folders of shards into one sweep");
+  merge_cmd->add_option("out", merge->output, "Output directory of the merged sweep")->required();
+  merge_cmd->add_option("dirs", merge->inputs, "Shard output directories")->required();
+  merge_cmd->add_flag("--overwrite", merge->overwrite, "Replace an existing merged sweep in OUT");
+  merge_cmd->add_flag("--no-report", merge->no_report, "Do not write report.html");
+  merge_cmd->callback([merge, &action]() { action = [merge]() { return runMerge(*merge); }; });
+
+  cmd->callback([args, merge_cmd, &action]() {
+    if (merge_cmd->parsed()) return;
+    if (args->task.empty()) throw CLI::RequiredError("task");
+    action = [args]() { return runSweep(*args); };
+  });
+}
+
+}  // namespace jumpopt::cli

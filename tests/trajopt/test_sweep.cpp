@@ -1,0 +1,452 @@
+// Parameter sweeps (trajopt/sweep.hpp, `jumpopt sweep`): the grid and its parsing, the named
+// parameters, sweep.csv, the η minimum, failed points kept with their reason; through the CLI, a
+// sweep killed (SIGKILL) mid-run and resumed gives the rows of an uninterrupted one, and two
+// shards merged give the rows of the unsharded sweep.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "jumpopt/input_error.hpp"
+#include "jumpopt/io/task_file.hpp"
+#include "jumpopt/trajopt/sweep.hpp"
+
+namespace jumpopt {
+namespace {
+
+namespace fs = std::filesystem;
+using trajopt::SweepRow;
+using trajopt::SweepTable;
+
+const std::string kTask = std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_max_height.yaml";
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// --- the grid --------------------------------------------------------------------------------
+
+TEST(SweepGrid, FloatStepIncludesStop) {
+  // 0.75 / 0.025 computes as 29.999999999999996: STOP must still be the 31st value.
+  const auto v = trajopt::sweepGrid(0.30, 1.05, 0.025);
+  ASSERT_EQ(v.size(), 31u);
+  EXPECT_EQ(v.front(), 0.30);
+  EXPECT_EQ(v.back(), 1.05);
+  EXPECT_EQ(v[12], 0.6);  // no accumulated rounding: the decimal value itself
+  EXPECT_EQ(trajopt::sweepGrid(0, 1, 0.1).size(), 11u);
+  EXPECT_EQ(trajopt::sweepGrid(0, 1, 0.1)[3], 0.3);
+  // STOP off the grid: the last value below it.
+  const auto off = trajopt::sweepGrid(0, 1, 0.3);
+  ASSERT_EQ(off.size(), 4u);
+  EXPECT_EQ(off.back(), 0.9);
+  // Descending, and a single value.
+  EXPECT_EQ(trajopt::sweepGrid(1, 0, -0.5), (std::vector<double>{1, 0.5, 0}));
+  EXPECT_EQ(trajopt::sweepGrid(2, 2, 1), std::vector<double>{2});
+}
+
+TEST(SweepGrid, BadRangesAreInputErrors) {
+  EXPECT_NE(errorOf([] { trajopt::sweepGrid(0, 1, 0); }).find("zero"), std::string::npos);
+  EXPECT_NE(errorOf([] { trajopt::sweepGrid(0, 1, -0.1); }).find("points away"), std::string::npos);
+  EXPECT_NE(errorOf([] { trajopt::sweepGrid(0, 1, 1e-7); }).find("100000"), std::string::npos);
+}
+
+TEST(SweepSpec, ParsesRangesListsAndShards) {
+  auto spec = trajopt::parseSweepSpec("goal_height=0.30:1.05:0.025");
+  EXPECT_EQ(spec.parameter, "goal_height");
+  EXPECT_EQ(spec.values.size(), 31u);
+  spec = trajopt::parseSweepSpec(" mu = 0.5, 0.8,1 ");
+  EXPECT_EQ(spec.parameter, "mu");
+  EXPECT_EQ(spec.values, (std::vector<double>{0.5, 0.8, 1}));
+  for (const char* bad : {"goal_height", "=1:2:1", "x=1:2", "x=1:b:1", "x=1,,2", "x=1:2:nan"})
+    EXPECT_NE(errorOf([&] { trajopt::parseSweepSpec(bad); }).find("--vary"), std::string::npos) << bad;
+
+  spec = trajopt::parseSweepSpec("mu=1:5:1");
+  trajopt::parseShard("2/2", spec);
+  EXPECT_EQ(spec.shardPoints(), (std::vector<int>{1, 3}));
+  trajopt::parseShard("1/2", spec);
+  EXPECT_EQ(spec.shardPoints(), (std::vector<int>{0, 2, 4}));
+  trajopt::parseShard("3/3", spec);
+  EXPECT_EQ(spec.shardPoints(), (std::vector<int>{2}));
+  for (const char* bad : {"0/2", "3/2", "1/0", "a/b", "1", "1/2/3", "1.5/2"})
+    EXPECT_NE(errorOf([&] { trajopt::parseShard(bad, spec); }).find("--shard"), std::string::npos) << bad;
+}
+
+// --- the parameters --------------------------------------------------------------------------
+
+TEST(SweepParameter, SetsTheTaskAndTheModel) {
+  const TaskFile base = loadTaskFile(kTask);
+  TaskFile f = base;
+  trajopt::applySweepParameter(f, "guide_friction", 9.126);
+  EXPECT_EQ(f.task.model.body.coordinates[1].friction, 9.126);
+  trajopt::applySweepParameter(f, "slope", 10);
+  EXPECT_NEAR(f.task.slope, 10 * M_PI / 180, 1e-15);
+  trajopt::applySweepParameter(f, "mu", 0.8);
+  EXPECT_EQ(f.task.friction_mu, 0.8);
+  trajopt::applySweepParameter(f, "goal_height", 0.8);
+  ASSERT_TRUE(f.task.goal_height.has_value());
+  EXPECT_EQ(*f.task.goal_height, 0.8);
+  trajopt::applySweepParameter(f, "gear_ratio", 12);
+  EXPECT_EQ(f.task.model.joints[0].motor->gear_ratio, 12);
+  trajopt::applySweepParameter(f, "gear_ratio.hip", 30);
+  EXPECT_EQ(f.task.model.joints[0].motor->gear_ratio, 30);
+  trajopt::applySweepParameter(f, "knots", 12);
+  EXPECT_EQ(f.task.knots, 12);
+  trajopt::applySweepParameter(f, "p", 0.0809);
+  EXPECT_EQ(f.task.foot_x[0].initial, 0.0809);
+  EXPECT_FALSE(f.task.foot_x[0].free);
+  trajopt::applySweepParameter(f, "z1", 0.03);
+  EXPECT_FALSE(f.task.initial_body_height.free);
+  EXPECT_EQ(f.task.initial_body_height.initial, 0.03);
+}
+
+TEST(SweepParameter, LinkLengthScalesTheLinkAndWhatItCarries) {
+  const TaskFile base = loadTaskFile(kTask);
+  TaskFile f = base;
+  trajopt::applySweepParameter(f, "link_length.femur", 0.3);  // s = 1.5
+  const auto& femur = f.task.model.joints[0].link;
+  EXPECT_DOUBLE_EQ(femur.length, 0.3);
+  EXPECT_DOUBLE_EQ(femur.com.x(), 0.15);
+  EXPECT_DOUBLE_EQ(femur.inertia, base.task.model.joints[0].link.inertia * 2.25);
+  EXPECT_DOUBLE_EQ(femur.mass, base.task.model.joints[0].link.mass);
+  EXPECT_DOUBLE_EQ(f.task.model.joints[1].position.x(), 0.3);  // the knee at the femur's end
+  EXPECT_DOUBLE_EQ(f.task.model.feet[0].position.x(), 0.2);    // the foot is on the tibia
+  trajopt::applySweepParameter(f, "link_length.tibia", 0.25);
+  EXPECT_DOUBLE_EQ(f.task.model.feet[0].position.x(), 0.25);
+  trajopt::applySweepParameter(f, "link_mass.tibia", 0.17);
+  EXPECT_DOUBLE_EQ(f.task.model.joints[1].link.inertia, base.task.model.joints[1].link.inertia * 2 * 1.5625);
+}
+
+TEST(SweepParameter, UnknownNamesListTheValidOnesAndBadValuesAreRejected) {
+  TaskFile f = loadTaskFile(kTask);
+  const std::string unknown = errorOf([&] { trajopt::applySweepParameter(f, "gear", 2); });
+  EXPECT_NE(unknown.find("unknown parameter"), std::string::npos) << unknown;
+  for (const char* name : {"goal_height", "guide_friction", "slope [deg]", "gear_ratio.hip", "link_length.femur",
+                           "link_length.tibia", "body_mass", "knots"})
+    EXPECT_NE(unknown.find(name), std::string::npos) << name << " missing from: " << unknown;
+  // The knee has no motor; there is no link "shin".
+  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "gear_ratio.knee", 2); }).find("unknown"), std::string::npos);
+  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "link_length.shin", 2); }).find("unknown"), std::string::npos);
+  EXPECT_NE(errorOf([&] { trajopt::checkSweepParameter(f, "link_length"); }).find("unknown"), std::string::npos);
+  EXPECT_EQ(errorOf([&] { trajopt::checkSweepParameter(f, "link_length.femur"); }), "");
+  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "mu", -1); }).find("positive"), std::string::npos);
+  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "guide_friction", -1); }).find(">= 0"), std::string::npos);
+  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "knots", 2.5); }).find("whole number"), std::string::npos);
+  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "slope", 95); }).find("degrees"), std::string::npos);
+}
+
+// --- sweep.csv, merge, the η minimum ---------------------------------------------------------
+
+SweepRow row(int index, double value, const std::string& status, double objective) {
+  SweepRow r;
+  r.index = index;
+  r.value = value;
+  r.status = status;
+  r.objective = objective;
+  r.iterations = 4;
+  r.time_s = 0.02;
+  r.start = "warm";
+  return r;
+}
+
+TEST(SweepCsv, RoundTripsAndKeepsTheReportHeader) {
+  SweepTable t;
+  t.parameter = "goal_height";
+  t.task_fingerprint = "0123456789abcdef";
+  t.points = 3;
+  t.rows = {row(2, 0.5, "IterationLimit", -1.0 / 3), row(0, 0.3, "solved", -2.0025)};
+  t.rows[0].message = "warm start failed (\"x\", y); then, cold\nnewline";
+  t.rows[1].energy = 19.72;
+  t.rows[1].eta = 0.97;
+  const std::string text = trajopt::sweepCsvText(t);
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "# parameter: goal_height");
+  std::getline(lines, line);
+  std::getline(lines, line);
+  std::getline(lines, line);
+  EXPECT_EQ(line.rfind("value,status,objective,energy,eta,T,iterations,time_s,simulated_apex,", 0), 0u) << line;
+  const SweepTable back = trajopt::parseSweepCsv(text, "sweep.csv");
+  EXPECT_EQ(back.parameter, t.parameter);
+  EXPECT_EQ(back.task_fingerprint, t.task_fingerprint);
+  EXPECT_EQ(back.points, 3);
+  ASSERT_EQ(back.rows.size(), 2u);
+  EXPECT_EQ(back.rows[0].index, 0);  // sorted by index
+  EXPECT_EQ(back.rows[1].objective, -1.0 / 3);  // exact round trip
+  EXPECT_EQ(back.rows[0].energy, 19.72);
+  EXPECT_TRUE(std::isnan(back.rows[1].energy));
+  EXPECT_EQ(back.rows[1].message, "warm start failed (\"x\", y); then, cold newline");
+  EXPECT_NE(errorOf([&] { trajopt::parseSweepCsv("# parameter: x\nvalue,status\n1,solved\n", "f.csv"); }).find("f.csv"),
+            std::string::npos);
+}
+
+TEST(SweepCsv, MergeJoinsShardsAndRejectsConflicts) {
+  SweepTable a, b;
+  a.parameter = b.parameter = "mu";
+  a.task_fingerprint = b.task_fingerprint = "f";
+  a.points = b.points = 4;
+  a.rows = {row(0, 0.5, "solved", -1), row(2, 0.7, "solved", -3)};
+  b.rows = {row(1, 0.6, "solved", -2), row(3, 0.8, "Infeasible", 0), row(2, 0.7, "solved", -3)};
+  const SweepTable m = trajopt::mergeSweepTables({a, b}, {"a", "b"});
+  ASSERT_EQ(m.rows.size(), 4u);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(m.rows[i].index, i);
+  SweepTable c = b;
+  c.rows[2].status = "IterationLimit";
+  EXPECT_NE(errorOf([&] { trajopt::mergeSweepTables({a, c}, {"a", "c"}); }).find("conflicts"), std::string::npos);
+  c = b;
+  c.parameter = "slope";
+  EXPECT_NE(errorOf([&] { trajopt::mergeSweepTables({a, c}, {"a", "c"}); }).find("sweeps 'slope'"), std::string::npos);
+  c = b;
+  c.task_fingerprint = "g";
+  EXPECT_NE(errorOf([&] { trajopt::mergeSweepTables({a, c}, {"a", "c"}); }).find("different task"), std::string::npos);
+}
+
+TEST(SweepMinimum, ParabolaFindsTheVertexBetweenGridPoints) {
+  std::vector<SweepRow> rows;
+  const auto grid = trajopt::sweepGrid(0.3, 1.05, 0.025);
+  for (int k = 0; k < static_cast<int>(grid.size()); ++k) {
+    rows.push_back(row(k, grid[k], "solved", 0));
+    rows.back().eta = 2.0 * (grid[k] - 0.6137) * (grid[k] - 0.6137) + 0.5;
+  }
+  rows[20].status = "Infeasible";  // failed points do not count
+  rows[20].eta = -5;
+  auto m = trajopt::findMinimumEta(rows);
+  ASSERT_TRUE(m.found);
+  EXPECT_EQ(m.value, 0.625);
+  ASSERT_TRUE(m.refined);
+  EXPECT_NEAR(m.refined_value, 0.6137, 1e-12);  // exact for a parabola
+  EXPECT_NEAR(m.refined_eta, 0.5, 1e-12);
+  // At the end of the range: no refinement.
+  for (auto& r : rows) r.eta = r.value;
+  m = trajopt::findMinimumEta(rows);
+  EXPECT_EQ(m.value, 0.3);
+  EXPECT_FALSE(m.refined);
+}
+
+// --- failed points ---------------------------------------------------------------------------
+
+TEST(SweepPoint, FailuresAreRecordedWithTheirReason) {
+  TaskFile f = loadTaskFile(kTask);
+  f.task.knots = 10;
+  trajopt::SweepPointOptions options;
+  options.verify = false;
+  options.solver = f.solver;
+  options.solver->max_iterations = 1;
+  const auto failed = trajopt::solveSweepPoint(f, "guide_friction", 3, 2.0, nullptr, options);
+  EXPECT_EQ(failed.row.status, "IterationLimit");
+  EXPECT_FALSE(failed.row.message.empty());
+  EXPECT_EQ(failed.row.index, 3);
+  EXPECT_EQ(failed.row.value, 2.0);
+  ASSERT_TRUE(failed.solution.has_value());  // the last iterate is kept
+
+  const auto invalid = trajopt::solveSweepPoint(f, "mu", 0, -1.0, nullptr, options);
+  EXPECT_EQ(invalid.row.status, "invalid");
+  EXPECT_NE(invalid.row.message.find("positive"), std::string::npos) << invalid.row.message;
+  EXPECT_FALSE(invalid.solution.has_value());
+
+  // A warm start whose solve fails falls back to a cold solve, and says so.
+  options.solver->max_iterations = 3000;
+  const auto good = trajopt::solveSweepPoint(f, "guide_friction", 0, 0.0, nullptr, options);
+  ASSERT_TRUE(good.row.solved()) << good.row.message;
+  const auto warm = trajopt::warmStartFrom(*good.solution);
+  const auto next = trajopt::solveSweepPoint(f, "guide_friction", 1, 1.0, &warm, options);
+  ASSERT_TRUE(next.row.solved()) << next.row.message;
+  EXPECT_EQ(next.row.start, "warm");
+  options.solver->max_iterations = 1;
+  const auto fallback = trajopt::solveSweepPoint(f, "guide_friction", 1, 1.0, &warm, options);
+  EXPECT_EQ(fallback.row.start, "cold-fallback");
+  EXPECT_NE(fallback.row.message.find("warm start failed"), std::string::npos) << fallback.row.message;
+}
+
+TEST(SweepPoint, MultipliersRoundTripExactly) {
+  trajopt::SweepWarmStart w;
+  w.lambda = Eigen::VectorXd::LinSpaced(7, -1.0 / 3, 2.0 / 7);
+  w.z_lower = Eigen::VectorXd::Constant(3, 1e-300);
+  w.z_upper = Eigen::VectorXd::Zero(3);
+  trajopt::SweepWarmStart back;
+  trajopt::parseMultipliers(trajopt::multipliersText(w), "m.txt", back);
+  EXPECT_EQ(back.lambda, w.lambda);
+  EXPECT_EQ(back.z_lower, w.z_lower);
+  EXPECT_EQ(back.z_upper, w.z_upper);
+  EXPECT_NE(errorOf([&] { trajopt::parseMultipliers("lambda 2 1\n", "m.txt", back); }).find("m.txt"), std::string::npos);
+}
+
+// --- the CLI: kill and resume, shards and merge ----------------------------------------------
+
+/// Starts the CLI with `args`; stdout and stderr go to `log`.
+pid_t startCli(const std::vector<std::string>& args, const fs::path& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    std::vector<char*> argv;
+    static const std::string cli = JUMPOPT_CLI;
+    argv.push_back(const_cast<char*>(cli.c_str()));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(cli.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int runCli(const std::vector<std::string>& args, const fs::path& log) {
+  int status = 0;
+  ::waitpid(startCli(args, log), &status, 0);
+  EXPECT_TRUE(WIFEXITED(status)) << readFile(log);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("jumpopt_test_sweep_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::string> sweepArgs(const std::string& vary, const fs::path& out) {
+  return {"sweep", kTask, "--vary", vary, "--knots", "10", "-o", out.string(), "--no-verify", "--no-report"};
+}
+
+void expectSameRows(const SweepTable& a, const SweepTable& b, double objective_tolerance) {
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  for (std::size_t i = 0; i < a.rows.size(); ++i) {
+    EXPECT_EQ(a.rows[i].index, b.rows[i].index);
+    EXPECT_EQ(a.rows[i].value, b.rows[i].value);
+    EXPECT_EQ(a.rows[i].status, b.rows[i].status) << "point " << i;
+    if (std::isnan(b.rows[i].objective)) {
+      EXPECT_TRUE(std::isnan(a.rows[i].objective)) << "point " << i;
+    } else {
+      EXPECT_NEAR(a.rows[i].objective, b.rows[i].objective, objective_tolerance * std::abs(b.rows[i].objective))
+          << "point " << i;
+    }
+  }
+}
+
+TEST(SweepCli, KilledMidRunAndResumedLosesNothing) {
+  const fs::path dir = scratch("resume");
+  const std::string vary = "guide_friction=0:7.8:0.2";  // 40 points of about 20 ms
+  ASSERT_EQ(runCli(sweepArgs(vary, dir / "whole"), dir / "whole.log"), 0) << readFile(dir / "whole.log");
+  const SweepTable whole = trajopt::readSweepCsv(dir / "whole" / "sweep.csv");
+  ASSERT_EQ(whole.rows.size(), 40u);
+
+  // Kill -9 once some points are written: every finished point must be a valid row.
+  const fs::path out = dir / "killed";
+  const pid_t pid = startCli(sweepArgs(vary, out), dir / "killed.log");
+  std::size_t rows_before_kill = 0;
+  for (int wait = 0; wait < 20000; ++wait) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (!fs::exists(out / "sweep.csv")) continue;
+    rows_before_kill = trajopt::readSweepCsv(out / "sweep.csv").rows.size();  // always readable
+    if (rows_before_kill >= 3) break;
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep ended before it could be killed: " << readFile(dir / "killed.log");
+  const SweepTable partial = trajopt::readSweepCsv(out / "sweep.csv");
+  ASSERT_GE(partial.rows.size(), 3u);
+  ASSERT_LT(partial.rows.size(), 40u);
+
+  // Without --resume the folder is not silently overwritten.
+  EXPECT_EQ(runCli(sweepArgs(vary, out), dir / "refused.log"), 1);
+  EXPECT_NE(readFile(dir / "refused.log").find("--resume"), std::string::npos);
+
+  auto resume = sweepArgs(vary, out);
+  resume.push_back("--resume");
+  ASSERT_EQ(runCli(resume, dir / "resumed.log"), 0) << readFile(dir / "resumed.log");
+  EXPECT_NE(readFile(dir / "resumed.log").find("already finished"), std::string::npos);
+  const SweepTable resumed = trajopt::readSweepCsv(out / "sweep.csv");
+  // The resumed points start from the same neighbour, multipliers included, read back exactly.
+  expectSameRows(resumed, whole, 1e-12);
+  for (std::size_t i = 0; i < partial.rows.size(); ++i) EXPECT_EQ(resumed.rows[i].time_s, partial.rows[i].time_s);
+  // A different sweep in the same folder is refused.
+  auto other = sweepArgs("guide_friction=0:1:0.5", out);
+  other.push_back("--resume");
+  EXPECT_EQ(runCli(other, dir / "other.log"), 1);
+  EXPECT_NE(readFile(dir / "other.log").find("different sweep"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(SweepCli, TwoShardsMergedEqualTheUnshardedSweep) {
+  const fs::path dir = scratch("shards");
+  // -1 is not a friction: a failed point, kept with its reason in every output.
+  const std::string vary = "guide_friction=0,1,-1,2,3,4,5";
+  ASSERT_EQ(runCli(sweepArgs(vary, dir / "all"), dir / "all.log"), 0) << readFile(dir / "all.log");
+  for (const char* shard : {"1/2", "2/2"}) {
+    auto args = sweepArgs(vary, dir / (std::string("shard") + shard[0]));
+    args.insert(args.end(), {"--shard", shard});
+    ASSERT_EQ(runCli(args, dir / "shard.log"), 0) << readFile(dir / "shard.log");
+  }
+  ASSERT_EQ(runCli({"sweep", "merge", (dir / "merged").string(), (dir / "shard1").string(), (dir / "shard2").string(),
+                    "--no-report"},
+                   dir / "merge.log"),
+            0)
+      << readFile(dir / "merge.log");
+  const SweepTable all = trajopt::readSweepCsv(dir / "all" / "sweep.csv");
+  const SweepTable merged = trajopt::readSweepCsv(dir / "merged" / "sweep.csv");
+  ASSERT_EQ(all.rows.size(), 7u);
+  EXPECT_EQ(trajopt::readSweepCsv(dir / "shard1" / "sweep.csv").rows.size(), 4u);
+  // The shards warm-start from points two steps away: the same optima to the solver's tolerance.
+  expectSameRows(merged, all, 1e-7);
+  EXPECT_EQ(all.rows[2].status, "invalid");
+  EXPECT_NE(all.rows[2].message.find(">= 0"), std::string::npos) << all.rows[2].message;
+  for (const auto& r : merged.rows)
+    if (r.solved()) {
+      const fs::path folder = dir / "merged" / "points" / fmt::format("{:03d}_{}", r.index, r.value);
+      EXPECT_TRUE(fs::exists(folder / "solution.json")) << folder;
+    }
+  EXPECT_TRUE(fs::exists(dir / "merged" / "sweep_summary.json"));
+  // Merging a shard twice with itself is fine (same rows); with a different sweep, not.
+  ASSERT_EQ(runCli({"sweep", "merge", (dir / "other").string(), (dir / "shard1").string(), (dir / "all").string(),
+                    "--no-report"},
+                   dir / "merge2.log"),
+            0)
+      << readFile(dir / "merge2.log");
+  auto args = sweepArgs("guide_friction=0,1", dir / "small");
+  ASSERT_EQ(runCli(args, dir / "small.log"), 0);
+  EXPECT_EQ(runCli({"sweep", "merge", (dir / "bad").string(), (dir / "all").string(), (dir / "small").string(),
+                    "--no-report"},
+                   dir / "merge3.log"),
+            1);
+  EXPECT_NE(readFile(dir / "merge3.log").find("different task"), std::string::npos) << readFile(dir / "merge3.log");
+  fs::remove_all(dir);
+}
+
+TEST(SweepCli, UnknownParameterIsAnErrorBeforeAnyWork) {
+  const fs::path dir = scratch("unknown");
+  EXPECT_EQ(runCli(sweepArgs("gear=1:2:1", dir / "out"), dir / "log"), 1);
+  const std::string log = readFile(dir / "log");
+  EXPECT_NE(log.find("unknown parameter"), std::string::npos) << log;
+  EXPECT_NE(log.find("gear_ratio.hip"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(dir / "out" / "sweep.csv"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace jumpopt
