@@ -70,7 +70,7 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   const YamlMap map = root.map({"name", "robot", "knots", "order", "transcription", "objective",
                                 "height_metric", "goal_height", "stance_feet", "feet", "duration",
                                 "initial_body_height", "seed_posture", "guide_friction", "ground",
-                                "min_takeoff_velocity", "static_start", "solver", "starts", "energy_model"});
+                                "min_takeoff_velocity", "static_start", "solver", "starts", "energy_model", "gait"});
   TaskFile out;
   trajopt::JumpTask& task = out.task;
   const YamlValue robot = map.required("robot");
@@ -93,11 +93,15 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.transcription = kinds[v->choice({"acceleration", "projected", "paper"})];
   }
   if (auto v = map.optional("objective")) {
-    const YamlMap objective = v->map({"body_height", "com_height", "energy"});
+    const YamlMap objective = v->map({"body_height", "com_height", "energy", "cost_of_transport"});
     task.objective.body_height = objective.numberOr("body_height", 0.0);
     task.objective.com_height = objective.numberOr("com_height", 0.0);
     task.objective.energy = objective.numberOr("energy", 0.0);
+    task.objective.cost_of_transport = objective.numberOr("cost_of_transport", 0.0);
+    if (task.objective.cost_of_transport != 0.0 && !map.has("gait"))
+      v->fail("cost_of_transport (eq. 38) is the objective of a gait: add a gait section");
     if (task.objective.body_height == 0.0 && task.objective.com_height == 0.0 && task.objective.energy == 0.0 &&
+        task.objective.cost_of_transport == 0.0 &&
         !map.has("goal_height"))
       v->fail("every weight is zero and there is no goal_height: nothing to optimize");
   }
@@ -197,6 +201,25 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   }
   task.min_takeoff_velocity = map.numberOr("min_takeoff_velocity", 0.0, "m/s");
   if (auto v = map.optional("static_start")) task.static_start = v->choice({"false", "true"}) == 1;
+  if (auto v = map.optional("gait")) {
+    const YamlMap gait = v->map({"desired_velocity", "min_flight_time", "min_foot_clearance", "touchdown_posture"});
+    task.gait.enabled = true;
+    task.gait.desired_velocity = gait.required("desired_velocity").number("m/s");
+    task.gait.min_flight_time = gait.nonNegativeOr("min_flight_time", 0.0, "s");
+    task.gait.min_foot_clearance = gait.numberOr("min_foot_clearance", 0.0, "m");
+    task.gait.touchdown_joint_bounds.assign(model.joints.size(), {std::nan(""), std::nan("")});
+    if (auto posture = gait.optional("touchdown_posture")) {
+      if (!posture->node().IsMap()) posture->fail("expected a map from joint names to [lower, upper] angles");
+      for (auto it = posture->node().begin(); it != posture->node().end(); ++it) {
+        const std::string key = it->first.Scalar();
+        const YamlValue item(it->second, posture->path() + "." + key, posture->file());
+        std::size_t j = 0;
+        while (j < model.joints.size() && model.joints[j].name != key) ++j;
+        if (j == model.joints.size()) item.fail("no joint named '" + key + "'");
+        task.gait.touchdown_joint_bounds[j] = item.anglePair();
+      }
+    }
+  }
   if (auto v = map.optional("solver")) parseSolver(*v, out.solver);
   if (auto v = map.optional("starts")) out.starts = wholeNumber(*v, 1, 10000);
   return out;

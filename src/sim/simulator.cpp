@@ -211,6 +211,8 @@ class Run {
   const Evaluation& evaluate(const OdeState& x, double t) const;
   void rhs(const OdeState& x, OdeState& dxdt, double t) const;
   double watchValue(const Watch& watch, const OdeState& x, const Evaluation& e) const;
+  /// Whether a stance foot carries almost no normal force (a cone violation there is a lift-off).
+  bool unloadedFoot(int foot, const Evaluation& e) const;
   std::vector<double> watchValues(const OdeState& x, double t) const;
 
   void startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, OdeState& x,
@@ -307,6 +309,16 @@ void Run::rhs(const OdeState& x, OdeState& dxdt, double t) const {
     dxdt[2 * n_ + na_ + k] = power;
   }
   dxdt[2 * n_ + 2 * na_] = e.friction.dot(x.segment(n_, n_));
+}
+
+bool Run::unloadedFoot(int foot, const Evaluation& e) const {
+  // Below 5 % of the robot's weight the friction available is too small to matter: a foot that
+  // leaves the cone there is unloading (both forces vanish, their ratio need not), and the slide
+  // would last a fraction of a millisecond before the lift-off the normal force is heading to.
+  const auto& feet = constraints_.stanceFeet();
+  const int row = 2 * static_cast<int>(std::find(feet.begin(), feet.end(), foot) - feet.begin());
+  const Vec2<double> force(e.acc.force[row], e.acc.force[row + 1]);
+  return options_.ground.normal().dot(force) <= 0.05 * model_.totalMass() * model_.gravity;
 }
 
 double Run::watchValue(const Watch& watch, const OdeState& x, const Evaluation& e) const {
@@ -587,7 +599,15 @@ bool Run::touchDown(int foot, double t, OdeState& x) {
 }
 
 bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
-  switch (watch.kind) {
+  Watch handled = watch;
+  if (watch.kind == EventKind::Slip && unloadedFoot(watch.foot, evaluate(x, t))) {
+    // The cone is left as the foot unloads to lift off (normal and tangential force both
+    // vanishing, their ratio not): the foot leaves rather than slides.
+    result_.events.push_back({EventKind::Slip, t, watch.foot,
+                              "at lift-off (" + forceDetail(evaluate(x, t), watch.foot) + "): the foot leaves"});
+    handled.kind = EventKind::LiftOff;
+  }
+  switch (handled.kind) {
     case EventKind::LiftOff: {
       // Feet whose normal force is zero at the same instant (a symmetric robot) lift together,
       // rather than through a zero-length stance phase.

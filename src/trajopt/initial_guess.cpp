@@ -73,6 +73,27 @@ Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSampl
   }
   for (std::size_t f = 0; f < task.foot_x.size(); ++f)
     if (const int var = layout.footX(static_cast<int>(f)); var >= 0) x[var] = s.foot_x[f];
+  if (layout.isGait()) {
+    const Model& model = task.model;
+    const int last = layout.knots() - 1;
+    const int ix = model.bodyIndex(BodyAxis::X);
+    const int iz = model.bodyIndex(BodyAxis::Z);
+    const double g = model.gravity;
+    const double zd = s.qd(iz, last);
+    const double drop = s.q(iz, last) - s.q(iz, 0);
+    const double zd_minus = -std::sqrt(std::max(zd * zd + 2 * g * drop, 0.0));
+    x[layout.touchdownVelocity()] = zd_minus;
+    double energy = 0.0;
+    for (int k = 0; k <= last; ++k)
+      for (int a = 0; a < layout.actuators(); ++a)
+        energy += ((k == 0 || k == last) ? 0.5 : 1.0) * s.duration / last *
+                  (x[layout.powerPlus(k, a)] + x[layout.powerMinus(k, a)]);
+    x[layout.cycleEnergy()] = energy;
+    const double vd = task.gait.desired_velocity;
+    const double direction = vd < 0 ? -1.0 : 1.0;
+    const double step = direction * (s.q(ix, last) - s.q(ix, 0) + vd * (zd - zd_minus) / g);
+    x[layout.stepLength()] = std::max(step, 1e-3);
+  }
   return x;
 }
 
@@ -247,6 +268,21 @@ JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& cons
       else
         t.electrical_energy = std::numeric_limits<double>::quiet_NaN();
     }
+  }
+  if (layout.isGait()) {
+    JumpTrajectory::Gait g;
+    const int ix = model.bodyIndex(BodyAxis::X);
+    const int iz = model.bodyIndex(BodyAxis::Z);
+    const double gravity = model.gravity;
+    g.touchdown_vertical_velocity = x[layout.touchdownVelocity()];
+    g.impulse.resize(layout.rows());
+    for (int r = 0; r < layout.rows(); ++r) g.impulse[r] = x[layout.impulse(r)];
+    const double zd = t.qd(iz, knots - 1);
+    g.flight_time = (zd - g.touchdown_vertical_velocity) / gravity;
+    g.step_length = std::abs(t.q(ix, knots - 1) - t.q(ix, 0) + task.gait.desired_velocity * g.flight_time);
+    g.flight_apex = t.q(iz, knots - 1) + std::max(zd, 0.0) * std::max(zd, 0.0) / (2 * gravity);
+    g.cost_of_transport = t.energy / (model.totalMass() * gravity * g.step_length);
+    t.gait = g;
   }
   const sim::State take_off{t.q.col(knots - 1), t.qd.col(knots - 1)};
   t.com_apex = sim::ballisticComApex(model, take_off);

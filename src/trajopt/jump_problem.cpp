@@ -166,6 +166,11 @@ class JetEngine final : public DerivativeEngine {
     ctx_.position_foot = c.position_foot;
     ctx_.position_foot_coefficient = c.position_foot_coefficient;
     ctx_.actuator_coordinate = c.actuator_coordinate;
+    ctx_.gravity = c.gravity;
+    ctx_.total_mass = c.total_mass;
+    ctx_.desired_velocity = c.desired_velocity;
+    ctx_.body_x = c.body_x;
+    ctx_.body_z = c.body_z;
   }
 
   ModelTpl<J> model_;
@@ -218,6 +223,7 @@ struct JumpProblem::Impl {
   void buildMotorTerms();
   void buildContactTerms();
   void buildEnergyTerms();
+  void buildGaitTerms();
   void buildBounds();
   void analyzeSparsity();
   void ensureValues(const Eigen::VectorXd& x);
@@ -234,6 +240,11 @@ void JumpProblem::Impl::validate() const {
                                      std::to_string(task.foot_x.size()) + " positions)");
   if (task.objective.body_height != 0.0 && task.model.bodyIndex(BodyAxis::Z) < 0)
     throw InputError("", "objective.body_height", "the body's z is fixed: use com_height");
+  if (task.gait.enabled && (task.model.bodyIndex(BodyAxis::X) < 0 || task.model.bodyIndex(BodyAxis::Z) < 0 ||
+                            task.model.body.coordinates[0].mode != CoordinateMode::Free))
+    throw InputError("", "gait", "a gait needs the body's x and z free (no guides)");
+  if (task.gait.enabled && task.energy_model == EnergyModel::MechanicalPaper)
+    throw InputError("", "energy_model", "gaits use the smooth energy (mechanical or electrical)");
   if (task.goal_height && task.height_metric == HeightMetric::Body &&
       task.model.bodyIndex(BodyAxis::Z) < 0)
     throw InputError("", "goal_height", "the body's z is fixed: measure the height at the CoM");
@@ -258,6 +269,11 @@ void JumpProblem::Impl::buildContext() {
   ctx.goal_on_com = task.height_metric == HeightMetric::CentreOfMass;
   ctx.duration = task.duration.initial;
   ctx.friction_smoothing = task.friction_smoothing;
+  ctx.gravity = model.gravity;
+  ctx.total_mass = total_mass;
+  ctx.desired_velocity = task.gait.desired_velocity;
+  ctx.body_x = model.bodyIndex(BodyAxis::X);
+  ctx.body_z = model.bodyIndex(BodyAxis::Z);
   for (int a = 0; a < 3; ++a) {
     const BodyCoordinate& c = model.body.coordinates[a];
     if (c.mode == CoordinateMode::Free && c.friction > 0.0) ctx.coordinate_friction.emplace_back(c.index, c.friction);
@@ -498,7 +514,7 @@ void JumpProblem::Impl::buildContactTerms() {
 }
 
 void JumpProblem::Impl::buildEnergyTerms() {
-  if (task.objective.energy == 0.0) return;
+  if (task.objective.energy == 0.0 && !task.gait.enabled) return;
   const Model& model = task.model;
   const int knots = layout.knots();
   const int actuators = layout.actuators();
@@ -549,6 +565,7 @@ void JumpProblem::Impl::buildEnergyTerms() {
       }
       terms.push_back(std::move(power));
     }
+    if (task.objective.energy == 0.0) continue;  // a gait's power split, for its cycle energy
     Term energy;
     energy.kind = TermKind::Energy;
     energy.knot = k;
@@ -574,6 +591,78 @@ void JumpProblem::Impl::buildEnergyTerms() {
   }
 }
 
+void JumpProblem::Impl::buildGaitTerms() {
+  if (!task.gait.enabled) return;
+  const Model& model = task.model;
+  const int n = layout.dof();
+  const int m = layout.rows();
+  const int last = layout.knots() - 1;
+  const int ix = model.bodyIndex(BodyAxis::X);
+  const int iz = model.bodyIndex(BodyAxis::Z);
+  const double g = model.gravity;
+  // Flight as a projectile (eq. 34) and the foot's clearance at the flight apex.
+  Term ballistic;
+  ballistic.kind = TermKind::Ballistic;
+  ballistic.knot = last;
+  ballistic.rows = {addRow("gait_ballistic", 0.0, 0.0), addRow("gait_foot_clearance", task.gait.min_foot_clearance, kInfinity)};
+  ballistic.nonlinear = {layout.touchdownVelocity(), layout.qd(last, iz)};
+  ballistic.linear = {layout.q(last, iz), layout.q(0, iz)};
+  ballistic.roles = {{}, {}};
+  terms.push_back(std::move(ballistic));
+  // The touch-down impact (eq. 35) into the first knot.
+  Term impact;
+  impact.kind = TermKind::Impact;
+  impact.knot = 0;
+  for (int i = 0; i < n; ++i) impact.rows.push_back(addRow("gait_impact." + coordinate_names[i], 0.0, 0.0));
+  for (int i = 0; i < n; ++i) impact.nonlinear.push_back(layout.q(0, i));
+  for (int i = 0; i < n; ++i) impact.linear.push_back(layout.qd(0, i));
+  impact.linear.push_back(layout.touchdownVelocity());
+  for (int r = 0; r < m; ++r) impact.linear.push_back(layout.impulse(r));
+  impact.roles.assign(impact.linear.size(), {});
+  terms.push_back(std::move(impact));
+  // The cycle's energy Ẽ (the smooth eq. 13) as a variable, for the ratio of eq. (38).
+  Term energy;
+  energy.kind = TermKind::CycleEnergy;
+  energy.rows = {addRow("gait_cycle_energy", 0.0, 0.0)};
+  energy.energy_duration = layout.duration() >= 0;
+  if (energy.energy_duration) energy.nonlinear.push_back(layout.duration());
+  energy.linear.push_back(layout.cycleEnergy());
+  energy.constant.push_back(1.0);
+  const bool electrical = task.energy_model == EnergyModel::Electrical;
+  for (int k = 0; k <= last; ++k) {
+    const double weight = ((k == 0 || k == last) ? 0.5 : 1.0) / last;
+    for (int a = 0; a < layout.actuators(); ++a) {
+      energy.linear.push_back(layout.powerPlus(k, a));
+      energy.constant.push_back(-weight);
+      if (!electrical) {
+        energy.linear.push_back(layout.powerMinus(k, a));
+        energy.constant.push_back(-weight);
+      }
+    }
+  }
+  energy.roles.assign(energy.linear.size(), {});
+  terms.push_back(std::move(energy));
+  // Step length |Δx| = s (x[N] − x[1] + v_d t_f), t_f = (ż[N] − ż⁻) / g, s = sign(v_d) (eqs. 36–37),
+  // and the least flight time.
+  const double direction = task.gait.desired_velocity < 0 ? -1.0 : 1.0;
+  const double vd = task.gait.desired_velocity;
+  LinearTermBuilder builder;
+  builder.add(addRow("gait_step_length", 0.0, 0.0),
+              {{layout.stepLength(), 1.0}, {layout.q(last, ix), -direction}, {layout.q(0, ix), direction},
+               {layout.qd(last, iz), -direction * vd / g}, {layout.touchdownVelocity(), direction * vd / g}});
+  builder.add(addRow("gait_flight_time", task.gait.min_flight_time, kInfinity),
+              {{layout.qd(last, iz), 1.0 / g}, {layout.touchdownVelocity(), -1.0 / g}});
+  terms.push_back(builder.finish());
+  if (task.objective.cost_of_transport != 0.0) {
+    Term cot;
+    cot.kind = TermKind::CostOfTransport;
+    cot.rows = {kObjectiveRow};
+    cot.nonlinear = {layout.cycleEnergy(), layout.stepLength()};
+    cot.energy_scale = task.objective.cost_of_transport;
+    terms.push_back(std::move(cot));
+  }
+}
+
 void JumpProblem::Impl::buildBounds() {
   const Model& model = task.model;
   const int nv = layout.variables();
@@ -593,8 +682,22 @@ void JumpProblem::Impl::buildBounds() {
     x_lower[layout.q(0, iz)] = z1.free ? z1.lower : z1.initial;
     x_upper[layout.q(0, iz)] = z1.free ? z1.upper : z1.initial;
   }
-  if (task.static_start)
+  if (task.static_start && !task.gait.enabled)
     for (int i = 0; i < n; ++i) x_lower[layout.qd(0, i)] = x_upper[layout.qd(0, i)] = 0.0;
+  if (task.gait.enabled) {
+    const int last = layout.knots() - 1;
+    const int ix = model.bodyIndex(BodyAxis::X);
+    x_lower[layout.qd(last, ix)] = x_upper[layout.qd(last, ix)] = task.gait.desired_velocity;  // eq. (33)
+    x_upper[layout.touchdownVelocity()] = 0.0;  // falling at touch-down
+    x_lower[layout.stepLength()] = 1e-3;        // a step forward (η's denominator)
+    x_lower[layout.cycleEnergy()] = 0.0;
+    for (std::size_t j = 0; j < task.gait.touchdown_joint_bounds.size() && j < model.joints.size(); ++j) {
+      const auto [lo, hi] = task.gait.touchdown_joint_bounds[j];
+      const int var = layout.q(0, model.joints[j].index);
+      if (!std::isnan(lo)) x_lower[var] = std::max(x_lower[var], lo);
+      if (!std::isnan(hi)) x_upper[var] = std::min(x_upper[var], hi);
+    }
+  }
   if (layout.forcePerKnot()) {
     const int last = layout.knots() - 1;
     const auto& rows = constraints.rows();
@@ -730,6 +833,7 @@ JumpProblem::JumpProblem(JumpTask task) : impl_(std::make_unique<Impl>(std::move
   p.buildMotorTerms();
   p.buildContactTerms();
   p.buildEnergyTerms();
+  p.buildGaitTerms();
   p.buildBounds();
   p.analyzeSparsity();
   p.initial = defaultInitialGuess();

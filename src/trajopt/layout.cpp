@@ -26,9 +26,14 @@ Layout::Layout(const JumpTask& task, const ConstraintSet& constraints)
   }
   if (task.duration.free) duration_ = next++;
   for (const DesignValue& x : task.foot_x) foot_x_.push_back(x.free ? next++ : -1);
-  if (task.objective.energy != 0.0 && task.energy_model != EnergyModel::MechanicalPaper) {
+  const bool gait = task.gait.enabled;
+  if ((task.objective.energy != 0.0 || gait) && task.energy_model != EnergyModel::MechanicalPaper) {
     power_ = next;
     next += knots_ * actuators_ * 2;
+  }
+  if (gait) {
+    gait_ = next;
+    next += 3 + m_;
   }
   size_ = next;
 }
@@ -76,6 +81,11 @@ std::string Layout::name(int index, const std::vector<std::string>& coordinates,
   if (force_poly_ >= 0 && index < force_poly_ + (order_ + 1) * m_)
     return at("d_coef", (index - force_poly_) / m_, row_names[(index - force_poly_) % m_]);
   if (index == duration_) return "T";
+  if (gait_ >= 0 && index >= gait_) {
+    if (index == gait_) return "zd_touchdown";
+    if (index <= gait_ + m_) return "impulse." + row_names[index - gait_ - 1];
+    return index == gait_ + 1 + m_ ? "cycle_energy" : "step_length";
+  }
   if (power_ >= 0 && index >= power_) {
     const int i = index - power_;
     return at(i % 2 == 0 ? "power+" : "power-", i / 2 / actuators_, actuator_names[(i / 2) % actuators_]);

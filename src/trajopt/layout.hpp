@@ -44,6 +44,12 @@ class Layout {
   /// P⁺ and P⁻ of actuator a at knot k (the smooth energy: τ θ̇ = P⁺ − P⁻).
   int powerPlus(int k, int a) const { return power_ + (k * actuators_ + a) * 2; }
   int powerMinus(int k, int a) const { return power_ + (k * actuators_ + a) * 2 + 1; }
+  bool isGait() const { return gait_ >= 0; }
+  /// Gait variables: ż⁻, the impact impulse ξ_r, the cycle's energy Ẽ and step length |Δx|.
+  int touchdownVelocity() const { return gait_; }
+  int impulse(int r) const { return gait_ + 1 + r; }
+  int cycleEnergy() const { return gait_ + 1 + m_; }
+  int stepLength() const { return gait_ + 2 + m_; }
   int footX(int s) const { return foot_x_.empty() ? -1 : foot_x_[s]; }
 
   /// Normalized time s = t / T of knot k.
@@ -62,7 +68,7 @@ class Layout {
   bool torque_per_knot_ = false;
   bool force_per_knot_ = false;
   int stride_ = 0;
-  int q_ = 0, slack_q_ = -1, torque_ = 0, force_poly_ = -1, duration_ = -1, power_ = -1;
+  int q_ = 0, slack_q_ = -1, torque_ = 0, force_poly_ = -1, duration_ = -1, power_ = -1, gait_ = -1;
   std::vector<int> foot_x_;
   int size_ = 0;
 };

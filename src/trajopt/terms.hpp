@@ -15,7 +15,7 @@ namespace jumpopt::trajopt::detail {
 /// The row index that means "the objective".
 inline constexpr int kObjectiveRow = -1;
 
-enum class TermKind { Knot, Defect, TakeOff, Linear, Power, Energy };
+enum class TermKind { Knot, Defect, TakeOff, Linear, Power, Energy, Ballistic, Impact, CycleEnergy, CostOfTransport };
 
 /// What a linear variable multiplies.
 struct LinearRole {
@@ -96,6 +96,11 @@ struct TermContext {
   std::vector<int> position_foot;       ///< stance foot whose x a row depends on (-1 none)
   std::vector<double> position_foot_coefficient;  ///< ∂target/∂x_foot of that row
   std::vector<int> actuator_coordinate;  ///< q index of each actuator's joint
+  // gaits
+  double gravity = 9.81;
+  double total_mass = 1.0;
+  double desired_velocity = 0.0;
+  int body_x = -1, body_z = -1;  ///< q indices of the body's x and z
 };
 
 template <class S>
@@ -269,6 +274,55 @@ void evaluateEnergy(const TermContext<S>& ctx, const Term& term, const S* u, S* 
   for (std::size_t j = 0; j < term.linear.size(); ++j) G[j] = scale * term.constant[j];
 }
 
+/// Gait flight as a projectile (eq. 34): (ż⁻)² − ż[N]² − 2 g (z[N] − z[1]) = 0, and the body
+/// apex above the touch-down height, ż[N]² / 2g + z[N] − z[1] (the foot clearance row).
+/// u = (ż⁻, ż[N]), w = (z[N], z[1]).
+template <class S>
+void evaluateBallistic(const TermContext<S>& ctx, const Term& /*term*/, const S* u, S* f, S* G) {
+  f[0] = u[0] * u[0] - u[1] * u[1];
+  G[0] = S(-2.0 * ctx.gravity);
+  G[1] = S(2.0 * ctx.gravity);
+  f[1] = u[1] * u[1] / (2.0 * ctx.gravity);
+  G[2] = S(1.0);
+  G[3] = S(-1.0);
+}
+
+/// The plastic touch-down impact (eq. 35): M(q[1]) (q̇[1] − q̇⁻) − J(q[1])ᵀ ξ = 0 with
+/// q̇⁻ = (v_d, ż⁻, 0, ...): the joints at rest before touch-down. u = q[1];
+/// w = (q̇[1] (n), ż⁻, ξ (m)).
+template <class S>
+void evaluateImpact(const TermContext<S>& ctx, const Term& /*term*/, const S* u, S* f, S* G) {
+  const ModelTpl<S>& model = *ctx.model;
+  const int n = model.dof();
+  const int m = ctx.constraints->size();
+  const int lin = n + 1 + m;
+  const DofVector<S> q = segment(u, 0, n);
+  const auto kin = forwardKinematics(model, q, DofVector<S>(DofVector<S>::Zero(n)));
+  const DofMatrix<S> mass = massMatrix(model, kin);
+  const ConstraintMatrix<S> jac = constraintJacobian(model, kin, *ctx.constraints);
+  for (int i = 0; i < n; ++i) {
+    f[i] = ctx.body_x >= 0 ? mass(i, ctx.body_x) * -ctx.desired_velocity : S(0.0);
+    for (int j = 0; j < n; ++j) G[i * lin + j] = mass(i, j);
+    G[i * lin + n] = -mass(i, ctx.body_z);
+    for (int r = 0; r < m; ++r) G[i * lin + n + 1 + r] = -jac(r, i);
+  }
+}
+
+/// The cycle's energy Ẽ = Σ_k w_k Δt (P⁺ + P⁻): Ẽ − Σ ... = 0. u = (T) if T is free;
+/// w = (Ẽ, the P's), coefficients in Term::constant (per unit T for the P's).
+template <class S>
+void evaluateCycleEnergy(const TermContext<S>& ctx, const Term& term, const S* u, S* /*f*/, S* G) {
+  const S duration = term.energy_duration ? u[0] : S(ctx.duration);
+  G[0] = S(1.0);
+  for (std::size_t j = 1; j < term.linear.size(); ++j) G[j] = duration * term.constant[j];
+}
+
+/// The cost of transport (eq. 38) in the objective: weight · Ẽ / (m g |Δx|); u = (Ẽ, |Δx|).
+template <class S>
+void evaluateCostOfTransport(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* /*G*/) {
+  f[0] = u[0] / u[1] * (term.energy_scale / (ctx.total_mass * ctx.gravity));
+}
+
 template <class S>
 void evaluateTerm(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* G) {
   switch (term.kind) {
@@ -280,6 +334,10 @@ void evaluateTerm(const TermContext<S>& ctx, const Term& term, const S* u, S* f,
       return;
     case TermKind::Power: evaluatePower(term, u, f, G); return;
     case TermKind::Energy: evaluateEnergy(ctx, term, u, f, G); return;
+    case TermKind::Ballistic: evaluateBallistic(ctx, term, u, f, G); return;
+    case TermKind::Impact: evaluateImpact(ctx, term, u, f, G); return;
+    case TermKind::CycleEnergy: evaluateCycleEnergy(ctx, term, u, f, G); return;
+    case TermKind::CostOfTransport: evaluateCostOfTransport(ctx, term, u, f, G); return;
   }
 }
 

@@ -55,7 +55,7 @@ TEST(JumpProblemDerivatives, SingleLegEveryTranscription) {
 }
 
 TEST(JumpProblemDerivatives, EveryShippedRobotFromItsExampleTask) {
-  for (const char* name : {"two_dof_leg_vertical_flat", "two_dof_leg_vertical_slope10", "biped_vertical_flat",
+  for (const char* name : {"two_dof_leg_gait", "two_dof_leg_vertical_flat", "two_dof_leg_vertical_slope10", "biped_vertical_flat",
                            "biped_vertical_slope10", "quadruped_vertical_flat", "quadruped_vertical_slope10"}) {
     TaskFile file = loadTaskFile(example(name));
     file.task.knots = 4;
@@ -63,6 +63,19 @@ TEST(JumpProblemDerivatives, EveryShippedRobotFromItsExampleTask) {
     JumpProblem problem(file.task);
     expectExactDerivatives(problem, name);
   }
+}
+
+TEST(JumpProblemDerivatives, GaitWithElectricalEnergy) {
+  TaskFile file = loadTaskFile(example("two_dof_leg_gait"));
+  file.task.knots = 5;
+  file.task.order = 3;
+  file.task.energy_model = trajopt::EnergyModel::Electrical;
+  for (auto& joint : file.task.model.joints) {
+    joint.motor->torque_constant = 0.03;
+    joint.motor->resistance = 0.5;
+  }
+  JumpProblem problem(file.task);
+  expectExactDerivatives(problem, "gait, electrical");
 }
 
 TEST(JumpProblemCounts, PaperTranscriptionIsOverDeterminedOthersAreNot) {

@@ -17,6 +17,7 @@
 /// normal force. Per interval: the defects (eq. 14 or Hermite–Simpson). At take-off: zero contact
 /// force (eq. 21), upward CoM velocity (eq. 22), the objective (eqs. 10, 11), the goal height.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,16 @@ struct JumpTrajectory {
   /// The same for the positive electrical power τ θ̇ + R (τ / γ k_t)² (NaN without the motors'
   /// electrical constants) [J].
   double electrical_energy = 0.0;
+  /// Gaits: the impact and the flight of the cycle.
+  struct Gait {
+    double touchdown_vertical_velocity = 0.0;  ///< ż⁻ [m/s]
+    Eigen::VectorXd impulse;                    ///< ξ, one per constraint row [N s]
+    double flight_time = 0.0;                   ///< [s]
+    double step_length = 0.0;                   ///< |Δx| per cycle [m]
+    double flight_apex = 0.0;                   ///< body apex height [m]
+    double cost_of_transport = 0.0;             ///< η of eq. (38)
+  };
+  std::optional<Gait> gait;
 };
 
 /// Sizes of the transcription, for documentation and the consistency argument.

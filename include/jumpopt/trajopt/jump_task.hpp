@@ -51,6 +51,8 @@ struct ObjectiveWeights {
   double body_height = 0.0;  ///< −(z + ż² / 2 g_eff) at take-off, eq. (11) with friction
   double com_height = 0.0;   ///< −(z_c + ż_c² / 2 g_eff) at take-off, eq. (10)
   double energy = 0.0;       ///< + the actuators' energy over the stance [J], see EnergyModel
+  /// + the gait's cost of transport η = Ẽ / (m g |Δx|), eq. (38) (gaits only)
+  double cost_of_transport = 0.0;
 };
 
 /// What the energy objective measures.
@@ -67,6 +69,21 @@ enum class EnergyModel {
   Electrical
 };
 
+/// A periodic hopping gait (paper Sec. V): the stance of one cycle, starting right after the
+/// touch-down impact, with the flight as a projectile (eqs. 33–37). The paper lists the gait
+/// constraints only; without a least flight time the optimum degenerates into shuffling on a
+/// locked leg with no flight, so the bounds below are part of the task.
+struct GaitSpec {
+  bool enabled = false;
+  double desired_velocity = -1.0;  ///< v_d: horizontal velocity at take-off and in flight [m/s]
+  double min_flight_time = 0.0;    ///< [s]
+  /// Least height of the body's flight apex above its touch-down height: the foot, held in the
+  /// touch-down posture, clears the ground by this much at the apex [m].
+  double min_foot_clearance = 0.0;
+  /// Bounds on the touch-down posture's joint angles (q[1] = q⁻), per joint; NaN: the limits.
+  std::vector<std::pair<double, double>> touchdown_joint_bounds;
+};
+
 /// What the goal-height constraint (and the reported h_max) measures.
 enum class HeightMetric { Body, CentreOfMass };
 
@@ -81,7 +98,8 @@ struct JumpTask {
   Transcription transcription = Transcription::AccelerationLevel;
   Scheme scheme = Scheme::Trapezoidal;
 
-  ObjectiveWeights objective{1.0, 0.0, 0.0};
+  ObjectiveWeights objective{1.0, 0.0, 0.0, 0.0};
+  GaitSpec gait;
   EnergyModel energy_model = EnergyModel::Mechanical;
   HeightMetric height_metric = HeightMetric::Body;
   /// h_max = goal (for minimum-energy tasks); none by default.
