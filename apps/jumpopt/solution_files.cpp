@@ -2,6 +2,7 @@
 // `jumpopt sweep` writes the same files for every point.
 #include "solution_files.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -79,7 +80,24 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
       {"simulated_stance_s", v.ran ? json(v.simulated_stance) : json(nullptr)},
       {"max_constraint_drift_m", s.max_constraint_drift},
       {"best_start", s.best_start},
+      {"energy_J", t.energy},
+      {"electrical_energy_J", nullable(t.electrical_energy)},
+      {"simulated_energy_J", v.ran ? json(v.simulated_energy) : json(nullptr)},
+      {"warnings", s.warnings},
   };
+  if (t.gait) {
+    const auto& g = *t.gait;
+    double peak = 0.0;
+    for (int a = 0; a < t.tau.rows(); ++a) peak = std::max(peak, t.tau.row(a).cwiseAbs().maxCoeff());
+    j["gait"] = {{"desired_velocity", task.gait.desired_velocity},
+                 {"touchdown_vertical_velocity", g.touchdown_vertical_velocity},
+                 {"flight_time_s", g.flight_time},
+                 {"step_length_m", g.step_length},
+                 {"flight_apex_m", g.flight_apex},
+                 {"cost_of_transport", g.cost_of_transport},
+                 {"peak_torque_Nm", peak},
+                 {"degenerate", !s.warnings.empty() && s.warnings[0].rfind("degenerate", 0) == 0}};
+  }
   j["transcription"] = {{"knots", task.knots},
                         {"order", task.order},
                         {"variables", s.counts.variables},

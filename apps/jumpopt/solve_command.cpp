@@ -79,6 +79,12 @@ int runSolve(const SolveArgs& args) {
     std::cout << fmt::format("p           {:.2f} cm ({})\n", 100 * t.foot_x[f], task.model.feet[task.stance_feet[f]].name);
   if (iz >= 0) std::cout << fmt::format("z[1]        {:.2f} cm\n", 100 * t.q(iz, 0));
   std::cout << fmt::format("T           {:.1f} ms\n", 1e3 * t.duration);
+  std::cout << fmt::format("energy      {:.4f} J (eq. 13, |tau thetadot| on the knots)\n", t.energy);
+  if (t.gait) {
+    const auto& g = *t.gait;
+    std::cout << fmt::format("gait        flight {:.1f} ms, step {:.2f} cm, apex {:.2f} cm, eta {:.4f} (eq. 38)\n",
+                             1e3 * g.flight_time, 100 * g.step_length, 100 * g.flight_apex, g.cost_of_transport);
+  }
   if (options.starts > 1) {
     int reached = 0;
     for (const auto& st : s.starts)
@@ -95,6 +101,7 @@ int runSolve(const SolveArgs& args) {
                              v.simulated_apex, 100 * v.relative_error(), 1e3 * v.simulated_stance,
                              v.simulated_flight_apex, sim::toString(v.simulation.status));
   }
+  for (const auto& w : s.warnings) std::cout << "warning     " << w << "\n";
   std::cout << "results     " << (dir / "solution.json").string() << "\n";
   if (!args.no_report) writeReportFor(dir.string(), "");
   return s.success() ? 0 : 1;

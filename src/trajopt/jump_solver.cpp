@@ -86,6 +86,19 @@ bool better(const StartResult& a, const StartResult& b) {
 
 }  // namespace
 
+std::vector<std::string> solutionWarnings(const JumpTask& task, const JumpTrajectory& t) {
+  std::vector<std::string> out;
+  if (t.gait) {
+    const int iz = task.model.bodyIndex(BodyAxis::Z);
+    const double clearance = t.gait->flight_apex - t.q(iz, 0);
+    if (t.gait->flight_time < 0.02 || clearance < 0.005)
+      out.push_back("degenerate gait: flight " + std::to_string(1e3 * t.gait->flight_time) + " ms, foot clearance " +
+                    std::to_string(1e3 * clearance) + " mm: the cost of transport is that of shuffling, not of a hop "
+                    "(set gait.min_flight_time and gait.min_foot_clearance)");
+  }
+  return out;
+}
+
 double predictedApex(const JumpTask& task, const JumpTrajectory& trajectory) {
   return task.height_metric == HeightMetric::Body ? trajectory.body_apex : trajectory.com_apex;
 }
@@ -175,6 +188,10 @@ JumpSolution solveJump(const JumpTask& task, const JumpSolveOptions& options) {
   solution.counts = JumpProblem(task).counts();
   solution.max_constraint_drift = constraintDrift(task, solution.trajectory);
   if (options.verify) solution.verification = verifyBySimulation(task, solution.trajectory);
+  solution.warnings = solutionWarnings(task, solution.trajectory);
+  if (options.verify && solution.verification.ran && !solution.verification.simulation.ok())
+    solution.warnings.push_back("the open-loop simulation did not confirm the plan: " +
+                                solution.verification.simulation.message);
   return solution;
 }
 

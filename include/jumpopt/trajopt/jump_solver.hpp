@@ -66,6 +66,8 @@ struct JumpSolution {
   /// Largest |h(q[k]) − p| over the knots: how far the transcription let the contact drift [m].
   double max_constraint_drift = 0.0;
   Verification verification;
+  /// What a reader should know about the result, e.g. a degenerate gait (no real flight).
+  std::vector<std::string> warnings;
   bool success() const { return result.success(); }
 };
 
@@ -75,6 +77,11 @@ JumpSolution solveJump(const JumpTask& task, const JumpSolveOptions& options = {
 
 /// The open-loop simulation of a trajectory's torque from its first knot, to the first apex.
 Verification verifyBySimulation(const JumpTask& task, const JumpTrajectory& trajectory);
+
+/// Warnings about a solution: for gaits, a degenerate hop (flight under 20 ms or the foot
+/// clearing the ground by under 5 mm at the apex: shuffling on a locked leg, which drives the
+/// cost of transport toward zero without a hop).
+std::vector<std::string> solutionWarnings(const JumpTask& task, const JumpTrajectory& trajectory);
 
 /// The predicted apex of the task's height metric.
 double predictedApex(const JumpTask& task, const JumpTrajectory& trajectory);
