@@ -116,18 +116,6 @@ std::string validNames(const TaskFile& file) {
   return all;
 }
 
-template <class T>
-double energyOf(const T& object) {
-  if constexpr (requires(const T& x) { x.energy; }) return object.energy;
-  else return kSweepNaN;
-}
-
-template <class T>
-double simulatedEnergyOf(const T& object) {
-  if constexpr (requires(const T& x) { x.simulated_energy; }) return object.simulated_energy;
-  else return kSweepNaN;
-}
-
 }  // namespace
 
 std::vector<int> SweepSpec::shardPoints() const {
@@ -324,9 +312,9 @@ const char* toString(SweepStart start) {
   return "cold";
 }
 
-double solutionEnergy(const JumpSolution& solution) { return energyOf(solution.trajectory); }
+double solutionEnergy(const JumpSolution& solution) { return solution.trajectory.energy; }
 double simulatedEnergy(const JumpSolution& solution) {
-  return solution.verification.ran ? simulatedEnergyOf(solution.verification) : kSweepNaN;
+  return solution.verification.ran ? solution.verification.simulated_energy : kSweepNaN;
 }
 
 double costOfTransport(const JumpTask& task, const JumpTrajectory& trajectory, double energy) {

@@ -92,14 +92,14 @@ struct SweepRow {
   /// the parameter value or the task it made was rejected (InputError).
   std::string status;
   double objective = kSweepNaN;
-  double energy = kSweepNaN;  ///< Ẽ, eq. (13) [J]; NaN until the NLP provides it
+  double energy = kSweepNaN;  ///< Ẽ, eq. (13) on the knots [J]
   double eta = kSweepNaN;     ///< η, eq. (29) [-]
   double T = kSweepNaN;       ///< stance duration [s]
   int iterations = -1;
   double time_s = kSweepNaN;  ///< wall time of the point, every solve it took included [s]
   double simulated_apex = kSweepNaN;   ///< the verification's apex (eq. 10 or 11 at its take-off) [m]
   double predicted_apex = kSweepNaN;   ///< the NLP's [m]
-  double simulated_energy = kSweepNaN; ///< ∫|τ θ̇| of the simulated stance [J]; NaN until provided
+  double simulated_energy = kSweepNaN; ///< ∫|τ θ̇| of the simulated stance [J]
   std::string start;    ///< toString(SweepStart)
   std::string message;  ///< why it failed (empty when solved)
   bool solved() const { return status == "solved"; }
@@ -148,8 +148,8 @@ SweepPointResult solveSweepPoint(const TaskFile& base, const std::string& parame
 /// apex, z[1] the first knot's body height. NaN without energy or without a body z.
 double costOfTransport(const JumpTask& task, const JumpTrajectory& trajectory, double energy);
 
-/// The energy of a solution (JumpTrajectory::energy once the NLP provides it) and the simulated
-/// one (Verification::simulated_energy); NaN while they do not exist.
+/// The energy of a solution (JumpTrajectory::energy, eq. 13 on the knots) and of its open-loop
+/// simulation (Verification::simulated_energy; NaN when the verification did not run).
 double solutionEnergy(const JumpSolution& solution);
 double simulatedEnergy(const JumpSolution& solution);
 
