@@ -4,6 +4,7 @@ add_library(jumpopt_core
   sim/controllers.cpp
   sim/simulator.cpp
   sim/grid_search.cpp
+  sim/gait.cpp
   io/robot_file.cpp
   io/yaml_reader.cpp
   io/atomic_file.cpp

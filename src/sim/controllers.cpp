@@ -135,4 +135,61 @@ std::string JointPd::describe() const {
   return out.str();
 }
 
+PlanTracking::PlanTracking(const Model& model, std::unique_ptr<Controller> feedforward,
+                           std::vector<double> knot_time, Eigen::MatrixXd theta,
+                           Eigen::MatrixXd theta_dot, Eigen::VectorXd kp, Eigen::VectorXd kd)
+    : model_(&model), feedforward_(std::move(feedforward)), time_(std::move(knot_time)),
+      theta_(std::move(theta)), theta_dot_(std::move(theta_dot)), kp_(std::move(kp)), kd_(std::move(kd)) {
+  const Eigen::Index na = model.actuatorCount();
+  const auto knots = static_cast<Eigen::Index>(time_.size());
+  if (!feedforward_) throw std::invalid_argument("plan tracking: no feed-forward controller");
+  if (knots < 2) throw std::invalid_argument("plan tracking: expected at least two knots");
+  if (theta_.rows() != na || theta_dot_.rows() != na || theta_.cols() != knots || theta_dot_.cols() != knots)
+    throw std::invalid_argument("plan tracking: expected actuators x knots joint angles and rates");
+  if (kp_.size() != na || kd_.size() != na)
+    throw std::invalid_argument("plan tracking: expected one kp and one kd per actuator");
+  for (std::size_t i = 1; i < time_.size(); ++i)
+    if (!(time_[i] > time_[i - 1]))
+      throw std::invalid_argument("plan tracking: knot times must increase strictly");
+}
+
+void PlanTracking::reference(double t, ActuatorVector<double>& theta,
+                             ActuatorVector<double>& theta_dot) const {
+  t = std::clamp(t, time_.front(), time_.back());
+  const auto upper = std::upper_bound(time_.begin(), time_.end(), t);
+  const auto i = std::clamp<Eigen::Index>(upper - time_.begin(), 1, static_cast<Eigen::Index>(time_.size()) - 1);
+  const double h = time_[i] - time_[i - 1];
+  const double s = (t - time_[i - 1]) / h;
+  const double s2 = s * s, s3 = s2 * s;
+  // Cubic Hermite basis and its derivative in s.
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+  const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -6 * s2 + 6 * s, d11 = 3 * s2 - 2 * s;
+  theta = h00 * theta_.col(i - 1) + h10 * h * theta_dot_.col(i - 1) + h01 * theta_.col(i) +
+          h11 * h * theta_dot_.col(i);
+  theta_dot = (d00 * theta_.col(i - 1) + d01 * theta_.col(i)) / h + d10 * theta_dot_.col(i - 1) +
+              d11 * theta_dot_.col(i);
+}
+
+ActuatorVector<double> PlanTracking::torque(double t, const State& state) const {
+  ActuatorVector<double> theta(kp_.size()), theta_dot(kp_.size());
+  reference(t, theta, theta_dot);
+  ActuatorVector<double> tau = feedforward_->torque(t, state);
+  for (Eigen::Index k = 0; k < tau.size(); ++k) {
+    const int index = model_->joints[model_->actuatedJoints()[k]].index;
+    tau[k] += kp_[k] * (theta[k] - state.q[index]) + kd_[k] * (theta_dot[k] - state.qd[index]);
+  }
+  return tau;
+}
+
+std::string PlanTracking::describe() const {
+  std::ostringstream out;
+  out << "plan tracking (" << feedforward_->describe() << " + joint PD on " << time_.size()
+      << " knots, kp";
+  for (Eigen::Index k = 0; k < kp_.size(); ++k) out << (k ? "/" : " ") << kp_[k];
+  out << " N m/rad, kd";
+  for (Eigen::Index k = 0; k < kd_.size(); ++k) out << (k ? "/" : " ") << kd_[k];
+  out << " N m s/rad)";
+  return out.str();
+}
+
 }  // namespace jumpopt::sim

@@ -114,4 +114,38 @@ class JointPd final : public Controller {
   double kd_;
 };
 
+/// Stance tracking of a planned trajectory (beyond the paper, issue 7): the plan's torque as
+/// feed-forward plus joint PD on the planned joint trajectory,
+///   τ = τ_ff(t) + K_p (θ_plan(t) − θ) + K_d (θ̇_plan(t) − θ̇),
+/// θ_plan the cubic Hermite interpolant of the knots' (θ, θ̇) (C¹, exact for the knots' own
+/// velocities, unlike linear interpolation of θ). Time indexing, with t clipped to the plan's
+/// [t_0, T]: the phase clock restarts at touch-down, where the plan starts; past T (a late
+/// lift-off) the reference stays at the plan's last knot, so the joints are pulled back to the
+/// take-off posture rather than driven on toward a stretched leg. (Indexing by the body height
+/// instead would not be monotone: after a touch-down the leg first yields, then pushes.) The
+/// simulator clamps the sum to the motor envelope like every other request.
+class PlanTracking final : public Controller {
+ public:
+  /// `feedforward`: the planned torque law (owned). `knot_time`: strictly increasing. `theta`,
+  /// `theta_dot`: actuators x knots (the actuated joints' rows of the plan). `kp`, `kd`: one gain
+  /// per actuator.
+  PlanTracking(const Model& model, std::unique_ptr<Controller> feedforward,
+               std::vector<double> knot_time, Eigen::MatrixXd theta, Eigen::MatrixXd theta_dot,
+               Eigen::VectorXd kp, Eigen::VectorXd kd);
+  ActuatorVector<double> torque(double phase_time, const State& state) const override;
+  std::string describe() const override;
+  /// The reference joint angles and rates at `phase_time` (clipped to the knots' span).
+  void reference(double phase_time, ActuatorVector<double>& theta,
+                 ActuatorVector<double>& theta_dot) const;
+
+ private:
+  const Model* model_;
+  std::unique_ptr<Controller> feedforward_;
+  std::vector<double> time_;
+  Eigen::MatrixXd theta_;
+  Eigen::MatrixXd theta_dot_;
+  Eigen::VectorXd kp_;
+  Eigen::VectorXd kd_;
+};
+
 }  // namespace jumpopt::sim
