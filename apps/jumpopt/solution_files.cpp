@@ -93,7 +93,7 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
                  {"touchdown_vertical_velocity", g.touchdown_vertical_velocity},
                  {"flight_time_s", g.flight_time},
                  {"step_length_m", g.step_length},
-                 {"flight_apex_m", g.flight_apex},
+                 {"foot_clearance_m", g.foot_clearance},
                  {"cost_of_transport", g.cost_of_transport},
                  {"peak_torque_Nm", peak},
                  {"degenerate", !s.warnings.empty() && s.warnings[0].rfind("degenerate", 0) == 0}};

@@ -18,6 +18,7 @@
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/io/trajectory_io.hpp"
 #include "jumpopt/report/report.hpp"
+#include "jumpopt/sim/gait.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
 
 namespace jumpopt::cli {
@@ -38,6 +39,46 @@ struct SolveArgs {
   bool no_verify = false;
   bool no_report = false;
 };
+
+/// The stance tracking bandwidth ω T of the gait simulation's closed loop. 1 rather than the
+/// simulator's default 4: the planned gait presses its foot against the friction cone's edge,
+/// and stiffer corrections push it out (measured: 4 slips at the second touch-down with a 5 %
+/// mass error, 1 completes 50 jumps with ±5 %).
+constexpr double kGaitTracking = 1.0;
+
+/// A gait's plan run for 50 cycles, closed loop (with ±5 % body mass) and open loop; the
+/// closed-loop run replaces simulation.json, so that the report draws its paths (Fig. 11).
+void simulateGaitCycles(const TaskFile& file, const trajopt::JumpSolution& s, const std::filesystem::path& dir) {
+  const Model& model = file.task.model;
+  const sim::GaitPlan plan = trajopt::gaitPlan(file.task, s.trajectory);
+  sim::GaitSimulationOptions options;
+  options.tracking_bandwidth = kGaitTracking;
+  options.base.ground.mu = std::isfinite(file.task.friction_mu) ? file.task.friction_mu : options.base.ground.mu;
+  options.base.ground.slope = file.task.slope;
+  const auto cycle = sim::oneCycleError(model, plan, options);
+  std::cout << fmt::format("periodic    one cycle from the planned post-impact state returns within {:.2g} m/rad, "
+                           "{:.2g} m/s or rad/s, step {:.2g} m{}\n",
+                           cycle.max_position_error, cycle.max_velocity_error, cycle.step_error,
+                           cycle.completed ? "" : " (" + cycle.message + ")");
+  sim::GaitSimulationResult closed;
+  for (double scale : {1.0, 1.05, 0.95}) {
+    options.body_mass_scale = scale;
+    options.closed_loop = true;
+    const auto c = sim::simulateGait(model, plan, options);
+    options.closed_loop = false;
+    const auto o = sim::simulateGait(model, plan, options);
+    std::cout << fmt::format("gait sim    body mass x{:.2f}: closed loop {} of {} jumps ({}), open loop {} ({}: {})\n",
+                             scale, c.jumps_completed, options.jumps, c.stop_reason, o.jumps_completed,
+                             o.stop_reason, o.message);
+    if (scale == 1.0) {
+      closed = c;
+      std::cout << fmt::format("            eta simulated {:.4f} (open loop {:.4f}) against {:.4f} planned\n",
+                               c.cost_of_transport_simulated, o.cost_of_transport_simulated, plan.cost_of_transport);
+    }
+  }
+  io::writeSimulationJson(dir / "simulation.json", model, closed.simulation);
+  io::writeSimulationCsv(dir / "simulation.csv", model, closed.simulation);
+}
 
 int runSolve(const SolveArgs& args) {
   TaskFile file = loadTaskFile(args.task);
@@ -82,8 +123,8 @@ int runSolve(const SolveArgs& args) {
   std::cout << fmt::format("energy      {:.4f} J (eq. 13, |tau thetadot| on the knots)\n", t.energy);
   if (t.gait) {
     const auto& g = *t.gait;
-    std::cout << fmt::format("gait        flight {:.1f} ms, step {:.2f} cm, apex {:.2f} cm, eta {:.4f} (eq. 38)\n",
-                             1e3 * g.flight_time, 100 * g.step_length, 100 * g.flight_apex, g.cost_of_transport);
+    std::cout << fmt::format("gait        flight {:.1f} ms, step {:.2f} cm, foot clearance {:.2f} cm, eta {:.4f} (eq. 38)\n",
+                             1e3 * g.flight_time, 100 * g.step_length, 100 * g.foot_clearance, g.cost_of_transport);
   }
   if (options.starts > 1) {
     int reached = 0;
@@ -101,6 +142,7 @@ int runSolve(const SolveArgs& args) {
                              v.simulated_apex, 100 * v.relative_error(), 1e3 * v.simulated_stance,
                              v.simulated_flight_apex, sim::toString(v.simulation.status));
   }
+  if (t.gait && s.success() && !args.no_verify) simulateGaitCycles(file, s, dir);
   for (const auto& w : s.warnings) std::cout << "warning     " << w << "\n";
   std::cout << "results     " << (dir / "solution.json").string() << "\n";
   if (!args.no_report) writeReportFor(dir.string(), "");

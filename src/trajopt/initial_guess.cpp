@@ -8,6 +8,7 @@
 
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/sim/controllers.hpp"
+#include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/sim/simulator.hpp"
 
 namespace jumpopt::trajopt::detail {
@@ -76,12 +77,16 @@ Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSampl
   if (layout.isGait()) {
     const Model& model = task.model;
     const int last = layout.knots() - 1;
-    const int ix = model.bodyIndex(BodyAxis::X);
-    const int iz = model.bodyIndex(BodyAxis::Z);
     const double g = model.gravity;
-    const double zd = s.qd(iz, last);
-    const double drop = s.q(iz, last) - s.q(iz, 0);
-    const double zd_minus = -std::sqrt(std::max(zd * zd + 2 * g * drop, 0.0));
+    const auto com = [&](int k) {
+      const auto kin = forwardKinematics(model, DofVector<double>(s.q.col(k)), DofVector<double>(s.qd.col(k)));
+      return std::make_pair(comPosition(model, kin), comVelocity(model, kin));
+    };
+    const auto [c_end, cd_end] = com(last);
+    const auto [c_start, cd_start] = com(0);
+    (void)cd_start;
+    const double drop = c_end.y() - c_start.y();
+    const double zd_minus = -std::sqrt(std::max(cd_end.y() * cd_end.y() + 2 * g * drop, 0.0));
     x[layout.touchdownVelocity()] = zd_minus;
     double energy = 0.0;
     for (int k = 0; k <= last; ++k)
@@ -91,7 +96,7 @@ Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSampl
     x[layout.cycleEnergy()] = energy;
     const double vd = task.gait.desired_velocity;
     const double direction = vd < 0 ? -1.0 : 1.0;
-    const double step = direction * (s.q(ix, last) - s.q(ix, 0) + vd * (zd - zd_minus) / g);
+    const double step = direction * (c_end.x() - c_start.x() + vd * (cd_end.y() - zd_minus) / g);
     x[layout.stepLength()] = std::max(step, 1e-3);
   }
   return x;
@@ -271,16 +276,20 @@ JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& cons
   }
   if (layout.isGait()) {
     JumpTrajectory::Gait g;
-    const int ix = model.bodyIndex(BodyAxis::X);
-    const int iz = model.bodyIndex(BodyAxis::Z);
     const double gravity = model.gravity;
+    const auto kin_end = forwardKinematics(model, DofVector<double>(t.q.col(knots - 1)), DofVector<double>(t.qd.col(knots - 1)));
+    const auto kin_start = forwardKinematics(model, DofVector<double>(t.q.col(0)), DofVector<double>(t.qd.col(0)));
+    const Vec2<double> c_end = comPosition(model, kin_end);
+    const Vec2<double> cd_end = comVelocity(model, kin_end);
+    const Vec2<double> c_start = comPosition(model, kin_start);
     g.touchdown_vertical_velocity = x[layout.touchdownVelocity()];
     g.impulse.resize(layout.rows());
     for (int r = 0; r < layout.rows(); ++r) g.impulse[r] = x[layout.impulse(r)];
-    const double zd = t.qd(iz, knots - 1);
-    g.flight_time = (zd - g.touchdown_vertical_velocity) / gravity;
-    g.step_length = std::abs(t.q(ix, knots - 1) - t.q(ix, 0) + task.gait.desired_velocity * g.flight_time);
-    g.flight_apex = t.q(iz, knots - 1) + std::max(zd, 0.0) * std::max(zd, 0.0) / (2 * gravity);
+    g.flight_time = (cd_end.y() - g.touchdown_vertical_velocity) / gravity;
+    g.step_length = std::abs(c_end.x() - c_start.x() + task.gait.desired_velocity * g.flight_time);
+    // The CoM's apex above its touch-down height: the foot's clearance in the touch-down posture.
+    const double rise = std::max(cd_end.y(), 0.0);
+    g.foot_clearance = c_end.y() + rise * rise / (2 * gravity) - c_start.y();
     g.cost_of_transport = t.energy / (model.totalMass() * gravity * g.step_length);
     t.gait = g;
   }

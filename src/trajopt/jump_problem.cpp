@@ -593,22 +593,24 @@ void JumpProblem::Impl::buildEnergyTerms() {
 
 void JumpProblem::Impl::buildGaitTerms() {
   if (!task.gait.enabled) return;
-  const Model& model = task.model;
   const int n = layout.dof();
   const int m = layout.rows();
   const int last = layout.knots() - 1;
-  const int ix = model.bodyIndex(BodyAxis::X);
-  const int iz = model.bodyIndex(BodyAxis::Z);
-  const double g = model.gravity;
-  // Flight as a projectile (eq. 34) and the foot's clearance at the flight apex.
-  Term ballistic;
-  ballistic.kind = TermKind::Ballistic;
-  ballistic.knot = last;
-  ballistic.rows = {addRow("gait_ballistic", 0.0, 0.0), addRow("gait_foot_clearance", task.gait.min_foot_clearance, kInfinity)};
-  ballistic.nonlinear = {layout.touchdownVelocity(), layout.qd(last, iz)};
-  ballistic.linear = {layout.q(last, iz), layout.q(0, iz)};
-  ballistic.roles = {{}, {}};
-  terms.push_back(std::move(ballistic));
+  // The flight (eqs. 33, 34, 36, 37 for the CoM), the foot clearance and the least flight time.
+  Term flight;
+  flight.kind = TermKind::Ballistic;
+  flight.knot = last;
+  flight.rows = {addRow("gait_takeoff_velocity_x", 0.0, 0.0), addRow("gait_ballistic", 0.0, 0.0),
+                 addRow("gait_foot_clearance", task.gait.min_foot_clearance, kInfinity),
+                 addRow("gait_step_length", 0.0, 0.0),
+                 addRow("gait_flight_time", task.gait.min_flight_time, kInfinity)};
+  for (int i = 0; i < n; ++i) flight.nonlinear.push_back(layout.q(last, i));
+  for (int i = 0; i < n; ++i) flight.nonlinear.push_back(layout.qd(last, i));
+  for (int i = 0; i < n; ++i) flight.nonlinear.push_back(layout.q(0, i));
+  flight.nonlinear.push_back(layout.touchdownVelocity());
+  flight.linear = {layout.stepLength()};
+  flight.roles = {{}};
+  terms.push_back(std::move(flight));
   // The touch-down impact (eq. 35) into the first knot.
   Term impact;
   impact.kind = TermKind::Impact;
@@ -642,17 +644,6 @@ void JumpProblem::Impl::buildGaitTerms() {
   }
   energy.roles.assign(energy.linear.size(), {});
   terms.push_back(std::move(energy));
-  // Step length |Δx| = s (x[N] − x[1] + v_d t_f), t_f = (ż[N] − ż⁻) / g, s = sign(v_d) (eqs. 36–37),
-  // and the least flight time.
-  const double direction = task.gait.desired_velocity < 0 ? -1.0 : 1.0;
-  const double vd = task.gait.desired_velocity;
-  LinearTermBuilder builder;
-  builder.add(addRow("gait_step_length", 0.0, 0.0),
-              {{layout.stepLength(), 1.0}, {layout.q(last, ix), -direction}, {layout.q(0, ix), direction},
-               {layout.qd(last, iz), -direction * vd / g}, {layout.touchdownVelocity(), direction * vd / g}});
-  builder.add(addRow("gait_flight_time", task.gait.min_flight_time, kInfinity),
-              {{layout.qd(last, iz), 1.0 / g}, {layout.touchdownVelocity(), -1.0 / g}});
-  terms.push_back(builder.finish());
   if (task.objective.cost_of_transport != 0.0) {
     Term cot;
     cot.kind = TermKind::CostOfTransport;
@@ -685,9 +676,6 @@ void JumpProblem::Impl::buildBounds() {
   if (task.static_start && !task.gait.enabled)
     for (int i = 0; i < n; ++i) x_lower[layout.qd(0, i)] = x_upper[layout.qd(0, i)] = 0.0;
   if (task.gait.enabled) {
-    const int last = layout.knots() - 1;
-    const int ix = model.bodyIndex(BodyAxis::X);
-    x_lower[layout.qd(last, ix)] = x_upper[layout.qd(last, ix)] = task.gait.desired_velocity;  // eq. (33)
     x_upper[layout.touchdownVelocity()] = 0.0;  // falling at touch-down
     x_lower[layout.stepLength()] = 1e-3;        // a step forward (η's denominator)
     x_lower[layout.cycleEnergy()] = 0.0;

@@ -86,17 +86,35 @@ bool better(const StartResult& a, const StartResult& b) {
 
 }  // namespace
 
-std::vector<std::string> solutionWarnings(const JumpTask& task, const JumpTrajectory& t) {
+std::vector<std::string> solutionWarnings(const JumpTask& /*task*/, const JumpTrajectory& t) {
   std::vector<std::string> out;
   if (t.gait) {
-    const int iz = task.model.bodyIndex(BodyAxis::Z);
-    const double clearance = t.gait->flight_apex - t.q(iz, 0);
+    const double clearance = t.gait->foot_clearance;
     if (t.gait->flight_time < 0.02 || clearance < 0.005)
       out.push_back("degenerate gait: flight " + std::to_string(1e3 * t.gait->flight_time) + " ms, foot clearance " +
                     std::to_string(1e3 * clearance) + " mm: the cost of transport is that of shuffling, not of a hop "
                     "(set gait.min_flight_time and gait.min_foot_clearance)");
   }
   return out;
+}
+
+sim::GaitPlan gaitPlan(const JumpTask& task, const JumpTrajectory& t) {
+  if (!t.gait) throw std::invalid_argument("gaitPlan: the trajectory is not a gait's");
+  sim::GaitPlan plan;
+  plan.stance_feet = task.stance_feet;
+  plan.knot_time = t.time;
+  plan.q = t.q;
+  plan.qd = t.qd;
+  plan.tau = t.tau;
+  plan.tau_coefficients = t.tau_coefficients;
+  plan.duration = t.duration;
+  plan.touchdown_posture = t.q.col(0);
+  plan.post_impact_qd = t.qd.col(0);
+  plan.flight_time = t.gait->flight_time;
+  plan.step_length = t.gait->step_length;
+  plan.cost_of_transport = t.gait->cost_of_transport;
+  plan.desired_velocity = task.gait.desired_velocity;
+  return plan;
 }
 
 double predictedApex(const JumpTask& task, const JumpTrajectory& trajectory) {
@@ -141,10 +159,9 @@ JumpSolution solveJump(const JumpTask& task, const JumpSolveOptions& options) {
   const int starts = std::max(1, options.starts);
   std::vector<StartResult> results(starts);
   std::vector<std::string> errors(starts);
-  {
-    JumpProblem check(task);  // throws InputError for a bad task before any thread starts
-    (void)check;
-  }
+  // Built once here: a bad task throws InputError before any thread starts, and the counts
+  // come from it.
+  const TranscriptionCounts counts = JumpProblem(task).counts();
   int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, starts);
   std::mutex next_mutex;
@@ -185,7 +202,7 @@ JumpSolution solveJump(const JumpTask& task, const JumpSolveOptions& options) {
   solution.best_start = best;
   solution.result = std::move(results[best].result);
   solution.trajectory = std::move(results[best].trajectory);
-  solution.counts = JumpProblem(task).counts();
+  solution.counts = counts;
   solution.max_constraint_drift = constraintDrift(task, solution.trajectory);
   if (options.verify) solution.verification = verifyBySimulation(task, solution.trajectory);
   solution.warnings = solutionWarnings(task, solution.trajectory);

@@ -274,21 +274,41 @@ void evaluateEnergy(const TermContext<S>& ctx, const Term& term, const S* u, S* 
   for (std::size_t j = 0; j < term.linear.size(); ++j) G[j] = scale * term.constant[j];
 }
 
-/// Gait flight as a projectile (eq. 34): (ż⁻)² − ż[N]² − 2 g (z[N] − z[1]) = 0, and the body
-/// apex above the touch-down height, ż[N]² / 2g + z[N] − z[1] (the foot clearance row).
-/// u = (ż⁻, ż[N]), w = (z[N], z[1]).
+/// The gait's flight, exactly: after take-off the CoM is a projectile whatever the legs do, and
+/// with the joints at rest at touch-down (the paper's assumption) every point moves with the CoM
+/// then. The paper writes eqs. (33)–(34) for the body, which the legs' swing in flight shifts; this
+/// writes them for the CoM. u = (q[N], q̇[N], q[1], ż⁻), w = (|Δx|). Rows:
+///   horizontal velocity ẋ_c[N] − v_d = 0 (eq. 33);
+///   ballistic (ż⁻)² − ż_c[N]² − 2 g (z_c[N] − z_c(q[1])) = 0 (eq. 34);
+///   clearance ż_c[N]² / 2g + z_c[N] − z_c(q[1]) ≥ c (the foot, held in the touch-down posture);
+///   step |Δx| − s (x_c[N] − x_c(q[1]) + v_d t_f) = 0, t_f = (ż_c[N] − ż⁻) / g (eqs. 36–37);
+///   flight time t_f ≥ t_min.
 template <class S>
-void evaluateBallistic(const TermContext<S>& ctx, const Term& /*term*/, const S* u, S* f, S* G) {
-  f[0] = u[0] * u[0] - u[1] * u[1];
-  G[0] = S(-2.0 * ctx.gravity);
-  G[1] = S(2.0 * ctx.gravity);
-  f[1] = u[1] * u[1] / (2.0 * ctx.gravity);
-  G[2] = S(1.0);
-  G[3] = S(-1.0);
+void evaluateGaitFlight(const TermContext<S>& ctx, const Term& /*term*/, const S* u, S* f, S* G) {
+  const ModelTpl<S>& model = *ctx.model;
+  const int n = model.dof();
+  const DofVector<S> q_end = segment(u, 0, n);
+  const DofVector<S> v_end = segment(u, n, n);
+  const DofVector<S> q_start = segment(u, 2 * n, n);
+  const S zd_minus = u[3 * n];
+  const auto kin_end = forwardKinematics(model, q_end, v_end);
+  const auto kin_start = forwardKinematics(model, q_start, DofVector<S>(DofVector<S>::Zero(n)));
+  const Vec2<S> c_end = comPosition(model, kin_end);
+  const Vec2<S> cd_end = comVelocity(model, kin_end);
+  const Vec2<S> c_start = comPosition(model, kin_start);
+  const double g = ctx.gravity;
+  const double direction = ctx.desired_velocity < 0 ? -1.0 : 1.0;
+  const S flight_time = (cd_end.y() - zd_minus) / g;
+  f[0] = cd_end.x() - ctx.desired_velocity;
+  f[1] = zd_minus * zd_minus - cd_end.y() * cd_end.y() - (c_end.y() - c_start.y()) * (2.0 * g);
+  f[2] = cd_end.y() * cd_end.y() / (2.0 * g) + c_end.y() - c_start.y();
+  f[3] = (c_end.x() - c_start.x() + flight_time * ctx.desired_velocity) * -direction;
+  G[3] = S(1.0);
+  f[4] = flight_time;
 }
 
 /// The plastic touch-down impact (eq. 35): M(q[1]) (q̇[1] − q̇⁻) − J(q[1])ᵀ ξ = 0 with
-/// q̇⁻ = (v_d, ż⁻, 0, ...): the joints at rest before touch-down. u = q[1];
+/// q̇⁻ = (v_d, ż⁻, 0, ...): the joints at rest before touch-down, so the body moves with the CoM. u = q[1];
 /// w = (q̇[1] (n), ż⁻, ξ (m)).
 template <class S>
 void evaluateImpact(const TermContext<S>& ctx, const Term& /*term*/, const S* u, S* f, S* G) {
@@ -334,7 +354,7 @@ void evaluateTerm(const TermContext<S>& ctx, const Term& term, const S* u, S* f,
       return;
     case TermKind::Power: evaluatePower(term, u, f, G); return;
     case TermKind::Energy: evaluateEnergy(ctx, term, u, f, G); return;
-    case TermKind::Ballistic: evaluateBallistic(ctx, term, u, f, G); return;
+    case TermKind::Ballistic: evaluateGaitFlight(ctx, term, u, f, G); return;
     case TermKind::Impact: evaluateImpact(ctx, term, u, f, G); return;
     case TermKind::CycleEnergy: evaluateCycleEnergy(ctx, term, u, f, G); return;
     case TermKind::CostOfTransport: evaluateCostOfTransport(ctx, term, u, f, G); return;

@@ -7,7 +7,9 @@
 
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/model/dynamics.hpp"
+#include "jumpopt/sim/gait.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
+#include <iostream>
 
 namespace jumpopt {
 namespace {
@@ -27,11 +29,18 @@ TEST(GaitNlp, SolutionIsAHopWithThePlannedImpactAndFlight) {
   const int last = static_cast<int>(t.time.size()) - 1;
   // The task's bounds: a real flight and a step in the direction of v_d.
   EXPECT_GE(g.flight_time, file.task.gait.min_flight_time - 1e-6);
-  EXPECT_NEAR(t.qd(0, last), file.task.gait.desired_velocity, 1e-8);  // eq. (33)
-  // Eq. (34): the touch-down vertical velocity from the take-off one by energy conservation.
+  // Eqs. (33)–(34) for the CoM, which is a projectile in flight whatever the leg does.
+  const auto com = [&](int k) {
+    const auto kin = forwardKinematics(model, DofVector<double>(t.q.col(k)), DofVector<double>(t.qd.col(k)));
+    return std::make_pair(comPosition(model, kin), comVelocity(model, kin));
+  };
+  const auto [c_end, cd_end] = com(last);
+  const auto [c_start, cd_start] = com(0);
+  (void)cd_start;
+  EXPECT_NEAR(cd_end.x(), file.task.gait.desired_velocity, 1e-6);
   const double g0 = model.gravity;
-  EXPECT_NEAR(g.touchdown_vertical_velocity * g.touchdown_vertical_velocity - t.qd(1, last) * t.qd(1, last),
-              2 * g0 * (t.q(1, last) - t.q(1, 0)), 1e-6);
+  EXPECT_NEAR(g.touchdown_vertical_velocity * g.touchdown_vertical_velocity - cd_end.y() * cd_end.y(),
+              2 * g0 * (c_end.y() - c_start.y()), 1e-6);
   // Eq. (35): M (q̇⁺ − q̇⁻) = Jᵀ ξ with q̇⁻ = (v_d, ż⁻, 0, 0), and the impact dissipates energy.
   DofVector<double> qd_minus = DofVector<double>::Zero(model.dof());
   qd_minus[0] = file.task.gait.desired_velocity;
@@ -51,6 +60,53 @@ TEST(GaitNlp, SolutionIsAHopWithThePlannedImpactAndFlight) {
   ASSERT_TRUE(s.verification.simulation.ok()) << s.verification.simulation.message;
   EXPECT_NEAR(s.verification.simulated_stance, t.duration, 0.002 * t.duration);
   EXPECT_NEAR(s.verification.simulated_apex, s.verification.predicted_apex, 0.01 * s.verification.predicted_apex);
+}
+
+}  // namespace
+}  // namespace jumpopt
+
+namespace jumpopt {
+namespace {
+
+TEST(GaitNlp, PlanIsPeriodicAndClosedLoopKeepsHopping) {
+  const TaskFile file = gaitTask();
+  const auto s = trajopt::solveJump(file.task);
+  ASSERT_TRUE(s.success());
+  const sim::GaitPlan plan = trajopt::gaitPlan(file.task, s.trajectory);
+  sim::GaitSimulationOptions options;
+  options.tracking_bandwidth = 1.0;  // see kGaitTracking in solve_command.cpp
+  // Periodicity: one cycle from the planned post-impact state returns to it. The bounds are the
+  // N = 15 collocation's accuracy (about 1 % of the stance stroke and of the touch-down speed);
+  // the paper's body-projectile flight misses them by 0.3 m/s, the CoM-exact one keeps within.
+  const auto cycle = sim::oneCycleError(file.task.model, plan, options);
+  ASSERT_TRUE(cycle.completed) << cycle.message;
+  EXPECT_LT(cycle.max_position_error, 0.005);
+  EXPECT_LT(cycle.max_velocity_error, 0.05);
+  EXPECT_LT(cycle.step_error, 0.01);
+  for (double scale : {1.0, 1.05, 0.95}) {
+    options.body_mass_scale = scale;
+    const auto closed = sim::simulateGait(file.task.model, plan, options);
+    EXPECT_TRUE(closed.completed) << "mass x" << scale << ": " << closed.stop_reason << ": " << closed.message;
+  }
+  options.body_mass_scale = 1.0;
+  options.closed_loop = false;
+  const auto open = sim::simulateGait(file.task.model, plan, options);
+  EXPECT_GE(open.jumps_completed, 1);
+  EXPECT_FALSE(open.completed);  // open loop diverges, as the paper found (after about 4 jumps)
+}
+
+TEST(GaitNlp, SimulatedCostOfTransportMatchesThePlanAtThirtyKnots) {
+  TaskFile file = gaitTask();
+  file.task.knots = 30;
+  const auto s = trajopt::solveJump(file.task);
+  ASSERT_TRUE(s.success());
+  const sim::GaitPlan plan = trajopt::gaitPlan(file.task, s.trajectory);
+  sim::GaitSimulationOptions options;
+  options.closed_loop = false;  // the plan's torque alone: the energy the NLP counts
+  options.jumps = 1;
+  const auto r = sim::simulateGait(file.task.model, plan, options);
+  ASSERT_FALSE(r.cycles.empty()) << r.message;
+  EXPECT_NEAR(r.cost_of_transport_simulated, plan.cost_of_transport, 0.02 * plan.cost_of_transport);
 }
 
 }  // namespace

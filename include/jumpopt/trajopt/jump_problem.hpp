@@ -53,7 +53,9 @@ struct JumpTrajectory {
     Eigen::VectorXd impulse;                    ///< ξ, one per constraint row [N s]
     double flight_time = 0.0;                   ///< [s]
     double step_length = 0.0;                   ///< |Δx| per cycle [m]
-    double flight_apex = 0.0;                   ///< body apex height [m]
+    /// The CoM's flight apex above its touch-down height: the clearance of the foot held in
+    /// the touch-down posture [m].
+    double foot_clearance = 0.0;
     double cost_of_transport = 0.0;             ///< η of eq. (38)
   };
   std::optional<Gait> gait;

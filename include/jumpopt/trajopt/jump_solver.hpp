@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "jumpopt/sim/gait.hpp"
 #include "jumpopt/sim/simulator.hpp"
 #include "jumpopt/solve/result.hpp"
 #include "jumpopt/solve/solver_options.hpp"
@@ -82,6 +83,10 @@ Verification verifyBySimulation(const JumpTask& task, const JumpTrajectory& traj
 /// clearing the ground by under 5 mm at the apex: shuffling on a locked leg, which drives the
 /// cost of transport toward zero without a hop).
 std::vector<std::string> solutionWarnings(const JumpTask& task, const JumpTrajectory& trajectory);
+
+/// The gait simulator's plan (sim/gait.hpp) of a gait task's solution. Throws
+/// std::invalid_argument if the trajectory is not a gait's.
+sim::GaitPlan gaitPlan(const JumpTask& task, const JumpTrajectory& trajectory);
 
 /// The predicted apex of the task's height metric.
 double predictedApex(const JumpTask& task, const JumpTrajectory& trajectory);
