@@ -7,7 +7,7 @@
 # cost of transport η = Ẽ / ((M + 2m) g (h − z[1])) of eq. (29):
 #   jumpopt sweep examples/tasks/single_leg_min_energy.yaml --vary goal_height=0.30:1.05:0.025
 robot: ../../robots/single_dof_leg.yaml
-knots: 15
+knots: 30
 order: 5
 transcription: acceleration
 objective: {energy: 1.0}
@@ -15,7 +15,8 @@ energy_model: mechanical
 goal_height: 0.8                        # h [m]
 feet:
   foot: {x: 0.0809, free: false}        # p [m], held
-duration: {initial: 0.09, free: true, bounds: [0.03, 0.2]}   # T [s]
+duration: {initial: 0.09, free: true, bounds: [0.03, 0.15]}   # T [s]: a push, not a slow lift (see the README)
 initial_body_height: {initial: 0.03, free: false}            # z[1] [m], held
 seed_posture: {hip: -1.0, knee: 2.7}
 guide_friction: 0.0                     # d_f [N]; --friction 9.126 for the calibrated value
+solver: {tolerance: 1e-6}              # the energy valley is flat: 1e-8 creeps for 300 iterations
