@@ -70,7 +70,9 @@ TEST(JumpSolve, MultistartKeepsTheBestStart) {
   const auto s = trajopt::solveJump(test::singleLegMaxHeightTask(15, 5), options);
   ASSERT_EQ(s.starts.size(), 4u);
   for (const auto& start : s.starts) {
-    if (start.status == SolveStatus::Success) EXPECT_GE(start.objective, s.result.objective - 1e-9);
+    if (start.status == SolveStatus::Success) {
+      EXPECT_GE(start.objective, s.result.objective - 1e-9);
+    }
   }
 }
 
