@@ -60,6 +60,21 @@ void BM_DerivativesSingleLeg(benchmark::State& state) {
 }
 BENCHMARK(BM_DerivativesSingleLeg)->Unit(benchmark::kMicrosecond);
 
+/// The two-DOF leg's periodic gait (paper Sec. V, examples/tasks/two_dof_leg_gait.yaml, N = 15).
+void BM_SolveTwoDofGait(benchmark::State& state) {
+  const TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_gait.yaml");
+  trajopt::JumpProblem problem(file.task);
+  SolveResult result;
+  for (auto _ : state) {
+    result = solveWithIpopt(problem, file.solver);
+    benchmark::DoNotOptimize(result.objective);
+  }
+  if (!result.success()) state.SkipWithError("the solve failed");
+  state.counters["iterations"] = result.iterations;
+  state.counters["ms_per_iteration"] = 1e3 * result.wall_time / std::max(1, result.iterations);
+}
+BENCHMARK(BM_SolveTwoDofGait)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -222,6 +222,7 @@ std::string simulationJson(const Model& model, const sim::SimulationResult& resu
               {"units", units},
               {"status", sim::toString(result.status)},
               {"message", result.message},
+              {"ground", {{"slope", result.ground.slope}, {"mu", number(result.ground.mu)}}},
               {"steps", result.steps},
               {"rhs_evaluations", result.rhs_evaluations},
               {"coordinates", model.coordinateNames()},

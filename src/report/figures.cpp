@@ -76,7 +76,9 @@ std::vector<double> postureAt(const SimulationData& sim, double at) {
 }
 
 /// Time range of the stance-focused plots: the first stance and a little of the flight for a
-/// single jump; the whole run when there are several stances or no take-off.
+/// single jump; the first cycle (to the first touch-down after a flight, and a little more) when
+/// there are several stances, since 50 cycles on one time axis show nothing; the whole run when
+/// there is no take-off.
 std::pair<double, double> stanceWindow(const SimulationData* sim, const SolutionData* sol) {
   double end = kNaN, start = 0.0;
   if (sim && sim->samples()) {
@@ -85,6 +87,13 @@ std::pair<double, double> stanceWindow(const SimulationData* sim, const Solution
     end = t.back();
     if (sim->stancePhaseCount() <= 1 && std::isfinite(sim->take_off_time))
       end = std::min(end, sim->take_off_time + 0.25 * (sim->take_off_time - start));
+    if (sim->stancePhaseCount() > 1) {
+      for (const SimulationEvent& e : sim->events)
+        if (e.kind == "touch-down") {
+          end = std::min(end, e.time + 0.15 * (e.time - start));
+          break;
+        }
+    }
   }
   if (sol && !sol->t.empty()) {
     start = std::min(start, sol->t.front());

@@ -84,6 +84,7 @@ Vec2<double> footPosition(const Model& model, const State& s, int foot) {
 
 /// Appends `run` (started at `offset` seconds) to `total`.
 void append(SimulationResult& total, SimulationResult run, double offset) {
+  total.ground = run.ground;
   const int phase_offset = static_cast<int>(total.phases.size());
   for (PhaseSummary& p : run.phases) {
     p.start_time += offset;

@@ -195,6 +195,7 @@ class Run {
   Run(const Model& model, const Controller& stance, const Controller& flight,
       const SimulationOptions& options)
       : model_(model), stance_controller_(stance), flight_controller_(flight), options_(options) {
+    result_.ground = options.ground;
     n_ = model.dof();
     na_ = model.actuatorCount();
     state_size_ = 2 * n_ + 2 * na_ + 1;

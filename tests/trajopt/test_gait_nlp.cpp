@@ -109,5 +109,24 @@ TEST(GaitNlp, SimulatedCostOfTransportMatchesThePlanAtThirtyKnots) {
   EXPECT_NEAR(r.cost_of_transport_simulated, plan.cost_of_transport, 0.02 * plan.cost_of_transport);
 }
 
+TEST(GaitNlp, WithoutFlightBoundsTheOptimumDegeneratesAndIsReported) {
+  // The paper's constraints alone: nothing forces a hop, and the cost of transport falls by
+  // shuffling on a locked leg. The solution must say so.
+  TaskFile file = gaitTask();
+  file.task.gait.min_flight_time = 0.0;
+  file.task.gait.min_foot_clearance = 0.0;
+  trajopt::JumpSolveOptions options;
+  options.verify = false;
+  const auto s = trajopt::solveJump(file.task, options);
+  ASSERT_TRUE(s.success()) << s.result.message;
+  ASSERT_FALSE(s.warnings.empty());
+  EXPECT_NE(s.warnings[0].find("degenerate gait"), std::string::npos) << s.warnings[0];
+  EXPECT_LT(s.trajectory.gait->flight_time, 0.02);
+  // The bounded task's optimum is a real hop and carries no such warning.
+  const auto hop = trajopt::solveJump(gaitTask().task, options);
+  ASSERT_TRUE(hop.success());
+  EXPECT_TRUE(hop.warnings.empty()) << hop.warnings[0];
+}
+
 }  // namespace
 }  // namespace jumpopt

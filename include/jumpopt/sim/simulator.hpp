@@ -141,6 +141,7 @@ struct SimulationResult {
   std::vector<Sample> history;
   int steps = 0;
   int rhs_evaluations = 0;
+  Ground ground;  ///< the ground the run was simulated on (for reports: the friction cone)
 
   bool ok() const { return status == SimulationStatus::Completed; }
   /// The first stance phase that ended in a take-off, or nullptr.
