@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up the machine and runs every test, in two stages:
 #   1. Release build in build/ (tests and benchmarks built), ctest;
-#   2. AddressSanitizer + UBSan build in build-asan/ (benchmarks off), ctest. Debug at -O1 -g1:
+#   2. AddressSanitizer + UBSan build in build-asan/ (benchmarks off), ctest without the tests
+#      labelled "long" (minutes-long NLP regressions; the Release stage runs them). Debug at -O1 -g1:
 #      asserts are on, reports have file and line, and -g1 compiles about 40 % faster than -g.
 # Fails at the first failing step. Re-runs reuse the build directories (incremental).
 # JOBS sets the build and ctest parallelism (default 2).
@@ -37,7 +38,7 @@ stage_done "Release tests"
 
 stage "stage 2/2: sanitized build (ASan + UBSan, Debug -O1 -g1) in build-asan/"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-  -DJUMPOPT_BUILD_TESTS=ON -DJUMPOPT_BUILD_BENCHMARKS=OFF -DJUMPOPT_BUILD_IPOPT=ON \
+  -DJUMPOPT_BUILD_TESTS=ON -DJUMPOPT_BUILD_BENCHMARKS=OFF -DJUMPOPT_BUILD_EXAMPLES=OFF -DJUMPOPT_BUILD_IPOPT=ON \
   -DJUMPOPT_SANITIZE=ON
 cmake --build build-asan -j "${jobs}"
 stage_done "sanitized build"
@@ -45,7 +46,8 @@ stage_done "sanitized build"
 stage "stage 2/2: sanitized tests (ctest --test-dir build-asan)"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-ctest --test-dir build-asan --output-on-failure -j "${jobs}"
+# -LE long: the NLP regressions that take minutes under the sanitizers (see tests/CMakeLists.txt).
+ctest --test-dir build-asan --output-on-failure -j "${jobs}" -LE long
 stage_done "sanitized tests"
 
 echo

@@ -3,13 +3,22 @@ find_package(GTest REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 include(GoogleTest)
 
+set(JUMPOPT_LONG_TESTS test_gait_nlp test_jump_energy)
+
 function(jumpopt_add_test_file source)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE jumpopt::core GTest::gtest_main Boost::headers jumpopt_warnings ${ARGN})
   target_compile_definitions(${name} PRIVATE
     JUMPOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" JUMPOPT_CLI="$<TARGET_FILE:jumpopt>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # Tests that solve NLPs for tens of seconds carry the label "long": the sanitized stage of
+  # scripts/test.sh skips them (10x slower there: 150 s for one), the Release stage runs them.
+  # Their code paths run under the sanitizers in the short tests (derivatives, solves, sweeps).
+  if(name IN_LIST JUMPOPT_LONG_TESTS)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
