@@ -25,7 +25,7 @@ echo "== the jump at the paper's optimum, simulated to the apex"
 echo
 echo "== the optimized jump (paper Sec. IV-B): the NLP on IPOPT, verified by simulation"
 # The paper's task file is N = 15; N = 60 brings the NLP's prediction within 0.2 % of what the
-# simulator gives (N = 15: 2.2 %), for half a second of solving.
+# simulator gives (N = 15: 3.2 %), for half a second of solving.
 "${jumpopt}" solve examples/tasks/single_leg_max_height.yaml --knots 60 -o "${out}/solve"
 echo
 echo "results: ${out}/search/, ${out}/jump/, ${out}/solve/ (solution.json, knots.csv, torque.csv, simulation.*)"

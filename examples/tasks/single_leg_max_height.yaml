@@ -3,7 +3,7 @@
 # variables: the states at the knots, τ as a polynomial of order S in t/T, the foot position p
 # and the stance duration T. The leg starts at rest with z[1] >= 3 cm.
 robot: ../../robots/single_dof_leg.yaml
-knots: 15            # N (the paper's); N = 30 brings the prediction within 0.6 % of simulation
+knots: 15            # N (the paper's); N = 60 brings the prediction within 0.2 % of simulation
 order: 5             # S
 transcription: acceleration
 objective: {body_height: 1.0}

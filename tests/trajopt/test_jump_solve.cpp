@@ -25,8 +25,8 @@ TEST(JumpSolve, PaperTaskAtThirtyKnotsReachesTheGridOptimumInSimulation) {
   // The acceptance criterion: the simulated torque's apex within 0.2 % of the global optimum
   // (the grid's 0.1 mm resolution is 0.005 % of it).
   EXPECT_NEAR(v.simulated_apex, kGridOptimum, 0.002 * kGridOptimum);
-  // Trapezoidal collocation at N = 30: the prediction within 1 % (measured 0.65 %; N = 60 gives
-  // 0.17 %, see bench/README.md).
+  // Trapezoidal collocation at N = 30: the prediction within 1 % (measured 0.79 %; N = 60 gives
+  // 0.19 %, see the README's results table).
   EXPECT_NEAR(v.predicted_apex, v.simulated_apex, 0.01 * v.simulated_apex);
   // The optimum starts from the lowest allowed crouch, pushes for about the grid's stance time.
   EXPECT_NEAR(s.trajectory.q(1, 0), 0.03, 1e-6);
