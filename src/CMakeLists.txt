@@ -9,6 +9,7 @@ add_library(jumpopt_core
   io/yaml_reader.cpp
   io/atomic_file.cpp
   io/trajectory_io.cpp
+  io/csv.cpp
 )
 add_library(jumpopt::core ALIAS jumpopt_core)
 set_target_properties(jumpopt_core PROPERTIES EXPORT_NAME core OUTPUT_NAME jumpopt_core)

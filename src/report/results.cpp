@@ -1,4 +1,5 @@
 #include "jumpopt/report/results.hpp"
+#include "jumpopt/io/csv.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -116,29 +117,6 @@ class Reader {
   }
   std::filesystem::path file_;
 };
-
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') { field += '"'; ++i; }
-      else if (c == '"') quoted = false;
-      else field += c;
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.push_back(field);
-      field.clear();
-    } else if (c != '\r') {
-      field += c;
-    }
-  }
-  fields.push_back(field);
-  return fields;
-}
 
 std::string trim(const std::string& text) {
   const auto first = text.find_first_not_of(" \t\r");
@@ -295,7 +273,7 @@ SearchData loadSearch(const std::filesystem::path& file) {
   while (std::getline(in, line)) {
     ++line_number;
     if (trim(line).empty() || line[0] == '#') continue;
-    const std::vector<std::string> fields = splitCsv(line);
+    const std::vector<std::string> fields = io::splitCsvLine(line);
     if (index.empty()) {
       for (std::size_t c = 0; c < fields.size(); ++c) index[bareName(fields[c])] = c;
       for (const char* name : {"p", "z1", "feasible", "h_max_com", "h_max_body", "T"})
@@ -387,7 +365,7 @@ SweepData loadSweep(const std::filesystem::path& file) {
         sweep.parameter = trim(text.substr(colon + 1));
       continue;
     }
-    const std::vector<std::string> fields = splitCsv(text);
+    const std::vector<std::string> fields = io::splitCsvLine(text);
     if (index.empty()) {
       for (std::size_t c = 0; c < fields.size(); ++c) index[bareName(fields[c])] = c;
       for (const char* name : {"value", "status", "energy", "eta"})

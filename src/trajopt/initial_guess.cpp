@@ -15,6 +15,15 @@ namespace jumpopt::trajopt::detail {
 
 namespace {
 
+/// Position and velocity of the robot's CoM at one knot.
+struct ComState {
+  Vec2<double> position, velocity;
+};
+ComState comAt(const Model& model, const Eigen::MatrixXd& q, const Eigen::MatrixXd& qd, int k) {
+  const auto kin = forwardKinematics(model, DofVector<double>(q.col(k)), DofVector<double>(qd.col(k)));
+  return {comPosition(model, kin), comVelocity(model, kin)};
+}
+
 /// Knot samples of a stance trajectory, one column per knot.
 struct KnotSamples {
   double duration = 0.0;
@@ -42,22 +51,16 @@ Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSampl
       x[layout.qd(k, i)] = s.qd(i, k);
       x[layout.qdd(k, i)] = s.qdd(i, k);
     }
-  if (layout.forcePerKnot()) {
-    for (int k = 0; k < layout.knots(); ++k)
-      for (int r = 0; r < layout.rows(); ++r) x[layout.force(k, r)] = s.force(r, k);
-  } else {
-    const Eigen::MatrixXd c = fitPolynomial(layout, s.force);
-    for (int i = 0; i <= layout.order(); ++i)
-      for (int r = 0; r < layout.rows(); ++r) x[layout.forceCoefficient(i, r)] = c(r, i);
-  }
-  if (layout.torquePerKnot()) {
-    for (int k = 0; k < layout.knots(); ++k)
-      for (int a = 0; a < layout.actuators(); ++a) x[layout.torqueAtKnot(k, a)] = s.tau(a, k);
-  } else {
-    const Eigen::MatrixXd c = fitPolynomial(layout, s.tau);
-    for (int i = 0; i <= layout.order(); ++i)
-      for (int a = 0; a < layout.actuators(); ++a) x[layout.torqueCoefficient(i, a)] = c(a, i);
-  }
+  // d and τ: one value per knot, or the least-squares polynomial through the samples.
+  const auto packSignal = [&](const Eigen::MatrixXd& samples, bool per_knot, auto knot_index, auto coefficient_index) {
+    const Eigen::MatrixXd values = per_knot ? samples : fitPolynomial(layout, samples);
+    for (int j = 0; j < values.cols(); ++j)
+      for (int r = 0; r < values.rows(); ++r) x[per_knot ? knot_index(j, r) : coefficient_index(j, r)] = values(r, j);
+  };
+  packSignal(s.force, layout.forcePerKnot(), [&](int k, int r) { return layout.force(k, r); },
+             [&](int i, int r) { return layout.forceCoefficient(i, r); });
+  packSignal(s.tau, layout.torquePerKnot(), [&](int k, int a) { return layout.torqueAtKnot(k, a); },
+             [&](int i, int a) { return layout.torqueCoefficient(i, a); });
   if (layout.duration() >= 0)
     x[layout.duration()] = std::clamp(s.duration, task.duration.lower, task.duration.upper);
   if (layout.hasPowerSplit()) {
@@ -78,13 +81,9 @@ Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSampl
     const Model& model = task.model;
     const int last = layout.knots() - 1;
     const double g = model.gravity;
-    const auto com = [&](int k) {
-      const auto kin = forwardKinematics(model, DofVector<double>(s.q.col(k)), DofVector<double>(s.qd.col(k)));
-      return std::make_pair(comPosition(model, kin), comVelocity(model, kin));
-    };
-    const auto [c_end, cd_end] = com(last);
-    const auto [c_start, cd_start] = com(0);
-    (void)cd_start;
+    const ComState end = comAt(model, s.q, s.qd, last);
+    const Vec2<double> c_end = end.position, cd_end = end.velocity;
+    const Vec2<double> c_start = comAt(model, s.q, s.qd, 0).position;
     const double drop = c_end.y() - c_start.y();
     const double zd_minus = -std::sqrt(std::max(cd_end.y() * cd_end.y() + 2 * g * drop, 0.0));
     x[layout.touchdownVelocity()] = zd_minus;
@@ -277,11 +276,9 @@ JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& cons
   if (layout.isGait()) {
     JumpTrajectory::Gait g;
     const double gravity = model.gravity;
-    const auto kin_end = forwardKinematics(model, DofVector<double>(t.q.col(knots - 1)), DofVector<double>(t.qd.col(knots - 1)));
-    const auto kin_start = forwardKinematics(model, DofVector<double>(t.q.col(0)), DofVector<double>(t.qd.col(0)));
-    const Vec2<double> c_end = comPosition(model, kin_end);
-    const Vec2<double> cd_end = comVelocity(model, kin_end);
-    const Vec2<double> c_start = comPosition(model, kin_start);
+    const ComState end = comAt(model, t.q, t.qd, knots - 1);
+    const Vec2<double> c_end = end.position, cd_end = end.velocity;
+    const Vec2<double> c_start = comAt(model, t.q, t.qd, 0).position;
     g.touchdown_vertical_velocity = x[layout.touchdownVelocity()];
     g.impulse.resize(layout.rows());
     for (int r = 0; r < layout.rows(); ++r) g.impulse[r] = x[layout.impulse(r)];

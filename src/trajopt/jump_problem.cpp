@@ -21,6 +21,7 @@ using detail::kObjectiveRow;
 using detail::Layout;
 using detail::LinearRole;
 using detail::Term;
+using detail::TermConstants;
 using detail::TermContext;
 using detail::TermKind;
 
@@ -91,7 +92,8 @@ class JetEngine final : public DerivativeEngine {
  public:
   JetEngine(const Model& model, const TermContext<double>& constants)
       : model_(model.cast<J>()) {
-    copyConstants(constants);
+    static_cast<TermConstants&>(ctx_) = constants;
+    ctx_.model = &model_;
   }
 
   void analyze(std::vector<Term>& terms, const Eigen::VectorXd& x1,
@@ -146,33 +148,6 @@ class JetEngine final : public DerivativeEngine {
   }
 
  private:
-  void copyConstants(const TermContext<double>& c) {
-    ctx_.model = &model_;
-    ctx_.constraints = c.constraints;
-    ctx_.layout = c.layout;
-    ctx_.sin_slope = c.sin_slope;
-    ctx_.cos_slope = c.cos_slope;
-    ctx_.tan_slope = c.tan_slope;
-    ctx_.g_body = c.g_body;
-    ctx_.g_com = c.g_com;
-    ctx_.weight_body = c.weight_body;
-    ctx_.weight_com = c.weight_com;
-    ctx_.goal_row = c.goal_row;
-    ctx_.goal_on_com = c.goal_on_com;
-    ctx_.duration = c.duration;
-    ctx_.friction_smoothing = c.friction_smoothing;
-    ctx_.coordinate_friction = c.coordinate_friction;
-    ctx_.position_target = c.position_target;
-    ctx_.position_foot = c.position_foot;
-    ctx_.position_foot_coefficient = c.position_foot_coefficient;
-    ctx_.actuator_coordinate = c.actuator_coordinate;
-    ctx_.gravity = c.gravity;
-    ctx_.total_mass = c.total_mass;
-    ctx_.desired_velocity = c.desired_velocity;
-    ctx_.body_x = c.body_x;
-    ctx_.body_z = c.body_z;
-  }
-
   ModelTpl<J> model_;
   TermContext<J> ctx_;
 };
@@ -201,6 +176,7 @@ struct JumpProblem::Impl {
   double f = 0.0;
   Eigen::VectorXd derivative_x, jacobian, gradient;
   std::vector<double> hessian;
+  std::vector<double> value_inputs, value_rows, value_coefficients;
 
   Impl(JumpTask t)
       : task(std::move(t)),
@@ -781,9 +757,12 @@ void JumpProblem::Impl::analyzeSparsity() {
 
 void JumpProblem::Impl::ensureValues(const Eigen::VectorXd& x) {
   if (value_x.size() == x.size() && value_x == x) return;
-  g = Eigen::VectorXd::Zero(rowCount());
+  g.setZero(rowCount());
   f = 0.0;
-  std::vector<double> inputs, rows, coefficients;
+  // Workspaces kept between calls: the callbacks allocate nothing once warm.
+  std::vector<double>& inputs = value_inputs;
+  std::vector<double>& rows = value_rows;
+  std::vector<double>& coefficients = value_coefficients;
   for (const Term& term : terms) {
     const int k = static_cast<int>(term.nonlinear.size());
     const int lin = static_cast<int>(term.linear.size());

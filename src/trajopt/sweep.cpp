@@ -1,4 +1,5 @@
 #include "jumpopt/trajopt/sweep.hpp"
+#include "jumpopt/io/csv.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -52,35 +53,6 @@ std::vector<std::string> splitOn(const std::string& text, char separator) {
   }
   parts.push_back(part);
   return parts;
-}
-
-/// CSV fields with RFC 4180 quoting.
-std::vector<std::string> splitCsvLine(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        field += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        field += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.push_back(field);
-      field.clear();
-    } else if (c != '\r') {
-      field += c;
-    }
-  }
-  fields.push_back(field);
-  return fields;
 }
 
 std::string csvQuoted(const std::string& text) {
@@ -516,7 +488,7 @@ SweepTable parseSweepCsv(const std::string& text, const std::string& file_label)
       }
       continue;
     }
-    const auto fields = splitCsvLine(t);
+    const auto fields = io::splitCsvLine(t);
     if (column.empty()) {
       for (std::size_t c = 0; c < fields.size(); ++c) column[trimmed(fields[c])] = c;
       for (const char* c : kColumns)

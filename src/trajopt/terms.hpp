@@ -78,12 +78,11 @@ struct Term {
 };
 
 /// What every term reads besides its inputs.
-template <class S>
-struct TermContext {
-  const ModelTpl<S>* model;
-  const ConstraintSet* constraints;
-  const Layout* layout;
-  // constants of the task
+/// What every term reads besides its inputs and the model: constants of the task and the
+/// transcription, the same whatever the scalar.
+struct TermConstants {
+  const ConstraintSet* constraints = nullptr;
+  const Layout* layout = nullptr;
   double sin_slope = 0, cos_slope = 1, tan_slope = 0;
   double g_body = 9.81, g_com = 9.81;  ///< effective gravity of the apex formulas
   double weight_body = 0, weight_com = 0;
@@ -101,6 +100,12 @@ struct TermContext {
   double total_mass = 1.0;
   double desired_velocity = 0.0;
   int body_x = -1, body_z = -1;  ///< q indices of the body's x and z
+};
+
+/// The constants and the model in the scalar S of an evaluation.
+template <class S>
+struct TermContext : TermConstants {
+  const ModelTpl<S>* model = nullptr;
 };
 
 template <class S>
