@@ -13,18 +13,22 @@ namespace {
 
 using namespace jumpopt;
 
-trajopt::JumpTask paperTask(int knots) {
+TaskFile paperTaskFile(int knots) {
   TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_max_height.yaml");
   file.task.knots = knots;
-  return file.task;
+  return file;
 }
 
-/// One IPOPT solve from the default guess (the problem and its guess built outside the timing).
+trajopt::JumpTask paperTask(int knots) { return paperTaskFile(knots).task; }
+
+/// One IPOPT solve from the default guess with the task file's solver options (the problem and
+/// its guess built outside the timing).
 void BM_SolveSingleLegMaxHeight(benchmark::State& state) {
-  trajopt::JumpProblem problem(paperTask(static_cast<int>(state.range(0))));
+  const TaskFile file = paperTaskFile(static_cast<int>(state.range(0)));
+  trajopt::JumpProblem problem(file.task);
   SolveResult result;
   for (auto _ : state) {
-    result = solveWithIpopt(problem, {});
+    result = solveWithIpopt(problem, file.solver);
     benchmark::DoNotOptimize(result.objective);
   }
   if (!result.success()) state.SkipWithError("the solve failed");

@@ -13,3 +13,7 @@ duration: {initial: 0.09, free: true, bounds: [0.03, 0.2]}   # T [s]
 initial_body_height: {initial: 0.03, free: true, bounds: [0.03, 0.35]}  # z[1] [m]
 seed_posture: {hip: -1.0, knee: 2.7}   # the knee-up branch of the inverse kinematics
 guide_friction: 0.0                    # d_f [N]; see single_leg_max_height_friction.yaml
+# The default guess (a simulated maximum-torque push) is already close to the optimum: starting
+# IPOPT's barrier at 1e-3 instead of 0.1 keeps it there (9 iterations instead of 14 at N = 15,
+# 11 instead of 40 at N = 60, same optimum; bench/README.md).
+solver: {mu_init: 1e-3}

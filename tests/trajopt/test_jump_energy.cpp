@@ -44,7 +44,12 @@ TEST(JumpEnergy, SmoothEnergyIsThePapersAtTheSolutionAndTheSimulatorAgrees) {
 
 TEST(JumpEnergy, PapersNonSmoothFormReachesTheSameMinimum) {
   const auto smooth = trajopt::solveJump(minimumEnergyTask(0.8, trajopt::EnergyModel::Mechanical), looseOptions());
-  const auto paper = trajopt::solveJump(minimumEnergyTask(0.8, trajopt::EnergyModel::MechanicalPaper), looseOptions());
+  // The non-smooth form is why the smooth one is the default: IPOPT only gets through its kinks
+  // with MUMPS's own scaling of the KKT matrices (off by default; with it off this solve hits
+  // the iteration limit at 6.901 J).
+  trajopt::JumpSolveOptions paper_options = looseOptions();
+  paper_options.solver.linear_solver_scaling = true;
+  const auto paper = trajopt::solveJump(minimumEnergyTask(0.8, trajopt::EnergyModel::MechanicalPaper), paper_options);
   ASSERT_TRUE(smooth.success());
   ASSERT_TRUE(paper.success());
   EXPECT_NEAR(paper.trajectory.energy, smooth.trajectory.energy, 0.002 * smooth.trajectory.energy);

@@ -20,7 +20,10 @@
 ///     ground: {slope: 0 deg, mu: 0.8}            # β and the friction cone's μ (default: none)
 ///     min_takeoff_velocity: 0.0                  # eq. (22) [m/s]
 ///     static_start: true                         # q̇[1] = 0
-///     solver: {tolerance: 1e-8, max_iterations: 3000, hessian: exact, print_level: 0}
+///     solver: {tolerance: 1e-8, max_iterations: 3000, hessian: exact, print_level: 0,
+///              mu_init: 0.1,                   # IPOPT's cold-start barrier; 1e-3 suits a
+///                                              # near-optimal default guess (max height)
+///              linear_solver_scaling: false}   # MUMPS's own scaling (off: faster here)
 ///     starts: 1                                  # multistart (the CLI's --starts overrides)
 #include <string>
 

@@ -40,6 +40,14 @@ struct SolverOptions {
   int print_level = 0;
   HessianMode hessian = HessianMode::Exact;
   MuStrategy mu_strategy = MuStrategy::Monotone;
+  /// Initial barrier parameter of a cold start (IPOPT mu_init). IPOPT's 0.1 suits a rough guess;
+  /// a guess already near the optimum (e.g. the simulated maximum-torque push of a max-height
+  /// task) converges in fewer iterations from 1e-3, because a large mu first pushes the iterate
+  /// away from the active bounds it already sits on.
+  double mu_init = 0.1;
+  /// Scaling of the KKT matrices inside MUMPS (its permuting scaling and row/column scaling,
+  /// IPOPT mumps_permuting_scaling / mumps_scaling). Off by default: see applyOptions().
+  bool linear_solver_scaling = false;
 
   /// Start from the problem's initial point together with the multipliers below, with a small
   /// initial barrier parameter and small bound pushes (IPOPT warm_start_init_point). Empty

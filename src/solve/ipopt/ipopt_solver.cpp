@@ -595,6 +595,8 @@ struct IpoptSolver::Impl {
     set.set("hessian_approximation",
             options.hessian == HessianMode::Exact ? "exact" : "limited-memory");
     set.set("mu_strategy", options.mu_strategy == MuStrategy::Monotone ? "monotone" : "adaptive");
+    set.set("mu_init", options.mu_init);
+    applyLinearSolverOptions(set);
     if (warm_start) {
       set.set("warm_start_init_point", "yes");
       set.set("mu_init", options.warm_start_mu_init);
@@ -608,6 +610,21 @@ struct IpoptSolver::Impl {
     for (const auto& [name, value] : options.numeric_options) set.set(name, value);
     for (const auto& [name, value] : options.integer_options) set.set(name, value);
     return set.errors();
+  }
+
+  /// MUMPS settings. On the KKT systems of this library (a few hundred to a few thousand rows)
+  /// MUMPS's cost is mostly per factorization, not per nonzero: its scaling pass (MC64-type
+  /// permuting scaling plus row/column scaling) and a workspace of 11× its estimate (IPOPT's
+  /// mumps_mem_percent = 1000), allocated and page-faulted afresh at every factorization, took
+  /// about a third of the N = 15 solve (bench/README.md). IPOPT's own scaling of the NLP already
+  /// balances the rows, and if 5 % extra workspace is too little MUMPS reports it and IPOPT
+  /// retries with more.
+  void applyLinearSolverOptions(OptionSetter& set) const {
+    set.set("mumps_mem_percent", 5);
+    if (!options.linear_solver_scaling) {
+      set.set("mumps_permuting_scaling", 0);
+      set.set("mumps_scaling", 0);
+    }
   }
 
   /// One solve. `start` is taken from the problem when empty; `warm` selects IPOPT's warm start;
