@@ -100,6 +100,7 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
   }
   j["transcription"] = {{"knots", task.knots},
                         {"order", task.order},
+                        {"scheme", task.scheme == trajopt::Scheme::HermiteSimpson ? "hermite_simpson" : "trapezoidal"},
                         {"variables", s.counts.variables},
                         {"fixed_variables", s.counts.fixed_variables},
                         {"equalities", s.counts.equalities},
@@ -125,6 +126,18 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
                 {"qdd", rowMap(model.coordinateNames(), t.qdd)},
                 {"tau", rowMap(actuators, t.tau)},
                 {"force", rowMap(labels, t.force)}};
+  if (t.midpoints) {
+    // Hermite–Simpson: the values at the intervals' midpoints, one per interval, which the
+    // midpoint dynamics and contact constraint hold at (q, qd: the Hermite interpolants).
+    const auto& mid = *t.midpoints;
+    std::vector<double> mid_time(mid.time.data(), mid.time.data() + mid.time.size());
+    j["midpoints"] = {{"t", mid_time},
+                      {"q", rowMap(model.coordinateNames(), mid.q)},
+                      {"qd", rowMap(model.coordinateNames(), mid.qd)},
+                      {"qdd", rowMap(model.coordinateNames(), mid.qdd)},
+                      {"tau", rowMap(actuators, mid.tau)},
+                      {"force", rowMap(labels, mid.force)}};
+  }
   if (t.tau_coefficients.size() > 0) {
     j["tau_polynomial"] = {{"basis", "tau(t) = sum_i c_i (t / T)^i"},
                            {"T", t.duration},
@@ -141,7 +154,11 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
   return j;
 }
 
-std::string knotsCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {
+namespace {
+
+/// One line per sample: t, q, q̇, τ, d (the columns of knots.csv).
+std::string samplesCsv(const TaskFile& file, const Eigen::VectorXd& time, const Eigen::MatrixXd& q,
+                       const Eigen::MatrixXd& qd, const Eigen::MatrixXd& tau, const Eigen::MatrixXd& force) {
   const Model& model = file.task.model;
   std::string out = "t [s]";
   for (const auto& c : model.coordinateNames()) out += ",q." + c;
@@ -149,15 +166,25 @@ std::string knotsCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {
   for (const auto& a : actuatorNames(model)) out += ",tau." + a + " [N m]";
   for (const auto& r : rowLabels(file.task)) out += ",d." + r + " [N]";
   out += "\n";
-  for (int k = 0; k < t.time.size(); ++k) {
-    out += fmt::format("{:.17g}", t.time[k]);
-    for (int i = 0; i < t.q.rows(); ++i) out += fmt::format(",{:.17g}", t.q(i, k));
-    for (int i = 0; i < t.qd.rows(); ++i) out += fmt::format(",{:.17g}", t.qd(i, k));
-    for (int i = 0; i < t.tau.rows(); ++i) out += fmt::format(",{:.17g}", t.tau(i, k));
-    for (int i = 0; i < t.force.rows(); ++i) out += fmt::format(",{:.17g}", t.force(i, k));
+  for (int k = 0; k < time.size(); ++k) {
+    out += fmt::format("{:.17g}", time[k]);
+    for (const Eigen::MatrixXd* block : {&q, &qd, &tau, &force})
+      for (int i = 0; i < block->rows(); ++i) out += fmt::format(",{:.17g}", (*block)(i, k));
     out += "\n";
   }
   return out;
+}
+
+}  // namespace
+
+std::string midpointsCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {
+  if (!t.midpoints) return "";
+  const auto& mid = *t.midpoints;
+  return samplesCsv(file, mid.time, mid.q, mid.qd, mid.tau, mid.force);
+}
+
+std::string knotsCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {
+  return samplesCsv(file, t.time, t.q, t.qd, t.tau, t.force);
 }
 
 std::string torqueCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {
@@ -229,6 +256,7 @@ void writeSolutionFiles(const std::filesystem::path& dir, const TaskFile& file, 
                         bool simulation) {
   io::writeFileAtomically(dir / "solution.json", solutionJson(file, s).dump(2) + "\n");
   io::writeFileAtomically(dir / "knots.csv", knotsCsv(file, s.trajectory));
+  if (s.trajectory.midpoints) io::writeFileAtomically(dir / "midpoints.csv", midpointsCsv(file, s.trajectory));
   if (s.trajectory.tau_coefficients.size() > 0) io::writeFileAtomically(dir / "torque.csv", torqueCsv(file, s.trajectory));
   if (s.verification.ran && simulation) {
     io::writeSimulationJson(dir / "simulation.json", file.task.model, s.verification.simulation);

@@ -18,12 +18,14 @@ std::string statusWord(const SolveResult& result);
 
 nlohmann::json solutionJson(const TaskFile& file, const trajopt::JumpSolution& solution);
 std::string knotsCsv(const TaskFile& file, const trajopt::JumpTrajectory& trajectory);
+/// Hermite–Simpson: the same columns at the intervals' midpoints (midpoints.csv); "" otherwise.
+std::string midpointsCsv(const TaskFile& file, const trajopt::JumpTrajectory& trajectory);
 /// τ's polynomial coefficients (only meaningful when the trajectory has them).
 std::string torqueCsv(const TaskFile& file, const trajopt::JumpTrajectory& trajectory);
 
-/// Writes DIR/solution.json, DIR/knots.csv, DIR/torque.csv (polynomial τ only) and, when the
-/// verification ran and `simulation` is true, DIR/simulation.{json,csv} (about 0.5 MB); each file
-/// atomically. DIR must exist.
+/// Writes DIR/solution.json, DIR/knots.csv, DIR/midpoints.csv (Hermite–Simpson only),
+/// DIR/torque.csv (polynomial τ only) and, when the verification ran and `simulation` is true,
+/// DIR/simulation.{json,csv} (about 0.5 MB); each file atomically. DIR must exist.
 void writeSolutionFiles(const std::filesystem::path& dir, const TaskFile& file, const trajopt::JumpSolution& solution,
                         bool simulation = true);
 

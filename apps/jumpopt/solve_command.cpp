@@ -33,6 +33,7 @@ struct SolveArgs {
   int knots = 0;
   int order = -1;
   std::string transcription;
+  std::string scheme;
   std::optional<double> friction;
   std::string warm_start;
   int print_level = -1;
@@ -91,6 +92,11 @@ int runSolve(const SolveArgs& args) {
     else if (args.transcription == "paper") task.transcription = trajopt::Transcription::Paper;
     else throw InputError("--transcription", "", "expected acceleration, projected or paper");
   }
+  if (!args.scheme.empty()) {
+    if (args.scheme == "trapezoidal") task.scheme = trajopt::Scheme::Trapezoidal;
+    else if (args.scheme == "hermite_simpson") task.scheme = trajopt::Scheme::HermiteSimpson;
+    else throw InputError("--scheme", "", "expected trapezoidal or hermite_simpson");
+  }
   if (args.friction) task.model.body.coordinates[1].friction = *args.friction;
   trajopt::JumpSolveOptions options;
   options.solver = file.solver;
@@ -108,8 +114,10 @@ int runSolve(const SolveArgs& args) {
 
   const auto& t = s.trajectory;
   const int iz = task.model.bodyIndex(BodyAxis::Z);
-  std::cout << fmt::format("task        {} ({} knots, order {}, {} variables, {} equalities)\n", task.name,
-                           task.knots, task.order, s.counts.variables, s.counts.equalities);
+  std::cout << fmt::format("task        {} ({} knots, order {}, {}, {} variables, {} equalities)\n", task.name,
+                           task.knots, task.order,
+                           task.scheme == trajopt::Scheme::HermiteSimpson ? "Hermite-Simpson" : "trapezoidal",
+                           s.counts.variables, s.counts.equalities);
   std::cout << fmt::format("status      {} ({}), {} iterations, {:.1f} ms\n", statusWord(s.result),
                            s.result.solver_status, s.result.iterations, 1e3 * s.result.wall_time);
   if (!s.result.message.empty() && !s.result.success()) std::cout << "message     " << s.result.message << "\n";
@@ -161,6 +169,7 @@ void addSolveCommand(CLI::App& app, Action& action) {
   cmd->add_option("--knots", args->knots, "Override the task's N");
   cmd->add_option("--order", args->order, "Override the task's S");
   cmd->add_option("--transcription", args->transcription, "acceleration, projected or paper");
+  cmd->add_option("--scheme", args->scheme, "trapezoidal or hermite_simpson (with transcription acceleration)");
   cmd->add_option("--friction", args->friction, "Guide friction d_f on the body's z rail [N]");
   cmd->add_option("--warm-start", args->warm_start, "Start from a previous solution.json");
   cmd->add_option("--print-level", args->print_level, "IPOPT output level (0-12)");

@@ -69,7 +69,7 @@ int wholeNumber(const YamlValue& v, int lowest, int highest) {
 TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_label,
                        const std::string& base_directory) {
   const YamlValue root = io::parseYamlDocument(yaml_text, file_label);
-  const YamlMap map = root.map({"name", "robot", "knots", "order", "transcription", "objective",
+  const YamlMap map = root.map({"name", "robot", "knots", "order", "transcription", "scheme", "objective",
                                 "height_metric", "goal_height", "stance_feet", "feet", "duration",
                                 "initial_body_height", "seed_posture", "guide_friction", "ground",
                                 "min_takeoff_velocity", "static_start", "solver", "starts", "energy_model", "gait"});
@@ -93,6 +93,13 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
                                                        trajopt::Transcription::Consistent,
                                                        trajopt::Transcription::Paper};
     task.transcription = kinds[v->choice({"acceleration", "projected", "paper"})];
+  }
+  if (auto v = map.optional("scheme")) {
+    if (v->choice({"trapezoidal", "hermite_simpson"}) == 1) {
+      task.scheme = trajopt::Scheme::HermiteSimpson;
+      if (task.transcription != trajopt::Transcription::AccelerationLevel)
+        v->fail("hermite_simpson needs transcription: acceleration (the default)");
+    }
   }
   if (auto v = map.optional("objective")) {
     const YamlMap objective = v->map({"body_height", "com_height", "energy", "cost_of_transport"});

@@ -42,6 +42,40 @@ Eigen::MatrixXd fitPolynomial(const Layout& layout, const Eigen::MatrixXd& value
   return basis.completeOrthogonalDecomposition().solve(values.transpose()).transpose();
 }
 
+double combine(const Eigen::Ref<const Eigen::VectorXd>& x, const Combination& c) {
+  double value = 0.0;
+  for (const auto& [var, weight] : c) value += weight * x[var];
+  return value;
+}
+
+/// Hermite–Simpson midpoints consistent with the knots already in x: q_m and q̇_m the Hermite
+/// interpolants, τ_m from the layout, q̈_m and d_m from the constrained forward dynamics there (the
+/// knots' means where that fails).
+void fillMidpoints(const JumpTask& task, const Layout& layout, Eigen::VectorXd& x) {
+  const Model& model = task.model;
+  const ConstraintSet constraints(model, task.stance_feet);
+  const int n = layout.dof();
+  const double duration = layout.duration() >= 0 ? x[layout.duration()] : task.duration.initial;
+  const double h = duration / (layout.knots() - 1);
+  for (int k = 0; k + 1 < layout.knots(); ++k) {
+    DofVector<double> q(n), qd(n);
+    for (int i = 0; i < n; ++i) {
+      q[i] = 0.5 * (x[layout.q(k, i)] + x[layout.q(k + 1, i)]) + h / 8 * (x[layout.qd(k, i)] - x[layout.qd(k + 1, i)]);
+      qd[i] = 0.5 * (x[layout.qd(k, i)] + x[layout.qd(k + 1, i)]) + h / 8 * (x[layout.qdd(k, i)] - x[layout.qdd(k + 1, i)]);
+      x[layout.midQ(k, i)] = q[i];
+      x[layout.midQd(k, i)] = qd[i];
+      x[layout.midQdd(k, i)] = 0.5 * (x[layout.qdd(k, i)] + x[layout.qdd(k + 1, i)]);
+    }
+    for (int r = 0; r < layout.rows(); ++r) x[layout.midForce(k, r)] = 0.5 * (x[layout.force(k, r)] + x[layout.force(k + 1, r)]);
+    ActuatorVector<double> tau(layout.actuators());
+    for (int a = 0; a < layout.actuators(); ++a) tau[a] = combine(x, layout.torqueAtMidpoint(k, a));
+    const auto acc = forwardDynamics(model, q, qd, tau, constraints);
+    if (!acc.ok) continue;
+    for (int i = 0; i < n; ++i) x[layout.midQdd(k, i)] = acc.qdd[i];
+    for (int r = 0; r < layout.rows(); ++r) x[layout.midForce(k, r)] = acc.force[r];
+  }
+}
+
 Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSamples& s) {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(layout.variables());
   const int n = layout.dof();
@@ -98,6 +132,7 @@ Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSampl
     const double step = direction * (c_end.x() - c_start.x() + vd * (cd_end.y() - zd_minus) / g);
     x[layout.stepLength()] = std::max(step, 1e-3);
   }
+  if (layout.hasMidpoints()) fillMidpoints(task, layout, x);
   return x;
 }
 
@@ -213,9 +248,11 @@ Eigen::VectorXd guessFromTrajectory(const JumpTask& task, const ConstraintSet& c
     s.tau.col(k) = blend(previous.tau);
   }
   Eigen::VectorXd x = pack(task, layout, s);
-  if (!layout.torquePerKnot() && previous.tau_coefficients.cols() == layout.order() + 1)
+  if (!layout.torquePerKnot() && previous.tau_coefficients.cols() == layout.order() + 1) {
     for (int i = 0; i <= layout.order(); ++i)
       for (int a = 0; a < layout.actuators(); ++a) x[layout.torqueCoefficient(i, a)] = previous.tau_coefficients(a, i);
+    if (layout.hasMidpoints()) fillMidpoints(task, layout, x);  // τ_m from the coefficients just set
+  }
   return x;
 }
 
@@ -289,6 +326,27 @@ JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& cons
     g.foot_clearance = c_end.y() + rise * rise / (2 * gravity) - c_start.y();
     g.cost_of_transport = t.energy / (model.totalMass() * gravity * g.step_length);
     t.gait = g;
+  }
+  if (layout.hasMidpoints()) {
+    JumpTrajectory::Midpoints mid;
+    const int intervals = knots - 1;
+    mid.time.resize(intervals);
+    mid.q.resize(n, intervals);
+    mid.qd.resize(n, intervals);
+    mid.qdd.resize(n, intervals);
+    mid.force.resize(layout.rows(), intervals);
+    mid.tau.resize(layout.actuators(), intervals);
+    for (int k = 0; k < intervals; ++k) {
+      mid.time[k] = layout.midpointPhase(k) * t.duration;
+      for (int i = 0; i < n; ++i) {
+        mid.q(i, k) = x[layout.midQ(k, i)];
+        mid.qd(i, k) = x[layout.midQd(k, i)];
+        mid.qdd(i, k) = x[layout.midQdd(k, i)];
+      }
+      for (int r = 0; r < layout.rows(); ++r) mid.force(r, k) = x[layout.midForce(k, r)];
+      for (int a = 0; a < layout.actuators(); ++a) mid.tau(a, k) = combine(layout.torqueAtMidpoint(k, a));
+    }
+    t.midpoints = std::move(mid);
   }
   const sim::State take_off{t.q.col(knots - 1), t.qd.col(knots - 1)};
   t.com_apex = sim::ballisticComApex(model, take_off);

@@ -191,16 +191,41 @@ struct JumpProblem::Impl {
   }
   int rowCount() const { return static_cast<int>(row_names.size()); }
 
+  /// Where the path constraints of Sec. III-C (motor polyhedron, friction cone, normal force)
+  /// hold: at the knots, and with Hermite–Simpson at the intervals' midpoints too (linear rows in
+  /// the midpoint's τ, q̇ and d, as at the knots).
+  struct PathPoint {
+    int k;
+    bool midpoint;  ///< the midpoint of interval k → k + 1
+  };
+  std::vector<PathPoint> pathPoints() const {
+    std::vector<PathPoint> out;
+    for (int k = 0; k < layout.knots(); ++k) out.push_back({k, false});
+    if (layout.hasMidpoints())
+      for (int k = 0; k + 1 < layout.knots(); ++k) out.push_back({k, true});
+    return out;
+  }
+  static std::string pointLabel(PathPoint p) { return "[" + std::to_string(p.k) + (p.midpoint ? ".5]" : "]"); }
+  detail::Combination torqueAt(PathPoint p, int a) const {
+    return p.midpoint ? layout.torqueAtMidpoint(p.k, a) : layout.torqueAt(p.k, a);
+  }
+  detail::Combination forceAt(PathPoint p, int r) const {
+    return p.midpoint ? detail::Combination{{layout.midForce(p.k, r), 1.0}} : layout.forceAt(p.k, r);
+  }
+  int qdAt(PathPoint p, int i) const { return p.midpoint ? layout.midQd(p.k, i) : layout.qd(p.k, i); }
+
   void validate() const;
   void buildContext();
   void buildKnotTerms();
   void buildDefectTerms();
+  void buildHermiteSimpsonTerms();
   void buildTakeOffTerm();
   void buildMotorTerms();
   void buildContactTerms();
   void buildEnergyTerms();
   void buildGaitTerms();
   void buildBounds();
+  void buildMidpointBounds();
   void analyzeSparsity();
   void ensureValues(const Eigen::VectorXd& x);
   void ensureDerivatives(const Eigen::VectorXd& x);
@@ -226,6 +251,13 @@ void JumpProblem::Impl::validate() const {
     throw InputError("", "goal_height", "the body's z is fixed: measure the height at the CoM");
   if (task.seed_posture.size() != task.model.dof())
     throw InputError("", "seed_posture", "expected " + std::to_string(task.model.dof()) + " coordinates");
+  // Hermite–Simpson needs per-knot d (its midpoint d mirrors them) and defects without the
+  // projection slacks (derived for the trapezoid rule): the acceleration-level transcription.
+  if (task.scheme == Scheme::HermiteSimpson && task.transcription != Transcription::AccelerationLevel)
+    throw InputError("", "scheme",
+                     "hermite_simpson is implemented for transcription: acceleration only (paper has d as "
+                     "a polynomial and is over-determined whatever the scheme; projected's slacks project "
+                     "the trapezoidal defects)");
 }
 
 void JumpProblem::Impl::buildContext() {
@@ -369,6 +401,68 @@ void JumpProblem::Impl::buildDefectTerms() {
   }
 }
 
+/// Hermite–Simpson (compressed form's equations, with the midpoint state as variables): per
+/// interval, the dynamics and J q̈ + J̇ q̇ = 0 at the midpoint (a Knot term on the midpoint's
+/// variables, τ from Layout::torqueAtMidpoint), and the Hermite interpolation and Simpson defect
+/// rows. Carrying q_m and q̇_m as variables tied by linear rows is the same NLP with q_m and q̇_m
+/// eliminated, but keeps the midpoint term at 2n jet directions: in terms of the knots it would
+/// need 6n + 1 (25 for the single leg, LargeJet holds 24).
+void JumpProblem::Impl::buildHermiteSimpsonTerms() {
+  const int n = layout.dof();
+  const int m = layout.rows();
+  for (int k = 0; k + 1 < layout.knots(); ++k) {
+    const std::string at = "[" + std::to_string(k) + ".5].";
+    Term mid;
+    mid.kind = TermKind::Knot;
+    mid.knot = k;
+    mid.knot_rows.dynamics = 0;
+    mid.knot_rows.acceleration = n;
+    for (int i = 0; i < n; ++i) mid.rows.push_back(addRow("dynamics" + at + coordinate_names[i], 0, 0));
+    for (int r = 0; r < m; ++r) mid.rows.push_back(addRow("acceleration" + at + row_labels[r], 0, 0));
+    for (int i = 0; i < n; ++i) mid.nonlinear.push_back(layout.midQ(k, i));
+    for (int i = 0; i < n; ++i) mid.nonlinear.push_back(layout.midQd(k, i));
+    for (int i = 0; i < n; ++i) {
+      mid.linear.push_back(layout.midQdd(k, i));
+      mid.roles.push_back({LinearRole::Kind::Acceleration, i, 1.0});
+    }
+    for (int r = 0; r < m; ++r) {
+      mid.linear.push_back(layout.midForce(k, r));
+      mid.roles.push_back({LinearRole::Kind::Force, r, 1.0});
+    }
+    for (int a = 0; a < layout.actuators(); ++a)
+      for (const auto& [var, weight] : layout.torqueAtMidpoint(k, a)) {
+        mid.linear.push_back(var);
+        mid.roles.push_back({LinearRole::Kind::Torque, a, weight});
+      }
+    terms.push_back(std::move(mid));
+
+    Term hs;
+    hs.kind = TermKind::HermiteSimpson;
+    hs.knot = k;
+    const std::string interval = "[" + std::to_string(k) + "].";
+    for (const char* block : {"hermite_q", "hermite_qd", "simpson_q", "simpson_qd"})
+      for (int i = 0; i < n; ++i) hs.rows.push_back(addRow(block + interval + coordinate_names[i], 0, 0));
+    hs.defect_duration = layout.duration() >= 0;
+    if (hs.defect_duration) hs.nonlinear.push_back(layout.duration());
+    const auto add = [&hs](int var, LinearRole::Kind kind, int index) {
+      hs.linear.push_back(var);
+      hs.roles.push_back({kind, index, 1.0});
+    };
+    for (int i = 0; i < n; ++i) {
+      add(layout.q(k, i), LinearRole::Kind::Q0, i);
+      add(layout.q(k + 1, i), LinearRole::Kind::Q1, i);
+      add(layout.qd(k, i), LinearRole::Kind::V0, i);
+      add(layout.qd(k + 1, i), LinearRole::Kind::V1, i);
+      add(layout.qdd(k, i), LinearRole::Kind::A0, i);
+      add(layout.qdd(k + 1, i), LinearRole::Kind::A1, i);
+      add(layout.midQ(k, i), LinearRole::Kind::QM, i);
+      add(layout.midQd(k, i), LinearRole::Kind::VM, i);
+      add(layout.midQdd(k, i), LinearRole::Kind::AM, i);
+    }
+    terms.push_back(std::move(hs));
+  }
+}
+
 void JumpProblem::Impl::buildTakeOffTerm() {
   const int n = layout.dof();
   const int last = layout.knots() - 1;
@@ -421,20 +515,21 @@ detail::Combination plus(detail::Combination a, const detail::Combination& b) {
 
 void JumpProblem::Impl::buildMotorTerms() {
   const Model& model = task.model;
-  for (int k = 0; k < layout.knots(); ++k) {
+  for (const PathPoint& point : pathPoints()) {
+    const int k = point.k;
     LinearTermBuilder builder;
     builder.term.knot = k;
     for (int a = 0; a < layout.actuators(); ++a) {
       const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
       const Motor& motor = *joint.motor;
-      const std::string at = "[" + std::to_string(k) + "]." + joint.name;
-      const detail::Combination tau = layout.torqueAt(k, a);
+      const std::string at = pointLabel(point) + "." + joint.name;
+      const detail::Combination tau = torqueAt(point, a);
       const double peak = motor.gear_ratio * motor.tau_max;
       builder.add(addRow("motor_torque" + at, -peak, peak), tau);
       if (motor.omega_max > motor.omega_c) {
         // eq. (17) with b = γ τ_max / (ω_max − ω_c) > 0 (NOTES.md): |τ ± γ b θ̇| ≤ b ω_max.
         const double b = peak / (motor.omega_max - motor.omega_c);
-        const detail::Combination speed{{layout.qd(k, joint.index), motor.gear_ratio * b}};
+        const detail::Combination speed{{qdAt(point, joint.index), motor.gear_ratio * b}};
         builder.add(addRow("motor_speed+" + at, -b * motor.omega_max, b * motor.omega_max),
                     plus(tau, speed));
         builder.add(addRow("motor_speed-" + at, -b * motor.omega_max, b * motor.omega_max),
@@ -450,7 +545,9 @@ void JumpProblem::Impl::buildContactTerms() {
   const auto& rows = constraints.rows();
   const int m = layout.rows();
   const int last = layout.knots() - 1;
-  for (int k = 0; k < layout.knots(); ++k) {
+  for (const PathPoint& point : pathPoints()) {
+    const int k = point.k;
+    const bool take_off = !point.midpoint && k == last;
     LinearTermBuilder builder;
     builder.term.knot = k;
     for (int foot : task.stance_feet) {
@@ -458,18 +555,18 @@ void JumpProblem::Impl::buildContactTerms() {
       for (int r = 0; r < m; ++r)
         if (rows[r].kind == ConstraintRow::Kind::FootContact && rows[r].foot == foot)
           (rows[r].axis == BodyAxis::X ? row_x : row_z) = r;
-      const std::string at = "[" + std::to_string(k) + "]." + model.feet[foot].name;
+      const std::string at = pointLabel(point) + "." + model.feet[foot].name;
       const bool on_rail = model.feet[foot].rail.has_value();
       // Normal and tangential force on the inclined ground (eq. 20); a foot on a rail has only
       // its normal force limited (the rail takes the tangential one).
-      const detail::Combination dx = layout.forceAt(k, row_x);
-      const detail::Combination dz = layout.forceAt(k, row_z);
+      const detail::Combination dx = forceAt(point, row_x);
+      const detail::Combination dz = forceAt(point, row_z);
       const double sb = on_rail ? 0.0 : ctx.sin_slope;
       const double cb = on_rail ? 1.0 : ctx.cos_slope;
       const detail::Combination normal = plus(scaled(dx, -sb), scaled(dz, cb));
       const detail::Combination tangent = plus(scaled(dx, cb), scaled(dz, sb));
-      if (k < last || !layout.forcePerKnot()) builder.add(addRow("normal_force" + at, 0.0, kInfinity), normal);
-      if (!on_rail && std::isfinite(task.friction_mu) && (k < last || !layout.forcePerKnot())) {
+      if (!take_off || !layout.forcePerKnot()) builder.add(addRow("normal_force" + at, 0.0, kInfinity), normal);
+      if (!on_rail && std::isfinite(task.friction_mu) && (!take_off || !layout.forcePerKnot())) {
         // The cone holds at the knots only, and an optimum sits on its edge: the margin keeps
         // the force between knots (and in the simulator, which checks it continuously) inside.
         const double mu = task.friction_mu * (1.0 - task.friction_margin);
@@ -478,7 +575,7 @@ void JumpProblem::Impl::buildContactTerms() {
       }
       // Take-off (eq. 21): the contact force the flight does not keep is zero. Per-knot forces
       // get this as a bound instead.
-      if (k == last && !layout.forcePerKnot()) {
+      if (take_off && !layout.forcePerKnot()) {
         for (int r : {row_x, row_z}) {
           const bool rail_keeps = on_rail && model.feet[foot].rail->held == rows[r].axis;
           if (!rail_keeps) builder.add(addRow("takeoff_force[" + row_labels[r] + "]", 0.0, 0.0), layout.forceAt(k, r));
@@ -696,6 +793,20 @@ void JumpProblem::Impl::buildBounds() {
       }
 }
 
+/// The knots' bounds at the midpoints: joint limits, the body clear of the ground.
+void JumpProblem::Impl::buildMidpointBounds() {
+  if (!layout.hasMidpoints()) return;
+  const Model& model = task.model;
+  const int iz = model.bodyIndex(BodyAxis::Z);
+  for (int k = 0; k + 1 < layout.knots(); ++k) {
+    for (const auto& joint : model.joints) {
+      x_lower[layout.midQ(k, joint.index)] = boundOrInfinity(joint.lower_limit);
+      x_upper[layout.midQ(k, joint.index)] = boundOrInfinity(joint.upper_limit);
+    }
+    if (iz >= 0) x_lower[layout.midQ(k, iz)] = task.initial_body_height.lower;
+  }
+}
+
 void JumpProblem::Impl::analyzeSparsity() {
   int max_directions = 0;
   for (const Term& term : terms) max_directions = std::max<int>(max_directions, term.nonlinear.size());
@@ -795,13 +906,15 @@ JumpProblem::JumpProblem(JumpTask task) : impl_(std::make_unique<Impl>(std::move
   p.validate();
   p.buildContext();
   p.buildKnotTerms();
-  p.buildDefectTerms();
+  if (p.task.scheme == Scheme::HermiteSimpson) p.buildHermiteSimpsonTerms();
+  else p.buildDefectTerms();
   p.buildTakeOffTerm();
   p.buildMotorTerms();
   p.buildContactTerms();
   p.buildEnergyTerms();
   p.buildGaitTerms();
   p.buildBounds();
+  p.buildMidpointBounds();
   p.analyzeSparsity();
   p.initial = defaultInitialGuess();
 }

@@ -35,6 +35,12 @@ Layout::Layout(const JumpTask& task, const ConstraintSet& constraints)
     gait_ = next;
     next += 3 + m_;
   }
+  if (task.scheme == Scheme::HermiteSimpson) {
+    // Per-knot d is what the midpoint's force variables mirror (Paper has d as a polynomial and
+    // is rejected with Hermite–Simpson in JumpProblem's validation).
+    midpoint_ = next;
+    next += (knots_ - 1) * stride_;
+  }
   size_ = next;
 }
 
@@ -42,6 +48,14 @@ Combination Layout::torqueAt(int k, int a) const {
   if (torque_per_knot_) return {{torqueAtKnot(k, a), 1.0}};
   Combination out;
   const double s = knotPhase(k);
+  for (int i = 0; i <= order_; ++i) out.emplace_back(torqueCoefficient(i, a), std::pow(s, i));
+  return out;
+}
+
+Combination Layout::torqueAtMidpoint(int k, int a) const {
+  if (torque_per_knot_) return {{torqueAtKnot(k, a), 0.5}, {torqueAtKnot(k + 1, a), 0.5}};
+  Combination out;
+  const double s = midpointPhase(k);
   for (int i = 0; i <= order_; ++i) out.emplace_back(torqueCoefficient(i, a), std::pow(s, i));
   return out;
 }
@@ -60,6 +74,14 @@ std::string Layout::name(int index, const std::vector<std::string>& coordinates,
   const auto at = [](const char* what, int k, const std::string& item) {
     return std::string(what) + "[" + std::to_string(k) + "]." + item;
   };
+  if (midpoint_ >= 0 && index >= midpoint_) {
+    const int k = (index - midpoint_) / stride_;
+    const int i = (index - midpoint_) % stride_;
+    if (i < n_) return at("q_mid", k, coordinates[i]);
+    if (i < 2 * n_) return at("qd_mid", k, coordinates[i - n_]);
+    if (i < 3 * n_) return at("qdd_mid", k, coordinates[i - 2 * n_]);
+    return at("d_mid", k, row_names[i - 3 * n_]);
+  }
   if (index < knots_ * stride_) {
     const int k = index / stride_;
     const int i = index % stride_;

@@ -14,7 +14,8 @@ using Combination = std::vector<std::pair<int, double>>;
 
 /// The variable vector, in this order: per knot q, q̇, q̈ and (per-knot forces) d; per interval
 /// the projection slacks of the q and q̇ defects; τ (coefficients or per-knot values); the
-/// polynomial coefficients of d (Paper); T; the stance feet's x.
+/// polynomial coefficients of d (Paper); T; the stance feet's x; the power split; the gait's
+/// variables; last, for Hermite–Simpson, per interval the midpoint's q, q̇, q̈ and d.
 class Layout {
  public:
   Layout(const JumpTask& task, const ConstraintSet& constraints);
@@ -52,6 +53,19 @@ class Layout {
   int stepLength() const { return gait_ + 2 + m_; }
   int footX(int s) const { return foot_x_.empty() ? -1 : foot_x_[s]; }
 
+  /// Hermite–Simpson: the midpoint of interval k (between knots k and k + 1) has its own q, q̇,
+  /// q̈ and d variables, in the knots' order (hasMidpoints() only).
+  bool hasMidpoints() const { return midpoint_ >= 0; }
+  int midQ(int k, int i) const { return midpoint_ + k * stride_ + i; }
+  int midQd(int k, int i) const { return midpoint_ + k * stride_ + n_ + i; }
+  int midQdd(int k, int i) const { return midpoint_ + k * stride_ + 2 * n_ + i; }
+  int midForce(int k, int r) const { return midpoint_ + k * stride_ + 3 * n_ + r; }
+  /// Normalized time of the midpoint of interval k.
+  double midpointPhase(int k) const { return (k + 0.5) / (knots_ - 1); }
+  /// τ_a at the midpoint of interval k: the polynomial at midpointPhase(k), or with one τ per knot
+  /// the mean of the two knots' values (what the verification's linear interpolation applies).
+  Combination torqueAtMidpoint(int k, int a) const;
+
   /// Normalized time s = t / T of knot k.
   double knotPhase(int k) const { return static_cast<double>(k) / (knots_ - 1); }
   /// τ_a at knot k as a combination of variables.
@@ -69,6 +83,7 @@ class Layout {
   bool force_per_knot_ = false;
   int stride_ = 0;
   int q_ = 0, slack_q_ = -1, torque_ = 0, force_poly_ = -1, duration_ = -1, power_ = -1, gait_ = -1;
+  int midpoint_ = -1;
   std::vector<int> foot_x_;
   int size_ = 0;
 };

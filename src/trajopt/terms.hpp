@@ -15,7 +15,10 @@ namespace jumpopt::trajopt::detail {
 /// The row index that means "the objective".
 inline constexpr int kObjectiveRow = -1;
 
-enum class TermKind { Knot, Defect, TakeOff, Linear, Power, Energy, Ballistic, Impact, CycleEnergy, CostOfTransport };
+enum class TermKind {
+  Knot, Defect, TakeOff, Linear, Power, Energy, Ballistic, Impact, CycleEnergy, CostOfTransport,
+  HermiteSimpson
+};
 
 /// What a linear variable multiplies.
 struct LinearRole {
@@ -26,6 +29,7 @@ struct LinearRole {
     FootX,         ///< the x of stance foot `index` (Knot term, position rows)
     Q0, Q1, V0, V1, A0, A1,  ///< coordinate `index` at the interval's start (0) or end (1)
     SlackQ, SlackV,          ///< projection slack of row `index` (Defect term)
+    QM, VM, AM,              ///< coordinate `index` at the interval's midpoint (HermiteSimpson term)
     Constant                 ///< Linear term: coefficients in Term::constant
   };
   Kind kind = Kind::Constant;
@@ -217,6 +221,56 @@ void evaluateDefect(const TermContext<S>& ctx, const Term& term, const S* u, S* 
   }
 }
 
+/// f and G of a HermiteSimpson term on interval k → k + 1, h = T / (N − 1). Rows, n each:
+///   q_m − (q_k + q_{k+1}) / 2 − h/8 (q̇_k − q̇_{k+1}) = 0        (the Hermite midpoint state)
+///   q̇_m − (q̇_k + q̇_{k+1}) / 2 − h/8 (q̈_k − q̈_{k+1}) = 0
+///   q_{k+1} − q_k − h/6 (q̇_k + 4 q̇_m + q̇_{k+1}) = 0             (the Simpson defects)
+///   q̇_{k+1} − q̇_k − h/6 (q̈_k + 4 q̈_m + q̈_{k+1}) = 0
+/// Every variable enters linearly; only T (the last nonlinear input, if free) multiplies some.
+template <class S>
+void evaluateHermiteSimpson(const TermContext<S>& ctx, const Term& term, const S* u, S* /*f*/, S* G) {
+  const int n = ctx.model->dof();
+  const int lin = static_cast<int>(term.linear.size());
+  const int k_nl = static_cast<int>(term.nonlinear.size());
+  const S step = (term.defect_duration ? u[k_nl - 1] : S(ctx.duration)) * (1.0 / (ctx.layout->knots() - 1));
+  const S eighth = step * 0.125;
+  const S sixth = step * (1.0 / 6.0);
+  const int interp_q = 0, interp_v = n, defect_q = 2 * n, defect_v = 3 * n;
+  const auto g = [&](int row, int j) -> S& { return G[row * lin + j]; };
+  for (int j = 0; j < lin; ++j) {
+    const LinearRole& role = term.roles[j];
+    const int i = role.index;
+    using K = LinearRole::Kind;
+    switch (role.kind) {
+      case K::Q0:
+      case K::Q1:
+        g(interp_q + i, j) = S(-0.5);
+        g(defect_q + i, j) = S(role.kind == K::Q1 ? 1.0 : -1.0);
+        break;
+      case K::V0:
+      case K::V1:
+        g(interp_q + i, j) = role.kind == K::V0 ? -eighth : eighth;
+        g(interp_v + i, j) = S(-0.5);
+        g(defect_q + i, j) = -sixth;
+        g(defect_v + i, j) = S(role.kind == K::V1 ? 1.0 : -1.0);
+        break;
+      case K::A0:
+      case K::A1:
+        g(interp_v + i, j) = role.kind == K::A0 ? -eighth : eighth;
+        g(defect_v + i, j) = -sixth;
+        break;
+      case K::QM: g(interp_q + i, j) = S(1.0); break;
+      case K::VM:
+        g(interp_v + i, j) = S(1.0);
+        g(defect_q + i, j) = sixth * -4.0;
+        break;
+      case K::AM: g(defect_v + i, j) = sixth * -4.0; break;
+      default:
+        break;
+    }
+  }
+}
+
 /// The take-off term: objective (eqs. 10, 11), upward CoM velocity (eq. 22), goal height.
 template <class S>
 void evaluateTakeOff(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* /*G*/) {
@@ -363,6 +417,7 @@ void evaluateTerm(const TermContext<S>& ctx, const Term& term, const S* u, S* f,
     case TermKind::Impact: evaluateImpact(ctx, term, u, f, G); return;
     case TermKind::CycleEnergy: evaluateCycleEnergy(ctx, term, u, f, G); return;
     case TermKind::CostOfTransport: evaluateCostOfTransport(ctx, term, u, f, G); return;
+    case TermKind::HermiteSimpson: evaluateHermiteSimpson(ctx, term, u, f, G); return;
   }
 }
 

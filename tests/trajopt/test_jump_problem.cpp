@@ -14,6 +14,7 @@ namespace jumpopt {
 namespace {
 
 using trajopt::JumpProblem;
+using trajopt::Scheme;
 using trajopt::Transcription;
 
 std::string example(const std::string& name) {
@@ -80,6 +81,63 @@ TEST(JumpProblemDerivatives, GaitWithElectricalEnergy) {
   expectExactDerivatives(problem, "gait, electrical");
 }
 
+TEST(JumpProblemDerivatives, SingleLegHermiteSimpson) {
+  // The new terms: the midpoint dynamics and contact rows (nonlinear in q_m, q̇_m), the Hermite and
+  // Simpson rows (bilinear in T), τ at the midpoint (polynomial, or the mean of two per-knot
+  // values at order 6), and the path constraints at the midpoints; T free and held.
+  for (int order : {3, 6}) {
+    for (bool free_duration : {true, false}) {
+      auto task = test::singleLegMaxHeightTask(7, order);
+      task.scheme = Scheme::HermiteSimpson;
+      task.duration.free = free_duration;
+      task.objective.com_height = 0.5;
+      task.goal_height = 1.0;
+      task.model.body.coordinates[1].friction = 3.0;
+      task.friction_mu = 0.8;
+      JumpProblem problem(task);
+      expectExactDerivatives(problem, "Hermite-Simpson, order " + std::to_string(order) +
+                                          (free_duration ? ", T free" : ", T held"));
+    }
+  }
+}
+
+TEST(JumpProblemDerivatives, GaitHermiteSimpson) {
+  TaskFile file = loadTaskFile(example("two_dof_leg_gait"));
+  file.task.knots = 4;
+  file.task.order = 2;
+  file.task.scheme = Scheme::HermiteSimpson;
+  JumpProblem problem(file.task);
+  expectExactDerivatives(problem, "gait, Hermite-Simpson");
+}
+
+TEST(JumpProblemCounts, HermiteSimpsonKeepsTheDesignFreedom) {
+  // Per interval Hermite–Simpson adds 3n + m variables (q_m, q̇_m, q̈_m, d_m) and as many
+  // equations (n + m midpoint dynamics and contact, 2n Hermite rows); the Simpson defects replace
+  // the trapezoidal ones. The free variables minus the equations must not change.
+  const auto freedom = [](Scheme scheme, int order) {
+    auto task = test::singleLegMaxHeightTask(15, order);
+    task.scheme = scheme;
+    const auto c = JumpProblem(task).counts();
+    return c.variables - c.fixed_variables - c.equalities;
+  };
+  for (int order : {5, 14}) EXPECT_EQ(freedom(Scheme::HermiteSimpson, order), freedom(Scheme::Trapezoidal, order));
+}
+
+TEST(JumpProblemCounts, HermiteSimpsonRejectsTheOtherTranscriptions) {
+  for (auto transcription : {Transcription::Consistent, Transcription::Paper}) {
+    auto task = test::singleLegMaxHeightTask(7, 3);
+    task.transcription = transcription;
+    task.scheme = Scheme::HermiteSimpson;
+    try {
+      JumpProblem problem(task);
+      ADD_FAILURE() << "accepted transcription " << static_cast<int>(transcription);
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "scheme");
+      EXPECT_NE(e.message().find("transcription: acceleration"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(JumpProblemCounts, PaperTranscriptionIsOverDeterminedOthersAreNot) {
   // NOTES.md counts the paper's single-leg NLP (N = 15, S = 5): more equations than unknowns.
   const auto count = [](Transcription t) {
@@ -126,6 +184,13 @@ TEST(TaskFile, ErrorsNameTheFileTheFieldAndWhatWasExpected) {
   EXPECT_NE(errorOf(robot + "knots: 1\n").find("knots"), std::string::npos);
   EXPECT_NE(errorOf(robot + "knots: 2.5\n").find("whole number"), std::string::npos);
   EXPECT_NE(errorOf(robot + "transcription: magic\n").find("transcription"), std::string::npos);
+  const std::string scheme = errorOf(robot + "scheme: simpson\n");
+  EXPECT_NE(scheme.find("task.yaml"), std::string::npos) << scheme;
+  EXPECT_NE(scheme.find("scheme"), std::string::npos) << scheme;
+  EXPECT_NE(scheme.find("hermite_simpson"), std::string::npos) << scheme;  // the choices are listed
+  const std::string paper_hs = errorOf(robot + "transcription: paper\nscheme: hermite_simpson\n");
+  EXPECT_NE(paper_hs.find("task.yaml: scheme"), std::string::npos) << paper_hs;
+  EXPECT_NE(paper_hs.find("transcription: acceleration"), std::string::npos) << paper_hs;
   EXPECT_NE(errorOf(robot + "stance_feet: [hand]\n").find("no foot named 'hand'"), std::string::npos);
   EXPECT_NE(errorOf(robot + "seed_posture: {elbow: 1}\n").find("no coordinate named 'elbow'"), std::string::npos);
   EXPECT_NE(errorOf(robot + "duration: {initial: 0.5, free: true, bounds: [0.03, 0.2]}\n").find("outside"),

@@ -7,6 +7,9 @@
 ///     knots: 15                                  # N
 ///     order: 5                                   # S (S >= N-1: one free torque per knot)
 ///     transcription: acceleration                # acceleration (default) | projected | paper
+///     scheme: trapezoidal                        # trapezoidal (eq. 14, default) | hermite_simpson
+///                                                # (midpoint dynamics and Simpson defects; with
+///                                                # transcription: acceleration only)
 ///     objective: {body_height: 1.0}              # weights of eq. (11) and eq. (10) (com_height)
 ///     height_metric: body                        # body | com: h_max, goal_height, verification
 ///     goal_height: 0.8                           # optional: h_max = goal [m]

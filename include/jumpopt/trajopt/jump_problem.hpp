@@ -59,6 +59,15 @@ struct JumpTrajectory {
     double cost_of_transport = 0.0;             ///< η of eq. (38)
   };
   std::optional<Gait> gait;
+  /// Hermite–Simpson: the intervals' midpoints, one column per interval (N − 1). q and q̇ are the
+  /// Hermite interpolants the midpoint's dynamics and contact constraint hold at; τ is the
+  /// polynomial at the midpoint's time, or with one τ per knot the mean of its two knots (linear
+  /// interpolation, which the verification applies too).
+  struct Midpoints {
+    Eigen::VectorXd time;
+    Eigen::MatrixXd q, qd, qdd, force, tau;
+  };
+  std::optional<Midpoints> midpoints;
 };
 
 /// Sizes of the transcription, for documentation and the consistency argument.
