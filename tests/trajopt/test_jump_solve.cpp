@@ -34,6 +34,41 @@ TEST(JumpSolve, PaperTaskAtThirtyKnotsReachesTheGridOptimumInSimulation) {
   EXPECT_NEAR(s.trajectory.foot_x[0], 0.077, 0.003);
 }
 
+TEST(JumpSolve, HermiteSimpsonPredictsTheSimulatedApexMoreCloselyThanTrapezoidal) {
+  auto task = test::singleLegMaxHeightTask(15, 5);
+  const auto trapezoidal = trajopt::solveJump(task);
+  task.scheme = trajopt::Scheme::HermiteSimpson;
+  const auto s = trajopt::solveJump(task);
+  ASSERT_TRUE(trapezoidal.success()) << trapezoidal.result.message;
+  ASSERT_TRUE(s.success()) << s.result.message;
+  const auto& v = s.verification;
+  ASSERT_TRUE(v.simulation.ok()) << v.simulation.message;
+  EXPECT_NEAR(v.simulated_apex, kGridOptimum, 0.002 * kGridOptimum);
+  // The 4th-order rule against the 2nd-order one at N = 15 (README table): measured prediction
+  // errors −0.030 % against −3.2 %, falling 10x and 15x per doubling of N (trapezoidal: 4x).
+  // Asserted: within 0.1 % (3x the measured, for platform and solver differences; trapezoidal
+  // misses it by 30x) and at least 10x closer than trapezoidal (measured 106x).
+  const double error = std::abs(v.relative_error());
+  EXPECT_LT(error, 1e-3);
+  EXPECT_LT(10 * error, std::abs(trapezoidal.verification.relative_error()));
+  // The midpoints: the Hermite interpolants of the knots (rows held to IPOPT's 1e-8), the motor
+  // polyhedron and the unilateral normal force hold there too.
+  const auto& t = s.trajectory;
+  ASSERT_TRUE(t.midpoints.has_value());
+  const auto& mid = *t.midpoints;
+  ASSERT_EQ(mid.q.cols(), 14);
+  const double h = t.duration / 14;
+  const Motor& motor = *task.model.joints[0].motor;
+  for (int k = 0; k < 14; ++k) {
+    const Eigen::VectorXd hermite = (t.q.col(k) + t.q.col(k + 1)) / 2 + h / 8 * (t.qd.col(k) - t.qd.col(k + 1));
+    EXPECT_LT((mid.q.col(k) - hermite).cwiseAbs().maxCoeff(), 1e-7) << "midpoint " << k;
+    EXPECT_NEAR(mid.time[k], (k + 0.5) * h, 1e-12);
+    EXPECT_LE(std::abs(mid.tau(0, k)), motor.maxJointTorqueAt(mid.qd(2, k)) + 1e-6) << "midpoint " << k;
+    EXPECT_GE(mid.force(1, k), -1e-6) << "midpoint " << k;
+  }
+  EXPECT_FALSE(trapezoidal.trajectory.midpoints.has_value());
+}
+
 TEST(JumpSolve, TorqueRespectsTheMotorAtEveryKnot) {
   const auto task = test::singleLegMaxHeightTask(15, 5);
   const auto s = trajopt::solveJump(task);
@@ -98,6 +133,23 @@ TEST(JumpSolveCli, WritesTheSolutionAndExitsZero) {
   std::ifstream log(dir.string() + ".log");
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("predicted vs simulated"), std::string::npos) << text;
+  {
+    // --scheme: the midpoints' file and the scheme recorded in solution.json.
+    const std::filesystem::path hs = dir.string() + "_hs";
+    std::filesystem::remove_all(hs);
+    const std::string run = std::string(JUMPOPT_CLI) + " solve " + JUMPOPT_SOURCE_DIR +
+                            "/examples/tasks/single_leg_max_height.yaml --scheme hermite_simpson --no-verify "
+                            "--no-report -o " + hs.string() + " > /dev/null 2>&1";
+    ASSERT_EQ(std::system(run.c_str()), 0);
+    EXPECT_TRUE(std::filesystem::exists(hs / "midpoints.csv"));
+    std::ifstream json(hs / "solution.json");
+    const std::string solution((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
+    EXPECT_NE(solution.find("\"scheme\": \"hermite_simpson\""), std::string::npos);
+    EXPECT_NE(solution.find("\"midpoints\""), std::string::npos);
+    const std::string wrong = std::string(JUMPOPT_CLI) + " solve " + JUMPOPT_SOURCE_DIR +
+                              "/examples/tasks/single_leg_max_height.yaml --scheme simpson > /dev/null 2>&1";
+    EXPECT_EQ(WEXITSTATUS(std::system(wrong.c_str())), 1);
+  }
   const std::string bad = std::string(JUMPOPT_CLI) + " solve /nonexistent.yaml > /dev/null 2>&1";
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 1);
 }
