@@ -34,6 +34,24 @@ void BM_SolveSingleLegMaxHeight(benchmark::State& state) {
 }
 BENCHMARK(BM_SolveSingleLegMaxHeight)->Arg(15)->Arg(30)->Arg(60)->Arg(120)->Arg(240)->Unit(benchmark::kMillisecond);
 
+/// The same solve with Hermite–Simpson collocation (task key `scheme: hermite_simpson`): about
+/// twice the variables of trapezoidal at the same N (the midpoints' q, q̇, q̈, d).
+void BM_SolveSingleLegMaxHeightHermiteSimpson(benchmark::State& state) {
+  trajopt::JumpTask task = paperTask(static_cast<int>(state.range(0)));
+  task.scheme = trajopt::Scheme::HermiteSimpson;
+  trajopt::JumpProblem problem(task);
+  SolveResult result;
+  for (auto _ : state) {
+    result = solveWithIpopt(problem, {});
+    benchmark::DoNotOptimize(result.objective);
+  }
+  if (!result.success()) state.SkipWithError("the solve failed");
+  state.counters["iterations"] = result.iterations;
+  state.counters["ms_per_iteration"] = 1e3 * result.wall_time / std::max(1, result.iterations);
+  state.counters["variables"] = problem.numVariables();
+}
+BENCHMARK(BM_SolveSingleLegMaxHeightHermiteSimpson)->Arg(15)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
+
 /// Building the problem: terms, sparsity probing, and the simulated max-torque guess.
 void BM_BuildSingleLegProblem(benchmark::State& state) {
   const trajopt::JumpTask task = paperTask(15);

@@ -34,8 +34,18 @@ enum class Transcription {
 
 /// The collocation rule of the defects.
 enum class Scheme {
-  Trapezoidal,    ///< paper eq. (14)
-  HermiteSimpson  ///< Hermite–Simpson with a midpoint state per interval (compressed form)
+  Trapezoidal,  ///< paper eq. (14)
+  /// Hermite–Simpson (4th order; AccelerationLevel only). Per interval the midpoint has q̈_m and
+  /// d_m variables, and q_m, q̇_m variables held to the Hermite interpolants
+  /// q_m = (q_k + q_{k+1})/2 + h/8 (q̇_k − q̇_{k+1}), q̇_m likewise from q̇ and q̈ (the compressed
+  /// form's equations, the midpoint state kept as variables to keep the jets at 2n directions);
+  /// the dynamics and J q̈ + J̇ q̇ = 0 hold there, and the Simpson defects
+  /// q_{k+1} − q_k = h/6 (q̇_k + 4 q̇_m + q̇_{k+1}), q̇_{k+1} − q̇_k = h/6 (q̈_k + 4 q̈_m + q̈_{k+1})
+  /// replace eq. (14). τ_m is the polynomial at the midpoint, or with one τ per knot the mean of
+  /// its two knots (linear interpolation, what the verification replays). The motor polyhedron,
+  /// friction cone, normal force, joint limits and z bound hold at the midpoints too; the energy
+  /// objective stays the trapezoid rule on the knots.
+  HermiteSimpson
 };
 
 /// A scalar that the NLP may treat as a decision variable.
