@@ -98,6 +98,9 @@ Model pointMassLeg() {
   return model;
 }
 
+constexpr int kCoarse = 16;
+constexpr int kFine = 31;
+
 /// One torque value per knot (S = N − 1), so the NLP can shape the push freely.
 trajopt::JumpTask pointMassTask(int knots) {
   trajopt::JumpTask task;
@@ -115,14 +118,18 @@ trajopt::JumpTask pointMassTask(int knots) {
   return task;
 }
 
-/// Solutions are shared by the tests (each NLP solves in about a second).
+/// Solutions are shared by the tests (the four solves take about 2 s together).
 const trajopt::JumpSolution& minimumEnergy(int knots) {
   static std::map<int, trajopt::JumpSolution> cache;
   if (auto it = cache.find(knots); it != cache.end()) return it->second;
   auto task = pointMassTask(knots);
   task.objective = {0.0, 0.0, 1.0};
   task.goal_height = kGoal;
-  return cache.emplace(knots, trajopt::solveJump(task)).first->second;
+  trajopt::JumpSolveOptions options;
+  // From the default guess the fine grid takes 430 iterations, from the coarse solution 26 (to
+  // the same optimum: the energy agrees to 1e-8).
+  if (knots > kCoarse) options.warm_start = minimumEnergy(kCoarse).trajectory;
+  return cache.emplace(knots, trajopt::solveJump(task, options)).first->second;
 }
 
 const trajopt::JumpSolution& maximumHeight(int knots) {
@@ -144,9 +151,6 @@ double extrapolate(double coarse, double coarse_step, double fine, double fine_s
   const double r2 = (coarse_step / fine_step) * (coarse_step / fine_step);
   return (r2 * fine - coarse) / (r2 - 1.0);
 }
-
-constexpr int kCoarse = 16;
-constexpr int kFine = 31;
 
 double allowed(int knots) { return 2.0 / ((knots - 1.0) * (knots - 1.0)); }
 
