@@ -32,16 +32,19 @@
 // compute from the solution and add back.
 //
 // Tolerances. Both the defects (trapezoid) and the energy (trapezoid over the knots) are second-
-// order rules, and so is the open-loop simulation's difference to them: the remaining error is
+// order rules, the contact's drift off h(q) = p in this transcription (held at the first knot, at
+// acceleration level after it) is O(Δt²), and so is the open-loop simulation's difference to them:
+// the remaining error is
 // c (Δt/T)² with c of order one, (Δt/T)² = 1/225 at N = 16 and 1/900 at N = 31. We allow 2 (Δt/T)²
 // relative, and check on the two grids that the error is the discretization's: it falls at
-// second order, and Richardson's extrapolation h² → 0 of the two lands on the exact value (to half
+// second order, and Richardson's extrapolation Δt → 0 of the two lands on the exact value (to half
 // the N = 31 error; the extrapolation leaves O(Δt³) plus the 3e-5 of I θ̇1² above).
 //
 // The transcription is the task's default (AccelerationLevel). With Transcription::Consistent the
-// minimum energy of (A) comes out below E*, by 0.39 % at N = 16 and 0.19 % at N = 31 (first order:
-// the projection slacks of the defects move the body along Jᵀ without the motor's work), which a
-// simulation of its torque does not reproduce; not asserted here.
+// minimum energy of (A) comes out below the bound E*, by 0.39 % at N = 16 and 0.19 % at N = 31
+// (first order in Δt, with T at its upper bound 0.4 s at N = 31), and the simulation of its torque
+// reaches h with 1.5–1.7 % more energy than the NLP reports. The defects' projection slacks, which
+// move q and q̇ along Jᵀ without the motor's work, are the likely cause; not asserted here.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -162,7 +165,7 @@ TEST(KnownOptimum, MinimumEnergyToReachAHeightIsTheWorkAgainstGravity) {
     const auto& t = s.trajectory;
     EXPECT_NEAR(t.body_apex, kGoal, 1e-7) << knots;
     // No negative work before take-off (P⁻ = 0 to the solver's tolerance, against a peak power of
-    // 30 W). At take-off the knee must hold the foot's 1 g off the ground: τ(T) = −2.4e-3 N m, a
+    // 37 W). At take-off the knee must hold the foot's 1 g off the ground: τ(T) = −2.4e-3 N m, a
     // negative power at the last knot whose share of the energy is ½ Δt |τ θ̇| ≈ 7e-5 J.
     for (int k = 0; k + 1 < knots; ++k) EXPECT_GT(t.tau(0, k) * t.qd(1, k), -1e-5) << knots << " knot " << k;
     EXPECT_NEAR(t.energy, exact, allowed(knots) * exact) << knots;
