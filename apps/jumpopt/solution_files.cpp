@@ -14,6 +14,7 @@
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/trajectory_io.hpp"
+#include "jumpopt/trajopt/jump_solver.hpp"
 
 namespace jumpopt::cli {
 
@@ -52,8 +53,8 @@ std::string statusWord(const SolveResult& r) { return r.success() ? "solved" : s
 
 json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
   const trajopt::JumpTask& task = file.task;
-  const Model& model = task.model;
   const trajopt::JumpTrajectory& t = s.trajectory;
+  const Model model = trajopt::designedModel(task, t);  // the motors' limits at the optimized γ
   const int iz = model.bodyIndex(BodyAxis::Z);
   json j;
   j["format"] = "jumpopt-solution";
@@ -138,6 +139,15 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
                                       {"omega_max", m.omega_max / m.gear_ratio}};
   }
   j["motors"] = motors;
+  // The design the trajectory is for: every actuator's γ, the task's link lengths.
+  json gears = json::object();
+  for (std::size_t a = 0; a < t.gear_ratio.size(); ++a)
+    gears[actuators[a]] = {{"value", t.gear_ratio[a]},
+                           {"free", a < task.gear_ratio.size() && task.gear_ratio[a].free}};
+  json lengths = json::object();
+  for (std::size_t i = 0; i < t.link_length.size() && i < task.link_lengths.size(); ++i)
+    lengths[task.link_lengths[i].link] = {{"value", t.link_length[i]}, {"free", task.link_lengths[i].length.free}};
+  j["design"] = {{"gear_ratio", gears}, {"link_lengths", lengths}};
   return j;
 }
 
@@ -219,6 +229,18 @@ trajopt::JumpTrajectory readWarmStart(const std::string& path, const trajopt::Ju
     }
     t.duration = j.at("summary").at("T").get<double>();
     t.foot_x = j.at("feet_x").get<std::vector<double>>();
+    if (j.contains("design")) {
+      // Only for the same design variables: a held value in this task wins over the file's.
+      const auto& design = j.at("design");
+      const auto names = actuatorNames(model);
+      if (design.at("gear_ratio").size() == names.size())
+        for (const auto& name : names) t.gear_ratio.push_back(design.at("gear_ratio").at(name).at("value").get<double>());
+      bool same_links = design.at("link_lengths").size() == task.link_lengths.size();
+      for (const auto& l : task.link_lengths) same_links = same_links && design.at("link_lengths").contains(l.link);
+      if (same_links)
+        for (const auto& l : task.link_lengths)
+          t.link_length.push_back(design.at("link_lengths").at(l.link).at("value").get<double>());
+    }
     return t;
   } catch (const std::exception& e) {
     throw InputError(path, "knots", std::string("does not match the task's robot and stance: ") + e.what());

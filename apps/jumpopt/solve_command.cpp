@@ -15,6 +15,7 @@
 #include "solution_files.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/io/trajectory_io.hpp"
 #include "jumpopt/report/report.hpp"
@@ -104,7 +105,17 @@ int runSolve(const SolveArgs& args) {
   const std::filesystem::path dir(args.output);
   std::filesystem::create_directories(dir);
   writeSolutionFiles(dir, file, s);
-  report::copyRobotFile(file.robot_path, dir);
+  const bool design = !task.gear_ratio.empty() || !task.link_lengths.empty();
+  if (design) {
+    // The robot the trajectory is for: `jumpopt simulate` and the report's drawings use it.
+    io::writeFileAtomically(dir / "robot.yaml",
+                            robotFileText(trajopt::designedModel(task, s.trajectory),
+                                          "The robot of " + file.robot_path + " with the design of task '" + task.name +
+                                              "' (gear ratios, link lengths),\nwritten by `jumpopt solve`" +
+                                              (task.model.body.coordinates[1].friction > 0 ? " (with the task's guide friction)" : "")));
+  } else {
+    report::copyRobotFile(file.robot_path, dir);
+  }
 
   const auto& t = s.trajectory;
   const int iz = task.model.bodyIndex(BodyAxis::Z);
@@ -120,6 +131,13 @@ int runSolve(const SolveArgs& args) {
     std::cout << fmt::format("p           {:.2f} cm ({})\n", 100 * t.foot_x[f], task.model.feet[task.stance_feet[f]].name);
   if (iz >= 0) std::cout << fmt::format("z[1]        {:.2f} cm\n", 100 * t.q(iz, 0));
   std::cout << fmt::format("T           {:.1f} ms\n", 1e3 * t.duration);
+  for (std::size_t a = 0; a < task.gear_ratio.size() && a < t.gear_ratio.size(); ++a)
+    std::cout << fmt::format("gamma       {:.3f} ({}{})\n", t.gear_ratio[a],
+                             task.model.joints[task.model.actuatedJoints()[a]].name,
+                             task.gear_ratio[a].free ? ", optimized" : "");
+  for (std::size_t i = 0; i < task.link_lengths.size() && i < t.link_length.size(); ++i)
+    std::cout << fmt::format("l           {:.2f} cm ({}{})\n", 100 * t.link_length[i], task.link_lengths[i].link,
+                             task.link_lengths[i].length.free ? ", optimized" : "");
   std::cout << fmt::format("energy      {:.4f} J (eq. 13, |tau thetadot| on the knots)\n", t.energy);
   if (t.gait) {
     const auto& g = *t.gait;
@@ -144,6 +162,7 @@ int runSolve(const SolveArgs& args) {
   }
   if (t.gait && s.success() && !args.no_verify) simulateGaitCycles(file, s, dir);
   for (const auto& w : s.warnings) std::cout << "warning     " << w << "\n";
+  if (design) std::cout << "robot       " << (dir / "robot.yaml").string() << " (the optimized design)\n";
   std::cout << "results     " << (dir / "solution.json").string() << "\n";
   if (!args.no_report) writeReportFor(dir.string(), "");
   return s.success() ? 0 : 1;

@@ -296,6 +296,65 @@ Model parseRobot(const std::string& yaml_text, const std::string& file_label) {
 
 Model loadRobotFile(const std::string& path) { return parseRobot(io::readTextFile(path), path); }
 
+// --- robotFileText -------------------------------------------------------------------------------
+
+namespace {
+std::string number(double v) { return fmt::format("{:.17g}", v); }
+std::string pair(const Vec2<double>& v) { return "[" + number(v.x()) + ", " + number(v.y()) + "]"; }
+}  // namespace
+
+std::string robotFileText(const Model& model, const std::string& comment) {
+  std::string out;
+  if (!comment.empty()) {
+    std::size_t start = 0;
+    while (start <= comment.size()) {
+      const std::size_t end = std::min(comment.find('\n', start), comment.size());
+      out += "# " + comment.substr(start, end - start) + "\n";
+      start = end + 1;
+    }
+  }
+  out += "name: " + model.name + "\n";
+  out += "gravity: " + number(model.gravity) + "\n";
+  out += "body:\n  name: " + model.body.name + "\n  mass: " + number(model.body.mass) +
+         "\n  inertia: " + number(model.body.inertia) + "\n  com: " + pair(model.body.com) +
+         "\n  coordinates:\n";
+  static constexpr const char* kModes[] = {"free", "guided", "fixed"};
+  for (int a = 0; a < 3; ++a) {
+    const BodyCoordinate& c = model.body.coordinates[a];
+    out += fmt::format("    {}: {{mode: {}", kBodyAxisNames[a], kModes[static_cast<int>(c.mode)]);
+    if (c.mode == CoordinateMode::Free) out += ", friction: " + number(c.friction);
+    else out += ", value: " + number(c.value);
+    out += "}\n";
+  }
+  if (!model.joints.empty()) out += "joints:\n";
+  for (const auto& joint : model.joints) {
+    out += "  - name: " + joint.name + "\n    parent: " + model.frameName(joint.parent_frame) +
+           "\n    position: " + pair(joint.position) + "\n";
+    if (std::abs(joint.lower_limit) < 1e8 || std::abs(joint.upper_limit) < 1e8)
+      out += "    limits: [" + number(joint.lower_limit) + ", " + number(joint.upper_limit) + "]\n";
+    if (joint.motor) {
+      const Motor& m = *joint.motor;
+      out += "    motor: {gear_ratio: " + number(m.gear_ratio) + ", tau_max: " + number(m.tau_max) +
+             ", omega_c: " + number(m.omega_c) + ", omega_max: " + number(m.omega_max);
+      if (m.hasElectricalModel())
+        out += ", torque_constant: " + number(m.torque_constant) + ", resistance: " + number(m.resistance);
+      out += "}\n";
+    }
+    const Link<double>& link = joint.link;
+    out += "    link: {name: " + link.name + ", mass: " + number(link.mass) + ", length: " + number(link.length) +
+           ", com: " + pair(link.com) + ", inertia: " + number(link.inertia) + "}\n";
+  }
+  if (!model.feet.empty()) out += "feet:\n";
+  for (const auto& foot : model.feet) {
+    out += "  - name: " + foot.name + "\n    link: " + model.frameName(foot.frame) +
+           "\n    position: " + pair(foot.position) + "\n";
+    if (foot.rail)
+      out += fmt::format("    rail: {{held: {}, friction: {}}}\n", kBodyAxisNames[static_cast<int>(foot.rail->held)],
+                         number(foot.rail->friction));
+  }
+  return out;
+}
+
 // --- describeRobot ------------------------------------------------------------------------------
 
 namespace {

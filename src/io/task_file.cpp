@@ -35,6 +35,78 @@ DesignValue parseDesignValue(const YamlValue& value, const DesignValue& fallback
   return out;
 }
 
+/// `gear_ratio:` — one value or DesignValue map for every actuated joint (each then optimized on
+/// its own), or a map from actuated joint names to values. Defaults: the motors' ratios, held.
+std::vector<DesignValue> parseGearRatios(const YamlValue& value, const Model& model) {
+  std::vector<DesignValue> out;
+  for (int j : model.actuatedJoints()) {
+    const double ratio = model.joints[j].motor->gear_ratio;
+    out.push_back({ratio, -trajopt::kInfinity, trajopt::kInfinity, false});
+  }
+  const auto check = [](const YamlValue& item, const DesignValue& g) {
+    if (!(g.initial > 0.0)) item.fail("a gear ratio must be positive");
+    if (g.free && !(g.lower > 0.0 && std::isfinite(g.upper)))
+      item.fail("a free gear ratio needs bounds: [lower, upper] with lower > 0");
+  };
+  bool shared = value.node().IsScalar();
+  if (value.node().IsMap()) {
+    shared = true;
+    for (auto it = value.node().begin(); it != value.node().end(); ++it) {
+      const std::string key = it->first.Scalar();
+      if (key != "initial" && key != "free" && key != "bounds") shared = false;
+    }
+  } else if (!shared) {
+    value.fail("expected a gear ratio, {initial, free, bounds} for every actuated joint, or a map from "
+               "actuated joint names to those");
+  }
+  if (shared) {
+    for (DesignValue& g : out) {
+      g = parseDesignValue(value, g, "");
+      check(value, g);
+    }
+    return out;
+  }
+  for (auto it = value.node().begin(); it != value.node().end(); ++it) {
+    const std::string key = it->first.Scalar();
+    const YamlValue item(it->second, value.path() + "." + key, value.file());
+    int a = 0;
+    while (a < model.actuatorCount() && model.joints[model.actuatedJoints()[a]].name != key) ++a;
+    if (a == model.actuatorCount()) {
+      std::string names;
+      for (int j : model.actuatedJoints()) names += (names.empty() ? "" : ", ") + model.joints[j].name;
+      item.fail("no actuated joint named '" + key + "' (the robot's are: " + names + ")");
+    }
+    out[a] = parseDesignValue(item, out[a], "");
+    check(item, out[a]);
+  }
+  return out;
+}
+
+/// `link_lengths:` — a map from link names to lengths (values or DesignValue maps) [m].
+std::vector<trajopt::LinkLengthDesign> parseLinkLengths(const YamlValue& value, const Model& model) {
+  if (!value.node().IsMap()) value.fail("expected a map from link names to lengths, got " + value.describe());
+  std::vector<trajopt::LinkLengthDesign> out;
+  for (auto it = value.node().begin(); it != value.node().end(); ++it) {
+    const std::string key = it->first.Scalar();
+    const YamlValue item(it->second, value.path() + "." + key, value.file());
+    const int frame = model.findFrame(key);
+    if (frame <= 0) {
+      std::string names;
+      for (const auto& joint : model.joints) names += (names.empty() ? "" : ", ") + joint.link.name;
+      item.fail("no link named '" + key + "' (the robot's links are: " + names + ")");
+    }
+    const double length = model.joints[frame - 1].link.length;
+    if (!(length > 0.0)) item.fail("the link has length 0 in the robot file: there is nothing to scale");
+    trajopt::LinkLengthDesign design{key, {length, -trajopt::kInfinity, trajopt::kInfinity, false}};
+    design.length = parseDesignValue(item, design.length, "m");
+    if (!(design.length.initial > 0.0)) item.fail("a link length must be positive");
+    if (design.length.free && !(design.length.lower > 0.0))
+      item.fail("a free link length needs bounds: [lower, upper] with lower > 0");
+    out.push_back(design);
+  }
+  return out;
+}
+
 void parseSolver(const YamlValue& value, SolverOptions& solver) {
   const YamlMap map = value.map({"tolerance", "constraint_tolerance", "max_iterations", "hessian",
                                  "print_level", "max_wall_time", "mu_strategy"});
@@ -72,7 +144,8 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   const YamlMap map = root.map({"name", "robot", "knots", "order", "transcription", "objective",
                                 "height_metric", "goal_height", "stance_feet", "feet", "duration",
                                 "initial_body_height", "seed_posture", "guide_friction", "ground",
-                                "min_takeoff_velocity", "static_start", "solver", "starts", "energy_model", "gait"});
+                                "min_takeoff_velocity", "static_start", "solver", "starts", "energy_model", "gait",
+                                "gear_ratio", "link_lengths"});
   TaskFile out;
   trajopt::JumpTask& task = out.task;
   const YamlValue robot = map.required("robot");
@@ -84,6 +157,10 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   } catch (const InputError& e) {
     robot.fail(std::string("the robot file could not be loaded: ") + e.what());
   }
+  // The design first: the model is the initial design for everything below (feet defaults).
+  if (auto v = map.optional("gear_ratio")) task.gear_ratio = parseGearRatios(*v, task.model);
+  if (auto v = map.optional("link_lengths")) task.link_lengths = parseLinkLengths(*v, task.model);
+  task.model = trajopt::initialDesignModel(task);
   const Model& model = task.model;
   task.name = map.textOr("name", std::filesystem::path(file_label).stem().string());
   if (auto v = map.optional("knots")) task.knots = wholeNumber(*v, 2, 2000);

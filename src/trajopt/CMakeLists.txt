@@ -4,6 +4,7 @@ add_library(jumpopt_trajopt
   ../autodiff/jet_dynamics_small.cpp
   ../autodiff/jet_dynamics_large.cpp
   layout.cpp
+  design.cpp
   initial_guess.cpp
   jump_problem.cpp
   jump_solver.cpp

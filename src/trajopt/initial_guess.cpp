@@ -28,6 +28,7 @@ ComState comAt(const Model& model, const Eigen::MatrixXd& q, const Eigen::Matrix
 struct KnotSamples {
   double duration = 0.0;
   std::vector<double> foot_x;
+  std::vector<double> gear_ratio, link_length;  ///< empty: the task's initial values
   Eigen::MatrixXd q, qd, qdd, force, tau;
 };
 
@@ -77,6 +78,16 @@ Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSampl
   }
   for (std::size_t f = 0; f < task.foot_x.size(); ++f)
     if (const int var = layout.footX(static_cast<int>(f)); var >= 0) x[var] = s.foot_x[f];
+  for (int a = 0; a < layout.actuators(); ++a)
+    if (const int var = layout.gearRatio(a); var >= 0) {
+      const DesignValue& g = task.gear_ratio[a];
+      x[var] = std::clamp(s.gear_ratio.size() == task.gear_ratio.size() ? s.gear_ratio[a] : g.initial, g.lower, g.upper);
+    }
+  for (std::size_t i = 0; i < task.link_lengths.size(); ++i)
+    if (const int var = layout.linkLength(static_cast<int>(i)); var >= 0) {
+      const DesignValue& l = task.link_lengths[i].length;
+      x[var] = std::clamp(s.link_length.size() == task.link_lengths.size() ? s.link_length[i] : l.initial, l.lower, l.upper);
+    }
   if (layout.isGait()) {
     const Model& model = task.model;
     const int last = layout.knots() - 1;
@@ -196,6 +207,8 @@ Eigen::VectorXd guessFromTrajectory(const JumpTask& task, const ConstraintSet& c
   KnotSamples s = emptySamples(layout, model);
   s.duration = task.duration.free ? previous.duration : task.duration.initial;
   s.foot_x = previous.foot_x.size() == task.foot_x.size() ? previous.foot_x : footPositions(task);
+  s.gear_ratio = previous.gear_ratio;
+  s.link_length = previous.link_length;
   const int old_knots = static_cast<int>(previous.time.size());
   const bool same_shape = previous.q.rows() == model.dof() && previous.force.rows() == layout.rows() &&
                           previous.tau.rows() == model.actuatorCount() && old_knots >= 2;
@@ -222,10 +235,19 @@ Eigen::VectorXd guessFromTrajectory(const JumpTask& task, const ConstraintSet& c
 JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& constraints,
                                  const Layout& layout, const Eigen::Ref<const Eigen::VectorXd>& x) {
   (void)constraints;
-  const Model& model = task.model;
+  JumpTrajectory t;
+  // The design at x, and the model with it: the energy's copper loss and the apexes depend on it.
+  for (int a = 0; a < layout.actuators(); ++a) {
+    const int var = layout.gearRatio(a);
+    t.gear_ratio.push_back(var >= 0 ? x[var] : task.model.joints[task.model.actuatedJoints()[a]].motor->gear_ratio);
+  }
+  for (std::size_t i = 0; i < task.link_lengths.size(); ++i) {
+    const int var = layout.linkLength(static_cast<int>(i));
+    t.link_length.push_back(var >= 0 ? x[var] : task.link_lengths[i].length.initial);
+  }
+  const Model model = applyDesign(task.model, task, t.gear_ratio, t.link_length);
   const int knots = layout.knots();
   const int n = layout.dof();
-  JumpTrajectory t;
   t.duration = layout.duration() >= 0 ? x[layout.duration()] : task.duration.initial;
   t.time.resize(knots);
   t.q.resize(n, knots);

@@ -91,9 +91,10 @@ template <class J>
 class JetEngine final : public DerivativeEngine {
  public:
   JetEngine(const Model& model, const TermContext<double>& constants)
-      : model_(model.cast<J>()) {
+      : model_(model.cast<J>()), design_model_(model_) {
     static_cast<TermConstants&>(ctx_) = constants;
     ctx_.model = &model_;
+    ctx_.design_model = &design_model_;
   }
 
   void analyze(std::vector<Term>& terms, const Eigen::VectorXd& x1,
@@ -149,6 +150,8 @@ class JetEngine final : public DerivativeEngine {
 
  private:
   ModelTpl<J> model_;
+  /// The scratch model of the terms with free link lengths (termModel()).
+  mutable ModelTpl<J> design_model_;
   TermContext<J> ctx_;
 };
 
@@ -164,6 +167,7 @@ struct JumpProblem::Impl {
   std::vector<std::string> row_names;
   Eigen::VectorXd x_lower, x_upper, initial;
   TermContext<double> ctx;
+  Model design_model;  ///< the value evaluation's scratch model (free link lengths)
   std::unique_ptr<DerivativeEngine> engine;
   SparsityPattern jacobian_pattern, hessian_pattern;
   std::vector<int> hessian_slot;  ///< per Hessian coefficient: its slot
@@ -179,7 +183,7 @@ struct JumpProblem::Impl {
   std::vector<double> value_inputs, value_rows, value_coefficients;
 
   Impl(JumpTask t)
-      : task(std::move(t)),
+      : task(withInitialDesign(std::move(t))),
         constraints(task.model, task.stance_feet),
         layout(task, constraints) {}
 
@@ -191,7 +195,18 @@ struct JumpProblem::Impl {
   }
   int rowCount() const { return static_cast<int>(row_names.size()); }
 
+  /// The task with its model at the initial design (gear ratios, link lengths): the NLP's
+  /// reference, from which the free design values scale.
+  static JumpTask withInitialDesign(JumpTask t) {
+    t.model = initialDesignModel(t);
+    return t;
+  }
   void validate() const;
+  void validateDesign() const;
+  /// Appends the free link lengths to a term's nonlinear inputs (a term whose value depends on
+  /// the geometry).
+  void addLengthInputs(Term& term) const;
+  void addGearMotorTerm(int k, int a);
   void buildContext();
   void buildKnotTerms();
   void buildDefectTerms();
@@ -226,6 +241,34 @@ void JumpProblem::Impl::validate() const {
     throw InputError("", "goal_height", "the body's z is fixed: measure the height at the CoM");
   if (task.seed_posture.size() != task.model.dof())
     throw InputError("", "seed_posture", "expected " + std::to_string(task.model.dof()) + " coordinates");
+  validateDesign();
+}
+
+void JumpProblem::Impl::validateDesign() const {
+  const Model& model = task.model;
+  if (!task.gear_ratio.empty() && static_cast<int>(task.gear_ratio.size()) != model.actuatorCount())
+    throw InputError("", "gear_ratio", "expected one gear ratio per actuator (" +
+                                           std::to_string(model.actuatorCount()) + "), got " +
+                                           std::to_string(task.gear_ratio.size()));
+  for (std::size_t a = 0; a < task.gear_ratio.size(); ++a) {
+    const DesignValue& g = task.gear_ratio[a];
+    const std::string field = "gear_ratio." + model.joints[model.actuatedJoints()[a]].name;
+    if (g.free && !(g.lower > 0.0 && std::isfinite(g.upper)))
+      throw InputError("", field, "a free gear ratio needs bounds [lower, upper] with 0 < lower (the motor rows "
+                                  "divide by it, and the per-knot torque bounds use the upper one)");
+  }
+  for (const auto& l : task.link_lengths) {
+    (void)detail::linkScaling(model, l.link, "link_lengths." + l.link);
+    if (l.length.free && !(l.length.lower > 0.0))
+      throw InputError("", "link_lengths." + l.link, "a free link length needs bounds with 0 < lower");
+  }
+}
+
+void JumpProblem::Impl::addLengthInputs(Term& term) const {
+  const std::vector<int>& lengths = layout.freeLinkLengths();
+  if (lengths.empty()) return;
+  term.length_offset = static_cast<int>(term.nonlinear.size());
+  term.nonlinear.insert(term.nonlinear.end(), lengths.begin(), lengths.end());
 }
 
 void JumpProblem::Impl::buildContext() {
@@ -255,6 +298,12 @@ void JumpProblem::Impl::buildContext() {
     if (c.mode == CoordinateMode::Free && c.friction > 0.0) ctx.coordinate_friction.emplace_back(c.index, c.friction);
   }
   for (int j : model.actuatedJoints()) ctx.actuator_coordinate.push_back(model.joints[j].index);
+  for (int j : model.actuatedJoints()) ctx.gear_reference.push_back(model.joints[j].motor->gear_ratio);
+  for (std::size_t i = 0; i < task.link_lengths.size(); ++i)
+    if (layout.linkLength(static_cast<int>(i)) >= 0)
+      ctx.link_scaling.push_back(detail::linkScaling(model, task.link_lengths[i].link, "link_lengths"));
+  design_model = model;
+  ctx.design_model = &design_model;
   const int m = constraints.size();
   ctx.position_target.assign(m, 0.0);
   ctx.position_foot.assign(m, -1);
@@ -310,6 +359,7 @@ void JumpProblem::Impl::buildKnotTerms() {
     }
     for (int i = 0; i < n; ++i) term.nonlinear.push_back(layout.q(k, i));
     for (int i = 0; i < n; ++i) term.nonlinear.push_back(layout.qd(k, i));
+    addLengthInputs(term);
     for (int i = 0; i < n; ++i) {
       term.linear.push_back(layout.qdd(k, i));
       term.roles.push_back({LinearRole::Kind::Acceleration, i, 1.0});
@@ -344,8 +394,10 @@ void JumpProblem::Impl::buildDefectTerms() {
     for (int i = 0; i < n; ++i) term.rows.push_back(addRow("defect_q" + at + coordinate_names[i], 0, 0));
     for (int i = 0; i < n; ++i) term.rows.push_back(addRow("defect_qd" + at + coordinate_names[i], 0, 0));
     term.defect_slack = layout.hasSlacks();
-    if (term.defect_slack)
+    if (term.defect_slack) {
       for (int i = 0; i < n; ++i) term.nonlinear.push_back(layout.q(k + 1, i));
+      addLengthInputs(term);  // J(q[k+1]) of the slack; before T, which stays the last input
+    }
     term.defect_duration = layout.duration() >= 0;
     if (term.defect_duration) term.nonlinear.push_back(layout.duration());
     const auto add = [&term](int var, LinearRole::Kind kind, int index) {
@@ -380,6 +432,7 @@ void JumpProblem::Impl::buildTakeOffTerm() {
   if (task.goal_height) term.rows.push_back(addRow("goal_height", *task.goal_height, *task.goal_height));
   for (int i = 0; i < n; ++i) term.nonlinear.push_back(layout.q(last, i));
   for (int i = 0; i < n; ++i) term.nonlinear.push_back(layout.qd(last, i));
+  addLengthInputs(term);
   terms.push_back(std::move(term));
 }
 
@@ -425,6 +478,10 @@ void JumpProblem::Impl::buildMotorTerms() {
     LinearTermBuilder builder;
     builder.term.knot = k;
     for (int a = 0; a < layout.actuators(); ++a) {
+      if (layout.gearRatio(a) >= 0) {
+        addGearMotorTerm(k, a);
+        continue;
+      }
       const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
       const Motor& motor = *joint.motor;
       const std::string at = "[" + std::to_string(k) + "]." + joint.name;
@@ -443,6 +500,42 @@ void JumpProblem::Impl::buildMotorTerms() {
     }
     if (!builder.entries.empty()) terms.push_back(builder.finish());
   }
+}
+
+void JumpProblem::Impl::addGearMotorTerm(int k, int a) {
+  const Joint<double>& joint = task.model.joints[task.model.actuatedJoints()[a]];
+  const Motor& motor = *joint.motor;
+  const double gear = motor.gear_ratio;  // γ₀, the reference of the rows' scale
+  const std::string at = "[" + std::to_string(k) + "]." + joint.name;
+  Term term;
+  term.kind = TermKind::Motor;
+  term.knot = k;
+  term.nonlinear = {layout.gearRatio(a)};
+  const detail::Combination tau = layout.torqueAt(k, a);
+  for (const auto& entry : tau) {
+    term.linear.push_back(entry.first);
+    term.roles.push_back({LinearRole::Kind::MotorTorque, a, 1.0});
+  }
+  term.linear.push_back(layout.qd(k, joint.index));
+  term.roles.push_back({LinearRole::Kind::MotorSpeed, a, 1.0});
+  const int lin = static_cast<int>(term.linear.size());
+  const double peak = gear * motor.tau_max;
+  term.rows.push_back(addRow("motor_torque" + at, -peak, peak));
+  std::vector<double> speed_weight{0.0};
+  if (motor.omega_max > motor.omega_c) {
+    // The held rows' |τ ± γ b θ̇| ≤ b ω_max at γ₀ (see buildMotorTerms): b = c γ₀.
+    const double c = motor.tau_max / (motor.omega_max - motor.omega_c);
+    const double bound = c * gear * motor.omega_max;
+    term.rows.push_back(addRow("motor_speed+" + at, -bound, bound));
+    term.rows.push_back(addRow("motor_speed-" + at, -bound, bound));
+    speed_weight = {0.0, c * gear * gear, -c * gear * gear};
+  }
+  term.constant.assign(term.rows.size() * lin, 0.0);
+  for (std::size_t r = 0; r < term.rows.size(); ++r) {
+    for (std::size_t i = 0; i < tau.size(); ++i) term.constant[r * lin + i] = tau[i].second;
+    term.constant[r * lin + lin - 1] = speed_weight[r];
+  }
+  terms.push_back(std::move(term));
 }
 
 void JumpProblem::Impl::buildContactTerms() {
@@ -527,6 +620,12 @@ void JumpProblem::Impl::buildEnergyTerms() {
         power.rows.push_back(addRow("power[" + std::to_string(k) + "]." + joint.name, 0.0, 0.0));
         power.copper.push_back(electrical ? joint.motor->copperLossCoefficient() : 0.0);
       }
+      if (electrical && task.hasFreeGearRatio())  // the copper loss R / (γ k_t)² with γ free
+        for (int a = 0; a < actuators; ++a) {
+          const int var = layout.gearRatio(a);
+          power.gear_input.push_back(var >= 0 ? static_cast<int>(power.nonlinear.size()) : -1);
+          if (var >= 0) power.nonlinear.push_back(var);
+        }
       for (int a = 0; a < actuators; ++a) {
         power.linear.push_back(layout.powerPlus(k, a));
         power.linear.push_back(layout.powerMinus(k, a));
@@ -584,6 +683,7 @@ void JumpProblem::Impl::buildGaitTerms() {
   for (int i = 0; i < n; ++i) flight.nonlinear.push_back(layout.qd(last, i));
   for (int i = 0; i < n; ++i) flight.nonlinear.push_back(layout.q(0, i));
   flight.nonlinear.push_back(layout.touchdownVelocity());
+  addLengthInputs(flight);
   flight.linear = {layout.stepLength()};
   flight.roles = {{}};
   terms.push_back(std::move(flight));
@@ -593,6 +693,7 @@ void JumpProblem::Impl::buildGaitTerms() {
   impact.knot = 0;
   for (int i = 0; i < n; ++i) impact.rows.push_back(addRow("gait_impact." + coordinate_names[i], 0.0, 0.0));
   for (int i = 0; i < n; ++i) impact.nonlinear.push_back(layout.q(0, i));
+  addLengthInputs(impact);
   for (int i = 0; i < n; ++i) impact.linear.push_back(layout.qd(0, i));
   impact.linear.push_back(layout.touchdownVelocity());
   for (int r = 0; r < m; ++r) impact.linear.push_back(layout.impulse(r));
@@ -676,9 +777,21 @@ void JumpProblem::Impl::buildBounds() {
     for (int k = 0; k < layout.knots(); ++k)
       for (int a = 0; a < layout.actuators(); ++a) {
         const Motor& motor = *model.joints[model.actuatedJoints()[a]].motor;
-        x_lower[layout.torqueAtKnot(k, a)] = -motor.gear_ratio * motor.tau_max;
-        x_upper[layout.torqueAtKnot(k, a)] = motor.gear_ratio * motor.tau_max;
+        // With γ free, its upper bound; the motor rows hold the limit of the optimized γ.
+        const double gear = layout.gearRatio(a) >= 0 ? task.gear_ratio[a].upper : motor.gear_ratio;
+        x_lower[layout.torqueAtKnot(k, a)] = -gear * motor.tau_max;
+        x_upper[layout.torqueAtKnot(k, a)] = gear * motor.tau_max;
       }
+  for (int a = 0; a < layout.actuators(); ++a)
+    if (const int var = layout.gearRatio(a); var >= 0) {
+      x_lower[var] = task.gear_ratio[a].lower;
+      x_upper[var] = task.gear_ratio[a].upper;
+    }
+  for (std::size_t i = 0; i < task.link_lengths.size(); ++i)
+    if (const int var = layout.linkLength(static_cast<int>(i)); var >= 0) {
+      x_lower[var] = task.link_lengths[i].length.lower;
+      x_upper[var] = task.link_lengths[i].length.upper;
+    }
   if (layout.duration() >= 0) {
     x_lower[layout.duration()] = task.duration.lower;
     x_upper[layout.duration()] = task.duration.upper;
@@ -705,7 +818,7 @@ void JumpProblem::Impl::analyzeSparsity() {
     engine = std::make_unique<JetEngine<LargeJet>>(task.model, ctx);
   else
     throw InputError("", "", "a knot of this robot has " + std::to_string(max_directions) +
-                                 " derivative directions; at most " +
+                                 " derivative directions (2 n, plus the free link lengths); at most " +
                                  std::to_string(LargeJet::kCapacity) + " are supported");
   // Two generic points: structural zeros are exact zeros of the jet arithmetic at both, any
   // other entry is nonzero at a random point with probability one. The second point is small,

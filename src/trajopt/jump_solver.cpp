@@ -28,11 +28,13 @@ JumpTask perturbedTask(const JumpTask& task, double perturbation, std::mt19937& 
   for (auto& x : out.foot_x) perturb(x, 0.05);
   // The crouch: perturb upward only by a fraction of the range (higher starts fall first).
   perturb(out.initial_body_height, 0.05);
+  for (auto& g : out.gear_ratio) perturb(g, 1.0);
+  for (auto& l : out.link_lengths) perturb(l.length, 0.05);
   return out;
 }
 
 double constraintDrift(const JumpTask& task, const JumpTrajectory& t) {
-  const Model& model = task.model;
+  const Model model = designedModel(task, t);
   const ConstraintSet cs(model, task.stance_feet);
   double worst = 0.0;
   for (int k = 0; k < t.q.cols(); ++k) {
@@ -121,8 +123,18 @@ double predictedApex(const JumpTask& task, const JumpTrajectory& trajectory) {
   return task.height_metric == HeightMetric::Body ? trajectory.body_apex : trajectory.com_apex;
 }
 
+Model designedModel(const JumpTask& task, const JumpTrajectory& t) {
+  std::vector<double> gears, lengths;
+  for (const DesignValue& g : task.gear_ratio) gears.push_back(g.initial);
+  for (const LinkLengthDesign& l : task.link_lengths) lengths.push_back(l.length.initial);
+  if (t.gear_ratio.size() == static_cast<std::size_t>(task.model.actuatorCount())) gears = t.gear_ratio;
+  if (t.link_length.size() == task.link_lengths.size()) lengths = t.link_length;
+  return applyDesign(task.model, task, gears, lengths);
+}
+
 Verification verifyBySimulation(const JumpTask& task, const JumpTrajectory& t) {
-  const Model& model = task.model;
+  // The optimized robot: its motors' γ and its links' lengths are the trajectory's.
+  const Model model = designedModel(task, t);
   Verification v;
   v.predicted_apex = predictedApex(task, t);
   // Past T the stance torque is held at τ(T) until the simulated foot leaves: the NLP ends the

@@ -35,6 +35,15 @@ Layout::Layout(const JumpTask& task, const ConstraintSet& constraints)
     gait_ = next;
     next += 3 + m_;
   }
+  if (task.hasFreeGearRatio() || task.hasFreeLinkLength()) design_ = next;
+  if (task.hasFreeGearRatio())
+    for (const DesignValue& g : task.gear_ratio) gear_.push_back(g.free ? next++ : -1);
+  if (task.hasFreeLinkLength())
+    for (const LinkLengthDesign& l : task.link_lengths) {
+      length_.push_back(l.length.free ? next++ : -1);
+      length_names_.push_back(l.link);
+      if (l.length.free) free_lengths_.push_back(length_.back());
+    }
   size_ = next;
 }
 
@@ -81,6 +90,12 @@ std::string Layout::name(int index, const std::vector<std::string>& coordinates,
   if (force_poly_ >= 0 && index < force_poly_ + (order_ + 1) * m_)
     return at("d_coef", (index - force_poly_) / m_, row_names[(index - force_poly_) % m_]);
   if (index == duration_) return "T";
+  if (design_ >= 0 && index >= design_) {
+    for (std::size_t a = 0; a < gear_.size(); ++a)
+      if (gear_[a] == index) return "gear_ratio." + actuator_names[a];
+    for (std::size_t i = 0; i < length_.size(); ++i)
+      if (length_[i] == index) return "link_length." + length_names_[i];
+  }
   if (gait_ >= 0 && index >= gait_) {
     if (index == gait_) return "zd_touchdown";
     if (index <= gait_ + m_) return "impulse." + row_names[index - gait_ - 1];

@@ -14,7 +14,8 @@ using Combination = std::vector<std::pair<int, double>>;
 
 /// The variable vector, in this order: per knot q, q̇, q̈ and (per-knot forces) d; per interval
 /// the projection slacks of the q and q̇ defects; τ (coefficients or per-knot values); the
-/// polynomial coefficients of d (Paper); T; the stance feet's x.
+/// polynomial coefficients of d (Paper); T; the stance feet's x; the power split; the gait's
+/// variables; last the free design values: gear ratios, then link lengths.
 class Layout {
  public:
   Layout(const JumpTask& task, const ConstraintSet& constraints);
@@ -51,6 +52,12 @@ class Layout {
   int cycleEnergy() const { return gait_ + 1 + m_; }
   int stepLength() const { return gait_ + 2 + m_; }
   int footX(int s) const { return foot_x_.empty() ? -1 : foot_x_[s]; }
+  /// γ of actuator a, -1 when held.
+  int gearRatio(int a) const { return gear_.empty() ? -1 : gear_[a]; }
+  /// Length of the task's link_lengths[i], -1 when held.
+  int linkLength(int i) const { return length_.empty() ? -1 : length_[i]; }
+  /// The free link lengths' variables, in the order of task.link_lengths.
+  const std::vector<int>& freeLinkLengths() const { return free_lengths_; }
 
   /// Normalized time s = t / T of knot k.
   double knotPhase(int k) const { return static_cast<double>(k) / (knots_ - 1); }
@@ -70,6 +77,9 @@ class Layout {
   int stride_ = 0;
   int q_ = 0, slack_q_ = -1, torque_ = 0, force_poly_ = -1, duration_ = -1, power_ = -1, gait_ = -1;
   std::vector<int> foot_x_;
+  std::vector<int> gear_, length_, free_lengths_;
+  std::vector<std::string> length_names_;
+  int design_ = -1;  ///< first design variable (gear ratios, link lengths), -1 if none
   int size_ = 0;
 };
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "jumpopt/autodiff/jet.hpp"
+#include "design.hpp"
 #include "jumpopt/model/dynamics.hpp"
 #include "layout.hpp"
 
@@ -15,7 +16,7 @@ namespace jumpopt::trajopt::detail {
 /// The row index that means "the objective".
 inline constexpr int kObjectiveRow = -1;
 
-enum class TermKind { Knot, Defect, TakeOff, Linear, Power, Energy, Ballistic, Impact, CycleEnergy, CostOfTransport };
+enum class TermKind { Knot, Defect, TakeOff, Linear, Power, Energy, Ballistic, Impact, CycleEnergy, CostOfTransport, Motor };
 
 /// What a linear variable multiplies.
 struct LinearRole {
@@ -26,6 +27,9 @@ struct LinearRole {
     FootX,         ///< the x of stance foot `index` (Knot term, position rows)
     Q0, Q1, V0, V1, A0, A1,  ///< coordinate `index` at the interval's start (0) or end (1)
     SlackQ, SlackV,          ///< projection slack of row `index` (Defect term)
+    /// Motor term (free γ of actuator `index`): the coefficient in Term::constant times γ₀ / γ
+    /// (a torque variable) or γ / γ₀ (the joint speed).
+    MotorTorque, MotorSpeed,
     Constant                 ///< Linear term: coefficients in Term::constant
   };
   Kind kind = Kind::Constant;
@@ -71,13 +75,17 @@ struct Term {
   std::vector<double> copper;    ///< per actuator, R / (γ k_t)² (Power, electrical)
   double energy_scale = 0.0;     ///< Energy: weight × trapezoid weight / (N − 1), times T
   bool energy_duration = false;  ///< Energy: T is the last nonlinear input (else held)
+  /// Terms that depend on the geometry, with link lengths free: u[length_offset + i] is the
+  /// length of TermConstants::link_scaling[i] (-1: the model's geometry).
+  int length_offset = -1;
+  /// Power (electrical): per actuator, the input index of its free γ, or -1 (held).
+  std::vector<int> gear_input;
   // Filled by the sparsity analysis:
   std::vector<JacobianEntry> jacobian;
   std::vector<HessianEntry> hessian;
   int hessian_offset = 0;  ///< position of this term's coefficients in the workspace
 };
 
-/// What every term reads besides its inputs.
 /// What every term reads besides its inputs and the model: constants of the task and the
 /// transcription, the same whatever the scalar.
 struct TermConstants {
@@ -100,13 +108,31 @@ struct TermConstants {
   double total_mass = 1.0;
   double desired_velocity = 0.0;
   int body_x = -1, body_z = -1;  ///< q indices of the body's x and z
+  // design variables
+  std::vector<double> gear_reference;  ///< per actuator, γ₀: the model's γ, the rows' scale
+  std::vector<LinkScaling> link_scaling;  ///< the free links, in the order of their inputs
 };
 
 /// The constants and the model in the scalar S of an evaluation.
 template <class S>
 struct TermContext : TermConstants {
   const ModelTpl<S>* model = nullptr;
+  /// With free link lengths: a copy of the model whose scaled links' fields are rewritten from
+  /// each term's length inputs (one evaluation at a time: the problem's caches are not
+  /// thread-safe either).
+  ModelTpl<S>* design_model = nullptr;
 };
+
+/// The model a term sees: the task's, or with free link lengths the scaled copy, its lengths
+/// (and so the geometry) being jet directions of the term.
+template <class S>
+const ModelTpl<S>& termModel(const TermContext<S>& ctx, const Term& term, const S* u) {
+  if (term.length_offset < 0) return *ctx.model;
+  ModelTpl<S>& model = *ctx.design_model;
+  for (std::size_t i = 0; i < ctx.link_scaling.size(); ++i)
+    scaleLink(model, ctx.link_scaling[i], u[term.length_offset + i]);
+  return model;
+}
 
 template <class S>
 DofVector<S> segment(const S* values, int offset, int size) {
@@ -118,7 +144,7 @@ DofVector<S> segment(const S* values, int offset, int size) {
 /// f and G of a Knot term: dynamics, kinematics at acceleration, position and velocity level.
 template <class S>
 void evaluateKnot(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* G) {
-  const ModelTpl<S>& model = *ctx.model;
+  const ModelTpl<S>& model = termModel(ctx, term, u);
   const ConstraintSet& cs = *ctx.constraints;
   const int n = model.dof();
   const int m = cs.size();
@@ -178,7 +204,7 @@ void evaluateKnot(const TermContext<S>& ctx, const Term& term, const S* u, S* f,
 /// f and G of a trapezoidal Defect term between knots k and k + 1.
 template <class S>
 void evaluateDefect(const TermContext<S>& ctx, const Term& term, const S* u, S* /*f*/, S* G) {
-  const ModelTpl<S>& model = *ctx.model;
+  const ModelTpl<S>& model = termModel(ctx, term, u);
   const int n = model.dof();
   const int lin = static_cast<int>(term.linear.size());
   const int k_nl = static_cast<int>(term.nonlinear.size());
@@ -220,7 +246,7 @@ void evaluateDefect(const TermContext<S>& ctx, const Term& term, const S* u, S* 
 /// The take-off term: objective (eqs. 10, 11), upward CoM velocity (eq. 22), goal height.
 template <class S>
 void evaluateTakeOff(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* /*G*/) {
-  const ModelTpl<S>& model = *ctx.model;
+  const ModelTpl<S>& model = termModel(ctx, term, u);
   const int n = model.dof();
   const DofVector<S> q = segment(u, 0, n);
   const DofVector<S> v = segment(u, n, n);
@@ -251,13 +277,21 @@ S termTorque(const Term& term, const S* u, int a) {
 }
 
 /// Power balance τ θ̇ (+ copper loss) − P⁺ + P⁻ = 0, one row per actuator at a knot.
+/// With a free γ the copper loss R (τ / γ k_t)² is the coefficient at γ₀ times (γ₀ / γ)².
 template <class S>
-void evaluatePower(const Term& term, const S* u, S* f, S* G) {
+void evaluatePower(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* G) {
   const int speeds = term.actuators * term.torque_inputs;
   for (int a = 0; a < term.actuators; ++a) {
     const S tau = termTorque(term, u, a);
     f[a] = tau * u[speeds + a];
-    if (!term.copper.empty() && term.copper[a] != 0.0) f[a] += tau * tau * term.copper[a];
+    if (!term.copper.empty() && term.copper[a] != 0.0) {
+      if (!term.gear_input.empty() && term.gear_input[a] >= 0) {
+        const S ratio = ctx.gear_reference[a] / u[term.gear_input[a]];
+        f[a] += tau * tau * ratio * ratio * term.copper[a];
+      } else {
+        f[a] += tau * tau * term.copper[a];
+      }
+    }
   }
   for (std::size_t i = 0; i < term.constant.size(); ++i) G[i] = S(term.constant[i]);
 }
@@ -279,6 +313,29 @@ void evaluateEnergy(const TermContext<S>& ctx, const Term& term, const S* u, S* 
   for (std::size_t j = 0; j < term.linear.size(); ++j) G[j] = scale * term.constant[j];
 }
 
+/// The motor polyhedron (eq. 17) of one actuator at one knot with its gear ratio γ free, u = (γ),
+/// w = (τ's variables, θ̇). Divided by γ / γ₀ so that its bounds stay constant (and equal the held
+/// rows' at γ = γ₀): (γ₀/γ) τ ∈ ±γ₀ τ_max and (γ₀/γ) τ ± c γ₀ γ θ̇ ∈ ±c γ₀ ω_max with
+/// c = τ_max / (ω_max − ω_c), i.e. the motor-side torque τ/γ and speed γ θ̇ on the speed-torque
+/// curve. Exactly equivalent to the joint-side rows for γ > 0 (its bounds are positive).
+template <class S>
+void evaluateMotor(const TermContext<S>& ctx, const Term& term, const S* u, S* /*f*/, S* G) {
+  const std::size_t lin = term.linear.size();
+  S ratio(0.0), inverse(0.0);
+  bool computed = false;
+  for (std::size_t j = 0; j < lin; ++j) {
+    const LinearRole& role = term.roles[j];
+    if (!computed) {
+      ratio = u[0] / ctx.gear_reference[role.index];
+      inverse = 1.0 / ratio;
+      computed = true;
+    }
+    const S& factor = role.kind == LinearRole::Kind::MotorSpeed ? ratio : inverse;
+    for (std::size_t r = 0; r < term.rows.size(); ++r)
+      if (term.constant[r * lin + j] != 0.0) G[r * lin + j] = factor * term.constant[r * lin + j];
+  }
+}
+
 /// The gait's flight, exactly: after take-off the CoM is a projectile whatever the legs do, and
 /// with the joints at rest at touch-down (the paper's assumption) every point moves with the CoM
 /// then. The paper writes eqs. (33)–(34) for the body, which the legs' swing in flight shifts; this
@@ -289,8 +346,8 @@ void evaluateEnergy(const TermContext<S>& ctx, const Term& term, const S* u, S* 
 ///   step |Δx| − s (x_c[N] − x_c(q[1]) + v_d t_f) = 0, t_f = (ż_c[N] − ż⁻) / g (eqs. 36–37);
 ///   flight time t_f ≥ t_min.
 template <class S>
-void evaluateGaitFlight(const TermContext<S>& ctx, const Term& /*term*/, const S* u, S* f, S* G) {
-  const ModelTpl<S>& model = *ctx.model;
+void evaluateGaitFlight(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* G) {
+  const ModelTpl<S>& model = termModel(ctx, term, u);
   const int n = model.dof();
   const DofVector<S> q_end = segment(u, 0, n);
   const DofVector<S> v_end = segment(u, n, n);
@@ -316,8 +373,8 @@ void evaluateGaitFlight(const TermContext<S>& ctx, const Term& /*term*/, const S
 /// q̇⁻ = (v_d, ż⁻, 0, ...): the joints at rest before touch-down, so the body moves with the CoM. u = q[1];
 /// w = (q̇[1] (n), ż⁻, ξ (m)).
 template <class S>
-void evaluateImpact(const TermContext<S>& ctx, const Term& /*term*/, const S* u, S* f, S* G) {
-  const ModelTpl<S>& model = *ctx.model;
+void evaluateImpact(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* G) {
+  const ModelTpl<S>& model = termModel(ctx, term, u);
   const int n = model.dof();
   const int m = ctx.constraints->size();
   const int lin = n + 1 + m;
@@ -357,7 +414,8 @@ void evaluateTerm(const TermContext<S>& ctx, const Term& term, const S* u, S* f,
     case TermKind::Linear:
       for (std::size_t i = 0; i < term.constant.size(); ++i) G[i] = S(term.constant[i]);
       return;
-    case TermKind::Power: evaluatePower(term, u, f, G); return;
+    case TermKind::Power: evaluatePower(ctx, term, u, f, G); return;
+    case TermKind::Motor: evaluateMotor(ctx, term, u, f, G); return;
     case TermKind::Energy: evaluateEnergy(ctx, term, u, f, G); return;
     case TermKind::Ballistic: evaluateGaitFlight(ctx, term, u, f, G); return;
     case TermKind::Impact: evaluateImpact(ctx, term, u, f, G); return;

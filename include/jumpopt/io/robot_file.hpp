@@ -86,6 +86,12 @@ Model loadRobotFile(const std::string& path);
 /// Model whose mass matrix has been checked (checkMassMatrix()). Throws InputError.
 Model parseRobot(const std::string& yaml_text, const std::string& file_label);
 
+/// A finalized model as robot-file YAML that parseRobot() reads back to the same model (every
+/// number with 17 significant digits; joints in the model's parents-first order). `comment`
+/// (may have several lines) becomes the file's leading comment. Written by `jumpopt solve` for
+/// the optimized robot of a task with design variables.
+std::string robotFileText(const Model& model, const std::string& comment = "");
+
 /// A multi-line, human-readable summary of a finalized model: coordinates, actuators and their
 /// limits, feet, guides, masses, and a sanity check at the reference posture (mass matrix
 /// definiteness and condition number, centre of mass and foot positions).

@@ -40,6 +40,10 @@ struct JumpTrajectory {
   Eigen::MatrixXd tau_coefficients;
   double duration = 0.0;  ///< T [s]
   std::vector<double> foot_x;  ///< stance feet positions [m]
+  /// The design: γ per actuator (the motors' when held) and the lengths of the task's
+  /// link_lengths, in their order (held ones at their value) [m].
+  std::vector<double> gear_ratio;
+  std::vector<double> link_length;
   double body_apex = 0.0;  ///< predicted by eq. (11) from the last knot [m]
   double com_apex = 0.0;   ///< predicted by eq. (10) from the last knot [m]
   /// Ẽ of eq. (13): the trapezoid rule of Σ |τ θ̇| over the knots [J].

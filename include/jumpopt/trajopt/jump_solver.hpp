@@ -18,7 +18,7 @@ namespace jumpopt::trajopt {
 struct JumpSolveOptions {
   SolverOptions solver;
   /// Number of starts. Start 0 is the default guess (or the warm start); each other start draws
-  /// the free design values (T, foot x, z[1]) uniformly within ±`perturbation` of their range
+  /// the free design values (T, foot x, z[1], γ, link lengths) uniformly within ±`perturbation` of their range
   /// around the default and builds its guess from a simulated push there.
   int starts = 1;
   double perturbation = 0.25;
@@ -76,7 +76,12 @@ struct JumpSolution {
 /// (JumpSolution::result.status), with the best iterate in the trajectory.
 JumpSolution solveJump(const JumpTask& task, const JumpSolveOptions& options = {});
 
-/// The open-loop simulation of a trajectory's torque from its first knot, to the first apex.
+/// The task's robot with the trajectory's design (its gear ratios and link lengths; the task's
+/// initial values where the trajectory has none): the robot the trajectory was optimized for.
+Model designedModel(const JumpTask& task, const JumpTrajectory& trajectory);
+
+/// The open-loop simulation of a trajectory's torque from its first knot, to the first apex, on
+/// designedModel(). from its first knot, to the first apex.
 Verification verifyBySimulation(const JumpTask& task, const JumpTrajectory& trajectory);
 
 /// Warnings about a solution: for gaits, a degenerate hop (flight under 20 ms or the foot

@@ -84,6 +84,16 @@ struct GaitSpec {
   std::vector<std::pair<double, double>> touchdown_joint_bounds;
 };
 
+/// A link whose length the task sets or optimizes. A length change is a geometric scaling of the
+/// link by s = l / l₀ (l₀ its length in the robot file): its length, its centre of mass, the
+/// positions of the joints and feet attached to it all scale by s; its mass stays and its inertia
+/// about the CoM scales by s² (the same mass distribution, stretched). The joint that carries the
+/// link stays where it is on its parent.
+struct LinkLengthDesign {
+  std::string link;     ///< the link's name in the robot file
+  DesignValue length;   ///< [m]
+};
+
 /// What the goal-height constraint (and the reported h_max) measures.
 enum class HeightMetric { Body, CentreOfMass };
 
@@ -109,6 +119,13 @@ struct JumpTask {
   /// Foot positions along x on the ground, one per stance foot [m]. Feet stand on the ground
   /// plane z = x tan β.
   std::vector<DesignValue> foot_x;
+  /// Gear ratios γ, one per actuator in the order of τ (empty: the motors' ratios, held). γ
+  /// enters the motor polyhedron (eq. 17) and the copper loss; the model has no rotor inertia, so
+  /// γ does not enter M(q). The NLP uses `initial` where the motor's own ratio differs.
+  std::vector<DesignValue> gear_ratio;
+  /// Link lengths set or optimized by the task (see LinkLengthDesign); links not listed keep the
+  /// robot file's geometry.
+  std::vector<LinkLengthDesign> link_lengths;
   /// Body height at the first knot: the lower bound is the paper's z[1] ≥ 3 cm.
   DesignValue initial_body_height{0.03, 0.03, kInfinity, true};
   /// The posture that seeds the inverse kinematics of the initial guess (and picks its branch);
@@ -127,7 +144,18 @@ struct JumpTask {
   double friction_smoothing = 1e-3;
 
   int actuatorCount() const { return model.actuatorCount(); }
+  bool hasFreeGearRatio() const;
+  bool hasFreeLinkLength() const;
   bool torquePerKnot() const { return order >= knots - 1; }
 };
+
+/// The model with a design applied: actuator a's gear ratio set to gear_ratio[a] and each listed
+/// link scaled (LinkLengthDesign) from its current length to `lengths[i]`, for the links of
+/// task.link_lengths in order. Empty vectors leave that part alone. Throws InputError for an
+/// unknown link or a link of zero length.
+Model applyDesign(const Model& model, const JumpTask& task, const std::vector<double>& gear_ratio,
+                  const std::vector<double>& lengths);
+/// The task's model with its design values at their `initial`.
+Model initialDesignModel(const JumpTask& task);
 
 }  // namespace jumpopt::trajopt
