@@ -85,6 +85,65 @@ void expectError(const std::string& text, const std::string& field,
 
 // --- the shipped robots ------------------------------------------------------------------------
 
+TEST(RobotFiles, WrittenTextReadsBackToTheSameModel) {
+  // robotFileText() writes what `jumpopt solve` saves as the optimized robot: every shipped
+  // robot must survive the round trip field by field (17 digits: exact doubles).
+  for (const char* name : {"single_dof_leg", "two_dof_leg", "biped", "quadruped"}) {
+    if (!std::filesystem::exists(robotPath(name))) continue;
+    Model model = loadRobotFile(robotPath(name));
+    model.joints[0].motor->torque_constant = 0.03;  // the optional electrical constants too
+    model.joints[0].motor->resistance = 0.5;
+    const Model back = parseRobot(robotFileText(model, "round trip\nof " + std::string(name)), name);
+    ASSERT_EQ(back.joints.size(), model.joints.size()) << name;
+    ASSERT_EQ(back.feet.size(), model.feet.size()) << name;
+    EXPECT_EQ(back.name, model.name);
+    EXPECT_EQ(back.gravity, model.gravity);
+    EXPECT_EQ(back.body.mass, model.body.mass);
+    EXPECT_EQ(back.body.inertia, model.body.inertia);
+    EXPECT_EQ(back.body.com, model.body.com);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(back.body.coordinates[a].mode, model.body.coordinates[a].mode) << name << a;
+      EXPECT_EQ(back.body.coordinates[a].value, model.body.coordinates[a].value) << name << a;
+      EXPECT_EQ(back.body.coordinates[a].friction, model.body.coordinates[a].friction) << name << a;
+      EXPECT_EQ(back.body.coordinates[a].index, model.body.coordinates[a].index) << name << a;
+    }
+    for (std::size_t j = 0; j < model.joints.size(); ++j) {
+      const auto& x = model.joints[j];
+      const auto& y = back.joints[j];
+      EXPECT_EQ(y.name, x.name);
+      EXPECT_EQ(y.parent_frame, x.parent_frame);
+      EXPECT_EQ(y.position, x.position);
+      EXPECT_EQ(y.lower_limit, x.lower_limit);
+      EXPECT_EQ(y.upper_limit, x.upper_limit);
+      EXPECT_EQ(y.index, x.index);
+      ASSERT_EQ(y.motor.has_value(), x.motor.has_value());
+      if (x.motor) {
+        EXPECT_EQ(y.motor->gear_ratio, x.motor->gear_ratio);
+        EXPECT_EQ(y.motor->tau_max, x.motor->tau_max);
+        EXPECT_EQ(y.motor->omega_c, x.motor->omega_c);
+        EXPECT_EQ(y.motor->omega_max, x.motor->omega_max);
+        EXPECT_EQ(y.motor->torque_constant, x.motor->torque_constant);
+        EXPECT_EQ(y.motor->resistance, x.motor->resistance);
+      }
+      EXPECT_EQ(y.link.name, x.link.name);
+      EXPECT_EQ(y.link.mass, x.link.mass);
+      EXPECT_EQ(y.link.length, x.link.length);
+      EXPECT_EQ(y.link.com, x.link.com);
+      EXPECT_EQ(y.link.inertia, x.link.inertia);
+    }
+    for (std::size_t f = 0; f < model.feet.size(); ++f) {
+      EXPECT_EQ(back.feet[f].name, model.feet[f].name);
+      EXPECT_EQ(back.feet[f].frame, model.feet[f].frame);
+      EXPECT_EQ(back.feet[f].position, model.feet[f].position);
+      ASSERT_EQ(back.feet[f].rail.has_value(), model.feet[f].rail.has_value());
+      if (model.feet[f].rail) {
+        EXPECT_EQ(back.feet[f].rail->held, model.feet[f].rail->held);
+        EXPECT_EQ(back.feet[f].rail->friction, model.feet[f].rail->friction);
+      }
+    }
+  }
+}
+
 TEST(RobotFiles, KLegIsValid) {
   const Model model = parseRobot(kLeg, "robot.yaml");
   EXPECT_EQ(model.dof(), 4);

@@ -80,6 +80,142 @@ TEST(JumpProblemDerivatives, GaitWithElectricalEnergy) {
   expectExactDerivatives(problem, "gait, electrical");
 }
 
+// Design variables. γ enters the motor rows (a Motor term in (τ, θ̇, γ)) and the copper loss;
+// the link lengths enter every geometry-dependent term as extra jet directions.
+void freeGear(trajopt::JumpTask& task, double lower, double upper) {
+  task.gear_ratio.clear();
+  for (int j : task.model.actuatedJoints()) {
+    const double g = task.model.joints[j].motor->gear_ratio;
+    task.gear_ratio.push_back({g, lower * g, upper * g, true});
+  }
+}
+
+TEST(JumpProblemDerivatives, SingleLegWithFreeGearRatioAndElectricalEnergy) {
+  for (int order : {3, 6}) {  // polynomial torque, and one torque value per knot (its bounds)
+    auto task = test::singleLegMaxHeightTask(7, order);
+    freeGear(task, 0.5, 2.0);
+    task.gear_ratio[0].initial = 30.0;  // away from the robot's 24: the rows' reference is 30
+    task.objective.energy = 0.01;
+    task.energy_model = trajopt::EnergyModel::Electrical;
+    task.model.joints[0].motor->torque_constant = 0.03;
+    task.model.joints[0].motor->resistance = 0.5;
+    JumpProblem problem(task);
+    EXPECT_EQ(problem.variableName(problem.numVariables() - 1), "gear_ratio.hip");
+    expectExactDerivatives(problem, "free gamma, order " + std::to_string(order));
+  }
+}
+
+TEST(JumpProblemDerivatives, SingleLegWithFreeLinkLengthsEveryTranscription) {
+  for (auto transcription : {Transcription::AccelerationLevel, Transcription::Consistent, Transcription::Paper}) {
+    auto task = test::singleLegMaxHeightTask(6, 3);
+    task.transcription = transcription;
+    task.objective.com_height = 0.5;
+    task.goal_height = 1.0;
+    task.model.body.coordinates[1].friction = 3.0;
+    task.link_lengths = {{"femur", {0.22, 0.14, 0.26, true}}, {"tibia", {0.18, 0.14, 0.26, true}}};
+    JumpProblem problem(task);
+    expectExactDerivatives(problem, "free lengths, transcription " + std::to_string(static_cast<int>(transcription)));
+  }
+}
+
+TEST(JumpProblemDerivatives, GaitWithFreeLinkLengthAndGearRatios) {
+  // The flight and impact terms depend on the geometry too.
+  TaskFile file = loadTaskFile(example("two_dof_leg_gait"));
+  file.task.knots = 4;
+  file.task.order = 2;
+  file.task.link_lengths = {{"tibia", {0.2, 0.14, 0.26, true}}};
+  freeGear(file.task, 0.7, 1.3);
+  JumpProblem problem(file.task);
+  expectExactDerivatives(problem, "gait, free tibia and gammas");
+}
+
+TEST(JumpProblemDesign, HeldDesignAtTheRobotsValuesGivesTheSameNlp) {
+  // Listing the robot's own γ and lengths as held values changes nothing; freeing them adds one
+  // variable each, and at their initial values every row has the held problem's value.
+  auto plain = test::singleLegMaxHeightTask(7, 3);
+  auto held = plain;
+  held.gear_ratio = {{24.0, 10.0, 40.0, false}};
+  held.link_lengths = {{"femur", {0.2, 0.1, 0.3, false}}};
+  auto free = plain;
+  free.gear_ratio = {{24.0, 10.0, 40.0, true}};
+  free.link_lengths = {{"femur", {0.2, 0.1, 0.3, true}}, {"tibia", {0.2, 0.1, 0.3, true}}};
+  JumpProblem a(plain), b(held), c(free);
+  ASSERT_EQ(a.numVariables(), b.numVariables());
+  ASSERT_EQ(a.numVariables() + 3, c.numVariables());
+  ASSERT_EQ(a.numConstraints(), c.numConstraints());
+  Eigen::VectorXd xa(a.numVariables()), xb(b.numVariables()), xc(c.numVariables());
+  a.initialPoint(xa);
+  b.initialPoint(xb);
+  c.initialPoint(xc);
+  EXPECT_EQ((xa - xb).norm(), 0.0);
+  EXPECT_EQ((xa - xc.head(xa.size())).norm(), 0.0);
+  EXPECT_DOUBLE_EQ(xc[xa.size()], 24.0);
+  Eigen::VectorXd ga(a.numConstraints()), gc(c.numConstraints());
+  a.constraints(xa, ga);
+  c.constraints(xc, gc);
+  // The scaled geometry at s = 1 is the robot's up to the rounding of l · (1 / l).
+  EXPECT_LT((ga - gc).cwiseAbs().maxCoeff(), 1e-9 * std::max(1.0, ga.cwiseAbs().maxCoeff()));
+  EXPECT_DOUBLE_EQ(a.objective(xa), c.objective(xc));
+}
+
+TEST(JumpProblemDesign, FreeDesignAtAPointEqualsTheHeldDesignThere) {
+  // Every geometry-dependent term must see the length variables (a term left with the reference
+  // geometry would still pass the derivative checks, its value being constant in them): the free
+  // problem evaluated with femur = 0.25 m, tibia = 0.17 m and γ = 30 has the rows and objective of
+  // the problem with that design held. The free problem's motor rows are divided by γ / γ₀.
+  for (auto transcription : {Transcription::Consistent, Transcription::Paper}) {
+    auto held = test::singleLegMaxHeightTask(6, 3);
+    held.transcription = transcription;
+    held.objective.com_height = 0.5;
+    held.goal_height = 1.0;
+    held.objective.energy = 0.01;
+    held.energy_model = trajopt::EnergyModel::Electrical;
+    held.model.joints[0].motor->torque_constant = 0.03;
+    held.model.joints[0].motor->resistance = 0.5;
+    auto free = held;
+    held.gear_ratio = {{30.0, 10.0, 40.0, false}};
+    held.link_lengths = {{"femur", {0.25, 0.1, 0.3, false}}, {"tibia", {0.17, 0.1, 0.3, false}}};
+    free.gear_ratio = {{24.0, 10.0, 40.0, true}};
+    free.link_lengths = {{"femur", {0.2, 0.1, 0.3, true}}, {"tibia", {0.2, 0.1, 0.3, true}}};
+    JumpProblem a(held), b(free);
+    ASSERT_EQ(a.numVariables() + 3, b.numVariables());
+    Eigen::VectorXd xa(a.numVariables()), xb(b.numVariables());
+    a.initialPoint(xa);
+    std::mt19937 random(5);
+    std::uniform_real_distribution<double> noise(-0.05, 0.05);
+    for (int i = 0; i < xa.size(); ++i) xa[i] += noise(random) * std::max(1.0, std::abs(xa[i]));
+    xb << xa, 30.0, 0.25, 0.17;
+    ASSERT_EQ(b.variableName(b.numVariables() - 1), "link_length.tibia");
+    Eigen::VectorXd ga(a.numConstraints()), gb(b.numConstraints());
+    a.constraints(xa, ga);
+    b.constraints(xb, gb);
+    for (int r = 0; r < a.numConstraints(); ++r) {
+      ASSERT_EQ(a.constraintName(r), b.constraintName(r));
+      const double scale = a.constraintName(r).rfind("motor_", 0) == 0 ? 30.0 / 24.0 : 1.0;
+      // Rounding of the scale factors l · (1 / l₀) and γ / γ₀: ~1e-16 relative, in rows of
+      // up to ~1e3 (forces, accelerations).
+      EXPECT_NEAR(gb[r] * scale, ga[r], 1e-10 * std::max(1.0, std::abs(ga[r]))) << a.constraintName(r);
+    }
+    EXPECT_NEAR(a.objective(xa), b.objective(xb), 1e-12);
+  }
+}
+
+TEST(JumpProblemDesign, LinkScalingMovesTheGeometryAndKeepsTheMass) {
+  auto task = test::singleLegMaxHeightTask(7, 3);
+  task.link_lengths = {{"femur", {0.2, 0.1, 0.3, false}}};
+  const Model scaled = trajopt::applyDesign(task.model, task, {}, {0.3});
+  const auto& femur = scaled.joints[0].link;
+  EXPECT_DOUBLE_EQ(femur.length, 0.3);
+  EXPECT_DOUBLE_EQ(femur.com.x(), 0.15);
+  EXPECT_DOUBLE_EQ(femur.mass, 0.085);
+  EXPECT_NEAR(femur.inertia, 4.3e-4 * 2.25, 1e-18);
+  EXPECT_DOUBLE_EQ(scaled.joints[1].position.x(), 0.3);  // the knee at the femur's end
+  EXPECT_DOUBLE_EQ(scaled.joints[1].link.length, 0.2);   // the tibia untouched
+  EXPECT_DOUBLE_EQ(scaled.feet[0].position.x(), 0.2);
+  task.link_lengths = {{"body", {0.2, 0.1, 0.3, false}}};
+  EXPECT_THROW(trajopt::applyDesign(task.model, task, {}, {0.3}), InputError);
+}
+
 TEST(JumpProblemCounts, PaperTranscriptionIsOverDeterminedOthersAreNot) {
   // NOTES.md counts the paper's single-leg NLP (N = 15, S = 5): more equations than unknowns.
   const auto count = [](Transcription t) {
@@ -105,6 +241,24 @@ TEST(TaskFile, ExampleLoads) {
   EXPECT_TRUE(file.task.foot_x[0].free);
   EXPECT_DOUBLE_EQ(file.task.foot_x[0].initial, 0.0775);
   EXPECT_DOUBLE_EQ(file.task.duration.upper, 0.2);
+}
+
+TEST(TaskFile, DesignExampleLoadsAndSetsTheModelToTheInitialDesign) {
+  const TaskFile file = loadTaskFile(example("single_leg_design"));
+  ASSERT_EQ(file.task.gear_ratio.size(), 1u);
+  EXPECT_TRUE(file.task.gear_ratio[0].free);
+  EXPECT_DOUBLE_EQ(file.task.gear_ratio[0].upper, 31.2);
+  ASSERT_EQ(file.task.link_lengths.size(), 2u);
+  EXPECT_EQ(file.task.link_lengths[1].link, "tibia");
+  // The shared form: every actuated joint gets the spec; the model starts at the initial values.
+  const TaskFile shared = parseTaskFile("robot: two_dof_leg.yaml\ngear_ratio: {initial: 30, free: true, bounds: [10, 50]}\n"
+                                        "link_lengths: {tibia: 0.25}\n",
+                                        "task.yaml", std::string(JUMPOPT_SOURCE_DIR) + "/robots");
+  ASSERT_EQ(shared.task.gear_ratio.size(), 2u);
+  for (const auto& g : shared.task.gear_ratio) EXPECT_TRUE(g.free && g.initial == 30.0 && g.lower == 10.0);
+  for (int j : shared.task.model.actuatedJoints()) EXPECT_DOUBLE_EQ(shared.task.model.joints[j].motor->gear_ratio, 30.0);
+  EXPECT_DOUBLE_EQ(shared.task.model.joints[shared.task.model.findFrame("tibia") - 1].link.length, 0.25);
+  EXPECT_FALSE(shared.task.link_lengths[0].length.free);
 }
 
 std::string errorOf(const std::string& yaml) {
@@ -134,6 +288,15 @@ TEST(TaskFile, ErrorsNameTheFileTheFieldAndWhatWasExpected) {
   EXPECT_NE(errorOf(robot + "ground: {slope: 95 deg}\n").find("slope"), std::string::npos);
   EXPECT_NE(errorOf(robot + "objective: {body_height: 0}\n").find("nothing to optimize"), std::string::npos);
   EXPECT_NE(errorOf(robot + "solver: {hessian: magic}\n").find("hessian"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "gear_ratio: {knee: 20}\n").find("no actuated joint named 'knee'"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "gear_ratio: {initial: 24, free: true}\n").find("needs bounds"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "gear_ratio: -3\n").find("positive"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "gear_ratio: [1, 2]\n").find("gear_ratio"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "link_lengths: {shin: 0.2}\n").find("no link named 'shin'"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "link_lengths: {body: 0.2}\n").find("no link named 'body'"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "link_lengths: {femur: {initial: 0.2, free: true, bounds: [0, 0.3]}}\n")
+                .find("lower > 0"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
 #include "single_leg_task.hpp"
 
@@ -32,6 +33,64 @@ TEST(JumpSolve, PaperTaskAtThirtyKnotsReachesTheGridOptimumInSimulation) {
   EXPECT_NEAR(s.trajectory.q(1, 0), 0.03, 1e-6);
   EXPECT_NEAR(s.trajectory.duration, 0.092, 0.003);
   EXPECT_NEAR(s.trajectory.foot_x[0], 0.077, 0.003);
+}
+
+// γ free in [5, 100] (γ₀ = 24 inside): the optimum is interior. Cold, the solve from the
+// default guess finds it; [10, 60] and [20, 80] end at a degenerate stretched-leg point instead
+// (0.37 m), so this bound is part of the test's setting, not a tolerance.
+trajopt::JumpTask freeGearTask() {
+  auto task = test::singleLegMaxHeightTask(30, 5);
+  task.gear_ratio = {{24.0, 5.0, 100.0, true}};
+  return task;
+}
+
+TEST(JumpSolveDesign, FreeGearRatioJumpsHigherAndTheSimulationConfirmsIt) {
+  const auto s = trajopt::solveJump(freeGearTask());
+  ASSERT_TRUE(s.success()) << s.result.message;
+  const auto& v = s.verification;
+  ASSERT_TRUE(v.ran);
+  ASSERT_TRUE(v.simulation.ok()) << v.simulation.message;
+  ASSERT_EQ(s.trajectory.gear_ratio.size(), 1u);
+  const double gear = s.trajectory.gear_ratio[0];
+  // The fixed γ = 24 is feasible, so the optimum over γ is at least its optimum (the grid's
+  // 2.069 m, reached at N = 30 by the regression above within 0.2 %).
+  EXPECT_GE(v.simulated_apex, kGridOptimum * (1 - 0.002));
+  EXPECT_GT(gear, 5.0 + 1e-3);
+  EXPECT_LT(gear, 100.0 - 1e-3);
+  // The simulation runs the optimized robot (γ in its motor): the prediction within the 1 % of
+  // trapezoidal collocation at N = 30 that the fixed-γ regression uses.
+  EXPECT_NEAR(v.predicted_apex, v.simulated_apex, 0.01 * v.simulated_apex);
+  // The torque within the optimized motor's curve at every knot (the Motor rows in γ). IPOPT
+  // relaxes every bound by 1e-8 of its magnitude (bound_relax_factor): for the speed rows, divided
+  // by γ / γ₀, that is 1e-8 of the joint-side bound c γ ω_max (≈ 250 N m here), 2.5e-6 N m;
+  // the fixed-γ test's 1e-6 would be short of it (measured excess up to 2.1e-6 N m).
+  Motor motor = *freeGearTask().model.joints[0].motor;
+  motor.gear_ratio = gear;
+  const double relaxed = 1e-8 * gear * motor.tau_max / (motor.omega_max - motor.omega_c) * motor.omega_max + 1e-7;
+  for (int k = 0; k < s.trajectory.time.size(); ++k)
+    EXPECT_LE(std::abs(s.trajectory.tau(0, k)), motor.maxJointTorqueAt(s.trajectory.qd(2, k)) + relaxed) << k;
+}
+
+TEST(JumpSolveDesign, FreeGearRatioIsBestOfAScanAroundIt) {
+  // A 1-D scan: γ held at γ* and at γ* (1 ± 10 %), each solved from the free optimum's
+  // trajectory (so that each lands in the same basin): none may jump higher than the free γ*.
+  // IPOPT's tolerance 1e-8 on the objective (~3.5 m) allows 1e-6 m of slack.
+  const auto free = trajopt::solveJump(freeGearTask());
+  ASSERT_TRUE(free.success());
+  const double gear = free.trajectory.gear_ratio[0];
+  trajopt::JumpSolveOptions options;
+  options.verify = false;
+  options.warm_start = free.trajectory;
+  for (double factor : {0.9, 1.0, 1.1}) {
+    auto task = freeGearTask();
+    task.gear_ratio[0] = {gear * factor, 5.0, 100.0, false};
+    const auto held = trajopt::solveJump(task, options);
+    ASSERT_TRUE(held.success()) << factor;
+    EXPECT_LE(-held.result.objective, -free.result.objective + 1e-6) << "gamma = " << gear * factor;
+    // At γ* itself the held problem has the free one's optimum (the first-order condition in
+    // γ is the only difference between the two KKT systems).
+    if (factor == 1.0) EXPECT_NEAR(held.result.objective, free.result.objective, 1e-5);
+  }
 }
 
 TEST(JumpSolve, TorqueRespectsTheMotorAtEveryKnot) {
@@ -100,6 +159,38 @@ TEST(JumpSolveCli, WritesTheSolutionAndExitsZero) {
   EXPECT_NE(text.find("predicted vs simulated"), std::string::npos) << text;
   const std::string bad = std::string(JUMPOPT_CLI) + " solve /nonexistent.yaml > /dev/null 2>&1";
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 1);
+}
+
+TEST(JumpSolveCli, DesignTaskWritesTheOptimizedRobotThatSimulateRuns) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "jumpopt_test_solve_design";
+  std::filesystem::remove_all(dir);
+  const std::string log = dir.string() + ".log";
+  const std::string command = std::string(JUMPOPT_CLI) + " solve " + JUMPOPT_SOURCE_DIR +
+                              "/examples/tasks/single_leg_design.yaml --no-report -o " + dir.string() + " > " + log +
+                              " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("gamma       "), std::string::npos) << text;
+  EXPECT_NE(text.find("(femur, optimized)"), std::string::npos) << text;
+  // The written robot has the optimized design: within the task's bounds, and not the file's
+  // (the optimum moves every one of the three, measured: γ and the tibia to their upper bounds).
+  const Model robot = loadRobotFile((dir / "robot.yaml").string());
+  const double gear = robot.joints[0].motor->gear_ratio;
+  EXPECT_GE(gear, 16.8);
+  EXPECT_LE(gear, 31.2);
+  EXPECT_NE(gear, 24.0);
+  for (const auto& joint : robot.joints) {
+    EXPECT_GE(joint.link.length, 0.14 - 1e-9);
+    EXPECT_LE(joint.link.length, 0.26 + 1e-9);
+    EXPECT_NE(joint.link.length, 0.2);
+  }
+  EXPECT_DOUBLE_EQ(robot.joints[1].position.x(), robot.joints[0].link.length);  // the knee at the femur's end
+  EXPECT_DOUBLE_EQ(robot.feet[0].position.x(), robot.joints[1].link.length);    // the foot at the tibia's end
+  const std::string simulate = std::string(JUMPOPT_CLI) + " simulate " + (dir / "robot.yaml").string() +
+                               " --torque max --until takeoff --no-report -o " + (dir / "sim").string() +
+                               " > /dev/null 2>&1";
+  EXPECT_EQ(std::system(simulate.c_str()), 0);
 }
 
 }  // namespace
