@@ -87,7 +87,7 @@ void expectError(const std::string& text, const std::string& field,
 
 TEST(RobotFiles, WrittenTextReadsBackToTheSameModel) {
   // robotFileText() writes what `jumpopt solve` saves as the optimized robot: every shipped
-  // robot must survive the round trip field by field (17 digits: exact doubles).
+  // robot must survive the round trip field by field (exact doubles).
   for (const char* name : {"single_dof_leg", "two_dof_leg", "biped", "quadruped"}) {
     if (!std::filesystem::exists(robotPath(name))) continue;
     Model model = loadRobotFile(robotPath(name));

@@ -299,7 +299,8 @@ Model loadRobotFile(const std::string& path) { return parseRobot(io::readTextFil
 // --- robotFileText -------------------------------------------------------------------------------
 
 namespace {
-std::string number(double v) { return fmt::format("{:.17g}", v); }
+// The shortest text that reads back to the same double (fmt's default).
+std::string number(double v) { return fmt::format("{}", v); }
 std::string pair(const Vec2<double>& v) { return "[" + number(v.x()) + ", " + number(v.y()) + "]"; }
 }  // namespace
 

@@ -200,6 +200,28 @@ TEST(JumpProblemDesign, FreeDesignAtAPointEqualsTheHeldDesignThere) {
   }
 }
 
+TEST(JumpProblemDesign, FreeLinkLengthInAGaitEqualsTheHeldOne) {
+  // The same for the gait's flight and impact terms.
+  TaskFile file = loadTaskFile(example("two_dof_leg_gait"));
+  file.task.knots = 4;
+  file.task.order = 2;
+  auto held = file.task;
+  auto free = file.task;
+  held.link_lengths = {{"tibia", {0.23, 0.14, 0.26, false}}};
+  free.link_lengths = {{"tibia", {0.2, 0.14, 0.26, true}}};
+  JumpProblem a(held), b(free);
+  ASSERT_EQ(a.numVariables() + 1, b.numVariables());
+  Eigen::VectorXd xa(a.numVariables()), xb(b.numVariables());
+  a.initialPoint(xa);
+  xb << xa, 0.23;
+  Eigen::VectorXd ga(a.numConstraints()), gb(b.numConstraints());
+  a.constraints(xa, ga);
+  b.constraints(xb, gb);
+  for (int r = 0; r < a.numConstraints(); ++r)
+    EXPECT_NEAR(gb[r], ga[r], 1e-10 * std::max(1.0, std::abs(ga[r]))) << a.constraintName(r);
+  EXPECT_NEAR(a.objective(xa), b.objective(xb), 1e-12);
+}
+
 TEST(JumpProblemDesign, LinkScalingMovesTheGeometryAndKeepsTheMass) {
   auto task = test::singleLegMaxHeightTask(7, 3);
   task.link_lengths = {{"femur", {0.2, 0.1, 0.3, false}}};

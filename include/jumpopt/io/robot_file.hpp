@@ -87,7 +87,8 @@ Model loadRobotFile(const std::string& path);
 Model parseRobot(const std::string& yaml_text, const std::string& file_label);
 
 /// A finalized model as robot-file YAML that parseRobot() reads back to the same model (every
-/// number with 17 significant digits; joints in the model's parents-first order). `comment`
+/// number in the shortest form that reads back exactly; joints in the model's parents-first
+/// order). `comment`
 /// (may have several lines) becomes the file's leading comment. Written by `jumpopt solve` for
 /// the optimized robot of a task with design variables.
 std::string robotFileText(const Model& model, const std::string& comment = "");

@@ -22,6 +22,26 @@
 ///     static_start: true                         # q̇[1] = 0
 ///     solver: {tolerance: 1e-8, max_iterations: 3000, hessian: exact, print_level: 0}
 ///     starts: 1                                  # multistart (the CLI's --starts overrides)
+///     gear_ratio: {hip: {initial: 24, free: true, bounds: [16.8, 31.2]}}   # γ per actuated joint
+///     link_lengths: {femur: {initial: 0.2, free: true, bounds: [0.14, 0.26]}}  # [m]
+///
+/// Design variables (examples/tasks/single_leg_design.yaml). Like `duration` and `feet`, each
+/// value is a number (held there) or {initial, free, bounds}; a free one needs finite bounds
+/// with lower > 0.
+/// - `gear_ratio`: a map from actuated joint names to γ, or one value or {initial, free,
+///   bounds} for every actuated joint (each joint then gets its own variable with that spec);
+///   default: the robot file's γ, held. γ enters the motor polyhedron (eq. 17: joint torque limit
+///   γ τ_max, joint speed limit ω_max / γ, slope γ² τ_max / (ω_max − ω_c)) and the electrical
+///   energy's copper loss R (τ / γ k_t)². The model has no rotor inertia, so γ does not enter
+///   M(q): a higher γ trades speed for torque and nothing else.
+/// - `link_lengths`: a map from link names to lengths (default: the robot file's). A length
+///   change scales the link geometrically by s = l / l₀: its length, its centre of mass and the
+///   positions of the joints and feet attached to it scale by s; its mass stays, and its inertia
+///   about the CoM scales by s² (the same mass distribution, stretched). The joint carrying the
+///   link stays where it is on its parent.
+/// The task's model is the robot at the initial design (so are the defaults derived from it, such
+/// as a foot's x); `jumpopt solve` reports the optimized values and writes the optimized robot
+/// to OUTDIR/robot.yaml.
 #include <string>
 
 #include "jumpopt/solve/solver_options.hpp"

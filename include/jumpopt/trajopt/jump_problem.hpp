@@ -16,6 +16,14 @@
 /// motor polyhedron (eq. 17, 3 rows per actuator); friction cone (eq. 20) and unilateral
 /// normal force. Per interval: the defects (eq. 14 or Hermite–Simpson). At take-off: zero contact
 /// force (eq. 21), upward CoM velocity (eq. 22), the objective (eqs. 10, 11), the goal height.
+///
+/// Design variables (JumpTask::gear_ratio, link_lengths). A free γ makes the actuator's motor
+/// rows a Motor term in u = (γ), w = (τ, θ̇), divided by γ / γ₀ so that the bounds stay constant,
+/// and enters the electrical Power rows' copper loss. Free link lengths are extra jet directions
+/// of every term that depends on the geometry (knots, slack defects, take-off, gait flight and
+/// impact): the term rebuilds the scaled links' fields of a scratch model from its inputs. With
+/// them a knot of the single leg has 2 n + 2 = 10 directions, so every term uses the 24-direction
+/// jet (the jet type is chosen by the largest term).
 #include <memory>
 #include <optional>
 #include <string>
