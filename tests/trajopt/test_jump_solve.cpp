@@ -89,7 +89,9 @@ TEST(JumpSolveDesign, FreeGearRatioIsBestOfAScanAroundIt) {
     EXPECT_LE(-held.result.objective, -free.result.objective + 1e-6) << "gamma = " << gear * factor;
     // At γ* itself the held problem has the free one's optimum (the first-order condition in
     // γ is the only difference between the two KKT systems).
-    if (factor == 1.0) EXPECT_NEAR(held.result.objective, free.result.objective, 1e-5);
+    if (factor == 1.0) {
+      EXPECT_NEAR(held.result.objective, free.result.objective, 1e-5);
+    }
   }
 }
 
