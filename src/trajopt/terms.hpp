@@ -321,16 +321,10 @@ void evaluateEnergy(const TermContext<S>& ctx, const Term& term, const S* u, S* 
 template <class S>
 void evaluateMotor(const TermContext<S>& ctx, const Term& term, const S* u, S* /*f*/, S* G) {
   const std::size_t lin = term.linear.size();
-  S ratio(0.0), inverse(0.0);
-  bool computed = false;
+  const S ratio = u[0] / ctx.gear_reference[term.roles[0].index];  // one actuator per term
+  const S inverse = 1.0 / ratio;
   for (std::size_t j = 0; j < lin; ++j) {
-    const LinearRole& role = term.roles[j];
-    if (!computed) {
-      ratio = u[0] / ctx.gear_reference[role.index];
-      inverse = 1.0 / ratio;
-      computed = true;
-    }
-    const S& factor = role.kind == LinearRole::Kind::MotorSpeed ? ratio : inverse;
+    const S& factor = term.roles[j].kind == LinearRole::Kind::MotorSpeed ? ratio : inverse;
     for (std::size_t r = 0; r < term.rows.size(); ++r)
       if (term.constant[r * lin + j] != 0.0) G[r * lin + j] = factor * term.constant[r * lin + j];
   }
