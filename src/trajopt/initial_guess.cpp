@@ -70,6 +70,14 @@ void fillMidpoints(const JumpTask& task, const Layout& layout, Eigen::VectorXd& 
     for (int r = 0; r < layout.rows(); ++r) x[layout.midForce(k, r)] = 0.5 * (x[layout.force(k, r)] + x[layout.force(k + 1, r)]);
     ActuatorVector<double> tau(layout.actuators());
     for (int a = 0; a < layout.actuators(); ++a) tau[a] = combine(x, layout.torqueAtMidpoint(k, a));
+    if (layout.hasPowerSplit())
+      for (int a = 0; a < layout.actuators(); ++a) {
+        const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
+        double power = tau[a] * qd[joint.index];
+        if (task.energy_model == EnergyModel::Electrical) power += joint.motor->copperLossCoefficient() * tau[a] * tau[a];
+        x[layout.powerPlusMid(k, a)] = std::max(power, 0.0);
+        x[layout.powerMinusMid(k, a)] = std::max(-power, 0.0);
+      }
     const auto acc = forwardDynamics(model, q, qd, tau, constraints);
     if (!acc.ok) continue;
     for (int i = 0; i < n; ++i) x[layout.midQdd(k, i)] = acc.qdd[i];
@@ -316,39 +324,6 @@ JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& cons
     const int var = layout.footX(static_cast<int>(f));
     t.foot_x.push_back(var >= 0 ? x[var] : task.foot_x[f].initial);
   }
-  t.energy = 0.0;
-  t.electrical_energy = 0.0;
-  const double step = t.duration / (knots - 1);
-  for (int k = 0; k < knots; ++k) {
-    const double weight = (k == 0 || k == knots - 1) ? 0.5 * step : step;
-    for (int a = 0; a < layout.actuators(); ++a) {
-      const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
-      const double tau = t.tau(a, k);
-      const double power = tau * t.qd(joint.index, k);
-      t.energy += weight * std::abs(power);
-      if (joint.motor->hasElectricalModel())
-        t.electrical_energy += weight * std::max(0.0, power + joint.motor->copperLossCoefficient() * tau * tau);
-      else
-        t.electrical_energy = std::numeric_limits<double>::quiet_NaN();
-    }
-  }
-  if (layout.isGait()) {
-    JumpTrajectory::Gait g;
-    const double gravity = model.gravity;
-    const ComState end = comAt(model, t.q, t.qd, knots - 1);
-    const Vec2<double> c_end = end.position, cd_end = end.velocity;
-    const Vec2<double> c_start = comAt(model, t.q, t.qd, 0).position;
-    g.touchdown_vertical_velocity = x[layout.touchdownVelocity()];
-    g.impulse.resize(layout.rows());
-    for (int r = 0; r < layout.rows(); ++r) g.impulse[r] = x[layout.impulse(r)];
-    g.flight_time = (cd_end.y() - g.touchdown_vertical_velocity) / gravity;
-    g.step_length = std::abs(c_end.x() - c_start.x() + task.gait.desired_velocity * g.flight_time);
-    // The CoM's apex above its touch-down height: the foot's clearance in the touch-down posture.
-    const double rise = std::max(cd_end.y(), 0.0);
-    g.foot_clearance = c_end.y() + rise * rise / (2 * gravity) - c_start.y();
-    g.cost_of_transport = t.energy / (model.totalMass() * gravity * g.step_length);
-    t.gait = g;
-  }
   if (layout.hasMidpoints()) {
     JumpTrajectory::Midpoints mid;
     const int intervals = knots - 1;
@@ -369,6 +344,47 @@ JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& cons
       for (int a = 0; a < layout.actuators(); ++a) mid.tau(a, k) = combine(layout.torqueAtMidpoint(k, a));
     }
     t.midpoints = std::move(mid);
+  }
+  // Eq. (13) by the rule the NLP integrates with: the trapezoid on the knots, or Simpson's rule
+  // on knots and midpoints (Hermite–Simpson).
+  t.energy = 0.0;
+  t.electrical_energy = 0.0;
+  const double step = t.duration / (knots - 1);
+  const auto addEnergy = [&](const Eigen::MatrixXd& tau_at, const Eigen::MatrixXd& qd_at, int column, double weight) {
+    for (int a = 0; a < layout.actuators(); ++a) {
+      const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
+      const double tau = tau_at(a, column);
+      const double power = tau * qd_at(joint.index, column);
+      t.energy += weight * std::abs(power);
+      if (joint.motor->hasElectricalModel())
+        t.electrical_energy += weight * std::max(0.0, power + joint.motor->copperLossCoefficient() * tau * tau);
+      else
+        t.electrical_energy = std::numeric_limits<double>::quiet_NaN();
+    }
+  };
+  for (int k = 0; k < knots; ++k) {
+    const bool end = k == 0 || k == knots - 1;
+    const double weight = t.midpoints ? (end ? 1.0 / 6.0 : 1.0 / 3.0) : (end ? 0.5 : 1.0);
+    addEnergy(t.tau, t.qd, k, weight * step);
+  }
+  if (t.midpoints)
+    for (int k = 0; k + 1 < knots; ++k) addEnergy(t.midpoints->tau, t.midpoints->qd, k, 2.0 / 3.0 * step);
+  if (layout.isGait()) {
+    JumpTrajectory::Gait g;
+    const double gravity = model.gravity;
+    const ComState end = comAt(model, t.q, t.qd, knots - 1);
+    const Vec2<double> c_end = end.position, cd_end = end.velocity;
+    const Vec2<double> c_start = comAt(model, t.q, t.qd, 0).position;
+    g.touchdown_vertical_velocity = x[layout.touchdownVelocity()];
+    g.impulse.resize(layout.rows());
+    for (int r = 0; r < layout.rows(); ++r) g.impulse[r] = x[layout.impulse(r)];
+    g.flight_time = (cd_end.y() - g.touchdown_vertical_velocity) / gravity;
+    g.step_length = std::abs(c_end.x() - c_start.x() + task.gait.desired_velocity * g.flight_time);
+    // The CoM's apex above its touch-down height: the foot's clearance in the touch-down posture.
+    const double rise = std::max(cd_end.y(), 0.0);
+    g.foot_clearance = c_end.y() + rise * rise / (2 * gravity) - c_start.y();
+    g.cost_of_transport = t.energy / (model.totalMass() * gravity * g.step_length);
+    t.gait = g;
   }
   const sim::State take_off{t.q.col(knots - 1), t.qd.col(knots - 1)};
   t.com_apex = sim::ballisticComApex(model, take_off);

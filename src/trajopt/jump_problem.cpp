@@ -217,6 +217,22 @@ struct JumpProblem::Impl {
     return p.midpoint ? detail::Combination{{layout.midForce(p.k, r), 1.0}} : layout.forceAt(p.k, r);
   }
   int qdAt(PathPoint p, int i) const { return p.midpoint ? layout.midQd(p.k, i) : layout.qd(p.k, i); }
+  int powerPlusAt(PathPoint p, int a) const {
+    return p.midpoint ? layout.powerPlusMid(p.k, a) : layout.powerPlus(p.k, a);
+  }
+  int powerMinusAt(PathPoint p, int a) const {
+    return p.midpoint ? layout.powerMinusMid(p.k, a) : layout.powerMinus(p.k, a);
+  }
+  /// The weight of a path point in ∫ P dt, in units of Δt = T / (N − 1): the trapezoid rule on the
+  /// knots, or with Hermite–Simpson Simpson's rule on knots and midpoints (Δt/6 (P_k + 4 P_m +
+  /// P_k+1) per interval) — the rule the dynamics are integrated with. The knots' trapezoid with
+  /// Simpson dynamics lets the optimizer move power between knots where it is not counted.
+  double quadratureWeight(PathPoint p) const {
+    const bool end = p.k == 0 || p.k == layout.knots() - 1;
+    if (!layout.hasMidpoints()) return end ? 0.5 : 1.0;
+    if (p.midpoint) return 2.0 / 3.0;
+    return end ? 1.0 / 6.0 : 1.0 / 3.0;
+  }
 
   /// The task with its model at the initial design (gear ratios, link lengths): the NLP's
   /// reference, from which the free design values scale.
@@ -693,11 +709,12 @@ void JumpProblem::Impl::buildEnergyTerms() {
       throw InputError("", "energy_model", "electrical energy needs torque_constant and resistance in the motor of joint '" +
                                                joint.name + "'");
   }
-  // The torque inputs and joint speeds of knot k, as nonlinear inputs of a Power or Energy term.
-  const auto addTorqueAndSpeeds = [&](Term& term, int k) {
+  // The torque inputs and joint speeds at a path point, as nonlinear inputs of a Power or Energy
+  // term.
+  const auto addTorqueAndSpeeds = [&](Term& term, PathPoint point) {
     term.actuators = actuators;
     for (int a = 0; a < actuators; ++a) {
-      const detail::Combination tau = layout.torqueAt(k, a);
+      const detail::Combination tau = torqueAt(point, a);
       term.torque_inputs = static_cast<int>(tau.size());
       for (const auto& [var, weight] : tau) {
         term.nonlinear.push_back(var);
@@ -705,17 +722,18 @@ void JumpProblem::Impl::buildEnergyTerms() {
       }
     }
     for (int a = 0; a < actuators; ++a)
-      term.nonlinear.push_back(layout.qd(k, model.joints[model.actuatedJoints()[a]].index));
+      term.nonlinear.push_back(qdAt(point, model.joints[model.actuatedJoints()[a]].index));
   };
-  for (int k = 0; k < knots; ++k) {
+  for (const PathPoint& point : pathPoints()) {
+    const int k = point.k;
     if (smooth) {
       Term power;
       power.kind = TermKind::Power;
       power.knot = k;
-      addTorqueAndSpeeds(power, k);
+      addTorqueAndSpeeds(power, point);
       for (int a = 0; a < actuators; ++a) {
         const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
-        power.rows.push_back(addRow("power[" + std::to_string(k) + "]." + joint.name, 0.0, 0.0));
+        power.rows.push_back(addRow("power" + pointLabel(point) + "." + joint.name, 0.0, 0.0));
         power.copper.push_back(electrical ? joint.motor->copperLossCoefficient() : 0.0);
       }
       if (electrical && task.hasFreeGearRatio())  // the copper loss R / (γ k_t)² with γ free
@@ -725,8 +743,8 @@ void JumpProblem::Impl::buildEnergyTerms() {
           if (var >= 0) power.nonlinear.push_back(var);
         }
       for (int a = 0; a < actuators; ++a) {
-        power.linear.push_back(layout.powerPlus(k, a));
-        power.linear.push_back(layout.powerMinus(k, a));
+        power.linear.push_back(powerPlusAt(point, a));
+        power.linear.push_back(powerMinusAt(point, a));
         power.roles.push_back({});
         power.roles.push_back({});
       }
@@ -743,18 +761,17 @@ void JumpProblem::Impl::buildEnergyTerms() {
     energy.kind = TermKind::Energy;
     energy.knot = k;
     energy.rows.push_back(kObjectiveRow);
-    const double trapezoid = (k == 0 || k == knots - 1) ? 0.5 : 1.0;
-    energy.energy_scale = task.objective.energy * trapezoid / (knots - 1);
-    if (!smooth) addTorqueAndSpeeds(energy, k);
+    energy.energy_scale = task.objective.energy * quadratureWeight(point) / (knots - 1);
+    if (!smooth) addTorqueAndSpeeds(energy, point);
     energy.energy_duration = layout.duration() >= 0;
     if (energy.energy_duration) energy.nonlinear.push_back(layout.duration());
     if (smooth) {
       for (int a = 0; a < actuators; ++a) {
-        energy.linear.push_back(layout.powerPlus(k, a));
+        energy.linear.push_back(powerPlusAt(point, a));
         energy.roles.push_back({});
         energy.constant.push_back(1.0);
         if (!electrical) {  // the battery is not credited with regenerated energy
-          energy.linear.push_back(layout.powerMinus(k, a));
+          energy.linear.push_back(powerMinusAt(point, a));
           energy.roles.push_back({});
           energy.constant.push_back(1.0);
         }
@@ -806,13 +823,13 @@ void JumpProblem::Impl::buildGaitTerms() {
   energy.linear.push_back(layout.cycleEnergy());
   energy.constant.push_back(1.0);
   const bool electrical = task.energy_model == EnergyModel::Electrical;
-  for (int k = 0; k <= last; ++k) {
-    const double weight = ((k == 0 || k == last) ? 0.5 : 1.0) / last;
+  for (const PathPoint& point : pathPoints()) {
+    const double weight = quadratureWeight(point) / last;
     for (int a = 0; a < layout.actuators(); ++a) {
-      energy.linear.push_back(layout.powerPlus(k, a));
+      energy.linear.push_back(powerPlusAt(point, a));
       energy.constant.push_back(-weight);
       if (!electrical) {
-        energy.linear.push_back(layout.powerMinus(k, a));
+        energy.linear.push_back(powerMinusAt(point, a));
         energy.constant.push_back(-weight);
       }
     }

@@ -49,6 +49,10 @@ Layout::Layout(const JumpTask& task, const ConstraintSet& constraints)
     // is rejected with Hermite–Simpson in JumpProblem's validation).
     midpoint_ = next;
     next += (knots_ - 1) * stride_;
+    if (power_ >= 0) {  // the power split at the midpoints: Simpson's rule for the energy
+      mid_power_ = next;
+      next += (knots_ - 1) * actuators_ * 2;
+    }
   }
   size_ = next;
 }
@@ -83,6 +87,10 @@ std::string Layout::name(int index, const std::vector<std::string>& coordinates,
   const auto at = [](const char* what, int k, const std::string& item) {
     return std::string(what) + "[" + std::to_string(k) + "]." + item;
   };
+  if (mid_power_ >= 0 && index >= mid_power_) {
+    const int i = index - mid_power_;
+    return at(i % 2 == 0 ? "power+_mid" : "power-_mid", i / 2 / actuators_, actuator_names[(i / 2) % actuators_]);
+  }
   if (midpoint_ >= 0 && index >= midpoint_) {
     const int k = (index - midpoint_) / stride_;
     const int i = (index - midpoint_) % stride_;

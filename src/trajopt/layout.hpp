@@ -16,7 +16,8 @@ using Combination = std::vector<std::pair<int, double>>;
 /// the projection slacks of the q and q̇ defects; τ (coefficients or per-knot values); the
 /// polynomial coefficients of d (Paper); T; the stance feet's x; the power split; the gait's
 /// variables; then the free design values: gear ratios, then link lengths; last, for
-/// Hermite–Simpson, per interval the midpoint's q, q̇, q̈ and d.
+/// Hermite–Simpson, per interval the midpoint's q, q̇, q̈ and d, then (with a power split) the
+/// midpoints' P⁺ and P⁻.
 class Layout {
  public:
   Layout(const JumpTask& task, const ConstraintSet& constraints);
@@ -67,6 +68,9 @@ class Layout {
   int midQd(int k, int i) const { return midpoint_ + k * stride_ + n_ + i; }
   int midQdd(int k, int i) const { return midpoint_ + k * stride_ + 2 * n_ + i; }
   int midForce(int k, int r) const { return midpoint_ + k * stride_ + 3 * n_ + r; }
+  /// P⁺ and P⁻ of actuator a at the midpoint of interval k (hasMidpoints() and hasPowerSplit()).
+  int powerPlusMid(int k, int a) const { return mid_power_ + (k * actuators_ + a) * 2; }
+  int powerMinusMid(int k, int a) const { return mid_power_ + (k * actuators_ + a) * 2 + 1; }
   /// Normalized time of the midpoint of interval k.
   double midpointPhase(int k) const { return (k + 0.5) / (knots_ - 1); }
   /// τ_a at the midpoint of interval k: the polynomial at midpointPhase(k), or with one τ per knot
@@ -91,6 +95,7 @@ class Layout {
   int stride_ = 0;
   int q_ = 0, slack_q_ = -1, torque_ = 0, force_poly_ = -1, duration_ = -1, power_ = -1, gait_ = -1;
   int midpoint_ = -1;
+  int mid_power_ = -1;
   std::vector<int> foot_x_;
   std::vector<int> gear_, length_, free_lengths_;
   std::vector<std::string> length_names_;

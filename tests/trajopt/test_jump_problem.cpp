@@ -123,6 +123,30 @@ TEST(JumpProblemCounts, HermiteSimpsonKeepsTheDesignFreedom) {
   for (int order : {5, 14}) EXPECT_EQ(freedom(Scheme::HermiteSimpson, order), freedom(Scheme::Trapezoidal, order));
 }
 
+TEST(JumpProblemEnergy, HermiteSimpsonIntegratesTheEnergyBySimpsonsRule) {
+  // The energy objective, the reported eq. (13) and a hand-made Simpson sum agree. At the default
+  // guess P⁺ = max(τ θ̇, 0) and P⁻ = max(−τ θ̇, 0) exactly, so the smooth objective is Σ w |τ θ̇|.
+  auto task = test::singleLegMaxHeightTask(7, 3);
+  task.scheme = trajopt::Scheme::HermiteSimpson;
+  task.objective = {0.0, 0.0, 1.0};
+  task.goal_height = 0.8;
+  JumpProblem problem(task);
+  Eigen::VectorXd x(problem.numVariables());
+  problem.initialPoint(x);
+  const auto t = problem.trajectory(x);
+  ASSERT_TRUE(t.midpoints.has_value());
+  const int hip = task.model.joints[task.model.actuatedJoints()[0]].index;
+  const double dt = t.duration / (task.knots - 1);
+  double simpson = 0.0;
+  for (int k = 0; k + 1 < task.knots; ++k)
+    simpson += dt / 6 * (std::abs(t.tau(0, k) * t.qd(hip, k)) + 4 * std::abs(t.midpoints->tau(0, k) * t.midpoints->qd(hip, k)) +
+                         std::abs(t.tau(0, k + 1) * t.qd(hip, k + 1)));
+  ASSERT_GT(simpson, 0.1);  // a real push, not an empty guess
+  // Rounding only: sums of ~20 terms of ~1 J.
+  EXPECT_NEAR(t.energy, simpson, 1e-12 * simpson);
+  EXPECT_NEAR(problem.objective(x), simpson, 1e-12 * simpson);
+}
+
 TEST(JumpProblemCounts, HermiteSimpsonRejectsTheOtherTranscriptions) {
   for (auto transcription : {Transcription::Consistent, Transcription::Paper}) {
     auto task = test::singleLegMaxHeightTask(7, 3);

@@ -43,8 +43,11 @@ enum class Scheme {
   /// q_{k+1} − q_k = h/6 (q̇_k + 4 q̇_m + q̇_{k+1}), q̇_{k+1} − q̇_k = h/6 (q̈_k + 4 q̈_m + q̈_{k+1})
   /// replace eq. (14). τ_m is the polynomial at the midpoint, or with one τ per knot the mean of
   /// its two knots (linear interpolation, what the verification replays). The motor polyhedron,
-  /// friction cone, normal force, joint limits and z bound hold at the midpoints too; the energy
-  /// objective stays the trapezoid rule on the knots.
+  /// friction cone, normal force, joint limits and z bound hold at the midpoints too, and the
+  /// energy (objective, a gait's cycle energy, the reported eq. 13) is Simpson's rule on knots and
+  /// midpoints, with the power split at the midpoints too: the knots' trapezoid would let the
+  /// optimizer hide power between the knots (3–7 % below the simulated energy on the paper's
+  /// minimum-energy sweep at N = 15).
   HermiteSimpson
 };
 
