@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <utility>
 
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/model/dynamics.hpp"
@@ -18,17 +19,20 @@ using trajopt::DesignValue;
 
 DesignValue parseDesignValue(const YamlValue& value, const DesignValue& fallback, std::string_view unit) {
   // A plain number holds the value; a map makes it a decision variable with bounds.
-  if (value.node().IsScalar()) return {value.number(unit), -trajopt::kInfinity, trajopt::kInfinity, false};
+  // Angles ("rad") also take units, like "5 deg".
+  const bool angle = unit == "rad";
+  const auto number = [&](const YamlValue& v) { return angle ? v.angle() : v.number(unit); };
+  if (value.node().IsScalar()) return {number(value), -trajopt::kInfinity, trajopt::kInfinity, false};
   const YamlMap map = value.map({"initial", "x", "free", "bounds"});
   DesignValue out = fallback;
-  if (auto v = map.optional("initial")) out.initial = v->number(unit);
-  if (auto v = map.optional("x")) out.initial = v->number(unit);
+  if (auto v = map.optional("initial")) out.initial = number(*v);
+  if (auto v = map.optional("x")) out.initial = number(*v);
   if (auto v = map.optional("free")) out.free = v->choice({"false", "true"}) == 1;
   if (auto v = map.optional("bounds")) {
-    const Eigen::Vector2d b = v->vec2(unit);
-    if (!(b[0] <= b[1])) v->fail("expected [lower, upper] with lower <= upper");
-    out.lower = b[0];
-    out.upper = b[1];
+    const auto [lower, upper] = angle ? v->anglePair() : std::pair<double, double>(v->vec2(unit)[0], v->vec2(unit)[1]);
+    if (!(lower <= upper)) v->fail("expected [lower, upper] with lower <= upper");
+    out.lower = lower;
+    out.upper = upper;
   }
   if (out.free && !(out.initial >= out.lower && out.initial <= out.upper))
     value.fail("the initial value " + std::to_string(out.initial) + " is outside its bounds");
@@ -71,7 +75,7 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   const YamlValue root = io::parseYamlDocument(yaml_text, file_label);
   const YamlMap map = root.map({"name", "robot", "knots", "order", "transcription", "objective",
                                 "height_metric", "goal_height", "stance_feet", "feet", "duration",
-                                "initial_body_height", "seed_posture", "guide_friction", "ground",
+                                "initial_body_height", "initial_body_pitch", "seed_posture", "guide_friction", "ground",
                                 "min_takeoff_velocity", "static_start", "solver", "starts", "energy_model", "gait"});
   TaskFile out;
   trajopt::JumpTask& task = out.task;
@@ -186,6 +190,15 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.initial_body_height = parseDesignValue(*v, task.initial_body_height, "m");
   if (const int iz = model.bodyIndex(BodyAxis::Z); iz >= 0 && !map.has("initial_body_height")) {
     task.initial_body_height = {task.seed_posture[iz], -trajopt::kInfinity, trajopt::kInfinity, false};
+  }
+  // The body pitch at the first knot: held at the seed posture's unless the task frees it.
+  if (const int ia = model.bodyIndex(BodyAxis::Alpha);
+      ia >= 0 && model.body.coordinates[static_cast<int>(BodyAxis::Alpha)].mode == CoordinateMode::Free) {
+    task.initial_body_pitch = {task.seed_posture[ia], -trajopt::kInfinity, trajopt::kInfinity, false};
+    if (auto v = map.optional("initial_body_pitch"))
+      task.initial_body_pitch = parseDesignValue(*v, task.initial_body_pitch, "rad");
+  } else if (auto v = map.optional("initial_body_pitch")) {
+    v->fail("the body's alpha is not a free coordinate of this robot: there is no pitch to set");
   }
   if (auto v = map.optional("guide_friction")) {
     const int iz = model.bodyIndex(BodyAxis::Z);

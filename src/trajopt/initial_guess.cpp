@@ -147,6 +147,9 @@ std::vector<double> footPositions(const JumpTask& task) {
 DofVector<double> crouchedPosture(const JumpTask& task) {
   DofVector<double> q = task.seed_posture;
   if (const int iz = task.model.bodyIndex(BodyAxis::Z); iz >= 0) q[iz] = task.initial_body_height.initial;
+  if (const int ia = task.model.bodyIndex(BodyAxis::Alpha);
+      ia >= 0 && task.model.body.coordinates[static_cast<int>(BodyAxis::Alpha)].mode == CoordinateMode::Free)
+    q[ia] = task.initial_body_pitch.initial;
   std::vector<Vec2<double>> targets;
   for (const auto& x : task.foot_x) targets.emplace_back(x.initial, x.initial * std::tan(task.slope));
   if (!sim::solveStancePosture(task.model, task.stance_feet, targets, q))

@@ -649,6 +649,12 @@ void JumpProblem::Impl::buildBounds() {
     x_lower[layout.q(0, iz)] = z1.free ? z1.lower : z1.initial;
     x_upper[layout.q(0, iz)] = z1.free ? z1.upper : z1.initial;
   }
+  if (const int ia = model.bodyIndex(BodyAxis::Alpha);
+      ia >= 0 && model.body.coordinates[static_cast<int>(BodyAxis::Alpha)].mode == CoordinateMode::Free) {
+    const DesignValue& a1 = task.initial_body_pitch;
+    x_lower[layout.q(0, ia)] = a1.free ? boundOrInfinity(a1.lower) : a1.initial;
+    x_upper[layout.q(0, ia)] = a1.free ? boundOrInfinity(a1.upper) : a1.initial;
+  }
   if (task.static_start && !task.gait.enabled)
     for (int i = 0; i < n; ++i) x_lower[layout.qd(0, i)] = x_upper[layout.qd(0, i)] = 0.0;
   if (task.gait.enabled) {

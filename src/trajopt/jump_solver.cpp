@@ -28,6 +28,7 @@ JumpTask perturbedTask(const JumpTask& task, double perturbation, std::mt19937& 
   for (auto& x : out.foot_x) perturb(x, 0.05);
   // The crouch: perturb upward only by a fraction of the range (higher starts fall first).
   perturb(out.initial_body_height, 0.05);
+  perturb(out.initial_body_pitch, 0.1);
   return out;
 }
 

@@ -15,6 +15,8 @@
 ///     duration: {initial: 0.09, free: true, bounds: [0.03, 0.2]}  # stance duration T [s]
 ///     initial_body_height: {initial: 0.03, free: true, bounds: [0.03, 0.35]}  # z[1] [m]; its
 ///                                                # lower bound holds at every knot
+///     initial_body_pitch: 0 deg                  # alpha[1] when alpha is free; default: held at
+///                                                # the seed posture's (see JumpTask)
 ///     seed_posture: {hip: -1.0, knee: 2.7}       # coordinates seeding the inverse kinematics
 ///     guide_friction: 0.0                        # optional d_f [N] on the body's z rail
 ///     ground: {slope: 0 deg, mu: 0.8}            # β and the friction cone's μ (default: none)

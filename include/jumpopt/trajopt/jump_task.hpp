@@ -111,6 +111,11 @@ struct JumpTask {
   std::vector<DesignValue> foot_x;
   /// Body height at the first knot: the lower bound is the paper's z[1] ≥ 3 cm.
   DesignValue initial_body_height{0.03, 0.03, kInfinity, true};
+  /// Body pitch α at the first knot [rad], when α is a free coordinate; held (level) by default.
+  /// A body whose CoM lies on the hip axis of every leg (the biped) pitches without changing
+  /// anything else: α + c with every hip angle − c is the same jump, a flat direction of the NLP
+  /// that IPOPT drifts along without converging, unless α[1] is pinned.
+  DesignValue initial_body_pitch{0.0, -kInfinity, kInfinity, false};
   /// The posture that seeds the inverse kinematics of the initial guess (and picks its branch);
   /// body coordinates other than z are held at their values here.
   DofVector<double> seed_posture;
