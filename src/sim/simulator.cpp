@@ -250,7 +250,8 @@ class Run {
   PhaseKind kind_ = PhaseKind::Stance;
   ConstraintSet constraints_;
   ConstraintVector<double> targets_;
-  double phase_start_ = 0.0;
+  double phase_start_ = 0.0;    ///< when the current stance (or flight) began: the controller's t = 0
+  bool phase_started_ = false;  ///< whether a phase has started (the first one sets the clock)
   const Controller* controller_ = nullptr;
   std::vector<Watch> watches_;
   std::vector<Vec2<double>> rail_positions_;  ///< per foot: the held coordinate's value
@@ -384,6 +385,7 @@ std::string Run::forceDetail(const Evaluation& e, int foot) const {
 
 void Run::startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, OdeState& x,
                      const std::vector<int>& just_lifted) {
+  const PhaseKind previous_kind = kind_;
   kind_ = kind;
   cache_.valid = false;  // the dynamics change with the phase
   // A stance foot holds its rail's coordinates itself: drop stuck rows of stance feet.
@@ -395,7 +397,11 @@ void Run::startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, Ode
                stuck_.end());
   constraints_ = ConstraintSet(model_, stance_feet, stuck_);
   controller_ = kind == PhaseKind::Stance ? &stance_controller_ : &flight_controller_;
-  phase_start_ = t;
+  // The controller's clock runs from the start of a stance (or a flight), not of each phase: a
+  // foot that lifts off or lands while others stay down, or a rail that sticks, continues the
+  // same stance; restarting the clock there replayed a multi-foot plan from its first torque.
+  if (!phase_started_ || kind != previous_kind) phase_start_ = t;
+  phase_started_ = true;
 
   // Targets: stance feet stay where they are now, guides at their values, rails where they began.
   const FrameKinematics<double> kin = forwardKinematics(model_, unpack(x).q, unpack(x).qd);

@@ -177,9 +177,12 @@ Eigen::VectorXd defaultInitialGuess(const JumpTask& task, const ConstraintSet& c
   const sim::SimulationResult result = sim::simulate(model, start, task.stance_feet, push, flight, options);
   const sim::PhaseSummary* stance = result.firstStance();
   if (stance != nullptr && result.history.size() >= 2) {
-    s.duration = task.duration.free ? stance->duration() : task.duration.initial;
+    // The push lasts from the start (in stance) to the take-off: feet that lift off earlier end
+    // stance phases before firstStance(), the last one.
+    const double push_duration = stance->end_time - result.phases.front().start_time;
+    s.duration = task.duration.free ? push_duration : task.duration.initial;
     for (int k = 0; k < layout.knots(); ++k) {
-      sampleHistory(result, std::min(layout.knotPhase(k) * s.duration, stance->duration()), s, k);
+      sampleHistory(result, std::min(layout.knotPhase(k) * s.duration, push_duration), s, k);
       completeKnot(model, constraints, s, k);
     }
   } else {

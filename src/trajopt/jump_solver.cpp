@@ -148,8 +148,15 @@ Verification verifyBySimulation(const JumpTask& task, const JumpTrajectory& t) {
   const bool body = task.height_metric == HeightMetric::Body && model.bodyIndex(BodyAxis::Z) >= 0;
   v.simulated_apex = std::numeric_limits<double>::quiet_NaN();
   if (const sim::PhaseSummary* s = v.simulation.firstStance()) {
-    v.simulated_stance = s->duration();
-    if (s->motor_energy.size() > 0) v.simulated_energy = s->motor_energy.sum();
+    // The stance is every phase up to the take-off: a multi-foot robot whose feet lift off one
+    // after the other has a stance phase per set of feet still down.
+    const auto& phases = v.simulation.phases;
+    v.simulated_stance = s->end_time - phases.front().start_time;
+    v.simulated_energy = 0.0;
+    for (const sim::PhaseSummary& phase : phases) {
+      if (phase.motor_energy.size() > 0) v.simulated_energy += phase.motor_energy.sum();
+      if (&phase == s) break;
+    }
     v.simulated_apex = body ? sim::ballisticBodyApex(model, s->end) : sim::ballisticComApex(model, s->end);
   }
   v.simulated_flight_apex = body ? v.simulation.bodyApex() : v.simulation.comApex();
