@@ -4,6 +4,7 @@ find_package(Boost 1.74 REQUIRED)
 include(GoogleTest)
 
 set(JUMPOPT_LONG_TESTS test_gait_nlp test_jump_energy)
+set(JUMPOPT_MIXED_TESTS test_jump_solve)
 
 function(jumpopt_add_test_file source)
   get_filename_component(name ${source} NAME_WE)
@@ -16,6 +17,10 @@ function(jumpopt_add_test_file source)
   # Their code paths run under the sanitizers in the short tests (derivatives, solves, sweeps).
   if(name IN_LIST JUMPOPT_LONG_TESTS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long)
+  elseif(name IN_LIST JUMPOPT_MIXED_TESTS)
+    # Executables with a few long tests among short ones: suites named *Long get the label.
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Long.*")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "*Long.*" PROPERTIES LABELS long)
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endif()

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "jumpopt/io/task_file.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
 #include "single_leg_task.hpp"
 
@@ -84,6 +85,42 @@ TEST(JumpSolve, FailureIsReportedWithTheLastIterate) {
   EXPECT_FALSE(s.success());
   EXPECT_EQ(s.result.status, SolveStatus::IterationLimit);
   EXPECT_EQ(s.trajectory.time.size(), 15);
+}
+
+trajopt::JumpTask bipedFlatTask(int knots) {
+  TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/biped_vertical_flat.yaml");
+  file.task.knots = knots;
+  return file.task;
+}
+
+TEST(JumpSolveMultiLeg, BipedConvergesWithItsBodyStartingLevel) {
+  // The floating body pitches (alpha free): held level at the first knot, the NLP converges to
+  // the strict tolerance (free, IPOPT drifted along alpha + c, hips - c for thousands of
+  // iterations and stopped at the acceptable level at best).
+  const auto s = trajopt::solveJump(bipedFlatTask(15));
+  ASSERT_EQ(s.result.status, SolveStatus::Success) << s.result.message;
+  EXPECT_LT(s.result.iterations, 500);
+  EXPECT_EQ(s.trajectory.q(2, 0), 0.0);
+  // Measured 1.9975 m; the confirmed N = 60 optimum is 2.1045 m (simulated 2.1091 m): the N = 15
+  // trapezoid under-predicts by 5 %, more than the single leg's 3.2 % (the biped's last interval
+  // unloads two feet). 7 % below the N = 60 figure fails a plan that lost the second leg's push.
+  EXPECT_NEAR(s.trajectory.com_apex, 2.1045, 0.07 * 2.1045);
+}
+
+// A solve of about a minute in Release: the suite's name ends in "Long", which labels it "long"
+// (tests/CMakeLists.txt): the sanitized stage skips it.
+TEST(JumpSolveMultiLegLong, BipedAtSixtyKnotsIsConfirmedBySimulation) {
+  const auto s = trajopt::solveJump(bipedFlatTask(60));
+  ASSERT_EQ(s.result.status, SolveStatus::Success) << s.result.message;
+  const auto& v = s.verification;
+  ASSERT_TRUE(v.ran);
+  ASSERT_TRUE(v.simulation.ok()) << v.simulation.message;
+  // The single leg's trapezoid error at N = 60 is 0.19 % (README); the biped's was measured at
+  // 0.22 % (2.1045 m predicted, 2.1091 m simulated). 0.5 % is the discretization's at N = 60
+  // with room for the two feet unloading a fraction of a millisecond apart.
+  EXPECT_NEAR(v.predicted_apex, v.simulated_apex, 0.005 * v.simulated_apex);
+  // Both feet leave within a millisecond of the planned take-off: the stance is the plan's.
+  EXPECT_NEAR(v.simulated_stance, s.trajectory.duration, 1e-3);
 }
 
 TEST(JumpSolveCli, WritesTheSolutionAndExitsZero) {
