@@ -2,6 +2,7 @@
 // transcription, the consistency counts of the transcriptions, the task file's errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "jumpopt/input_error.hpp"
@@ -134,6 +135,19 @@ TEST(TaskFile, ErrorsNameTheFileTheFieldAndWhatWasExpected) {
   EXPECT_NE(errorOf(robot + "ground: {slope: 95 deg}\n").find("slope"), std::string::npos);
   EXPECT_NE(errorOf(robot + "objective: {body_height: 0}\n").find("nothing to optimize"), std::string::npos);
   EXPECT_NE(errorOf(robot + "solver: {hessian: magic}\n").find("hessian"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "initial_body_pitch: 0.1\n").find("not a free coordinate"), std::string::npos);
+}
+
+TEST(TaskFile, BodyPitchAtTheStartIsHeldAtTheSeedPostureUnlessFreed) {
+  const std::string biped = "robot: biped.yaml\nseed_posture: {alpha: 0.1}\n";
+  const TaskFile held = parseTaskFile(biped, "task.yaml", std::string(JUMPOPT_SOURCE_DIR) + "/robots");
+  EXPECT_FALSE(held.task.initial_body_pitch.free);
+  EXPECT_DOUBLE_EQ(held.task.initial_body_pitch.initial, 0.1);
+  const TaskFile freed = parseTaskFile(biped + "initial_body_pitch: {initial: 2 deg, free: true, bounds: [-10 deg, 10 deg]}\n",
+                                       "task.yaml", std::string(JUMPOPT_SOURCE_DIR) + "/robots");
+  EXPECT_TRUE(freed.task.initial_body_pitch.free);
+  EXPECT_NEAR(freed.task.initial_body_pitch.initial, 2 * M_PI / 180, 1e-12);
+  EXPECT_NEAR(freed.task.initial_body_pitch.upper, 10 * M_PI / 180, 1e-12);
 }
 
 }  // namespace
