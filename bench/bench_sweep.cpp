@@ -1,6 +1,7 @@
 // Parameter sweeps (trajopt/sweep.hpp): a chain of points each warm-started from its neighbour's
 // solution and multipliers, against cold solves from the default guess. Paper Sec. IV-C: the
-// least-energy jump (examples/tasks/single_leg_min_energy.yaml, N = 15) over goal heights; and
+// least-energy jump (examples/tasks/single_leg_min_energy.yaml, N = 60 as shipped, and N = 30)
+// over the 31 goal heights 0.30 … 1.05 m; and
 // the max-height task over the guide friction d_f. The verification simulations are left out
 // (verify = false): they time the simulator, not the sweep. Counters: per-point time, iterations.
 #include <benchmark/benchmark.h>
@@ -54,11 +55,13 @@ void warmChain(benchmark::State& state, const TaskFile& file, const std::string&
   state.counters["ms_per_point"] = 1e3 * seconds / (chains * points);
 }
 
-/// Goal heights 0.45 … 1.05 m (25 points; below 0.425 m the NLP is infeasible with T <= 0.2 s).
+/// The 31 goal heights 0.30 … 1.05 m of issue 5 (the README's sweep), N as the argument.
 void BM_WarmSweepGoalHeight(benchmark::State& state) {
-  warmChain(state, example("single_leg_min_energy.yaml"), "goal_height", trajopt::sweepGrid(0.45, 1.05, 0.025));
+  TaskFile file = example("single_leg_min_energy.yaml");
+  file.task.knots = static_cast<int>(state.range(0));
+  warmChain(state, file, "goal_height", trajopt::sweepGrid(0.30, 1.05, 0.025));
 }
-BENCHMARK(BM_WarmSweepGoalHeight)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_WarmSweepGoalHeight)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 /// 31 values of d_f on the max-height task (0 … 7.5 N).
 void BM_WarmSweepGuideFriction(benchmark::State& state) {

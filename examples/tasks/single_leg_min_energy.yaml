@@ -7,7 +7,9 @@
 # cost of transport η = Ẽ / ((M + 2m) g (h − z[1])) of eq. (29):
 #   jumpopt sweep examples/tasks/single_leg_min_energy.yaml --vary goal_height=0.30:1.05:0.025
 robot: ../../robots/single_dof_leg.yaml
-knots: 30
+knots: 60   # N = 30 lets the optimizer hide power between knots at low h (T pressed to its bound,
+            # simulated energy up to 1.6 % above the NLP's); at N = 60 every point of the sweep is
+            # within 0.06 % of the simulation (README, "Minimum energy")
 order: 5
 transcription: acceleration
 objective: {energy: 1.0}

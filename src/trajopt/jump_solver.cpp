@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -64,10 +65,14 @@ struct StartResult {
   double apex = 0.0;
 };
 
-StartResult solveStart(const JumpTask& task, const JumpSolveOptions& options, int start) {
+/// `prebuilt`: start 0's problem if the caller has built it already (building includes the
+/// simulated default guess).
+StartResult solveStart(const JumpTask& task, const JumpSolveOptions& options, int start,
+                       JumpProblem* prebuilt = nullptr) {
   std::mt19937 random(options.seed + 7919u * static_cast<unsigned>(start));
-  const JumpTask start_task = start == 0 ? task : perturbedTask(task, options.perturbation, random);
-  JumpProblem problem(start_task);
+  std::optional<JumpProblem> built;
+  if (!prebuilt) built.emplace(start == 0 ? task : perturbedTask(task, options.perturbation, random));
+  JumpProblem& problem = prebuilt ? *prebuilt : *built;
   if (start == 0 && options.warm_start) problem.setInitialPoint(problem.initialGuessFrom(*options.warm_start));
   StartResult out;
   out.result = solveWithIpopt(problem, options.solver);
@@ -179,9 +184,10 @@ JumpSolution solveJump(const JumpTask& task, const JumpSolveOptions& options) {
   const int starts = std::max(1, options.starts);
   std::vector<StartResult> results(starts);
   std::vector<std::string> errors(starts);
-  // Built once here: a bad task throws InputError before any thread starts, and the counts
-  // come from it.
-  const TranscriptionCounts counts = JumpProblem(task).counts();
+  // Built here: a bad task throws InputError before any thread starts, the counts come from it,
+  // and start 0 solves in it.
+  JumpProblem first_problem(task);
+  const TranscriptionCounts counts = first_problem.counts();
   int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, starts);
   std::mutex next_mutex;
@@ -195,7 +201,7 @@ JumpSolution solveJump(const JumpTask& task, const JumpSolveOptions& options) {
         start = next++;
       }
       try {
-        results[start] = solveStart(task, options, start);
+        results[start] = solveStart(task, options, start, start == 0 ? &first_problem : nullptr);
       } catch (const std::exception& e) {
         errors[start] = e.what();
         results[start].result.status = SolveStatus::InternalError;
