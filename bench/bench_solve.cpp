@@ -23,8 +23,7 @@ trajopt::JumpTask paperTask(int knots) { return paperTaskFile(knots).task; }
 
 /// One IPOPT solve from the default guess with the task file's solver options (the problem and
 /// its guess built outside the timing).
-void BM_SolveSingleLegMaxHeight(benchmark::State& state) {
-  const TaskFile file = paperTaskFile(static_cast<int>(state.range(0)));
+void solveRepeatedly(benchmark::State& state, const TaskFile& file) {
   trajopt::JumpProblem problem(file.task);
   SolveResult result;
   for (auto _ : state) {
@@ -36,23 +35,17 @@ void BM_SolveSingleLegMaxHeight(benchmark::State& state) {
   state.counters["ms_per_iteration"] = 1e3 * result.wall_time / std::max(1, result.iterations);
   state.counters["variables"] = problem.numVariables();
 }
+
+void BM_SolveSingleLegMaxHeight(benchmark::State& state) {
+  solveRepeatedly(state, paperTaskFile(static_cast<int>(state.range(0))));
+}
 BENCHMARK(BM_SolveSingleLegMaxHeight)->Arg(15)->Arg(30)->Arg(60)->Arg(120)->Arg(240)->Unit(benchmark::kMillisecond);
 
-/// The same solve with Hermite–Simpson collocation (task key `scheme: hermite_simpson`): about
-/// twice the variables of trapezoidal at the same N (the midpoints' q, q̇, q̈, d).
+/// The same task with `scheme: hermite_simpson`.
 void BM_SolveSingleLegMaxHeightHermiteSimpson(benchmark::State& state) {
-  trajopt::JumpTask task = paperTask(static_cast<int>(state.range(0)));
-  task.scheme = trajopt::Scheme::HermiteSimpson;
-  trajopt::JumpProblem problem(task);
-  SolveResult result;
-  for (auto _ : state) {
-    result = solveWithIpopt(problem, {});
-    benchmark::DoNotOptimize(result.objective);
-  }
-  if (!result.success()) state.SkipWithError("the solve failed");
-  state.counters["iterations"] = result.iterations;
-  state.counters["ms_per_iteration"] = 1e3 * result.wall_time / std::max(1, result.iterations);
-  state.counters["variables"] = problem.numVariables();
+  TaskFile file = paperTaskFile(static_cast<int>(state.range(0)));
+  file.task.scheme = trajopt::Scheme::HermiteSimpson;
+  solveRepeatedly(state, file);
 }
 BENCHMARK(BM_SolveSingleLegMaxHeightHermiteSimpson)->Arg(15)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
 
@@ -84,16 +77,7 @@ BENCHMARK(BM_DerivativesSingleLeg)->Unit(benchmark::kMicrosecond);
 
 /// The two-DOF leg's periodic gait (paper Sec. V, examples/tasks/two_dof_leg_gait.yaml, N = 15).
 void BM_SolveTwoDofGait(benchmark::State& state) {
-  const TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_gait.yaml");
-  trajopt::JumpProblem problem(file.task);
-  SolveResult result;
-  for (auto _ : state) {
-    result = solveWithIpopt(problem, file.solver);
-    benchmark::DoNotOptimize(result.objective);
-  }
-  if (!result.success()) state.SkipWithError("the solve failed");
-  state.counters["iterations"] = result.iterations;
-  state.counters["ms_per_iteration"] = 1e3 * result.wall_time / std::max(1, result.iterations);
+  solveRepeatedly(state, loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_gait.yaml"));
 }
 BENCHMARK(BM_SolveTwoDofGait)->Unit(benchmark::kMillisecond);
 

@@ -147,6 +147,11 @@ int runSolve(const SolveArgs& args) {
     std::cout << fmt::format("l           {:.2f} cm ({}{})\n", 100 * t.link_length[i], task.link_lengths[i].link,
                              task.link_lengths[i].length.free ? ", optimized" : "");
   std::cout << fmt::format("energy      {:.4f} J (eq. 13, |tau thetadot| on the knots)\n", t.energy);
+  if (!t.gait && iz >= 0 && task.objective.cost_of_transport != 0.0) {
+    const double rise = (task.height_metric == trajopt::HeightMetric::Body ? t.body_apex : t.com_apex) - t.q(iz, 0);
+    std::cout << fmt::format("eta         {:.4f} (eq. 29, E / (m g (h_max - z[1])))\n",
+                             t.energy / (task.model.totalMass() * task.model.gravity * rise));
+  }
   if (t.gait) {
     const auto& g = *t.gait;
     std::cout << fmt::format("gait        flight {:.1f} ms, step {:.2f} cm, foot clearance {:.2f} cm, eta {:.4f} (eq. 38)\n",

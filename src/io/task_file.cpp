@@ -191,8 +191,6 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.objective.com_height = objective.numberOr("com_height", 0.0);
     task.objective.energy = objective.numberOr("energy", 0.0);
     task.objective.cost_of_transport = objective.numberOr("cost_of_transport", 0.0);
-    if (task.objective.cost_of_transport != 0.0 && !map.has("gait"))
-      v->fail("cost_of_transport (eq. 38) is the objective of a gait: add a gait section");
     if (task.objective.body_height == 0.0 && task.objective.com_height == 0.0 && task.objective.energy == 0.0 &&
         task.objective.cost_of_transport == 0.0 &&
         !map.has("goal_height"))

@@ -130,6 +130,19 @@ Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSampl
       const DesignValue& l = task.link_lengths[i].length;
       x[var] = std::clamp(s.link_length.size() == task.link_lengths.size() ? s.link_length[i] : l.initial, l.lower, l.upper);
     }
+  if (layout.hasJumpCostOfTransport()) {  // eq. (29)'s Ẽ and h_max at the guess (the trapezoid)
+    const int last = layout.knots() - 1;
+    double energy = 0.0;
+    for (int k = 0; k <= last; ++k)
+      for (int a = 0; a < layout.actuators(); ++a)
+        energy += ((k == 0 || k == last) ? 0.5 : 1.0) * s.duration / last *
+                  (x[layout.powerPlus(k, a)] + x[layout.powerMinus(k, a)]);
+    x[layout.stanceEnergy()] = energy;
+    const sim::State take_off{s.q.col(last), s.qd.col(last)};
+    x[layout.heightVariable()] = task.height_metric == HeightMetric::CentreOfMass
+                                     ? sim::ballisticComApex(task.model, take_off)
+                                     : sim::ballisticBodyApex(task.model, take_off);
+  }
   if (layout.isGait()) {
     const Model& model = task.model;
     const int last = layout.knots() - 1;

@@ -255,6 +255,8 @@ struct JumpProblem::Impl {
   void buildContactTerms();
   void buildEnergyTerms();
   void buildGaitTerms();
+  void addEnergyVariable(int energy_var, const std::string& row_name);
+  void buildJumpCostOfTransport();
   void buildBounds();
   void buildMidpointBounds();
   void analyzeSparsity();
@@ -275,6 +277,11 @@ void JumpProblem::Impl::validate() const {
   if (task.gait.enabled && (task.model.bodyIndex(BodyAxis::X) < 0 || task.model.bodyIndex(BodyAxis::Z) < 0 ||
                             task.model.body.coordinates[0].mode != CoordinateMode::Free))
     throw InputError("", "gait", "a gait needs the body's x and z free (no guides)");
+  if (task.objective.cost_of_transport != 0.0 && !task.gait.enabled && task.model.bodyIndex(BodyAxis::Z) < 0)
+    throw InputError("", "objective.cost_of_transport",
+                     "a jump's cost of transport (eq. 29) divides by h_max − z[1]: the body's z must be a coordinate");
+  if (task.objective.cost_of_transport != 0.0 && !task.gait.enabled && task.energy_model == EnergyModel::MechanicalPaper)
+    throw InputError("", "energy_model", "the cost of transport uses the smooth energy (mechanical or electrical)");
   if (task.gait.enabled && task.energy_model == EnergyModel::MechanicalPaper)
     throw InputError("", "energy_model", "gaits use the smooth energy (mechanical or electrical)");
   if (task.goal_height && task.height_metric == HeightMetric::Body &&
@@ -541,6 +548,11 @@ void JumpProblem::Impl::buildTakeOffTerm() {
   if (task.objective.body_height != 0.0 || task.objective.com_height != 0.0) term.rows.push_back(kObjectiveRow);
   term.rows.push_back(addRow("takeoff_velocity", task.min_takeoff_velocity, kInfinity));
   if (task.goal_height) term.rows.push_back(addRow("goal_height", *task.goal_height, *task.goal_height));
+  if (layout.hasJumpCostOfTransport()) {
+    term.rows.push_back(addRow("cot_height", 0.0, 0.0));
+    term.linear = {layout.heightVariable()};
+    term.roles = {{}};
+  }
   for (int i = 0; i < n; ++i) term.nonlinear.push_back(layout.q(last, i));
   for (int i = 0; i < n; ++i) term.nonlinear.push_back(layout.qd(last, i));
   addLengthInputs(term);
@@ -697,7 +709,7 @@ void JumpProblem::Impl::buildContactTerms() {
 }
 
 void JumpProblem::Impl::buildEnergyTerms() {
-  if (task.objective.energy == 0.0 && !task.gait.enabled) return;
+  if (task.objective.energy == 0.0 && !task.gait.enabled && !layout.hasJumpCostOfTransport()) return;
   const Model& model = task.model;
   const int knots = layout.knots();
   const int actuators = layout.actuators();
@@ -781,6 +793,47 @@ void JumpProblem::Impl::buildEnergyTerms() {
   }
 }
 
+/// A row defining `energy_var` as the stance's energy, the smooth eq. (13) integrated as the
+/// objective does (Σ w Δt (P⁺ + P⁻)): a gait's Ẽ for eq. (38), a jump's for eq. (29).
+void JumpProblem::Impl::addEnergyVariable(int energy_var, const std::string& row_name) {
+  const int last = layout.knots() - 1;
+  Term energy;
+  energy.kind = TermKind::CycleEnergy;
+  energy.rows = {addRow(row_name, 0.0, 0.0)};
+  energy.energy_duration = layout.duration() >= 0;
+  if (energy.energy_duration) energy.nonlinear.push_back(layout.duration());
+  energy.linear.push_back(energy_var);
+  energy.constant.push_back(1.0);
+  const bool electrical = task.energy_model == EnergyModel::Electrical;
+  for (const PathPoint& point : pathPoints()) {
+    const double weight = quadratureWeight(point) / last;
+    for (int a = 0; a < layout.actuators(); ++a) {
+      energy.linear.push_back(powerPlusAt(point, a));
+      energy.constant.push_back(-weight);
+      if (!electrical) {
+        energy.linear.push_back(powerMinusAt(point, a));
+        energy.constant.push_back(-weight);
+      }
+    }
+  }
+  energy.roles.assign(energy.linear.size(), {});
+  terms.push_back(std::move(energy));
+}
+
+/// Eq. (29) for a jump, η = Ẽ / ((M + 2m) g (h_max − z[1])): Ẽ and h_max are variables defined
+/// by their rows (the energy row, the take-off's cot_height row), z[1] the body's height at the
+/// first knot.
+void JumpProblem::Impl::buildJumpCostOfTransport() {
+  if (!layout.hasJumpCostOfTransport()) return;
+  addEnergyVariable(layout.stanceEnergy(), "cot_stance_energy");
+  Term cot;
+  cot.kind = TermKind::CostOfTransport;
+  cot.rows = {kObjectiveRow};
+  cot.nonlinear = {layout.stanceEnergy(), layout.heightVariable(), layout.q(0, task.model.bodyIndex(BodyAxis::Z))};
+  cot.energy_scale = task.objective.cost_of_transport;
+  terms.push_back(std::move(cot));
+}
+
 void JumpProblem::Impl::buildGaitTerms() {
   if (!task.gait.enabled) return;
   const int n = layout.dof();
@@ -815,27 +868,7 @@ void JumpProblem::Impl::buildGaitTerms() {
   impact.roles.assign(impact.linear.size(), {});
   terms.push_back(std::move(impact));
   // The cycle's energy Ẽ (the smooth eq. 13) as a variable, for the ratio of eq. (38).
-  Term energy;
-  energy.kind = TermKind::CycleEnergy;
-  energy.rows = {addRow("gait_cycle_energy", 0.0, 0.0)};
-  energy.energy_duration = layout.duration() >= 0;
-  if (energy.energy_duration) energy.nonlinear.push_back(layout.duration());
-  energy.linear.push_back(layout.cycleEnergy());
-  energy.constant.push_back(1.0);
-  const bool electrical = task.energy_model == EnergyModel::Electrical;
-  for (const PathPoint& point : pathPoints()) {
-    const double weight = quadratureWeight(point) / last;
-    for (int a = 0; a < layout.actuators(); ++a) {
-      energy.linear.push_back(powerPlusAt(point, a));
-      energy.constant.push_back(-weight);
-      if (!electrical) {
-        energy.linear.push_back(powerMinusAt(point, a));
-        energy.constant.push_back(-weight);
-      }
-    }
-  }
-  energy.roles.assign(energy.linear.size(), {});
-  terms.push_back(std::move(energy));
+  addEnergyVariable(layout.cycleEnergy(), "gait_cycle_energy");
   if (task.objective.cost_of_transport != 0.0) {
     Term cot;
     cot.kind = TermKind::CostOfTransport;
@@ -1050,6 +1083,7 @@ JumpProblem::JumpProblem(JumpTask task) : impl_(std::make_unique<Impl>(std::move
   p.buildContactTerms();
   p.buildEnergyTerms();
   p.buildGaitTerms();
+  p.buildJumpCostOfTransport();
   p.buildBounds();
   p.buildMidpointBounds();
   p.analyzeSparsity();

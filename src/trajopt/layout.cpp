@@ -27,13 +27,18 @@ Layout::Layout(const JumpTask& task, const ConstraintSet& constraints)
   if (task.duration.free) duration_ = next++;
   for (const DesignValue& x : task.foot_x) foot_x_.push_back(x.free ? next++ : -1);
   const bool gait = task.gait.enabled;
-  if ((task.objective.energy != 0.0 || gait) && task.energy_model != EnergyModel::MechanicalPaper) {
+  const bool jump_cot = task.objective.cost_of_transport != 0.0 && !gait;
+  if ((task.objective.energy != 0.0 || gait || jump_cot) && task.energy_model != EnergyModel::MechanicalPaper) {
     power_ = next;
     next += knots_ * actuators_ * 2;
   }
   if (gait) {
     gait_ = next;
     next += 3 + m_;
+  }
+  if (jump_cot) {  // eq. (29): the stance energy and h_max as variables
+    jump_cot_ = next;
+    next += 2;
   }
   if (task.hasFreeGearRatio() || task.hasFreeLinkLength()) design_ = next;
   if (task.hasFreeGearRatio())
@@ -120,6 +125,8 @@ std::string Layout::name(int index, const std::vector<std::string>& coordinates,
   if (force_poly_ >= 0 && index < force_poly_ + (order_ + 1) * m_)
     return at("d_coef", (index - force_poly_) / m_, row_names[(index - force_poly_) % m_]);
   if (index == duration_) return "T";
+  if (jump_cot_ >= 0 && index == jump_cot_) return "stance_energy";
+  if (jump_cot_ >= 0 && index == jump_cot_ + 1) return "h_max";
   if (design_ >= 0 && index >= design_) {
     for (std::size_t a = 0; a < gear_.size(); ++a)
       if (gear_[a] == index) return "gear_ratio." + actuator_names[a];

@@ -15,7 +15,7 @@ using Combination = std::vector<std::pair<int, double>>;
 /// The variable vector, in this order: per knot q, q̇, q̈ and (per-knot forces) d; per interval
 /// the projection slacks of the q and q̇ defects; τ (coefficients or per-knot values); the
 /// polynomial coefficients of d (Paper); T; the stance feet's x; the power split; the gait's
-/// variables; then the free design values: gear ratios, then link lengths; last, for
+/// variables (or a jump's Ẽ and h_max for eq. 29); then the free design values: gear ratios, then link lengths; last, for
 /// Hermite–Simpson, per interval the midpoint's q, q̇, q̈ and d, then (with a power split) the
 /// midpoints' P⁺ and P⁻.
 class Layout {
@@ -53,6 +53,11 @@ class Layout {
   int impulse(int r) const { return gait_ + 1 + r; }
   int cycleEnergy() const { return gait_ + 1 + m_; }
   int stepLength() const { return gait_ + 2 + m_; }
+  /// Eq. (29) for a jump (objective.cost_of_transport without a gait): the stance's energy Ẽ
+  /// and h_max as variables.
+  bool hasJumpCostOfTransport() const { return jump_cot_ >= 0; }
+  int stanceEnergy() const { return jump_cot_; }
+  int heightVariable() const { return jump_cot_ + 1; }
   int footX(int s) const { return foot_x_.empty() ? -1 : foot_x_[s]; }
   /// γ of actuator a, -1 when held.
   int gearRatio(int a) const { return gear_.empty() ? -1 : gear_[a]; }
@@ -95,6 +100,7 @@ class Layout {
   int stride_ = 0;
   int q_ = 0, slack_q_ = -1, torque_ = 0, force_poly_ = -1, duration_ = -1, power_ = -1, gait_ = -1;
   int midpoint_ = -1;
+  int jump_cot_ = -1;
   int mid_power_ = -1;
   std::vector<int> foot_x_;
   std::vector<int> gear_, length_, free_lengths_;

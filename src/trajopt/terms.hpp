@@ -299,7 +299,7 @@ void evaluateHermiteSimpson(const TermContext<S>& ctx, const Term& term, const S
 
 /// The take-off term: objective (eqs. 10, 11), upward CoM velocity (eq. 22), goal height.
 template <class S>
-void evaluateTakeOff(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* /*G*/) {
+void evaluateTakeOff(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* G) {
   const ModelTpl<S>& model = termModel(ctx, term, u);
   const int n = model.dof();
   const DofVector<S> q = segment(u, 0, n);
@@ -317,6 +317,11 @@ void evaluateTakeOff(const TermContext<S>& ctx, const Term& term, const S* u, S*
   }
   f[row++] = com_velocity.y() * ctx.cos_slope - com_velocity.x() * ctx.sin_slope;
   if (ctx.goal_row) f[row++] = ctx.goal_on_com ? com_apex : body_apex;
+  // Eq. (29) for a jump: h_max − H = 0 ties the variable H (the only linear input) to the apex.
+  if (!term.linear.empty()) {
+    f[row] = ctx.goal_on_com ? com_apex : body_apex;
+    G[row * term.linear.size()] = S(-1.0);
+  }
 }
 
 /// τ_a of a Power or Energy term from its nonlinear inputs.
@@ -450,7 +455,10 @@ void evaluateCycleEnergy(const TermContext<S>& ctx, const Term& term, const S* u
 /// The cost of transport (eq. 38) in the objective: weight · Ẽ / (m g |Δx|); u = (Ẽ, |Δx|).
 template <class S>
 void evaluateCostOfTransport(const TermContext<S>& ctx, const Term& term, const S* u, S* f, S* /*G*/) {
-  f[0] = u[0] / u[1] * (term.energy_scale / (ctx.total_mass * ctx.gravity));
+  // A gait's eq. (38): Ẽ / (m g |Δx|), inputs (Ẽ, |Δx|); a jump's eq. (29): Ẽ / (m g (h − z[1])),
+  // inputs (Ẽ, h, z[1]).
+  const S distance = term.nonlinear.size() == 3 ? u[1] - u[2] : u[1];
+  f[0] = u[0] / distance * (term.energy_scale / (ctx.total_mass * ctx.gravity));
 }
 
 template <class S>

@@ -77,5 +77,42 @@ TEST(JumpEnergy, MoreHeightCostsMoreEnergy) {
   }
 }
 
+TEST(JumpEnergy, CostOfTransportObjectiveFindsTheMostEfficientHeight) {
+  // Eq. (29) minimized directly, h_max free, with the calibrated guide friction (where η has an
+  // interior minimum, about 0.5 m): its optimum must be no worse than the least-energy jumps to
+  // the heights around it, each of which is a feasible point of the η problem, and its height must
+  // lie between them. Tolerance: both are IPOPT optima at tol 1e-6 on a flat valley (η differs by
+  // 0.2 % over ±5 cm), so 1e-4 relative.
+  auto task = minimumEnergyTask(0.5, trajopt::EnergyModel::Mechanical);
+  task.goal_height.reset();
+  task.objective = {0.0, 0.0, 0.0, 1.0};
+  task.model.body.coordinates[1].friction = 9.126;
+  const auto best = trajopt::solveJump(task, looseOptions());
+  ASSERT_TRUE(best.success()) << best.result.message;
+  const double total_weight = task.model.totalMass() * task.model.gravity;
+  const double z1 = best.trajectory.q(task.model.bodyIndex(BodyAxis::Z), 0);
+  const double eta = best.trajectory.energy / (total_weight * (best.trajectory.body_apex - z1));
+  // The objective is eq. (29) of the result, up to P⁺ + P⁻ = |τ θ̇| and h = h_max holding to the
+  // solver's tolerance (1e-6), as in SmoothEnergyIsThePapersAtTheSolution.
+  EXPECT_NEAR(best.result.objective, eta, 1e-5 * eta);
+  EXPECT_GT(best.trajectory.body_apex, 0.40);
+  EXPECT_LT(best.trajectory.body_apex, 0.60);
+  for (double h : {best.trajectory.body_apex - 0.05, best.trajectory.body_apex + 0.05}) {
+    auto fixed = minimumEnergyTask(h, trajopt::EnergyModel::Mechanical);
+    fixed.model.body.coordinates[1].friction = 9.126;
+    trajopt::JumpSolveOptions options = looseOptions();
+    options.warm_start = best.trajectory;
+    options.verify = false;
+    const auto s = trajopt::solveJump(fixed, options);
+    ASSERT_TRUE(s.success()) << "h = " << h << ": " << s.result.message;
+    const double eta_h = s.trajectory.energy / (total_weight * (h - z1));
+    EXPECT_LE(eta, eta_h * (1 + 1e-4)) << "h = " << h;
+  }
+  // The simulator confirms the energy and the height, as for the fixed-height jumps.
+  ASSERT_TRUE(best.verification.ran);
+  EXPECT_NEAR(best.verification.simulated_energy, best.trajectory.energy, 0.01 * best.trajectory.energy);
+  EXPECT_NEAR(best.verification.simulated_apex, best.trajectory.body_apex, 0.005 * best.trajectory.body_apex);
+}
+
 }  // namespace
 }  // namespace jumpopt

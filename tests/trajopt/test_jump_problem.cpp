@@ -213,6 +213,19 @@ TEST(JumpProblemDerivatives, SingleLegHermiteSimpsonWithFreeDesign) {
   }
 }
 
+TEST(JumpProblemDerivatives, JumpCostOfTransport) {
+  // Eq. (29): the energy row, the take-off's h_max row and the ratio; both schemes, T free.
+  for (auto scheme : {trajopt::Scheme::Trapezoidal, trajopt::Scheme::HermiteSimpson}) {
+    auto task = test::singleLegMaxHeightTask(6, 3);
+    task.scheme = scheme;
+    task.objective = {0.0, 0.0, 0.0, 1.0};
+    task.model.body.coordinates[1].friction = 3.0;
+    JumpProblem problem(task);
+    expectExactDerivatives(problem, std::string("jump cost of transport, scheme ") +
+                                        (scheme == trajopt::Scheme::Trapezoidal ? "trapezoidal" : "hermite_simpson"));
+  }
+}
+
 TEST(JumpProblemDerivatives, GaitWithFreeLinkLengthAndGearRatios) {
   // The flight and impact terms depend on the geometry too.
   TaskFile file = loadTaskFile(example("two_dof_leg_gait"));

@@ -64,7 +64,9 @@ struct ObjectiveWeights {
   double body_height = 0.0;  ///< −(z + ż² / 2 g_eff) at take-off, eq. (11) with friction
   double com_height = 0.0;   ///< −(z_c + ż_c² / 2 g_eff) at take-off, eq. (10)
   double energy = 0.0;       ///< + the actuators' energy over the stance [J], see EnergyModel
-  /// + the gait's cost of transport η = Ẽ / (m g |Δx|), eq. (38) (gaits only)
+  /// + the cost of transport: a gait's η = Ẽ / (m g |Δx|), eq. (38); a jump's
+  /// η = Ẽ / ((M + 2m) g (h_max − z[1])), eq. (29), with h_max by the height metric and z[1] the
+  /// body's height at the first knot (needs the body's z as a coordinate)
   double cost_of_transport = 0.0;
 };
 
