@@ -85,6 +85,18 @@ void fillMidpoints(const JumpTask& task, const Layout& layout, Eigen::VectorXd& 
   }
 }
 
+/// Σ Δt (P⁺ + P⁻) by the trapezoid on the knots' power split in x: the initial value of an
+/// energy variable (the rows tie it to the scheme's own rule).
+double knotEnergy(const Layout& layout, const Eigen::VectorXd& x, double duration) {
+  const int last = layout.knots() - 1;
+  double energy = 0.0;
+  for (int k = 0; k <= last; ++k)
+    for (int a = 0; a < layout.actuators(); ++a)
+      energy += ((k == 0 || k == last) ? 0.5 : 1.0) * duration / last *
+                (x[layout.powerPlus(k, a)] + x[layout.powerMinus(k, a)]);
+  return energy;
+}
+
 Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSamples& s) {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(layout.variables());
   const int n = layout.dof();
@@ -132,12 +144,7 @@ Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSampl
     }
   if (layout.hasJumpCostOfTransport()) {  // eq. (29)'s Ẽ and h_max at the guess (the trapezoid)
     const int last = layout.knots() - 1;
-    double energy = 0.0;
-    for (int k = 0; k <= last; ++k)
-      for (int a = 0; a < layout.actuators(); ++a)
-        energy += ((k == 0 || k == last) ? 0.5 : 1.0) * s.duration / last *
-                  (x[layout.powerPlus(k, a)] + x[layout.powerMinus(k, a)]);
-    x[layout.stanceEnergy()] = energy;
+    x[layout.stanceEnergy()] = knotEnergy(layout, x, s.duration);
     const sim::State take_off{s.q.col(last), s.qd.col(last)};
     x[layout.heightVariable()] = task.height_metric == HeightMetric::CentreOfMass
                                      ? sim::ballisticComApex(task.model, take_off)
@@ -153,12 +160,7 @@ Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSampl
     const double drop = c_end.y() - c_start.y();
     const double zd_minus = -std::sqrt(std::max(cd_end.y() * cd_end.y() + 2 * g * drop, 0.0));
     x[layout.touchdownVelocity()] = zd_minus;
-    double energy = 0.0;
-    for (int k = 0; k <= last; ++k)
-      for (int a = 0; a < layout.actuators(); ++a)
-        energy += ((k == 0 || k == last) ? 0.5 : 1.0) * s.duration / last *
-                  (x[layout.powerPlus(k, a)] + x[layout.powerMinus(k, a)]);
-    x[layout.cycleEnergy()] = energy;
+    x[layout.cycleEnergy()] = knotEnergy(layout, x, s.duration);
     const double vd = task.gait.desired_velocity;
     const double direction = vd < 0 ? -1.0 : 1.0;
     const double step = direction * (c_end.x() - c_start.x() + vd * (cd_end.y() - zd_minus) / g);

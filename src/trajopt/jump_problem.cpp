@@ -245,6 +245,7 @@ struct JumpProblem::Impl {
   /// Appends the free link lengths to a term's nonlinear inputs (a term whose value depends on
   /// the geometry).
   void addLengthInputs(Term& term) const;
+  void addIntervalStates(Term& term, int k) const;
   void addGearMotorTerm(PathPoint point, int a);
   void buildContext();
   void buildKnotTerms();
@@ -455,24 +456,28 @@ void JumpProblem::Impl::buildDefectTerms() {
     }
     term.defect_duration = layout.duration() >= 0;
     if (term.defect_duration) term.nonlinear.push_back(layout.duration());
-    const auto add = [&term](int var, LinearRole::Kind kind, int index) {
-      term.linear.push_back(var);
-      term.roles.push_back({kind, index, 1.0});
-    };
-    for (int i = 0; i < n; ++i) {
-      add(layout.q(k, i), LinearRole::Kind::Q0, i);
-      add(layout.q(k + 1, i), LinearRole::Kind::Q1, i);
-      add(layout.qd(k, i), LinearRole::Kind::V0, i);
-      add(layout.qd(k + 1, i), LinearRole::Kind::V1, i);
-      add(layout.qdd(k, i), LinearRole::Kind::A0, i);
-      add(layout.qdd(k + 1, i), LinearRole::Kind::A1, i);
-    }
+    addIntervalStates(term, k);
     if (term.defect_slack)
       for (int r = 0; r < m; ++r) {
-        add(layout.slackQ(k, r), LinearRole::Kind::SlackQ, r);
-        add(layout.slackQd(k, r), LinearRole::Kind::SlackV, r);
+        term.linear.insert(term.linear.end(), {layout.slackQ(k, r), layout.slackQd(k, r)});
+        term.roles.push_back({LinearRole::Kind::SlackQ, r, 1.0});
+        term.roles.push_back({LinearRole::Kind::SlackV, r, 1.0});
       }
     terms.push_back(std::move(term));
+  }
+}
+
+/// The linear inputs q, q̇, q̈ of both ends of interval k, for the defect rows.
+void JumpProblem::Impl::addIntervalStates(Term& term, int k) const {
+  for (int i = 0; i < layout.dof(); ++i) {
+    const std::pair<int, LinearRole::Kind> inputs[] = {
+        {layout.q(k, i), LinearRole::Kind::Q0},    {layout.q(k + 1, i), LinearRole::Kind::Q1},
+        {layout.qd(k, i), LinearRole::Kind::V0},   {layout.qd(k + 1, i), LinearRole::Kind::V1},
+        {layout.qdd(k, i), LinearRole::Kind::A0},  {layout.qdd(k + 1, i), LinearRole::Kind::A1}};
+    for (const auto& [var, kind] : inputs) {
+      term.linear.push_back(var);
+      term.roles.push_back({kind, i, 1.0});
+    }
   }
 }
 
@@ -520,17 +525,12 @@ void JumpProblem::Impl::buildHermiteSimpsonTerms() {
       for (int i = 0; i < n; ++i) hs.rows.push_back(addRow(block + interval + coordinate_names[i], 0, 0));
     hs.defect_duration = layout.duration() >= 0;
     if (hs.defect_duration) hs.nonlinear.push_back(layout.duration());
+    addIntervalStates(hs, k);
     const auto add = [&hs](int var, LinearRole::Kind kind, int index) {
       hs.linear.push_back(var);
       hs.roles.push_back({kind, index, 1.0});
     };
     for (int i = 0; i < n; ++i) {
-      add(layout.q(k, i), LinearRole::Kind::Q0, i);
-      add(layout.q(k + 1, i), LinearRole::Kind::Q1, i);
-      add(layout.qd(k, i), LinearRole::Kind::V0, i);
-      add(layout.qd(k + 1, i), LinearRole::Kind::V1, i);
-      add(layout.qdd(k, i), LinearRole::Kind::A0, i);
-      add(layout.qdd(k + 1, i), LinearRole::Kind::A1, i);
       add(layout.midQ(k, i), LinearRole::Kind::QM, i);
       add(layout.midQd(k, i), LinearRole::Kind::VM, i);
       add(layout.midQdd(k, i), LinearRole::Kind::AM, i);
