@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -31,6 +32,7 @@ struct SolveArgs {
   std::string output = "out/solve";
   int starts = 0;
   int threads = 0;
+  int processes = 0;
   int knots = 0;
   int order = -1;
   std::string transcription;
@@ -104,6 +106,8 @@ int runSolve(const SolveArgs& args) {
   if (args.print_level >= 0) options.solver.print_level = args.print_level;
   options.starts = args.starts > 0 ? args.starts : file.starts;
   options.threads = args.threads;
+  // Starts side by side need processes (IPOPT/MUMPS is one solve at a time per process).
+  options.processes = args.processes > 0 ? args.processes : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   options.verify = !args.no_verify;
   if (!args.warm_start.empty()) options.warm_start = readWarmStart(args.warm_start, task);
 
@@ -189,7 +193,9 @@ void addSolveCommand(CLI::App& app, Action& action) {
   cmd->add_option("task", args->task, "Task file (YAML)")->required();
   cmd->add_option("-o,--output", args->output, "Output directory (created if missing)")->capture_default_str();
   cmd->add_option("--starts", args->starts, "Multistart: solve from K perturbed guesses, keep the best");
-  cmd->add_option("--threads", args->threads, "Worker threads for the starts (0: all cores)");
+  cmd->add_option("--processes", args->processes,
+                  "Worker processes for the starts, solved side by side (0: one per core; 1: in this process, see --threads)");
+  cmd->add_option("--threads", args->threads, "With --processes 1: worker threads for the starts' guesses (0: all cores)");
   cmd->add_option("--knots", args->knots, "Override the task's N");
   cmd->add_option("--order", args->order, "Override the task's S");
   cmd->add_option("--transcription", args->transcription, "acceleration, projected or paper");

@@ -8,6 +8,7 @@ add_library(jumpopt_trajopt
   initial_guess.cpp
   jump_problem.cpp
   jump_solver.cpp
+  start_processes.cpp
   sweep.cpp
   ../io/task_file.cpp
 )

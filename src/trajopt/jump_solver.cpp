@@ -10,6 +10,7 @@
 
 #include "jumpopt/sim/controllers.hpp"
 #include "jumpopt/solve/ipopt_solver.hpp"
+#include "start_processes.hpp"
 
 namespace jumpopt::trajopt {
 
@@ -67,15 +68,24 @@ struct StartResult {
 
 /// `prebuilt`: start 0's problem if the caller has built it already (building includes the
 /// simulated default guess).
-StartResult solveStart(const JumpTask& task, const JumpSolveOptions& options, int start,
-                       JumpProblem* prebuilt = nullptr) {
+/// The task of a start: start 0 is the task itself, the others draw their perturbation from a
+/// generator seeded per start (so that any process rebuilds the same one).
+JumpTask startTask(const JumpTask& task, const JumpSolveOptions& options, int start) {
+  if (start == 0) return task;
   std::mt19937 random(options.seed + 7919u * static_cast<unsigned>(start));
-  std::optional<JumpProblem> built;
-  if (!prebuilt) built.emplace(start == 0 ? task : perturbedTask(task, options.perturbation, random));
-  JumpProblem& problem = prebuilt ? *prebuilt : *built;
+  return perturbedTask(task, options.perturbation, random);
+}
+
+/// IPOPT on a start's problem, from its guess (start 0: the warm start if given).
+SolveResult solveStartProblem(JumpProblem& problem, const JumpSolveOptions& options, int start) {
   if (start == 0 && options.warm_start) problem.setInitialPoint(problem.initialGuessFrom(*options.warm_start));
+  return solveWithIpopt(problem, options.solver);
+}
+
+/// A start's trajectory and apex from its solve.
+StartResult finishStart(const JumpTask& task, const JumpProblem& problem, SolveResult result) {
   StartResult out;
-  out.result = solveWithIpopt(problem, options.solver);
+  out.result = std::move(result);
   Eigen::VectorXd x = out.result.x;
   if (x.size() != problem.numVariables()) {
     x.resize(problem.numVariables());
@@ -84,6 +94,45 @@ StartResult solveStart(const JumpTask& task, const JumpSolveOptions& options, in
   out.trajectory = problem.trajectory(x);
   out.apex = predictedApex(task, out.trajectory);
   return out;
+}
+
+/// `prebuilt`: start 0's problem if the caller has built it already (building includes the
+/// simulated default guess).
+StartResult solveStart(const JumpTask& task, const JumpSolveOptions& options, int start,
+                       JumpProblem* prebuilt = nullptr) {
+  std::optional<JumpProblem> built;
+  if (!prebuilt) built.emplace(startTask(task, options, start));
+  JumpProblem& problem = prebuilt ? *prebuilt : *built;
+  SolveResult result = solveStartProblem(problem, options, start);
+  return finishStart(task, problem, std::move(result));
+}
+
+/// The starts in child processes: each child builds and solves its start; the parent rebuilds
+/// the (deterministic) problem of each start to turn the returned x into a trajectory.
+std::vector<StartResult> solveStartsInProcesses(const JumpTask& task, const JumpSolveOptions& options,
+                                                JumpProblem& first_problem, std::vector<std::string>& errors) {
+  const int starts = static_cast<int>(errors.size());
+  const std::vector<SolveResult> solved =
+      detail::solveInChildProcesses(starts, options.processes, [&](int start) {
+        if (start == 0) return solveStartProblem(first_problem, options, 0);
+        JumpProblem problem(startTask(task, options, start));
+        return solveStartProblem(problem, options, start);
+      });
+  std::vector<StartResult> results(starts);
+  for (int start = 0; start < starts; ++start) {
+    if (solved[start].status == SolveStatus::InternalError && solved[start].x.size() == 0) {
+      errors[start] = solved[start].message;
+      results[start].result = solved[start];
+      continue;
+    }
+    if (start == 0) {
+      results[0] = finishStart(task, first_problem, solved[0]);
+    } else {
+      const JumpProblem problem(startTask(task, options, start));
+      results[start] = finishStart(task, problem, solved[start]);
+    }
+  }
+  return results;
 }
 
 /// Better of two starts: success first, then lower objective.
@@ -209,7 +258,9 @@ JumpSolution solveJump(const JumpTask& task, const JumpSolveOptions& options) {
       }
     }
   };
-  if (threads == 1) {
+  if (options.processes > 1 && starts > 1) {
+    results = solveStartsInProcesses(task, options, first_problem, errors);
+  } else if (threads == 1) {
     worker();
   } else {
     std::vector<std::thread> pool;

@@ -173,6 +173,28 @@ TEST(JumpSolve, MultistartKeepsTheBestStart) {
   }
 }
 
+TEST(JumpSolve, MultistartInChildProcessesEqualsTheSequentialOne) {
+  // Each start in its own process (IPOPT side by side) gives what the same start gives in this
+  // process: the same deterministic perturbation, IPOPT and arithmetic, so the same iterations
+  // and objective to the last bit; the parent rebuilds each start's trajectory from its x.
+  trajopt::JumpSolveOptions options;
+  options.starts = 3;
+  options.verify = false;
+  const auto task = test::singleLegMaxHeightTask(15, 5);
+  const auto sequential = trajopt::solveJump(task, options);
+  options.processes = 2;
+  const auto forked = trajopt::solveJump(task, options);
+  ASSERT_EQ(forked.starts.size(), sequential.starts.size());
+  for (std::size_t k = 0; k < forked.starts.size(); ++k) {
+    EXPECT_EQ(forked.starts[k].status, sequential.starts[k].status) << "start " << k;
+    EXPECT_EQ(forked.starts[k].iterations, sequential.starts[k].iterations) << "start " << k;
+    EXPECT_EQ(forked.starts[k].objective, sequential.starts[k].objective) << "start " << k;
+  }
+  EXPECT_EQ(forked.best_start, sequential.best_start);
+  EXPECT_EQ(forked.trajectory.body_apex, sequential.trajectory.body_apex);
+  EXPECT_EQ(forked.result.lambda.size(), sequential.result.lambda.size());  // multipliers came back
+}
+
 TEST(JumpSolve, FailureIsReportedWithTheLastIterate) {
   auto task = test::singleLegMaxHeightTask(15, 5);
   trajopt::JumpSolveOptions options;

@@ -26,6 +26,9 @@ struct JumpSolveOptions {
   /// Worker threads for the starts (0: all cores). The guesses (simulations) run in parallel,
   /// the IPOPT solves one at a time: Debian's MUMPS is not thread-safe (see ipopt_solver.cpp).
   int threads = 1;
+  /// Worker processes for the starts (> 1: each start is solved in a forked child, so IPOPT
+  /// solves run side by side; overrides `threads`). Call solveJump from a single-threaded state.
+  int processes = 1;
   bool verify = true;  ///< simulate the optimized torque to the apex
   std::optional<JumpTrajectory> warm_start;  ///< a previous result to start from
 };

@@ -1,0 +1,198 @@
+#include "start_processes.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <stdexcept>
+
+namespace jumpopt::trajopt::detail {
+namespace {
+
+/// A flat byte encoding of a SolveResult (same binary on both ends of the pipe).
+class Writer {
+ public:
+  template <class T>
+  void scalar(const T& value) {
+    const char* p = reinterpret_cast<const char*>(&value);
+    bytes_.insert(bytes_.end(), p, p + sizeof(T));
+  }
+  void text(const std::string& s) {
+    scalar(s.size());
+    bytes_.insert(bytes_.end(), s.begin(), s.end());
+  }
+  void vector(const Eigen::VectorXd& v) {
+    scalar(static_cast<Eigen::Index>(v.size()));
+    const char* p = reinterpret_cast<const char*>(v.data());
+    bytes_.insert(bytes_.end(), p, p + sizeof(double) * v.size());
+  }
+  const std::vector<char>& bytes() const { return bytes_; }
+
+ private:
+  std::vector<char> bytes_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::vector<char>& bytes) : bytes_(bytes) {}
+  template <class T>
+  T scalar() {
+    T value;
+    take(&value, sizeof(T));
+    return value;
+  }
+  std::string text() {
+    std::string s(scalar<std::size_t>(), '\0');
+    take(s.data(), s.size());
+    return s;
+  }
+  Eigen::VectorXd vector() {
+    Eigen::VectorXd v(scalar<Eigen::Index>());
+    take(v.data(), sizeof(double) * v.size());
+    return v;
+  }
+
+ private:
+  void take(void* out, std::size_t size) {
+    if (offset_ + size > bytes_.size()) throw std::runtime_error("truncated result from a start's process");
+    std::memcpy(out, bytes_.data() + offset_, size);
+    offset_ += size;
+  }
+  const std::vector<char>& bytes_;
+  std::size_t offset_ = 0;
+};
+
+std::vector<char> encode(const SolveResult& r) {
+  Writer w;
+  w.scalar(r.status);
+  w.text(r.message);
+  w.text(r.solver_status);
+  w.scalar(r.iterations);
+  w.scalar(r.wall_time);
+  w.vector(r.x);
+  w.scalar(r.objective);
+  w.scalar(r.constraint_violation);
+  for (const Eigen::VectorXd* v : {&r.constraint_values, &r.lambda, &r.z_lower, &r.z_upper, &r.best.x}) w.vector(*v);
+  w.scalar(r.best.objective);
+  w.scalar(r.best.constraint_violation);
+  return w.bytes();
+}
+
+SolveResult decode(const std::vector<char>& bytes) {
+  Reader in(bytes);
+  SolveResult r;
+  r.status = in.scalar<SolveStatus>();
+  r.message = in.text();
+  r.solver_status = in.text();
+  r.iterations = in.scalar<int>();
+  r.wall_time = in.scalar<double>();
+  r.x = in.vector();
+  r.objective = in.scalar<double>();
+  r.constraint_violation = in.scalar<double>();
+  for (Eigen::VectorXd* v : {&r.constraint_values, &r.lambda, &r.z_lower, &r.z_upper, &r.best.x}) *v = in.vector();
+  r.best.objective = in.scalar<double>();
+  r.best.constraint_violation = in.scalar<double>();
+  return r;
+}
+
+void writeAll(int fd, const std::vector<char>& bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;  // the parent is gone: nothing to report to
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+std::vector<char> readAll(int fd) {
+  std::vector<char> bytes;
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return bytes;
+    bytes.insert(bytes.end(), buffer, buffer + n);
+  }
+}
+
+SolveResult failed(int start, const std::string& why) {
+  SolveResult r;
+  r.status = SolveStatus::InternalError;
+  r.message = "start " + std::to_string(start) + ": " + why;
+  return r;
+}
+
+struct Child {
+  int start;
+  pid_t pid;
+  int fd;
+};
+
+/// In the child: solve, send, and leave without running the parent's exit handlers.
+[[noreturn]] void runChild(int start, int fd, const std::function<SolveResult(int)>& solve) {
+  SolveResult r;
+  try {
+    r = solve(start);
+  } catch (const std::exception& e) {
+    r = failed(start, e.what());
+  } catch (...) {
+    r = failed(start, "unknown exception");
+  }
+  writeAll(fd, encode(r));
+  ::close(fd);
+  ::_exit(0);
+}
+
+SolveResult collect(const Child& child) {
+  const std::vector<char> bytes = readAll(child.fd);
+  ::close(child.fd);
+  int status = 0;
+  while (::waitpid(child.pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    return failed(child.start, std::string("its process died of signal ") + std::to_string(WTERMSIG(status)) +
+                                   " (" + strsignal(WTERMSIG(status)) + ")");
+  try {
+    return decode(bytes);
+  } catch (const std::exception& e) {
+    return failed(child.start, e.what());
+  }
+}
+
+}  // namespace
+
+std::vector<SolveResult> solveInChildProcesses(int starts, int processes,
+                                               const std::function<SolveResult(int)>& solve) {
+  std::vector<SolveResult> results(starts);
+  for (int first = 0; first < starts; first += processes) {
+    std::vector<Child> batch;
+    for (int start = first; start < std::min(starts, first + processes); ++start) {
+      int fds[2];
+      if (::pipe(fds) != 0) {
+        results[start] = failed(start, std::string("pipe: ") + std::strerror(errno));
+        continue;
+      }
+      const pid_t pid = ::fork();
+      if (pid < 0) {
+        ::close(fds[0]);
+        ::close(fds[1]);
+        results[start] = failed(start, std::string("fork: ") + std::strerror(errno));
+        continue;
+      }
+      if (pid == 0) {
+        ::close(fds[0]);
+        runChild(start, fds[1], solve);
+      }
+      ::close(fds[1]);
+      batch.push_back({start, pid, fds[0]});
+    }
+    // Read in order: a child blocked on a full pipe goes on once its turn comes.
+    for (const Child& child : batch) results[child.start] = collect(child);
+  }
+  return results;
+}
+
+}  // namespace jumpopt::trajopt::detail
