@@ -90,6 +90,11 @@ ActuatorVector<double> SampledTorque::torque(double t, const State&) const {
   return ((1.0 - w) * values_.row(i - 1) + w * values_.row(i)).transpose();
 }
 
+double SampledTorque::nextBreak(double t) const {
+  const auto upper = std::upper_bound(times_.begin(), times_.end(), t);
+  return upper == times_.end() ? std::numeric_limits<double>::infinity() : *upper;
+}
+
 std::string SampledTorque::describe() const {
   return "sampled torque (" + std::to_string(times_.size()) + " samples, linear)";
 }
@@ -107,6 +112,10 @@ ActuatorVector<double> PolynomialTorque::torque(double t, const State&) const {
   for (Eigen::Index i = coefficients_.cols() - 1; i >= 0; --i)  // Horner
     tau = tau * s + coefficients_.col(i);
   return tau;
+}
+
+double PolynomialTorque::nextBreak(double t) const {
+  return t < duration_ ? duration_ : std::numeric_limits<double>::infinity();
 }
 
 std::string PolynomialTorque::describe() const {
@@ -179,6 +188,12 @@ ActuatorVector<double> PlanTracking::torque(double t, const State& state) const 
     tau[k] += kp_[k] * (theta[k] - state.q[index]) + kd_[k] * (theta_dot[k] - state.qd[index]);
   }
   return tau;
+}
+
+double PlanTracking::nextBreak(double t) const {
+  const auto upper = std::upper_bound(time_.begin(), time_.end(), t);
+  const double knot = upper == time_.end() ? std::numeric_limits<double>::infinity() : *upper;
+  return std::min(knot, feedforward_->nextBreak(t));
 }
 
 std::string PlanTracking::describe() const {

@@ -10,6 +10,7 @@
 #include <Eigen/QR>
 
 #include "jumpopt/model/dynamics.hpp"
+#include "simulator_internal.hpp"
 
 namespace jumpopt::sim {
 namespace {
@@ -80,31 +81,6 @@ NeighbourhoodCheck checkNeighbourhood(const Model& model, const GaitPlan& plan, 
 Vec2<double> footPosition(const Model& model, const State& s, int foot) {
   const FrameKinematics<double> kin = forwardKinematics(model, s.q, s.qd);
   return pointPosition(kin, footPoint(model, foot));
-}
-
-/// Appends `run` (started at `offset` seconds) to `total`.
-void append(SimulationResult& total, SimulationResult run, double offset) {
-  total.ground = run.ground;
-  const int phase_offset = static_cast<int>(total.phases.size());
-  for (PhaseSummary& p : run.phases) {
-    p.start_time += offset;
-    p.end_time += offset;
-    p.body_apex_time += offset;
-    total.phases.push_back(std::move(p));
-  }
-  for (Event& e : run.events) {
-    e.time += offset;
-    total.events.push_back(std::move(e));
-  }
-  for (Sample& s : run.history) {
-    s.time += offset;
-    s.phase += phase_offset;
-    total.history.push_back(std::move(s));
-  }
-  total.steps += run.steps;
-  total.rhs_evaluations += run.rhs_evaluations;
-  total.status = run.status;
-  total.message = std::move(run.message);
 }
 
 /// Drops the zero-length stance phase a run ends with (the next run starts it again).
@@ -260,16 +236,21 @@ GaitSimulationResult simulateGait(const Model& nominal, const GaitPlan& plan,
   double time = 0.0;
   out.stop_reason = "completed";
   for (int cycle = 0; cycle < options.jumps; ++cycle) {
-    SimulationResult run = simulate(model, state, plan.stance_feet, *stance, flight, run_options);
+    // The cycle's run goes straight into the joined result (its times shifted to the cycle's
+    // start), so that its history is written once rather than copied over.
     const std::size_t first_phase = out.simulation.phases.size();
-    const bool pulled = std::any_of(run.events.begin(), run.events.end(),
-                                    [](const Event& e) { return e.kind == EventKind::Pull; });
-    const bool flew = std::any_of(run.phases.begin(), run.phases.end(),
-                                  [](const PhaseSummary& p) { return p.kind == PhaseKind::Flight; });
-    const SimulationStatus status = run.status;
-    const std::string sim_message = run.message;
+    const std::size_t first_event = out.simulation.events.size();
     const double cycle_start = time;
-    append(out.simulation, std::move(run), cycle_start);
+    simulateAppend(out.simulation, cycle_start, model, state, plan.stance_feet, *stance, flight, run_options);
+    const SimulationResult& sim = out.simulation;
+    const bool pulled = std::any_of(sim.events.begin() + first_event, sim.events.end(),
+                                    [](const Event& e) { return e.kind == EventKind::Pull; });
+    const bool flew = std::any_of(sim.phases.begin() + first_phase, sim.phases.end(),
+                                  [](const PhaseSummary& p) { return p.kind == PhaseKind::Flight; });
+    const SimulationStatus status = sim.status;
+    const std::string sim_message = sim.message;
+    if (cycle == 0 && run_options.record_history && options.jumps > 1)  // the cycles are alike
+      out.simulation.history.reserve(static_cast<std::size_t>(1.1 * options.jumps * sim.history.size()));
     const std::string where = "cycle " + std::to_string(cycle + 1) + ": ";
     if (status == SimulationStatus::Slipped) {
       out.stop_reason = "slip", out.message = where + sim_message;

@@ -1,5 +1,7 @@
 #include "jumpopt/sim/simulator.hpp"
 
+#include "simulator_internal.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
@@ -13,6 +15,13 @@
 namespace jumpopt::sim {
 
 namespace odeint = boost::numeric::odeint;
+/// A step is shortened to end at a controller break only if it keeps at least this fraction of
+/// its proposed size. A break near the start of a step is crossed instead: the shortened step
+/// would cost a whole step's evaluations for a short advance, and a kink close to the step's
+/// start spoils the error estimate less. Measured on the 50-jump gait benchmark (right-hand-side
+/// evaluations, bench/bench_gait.cpp): 0 gave 129.0k at rtol 1e-8 and 65.5k at 1e-6, 0.25 130.0k
+/// and 61.2k, 0.5 138.1k and 55.4k, never shortening (the old behaviour) 157.0k and 54.9k.
+constexpr double kBreakFraction = 0.25;
 
 Vec2<double> Ground::normal() const { return {-std::sin(slope), std::cos(slope)}; }
 Vec2<double> Ground::tangent() const { return {std::cos(slope), std::sin(slope)}; }
@@ -192,16 +201,20 @@ bool sameRow(const ConstraintRow& a, const ConstraintRow& b) {
 
 class Run {
  public:
+  /// Appends the run to `result` (its phase indices continue those already there).
   Run(const Model& model, const Controller& stance, const Controller& flight,
-      const SimulationOptions& options)
-      : model_(model), stance_controller_(stance), flight_controller_(flight), options_(options) {
+      const SimulationOptions& options, SimulationResult& result)
+      : model_(model), stance_controller_(stance), flight_controller_(flight), options_(options),
+        result_(result) {
     result_.ground = options.ground;
+    result_.status = SimulationStatus::Completed;
+    result_.message.clear();
     n_ = model.dof();
     na_ = model.actuatorCount();
     state_size_ = 2 * n_ + 2 * na_ + 1;
   }
 
-  SimulationResult run(const State& initial, const std::vector<int>& initial_stance);
+  void run(const State& initial, const std::vector<int>& initial_stance);
 
  private:
   // --- state layout: [q, q̇, ∫|τθ̇|, ∫τθ̇, friction work] ---
@@ -272,7 +285,8 @@ class Run {
   bool phase_open_ = false;
   int touchdowns_after_flight_ = 0;
 
-  SimulationResult result_;
+  SimulationResult& result_;
+  int steps_ = 0;  ///< accepted steps of this run (result_ may hold earlier runs' too)
 };
 
 const Evaluation& Run::evaluate(const OdeState& x, double t) const {
@@ -802,7 +816,7 @@ double Run::locate(const Watch& watch, double t0, double v0, double t1, double v
   return t1;  // the first time known to be past the crossing
 }
 
-SimulationResult Run::run(const State& initial, const std::vector<int>& initial_stance) {
+void Run::run(const State& initial, const std::vector<int>& initial_stance) {
   OdeState x = OdeState::Zero(state_size_);
   x.head(n_) = initial.q;
   x.segment(n_, n_) = initial.qd;
@@ -817,8 +831,8 @@ SimulationResult Run::run(const State& initial, const std::vector<int>& initial_
   record(t, x);
   if (!settleAtPhaseStart(t, x)) {
     endPhase(t, x);
-    result_.rhs_evaluations = evaluations_;
-    return std::move(result_);
+    result_.rhs_evaluations += evaluations_;
+    return;
   }
 
   auto stepper = odeint::make_dense_output(options_.absolute_tolerance, options_.relative_tolerance,
@@ -829,10 +843,28 @@ SimulationResult Run::run(const State& initial, const std::vector<int>& initial_
   const double end_time = options_.end_time;
   OdeState last = x;  // the latest state reached, to close the open phase with
 
+  // A step that would cross a break of the controller (a kink of its torque law in time) is
+  // shortened to end there; the step after it starts again from the size it would have had.
+  double resume_step = 0.0;  // > 0: the step size to return to after a shortened step
   while (result_.ok()) {
-    if (result_.steps >= options_.max_steps) {
+    if (steps_ >= options_.max_steps) {
       fail(SimulationStatus::StepFailure, "step limit of " + std::to_string(options_.max_steps) + " reached");
       break;
+    }
+    if (options_.step_to_breaks) {
+      const double now = stepper.current_time();
+      double step = std::max(stepper.current_time_step(), resume_step);
+      // A break within rounding of `now` is behind us (a step ended there, up to rounding).
+      const double behind = 1e-12 + 16 * std::numeric_limits<double>::epsilon() * std::abs(now);
+      const double next_break = phase_start_ + controller_->nextBreak(now + behind - phase_start_);
+      resume_step = 0.0;
+      if (next_break < now + step && next_break - now >= kBreakFraction * step) {
+        resume_step = step;
+        step = next_break - now;
+      }
+      // Re-initializing at the same (t, x) costs no evaluation: the cache holds it.
+      if (step != stepper.current_time_step())
+        stepper.initialize(OdeState(stepper.current_state()), now, step);
     }
     std::pair<double, double> interval;
     try {
@@ -841,7 +873,7 @@ SimulationResult Run::run(const State& initial, const std::vector<int>& initial_
       fail(SimulationStatus::StepFailure, std::string("integrator: ") + e.what());
       break;
     }
-    ++result_.steps;
+    ++steps_;
     const auto [t0, t1] = interval;
     const OdeState& x1 = stepper.current_state();
     if (!x1.allFinite()) {
@@ -922,13 +954,14 @@ SimulationResult Run::run(const State& initial, const std::vector<int>& initial_
       last = xe;
       break;
     }
+    resume_step = 0.0;  // the new start sets its own step size
     stepper.initialize(xe, t, std::clamp(stepper.current_time_step(), 1e-3 * options_.max_step,
                                          options_.max_step));
     values = watchValues(xe, t);
   }
   endPhase(t, last);
-  result_.rhs_evaluations = evaluations_;
-  return std::move(result_);
+  result_.steps += steps_;
+  result_.rhs_evaluations += evaluations_;
 }
 
 }  // namespace
@@ -969,8 +1002,28 @@ SimulationResult simulate(const Model& model, const State& initial,
                           const std::vector<int>& initial_stance, const Controller& stance,
                           const Controller& flight, const SimulationOptions& options) {
   validate(model, initial, stance, flight, options);
-  Run run(model, stance, flight, options);
-  return run.run(initial, initial_stance);
+  SimulationResult result;
+  Run(model, stance, flight, options, result).run(initial, initial_stance);
+  return result;
+}
+
+void simulateAppend(SimulationResult& into, double time_offset, const Model& model,
+                    const State& initial, const std::vector<int>& initial_stance,
+                    const Controller& stance, const Controller& flight,
+                    const SimulationOptions& options) {
+  validate(model, initial, stance, flight, options);
+  const std::size_t phases = into.phases.size(), events = into.events.size(),
+                    samples = into.history.size();
+  Run(model, stance, flight, options, into).run(initial, initial_stance);
+  if (time_offset == 0.0) return;
+  for (std::size_t i = phases; i < into.phases.size(); ++i) {
+    PhaseSummary& p = into.phases[i];
+    p.start_time += time_offset;
+    p.end_time += time_offset;
+    p.body_apex_time += time_offset;
+  }
+  for (std::size_t i = events; i < into.events.size(); ++i) into.events[i].time += time_offset;
+  for (std::size_t i = samples; i < into.history.size(); ++i) into.history[i].time += time_offset;
 }
 
 }  // namespace jumpopt::sim

@@ -8,6 +8,7 @@
 /// |τ| ≤ b (ω_max − γ |θ̇|), b = γ τ_max / (ω_max − ω_c). Controllers must not allocate: they are
 /// called at every stage of every integration step.
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,6 +35,13 @@ class Controller {
   virtual ActuatorVector<double> torque(double phase_time, const State& state) const = 0;
   /// One line for reports, for example "max torque (+1, -1)".
   virtual std::string describe() const = 0;
+  /// The first phase time after `phase_time` at which the torque law is not smooth in time (a
+  /// knot of a piecewise interpolant, the end of a polynomial's span), or +infinity if there is
+  /// none. The simulator ends an integration step there rather than stepping across: a
+  /// Runge–Kutta error estimate assumes a smooth right-hand side, so a step across a kink fails
+  /// its error test and is retried smaller, a whole step's evaluations lost per kink. Kinks that
+  /// depend on the state (the motor clamp) are not breaks.
+  virtual double nextBreak(double /*phase_time*/) const { return std::numeric_limits<double>::infinity(); }
 };
 
 /// All motors off.
@@ -77,6 +85,8 @@ class SampledTorque final : public Controller {
   SampledTorque(std::vector<double> times, Eigen::MatrixXd values, bool zero_after_end = false);
   ActuatorVector<double> torque(double phase_time, const State& state) const override;
   std::string describe() const override;
+  /// The next sample time (the interpolant has a kink at every sample).
+  double nextBreak(double phase_time) const override;
 
  private:
   std::vector<double> times_;
@@ -92,6 +102,8 @@ class PolynomialTorque final : public Controller {
   PolynomialTorque(Eigen::MatrixXd coefficients, double duration, bool zero_after_end = true);
   ActuatorVector<double> torque(double phase_time, const State& state) const override;
   std::string describe() const override;
+  /// T, where the polynomial ends (held or cut to zero).
+  double nextBreak(double phase_time) const override;
 
  private:
   Eigen::MatrixXd coefficients_;
@@ -134,6 +146,8 @@ class PlanTracking final : public Controller {
                Eigen::VectorXd kp, Eigen::VectorXd kd);
   ActuatorVector<double> torque(double phase_time, const State& state) const override;
   std::string describe() const override;
+  /// The feed-forward's next break or the next knot (the Hermite reference is only C¹ there).
+  double nextBreak(double phase_time) const override;
   /// The reference joint angles and rates at `phase_time` (clipped to the knots' span).
   void reference(double phase_time, ActuatorVector<double>& theta,
                  ActuatorVector<double>& theta_dot) const;
