@@ -144,6 +144,62 @@ TEST(GaitSimulation, OneCycleReturnsToThePlannedPostImpactState) {
               open.max_position_error, open.max_velocity_error, open.step_error);
 }
 
+// Controller::nextBreak: the next kink in time strictly after the given phase time.
+TEST(GaitPlanTracking, BreaksAreTheKnotsOfTheTorqueLaws) {
+  const Model model = robot("two_dof_leg");
+  const SampledTorque sampled({0.0, 0.1, 0.2}, Eigen::MatrixXd::Zero(3, 2));
+  EXPECT_EQ(sampled.nextBreak(-1.0), 0.0);
+  EXPECT_EQ(sampled.nextBreak(0.05), 0.1);
+  EXPECT_EQ(sampled.nextBreak(0.1), 0.2);  // a break at the given time is behind
+  EXPECT_EQ(sampled.nextBreak(0.2), kInf);
+  const PolynomialTorque polynomial(Eigen::MatrixXd::Ones(2, 3), 0.3);
+  EXPECT_EQ(polynomial.nextBreak(0.1), 0.3);
+  EXPECT_EQ(polynomial.nextBreak(0.3), kInf);
+  EXPECT_EQ(JointPd(model, Eigen::VectorXd::Zero(2), 1.0, 0.1).nextBreak(0.1), kInf);
+  const PlanTracking tracking(model, std::make_unique<SampledTorque>(sampled), {0.0, 0.15, 0.3},
+                              Eigen::MatrixXd::Zero(2, 3), Eigen::MatrixXd::Zero(2, 3),
+                              Eigen::VectorXd::Ones(2), Eigen::VectorXd::Ones(2));
+  EXPECT_EQ(tracking.nextBreak(0.05), 0.1);   // the feed-forward's
+  EXPECT_EQ(tracking.nextBreak(0.12), 0.15);  // its own knot
+  EXPECT_EQ(tracking.nextBreak(0.25), 0.3);
+  EXPECT_EQ(tracking.nextBreak(0.3), kInf);
+}
+
+// Ending the steps at the plan's knots (step_to_breaks, the default) instead of crossing them
+// changes the discretization, not the solution: both are rtol-1e-8 solutions of the same ODE, and
+// ending at the kinks is the more accurate one. Against an rtol-1e-10 reference the cycle's
+// post-impact state is within 1e-6 either way (measured: 2.5e-7 rad/s crossing, 3.5e-8 ending at
+// the knots; rtol 1e-8 on joint rates of 5-10 rad/s over the ~300 steps of a cycle), and the
+// steps that no longer cross a kink no longer fail their error test: fewer evaluations (2.6k
+// against 3.2k for the cycle, 130k against 157k for the 50 jumps).
+TEST(GaitSimulation, StepsEndingAtThePlanKnotsGiveTheSameCycleWithFewerEvaluations) {
+  const Model model = robot("two_dof_leg");
+  GaitSimulationOptions crossing = hopperGaitOptions(true);
+  crossing.jumps = 1;
+  crossing.base.step_to_breaks = false;
+  GaitSimulationOptions ending = crossing;
+  ending.base.step_to_breaks = true;
+  GaitSimulationOptions tight = ending;
+  tight.base.relative_tolerance = 1e-10;
+  tight.base.absolute_tolerance = 1e-12;
+  const GaitSimulationResult a = simulateGait(model, plan(), crossing);
+  const GaitSimulationResult b = simulateGait(model, plan(), ending);
+  const GaitSimulationResult reference = simulateGait(model, plan(), tight);
+  ASSERT_TRUE(a.completed && b.completed && reference.completed) << a.message << " / " << b.message;
+  const State& r = reference.touchdown_states.front();
+  for (const GaitSimulationResult* run : {&a, &b}) {
+    const State& s = run->touchdown_states.front();
+    EXPECT_LT((s.q - r.q).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_LT((s.qd - r.qd).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_NEAR(run->cycles.front().stance_duration, reference.cycles.front().stance_duration, 1e-7);
+  }
+  EXPECT_LT(b.simulation.rhs_evaluations, a.simulation.rhs_evaluations);
+  std::printf("one cycle: %d evaluations crossing the knots (%.2g rad/s off the reference), %d ending "
+              "steps at them (%.2g rad/s)\n",
+              a.simulation.rhs_evaluations, (a.touchdown_states.front().qd - r.qd).cwiseAbs().maxCoeff(),
+              b.simulation.rhs_evaluations, (b.touchdown_states.front().qd - r.qd).cwiseAbs().maxCoeff());
+}
+
 // The goal: 50 jumps closed-loop; open-loop the replayed torque diverges within a few.
 TEST(GaitSimulation, ClosedLoopCompletesFiftyJumpsOpenLoopDiverges) {
   const Model model = robot("two_dof_leg");
