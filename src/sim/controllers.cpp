@@ -9,6 +9,28 @@
 
 namespace jumpopt::sim {
 
+namespace {
+
+/// std::upper_bound(times, t) (the first knot after t), found from where t would be if the knots
+/// were evenly spaced and then walked to: plans' knots are nearly even, so this takes a step or
+/// two instead of the binary search's ~7 unpredictable branches, at every stage of every step.
+std::vector<double>::const_iterator knotAfter(const std::vector<double>& times, double t) {
+  const auto n = static_cast<std::ptrdiff_t>(times.size());
+  const double span = times.back() - times.front();
+  std::ptrdiff_t i = n;
+  if (t < times.front()) {
+    i = 0;
+  } else if (t < times.back()) {
+    const double guess = (t - times.front()) / span * static_cast<double>(n - 1);
+    i = std::clamp<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(guess), 0, n - 1);
+    while (i > 0 && times[i - 1] > t) --i;
+    while (i < n && times[i] <= t) ++i;
+  }
+  return times.begin() + i;
+}
+
+}  // namespace
+
 ActuatorVector<double> motorTorqueLimits(const Model& model, const DofVector<double>& qd) {
   ActuatorVector<double> limits(model.actuatorCount());
   for (int k = 0; k < model.actuatorCount(); ++k) {
@@ -84,14 +106,14 @@ ActuatorVector<double> SampledTorque::torque(double t, const State&) const {
     return zero_after_end_ && t > times_.back() ? ActuatorVector<double>::Zero(values_.cols())
                                                 : ActuatorVector<double>(values_.row(values_.rows() - 1).transpose());
   if (t <= times_.front()) return values_.row(0).transpose();
-  const auto upper = std::upper_bound(times_.begin(), times_.end(), t);
+  const auto upper = knotAfter(times_, t);
   const auto i = static_cast<Eigen::Index>(upper - times_.begin());
   const double w = (t - times_[i - 1]) / (times_[i] - times_[i - 1]);
   return ((1.0 - w) * values_.row(i - 1) + w * values_.row(i)).transpose();
 }
 
 double SampledTorque::nextBreak(double t) const {
-  const auto upper = std::upper_bound(times_.begin(), times_.end(), t);
+  const auto upper = knotAfter(times_, t);
   return upper == times_.end() ? std::numeric_limits<double>::infinity() : *upper;
 }
 
@@ -165,7 +187,7 @@ PlanTracking::PlanTracking(const Model& model, std::unique_ptr<Controller> feedf
 void PlanTracking::reference(double t, ActuatorVector<double>& theta,
                              ActuatorVector<double>& theta_dot) const {
   t = std::clamp(t, time_.front(), time_.back());
-  const auto upper = std::upper_bound(time_.begin(), time_.end(), t);
+  const auto upper = knotAfter(time_, t);
   const auto i = std::clamp<Eigen::Index>(upper - time_.begin(), 1, static_cast<Eigen::Index>(time_.size()) - 1);
   const double h = time_[i] - time_[i - 1];
   const double s = (t - time_[i - 1]) / h;
@@ -191,7 +213,7 @@ ActuatorVector<double> PlanTracking::torque(double t, const State& state) const 
 }
 
 double PlanTracking::nextBreak(double t) const {
-  const auto upper = std::upper_bound(time_.begin(), time_.end(), t);
+  const auto upper = knotAfter(time_, t);
   const double knot = upper == time_.end() ? std::numeric_limits<double>::infinity() : *upper;
   return std::min(knot, feedforward_->nextBreak(t));
 }

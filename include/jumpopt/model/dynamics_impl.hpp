@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <array>
 #include <cassert>
+#include <type_traits>
 
 #include "jumpopt/model/dynamics.hpp"
 
@@ -199,6 +200,15 @@ template <class Scalar>
 void setCosSin(FrameKinematics<Scalar>& kin, int frame) {
   using std::cos;
   using std::sin;
+  if constexpr (std::is_same_v<Scalar, double>) {
+    // An angle of exactly zero (the body's pitch when it is not a coordinate, the usual case)
+    // needs no trigonometry: cos 0 = 1 and sin 0 = 0 exactly, as sincos returns them.
+    if (kin.angle[frame] == 0.0) {
+      kin.cos_sin(0, frame) = 1.0;
+      kin.cos_sin(1, frame) = 0.0;
+      return;
+    }
+  }
   const Scalar c = cos(kin.angle[frame]);
   const Scalar s = sin(kin.angle[frame]);
   kin.cos_sin(0, frame) = c;
