@@ -209,6 +209,12 @@ class Run {
     result_.ground = options.ground;
     result_.status = SimulationStatus::Completed;
     result_.message.clear();
+    // Room for a run of a thousand steps (a jump at rtol 1e-8 takes several hundred): growing
+    // the history from empty copied every sample some ten times over, each time into fresh
+    // pages, and with about 0.5 kB a sample that cost a third of a simulated jump.
+    constexpr std::size_t kHistoryChunk = 1024;
+    if (options.record_history && result_.history.capacity() - result_.history.size() < kHistoryChunk)
+      result_.history.reserve(result_.history.size() + kHistoryChunk);
     n_ = model.dof();
     na_ = model.actuatorCount();
     state_size_ = 2 * n_ + 2 * na_ + 1;
