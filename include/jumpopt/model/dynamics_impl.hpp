@@ -68,10 +68,24 @@ class SmallCholesky {
     return true;
   }
 
-  /// Overwrites every column of b with L⁻¹ b (forward substitution).
+  /// Overwrites every column of b with L⁻¹ b (forward substitution). Row by row across the
+  /// columns rather than column by column: each column's substitution is one long chain of
+  /// dependent multiply-subtracts, and interleaving the columns' independent chains lets them
+  /// overlap in the pipeline. Each column sees the same operations in the same order as alone.
   template <class Derived>
   void solveLowerInPlace(Eigen::PlainObjectBase<Derived>& b) const {
-    for (int c = 0; c < b.cols(); ++c) forwardSubstitute(b.data() + c * b.rows());
+    const int columns = static_cast<int>(b.cols());
+    const Eigen::Index stride = b.rows();
+    Scalar* const data = b.data();
+    for (int i = 0; i < n_; ++i) {
+      const Scalar* const ui = column(i);
+      for (int c = 0; c < columns; ++c) {
+        Scalar* const x = data + c * stride;
+        Scalar value = x[i];
+        for (int k = 0; k < i; ++k) value -= ui[k] * x[k];
+        x[i] = value * inverse_diagonal_[i];
+      }
+    }
   }
 
   /// Overwrites the vector b with L⁻ᵀ b (back substitution, column by column of U).
