@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <array>
 #include <cassert>
+#include <type_traits>
 
 #include "jumpopt/model/dynamics.hpp"
 
@@ -67,10 +68,24 @@ class SmallCholesky {
     return true;
   }
 
-  /// Overwrites every column of b with L⁻¹ b (forward substitution).
+  /// Overwrites every column of b with L⁻¹ b (forward substitution). Row by row across the
+  /// columns rather than column by column: each column's substitution is one long chain of
+  /// dependent multiply-subtracts, and interleaving the columns' independent chains lets them
+  /// overlap in the pipeline. Each column sees the same operations in the same order as alone.
   template <class Derived>
   void solveLowerInPlace(Eigen::PlainObjectBase<Derived>& b) const {
-    for (int c = 0; c < b.cols(); ++c) forwardSubstitute(b.data() + c * b.rows());
+    const int columns = static_cast<int>(b.cols());
+    const Eigen::Index stride = b.rows();
+    Scalar* const data = b.data();
+    for (int i = 0; i < n_; ++i) {
+      const Scalar* const ui = column(i);
+      for (int c = 0; c < columns; ++c) {
+        Scalar* const x = data + c * stride;
+        Scalar value = x[i];
+        for (int k = 0; k < i; ++k) value -= ui[k] * x[k];
+        x[i] = value * inverse_diagonal_[i];
+      }
+    }
   }
 
   /// Overwrites the vector b with L⁻ᵀ b (back substitution, column by column of U).
@@ -199,6 +214,15 @@ template <class Scalar>
 void setCosSin(FrameKinematics<Scalar>& kin, int frame) {
   using std::cos;
   using std::sin;
+  if constexpr (std::is_same_v<Scalar, double>) {
+    // An angle of exactly zero (the body's pitch when it is not a coordinate, the usual case)
+    // needs no trigonometry: cos 0 = 1 and sin 0 = 0 exactly, as sincos returns them.
+    if (kin.angle[frame] == 0.0) {
+      kin.cos_sin(0, frame) = 1.0;
+      kin.cos_sin(1, frame) = 0.0;
+      return;
+    }
+  }
   const Scalar c = cos(kin.angle[frame]);
   const Scalar s = sin(kin.angle[frame]);
   kin.cos_sin(0, frame) = c;
