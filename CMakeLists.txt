@@ -26,6 +26,16 @@ if(JUMPOPT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The sanitized build compiles the code that only drives the library (the CLI, the reports, the
+# test files) without optimization: instrumented, it still catches the same errors, and -O1 on
+# its CLI11, JSON and GoogleTest templates was a third of the sanitized build's time while the
+# tests spend their time in the library, which keeps the build type's -O1.
+function(jumpopt_sanitized_driver target)
+  if(JUMPOPT_SANITIZE)
+    target_compile_options(${target} PRIVATE -O0)
+  endif()
+endfunction()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)

@@ -3,7 +3,8 @@
 #   1. Release build in build/ (tests and benchmarks built), ctest;
 #   2. AddressSanitizer + UBSan build in build-asan/ (benchmarks off), ctest without the tests
 #      labelled "long" (minutes-long NLP regressions; the Release stage runs them). Debug at -O1 -g1:
-#      asserts are on, reports have file and line, and -g1 compiles about 40 % faster than -g.
+#      asserts are on, reports have file and line, and -g1 compiles about 40 % faster than -g; the
+#      CLI and the test files at -O0 (jumpopt_sanitized_driver in CMakeLists.txt).
 # Fails at the first failing step. Re-runs reuse the build directories (incremental).
 # JOBS sets the build and ctest parallelism (default 2).
 set -euo pipefail

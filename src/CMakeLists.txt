@@ -41,3 +41,4 @@ add_library(jumpopt_report STATIC
 add_library(jumpopt::report ALIAS jumpopt_report)
 target_link_libraries(jumpopt_report PUBLIC jumpopt_core
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json jumpopt_warnings)
+jumpopt_sanitized_driver(jumpopt_report)  # figures and HTML: driver code, see CMakeLists.txt

@@ -4,12 +4,13 @@ find_package(Boost 1.74 REQUIRED)
 include(GoogleTest)
 
 set(JUMPOPT_LONG_TESTS test_gait_nlp test_jump_energy)
-set(JUMPOPT_MIXED_TESTS test_jump_solve)
+set(JUMPOPT_MIXED_TESTS test_jump_solve test_jump_problem)
 
 function(jumpopt_add_test_file source)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE jumpopt::core GTest::gtest_main Boost::headers jumpopt_warnings ${ARGN})
+  jumpopt_sanitized_driver(${name})
   target_compile_definitions(${name} PRIVATE
     JUMPOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" JUMPOPT_CLI="$<TARGET_FILE:jumpopt>")
   # Tests that solve NLPs for tens of seconds carry the label "long": the sanitized stage of

@@ -6,4 +6,5 @@ add_executable(jumpopt main.cpp model_commands.cpp
   text_parsing.cpp)
 target_link_libraries(jumpopt PRIVATE jumpopt::core jumpopt::trajopt jumpopt::report CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json jumpopt_warnings)
+jumpopt_sanitized_driver(jumpopt)
 install(TARGETS jumpopt)

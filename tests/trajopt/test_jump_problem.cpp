@@ -56,18 +56,25 @@ TEST(JumpProblemDerivatives, SingleLegEveryTranscription) {
   }
 }
 
+void expectExactDerivativesOfExample(const char* name) {
+  TaskFile file = loadTaskFile(example(name));
+  file.task.knots = 4;
+  file.task.order = 2;
+  JumpProblem problem(file.task);
+  expectExactDerivatives(problem, name);
+}
+
 TEST(JumpProblemDerivatives, EveryShippedRobotFromItsExampleTask) {
   // The slope changes only the friction cone's linear rows: checked on the two-DOF leg, and the
-  // biped and quadruped (24-direction jets, slow under the sanitizers) on flat ground.
+  // biped (24-direction jets) on flat ground.
   for (const char* name : {"two_dof_leg_gait", "two_dof_leg_vertical_flat", "two_dof_leg_vertical_slope10",
-                           "biped_vertical_flat", "quadruped_vertical_flat"}) {
-    TaskFile file = loadTaskFile(example(name));
-    file.task.knots = 4;
-    file.task.order = 2;
-    JumpProblem problem(file.task);
-    expectExactDerivatives(problem, name);
-  }
+                           "biped_vertical_flat"})
+    expectExactDerivativesOfExample(name);
 }
+
+// The quadruped runs the biped's terms with more feet and joints (LargeJet as well): 40 s under
+// the sanitizers, so it is labelled long and runs in the Release stage only.
+TEST(JumpProblemDerivativesLong, QuadrupedFromItsExampleTask) { expectExactDerivativesOfExample("quadruped_vertical_flat"); }
 
 TEST(JumpProblemDerivatives, GaitWithElectricalEnergy) {
   TaskFile file = loadTaskFile(example("two_dof_leg_gait"));
@@ -85,10 +92,10 @@ TEST(JumpProblemDerivatives, GaitWithElectricalEnergy) {
 TEST(JumpProblemDerivatives, SingleLegHermiteSimpson) {
   // The new terms: the midpoint dynamics and contact rows (nonlinear in q_m, q̇_m), the Hermite and
   // Simpson rows (bilinear in T), τ at the midpoint (polynomial, or the mean of two per-knot
-  // values at order 6), and the path constraints at the midpoints; T free and held.
-  for (int order : {3, 6}) {
+  // values at order 4 = N − 1), and the path constraints at the midpoints; T free and held.
+  for (int order : {3, 4}) {
     for (bool free_duration : {true, false}) {
-      auto task = test::singleLegMaxHeightTask(7, order);
+      auto task = test::singleLegMaxHeightTask(5, order);
       task.scheme = Scheme::HermiteSimpson;
       task.duration.free = free_duration;
       task.objective.com_height = 0.5;
@@ -203,8 +210,8 @@ TEST(JumpProblemDerivatives, SingleLegWithFreeLinkLengthsEveryTranscription) {
 
 TEST(JumpProblemDerivatives, SingleLegHermiteSimpsonWithFreeDesign) {
   // The midpoints' dynamics see the lengths, their motor rows γ (Motor terms at the midpoints).
-  for (int order : {3, 5}) {  // polynomial τ; one τ per knot (the midpoint's is their mean)
-    auto task = test::singleLegMaxHeightTask(6, order);
+  for (int order : {3, 4}) {  // polynomial τ; one τ per knot (the midpoint's is their mean)
+    auto task = test::singleLegMaxHeightTask(5, order);
     task.scheme = trajopt::Scheme::HermiteSimpson;
     freeGear(task, 0.5, 2.0);
     task.link_lengths = {{"femur", {0.22, 0.14, 0.26, true}}, {"tibia", {0.18, 0.14, 0.26, true}}};
