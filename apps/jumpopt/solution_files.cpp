@@ -120,24 +120,22 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
   const auto labels = rowLabels(task);
   j["constraint_rows"] = labels;
   j["feet_x"] = t.foot_x;
-  std::vector<double> time(t.time.data(), t.time.data() + t.time.size());
-  j["knots"] = {{"t", time},
-                {"q", rowMap(model.coordinateNames(), t.q)},
-                {"qd", rowMap(model.coordinateNames(), t.qd)},
-                {"qdd", rowMap(model.coordinateNames(), t.qdd)},
-                {"tau", rowMap(actuators, t.tau)},
-                {"force", rowMap(labels, t.force)}};
+  // Knots and (Hermite–Simpson) midpoints carry the same columns.
+  const auto samples = [&](const Eigen::VectorXd& time, const Eigen::MatrixXd& q, const Eigen::MatrixXd& qd,
+                           const Eigen::MatrixXd& qdd, const Eigen::MatrixXd& tau, const Eigen::MatrixXd& force) {
+    return nlohmann::json{{"t", std::vector<double>(time.data(), time.data() + time.size())},
+                          {"q", rowMap(model.coordinateNames(), q)},
+                          {"qd", rowMap(model.coordinateNames(), qd)},
+                          {"qdd", rowMap(model.coordinateNames(), qdd)},
+                          {"tau", rowMap(actuators, tau)},
+                          {"force", rowMap(labels, force)}};
+  };
+  j["knots"] = samples(t.time, t.q, t.qd, t.qdd, t.tau, t.force);
   if (t.midpoints) {
     // Hermite–Simpson: the values at the intervals' midpoints, one per interval, which the
     // midpoint dynamics and contact constraint hold at (q, qd: the Hermite interpolants).
     const auto& mid = *t.midpoints;
-    std::vector<double> mid_time(mid.time.data(), mid.time.data() + mid.time.size());
-    j["midpoints"] = {{"t", mid_time},
-                      {"q", rowMap(model.coordinateNames(), mid.q)},
-                      {"qd", rowMap(model.coordinateNames(), mid.qd)},
-                      {"qdd", rowMap(model.coordinateNames(), mid.qdd)},
-                      {"tau", rowMap(actuators, mid.tau)},
-                      {"force", rowMap(labels, mid.force)}};
+    j["midpoints"] = samples(mid.time, mid.q, mid.qd, mid.qdd, mid.tau, mid.force);
   }
   if (t.tau_coefficients.size() > 0) {
     j["tau_polynomial"] = {{"basis", "tau(t) = sum_i c_i (t / T)^i"},

@@ -383,13 +383,10 @@ JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& cons
         t.electrical_energy = std::numeric_limits<double>::quiet_NaN();
     }
   };
-  for (int k = 0; k < knots; ++k) {
-    const bool end = k == 0 || k == knots - 1;
-    const double weight = t.midpoints ? (end ? 1.0 / 6.0 : 1.0 / 3.0) : (end ? 0.5 : 1.0);
-    addEnergy(t.tau, t.qd, k, weight * step);
-  }
+  for (int k = 0; k < knots; ++k) addEnergy(t.tau, t.qd, k, layout.quadratureWeight(k, false) * step);
   if (t.midpoints)
-    for (int k = 0; k + 1 < knots; ++k) addEnergy(t.midpoints->tau, t.midpoints->qd, k, 2.0 / 3.0 * step);
+    for (int k = 0; k + 1 < knots; ++k)
+      addEnergy(t.midpoints->tau, t.midpoints->qd, k, layout.quadratureWeight(k, true) * step);
   if (layout.isGait()) {
     JumpTrajectory::Gait g;
     const double gravity = model.gravity;

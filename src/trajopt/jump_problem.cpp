@@ -223,16 +223,7 @@ struct JumpProblem::Impl {
   int powerMinusAt(PathPoint p, int a) const {
     return p.midpoint ? layout.powerMinusMid(p.k, a) : layout.powerMinus(p.k, a);
   }
-  /// The weight of a path point in ∫ P dt, in units of Δt = T / (N − 1): the trapezoid rule on the
-  /// knots, or with Hermite–Simpson Simpson's rule on knots and midpoints (Δt/6 (P_k + 4 P_m +
-  /// P_k+1) per interval) — the rule the dynamics are integrated with. The knots' trapezoid with
-  /// Simpson dynamics lets the optimizer move power between knots where it is not counted.
-  double quadratureWeight(PathPoint p) const {
-    const bool end = p.k == 0 || p.k == layout.knots() - 1;
-    if (!layout.hasMidpoints()) return end ? 0.5 : 1.0;
-    if (p.midpoint) return 2.0 / 3.0;
-    return end ? 1.0 / 6.0 : 1.0 / 3.0;
-  }
+  double quadratureWeight(PathPoint p) const { return layout.quadratureWeight(p.k, p.midpoint); }
 
   /// The task with its model at the initial design (gear ratios, link lengths): the NLP's
   /// reference, from which the free design values scale.

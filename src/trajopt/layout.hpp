@@ -82,6 +82,17 @@ class Layout {
   /// the mean of the two knots' values (what the verification's linear interpolation applies).
   Combination torqueAtMidpoint(int k, int a) const;
 
+  /// The weight of knot k (or of the midpoint of interval k) in ∫ P dt, in units of
+  /// Δt = T / (N − 1): the trapezoid rule on the knots, or with Hermite–Simpson Simpson's rule on
+  /// knots and midpoints (Δt/6 (P_k + 4 P_m + P_k+1) per interval), the rule the dynamics are
+  /// integrated with. The knots' trapezoid with Simpson dynamics would let the optimizer move
+  /// power between knots where it is not counted.
+  double quadratureWeight(int k, bool midpoint) const {
+    const bool end = k == 0 || k == knots_ - 1;
+    if (!hasMidpoints()) return end ? 0.5 : 1.0;
+    if (midpoint) return 2.0 / 3.0;
+    return end ? 1.0 / 6.0 : 1.0 / 3.0;
+  }
   /// Normalized time s = t / T of knot k.
   double knotPhase(int k) const { return static_cast<double>(k) / (knots_ - 1); }
   /// τ_a at knot k as a combination of variables.
