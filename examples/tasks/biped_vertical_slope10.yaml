@@ -5,11 +5,12 @@
 # The feet stand 16 cm apart, one in front of the hips and one behind (the seed posture picks
 # each leg's knee-forward branch): with both feet at one point the body's pitch is not held by
 # the contacts and the legs' internal force is free, and the open-loop simulation slips. The
-# body starts level (initial_body_pitch, by default the seed posture's alpha). At N = 15 the
-# plan's unloading tail leaves the friction cone in the simulation (the force direction turns
-# within the last interval); N = 60 is confirmed (README.md, "Other robots").
+# body starts level (initial_body_pitch, by default the seed posture's alpha). Hermite-Simpson
+# at N = 30 is confirmed by the simulation to 0.001 %; the trapezoid needs N = 60 (0.2 %), and at
+# N = 15 its unloading tail leaves the friction cone (README.md, "Other robots").
 robot: ../../robots/biped.yaml
-knots: 60
+knots: 30
+scheme: hermite_simpson
 order: 5
 objective: {com_height: 1.0}
 height_metric: com

@@ -7,8 +7,11 @@
 # hold a body with three degrees of freedom: the torque's distribution is five-fold
 # indeterminate, and with order-5 torque polynomials IPOPT creeps along the near-flat
 # directions for thousands of iterations; order 3 pins them (README.md, "Other robots").
+# Hermite-Simpson at N = 30 is confirmed by the simulation to 0.001 % (the trapezoid at N = 60:
+# 0.2 %).
 robot: ../../robots/quadruped.yaml
-knots: 60
+knots: 30
+scheme: hermite_simpson
 order: 3
 objective: {com_height: 1.0}
 height_metric: com

@@ -7,8 +7,12 @@
 # hold a body with three degrees of freedom: the torque's distribution is five-fold
 # indeterminate, and with order-5 torque polynomials IPOPT creeps along the near-flat
 # directions for thousands of iterations; order 3 pins them (README.md, "Other robots").
+# Hermite-Simpson at N = 30 is confirmed by the simulation to 0.001 %. The trapezoid (N = 60) is
+# not: its front feet leave the cone while unloading, lift 0.05 ms apart and one touches down
+# again with an impulse outside the cone.
 robot: ../../robots/quadruped.yaml
-knots: 60
+knots: 30
+scheme: hermite_simpson
 order: 3
 objective: {com_height: 1.0}
 height_metric: com

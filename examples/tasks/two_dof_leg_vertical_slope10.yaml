@@ -1,8 +1,11 @@
 # A vertical maximum-height jump of the two-dof-leg with every foot in stance: the same NLP as the
 # paper's single leg, from this file alone (issue: the method is generic). CoM apex, eq. (10);
 # friction cone mu = 0.8 (eq. 20) on a 10 degree slope.
+# Hermite-Simpson at N = 30 is confirmed by the simulation to 0.001 %; with the trapezoid at
+# N = 15 the foot leaves the cone at 4.9 N while unloading (N = 60 is confirmed, 0.13 %).
 robot: ../../robots/two_dof_leg.yaml
-knots: 15
+knots: 30
+scheme: hermite_simpson
 order: 5
 objective: {com_height: 1.0}
 height_metric: com

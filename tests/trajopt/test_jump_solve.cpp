@@ -205,9 +205,12 @@ TEST(JumpSolve, FailureIsReportedWithTheLastIterate) {
   EXPECT_EQ(s.trajectory.time.size(), 15);
 }
 
-trajopt::JumpTask bipedFlatTask(int knots) {
+/// The biped's example task with the trapezoid at `knots` (the example itself uses
+/// Hermite-Simpson at N = 30; the convergence test below measures the trapezoid).
+trajopt::JumpTask bipedFlatTrapezoidalTask(int knots) {
   TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/biped_vertical_flat.yaml");
   file.task.knots = knots;
+  file.task.scheme = trajopt::Scheme::Trapezoidal;
   return file.task;
 }
 
@@ -215,30 +218,39 @@ TEST(JumpSolveMultiLeg, BipedConvergesWithItsBodyStartingLevel) {
   // The floating body pitches (alpha free): held level at the first knot, the NLP converges to
   // the strict tolerance (free, IPOPT drifted along alpha + c, hips - c for thousands of
   // iterations and stopped at the acceptable level at best).
-  const auto s = trajopt::solveJump(bipedFlatTask(15));
+  const auto s = trajopt::solveJump(bipedFlatTrapezoidalTask(15));
   ASSERT_EQ(s.result.status, SolveStatus::Success) << s.result.message;
   EXPECT_LT(s.result.iterations, 500);
   EXPECT_EQ(s.trajectory.q(2, 0), 0.0);
-  // Measured 1.9975 m; the confirmed N = 60 optimum is 2.1045 m (simulated 2.1091 m): the N = 15
-  // trapezoid under-predicts by 5 %, more than the single leg's 3.2 % (the biped's last interval
-  // unloads two feet). 7 % below the N = 60 figure fails a plan that lost the second leg's push.
+  // Measured 1.9975 m; the trapezoid's confirmed N = 60 optimum is 2.1045 m (simulated
+  // 2.1091 m): the N = 15 trapezoid under-predicts by 5 %, more than the single leg's 3.2 % (the
+  // biped's last interval unloads two feet). 7 % below the N = 60 figure fails a plan that lost
+  // the second leg's push.
   EXPECT_NEAR(s.trajectory.com_apex, 2.1045, 0.07 * 2.1045);
 }
 
-// A solve of about a minute in Release: the suite's name ends in "Long", which labels it "long"
+// Solves of 2-10 s each in Release: the suite's name ends in "Long", which labels it "long"
 // (tests/CMakeLists.txt): the sanitized stage skips it.
-TEST(JumpSolveMultiLegLong, BipedAtSixtyKnotsIsConfirmedBySimulation) {
-  const auto s = trajopt::solveJump(bipedFlatTask(60));
-  ASSERT_EQ(s.result.status, SolveStatus::Success) << s.result.message;
-  const auto& v = s.verification;
-  ASSERT_TRUE(v.ran);
-  ASSERT_TRUE(v.simulation.ok()) << v.simulation.message;
-  // The single leg's trapezoid error at N = 60 is 0.19 % (README); the biped's was measured at
-  // 0.22 % (2.1045 m predicted, 2.1091 m simulated). 0.5 % is the discretization's at N = 60
-  // with room for the two feet unloading a fraction of a millisecond apart.
-  EXPECT_NEAR(v.predicted_apex, v.simulated_apex, 0.005 * v.simulated_apex);
-  // Both feet leave within a millisecond of the planned take-off: the stance is the plan's.
-  EXPECT_NEAR(v.simulated_stance, s.trajectory.duration, 1e-3);
+TEST(JumpSolveMultiLegLong, ExampleTasksAreConfirmedBySimulation) {
+  // The shipped multi-foot examples (Hermite-Simpson, N = 30), each simulated open loop. Measured
+  // prediction errors are at most 0.0007 % (README, "Other robots"); Hermite-Simpson at N = 30
+  // gives 0.003 % on the single leg. 0.05 % separates it from the trapezoid at N = 60 (0.13 to
+  // 0.22 % on the same robots), with room for the feet unloading a fraction of a millisecond
+  // apart. The quadruped on the slope is the case the trapezoid does not confirm (its front feet
+  // lift 0.05 ms apart and one touches down again outside the cone).
+  for (const char* name : {"biped_vertical_flat", "biped_vertical_slope10", "quadruped_vertical_flat",
+                           "quadruped_vertical_slope10", "two_dof_leg_vertical_slope10"}) {
+    TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/" + name + ".yaml");
+    ASSERT_EQ(file.task.scheme, trajopt::Scheme::HermiteSimpson) << name;
+    const auto s = trajopt::solveJump(file.task);
+    ASSERT_EQ(s.result.status, SolveStatus::Success) << name << ": " << s.result.message;
+    const auto& v = s.verification;
+    ASSERT_TRUE(v.ran) << name;
+    ASSERT_TRUE(v.simulation.ok()) << name << ": " << v.simulation.message;
+    EXPECT_NEAR(v.predicted_apex, v.simulated_apex, 5e-4 * v.simulated_apex) << name;
+    // All feet leave within a millisecond of the planned take-off: the stance is the plan's.
+    EXPECT_NEAR(v.simulated_stance, s.trajectory.duration, 1e-3) << name;
+  }
 }
 
 TEST(JumpSolveCli, WritesTheSolutionAndExitsZero) {
