@@ -1,7 +1,7 @@
 // A 50-jump gait simulation of the two-DOF leg (issue 7's budget: under 50 ms), on the
-// virtual-leg hopper's periodic plan (tests/gait_test_plan.hpp), closed loop, rtol 1e-8, with and
-// without the history (the paths of Fig. 11 need it; counting jumps does not), at rtol 1e-8 (the
-// simulator's default) and 1e-6.
+// virtual-leg hopper's periodic plan (tests/gait_test_plan.hpp), closed loop, with and without
+// the history (the paths of Fig. 11 need it; counting jumps does not), at rtol 1e-6 (the gait
+// run's default, GaitSimulationOptions::defaultBase) and 1e-8 (the simulator's).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -50,7 +50,7 @@ void BM_Gait50Jumps(benchmark::State& state) {
   state.counters["steps"] = steps;
   state.counters["rhs_evaluations"] = evaluations;
 }
-// Arguments: history (1/0), −log10 of the relative tolerance (8: the default, 6).
+// Arguments: history (1/0), −log10 of the relative tolerance (6: the gait default, 8).
 BENCHMARK(BM_Gait50Jumps)
     ->Args({1, 8})->Args({0, 8})->Args({1, 6})->Args({0, 6})
     ->ArgNames({"history", "rtol_exp"})

@@ -176,6 +176,8 @@ TEST(GaitSimulation, StepsEndingAtThePlanKnotsGiveTheSameCycleWithFewerEvaluatio
   const Model model = robot("two_dof_leg");
   GaitSimulationOptions crossing = hopperGaitOptions(true);
   crossing.jumps = 1;
+  crossing.base.relative_tolerance = 1e-8;  // the simulator's default (the gait's is 1e-6)
+  crossing.base.absolute_tolerance = 1e-10;
   crossing.base.step_to_breaks = false;
   GaitSimulationOptions ending = crossing;
   ending.base.step_to_breaks = true;
@@ -308,4 +310,34 @@ TEST(GaitSimulation, RejectsPlansThatDoNotFit) {
 }
 
 }  // namespace
+// The gait run's default tolerance (rtol 1e-6, GaitSimulationOptions::defaultBase) against an
+// rtol-1e-11 reference over the 50 closed-loop cycles. Measured: touch-down angles and heights
+// within 1.5e-8, rates within 4.4e-7, the simulated η within 1.3e-5 (relative). The bounds are
+// 100 times those and still 1e-4 of the smallest neighbourhood entry (0.02 m) and of the 2 % η
+// check: what the run decides (jump counts, divergence, η) cannot depend on the tolerance.
+TEST(GaitSimulation, DefaultToleranceIsFarFinerThanWhatTheRunDecides) {
+  const Model model = robot("two_dof_leg");
+  const GaitSimulationOptions by_default = hopperGaitOptions(true);
+  ASSERT_EQ(by_default.base.relative_tolerance, 1e-6);
+  GaitSimulationOptions tight = by_default;
+  tight.base.relative_tolerance = 1e-11;
+  tight.base.absolute_tolerance = 1e-13;
+  const GaitSimulationResult s = simulateGait(model, plan(), by_default);
+  const GaitSimulationResult r = simulateGait(model, plan(), tight);
+  ASSERT_TRUE(s.completed && r.completed) << s.message << " / " << r.message;
+  ASSERT_EQ(s.touchdown_states.size(), r.touchdown_states.size());
+  double position = 0.0, rate = 0.0;
+  for (std::size_t k = 0; k < r.touchdown_states.size(); ++k) {
+    // x is not compared (the step is; it accumulates along the run), as in the neighbourhood
+    const DofVector<double> dq = s.touchdown_states[k].q - r.touchdown_states[k].q;
+    position = std::max(position, dq.tail(dq.size() - 1).cwiseAbs().maxCoeff());
+    rate = std::max(rate, (s.touchdown_states[k].qd - r.touchdown_states[k].qd).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(position, 1.5e-6);
+  EXPECT_LT(rate, 4.4e-5);
+  EXPECT_NEAR(s.cost_of_transport_simulated, r.cost_of_transport_simulated,
+              1.3e-3 * r.cost_of_transport_simulated);
+  EXPECT_LT(s.simulation.rhs_evaluations, r.simulation.rhs_evaluations);
+}
+
 }  // namespace jumpopt::sim

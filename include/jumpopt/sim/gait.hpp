@@ -97,9 +97,17 @@ struct GaitSimulationOptions {
   /// cycle. Default μ = 1, the paper's for its gait.
   SimulationOptions base = defaultBase();
 
+  /// The simulator's defaults but μ = 1 and a relative tolerance of 1e-6 (absolute 1e-8)
+  /// instead of 1e-8: over 50 closed-loop cycles it keeps the touch-down states within 1.5e-8
+  /// (angles, heights) and 4.4e-7 (rates) of an rtol-1e-11 run and the simulated η within
+  /// 1.3e-5 of it, five orders of magnitude below the neighbourhood (0.02 m, 0.1 rad, 0.3 m/s)
+  /// and the 2 % η check the gait run decides on, at half the evaluations
+  /// (test GaitSimulation.DefaultToleranceIsFarFinerThanWhatTheRunDecides).
   static SimulationOptions defaultBase() {
     SimulationOptions o;
     o.ground.mu = 1.0;
+    o.relative_tolerance = 1e-6;
+    o.absolute_tolerance = 1e-8;
     return o;
   }
 };
