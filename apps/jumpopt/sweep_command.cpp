@@ -9,21 +9,28 @@
 // last line, while a rename leaves the old file or the new one; the cost (the CSV of a thousand
 // points is 200 kB) is nothing beside one solve. A kill between a point's folder and its row
 // loses only that point, which --resume solves again.
+#include <poll.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -57,6 +64,7 @@ struct SweepArgs {
   std::optional<double> friction;
   int starts = 0;
   int print_level = -1;
+  int processes = 0;
   bool resume = false;
   bool retry_failed = false;
   bool overwrite = false;
@@ -228,6 +236,162 @@ PreparedSweep prepare(const SweepArgs& args) {
   return p;
 }
 
+/// Worker processes for `points` points: `requested`, or for 0 one per core but at most one per
+/// kPointsPerWorker points (each block's first point starts cold, and a short chain gains
+/// little), never more than there are points.
+constexpr int kPointsPerWorker = 4;
+int sweepWorkers(int requested, int points) {
+  if (requested < 0) throw InputError("--processes", "", "expected 0 (one per core) or a positive number of processes");
+  int n = requested;
+  if (n == 0) {
+    n = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    n = std::min(n, std::max(1, points / kPointsPerWorker));
+  }
+  return std::max(1, std::min(n, points));
+}
+
+/// A row sent from a worker to the parent: the sweep CSV of that one row (the same text the
+/// parent then writes, so a row reads back the same whichever process solved it).
+struct SweepRowWire {
+  std::string parameter, fingerprint;
+  int points = 0;
+  std::string encode(const SweepRow& row) const {
+    SweepTable one;
+    one.parameter = parameter;
+    one.task_fingerprint = fingerprint;
+    one.points = points;
+    one.rows = {row};
+    return trajopt::sweepCsvText(one);
+  }
+  SweepRow decode(const std::string& text) const {
+    const SweepTable one = trajopt::parseSweepCsv(text, "a sweep worker's row");
+    if (one.rows.size() != 1) throw std::runtime_error("a sweep worker sent a malformed row");
+    return one.rows.front();
+  }
+};
+
+bool writeAll(int fd, const std::string& bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+/// Runs solve(k) for the points of each block in a forked worker (one per non-empty block; IPOPT
+/// with Debian's MUMPS solves one problem at a time per process), and record(row) in this
+/// process for every row as it arrives, so the CSV stays the one record of finished points.
+/// solve returns no row to stop the worker (a stop signal). A SIGINT or SIGTERM here is passed
+/// on to the workers, which stop after their current point; the workers die with this process
+/// (PR_SET_PDEATHSIG). Returns what went wrong with a worker, or empty.
+std::string runInWorkers(const std::vector<std::vector<int>>& blocks,
+                         const std::function<std::optional<SweepRow>(int)>& solve, const SweepRowWire& wire,
+                         const std::function<void(const SweepRow&)>& record) {
+  struct Worker {
+    pid_t pid;
+    int fd;
+    std::string what;
+    std::string buffer;
+    bool open = true;
+  };
+  std::vector<Worker> workers;
+  std::cout.flush();
+  std::cerr.flush();
+  const pid_t parent = ::getpid();
+  std::string failure;
+  for (const std::vector<int>& block : blocks) {
+    if (block.empty()) continue;
+    int fds[2];
+    if (::pipe(fds) != 0) {
+      failure = std::string("cannot start a sweep worker: pipe: ") + std::strerror(errno);
+      break;
+    }
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+      failure = std::string("cannot start a sweep worker: fork: ") + std::strerror(errno);
+      ::close(fds[0]);
+      ::close(fds[1]);
+      break;
+    }
+    if (pid == 0) {
+      ::close(fds[0]);
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (::getppid() != parent) ::_exit(3);
+      int code = 0;
+      try {
+        for (int k : block) {
+          const std::optional<SweepRow> row = solve(k);
+          if (!row) break;
+          const std::string text = wire.encode(*row);
+          if (!writeAll(fds[1], std::to_string(text.size()) + "\n" + text)) {
+            code = 4;
+            break;
+          }
+        }
+      } catch (...) {
+        code = 5;
+      }
+      ::close(fds[1]);
+      ::_exit(code);
+    }
+    ::close(fds[1]);
+    workers.push_back({pid, fds[0], fmt::format("points {} to {}", block.front(), block.back()), std::string(), true});
+  }
+  bool passed_on = false;
+  const auto anyOpen = [&]() {
+    return std::any_of(workers.begin(), workers.end(), [](const Worker& w) { return w.open; });
+  };
+  while (anyOpen()) {
+    if (g_stop_signal != 0 && !passed_on) {
+      for (const Worker& w : workers) ::kill(w.pid, SIGTERM);
+      passed_on = true;
+    }
+    std::vector<pollfd> polls;
+    std::vector<Worker*> polled;
+    for (Worker& w : workers) {
+      if (!w.open) continue;
+      polls.push_back({w.fd, POLLIN, 0});
+      polled.push_back(&w);
+    }
+    if (::poll(polls.data(), polls.size(), 200) < 0) continue;  // EINTR: check the signal, poll again
+    for (std::size_t i = 0; i < polls.size(); ++i) {
+      if ((polls[i].revents & (POLLIN | POLLHUP | POLLERR)) == 0) continue;
+      Worker& w = *polled[i];
+      char chunk[65536];
+      const ssize_t n = ::read(w.fd, chunk, sizeof chunk);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        ::close(w.fd);
+        w.open = false;
+        continue;
+      }
+      w.buffer.append(chunk, static_cast<std::size_t>(n));
+      for (;;) {  // every complete frame: "<length>\n<row CSV>"
+        const std::size_t newline = w.buffer.find('\n');
+        if (newline == std::string::npos) break;
+        const std::size_t length = std::stoul(w.buffer.substr(0, newline));
+        if (w.buffer.size() < newline + 1 + length) break;
+        record(wire.decode(w.buffer.substr(newline + 1, length)));
+        w.buffer.erase(0, newline + 1 + length);
+      }
+    }
+  }
+  for (const Worker& w : workers) {
+    int status = 0;
+    while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) continue;
+    if (!failure.empty()) failure += "; ";
+    failure += "the worker for " + w.what +
+               (WIFSIGNALED(status) ? fmt::format(" was killed by signal {}", WTERMSIG(status))
+                                    : fmt::format(" exited with code {}", WEXITSTATUS(status)));
+  }
+  return failure;
+}
+
 int runSweep(const SweepArgs& args) {
   PreparedSweep p = prepare(args);
   const trajopt::SweepSpec& spec = p.spec;
@@ -283,9 +447,18 @@ int runSweep(const SweepArgs& args) {
   options.verify = !args.no_verify;
   options.multipliers = !args.primal_only;
 
-  // The warm start of a point: the trajectory of the last solved point before it in this shard's
-  // run order. On resume it is read back from that point's solution.json (τ's coefficients
-  // included, so the resumed points equal the uninterrupted ones).
+  // Worker processes solve contiguous blocks of this shard's points side by side, each block a
+  // warm-started chain of its own (its first point starts cold). The blocks are cut from the
+  // shard's whole point list, not from what is left, so a resumed sweep warm-starts every point
+  // from the same neighbour as the uninterrupted one.
+  const int workers = sweepWorkers(args.processes, static_cast<int>(mine.size()));
+  std::map<int, int> block_of;  // point index -> block
+  for (std::size_t i = 0; i < mine.size(); ++i)
+    block_of[mine[i]] = static_cast<int>(i * workers / mine.size());
+
+  // The warm start of a point: the trajectory of the last solved point before it in its block.
+  // On resume it is read back from that point's solution.json (τ's coefficients included, so the
+  // resumed points equal the uninterrupted ones).
   std::optional<trajopt::SweepWarmStart> warm;
   const auto loadWarm = [&](int k) {
     warm.reset();
@@ -293,6 +466,7 @@ int runSweep(const SweepArgs& args) {
     for (int j = k - 1; j >= 0; --j) {
       auto it = finished.find(j);
       if (it == finished.end() || j % spec.shard_count != spec.shard_index - 1) continue;
+      if (block_of.at(j) != block_of.at(k)) return;  // the block starts cold
       if (!it->second->solved()) continue;
       const fs::path solution = dir / "points" / pointFolderName(j, spec.values[j]) / "solution.json";
       try {
@@ -311,28 +485,13 @@ int runSweep(const SweepArgs& args) {
     }
   };
 
-  g_stop_signal = 0;
-  std::signal(SIGINT, onStopSignal);
-  std::signal(SIGTERM, onStopSignal);
-  struct RestoreSignals {
-    ~RestoreSignals() {
-      std::signal(SIGINT, SIG_DFL);
-      std::signal(SIGTERM, SIG_DFL);
-    }
-  } restore_signals;
-
-  std::cout << fmt::format("sweep       {} over {} values ({} to {}), shard {}/{}: {} points to run\n", spec.parameter,
-                           spec.values.size(), spec.values.front(), spec.values.back(), spec.shard_index,
-                           spec.shard_count, todo.size());
-  Progress progress(static_cast<int>(mine.size()), static_cast<int>(mine.size() - todo.size()));
-  const auto started = std::chrono::steady_clock::now();
+  // One point: solved, its folder written, the warm start moved on.
   bool have_previous = false;
   int previous = -1;
-  for (int k : todo) {
-    if (g_stop_signal != 0) break;
+  const auto solvePoint = [&](int k) {
     // The warm start comes from the last point of this run when it was the neighbour; else from
     // the files (first point after a resume, or after a gap).
-    if (!have_previous || previous != k - spec.shard_count) loadWarm(k);
+    if (!have_previous || previous != k - spec.shard_count || block_of.at(previous) != block_of.at(k)) loadWarm(k);
     const double value = spec.values[k];
     trajopt::SweepPointResult point =
         trajopt::solveSweepPoint(p.file, spec.parameter, k, value, warm ? &*warm : nullptr, options);
@@ -347,12 +506,50 @@ int runSweep(const SweepArgs& args) {
     if (point.row.solved() && !args.cold) warm = trajopt::warmStartFrom(*point.solution);
     have_previous = true;
     previous = k;
-    table.rows.push_back(point.row);
+    return point.row;
+  };
+
+  g_stop_signal = 0;
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
+  struct RestoreSignals {
+    ~RestoreSignals() {
+      std::signal(SIGINT, SIG_DFL);
+      std::signal(SIGTERM, SIG_DFL);
+    }
+  } restore_signals;
+
+  std::cout << fmt::format("sweep       {} over {} values ({} to {}), shard {}/{}: {} points to run{}\n", spec.parameter,
+                           spec.values.size(), spec.values.front(), spec.values.back(), spec.shard_index,
+                           spec.shard_count, todo.size(),
+                           workers > 1 ? fmt::format(" in {} processes", workers) : std::string());
+  Progress progress(static_cast<int>(mine.size()), static_cast<int>(mine.size() - todo.size()));
+  const auto started = std::chrono::steady_clock::now();
+  // A finished point: its row recorded (the CSV rewritten whole) and shown.
+  const auto record = [&](const SweepRow& row) {
+    table.rows.push_back(row);
     writeTable(dir, table);
-    progress.point(spec.parameter, point.row,
+    progress.point(spec.parameter, table.rows.back(),
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
     finished.clear();  // push_back may have moved the rows
     for (const SweepRow& r : table.rows) finished[r.index] = &r;
+  };
+  std::string worker_failure;
+  if (workers == 1) {
+    for (int k : todo) {
+      if (g_stop_signal != 0) break;
+      record(solvePoint(k));
+    }
+  } else {
+    std::vector<std::vector<int>> blocks(workers);
+    for (int k : todo) blocks[block_of.at(k)].push_back(k);
+    SweepRowWire wire{table.parameter, table.task_fingerprint, table.points};
+    worker_failure = runInWorkers(
+        blocks,
+        [&](int k) {
+          return g_stop_signal != 0 ? std::optional<SweepRow>() : std::optional<SweepRow>(solvePoint(k));
+        },
+        wire, record);
   }
   progress.finish();
   std::sort(table.rows.begin(), table.rows.end(), [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
@@ -360,6 +557,10 @@ int runSweep(const SweepArgs& args) {
   writeSummary(dir, table);
   printSummary(table);
   std::cout << "results     " << (dir / "sweep.csv").string() << "\n";
+  if (!worker_failure.empty()) {
+    std::cerr << "jumpopt: " << worker_failure << "; run the same command with --resume to solve its points\n";
+    return 1;
+  }
   if (g_stop_signal != 0) {
     std::size_t left = 0;
     for (int k : mine) left += finished.count(k) ? 0 : 1;
@@ -430,6 +631,9 @@ void addSweepCommand(CLI::App& app, Action& action) {
   cmd->add_option("--friction", args->friction, "Guide friction d_f on the body's z rail [N]");
   cmd->add_option("--starts", args->starts, "Multistart per point (default: the task file's)");
   cmd->add_option("--print-level", args->print_level, "IPOPT output level (0-12)");
+  cmd->add_option("--processes", args->processes,
+                  "Worker processes, each solving a contiguous block of the points as a warm-started chain "
+                  "(0: one per core, at most one per 4 points; 1: in this process)");
   cmd->add_flag("--cold", args->cold, "Start every point from the default guess (no warm start)");
   cmd->add_flag("--primal-warm-start", args->primal_only,
                 "Warm-start from the neighbour's trajectory only, not its multipliers");

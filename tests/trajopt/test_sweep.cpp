@@ -348,16 +348,23 @@ void expectSameRows(const SweepTable& a, const SweepTable& b, double objective_t
   }
 }
 
-TEST(SweepCli, KilledMidRunAndResumedLosesNothing) {
-  const fs::path dir = scratch("resume");
+std::vector<std::string> withArgs(std::vector<std::string> args, const std::vector<std::string>& extra) {
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+/// Kills the sweep (`signal`) once a few rows are written, checks the rows, resumes it and
+/// compares with the uninterrupted sweep. `extra`: the sweep's options (its processes).
+void interruptAndResume(int signal, const std::vector<std::string>& extra, const std::string& name) {
+  const fs::path dir = scratch(name);
   const std::string vary = "guide_friction=0:7.8:0.2";  // 40 points of about 20 ms
-  ASSERT_EQ(runCli(sweepArgs(vary, dir / "whole"), dir / "whole.log"), 0) << readFile(dir / "whole.log");
+  ASSERT_EQ(runCli(withArgs(sweepArgs(vary, dir / "whole"), extra), dir / "whole.log"), 0) << readFile(dir / "whole.log");
   const SweepTable whole = trajopt::readSweepCsv(dir / "whole" / "sweep.csv");
   ASSERT_EQ(whole.rows.size(), 40u);
 
-  // Kill -9 once some points are written: every finished point must be a valid row.
+  // Interrupted once some points are written: every finished point must be a valid row.
   const fs::path out = dir / "killed";
-  const pid_t pid = startCli(sweepArgs(vary, out), dir / "killed.log");
+  const pid_t pid = startCli(withArgs(sweepArgs(vary, out), extra), dir / "killed.log");
   std::size_t rows_before_kill = 0;
   for (int wait = 0; wait < 20000; ++wait) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -365,31 +372,81 @@ TEST(SweepCli, KilledMidRunAndResumedLosesNothing) {
     rows_before_kill = trajopt::readSweepCsv(out / "sweep.csv").rows.size();  // always readable
     if (rows_before_kill >= 3) break;
   }
-  ::kill(pid, SIGKILL);
+  ::kill(pid, signal);
   int status = 0;
   ::waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep ended before it could be killed: " << readFile(dir / "killed.log");
+  if (signal == SIGKILL) {
+    ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep ended before it could be killed: " << readFile(dir / "killed.log");
+  } else {  // asked to stop: the points under way finish and are recorded, then exit 130
+    ASSERT_TRUE(WIFEXITED(status)) << readFile(dir / "killed.log");
+    EXPECT_EQ(WEXITSTATUS(status), 130) << readFile(dir / "killed.log");
+    EXPECT_NE(readFile(dir / "killed.log").find("--resume"), std::string::npos) << readFile(dir / "killed.log");
+  }
   const SweepTable partial = trajopt::readSweepCsv(out / "sweep.csv");
   ASSERT_GE(partial.rows.size(), 3u);
   ASSERT_LT(partial.rows.size(), 40u);
 
   // Without --resume the folder is not silently overwritten.
-  EXPECT_EQ(runCli(sweepArgs(vary, out), dir / "refused.log"), 1);
+  EXPECT_EQ(runCli(withArgs(sweepArgs(vary, out), extra), dir / "refused.log"), 1);
   EXPECT_NE(readFile(dir / "refused.log").find("--resume"), std::string::npos);
 
-  auto resume = sweepArgs(vary, out);
+  auto resume = withArgs(sweepArgs(vary, out), extra);
   resume.push_back("--resume");
   ASSERT_EQ(runCli(resume, dir / "resumed.log"), 0) << readFile(dir / "resumed.log");
   EXPECT_NE(readFile(dir / "resumed.log").find("already finished"), std::string::npos);
   const SweepTable resumed = trajopt::readSweepCsv(out / "sweep.csv");
   // The resumed points start from the same neighbour, multipliers included, read back exactly.
   expectSameRows(resumed, whole, 1e-12);
-  for (std::size_t i = 0; i < partial.rows.size(); ++i) EXPECT_EQ(resumed.rows[i].time_s, partial.rows[i].time_s);
+  // The points finished before the interruption are kept as they were (workers record them in
+  // the order they finish).
+  for (const SweepRow& before : partial.rows) {
+    ASSERT_LT(static_cast<std::size_t>(before.index), resumed.rows.size());
+    EXPECT_EQ(resumed.rows[before.index].time_s, before.time_s) << "point " << before.index;
+  }
   // A different sweep in the same folder is refused.
   auto other = sweepArgs("guide_friction=0:1:0.5", out);
   other.push_back("--resume");
   EXPECT_EQ(runCli(other, dir / "other.log"), 1);
   EXPECT_NE(readFile(dir / "other.log").find("different sweep"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(SweepCli, KilledMidRunAndResumedLosesNothing) { interruptAndResume(SIGKILL, {"--processes", "1"}, "resume"); }
+
+// Two workers, each a block of 20 points: the parent records their rows; killed, the workers die
+// with it (PR_SET_PDEATHSIG) and the resumed blocks start from the same neighbours.
+TEST(SweepCli, KilledWithWorkerProcessesAndResumedLosesNothing) {
+  interruptAndResume(SIGKILL, {"--processes", "2"}, "resume_workers");
+}
+
+// SIGTERM to the parent is passed on: each worker finishes its point, which is recorded.
+TEST(SweepCli, TerminatedWorkersFinishTheirPointsAndResume) {
+  interruptAndResume(SIGTERM, {"--processes", "2"}, "terminate_workers");
+}
+
+TEST(SweepCli, WorkerProcessesGiveTheRowsOfOneProcess) {
+  // Blocks [0..4] and [5..9]: point 5 starts cold instead of from point 4, the other points from
+  // the same neighbours. The same optima to the solver's tolerance (as for shards), the failed
+  // point kept with its reason.
+  const fs::path dir = scratch("workers");
+  const std::string vary = "guide_friction=0,1,-1,2,3,4,5,6,7,8";
+  ASSERT_EQ(runCli(withArgs(sweepArgs(vary, dir / "one"), {"--processes", "1"}), dir / "one.log"), 0)
+      << readFile(dir / "one.log");
+  ASSERT_EQ(runCli(withArgs(sweepArgs(vary, dir / "two"), {"--processes", "2"}), dir / "two.log"), 0)
+      << readFile(dir / "two.log");
+  EXPECT_NE(readFile(dir / "two.log").find("in 2 processes"), std::string::npos) << readFile(dir / "two.log");
+  const SweepTable one = trajopt::readSweepCsv(dir / "one" / "sweep.csv");
+  const SweepTable two = trajopt::readSweepCsv(dir / "two" / "sweep.csv");
+  ASSERT_EQ(two.rows.size(), 10u);
+  expectSameRows(two, one, 1e-7);
+  EXPECT_EQ(two.rows[2].status, "invalid");
+  EXPECT_EQ(two.rows[5].start, "cold");
+  EXPECT_EQ(two.rows[6].start, "warm");
+  for (const SweepRow& r : two.rows)
+    if (r.solved()) EXPECT_TRUE(fs::exists(dir / "two" / "points" / fmt::format("{:03d}_{}", r.index, r.value) / "solution.json"));
+  // Bad counts are input errors.
+  EXPECT_EQ(runCli(withArgs(sweepArgs(vary, dir / "bad"), {"--processes", "-1"}), dir / "bad.log"), 1);
+  EXPECT_NE(readFile(dir / "bad.log").find("--processes"), std::string::npos) << readFile(dir / "bad.log");
   fs::remove_all(dir);
 }
 
