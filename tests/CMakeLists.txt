@@ -4,7 +4,7 @@ find_package(Boost 1.74 REQUIRED)
 include(GoogleTest)
 
 set(JUMPOPT_LONG_TESTS test_gait_nlp test_jump_energy)
-set(JUMPOPT_MIXED_TESTS test_jump_solve test_jump_problem)
+set(JUMPOPT_MIXED_TESTS test_jump_solve test_jump_problem test_sweep)
 
 function(jumpopt_add_test_file source)
   get_filename_component(name ${source} NAME_WE)

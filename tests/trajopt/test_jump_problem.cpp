@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "jumpopt/input_error.hpp"
@@ -56,24 +57,29 @@ TEST(JumpProblemDerivatives, SingleLegEveryTranscription) {
   }
 }
 
-void expectExactDerivativesOfExample(const char* name) {
+/// The example task at N = 4, S = 2, in its own scheme or the one given.
+void expectExactDerivativesOfExample(const char* name, std::optional<trajopt::Scheme> scheme = std::nullopt) {
   TaskFile file = loadTaskFile(example(name));
   file.task.knots = 4;
   file.task.order = 2;
+  if (scheme) file.task.scheme = *scheme;
   JumpProblem problem(file.task);
   expectExactDerivatives(problem, name);
 }
 
 TEST(JumpProblemDerivatives, EveryShippedRobotFromItsExampleTask) {
-  // The slope changes only the friction cone's linear rows: checked on the two-DOF leg, and the
-  // biped (24-direction jets) on flat ground.
-  for (const char* name : {"two_dof_leg_gait", "two_dof_leg_vertical_flat", "two_dof_leg_vertical_slope10",
-                           "biped_vertical_flat"})
+  // The slope changes only the friction cone's linear rows: checked on the two-DOF leg (with
+  // Hermite-Simpson, as its example, so the cone rows at the midpoints too), and the biped
+  // (24-direction jets) on flat ground with the trapezoid (its Hermite-Simpson check is long).
+  for (const char* name : {"two_dof_leg_gait", "two_dof_leg_vertical_flat", "two_dof_leg_vertical_slope10"})
     expectExactDerivativesOfExample(name);
+  expectExactDerivativesOfExample("biped_vertical_flat", trajopt::Scheme::Trapezoidal);
 }
 
-// The quadruped runs the biped's terms with more feet and joints (LargeJet as well): 40 s under
-// the sanitizers, so it is labelled long and runs in the Release stage only.
+// Hermite-Simpson with two feet (the shipped biped and quadruped examples): the midpoints' contact
+// rows of several feet. The quadruped runs the biped's terms with more feet and joints (LargeJet
+// as well). 30-40 s each under the sanitizers, so labelled long: the Release stage runs them.
+TEST(JumpProblemDerivativesLong, BipedFromItsExampleTask) { expectExactDerivativesOfExample("biped_vertical_flat"); }
 TEST(JumpProblemDerivativesLong, QuadrupedFromItsExampleTask) { expectExactDerivativesOfExample("quadruped_vertical_flat"); }
 
 TEST(JumpProblemDerivatives, GaitWithElectricalEnergy) {
@@ -208,7 +214,10 @@ TEST(JumpProblemDerivatives, SingleLegWithFreeLinkLengthsEveryTranscription) {
   }
 }
 
-TEST(JumpProblemDerivatives, SingleLegHermiteSimpsonWithFreeDesign) {
+// 19 s under the sanitizers (free γ and lengths through every midpoint term): long, so the
+// Release stage runs it; JumpProblemDerivatives.SingleLegHermiteSimpson and
+// SingleLegWithFreeLinkLengthsEveryTranscription take the same code under the sanitizers.
+TEST(JumpProblemDerivativesLong, SingleLegHermiteSimpsonWithFreeDesign) {
   // The midpoints' dynamics see the lengths, their motor rows γ (Motor terms at the midpoints).
   for (int order : {3, 4}) {  // polynomial τ; one τ per knot (the midpoint's is their mean)
     auto task = test::singleLegMaxHeightTask(5, order);

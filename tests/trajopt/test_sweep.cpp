@@ -414,8 +414,9 @@ void interruptAndResume(int signal, const std::vector<std::string>& extra, const
 TEST(SweepCli, KilledMidRunAndResumedLosesNothing) { interruptAndResume(SIGKILL, {"--processes", "1"}, "resume"); }
 
 // Two workers, each a block of 20 points: the parent records their rows; killed, the workers die
-// with it (PR_SET_PDEATHSIG) and the resumed blocks start from the same neighbours.
-TEST(SweepCli, KilledWithWorkerProcessesAndResumedLosesNothing) {
+// with it (PR_SET_PDEATHSIG) and the resumed blocks start from the same neighbours. Long (11 s
+// under the sanitizers): the SIGTERM test below takes the workers' code under them.
+TEST(SweepCliLong, KilledWithWorkerProcessesAndResumedLosesNothing) {
   interruptAndResume(SIGKILL, {"--processes", "2"}, "resume_workers");
 }
 
@@ -442,8 +443,11 @@ TEST(SweepCli, WorkerProcessesGiveTheRowsOfOneProcess) {
   EXPECT_EQ(two.rows[2].status, "invalid");
   EXPECT_EQ(two.rows[5].start, "cold");
   EXPECT_EQ(two.rows[6].start, "warm");
-  for (const SweepRow& r : two.rows)
-    if (r.solved()) EXPECT_TRUE(fs::exists(dir / "two" / "points" / fmt::format("{:03d}_{}", r.index, r.value) / "solution.json"));
+  for (const SweepRow& r : two.rows) {
+    if (r.solved()) {
+      EXPECT_TRUE(fs::exists(dir / "two" / "points" / fmt::format("{:03d}_{}", r.index, r.value) / "solution.json"));
+    }
+  }
   // Bad counts are input errors.
   EXPECT_EQ(runCli(withArgs(sweepArgs(vary, dir / "bad"), {"--processes", "-1"}), dir / "bad.log"), 1);
   EXPECT_NE(readFile(dir / "bad.log").find("--processes"), std::string::npos) << readFile(dir / "bad.log");
