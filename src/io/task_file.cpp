@@ -292,12 +292,16 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.model.body.coordinates[1].friction = v->nonNegative("N");
   }
   if (auto v = map.optional("ground")) {
-    const YamlMap ground = v->map({"slope", "mu"});
+    const YamlMap ground = v->map({"slope", "mu", "friction_margin"});
     if (auto s = ground.optional("slope")) {
       task.slope = s->angle();
       if (std::abs(task.slope) >= M_PI / 2) s->fail("expected a slope between -90 and 90 degrees");
     }
     if (auto m = ground.optional("mu")) task.friction_mu = m->positive();
+    if (auto m = ground.optional("friction_margin")) {
+      task.friction_margin = m->nonNegative();
+      if (!(task.friction_margin < 1.0)) m->fail("expected a fraction of mu in [0, 1): the plan uses mu (1 - margin)");
+    }
   }
   task.min_takeoff_velocity = map.numberOr("min_takeoff_velocity", 0.0, "m/s");
   if (auto v = map.optional("static_start")) task.static_start = v->choice({"false", "true"}) == 1;

@@ -445,6 +445,10 @@ TEST(TaskFile, ErrorsNameTheFileTheFieldAndWhatWasExpected) {
             std::string::npos);
   EXPECT_NE(errorOf(robot + "duration: {bounds: [0.3, 0.2]}\n").find("lower <= upper"), std::string::npos);
   EXPECT_NE(errorOf(robot + "ground: {slope: 95 deg}\n").find("slope"), std::string::npos);
+  const std::string margin = errorOf(robot + "ground: {mu: 0.8, friction_margin: 1}\n");
+  EXPECT_NE(margin.find("friction_margin"), std::string::npos) << margin;
+  EXPECT_NE(margin.find("[0, 1)"), std::string::npos) << margin;
+  EXPECT_NE(errorOf(robot + "ground: {mu: 0.8, friction_margin: -0.1}\n").find("friction_margin"), std::string::npos);
   EXPECT_NE(errorOf(robot + "objective: {body_height: 0}\n").find("nothing to optimize"), std::string::npos);
   EXPECT_NE(errorOf(robot + "solver: {hessian: magic}\n").find("hessian"), std::string::npos);
   EXPECT_NE(errorOf(robot + "gear_ratio: {knee: 20}\n").find("no actuated joint named 'knee'"), std::string::npos);
@@ -457,6 +461,17 @@ TEST(TaskFile, ErrorsNameTheFileTheFieldAndWhatWasExpected) {
                 .find("lower > 0"),
             std::string::npos);
   EXPECT_NE(errorOf(robot + "initial_body_pitch: 0.1\n").find("not a free coordinate"), std::string::npos);
+}
+
+TEST(TaskFile, FrictionMarginNarrowsThePlansConeOnly) {
+  // The plan's cone is mu (1 - margin) (default 0.05); the simulation keeps mu.
+  const std::string robots = std::string(JUMPOPT_SOURCE_DIR) + "/robots";
+  const TaskFile plain = parseTaskFile("robot: two_dof_leg.yaml\nground: {mu: 0.8}\n", "task.yaml", robots);
+  EXPECT_EQ(plain.task.friction_margin, 0.05);
+  const TaskFile wide =
+      parseTaskFile("robot: two_dof_leg.yaml\nground: {mu: 0.8, friction_margin: 0.25}\n", "task.yaml", robots);
+  EXPECT_EQ(wide.task.friction_mu, 0.8);
+  EXPECT_EQ(wide.task.friction_margin, 0.25);
 }
 
 TEST(TaskFile, BodyPitchAtTheStartIsHeldAtTheSeedPostureUnlessFreed) {

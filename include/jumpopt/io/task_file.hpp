@@ -23,6 +23,9 @@
 ///     seed_posture: {hip: -1.0, knee: 2.7}       # coordinates seeding the inverse kinematics
 ///     guide_friction: 0.0                        # optional d_f [N] on the body's z rail
 ///     ground: {slope: 0 deg, mu: 0.8}            # β and the friction cone's μ (default: none)
+///                                                # friction_margin: the plan's cone is
+///                                                # μ (1 − margin), default 0.05; the
+///                                                # simulation uses μ
 ///     min_takeoff_velocity: 0.0                  # eq. (22) [m/s]
 ///     static_start: true                         # q̇[1] = 0
 ///     solver: {tolerance: 1e-8, max_iterations: 3000, hessian: exact, print_level: 0,
