@@ -57,6 +57,7 @@ class Reader {
  private:
   void take(void* out, std::size_t size) {
     if (offset_ + size > bytes_.size()) throw std::runtime_error("truncated result from a start's process");
+    if (size == 0) return;  // an empty vector's data() may be null, which memcpy must not get
     std::memcpy(out, bytes_.data() + offset_, size);
     offset_ += size;
   }
