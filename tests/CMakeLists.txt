@@ -8,6 +8,10 @@ set(JUMPOPT_MIXED_TESTS test_jump_solve test_jump_problem test_sweep)
 
 function(jumpopt_add_test_file source)
   get_filename_component(name ${source} NAME_WE)
+  # The sanitized stage runs no long test: an executable of long tests only is not built there.
+  if(JUMPOPT_SANITIZE AND name IN_LIST JUMPOPT_LONG_TESTS)
+    return()
+  endif()
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE jumpopt::core GTest::gtest_main Boost::headers jumpopt_warnings ${ARGN})
   jumpopt_sanitized_driver(${name})

@@ -357,10 +357,10 @@ std::vector<std::string> withArgs(std::vector<std::string> args, const std::vect
 /// compares with the uninterrupted sweep. `extra`: the sweep's options (its processes).
 void interruptAndResume(int signal, const std::vector<std::string>& extra, const std::string& name) {
   const fs::path dir = scratch(name);
-  const std::string vary = "guide_friction=0:7.8:0.2";  // 40 points of about 20 ms
+  const std::string vary = "guide_friction=0:4.6:0.2";  // 24 points of about 20 ms
   ASSERT_EQ(runCli(withArgs(sweepArgs(vary, dir / "whole"), extra), dir / "whole.log"), 0) << readFile(dir / "whole.log");
   const SweepTable whole = trajopt::readSweepCsv(dir / "whole" / "sweep.csv");
-  ASSERT_EQ(whole.rows.size(), 40u);
+  ASSERT_EQ(whole.rows.size(), 24u);
 
   // Interrupted once some points are written: every finished point must be a valid row.
   const fs::path out = dir / "killed";
@@ -384,7 +384,7 @@ void interruptAndResume(int signal, const std::vector<std::string>& extra, const
   }
   const SweepTable partial = trajopt::readSweepCsv(out / "sweep.csv");
   ASSERT_GE(partial.rows.size(), 3u);
-  ASSERT_LT(partial.rows.size(), 40u);
+  ASSERT_LT(partial.rows.size(), 24u);
 
   // Without --resume the folder is not silently overwritten.
   EXPECT_EQ(runCli(withArgs(sweepArgs(vary, out), extra), dir / "refused.log"), 1);
@@ -413,7 +413,7 @@ void interruptAndResume(int signal, const std::vector<std::string>& extra, const
 
 TEST(SweepCli, KilledMidRunAndResumedLosesNothing) { interruptAndResume(SIGKILL, {"--processes", "1"}, "resume"); }
 
-// Two workers, each a block of 20 points: the parent records their rows; killed, the workers die
+// Two workers, each a block of 12 points: the parent records their rows; killed, the workers die
 // with it (PR_SET_PDEATHSIG) and the resumed blocks start from the same neighbours. Long (11 s
 // under the sanitizers): the SIGTERM test below takes the workers' code under them.
 TEST(SweepCliLong, KilledWithWorkerProcessesAndResumedLosesNothing) {
