@@ -10,6 +10,7 @@ add_library(jumpopt_core
   io/atomic_file.cpp
   io/trajectory_io.cpp
   io/csv.cpp
+  io/child_process.cpp
 )
 add_library(jumpopt::core ALIAS jumpopt_core)
 set_target_properties(jumpopt_core PROPERTIES EXPORT_NAME core OUTPUT_NAME jumpopt_core)

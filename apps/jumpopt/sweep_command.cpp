@@ -11,7 +11,6 @@
 // loses only that point, which --resume solves again.
 #include <poll.h>
 #include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -39,6 +38,7 @@
 #include "commands.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/child_process.hpp"
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/report/report.hpp"
 #include "jumpopt/trajopt/sweep.hpp"
@@ -270,17 +270,6 @@ struct SweepRowWire {
   }
 };
 
-bool writeAll(int fd, const std::string& bytes) {
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    done += static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
 /// Runs solve(k) for the points of each block in a forked worker (one per non-empty block; IPOPT
 /// with Debian's MUMPS solves one problem at a time per process), and record(row) in this
 /// process for every row as it arrives, so the CSV stays the one record of finished points.
@@ -326,7 +315,7 @@ std::string runInWorkers(const std::vector<std::vector<int>>& blocks,
           const std::optional<SweepRow> row = solve(k);
           if (!row) break;
           const std::string text = wire.encode(*row);
-          if (!writeAll(fds[1], std::to_string(text.size()) + "\n" + text)) {
+          if (!io::writeAll(fds[1], std::to_string(text.size()) + "\n" + text)) {
             code = 4;
             break;
           }
@@ -380,14 +369,10 @@ std::string runInWorkers(const std::vector<std::vector<int>>& blocks,
     }
   }
   for (const Worker& w : workers) {
-    int status = 0;
-    while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) continue;
+    const int status = io::waitForExit(w.pid);
+    if (io::exitedCleanly(status)) continue;
     if (!failure.empty()) failure += "; ";
-    failure += "the worker for " + w.what +
-               (WIFSIGNALED(status) ? fmt::format(" was killed by signal {}", WTERMSIG(status))
-                                    : fmt::format(" exited with code {}", WEXITSTATUS(status)));
+    failure += "the worker for " + w.what + " " + io::describeExit(status);
   }
   return failure;
 }

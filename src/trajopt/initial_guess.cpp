@@ -298,6 +298,18 @@ Eigen::VectorXd guessFromTrajectory(const JumpTask& task, const ConstraintSet& c
   return x;
 }
 
+namespace {
+/// Sizes the sampled fields (time, q, q̇, q̈, force, τ) of a trajectory or its midpoints for
+/// `count` samples.
+template <class Samples>
+void resizeSamples(Samples& s, const Layout& layout, int count) {
+  s.time.resize(count);
+  for (Eigen::MatrixXd* m : {&s.q, &s.qd, &s.qdd}) m->resize(layout.dof(), count);
+  s.force.resize(layout.rows(), count);
+  s.tau.resize(layout.actuators(), count);
+}
+}  // namespace
+
 JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& constraints,
                                  const Layout& layout, const Eigen::Ref<const Eigen::VectorXd>& x) {
   (void)constraints;
@@ -315,12 +327,7 @@ JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& cons
   const int knots = layout.knots();
   const int n = layout.dof();
   t.duration = layout.duration() >= 0 ? x[layout.duration()] : task.duration.initial;
-  t.time.resize(knots);
-  t.q.resize(n, knots);
-  t.qd.resize(n, knots);
-  t.qdd.resize(n, knots);
-  t.force.resize(layout.rows(), knots);
-  t.tau.resize(layout.actuators(), knots);
+  resizeSamples(t, layout, knots);
   const auto combine = [&x](const Combination& c) {
     double value = 0.0;
     for (const auto& [var, weight] : c) value += weight * x[var];
@@ -348,12 +355,7 @@ JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& cons
   if (layout.hasMidpoints()) {
     JumpTrajectory::Midpoints mid;
     const int intervals = knots - 1;
-    mid.time.resize(intervals);
-    mid.q.resize(n, intervals);
-    mid.qd.resize(n, intervals);
-    mid.qdd.resize(n, intervals);
-    mid.force.resize(layout.rows(), intervals);
-    mid.tau.resize(layout.actuators(), intervals);
+    resizeSamples(mid, layout, intervals);
     for (int k = 0; k < intervals; ++k) {
       mid.time[k] = layout.midpointPhase(k) * t.duration;
       for (int i = 0; i < n; ++i) {

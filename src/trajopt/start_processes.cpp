@@ -7,6 +7,9 @@
 #include <csignal>
 #include <cstring>
 #include <stdexcept>
+#include <string_view>
+
+#include "jumpopt/io/child_process.hpp"
 
 namespace jumpopt::trajopt::detail {
 namespace {
@@ -36,7 +39,7 @@ class Writer {
 
 class Reader {
  public:
-  explicit Reader(const std::vector<char>& bytes) : bytes_(bytes) {}
+  explicit Reader(const std::string& bytes) : bytes_(bytes) {}
   template <class T>
   T scalar() {
     T value;
@@ -61,7 +64,7 @@ class Reader {
     std::memcpy(out, bytes_.data() + offset_, size);
     offset_ += size;
   }
-  const std::vector<char>& bytes_;
+  const std::string& bytes_;
   std::size_t offset_ = 0;
 };
 
@@ -81,7 +84,7 @@ std::vector<char> encode(const SolveResult& r) {
   return w.bytes();
 }
 
-SolveResult decode(const std::vector<char>& bytes) {
+SolveResult decode(const std::string& bytes) {
   Reader in(bytes);
   SolveResult r;
   r.status = in.scalar<SolveStatus>();
@@ -96,27 +99,6 @@ SolveResult decode(const std::vector<char>& bytes) {
   r.best.objective = in.scalar<double>();
   r.best.constraint_violation = in.scalar<double>();
   return r;
-}
-
-void writeAll(int fd, const std::vector<char>& bytes) {
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return;  // the parent is gone: nothing to report to
-    done += static_cast<std::size_t>(n);
-  }
-}
-
-std::vector<char> readAll(int fd) {
-  std::vector<char> bytes;
-  char buffer[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(fd, buffer, sizeof buffer);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return bytes;
-    bytes.insert(bytes.end(), buffer, buffer + n);
-  }
 }
 
 SolveResult failed(int start, const std::string& why) {
@@ -142,20 +124,17 @@ struct Child {
   } catch (...) {
     r = failed(start, "unknown exception");
   }
-  writeAll(fd, encode(r));
+  const std::vector<char> bytes = encode(r);
+  io::writeAll(fd, std::string_view(bytes.data(), bytes.size()));  // false: the parent is gone
   ::close(fd);
   ::_exit(0);
 }
 
 SolveResult collect(const Child& child) {
-  const std::vector<char> bytes = readAll(child.fd);
+  const std::string bytes = io::readAll(child.fd);
   ::close(child.fd);
-  int status = 0;
-  while (::waitpid(child.pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (WIFSIGNALED(status))
-    return failed(child.start, std::string("its process died of signal ") + std::to_string(WTERMSIG(status)) +
-                                   " (" + strsignal(WTERMSIG(status)) + ")");
+  const int status = io::waitForExit(child.pid);
+  if (WIFSIGNALED(status)) return failed(child.start, "its process " + io::describeExit(status));
   try {
     return decode(bytes);
   } catch (const std::exception& e) {
