@@ -66,8 +66,6 @@ struct StartResult {
   double apex = 0.0;
 };
 
-/// `prebuilt`: start 0's problem if the caller has built it already (building includes the
-/// simulated default guess).
 /// The task of a start: start 0 is the task itself, the others draw their perturbation from a
 /// generator seeded per start (so that any process rebuilds the same one).
 JumpTask startTask(const JumpTask& task, const JumpSolveOptions& options, int start) {
