@@ -16,11 +16,31 @@
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpTNLP.hpp>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 namespace jumpopt {
 namespace {
 std::mutex& mumpsMutex() {
   static std::mutex mutex;
   return mutex;
+}
+
+/// MUMPS allocates its factorization workspace afresh at every factorization (one to a few MB
+/// on the gait's KKT systems). glibc serves such blocks with mmap, or trims them off the top of
+/// the heap on free, so every factorization page-faulted its workspace in again: 154 000 minor
+/// faults and a third of the wall time in the kernel for ten gait solves (bench/README.md).
+/// Raising the mmap and trim thresholds to glibc's own dynamic maximum (32 MB) keeps those
+/// blocks in the heap for reuse; the process keeps at most 64 MB it has freed.
+void keepSolverWorkspaceInTheHeap() {
+#if defined(__GLIBC__)
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  });
+#endif
 }
 }  // namespace
 
@@ -614,13 +634,14 @@ struct IpoptSolver::Impl {
 
   /// MUMPS settings. On the KKT systems of this library (a few hundred to a few thousand rows)
   /// MUMPS's cost is mostly per factorization, not per nonzero: its scaling pass (MC64-type
-  /// permuting scaling plus row/column scaling) and a workspace of 11× its estimate (IPOPT's
-  /// mumps_mem_percent = 1000), allocated and page-faulted afresh at every factorization, took
-  /// about a third of the N = 15 solve (bench/README.md). IPOPT's own scaling of the NLP already
-  /// balances the rows, and if 5 % extra workspace is too little MUMPS reports it and IPOPT
-  /// retries with more.
+  /// permuting scaling plus row/column scaling) took a large part of the N = 15 solve
+  /// (bench/README.md), and IPOPT's own scaling of the NLP already balances the rows. The
+  /// workspace: MUMPS's estimate leaves out the pivots it delays, and on every shipped task it
+  /// needed 40 to 160 % more. Each shortfall is a failed factorization after which IPOPT doubles
+  /// the margin (4 or 5 of them at the first iteration from a margin of 5 %), so the margin is
+  /// 200 %; keepSolverWorkspaceInTheHeap() makes the larger block cost no page faults.
   void applyLinearSolverOptions(OptionSetter& set) const {
-    set.set("mumps_mem_percent", 5);
+    set.set("mumps_mem_percent", 200);
     if (!options.linear_solver_scaling) {
       set.set("mumps_permuting_scaling", 0);
       set.set("mumps_scaling", 0);
@@ -639,6 +660,7 @@ struct IpoptSolver::Impl {
     Ipopt::ApplicationReturnStatus app_status = Ipopt::Internal_Error;
     bool ran_ipopt = false;
     try {
+      keepSolverWorkspaceInTheHeap();
       ensureApplication();
       const bool exact = options.hessian == HessianMode::Exact;
       if (exact && !problem.hasExactHessian()) {
