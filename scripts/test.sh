@@ -2,7 +2,8 @@
 # Sets up the machine and runs every test, in two stages:
 #   1. Release build in build/ (tests and benchmarks built), ctest;
 #   2. AddressSanitizer + UBSan build in build-asan/ (benchmarks off), ctest without the tests
-#      labelled "long" (minutes-long NLP regressions; the Release stage runs them). Debug at -O1 -g1:
+#      labelled "long" (minutes-long NLP regressions; the Release stage runs them), the browser
+#      test and the packaging test (tests/CMakeLists.txt: they check nothing instrumented). Debug at -O1 -g1:
 #      asserts are on, reports have file and line, and -g1 compiles about 40 % faster than -g; the
 #      CLI and the test files at -O0 (jumpopt_sanitized_driver in CMakeLists.txt).
 # Fails at the first failing step. Re-runs reuse the build directories (incremental).

@@ -5,11 +5,14 @@ include(GoogleTest)
 
 set(JUMPOPT_LONG_TESTS test_gait_nlp test_jump_energy)
 set(JUMPOPT_MIXED_TESTS test_jump_solve test_jump_problem test_sweep)
+# Executables the sanitized stage does not build: those of long tests only (it runs no long
+# test), and the browser test, whose time (19 s there) is Chromium's, which is not instrumented,
+# rendering a page that the other report tests write under the sanitizers.
+set(JUMPOPT_UNSANITIZED_TESTS ${JUMPOPT_LONG_TESTS} test_report_browser)
 
 function(jumpopt_add_test_file source)
   get_filename_component(name ${source} NAME_WE)
-  # The sanitized stage runs no long test: an executable of long tests only is not built there.
-  if(JUMPOPT_SANITIZE AND name IN_LIST JUMPOPT_LONG_TESTS)
+  if(JUMPOPT_SANITIZE AND name IN_LIST JUMPOPT_UNSANITIZED_TESTS)
     return()
   endif()
   add_executable(${name} ${source})
@@ -46,6 +49,9 @@ file(GLOB report_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_report
 foreach(source ${report_tests})
   jumpopt_add_test_file(${source} jumpopt::report)
   get_filename_component(name ${source} NAME_WE)
+  if(NOT TARGET ${name})
+    continue()
+  endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     JUMPOPT_CHROMIUM="$<IF:$<BOOL:${JUMPOPT_CHROMIUM}>,${JUMPOPT_CHROMIUM},>")
@@ -63,11 +69,14 @@ if(JUMPOPT_BUILD_IPOPT)
 endif()
 
 # Packaging: install this build tree into a fresh prefix and build tests/consumer against it with
-# find_package(jumpopt). See tests/consumer/run_consumer_test.cmake.
-add_test(NAME install_and_find_package
-  COMMAND ${CMAKE_COMMAND}
-    -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-    -DWORK_DIR=${CMAKE_BINARY_DIR} -DCONFIG=$<CONFIG>
-    -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
-set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
+# find_package(jumpopt). See tests/consumer/run_consumer_test.cmake. Not in the sanitized build:
+# what it checks (the installed files and the package configuration) is the same there.
+if(NOT JUMPOPT_SANITIZE)
+  add_test(NAME install_and_find_package
+    COMMAND ${CMAKE_COMMAND}
+      -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DWORK_DIR=${CMAKE_BINARY_DIR} -DCONFIG=$<CONFIG>
+      -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+  set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
+endif()

@@ -425,6 +425,69 @@ TEST(SweepCli, TerminatedWorkersFinishTheirPointsAndResume) {
   interruptAndResume(SIGTERM, {"--processes", "2"}, "terminate_workers");
 }
 
+/// The processes whose parent is `parent` (from /proc/PID/stat: "pid (comm) state ppid ...").
+std::vector<pid_t> childrenOf(pid_t parent) {
+  std::vector<pid_t> out;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string stat = readFile(entry.path() / "stat");
+    const std::size_t close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 1));
+    char state = 0;
+    pid_t ppid = 0;
+    if (rest >> state >> ppid && ppid == parent) out.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return out;
+}
+
+// A worker that dies (here SIGKILL, as the OOM killer would) is reported with its points and a
+// non-zero exit; the other worker's block and every row already received are kept, and --resume
+// solves the dead worker's remaining points.
+TEST(SweepCli, AWorkerThatDiesIsReportedAndItsPointsResume) {
+  const fs::path dir = scratch("dead_worker");
+  const std::string vary = "guide_friction=0:4.6:0.2";  // 24 points: blocks 0-11 and 12-23
+  const fs::path out = dir / "sweep";
+  const auto args = withArgs(sweepArgs(vary, out), {"--processes", "2"});
+  const pid_t pid = startCli(args, dir / "killed.log");
+  std::vector<pid_t> workers;
+  for (int wait = 0; wait < 20000 && workers.size() < 2; ++wait) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (fs::exists(out / "sweep.csv") && trajopt::readSweepCsv(out / "sweep.csv").rows.size() >= 2)
+      workers = childrenOf(pid);
+  }
+  ASSERT_EQ(workers.size(), 2u) << readFile(dir / "killed.log");
+  ::kill(workers.front(), SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const std::string log = readFile(dir / "killed.log");
+  ASSERT_TRUE(WIFEXITED(status)) << log;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << log;
+  EXPECT_NE(log.find("was killed by signal 9"), std::string::npos) << log;
+  EXPECT_NE(log.find("--resume"), std::string::npos) << log;
+
+  // One block is whole (the surviving worker's), the other is cut short.
+  const SweepTable partial = trajopt::readSweepCsv(out / "sweep.csv");
+  ASSERT_LT(partial.rows.size(), 24u) << log;
+  int first_block = 0, second_block = 0;
+  for (const SweepRow& r : partial.rows) {
+    EXPECT_TRUE(r.solved()) << "point " << r.index;
+    (r.index < 12 ? first_block : second_block) += 1;
+  }
+  EXPECT_TRUE(first_block == 12 || second_block == 12) << first_block << " and " << second_block << " rows";
+
+  auto resume = args;
+  resume.push_back("--resume");
+  ASSERT_EQ(runCli(resume, dir / "resumed.log"), 0) << readFile(dir / "resumed.log");
+  const SweepTable resumed = trajopt::readSweepCsv(out / "sweep.csv");
+  ASSERT_EQ(resumed.rows.size(), 24u);
+  for (const SweepRow& r : resumed.rows) EXPECT_TRUE(r.solved()) << "point " << r.index;
+  for (const SweepRow& before : partial.rows)
+    EXPECT_EQ(resumed.rows[before.index].time_s, before.time_s) << "point " << before.index;
+  fs::remove_all(dir);
+}
+
 TEST(SweepCli, WorkerProcessesGiveTheRowsOfOneProcess) {
   // Blocks [0..4] and [5..9]: point 5 starts cold instead of from point 4, the other points from
   // the same neighbours. The same optima to the solver's tolerance (as for shards), the failed
