@@ -21,8 +21,14 @@ target_compile_options(jumpopt_warnings INTERFACE -Wall -Wextra -Wpedantic
   # Eigen's fixed-capacity storage triggers false positives at -O2 with g++ 12.
   $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-array-bounds -Wno-stringop-overflow -Wno-restrict>)
 
+# UBSan without three of its checks, each covered another way, which took a quarter to a third of
+# the sanitized build's compile time (bench/README.md, "Build time"): null (ASan reports a null
+# dereference as a SEGV with its stack), alignment (no code here casts a buffer to a wider type,
+# and Eigen asserts its own alignment in this Debug build), vptr (the dynamic type at polymorphic
+# calls; the usual way to get it wrong, using a freed object, is ASan's).
 if(JUMPOPT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr,null,alignment
+                      -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
