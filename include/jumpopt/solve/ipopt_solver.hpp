@@ -13,6 +13,11 @@
 ///   the solve fails, the message says where the first one appeared;
 /// - objective and constraint violation of the final x are evaluated here, not taken from IPOPT;
 /// - the best evaluated point is returned, for failed solves in particular.
+///
+/// One process-wide side effect: on glibc the first solve raises malloc's mmap and trim
+/// thresholds to 32 and 64 MB (mallopt), so that MUMPS's workspace, allocated at every
+/// factorization, is reused instead of page-faulted in again; the process may then keep up to
+/// 64 MB of freed memory instead of returning it to the kernel.
 
 #include <memory>
 

@@ -30,7 +30,7 @@ std::mutex& mumpsMutex() {
 /// MUMPS allocates its factorization workspace afresh at every factorization (one to a few MB
 /// on the gait's KKT systems). glibc serves such blocks with mmap, or trims them off the top of
 /// the heap on free, so every factorization page-faulted its workspace in again: 154 000 minor
-/// faults and a third of the wall time in the kernel for ten gait solves (bench/README.md).
+/// faults, 1.3 s of 4.7 s in the kernel, for ten gait solves (bench/README.md).
 /// Raising the mmap and trim thresholds to glibc's own dynamic maximum (32 MB) keeps those
 /// blocks in the heap for reuse; the process keeps at most 64 MB it has freed.
 void keepSolverWorkspaceInTheHeap() {
