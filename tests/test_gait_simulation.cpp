@@ -309,7 +309,6 @@ TEST(GaitSimulation, RejectsPlansThatDoNotFit) {
   EXPECT_THROW(simulateGait(model, bad), std::invalid_argument);
 }
 
-}  // namespace
 // The gait run's default tolerance (rtol 1e-6, GaitSimulationOptions::defaultBase) against an
 // rtol-1e-11 reference over the 50 closed-loop cycles. Measured: touch-down angles and heights
 // within 1.5e-8, rates within 4.4e-7, the simulated η within 1.3e-5 (relative). The bounds are
@@ -340,4 +339,5 @@ TEST(GaitSimulation, DefaultToleranceIsFarFinerThanWhatTheRunDecides) {
   EXPECT_LT(s.simulation.rhs_evaluations, r.simulation.rhs_evaluations);
 }
 
+}  // namespace
 }  // namespace jumpopt::sim

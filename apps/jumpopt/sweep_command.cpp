@@ -10,7 +10,6 @@
 // points is 200 kB) is nothing beside one solve. A kill between a point's folder and its row
 // loses only that point, which --resume solves again.
 #include <poll.h>
-#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,7 +18,6 @@
 #include <cerrno>
 #include <cmath>
 #include <csignal>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -275,7 +273,7 @@ struct SweepRowWire {
 /// process for every row as it arrives, so the CSV stays the one record of finished points.
 /// solve returns no row to stop the worker (a stop signal). A SIGINT or SIGTERM here is passed
 /// on to the workers, which stop after their current point; the workers die with this process
-/// (PR_SET_PDEATHSIG). Returns what went wrong with a worker, or empty.
+/// (io::forkWithPipe). Returns what went wrong with a worker, or empty.
 std::string runInWorkers(const std::vector<std::vector<int>>& blocks,
                          const std::function<std::optional<SweepRow>(int)>& solve, const SweepRowWire& wire,
                          const std::function<void(const SweepRow&)>& record) {
@@ -287,47 +285,27 @@ std::string runInWorkers(const std::vector<std::vector<int>>& blocks,
     bool open = true;
   };
   std::vector<Worker> workers;
-  std::cout.flush();
-  std::cerr.flush();
-  const pid_t parent = ::getpid();
   std::string failure;
+  // In a worker: each point's row, framed as "<length>\n<row CSV>"; exit code 4 if the parent
+  // stopped reading.
+  const auto solveBlock = [&](const std::vector<int>& block, int fd) {
+    for (int k : block) {
+      const std::optional<SweepRow> row = solve(k);
+      if (!row) break;
+      const std::string text = wire.encode(*row);
+      if (!io::writeAll(fd, std::to_string(text.size()) + "\n" + text)) return 4;
+    }
+    return 0;
+  };
   for (const std::vector<int>& block : blocks) {
     if (block.empty()) continue;
-    int fds[2];
-    if (::pipe(fds) != 0) {
-      failure = std::string("cannot start a sweep worker: pipe: ") + std::strerror(errno);
+    try {
+      const io::ChildPipe child = io::forkWithPipe([&](int fd) { return solveBlock(block, fd); });
+      workers.push_back({child.pid, child.fd, fmt::format("points {} to {}", block.front(), block.back()), std::string(), true});
+    } catch (const std::runtime_error& e) {  // pipe or fork failed
+      failure = std::string("cannot start a sweep worker: ") + e.what();
       break;
     }
-    const pid_t pid = ::fork();
-    if (pid < 0) {
-      failure = std::string("cannot start a sweep worker: fork: ") + std::strerror(errno);
-      ::close(fds[0]);
-      ::close(fds[1]);
-      break;
-    }
-    if (pid == 0) {
-      ::close(fds[0]);
-      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      if (::getppid() != parent) ::_exit(3);
-      int code = 0;
-      try {
-        for (int k : block) {
-          const std::optional<SweepRow> row = solve(k);
-          if (!row) break;
-          const std::string text = wire.encode(*row);
-          if (!io::writeAll(fds[1], std::to_string(text.size()) + "\n" + text)) {
-            code = 4;
-            break;
-          }
-        }
-      } catch (...) {
-        code = 5;
-      }
-      ::close(fds[1]);
-      ::_exit(code);
-    }
-    ::close(fds[1]);
-    workers.push_back({pid, fds[0], fmt::format("points {} to {}", block.front(), block.back()), std::string(), true});
   }
   bool passed_on = false;
   const auto anyOpen = [&]() {

@@ -3,8 +3,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <cerrno>
-#include <csignal>
 #include <cstring>
 #include <stdexcept>
 #include <string_view>
@@ -114,8 +112,8 @@ struct Child {
   int fd;
 };
 
-/// In the child: solve, send, and leave without running the parent's exit handlers.
-[[noreturn]] void runChild(int start, int fd, const std::function<SolveResult(int)>& solve) {
+/// In the child: solve and send the result (a failed one if the solve throws).
+int runChild(int start, int fd, const std::function<SolveResult(int)>& solve) {
   SolveResult r;
   try {
     r = solve(start);
@@ -126,8 +124,7 @@ struct Child {
   }
   const std::vector<char> bytes = encode(r);
   io::writeAll(fd, std::string_view(bytes.data(), bytes.size()));  // false: the parent is gone
-  ::close(fd);
-  ::_exit(0);
+  return 0;
 }
 
 SolveResult collect(const Child& child) {
@@ -150,24 +147,12 @@ std::vector<SolveResult> solveInChildProcesses(int starts, int processes,
   for (int first = 0; first < starts; first += processes) {
     std::vector<Child> batch;
     for (int start = first; start < std::min(starts, first + processes); ++start) {
-      int fds[2];
-      if (::pipe(fds) != 0) {
-        results[start] = failed(start, std::string("pipe: ") + std::strerror(errno));
-        continue;
+      try {
+        const io::ChildPipe child = io::forkWithPipe([&](int fd) { return runChild(start, fd, solve); });
+        batch.push_back({start, child.pid, child.fd});
+      } catch (const std::runtime_error& e) {  // pipe or fork failed
+        results[start] = failed(start, e.what());
       }
-      const pid_t pid = ::fork();
-      if (pid < 0) {
-        ::close(fds[0]);
-        ::close(fds[1]);
-        results[start] = failed(start, std::string("fork: ") + std::strerror(errno));
-        continue;
-      }
-      if (pid == 0) {
-        ::close(fds[0]);
-        runChild(start, fds[1], solve);
-      }
-      ::close(fds[1]);
-      batch.push_back({start, pid, fds[0]});
     }
     // Read in order: a child blocked on a full pipe goes on once its turn comes.
     for (const Child& child : batch) results[child.start] = collect(child);

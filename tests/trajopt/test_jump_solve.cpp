@@ -321,7 +321,6 @@ TEST(JumpSolveCli, DesignTaskWritesTheOptimizedRobotThatSimulateRuns) {
   EXPECT_EQ(std::system(simulate.c_str()), 0);
 }
 
-
 // The process pool of the multistart: every start's result comes back, and a start whose process
 // throws or dies is a failed start with the reason, not a lost or hung multistart.
 SolveResult solvedAt(int start) {
