@@ -8,6 +8,8 @@
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/solve/ipopt_solver.hpp"
 #include "jumpopt/trajopt/jump_problem.hpp"
+#include "jumpopt/trajopt/jump_solver.hpp"
+#include "jumpopt/trajopt/sweep.hpp"
 
 namespace {
 
@@ -80,6 +82,37 @@ void BM_SolveTwoDofGait(benchmark::State& state) {
   solveRepeatedly(state, loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_gait.yaml"));
 }
 BENCHMARK(BM_SolveTwoDofGait)->Unit(benchmark::kMillisecond);
+
+/// A solve from a previous solution's trajectory without its multipliers (what `jumpopt solve
+/// --warm-start` does), at SolverOptions::primal_warm_start_mu_init: the gait again, from its
+/// own solution (argument 0) and with the body 5 % heavier (1), and the max-height task (N = 15)
+/// with d_f = 9.126 N from its d_f = 0 solution (2). The previous solve and the problem's
+/// construction (which simulates the default guess) are outside the timing; the verification
+/// simulation is left out.
+void BM_WarmStartFromASolution(benchmark::State& state) {
+  const char* names[] = {"two_dof_leg_gait.yaml", "two_dof_leg_gait.yaml", "single_leg_max_height.yaml"};
+  const TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/" + names[state.range(0)]);
+  trajopt::JumpSolveOptions options;
+  options.solver = file.solver;
+  options.verify = false;
+  const trajopt::JumpSolution previous = trajopt::solveJump(file.task, options);
+  TaskFile changed = file;
+  if (state.range(0) == 1) trajopt::applySweepParameter(changed, "body_mass", 1.05 * file.task.model.body.mass);
+  if (state.range(0) == 2) trajopt::applySweepParameter(changed, "guide_friction", 9.126);
+  trajopt::JumpProblem problem(changed.task);
+  problem.setInitialPoint(problem.initialGuessFrom(previous.trajectory));
+  SolverOptions solver = file.solver;
+  solver.mu_init = solver.primal_warm_start_mu_init;  // as solveJump does for a primal warm start
+  SolveResult result;
+  for (auto _ : state) {
+    result = solveWithIpopt(problem, solver);
+    benchmark::DoNotOptimize(result.objective);
+  }
+  if (!previous.success() || !result.success()) state.SkipWithError("a solve failed");
+  state.counters["iterations"] = result.iterations;
+  state.counters["ms_per_iteration"] = 1e3 * result.wall_time / std::max(1, result.iterations);
+}
+BENCHMARK(BM_WarmStartFromASolution)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

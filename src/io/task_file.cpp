@@ -114,10 +114,11 @@ std::vector<trajopt::LinkLengthDesign> parseLinkLengths(const YamlValue& value, 
 void parseSolver(const YamlValue& value, SolverOptions& solver) {
   const YamlMap map = value.map({"tolerance", "constraint_tolerance", "max_iterations", "hessian",
                                  "print_level", "max_wall_time", "mu_strategy", "mu_init",
-                                 "linear_solver_scaling"});
+                                 "primal_warm_start_mu_init", "linear_solver_scaling"});
   if (auto v = map.optional("mu_strategy"))
     solver.mu_strategy = v->choice({"monotone", "adaptive"}) == 0 ? MuStrategy::Monotone : MuStrategy::Adaptive;
   if (auto v = map.optional("mu_init")) solver.mu_init = v->positive();
+  if (auto v = map.optional("primal_warm_start_mu_init")) solver.primal_warm_start_mu_init = v->positive();
   if (auto v = map.optional("linear_solver_scaling")) solver.linear_solver_scaling = v->choice({"false", "true"}) == 1;
   if (auto v = map.optional("tolerance")) solver.tolerance = v->positive();
   if (auto v = map.optional("constraint_tolerance")) solver.constraint_tolerance = v->positive();

@@ -76,8 +76,12 @@ JumpTask startTask(const JumpTask& task, const JumpSolveOptions& options, int st
 
 /// IPOPT on a start's problem, from its guess (start 0: the warm start if given).
 SolveResult solveStartProblem(JumpProblem& problem, const JumpSolveOptions& options, int start) {
-  if (start == 0 && options.warm_start) problem.setInitialPoint(problem.initialGuessFrom(*options.warm_start));
-  return solveWithIpopt(problem, options.solver);
+  if (start != 0 || !options.warm_start) return solveWithIpopt(problem, options.solver);
+  problem.setInitialPoint(problem.initialGuessFrom(*options.warm_start));
+  if (options.solver.warm_start) return solveWithIpopt(problem, options.solver);  // with multipliers
+  SolverOptions primal = options.solver;
+  primal.mu_init = primal.primal_warm_start_mu_init;
+  return solveWithIpopt(problem, primal);
 }
 
 /// A start's trajectory and apex from its solve.

@@ -451,6 +451,9 @@ TEST(TaskFile, ErrorsNameTheFileTheFieldAndWhatWasExpected) {
   EXPECT_NE(errorOf(robot + "ground: {mu: 0.8, friction_margin: -0.1}\n").find("friction_margin"), std::string::npos);
   EXPECT_NE(errorOf(robot + "objective: {body_height: 0}\n").find("nothing to optimize"), std::string::npos);
   EXPECT_NE(errorOf(robot + "solver: {hessian: magic}\n").find("hessian"), std::string::npos);
+  const std::string barrier = errorOf(robot + "solver: {primal_warm_start_mu_init: 0}\n");
+  EXPECT_NE(barrier.find("primal_warm_start_mu_init"), std::string::npos) << barrier;
+  EXPECT_NE(barrier.find("expected a number > 0"), std::string::npos) << barrier;
   EXPECT_NE(errorOf(robot + "gear_ratio: {knee: 20}\n").find("no actuated joint named 'knee'"), std::string::npos);
   EXPECT_NE(errorOf(robot + "gear_ratio: {initial: 24, free: true}\n").find("needs bounds"), std::string::npos);
   EXPECT_NE(errorOf(robot + "gear_ratio: -3\n").find("positive"), std::string::npos);
@@ -461,6 +464,17 @@ TEST(TaskFile, ErrorsNameTheFileTheFieldAndWhatWasExpected) {
                 .find("lower > 0"),
             std::string::npos);
   EXPECT_NE(errorOf(robot + "initial_body_pitch: 0.1\n").find("not a free coordinate"), std::string::npos);
+}
+
+TEST(TaskFile, SolverBarriersOfColdAndWarmStarts) {
+  const std::string robots = std::string(JUMPOPT_SOURCE_DIR) + "/robots";
+  const TaskFile plain = parseTaskFile("robot: two_dof_leg.yaml\n", "task.yaml", robots);
+  EXPECT_EQ(plain.solver.mu_init, 0.1);
+  EXPECT_EQ(plain.solver.primal_warm_start_mu_init, 1e-4);
+  const TaskFile set = parseTaskFile(
+      "robot: two_dof_leg.yaml\nsolver: {mu_init: 1e-3, primal_warm_start_mu_init: 1e-6}\n", "task.yaml", robots);
+  EXPECT_EQ(set.solver.mu_init, 1e-3);
+  EXPECT_EQ(set.solver.primal_warm_start_mu_init, 1e-6);
 }
 
 TEST(TaskFile, FrictionMarginNarrowsThePlansConeOnly) {

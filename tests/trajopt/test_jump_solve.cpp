@@ -149,7 +149,7 @@ TEST(JumpSolve, TorqueRespectsTheMotorAtEveryKnot) {
   for (int k = 0; k < last; ++k) EXPECT_GE(s.trajectory.force(1, k), -1e-6);
 }
 
-TEST(JumpSolve, WarmStartFromItsOwnSolutionFindsTheSameOptimum) {
+TEST(JumpSolve, WarmStartFromItsOwnSolutionFindsTheSameOptimumFaster) {
   const auto task = test::singleLegMaxHeightTask(15, 5);
   const auto cold = trajopt::solveJump(task);
   ASSERT_TRUE(cold.success());
@@ -157,9 +157,16 @@ TEST(JumpSolve, WarmStartFromItsOwnSolutionFindsTheSameOptimum) {
   options.warm_start = cold.trajectory;
   const auto warm = trajopt::solveJump(task, options);
   ASSERT_TRUE(warm.success());
-  // The warm start passes the primal point only (no multipliers), so IPOPT's barrier restarts
-  // from scratch: same optimum, not fewer iterations (measured 33 against 14 cold).
   EXPECT_NEAR(warm.result.objective, cold.result.objective, 1e-6);
+  // The warm start passes the primal point only (no multipliers). At the cold start's barrier
+  // (mu_init 0.1 here) IPOPT first pushes that point off the bounds it sits on and takes more
+  // iterations than cold; at SolverOptions::primal_warm_start_mu_init (1e-4) it stays. Measured:
+  // cold 14, warm 7, warm at 0.1: 35.
+  options.solver.primal_warm_start_mu_init = options.solver.mu_init;
+  const auto pushed = trajopt::solveJump(task, options);
+  ASSERT_TRUE(pushed.success());
+  EXPECT_LT(warm.result.iterations, cold.result.iterations);
+  EXPECT_LT(warm.result.iterations, pushed.result.iterations);
 }
 
 TEST(JumpSolve, MultistartKeepsTheBestStart) {

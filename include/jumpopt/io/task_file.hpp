@@ -31,6 +31,8 @@
 ///     solver: {tolerance: 1e-8, max_iterations: 3000, hessian: exact, print_level: 0,
 ///              mu_init: 0.1,                   # IPOPT's cold-start barrier; 1e-3 suits a
 ///                                              # near-optimal default guess (max height)
+///              primal_warm_start_mu_init: 1e-4, # the barrier when starting from a previous
+///                                              # solution without its multipliers (--warm-start)
 ///              linear_solver_scaling: false}   # MUMPS's own scaling (off: faster here)
 ///     starts: 1                                  # multistart (the CLI's --starts overrides)
 ///     gear_ratio: {hip: {initial: 24, free: true, bounds: [16.8, 31.2]}}   # γ per actuated joint

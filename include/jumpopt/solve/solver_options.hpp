@@ -45,6 +45,15 @@ struct SolverOptions {
   /// task) converges in fewer iterations from 1e-3, because a large mu first pushes the iterate
   /// away from the active bounds it already sits on.
   double mu_init = 0.1;
+  /// Initial barrier parameter when the problem's initial point is a previous solution given
+  /// without its multipliers (jumpopt solve --warm-start, a sweep with --primal-warm-start). The
+  /// cold start's mu_init would first push such a point away from the bounds it sits on: from
+  /// their own solutions the shipped tasks converge in 4–16 iterations at 1e-4 to 1e-6 against
+  /// 31–56 at 0.1, and from a neighbouring task's solution (another mass, friction, slope, gear
+  /// ratio, d_f or goal height) 1e-4 took the fewest iterations in all but one of seven cases
+  /// (bench/README.md, "Warm starts from a previous solution"). Used by the trajectory
+  /// optimizer, not by IpoptSolver itself.
+  double primal_warm_start_mu_init = 1e-4;
   /// Scaling of the KKT matrices inside MUMPS (its permuting scaling and row/column scaling,
   /// IPOPT mumps_permuting_scaling / mumps_scaling). Off by default: see applyOptions().
   bool linear_solver_scaling = false;

@@ -30,7 +30,9 @@ struct JumpSolveOptions {
   /// solves run side by side; overrides `threads`). Call solveJump from a single-threaded state.
   int processes = 1;
   bool verify = true;  ///< simulate the optimized torque to the apex
-  std::optional<JumpTrajectory> warm_start;  ///< a previous result to start from
+  /// A previous result to start from (start 0). Without multipliers (solver.warm_start unset)
+  /// the barrier starts at solver.primal_warm_start_mu_init instead of solver.mu_init.
+  std::optional<JumpTrajectory> warm_start;
 };
 
 /// One start of a multistart.
