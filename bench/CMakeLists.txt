@@ -12,3 +12,10 @@ foreach(source ${bench_sources})
   endif()
   target_compile_definitions(${name} PRIVATE JUMPOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# Not a Google Benchmark: a table of IPOPT iterations (bench/README.md, "Warm starts").
+if(TARGET jumpopt::trajopt)
+  add_executable(warm_start_barrier warm_start_barrier.cpp)
+  target_link_libraries(warm_start_barrier PRIVATE jumpopt::trajopt jumpopt_warnings)
+  target_compile_definitions(warm_start_barrier PRIVATE JUMPOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

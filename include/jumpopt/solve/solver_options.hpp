@@ -47,12 +47,11 @@ struct SolverOptions {
   double mu_init = 0.1;
   /// Initial barrier parameter when the problem's initial point is a previous solution given
   /// without its multipliers (jumpopt solve --warm-start, a sweep with --primal-warm-start). The
-  /// cold start's mu_init would first push such a point away from the bounds it sits on: from
-  /// their own solutions the shipped tasks converge in 4–16 iterations at 1e-4 to 1e-6 against
-  /// 31–56 at 0.1, and from a neighbouring task's solution (another mass, friction, slope, gear
-  /// ratio, d_f or goal height) 1e-4 took the fewest iterations in all but one of seven cases
-  /// (bench/README.md, "Warm starts from a previous solution"). Used by the trajectory
-  /// optimizer, not by IpoptSolver itself.
+  /// cold start's mu_init would first push such a point away from the bounds it sits on. On the
+  /// shipped tasks, from their own solutions or from a neighbouring task's (another mass,
+  /// friction, slope, gear ratio, d_f or goal height), 1e-4 took fewer iterations than the cold
+  /// mu_init in 14 of 15 cases, e.g. the gait 16 against 44 (bench/README.md, "Warm starts from a
+  /// previous solution"). Used by the trajectory optimizer, not by IpoptSolver itself.
   double primal_warm_start_mu_init = 1e-4;
   /// Scaling of the KKT matrices inside MUMPS (its permuting scaling and row/column scaling,
   /// IPOPT mumps_permuting_scaling / mumps_scaling). Off by default: see applyOptions().
