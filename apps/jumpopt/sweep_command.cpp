@@ -18,6 +18,7 @@
 #include <cerrno>
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -323,7 +324,19 @@ std::string runInWorkers(const std::vector<std::vector<int>>& blocks,
       polls.push_back({w.fd, POLLIN, 0});
       polled.push_back(&w);
     }
-    if (::poll(polls.data(), polls.size(), 200) < 0) continue;  // EINTR: check the signal, poll again
+    if (::poll(polls.data(), polls.size(), 200) < 0) {
+      if (errno == EINTR) continue;  // a signal: check it, poll again
+      // Anything else would fail again at once: stop the workers rather than spin.
+      if (!failure.empty()) failure += "; ";
+      failure += std::string("polling the sweep workers failed: ") + std::strerror(errno);
+      for (Worker& w : workers) {
+        if (!w.open) continue;
+        ::kill(w.pid, SIGTERM);
+        ::close(w.fd);
+        w.open = false;
+      }
+      break;
+    }
     for (std::size_t i = 0; i < polls.size(); ++i) {
       if ((polls[i].revents & (POLLIN | POLLHUP | POLLERR)) == 0) continue;
       Worker& w = *polled[i];
