@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <optional>
 #include <random>
 
@@ -486,6 +487,44 @@ TEST(TaskFile, FrictionMarginNarrowsThePlansConeOnly) {
       parseTaskFile("robot: two_dof_leg.yaml\nground: {mu: 0.8, friction_margin: 0.25}\n", "task.yaml", robots);
   EXPECT_EQ(wide.task.friction_mu, 0.8);
   EXPECT_EQ(wide.task.friction_margin, 0.25);
+}
+
+// The NLP's cone rows are t − μ(1 − margin) n ≤ 0 and −t − μ(1 − margin) n ≤ 0, t and n the
+// tangential and normal force on the slope: at one x, widening the margin from 0 to m raises
+// both rows by μ m n, n the value of the knot's normal-force row. Exact up to rounding.
+TEST(JumpProblem, FrictionMarginNarrowsTheConeRowsByMuTimesMarginTimesTheNormalForce) {
+  TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_vertical_slope10.yaml");
+  file.task.friction_margin = 0.0;
+  JumpProblem exact(file.task);
+  file.task.friction_margin = 0.25;
+  JumpProblem narrowed(file.task);
+  ASSERT_EQ(exact.numConstraints(), narrowed.numConstraints());
+  Eigen::VectorXd x(exact.numVariables());
+  exact.initialPoint(x);
+  Eigen::VectorXd g0(exact.numConstraints()), g1(narrowed.numConstraints());
+  exact.constraints(x, g0);
+  narrowed.constraints(x, g1);
+  const double mu = file.task.friction_mu;
+  ASSERT_GT(mu, 0.0);
+  std::map<std::string, double> normal;
+  for (int r = 0; r < exact.numConstraints(); ++r) {
+    const std::string name = exact.constraintName(r);
+    if (name.rfind("normal_force", 0) == 0) normal[name.substr(std::string("normal_force").size())] = g0[r];
+  }
+  int cone_rows = 0;
+  for (int r = 0; r < exact.numConstraints(); ++r) {
+    const std::string name = exact.constraintName(r);
+    if (name.rfind("friction+", 0) != 0 && name.rfind("friction-", 0) != 0) {
+      EXPECT_EQ(g1[r], g0[r]) << name;  // nothing else changes
+      continue;
+    }
+    const auto n = normal.find(name.substr(std::string("friction+").size()));
+    ASSERT_NE(n, normal.end()) << name;
+    EXPECT_NEAR(g1[r] - g0[r], mu * 0.25 * n->second, 1e-12 * (1.0 + std::abs(n->second))) << name;
+    ++cone_rows;
+  }
+  EXPECT_EQ(cone_rows, 2 * static_cast<int>(normal.size()));
+  EXPECT_GT(cone_rows, 0);
 }
 
 TEST(TaskFile, BodyPitchAtTheStartIsHeldAtTheSeedPostureUnlessFreed) {
