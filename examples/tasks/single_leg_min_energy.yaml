@@ -14,6 +14,9 @@ order: 5
 transcription: acceleration
 objective: {energy: 1.0}
 energy_model: mechanical
+# torque_regularization: 1e-6   # a tie-break ε Σ c² on the torque coefficients: the sweep at d_f = 0
+#                               # 2.5x as fast, but energies up to 0.33 % higher at d_f = 9.126 N
+#                               # (README, "Minimum energy"); off: the paper's objective exactly
 goal_height: 0.8                        # h [m]
 feet:
   foot: {x: 0.0809, free: false}        # p [m], held
@@ -21,4 +24,4 @@ duration: {initial: 0.09, free: true, bounds: [0.03, 0.15]}   # T [s]: a push, n
 initial_body_height: {initial: 0.03, free: false}            # z[1] [m], held
 seed_posture: {hip: -1.0, knee: 2.7}
 guide_friction: 0.0                     # d_f [N]; --friction 9.126 for the calibrated value
-solver: {tolerance: 1e-6}              # the energy valley is flat: 1e-8 creeps for 300 iterations
+solver: {tolerance: 1e-6}              # the energy valley is flat (1e-8: 52 iterations at h = 0.8 m)

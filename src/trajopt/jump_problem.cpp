@@ -173,6 +173,10 @@ struct JumpProblem::Impl {
   std::vector<int> hessian_slot;  ///< per Hessian coefficient: its slot
   std::vector<int> hessian_row;   ///< per Hessian coefficient: its global row
   int hessian_coefficients = 0;
+  /// The torque tie-break (JumpTask::torque_regularization): ε Σ x_i² over these variables, with
+  /// the Hessian slot of each (i, i).
+  double regularization = 0.0;
+  std::vector<int> regularized, regularized_slot;
 
   // Caches: values (f, g) and derivatives (Jacobian, gradient, Hessian coefficients) at the
   // last points they were computed for.
@@ -254,6 +258,7 @@ struct JumpProblem::Impl {
   void analyzeSparsity();
   void ensureValues(const Eigen::VectorXd& x);
   void ensureDerivatives(const Eigen::VectorXd& x);
+  void buildTorqueRegularization();
 };
 
 void JumpProblem::Impl::validate() const {
@@ -968,6 +973,20 @@ void JumpProblem::Impl::buildMidpointBounds() {
   }
 }
 
+/// ε Σ c² over the torque polynomial's coefficients (or the knot torques when S = N − 1): the
+/// least-energy objective is nearly flat along combinations of the coefficients (wherever the
+/// power is positive the energy is the work, which depends on the end states, not on the path),
+/// and a small convex term makes its minimum strict (see JumpTask::torque_regularization).
+void JumpProblem::Impl::buildTorqueRegularization() {
+  regularization = task.torque_regularization;
+  regularized.clear();
+  if (regularization == 0.0) return;
+  const int values = layout.torquePerKnot() ? layout.knots() : layout.order() + 1;
+  for (int i = 0; i < values; ++i)
+    for (int a = 0; a < layout.actuators(); ++a)
+      regularized.push_back(layout.torquePerKnot() ? layout.torqueAtKnot(i, a) : layout.torqueCoefficient(i, a));
+}
+
 void JumpProblem::Impl::analyzeSparsity() {
   int max_directions = 0;
   for (const Term& term : terms) max_directions = std::max<int>(max_directions, term.nonlinear.size());
@@ -1022,6 +1041,12 @@ void JumpProblem::Impl::analyzeSparsity() {
       ++hessian_coefficients;
     }
   }
+  regularized_slot.clear();
+  for (int v : regularized) {
+    auto [it, inserted] = hessian_slots.emplace(std::make_pair(v, v), hessian_pattern.size());
+    if (inserted) hessian_pattern.add(v, v);
+    regularized_slot.push_back(it->second);
+  }
   hessian.assign(hessian_coefficients, 0.0);
   jacobian.resize(jacobian_pattern.size());
   gradient.resize(layout.variables());
@@ -1051,12 +1076,14 @@ void JumpProblem::Impl::ensureValues(const Eigen::VectorXd& x) {
       else g[term.rows[r]] += value;
     }
   }
+  for (int v : regularized) f += regularization * x[v] * x[v];
   value_x = x;
 }
 
 void JumpProblem::Impl::ensureDerivatives(const Eigen::VectorXd& x) {
   if (derivative_x.size() == x.size() && derivative_x == x) return;
   engine->evaluate(terms, x, jacobian, gradient, hessian);
+  for (int v : regularized) gradient[v] += 2.0 * regularization * x[v];
   derivative_x = x;
 }
 
@@ -1075,6 +1102,7 @@ JumpProblem::JumpProblem(JumpTask task) : impl_(std::make_unique<Impl>(std::move
   p.buildEnergyTerms();
   p.buildGaitTerms();
   p.buildJumpCostOfTransport();
+  p.buildTorqueRegularization();
   p.buildBounds();
   p.buildMidpointBounds();
   p.analyzeSparsity();
@@ -1173,6 +1201,7 @@ void JumpProblem::DoHessianValues(const ConstRef& x, double sigma_f, const Const
     const double weight = row == kObjectiveRow ? sigma_f : lambda[row];
     values[p.hessian_slot[i]] += weight * p.hessian[i];
   }
+  for (int slot : p.regularized_slot) values[slot] += sigma_f * 2.0 * p.regularization;
 }
 
 }  // namespace jumpopt::trajopt

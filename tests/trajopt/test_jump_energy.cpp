@@ -42,6 +42,28 @@ TEST(JumpEnergy, SmoothEnergyIsThePapersAtTheSolutionAndTheSimulatorAgrees) {
   EXPECT_NEAR(s.verification.simulated_apex, 0.8, 0.005 * 0.8);
 }
 
+// The tie-break ε Σ c² (JumpTask::torque_regularization) at the shipped N = 60: the objective is
+// the energy plus ε Σ c², the energy stays within 0.1 % of the untied minimum (over the shipped
+// sweep it moved by −0.005 % to +0.065 %: the valley is flat), the coefficients shrink, and the
+// simulator still confirms the energy within 1 %.
+TEST(JumpEnergy, TorqueRegularizationIsATieBreakThatCostsAlmostNoEnergy) {
+  auto task = minimumEnergyTask(0.8, trajopt::EnergyModel::Mechanical);
+  task.knots = 60;
+  const auto untied = trajopt::solveJump(task, looseOptions());
+  task.torque_regularization = 1e-6;
+  const auto tied = trajopt::solveJump(task, looseOptions());
+  ASSERT_TRUE(untied.success()) << untied.result.message;
+  ASSERT_TRUE(tied.success()) << tied.result.message;
+  const double norm = tied.trajectory.tau_coefficients.squaredNorm();
+  // The objective's smooth energy (Σ P⁺ + P⁻) exceeds eq. (13) by up to 1e-5 of it at this
+  // tolerance (the first test), the rest is ε Σ c².
+  EXPECT_NEAR(tied.result.objective - tied.trajectory.energy, 1e-6 * norm, 1e-5 * tied.trajectory.energy);
+  EXPECT_NEAR(tied.trajectory.energy, untied.trajectory.energy, 1e-3 * untied.trajectory.energy);
+  EXPECT_LT(norm, untied.trajectory.tau_coefficients.squaredNorm());
+  ASSERT_TRUE(tied.verification.ran);
+  EXPECT_NEAR(tied.verification.simulated_energy, tied.trajectory.energy, 0.01 * tied.trajectory.energy);
+}
+
 TEST(JumpEnergy, PapersNonSmoothFormReachesTheSameMinimum) {
   const auto smooth = trajopt::solveJump(minimumEnergyTask(0.8, trajopt::EnergyModel::Mechanical), looseOptions());
   // The non-smooth form is why the smooth one is the default: IPOPT only gets through its kinks

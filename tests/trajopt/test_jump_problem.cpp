@@ -51,6 +51,7 @@ TEST(JumpProblemDerivatives, SingleLegEveryTranscription) {
       task.objective.com_height = 0.5;  // both objectives' Hessians
       task.goal_height = 1.0;
       task.model.body.coordinates[1].friction = 3.0;  // the smoothed guide friction
+      task.torque_regularization = 0.3;  // the tie-break on the coefficients or the knot torques
       JumpProblem problem(task);
       expectExactDerivatives(problem, "transcription " + std::to_string(static_cast<int>(transcription)) +
                                           ", order " + std::to_string(order));
@@ -452,6 +453,7 @@ TEST(TaskFile, ErrorsNameTheFileTheFieldAndWhatWasExpected) {
   EXPECT_NE(errorOf(robot + "ground: {mu: 0.8, friction_margin: -0.1}\n").find("friction_margin"), std::string::npos);
   EXPECT_NE(errorOf(robot + "objective: {body_height: 0}\n").find("nothing to optimize"), std::string::npos);
   EXPECT_NE(errorOf(robot + "solver: {hessian: magic}\n").find("hessian"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "torque_regularization: -1e-6\n").find("torque_regularization"), std::string::npos);
   const std::string barrier = errorOf(robot + "solver: {primal_warm_start_mu_init: 0}\n");
   EXPECT_NE(barrier.find("primal_warm_start_mu_init"), std::string::npos) << barrier;
   EXPECT_NE(barrier.find("expected a number > 0"), std::string::npos) << barrier;

@@ -26,6 +26,8 @@
 ///                                                # friction_margin: the plan's cone is
 ///                                                # μ (1 − margin), default 0.05; the
 ///                                                # simulation uses μ
+///     torque_regularization: 0              # ε of a tie-break ε Σ c² on the torque
+///                                                # coefficients (JumpTask; default 0: none)
 ///     min_takeoff_velocity: 0.0                  # eq. (22) [m/s]
 ///     static_start: true                         # q̇[1] = 0
 ///     solver: {tolerance: 1e-8, max_iterations: 3000, hessian: exact, print_level: 0,

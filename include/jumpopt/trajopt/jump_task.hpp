@@ -127,6 +127,16 @@ struct JumpTask {
   ObjectiveWeights objective{1.0, 0.0, 0.0, 0.0};
   GaitSpec gait;
   EnergyModel energy_model = EnergyModel::Mechanical;
+  /// ε of a tie-break ε Σ c² added to the objective, c the torque polynomial's coefficients (the
+  /// knot torques when S = N − 1) [objective units per N² m²]; 0: none. The least
+  /// mechanical energy is nearly flat along combinations of the coefficients (wherever the power
+  /// is positive the energy is the work, set by the end states, not by the path), so IPOPT creeps
+  /// there and the optimum's torque is nearly arbitrary. A small ε makes the minimum strict: on
+  /// the shipped goal-height sweep (N = 60, d_f = 0) 1e-6 moves the energies by at most 0.065 % and
+  /// halves the warm-started iterations, but with d_f = 9.126 N it raises them by up to 0.33 %
+  /// for no gain in time (README, "Minimum energy"). The reported energies exclude it; the
+  /// objective includes it.
+  double torque_regularization = 0.0;
   HeightMetric height_metric = HeightMetric::Body;
   /// h_max = goal (for minimum-energy tasks); none by default.
   std::optional<double> goal_height;
