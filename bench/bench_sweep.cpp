@@ -63,6 +63,15 @@ void BM_WarmSweepGoalHeight(benchmark::State& state) {
 }
 BENCHMARK(BM_WarmSweepGoalHeight)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond)->Iterations(3);
 
+/// The same with the tie-break `torque_regularization: 1e-6` (README, "Minimum energy").
+void BM_WarmSweepGoalHeightTieBreak(benchmark::State& state) {
+  TaskFile file = example("single_leg_min_energy.yaml");
+  file.task.knots = static_cast<int>(state.range(0));
+  file.task.torque_regularization = 1e-6;
+  warmChain(state, file, "goal_height", trajopt::sweepGrid(0.30, 1.05, 0.025));
+}
+BENCHMARK(BM_WarmSweepGoalHeightTieBreak)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond)->Iterations(3);
+
 /// 31 values of d_f on the max-height task (0 … 7.5 N).
 void BM_WarmSweepGuideFriction(benchmark::State& state) {
   warmChain(state, example("single_leg_max_height.yaml"), "guide_friction", trajopt::sweepGrid(0, 7.5, 0.25));
