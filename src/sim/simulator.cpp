@@ -181,6 +181,11 @@ struct Evaluation {
 };
 
 /// One watched event function: the value whose sign change is the event.
+/// Below this sliding speed a rail whose friction can hold it sticks [m/s] (Watch, stepping
+/// loop): far below any speed of a jump (0.1–5 m/s), far above the speeds of the sliding mode it
+/// ends (1e-9 m/s and less).
+constexpr double kStickSpeed = 1e-6;
+
 struct Watch {
   EventKind kind;
   int foot = -1;      ///< a foot, or a frame (GroundCollision), or -1 for a body coordinate
@@ -906,8 +911,16 @@ void Run::run(const State& initial, const std::vector<int>& initial_stance) {
       const bool crossing = watch.kind == EventKind::FrictionReversal
                                 ? (values[i] > 0) != (next[i] > 0) && values[i] != 0
                                 : values[i] > 0 && next[i] <= 0;
-      if (crossing)
+      if (crossing) {
         crossings.emplace_back(locate(watch, t0, values[i], t1, next[i], stepper), static_cast<int>(i));
+      } else if (watch.kind == EventKind::FrictionReversal && std::abs(next[i]) < kStickSpeed &&
+                 !stickingDetail(watch.foot, watch.axis, t1, x1).empty()) {
+        // Coulomb friction's sliding mode: a rail that slows to rest without reversing (its
+        // speed pinned at zero, the friction's sign flipping from step to step, because friction
+        // can now hold it) would otherwise crawl on at nanometres per second until the step
+        // limit. At rest and held, it sticks, as at a reversal.
+        crossings.emplace_back(t1, static_cast<int>(i));
+      }
     }
     std::sort(crossings.begin(), crossings.end());
     const double fire_time = crossings.empty() ? t1 : crossings.front().first;

@@ -2,6 +2,7 @@
 // the regression of the paper experiment against results the simulator confirmed.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -167,6 +168,30 @@ TEST(JumpSolve, WarmStartFromItsOwnSolutionFindsTheSameOptimumFaster) {
   ASSERT_TRUE(pushed.success());
   EXPECT_LT(warm.result.iterations, cold.result.iterations);
   EXPECT_LT(warm.result.iterations, pushed.result.iterations);
+}
+
+// The least-energy jump with the calibrated guide friction (9.126 N on the body's z rail against
+// a 10.3 N weight), verified. After the body's apex the legs, swinging in flight, change the
+// forces on the body: friction cannot hold it at the reversal, but a few ms later it can while
+// its speed sits at zero (Coulomb friction's sliding mode, the sign flipping from step to step).
+// The simulator must stick the rail there. It used to crawl at 1e-9 m/s into its step limit
+// (200 000 steps, 3.6 s, no CoM apex, status step-failure).
+TEST(JumpSolve, CalibratedGuideFrictionFlightSticksAtRestInsteadOfCrawling) {
+  TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_min_energy.yaml");
+  file.task.model.body.coordinates[static_cast<int>(BodyAxis::Z)].friction = 9.126;
+  trajopt::JumpSolveOptions options;
+  options.solver = file.solver;
+  const auto s = trajopt::solveJump(file.task, options);
+  ASSERT_TRUE(s.success()) << s.result.message;
+  ASSERT_TRUE(s.verification.ran);
+  const sim::SimulationResult& run = s.verification.simulation;
+  ASSERT_TRUE(run.ok()) << run.message;
+  EXPECT_TRUE(std::isfinite(run.bodyApex()));
+  EXPECT_TRUE(std::isfinite(run.comApex()));
+  int sticks = 0;
+  for (const sim::Event& e : run.events) sticks += e.kind == sim::EventKind::Stick;
+  EXPECT_GE(sticks, 1);
+  EXPECT_LT(run.steps, 20000);
 }
 
 TEST(JumpSolve, MultistartKeepsTheBestStart) {

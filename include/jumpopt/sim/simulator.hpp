@@ -28,7 +28,10 @@
 ///  - guide friction reversal: the sliding speed of a rail with friction changes sign; if its
 ///    friction can then hold the rail at rest (the other forces alone would accelerate it by
 ///    less than the friction can resist), the rail sticks: it becomes a constraint row whose
-///    reaction is the static friction, until that reaction exceeds the friction (release);
+///    reaction is the static friction, until that reaction exceeds the friction (release). A
+///    sliding rail that comes to rest without reversing (speed under 1e-6 m/s) sticks too when
+///    its friction can hold it: otherwise Coulomb friction's sign would flip from step to step
+///    and the rail crawl at zero speed into the step limit;
 ///  - ground collision: the body point or a joint reaches the ground (stops the run).
 /// Watches that cross within the event tolerance of each other are all handled, the ones that only
 /// record (apex, friction reversal) before the one that changes the phase.
