@@ -180,12 +180,12 @@ struct Evaluation {
   Acceleration<double> acc;
 };
 
-/// One watched event function: the value whose sign change is the event.
-/// Below this sliding speed a rail whose friction can hold it sticks [m/s] (Watch, stepping
-/// loop): far below any speed of a jump (0.1–5 m/s), far above the speeds of the sliding mode it
-/// ends (1e-9 m/s and less).
+/// Below this sliding speed a rail whose friction can hold it sticks [m/s] (the stepping loop):
+/// far below any speed of a jump (0.1–5 m/s), far above the speeds of the sliding mode it ends
+/// (1e-9 m/s and less).
 constexpr double kStickSpeed = 1e-6;
 
+/// One watched event function: the value whose sign change is the event.
 struct Watch {
   EventKind kind;
   int foot = -1;      ///< a foot, or a frame (GroundCollision), or -1 for a body coordinate

@@ -173,9 +173,8 @@ struct JumpProblem::Impl {
   std::vector<int> hessian_slot;  ///< per Hessian coefficient: its slot
   std::vector<int> hessian_row;   ///< per Hessian coefficient: its global row
   int hessian_coefficients = 0;
-  /// The torque tie-break (JumpTask::torque_regularization): ε Σ x_i² over these variables, with
+  /// The torque tie-break: ε Σ x_i² over these variables (ε = task.torque_regularization), with
   /// the Hessian slot of each (i, i).
-  double regularization = 0.0;
   std::vector<int> regularized, regularized_slot;
 
   // Caches: values (f, g) and derivatives (Jacobian, gradient, Hessian coefficients) at the
@@ -978,9 +977,8 @@ void JumpProblem::Impl::buildMidpointBounds() {
 /// power is positive the energy is the work, which depends on the end states, not on the path),
 /// and a small convex term makes its minimum strict (see JumpTask::torque_regularization).
 void JumpProblem::Impl::buildTorqueRegularization() {
-  regularization = task.torque_regularization;
   regularized.clear();
-  if (regularization == 0.0) return;
+  if (task.torque_regularization == 0.0) return;
   const int values = layout.torquePerKnot() ? layout.knots() : layout.order() + 1;
   for (int i = 0; i < values; ++i)
     for (int a = 0; a < layout.actuators(); ++a)
@@ -1076,14 +1074,14 @@ void JumpProblem::Impl::ensureValues(const Eigen::VectorXd& x) {
       else g[term.rows[r]] += value;
     }
   }
-  for (int v : regularized) f += regularization * x[v] * x[v];
+  for (int v : regularized) f += task.torque_regularization * x[v] * x[v];
   value_x = x;
 }
 
 void JumpProblem::Impl::ensureDerivatives(const Eigen::VectorXd& x) {
   if (derivative_x.size() == x.size() && derivative_x == x) return;
   engine->evaluate(terms, x, jacobian, gradient, hessian);
-  for (int v : regularized) gradient[v] += 2.0 * regularization * x[v];
+  for (int v : regularized) gradient[v] += 2.0 * task.torque_regularization * x[v];
   derivative_x = x;
 }
 
@@ -1201,7 +1199,7 @@ void JumpProblem::DoHessianValues(const ConstRef& x, double sigma_f, const Const
     const double weight = row == kObjectiveRow ? sigma_f : lambda[row];
     values[p.hessian_slot[i]] += weight * p.hessian[i];
   }
-  for (int slot : p.regularized_slot) values[slot] += sigma_f * 2.0 * p.regularization;
+  for (int slot : p.regularized_slot) values[slot] += sigma_f * 2.0 * p.task.torque_regularization;
 }
 
 }  // namespace jumpopt::trajopt

@@ -133,8 +133,8 @@ struct JumpTask {
   /// is positive the energy is the work, set by the end states, not by the path), so IPOPT creeps
   /// there and the optimum's torque is nearly arbitrary. A small ε makes the minimum strict: on
   /// the shipped goal-height sweep (N = 60, d_f = 0) 1e-6 moves the energies by at most 0.065 % and
-  /// halves the warm-started iterations, but with d_f = 9.126 N it raises them by up to 0.33 %
-  /// for no gain in time (README, "Minimum energy"). The reported energies exclude it; the
+  /// halves the warm-started iterations; with d_f = 9.126 N it is faster too, but raises the
+  /// energies by up to 0.33 % (README, "Minimum energy"). The reported energies exclude it; the
   /// objective includes it.
   double torque_regularization = 0.0;
   HeightMetric height_metric = HeightMetric::Body;
