@@ -1,5 +1,5 @@
 // The motor's speed–torque envelope (paper Fig. 2 and eq. 17 with b = γ τ_max / (ω_max − ω_c)),
-// checked at its corners by hand-computed values, independently of the simulator that uses it.
+// and its braking quadrants in the simulator, checked at their corners by hand-computed values.
 
 #include <gtest/gtest.h>
 
@@ -29,6 +29,30 @@ TEST(Motor, EnvelopeCornersOfTableI) {
   EXPECT_NEAR(motor.maxJointTorqueAt(speed) + 24 * b * speed, b * 1910.0, 1e-12);
 }
 
+TEST(Motor, BrakingTorqueIsBoundedByTheCurrentLimitOrByTheMirroredCurve) {
+  Motor motor = test::paperMotor();
+  const double stall = 24 * 0.42;
+  const double falling = motor.maxJointTorqueAt(76.0);  // between the corner and no-load speed
+  ASSERT_GT(falling, 0.0);
+  ASSERT_LT(falling, stall);
+  // Default: against the speed the motor brakes up to its peak torque, past no-load speed too.
+  EXPECT_EQ(motor.braking, MotorBraking::CurrentLimit);
+  EXPECT_DOUBLE_EQ(motor.jointTorqueRangeAt(76.0).lower, -stall);
+  EXPECT_DOUBLE_EQ(motor.jointTorqueRangeAt(76.0).upper, falling);
+  EXPECT_DOUBLE_EQ(motor.jointTorqueRangeAt(-76.0).lower, -falling);
+  EXPECT_DOUBLE_EQ(motor.jointTorqueRangeAt(-76.0).upper, stall);
+  EXPECT_DOUBLE_EQ(motor.jointTorqueRangeAt(100.0).lower, -stall);
+  EXPECT_DOUBLE_EQ(motor.jointTorqueRangeAt(100.0).upper, 0.0);
+  EXPECT_DOUBLE_EQ(motor.jointTorqueRangeAt(0.0).lower, -stall);
+  EXPECT_DOUBLE_EQ(motor.jointTorqueRangeAt(0.0).upper, stall);
+  // Mirrored: eq. (17)'s symmetric envelope, nothing past the no-load speed.
+  motor.braking = MotorBraking::Mirrored;
+  EXPECT_DOUBLE_EQ(motor.jointTorqueRangeAt(76.0).lower, -falling);
+  EXPECT_DOUBLE_EQ(motor.jointTorqueRangeAt(-76.0).upper, falling);
+  EXPECT_DOUBLE_EQ(motor.jointTorqueRangeAt(100.0).lower, 0.0);
+  EXPECT_DOUBLE_EQ(motor.jointTorqueRangeAt(-100.0).upper, 0.0);
+}
+
 TEST(Motor, ClampKeepsRequestsInsideTheEnvelope) {
   const Model model = test::paperLeg(false);  // two actuated joints
   DofVector<double> qd = DofVector<double>::Zero(4);
@@ -45,6 +69,15 @@ TEST(Motor, ClampKeepsRequestsInsideTheEnvelope) {
   const ActuatorVector<double> small = sim::clampToMotors(model, request, qd);
   EXPECT_DOUBLE_EQ(small[0], 1.0);  // inside: unchanged
   EXPECT_DOUBLE_EQ(small[1], 0.0);  // a NaN request gives no torque
+  // Against the speed (braking): up to the peak torque, or the mirrored curve.
+  request << -50.0, 50.0;
+  const ActuatorVector<double> braking = sim::clampToMotors(model, request, qd);
+  EXPECT_DOUBLE_EQ(braking[0], -10.08);
+  EXPECT_DOUBLE_EQ(braking[1], 10.08);
+  Model mirrored = model;
+  for (auto& joint : mirrored.joints)
+    if (joint.motor) joint.motor->braking = MotorBraking::Mirrored;
+  EXPECT_DOUBLE_EQ(sim::clampToMotors(mirrored, request, qd)[0], -motor.maxJointTorqueAt(76.0));
 }
 
 }  // namespace

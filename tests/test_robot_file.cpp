@@ -93,6 +93,7 @@ TEST(RobotFiles, WrittenTextReadsBackToTheSameModel) {
     Model model = loadRobotFile(robotPath(name));
     model.joints[0].motor->torque_constant = 0.03;  // the optional electrical constants too
     model.joints[0].motor->resistance = 0.5;
+    model.joints[0].motor->braking = MotorBraking::Mirrored;  // the default's opposite
     const Model back = parseRobot(robotFileText(model, "round trip\nof " + std::string(name)), name);
     ASSERT_EQ(back.joints.size(), model.joints.size()) << name;
     ASSERT_EQ(back.feet.size(), model.feet.size()) << name;
@@ -124,6 +125,7 @@ TEST(RobotFiles, WrittenTextReadsBackToTheSameModel) {
         EXPECT_EQ(y.motor->omega_max, x.motor->omega_max);
         EXPECT_EQ(y.motor->torque_constant, x.motor->torque_constant);
         EXPECT_EQ(y.motor->resistance, x.motor->resistance);
+        EXPECT_EQ(y.motor->braking, x.motor->braking);
       }
       EXPECT_EQ(y.link.name, x.link.name);
       EXPECT_EQ(y.link.mass, x.link.mass);
@@ -389,6 +391,8 @@ TEST(RobotFileErrors, BadMotor) {
               {"expected a number [N m] > 0"});
   expectError(edited("tau_max: 0.42, ", ""), "joints[0].motor.tau_max",
               {"missing required field 'tau_max'"});
+  expectError(edited("tau_max: 0.42, ", "tau_max: 0.42, braking: regenerative, "), "joints[0].motor.braking",
+              {"expected one of", "current_limit", "mirrored", "regenerative"});
 }
 
 TEST(RobotFileErrors, BadLimits) {

@@ -1,8 +1,12 @@
 # A vertical maximum-height jump of the two-dof-leg with every foot in stance: the same NLP as the
 # paper's single leg, from this file alone (issue: the method is generic). CoM apex, eq. (10);
 # friction cone mu = 0.8 (eq. 20) on flat ground.
+# Hermite-Simpson at N = 30 is confirmed by the simulation to 0.001 % (the trapezoid at N = 15:
+# 2.3 % below the simulation). Its knee still brakes at take-off, near its no-load speed: the
+# simulated motors brake up to their current limit there (the robot file's default `braking`).
 robot: ../../robots/two_dof_leg.yaml
-knots: 15
+knots: 30
+scheme: hermite_simpson
 order: 5
 objective: {com_height: 1.0}
 height_metric: com

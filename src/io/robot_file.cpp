@@ -58,7 +58,8 @@ Body<double> parseBody(const YamlValue& value) {
 }
 
 Motor parseMotor(const YamlValue& value) {
-  const YamlMap map = value.map({"gear_ratio", "tau_max", "omega_c", "omega_max", "torque_constant", "resistance"});
+  const YamlMap map =
+      value.map({"gear_ratio", "tau_max", "omega_c", "omega_max", "torque_constant", "resistance", "braking"});
   Motor motor;
   motor.gear_ratio = map.required("gear_ratio").positive();
   motor.tau_max = map.required("tau_max").positive("N m");
@@ -74,6 +75,9 @@ Motor parseMotor(const YamlValue& value) {
   if (const auto r = map.optional("resistance")) motor.resistance = r->positive("ohm");
   if (map.has("torque_constant") != map.has("resistance"))
     value.fail("give both torque_constant and resistance (the electrical model needs both), or neither");
+  if (const auto braking = map.optional("braking"))
+    motor.braking = braking->choice({"current_limit", "mirrored"}) == 0 ? MotorBraking::CurrentLimit
+                                                                       : MotorBraking::Mirrored;
   return motor;
 }
 
@@ -339,6 +343,7 @@ std::string robotFileText(const Model& model, const std::string& comment) {
              ", omega_c: " + number(m.omega_c) + ", omega_max: " + number(m.omega_max);
       if (m.hasElectricalModel())
         out += ", torque_constant: " + number(m.torque_constant) + ", resistance: " + number(m.resistance);
+      if (m.braking == MotorBraking::Mirrored) out += ", braking: mirrored";
       out += "}\n";
     }
     const Link<double>& link = joint.link;

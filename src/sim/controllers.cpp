@@ -42,11 +42,13 @@ ActuatorVector<double> motorTorqueLimits(const Model& model, const DofVector<dou
 
 ActuatorVector<double> clampToMotors(const Model& model, const ActuatorVector<double>& tau,
                                      const DofVector<double>& qd) {
-  const ActuatorVector<double> limits = motorTorqueLimits(model, qd);
-  // NaN requests become zero rather than passing through std::clamp unchanged.
   ActuatorVector<double> out(tau.size());
-  for (int k = 0; k < tau.size(); ++k)
-    out[k] = std::isnan(tau[k]) ? 0.0 : std::clamp(tau[k], -limits[k], limits[k]);
+  for (int k = 0; k < tau.size(); ++k) {
+    const Joint<double>& joint = model.joints[model.actuatedJoints()[k]];
+    const TorqueRange range = joint.motor->jointTorqueRangeAt(qd[joint.index]);
+    // NaN requests become zero rather than passing through std::clamp unchanged.
+    out[k] = std::isnan(tau[k]) ? 0.0 : std::clamp(tau[k], range.lower, range.upper);
+  }
   return out;
 }
 

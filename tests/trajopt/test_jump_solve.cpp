@@ -274,7 +274,8 @@ TEST(JumpSolveMultiLegLong, ExampleTasksAreConfirmedBySimulation) {
   // apart. The quadruped on the slope is the case the trapezoid does not confirm (its front feet
   // lift 0.05 ms apart and one touches down again outside the cone).
   for (const char* name : {"biped_vertical_flat", "biped_vertical_slope10", "quadruped_vertical_flat",
-                           "quadruped_vertical_slope10", "two_dof_leg_vertical_slope10"}) {
+                           "quadruped_vertical_slope10", "two_dof_leg_vertical_flat",
+                           "two_dof_leg_vertical_slope10"}) {
     TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/" + name + ".yaml");
     ASSERT_EQ(file.task.scheme, trajopt::Scheme::HermiteSimpson) << name;
     const auto s = trajopt::solveJump(file.task);
@@ -286,6 +287,32 @@ TEST(JumpSolveMultiLegLong, ExampleTasksAreConfirmedBySimulation) {
     // All feet leave within a millisecond of the planned take-off: the stance is the plan's.
     EXPECT_NEAR(v.simulated_stance, s.trajectory.duration, 1e-3) << name;
   }
+}
+
+TEST(JumpSolveMultiLegLong, FlatTwoDofPlanNeedsTheMotorsToBrakeAtTheirCurrentLimit) {
+  // The flat two-DOF plan (Hermite-Simpson, N = 30) takes off with its knee braking at 1.3 N m at
+  // -78.7 rad/s, 1 % under its no-load speed, on eq. (17)'s mirrored edge. Simulated motors
+  // that brake only along that mirrored curve lose the torque as the knee passes the no-load
+  // speed just after T: the normal force, zero at T, rises again and the foot slips (7 N normal,
+  // -5.6 N tangential). Braking up to the current limit (the default) keeps it, and the foot
+  // leaves at T.
+  TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_vertical_flat.yaml");
+  trajopt::JumpSolveOptions options;
+  options.solver = file.solver;
+  const auto s = trajopt::solveJump(file.task, options);
+  ASSERT_EQ(s.result.status, SolveStatus::Success) << s.result.message;
+  for (const auto& joint : file.task.model.joints)
+    if (joint.motor) ASSERT_EQ(joint.motor->braking, MotorBraking::CurrentLimit);
+  ASSERT_TRUE(s.verification.simulation.ok()) << s.verification.simulation.message;
+  EXPECT_NEAR(s.verification.simulated_stance, s.trajectory.duration, 1e-6);
+
+  trajopt::JumpTask mirrored = file.task;
+  for (auto& joint : mirrored.model.joints)
+    if (joint.motor) joint.motor->braking = MotorBraking::Mirrored;
+  const trajopt::Verification v = trajopt::verifyBySimulation(mirrored, s.trajectory);
+  ASSERT_TRUE(v.ran);
+  EXPECT_FALSE(v.simulation.ok());
+  EXPECT_NE(v.simulation.message.find("friction cone"), std::string::npos) << v.simulation.message;
 }
 
 TEST(JumpSolveCli, WritesTheSolutionAndExitsZero) {

@@ -41,6 +41,24 @@ struct BodyCoordinate {
   int index = -1;         ///< index in q; -1 when Fixed
 };
 
+/// What a motor can give when its torque opposes its speed (the braking quadrants of the
+/// speed-torque plane). Only the simulator uses it: the NLP keeps the paper's eq. (17), which
+/// mirrors the driving curve into the braking quadrants, a subset of either model.
+enum class MotorBraking {
+  /// Up to the peak torque at any speed: the back EMF then adds to the driver's voltage, so the
+  /// current limit bounds the torque (a four-quadrant driver, as BLDC drivers are).
+  CurrentLimit,
+  /// The driving curve mirrored (eq. 17 read as the plant): braking torque falls to zero at the
+  /// no-load speed like the driving torque does.
+  Mirrored,
+};
+
+/// A joint torque interval [lower, upper] [N m].
+struct TorqueRange {
+  double lower = 0.0;
+  double upper = 0.0;
+};
+
 /// A BLDC motor with a gearbox, with the speed-torque curve of the paper's Fig. 2.
 /// Torque and speed are on the motor side; the joint sees gear_ratio times the torque and
 /// 1/gear_ratio times the speed.
@@ -53,6 +71,7 @@ struct Motor {
   /// electrical energy (copper loss R i², i = τ / (γ k_t) for a joint torque τ).
   double torque_constant = 0.0;
   double resistance = 0.0;
+  MotorBraking braking = MotorBraking::CurrentLimit;
 
   bool hasElectricalModel() const { return torque_constant > 0.0 && resistance > 0.0; }
   /// Copper loss per squared joint torque, R / (γ k_t)² [W / (N m)²].
@@ -69,6 +88,9 @@ struct Motor {
   /// Largest joint torque the motor can give at a joint speed, in the direction of that speed
   /// (Fig. 2, first quadrant, mirrored for negative speeds). Zero beyond the maximum speed.
   double maxJointTorqueAt(double joint_speed) const;
+  /// The joint torques the motor can give at a joint speed: maxJointTorqueAt() in the direction
+  /// of the speed and, against it, what `braking` allows.
+  TorqueRange jointTorqueRangeAt(double joint_speed) const;
 };
 
 template <class Scalar>

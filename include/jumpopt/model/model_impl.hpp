@@ -20,6 +20,15 @@ inline double Motor::maxJointTorqueAt(double joint_speed) const {
   return gear_ratio * torque;
 }
 
+inline TorqueRange Motor::jointTorqueRangeAt(double joint_speed) const {
+  const double driving = maxJointTorqueAt(joint_speed);
+  const double braking = this->braking == MotorBraking::CurrentLimit ? jointTorqueLimit() : driving;
+  // At rest both directions drive.
+  if (joint_speed > 0.0) return {-braking, driving};
+  if (joint_speed < 0.0) return {-driving, braking};
+  return {-driving, driving};
+}
+
 namespace detail {
 
 inline std::string jointField(std::size_t j) { return "joints[" + std::to_string(j) + "]"; }

@@ -22,9 +22,11 @@ struct State {
   DofVector<double> qd;
 };
 
-/// The largest torque magnitude each actuator can give at the current joint speeds.
+/// The largest torque magnitude each actuator can give in the direction of its joint's speed
+/// (the driving curve of Fig. 2).
 ActuatorVector<double> motorTorqueLimits(const Model& model, const DofVector<double>& qd);
-/// Clamps requested torques into the motors' speed–torque envelope.
+/// Clamps requested torques into the motors' speed–torque envelope, the braking quadrants as
+/// each motor's `braking` says.
 ActuatorVector<double> clampToMotors(const Model& model, const ActuatorVector<double>& tau,
                                      const DofVector<double>& qd);
 
