@@ -37,6 +37,7 @@ struct SolveArgs {
   int order = -1;
   std::string transcription;
   std::string scheme;
+  std::string motor_envelope;
   std::optional<double> friction;
   std::string warm_start;
   int print_level = -1;
@@ -99,6 +100,11 @@ int runSolve(const SolveArgs& args) {
     if (args.scheme == "trapezoidal") task.scheme = trajopt::Scheme::Trapezoidal;
     else if (args.scheme == "hermite_simpson") task.scheme = trajopt::Scheme::HermiteSimpson;
     else throw InputError("--scheme", "", "expected trapezoidal or hermite_simpson");
+  }
+  if (!args.motor_envelope.empty()) {
+    if (args.motor_envelope == "paper") task.motor_envelope = trajopt::MotorEnvelope::Paper;
+    else if (args.motor_envelope == "robot") task.motor_envelope = trajopt::MotorEnvelope::Robot;
+    else throw InputError("--motor-envelope", "", "expected paper or robot");
   }
   if (args.friction) task.model.body.coordinates[1].friction = *args.friction;
   trajopt::JumpSolveOptions options;
@@ -201,6 +207,8 @@ void addSolveCommand(CLI::App& app, Action& action) {
   cmd->add_option("--transcription", args->transcription, "acceleration, projected or paper");
   cmd->add_option("--scheme", args->scheme, "trapezoidal or hermite_simpson (with transcription acceleration)");
   cmd->add_option("--friction", args->friction, "Guide friction d_f on the body's z rail [N]");
+  cmd->add_option("--motor-envelope", args->motor_envelope,
+                  "paper (eq. 17: braking limited like driving) or robot (each motor's braking, as simulated)");
   cmd->add_option("--warm-start", args->warm_start, "Start from a previous solution.json");
   cmd->add_option("--print-level", args->print_level, "IPOPT output level (0-12)");
   cmd->add_flag("--no-verify", args->no_verify, "Skip the open-loop simulation");

@@ -153,7 +153,7 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
                                 "height_metric", "goal_height", "stance_feet", "feet", "duration",
                                 "initial_body_height", "initial_body_pitch", "seed_posture", "guide_friction", "ground",
                                 "min_takeoff_velocity", "static_start", "solver", "starts", "energy_model", "gait",
-                                "gear_ratio", "link_lengths", "torque_regularization"});
+                                "gear_ratio", "link_lengths", "torque_regularization", "motor_envelope"});
   TaskFile out;
   trajopt::JumpTask& task = out.task;
   const YamlValue robot = map.required("robot");
@@ -202,6 +202,8 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   if (model.bodyIndex(BodyAxis::Z) < 0 && !map.has("height_metric")) task.height_metric = trajopt::HeightMetric::CentreOfMass;
   if (auto v = map.optional("goal_height")) task.goal_height = v->number("m");
   if (auto v = map.optional("torque_regularization")) task.torque_regularization = v->nonNegative();
+  if (auto v = map.optional("motor_envelope"))
+    task.motor_envelope = v->choice({"paper", "robot"}) == 0 ? trajopt::MotorEnvelope::Paper : trajopt::MotorEnvelope::Robot;
   if (auto v = map.optional("energy_model")) {
     static constexpr trajopt::EnergyModel models[] = {trajopt::EnergyModel::Mechanical,
                                                       trajopt::EnergyModel::MechanicalPaper,

@@ -241,6 +241,11 @@ struct JumpProblem::Impl {
   void addLengthInputs(Term& term) const;
   void addIntervalStates(Term& term, int k) const;
   void addGearMotorTerm(PathPoint point, int a);
+  /// Whether the motor polyhedron has eq. (17)'s mirrored rows |τ − γ b θ̇| ≤ b ω_max, which
+  /// limit braking like driving (see MotorEnvelope).
+  bool limitsBrakingAlongTheDrivingCurve(const Motor& motor) const {
+    return task.motor_envelope == MotorEnvelope::Paper || motor.braking == MotorBraking::Mirrored;
+  }
   void buildContext();
   void buildKnotTerms();
   void buildDefectTerms();
@@ -613,8 +618,9 @@ void JumpProblem::Impl::buildMotorTerms() {
         const detail::Combination speed{{qdAt(point, joint.index), motor.gear_ratio * b}};
         builder.add(addRow("motor_speed+" + at, -b * motor.omega_max, b * motor.omega_max),
                     plus(tau, speed));
-        builder.add(addRow("motor_speed-" + at, -b * motor.omega_max, b * motor.omega_max),
-                    plus(tau, scaled(speed, -1.0)));
+        if (limitsBrakingAlongTheDrivingCurve(motor))
+          builder.add(addRow("motor_speed-" + at, -b * motor.omega_max, b * motor.omega_max),
+                      plus(tau, scaled(speed, -1.0)));
       }
     }
     if (!builder.entries.empty()) terms.push_back(builder.finish());
@@ -646,8 +652,11 @@ void JumpProblem::Impl::addGearMotorTerm(PathPoint point, int a) {
     const double c = motor.tau_max / (motor.omega_max - motor.omega_c);
     const double bound = c * gear * motor.omega_max;
     term.rows.push_back(addRow("motor_speed+" + at, -bound, bound));
-    term.rows.push_back(addRow("motor_speed-" + at, -bound, bound));
-    speed_weight = {0.0, c * gear * gear, -c * gear * gear};
+    speed_weight = {0.0, c * gear * gear};
+    if (limitsBrakingAlongTheDrivingCurve(motor)) {
+      term.rows.push_back(addRow("motor_speed-" + at, -bound, bound));
+      speed_weight.push_back(-c * gear * gear);
+    }
   }
   term.constant.assign(term.rows.size() * lin, 0.0);
   for (std::size_t r = 0; r < term.rows.size(); ++r) {

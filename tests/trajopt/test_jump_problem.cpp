@@ -78,6 +78,38 @@ TEST(JumpProblemDerivatives, EveryShippedRobotFromItsExampleTask) {
   expectExactDerivativesOfExample("biped_vertical_flat", trajopt::Scheme::Trapezoidal);
 }
 
+/// Rows of the problem whose name starts with `prefix`.
+int rowsNamed(const JumpProblem& problem, const std::string& prefix) {
+  int count = 0;
+  for (int r = 0; r < problem.numConstraints(); ++r)
+    if (problem.constraintName(r).rfind(prefix, 0) == 0) ++count;
+  return count;
+}
+
+TEST(JumpProblemDerivatives, MotorEnvelopeOfTheRobotDropsTheMirroredBrakingRows) {
+  // Held gear ratios (the two-DOF leg, Hermite-Simpson: knots and midpoints) and a free one (the
+  // design task's hip), whose rows are a nonlinear term of their own.
+  for (const char* name : {"two_dof_leg_vertical_flat", "single_leg_design"}) {
+    TaskFile file = loadTaskFile(example(name));
+    file.task.knots = 4;
+    file.task.order = 2;
+    JumpProblem paper(file.task);
+    file.task.motor_envelope = trajopt::MotorEnvelope::Robot;
+    JumpProblem robot(file.task);
+    const int mirrored = rowsNamed(paper, "motor_speed-");
+    EXPECT_GT(mirrored, 0) << name;
+    EXPECT_EQ(rowsNamed(paper, "motor_speed+"), mirrored) << name;
+    EXPECT_EQ(rowsNamed(robot, "motor_speed-"), 0) << name;
+    EXPECT_EQ(rowsNamed(robot, "motor_speed+"), mirrored) << name;
+    EXPECT_EQ(robot.numConstraints(), paper.numConstraints() - mirrored) << name;
+    expectExactDerivatives(robot, std::string(name) + ", motor envelope of the robot");
+    // A motor that brakes only along the mirrored curve keeps its rows.
+    for (auto& joint : file.task.model.joints)
+      if (joint.motor) joint.motor->braking = MotorBraking::Mirrored;
+    EXPECT_EQ(rowsNamed(JumpProblem(file.task), "motor_speed-"), mirrored) << name;
+  }
+}
+
 // Hermite-Simpson with two feet (the shipped biped and quadruped examples): the midpoints' contact
 // rows of several feet. The quadruped runs the biped's terms with more feet and joints (LargeJet
 // as well). 30-40 s each under the sanitizers, so labelled long: the Release stage runs them.
@@ -454,6 +486,9 @@ TEST(TaskFile, ErrorsNameTheFileTheFieldAndWhatWasExpected) {
   EXPECT_NE(errorOf(robot + "objective: {body_height: 0}\n").find("nothing to optimize"), std::string::npos);
   EXPECT_NE(errorOf(robot + "solver: {hessian: magic}\n").find("hessian"), std::string::npos);
   EXPECT_NE(errorOf(robot + "torque_regularization: -1e-6\n").find("torque_regularization"), std::string::npos);
+  const std::string envelope = errorOf(robot + "motor_envelope: four_quadrant\n");
+  EXPECT_NE(envelope.find("task.yaml: motor_envelope"), std::string::npos) << envelope;
+  EXPECT_NE(envelope.find("paper, robot"), std::string::npos) << envelope;
   const std::string barrier = errorOf(robot + "solver: {primal_warm_start_mu_init: 0}\n");
   EXPECT_NE(barrier.find("primal_warm_start_mu_init"), std::string::npos) << barrier;
   EXPECT_NE(barrier.find("expected a number > 0"), std::string::npos) << barrier;

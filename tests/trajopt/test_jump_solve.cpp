@@ -315,6 +315,38 @@ TEST(JumpSolveMultiLegLong, FlatTwoDofPlanNeedsTheMotorsToBrakeAtTheirCurrentLim
   EXPECT_NE(v.simulation.message.find("friction cone"), std::string::npos) << v.simulation.message;
 }
 
+TEST(JumpSolveMultiLegLong, PlanningWithTheRobotsBrakingJumpsHigherAndIsConfirmed) {
+  // motor_envelope: robot drops eq. (17)'s mirrored rows for motors that brake up to their
+  // current limit (the simulator's default). The flat two-DOF plan then brakes its knee harder
+  // at take-off (measured: 2.6965 m against 2.6745 m) and the simulation still confirms it.
+  TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_vertical_flat.yaml");
+  trajopt::JumpSolveOptions options;
+  options.solver = file.solver;
+  const auto paper = trajopt::solveJump(file.task, options);
+  file.task.motor_envelope = trajopt::MotorEnvelope::Robot;
+  const auto robot = trajopt::solveJump(file.task, options);
+  ASSERT_EQ(paper.result.status, SolveStatus::Success) << paper.result.message;
+  ASSERT_EQ(robot.result.status, SolveStatus::Success) << robot.result.message;
+  // A relaxation: higher, by more than the solver's tolerance.
+  EXPECT_GT(robot.verification.predicted_apex, paper.verification.predicted_apex + 1e-3);
+  ASSERT_TRUE(robot.verification.simulation.ok()) << robot.verification.simulation.message;
+  EXPECT_NEAR(robot.verification.predicted_apex, robot.verification.simulated_apex,
+              5e-4 * robot.verification.simulated_apex);
+  // It uses what it gained: some knot brakes beyond the mirrored row |τ − γ b θ̇| ≤ b ω_max.
+  const Model& model = file.task.model;
+  double beyond = -1e9;
+  for (int a = 0; a < model.actuatorCount(); ++a) {
+    const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
+    const Motor& m = *joint.motor;
+    const double b = m.jointTorqueLimit() / (m.omega_max - m.omega_c);
+    for (int k = 0; k < robot.trajectory.tau.cols(); ++k) {
+      const double row = robot.trajectory.tau(a, k) - m.gear_ratio * b * robot.trajectory.qd(joint.index, k);
+      beyond = std::max(beyond, std::abs(row) - b * m.omega_max);
+    }
+  }
+  EXPECT_GT(beyond, 0.1);  // [N m]
+}
+
 TEST(JumpSolveCli, WritesTheSolutionAndExitsZero) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "jumpopt_test_solve_cli";
   std::filesystem::remove_all(dir);

@@ -28,6 +28,8 @@
 ///                                                # simulation uses μ
 ///     torque_regularization: 0              # ε of a tie-break ε Σ c² on the torque
 ///                                                # coefficients (JumpTask; default 0: none)
+///     motor_envelope: paper                      # paper (eq. 17, default) | robot: each
+///                                                # motor's `braking`, as the simulator
 ///     min_takeoff_velocity: 0.0                  # eq. (22) [m/s]
 ///     static_start: true                         # q̇[1] = 0
 ///     solver: {tolerance: 1e-8, max_iterations: 3000, hessian: exact, print_level: 0,

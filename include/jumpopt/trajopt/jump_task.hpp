@@ -85,6 +85,18 @@ enum class EnergyModel {
   Electrical
 };
 
+/// The speed-torque envelope the NLP holds the motors to.
+enum class MotorEnvelope {
+  /// Eq. (17) as the paper writes it, for every motor: the driving curve mirrored into the
+  /// braking quadrants (|τ ± γ b θ̇| ≤ b ω_max), so braking torque too falls to zero at the
+  /// no-load speed.
+  Paper,
+  /// Each motor's `braking` in the robot file, as the simulator uses it: a motor that brakes up
+  /// to its current limit (the default) drops the mirrored rows |τ − γ b θ̇| ≤ b ω_max and keeps
+  /// |τ| ≤ γ τ_max and |τ + γ b θ̇| ≤ b ω_max (the driving curve, for either sign of the speed).
+  Robot,
+};
+
 /// A periodic hopping gait (paper Sec. V): the stance of one cycle, starting right after the
 /// touch-down impact, with the flight as a projectile (eqs. 33–37). The paper lists the gait
 /// constraints only; without a least flight time the optimum degenerates into shuffling on a
@@ -137,6 +149,7 @@ struct JumpTask {
   /// energies by up to 0.33 % (README, "Minimum energy"). The reported energies exclude it; the
   /// objective includes it.
   double torque_regularization = 0.0;
+  MotorEnvelope motor_envelope = MotorEnvelope::Paper;
   HeightMetric height_metric = HeightMetric::Body;
   /// h_max = goal (for minimum-energy tasks); none by default.
   std::optional<double> goal_height;
