@@ -68,6 +68,8 @@ TEST_F(ReportFolder, LoadsEveryResult) {
   EXPECT_EQ(folder.solution->t.size(), 15u);
   EXPECT_EQ(folder.solution->force.count("foot.z"), 1u);
   EXPECT_NEAR(folder.solution->motors.at("hip").tau_peak, 10.08, 1e-12);
+  EXPECT_EQ(folder.solution->motors.at("hip").braking, "current_limit");  // the robot file's default
+  EXPECT_EQ(folder.solution->motor_envelope, "paper");
   EXPECT_EQ(folder.sweep->parameter, "goal_height");
   ASSERT_EQ(folder.sweep->rows.size(), 9u);
   EXPECT_FALSE(folder.sweep->rows[6].solved());  // failed rows are kept, not dropped
@@ -144,6 +146,25 @@ TEST(ReportMotor, PolygonIsTheEnvelopeOfEq17) {
   EXPECT_NEAR(polygon[3].first, 1910.0 / 24, 1e-9);  // zero at omega_max / gamma
 }
 
+TEST(ReportMotor, BrakingPolygonIsTheSimulatedEnvelope) {
+  // Every vertex lies on the edge of Motor::jointTorqueRangeAt: the torque the simulator allows
+  // in the direction of the vertex's torque (up to the current limit when braking).
+  const jumpopt::Model model = jumpopt::loadRobotFile(kSource + "/robots/single_dof_leg.yaml");
+  const jumpopt::Motor& motor = *model.joints[0].motor;
+  ASSERT_EQ(motor.braking, jumpopt::MotorBraking::CurrentLimit);
+  const auto polygon = jr::currentLimitBrakingPolygon(motor);
+  ASSERT_EQ(polygon.size(), 7u);
+  EXPECT_EQ(polygon.front(), polygon.back());
+  for (const auto& [speed, torque] : polygon) {
+    const jumpopt::TorqueRange range = motor.jointTorqueRangeAt(speed);
+    EXPECT_TRUE(std::abs(torque - range.lower) < 1e-9 || std::abs(torque - range.upper) < 1e-9)
+        << speed << " " << torque;
+  }
+  // Braking at the peak torque at the no-load speeds.
+  EXPECT_EQ(polygon[1], std::make_pair(-1910.0 / 24, 10.08));
+  EXPECT_EQ(polygon[4], std::make_pair(1910.0 / 24, -10.08));
+}
+
 TEST(ReportErrors, NamesTheFileAndWhatWasExpected) {
   const auto dir = jr::testing::scratch("report_errors");
   EXPECT_NE(errorOf([&] { jr::writeReport(dir); }).find("no results to report"), std::string::npos);
@@ -160,6 +181,13 @@ TEST(ReportErrors, NamesTheFileAndWhatWasExpected) {
           "actuators": [], "knots": {"t": [0, 1], "q": {"x": [0, 1]}}})");
   e = errorOf([&] { jr::loadSolution(dir / "solution.json"); });
   EXPECT_NE(e.find("knots.q.z: missing"), std::string::npos) << e;
+  jumpopt::io::writeFileAtomically(
+      dir / "solution.json",
+      R"({"format": "jumpopt-solution", "version": 1, "summary": {}, "coordinates": ["x"],
+          "actuators": [], "knots": {"t": [0, 1], "q": {"x": [0, 1]}},
+          "motors": {"hip": {"tau_peak": 10, "omega_c": 70, "omega_max": 80, "braking": "regenerative"}}})");
+  e = errorOf([&] { jr::loadSolution(dir / "solution.json"); });
+  EXPECT_NE(e.find("motors.hip.braking: expected current_limit or mirrored, got 'regenerative'"), std::string::npos) << e;
   jumpopt::io::writeFileAtomically(dir / "sweep.csv", "value,status\n1,solved\n");
   e = errorOf([&] { jr::loadSweep(dir / "sweep.csv"); });
   EXPECT_NE(e.find("sweep.csv: line 1: expected a header with a column 'energy'"), std::string::npos) << e;

@@ -145,11 +145,14 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
   json motors = json::object();
   for (int jnt : model.actuatedJoints()) {
     const Motor& m = *model.joints[jnt].motor;
-    motors[model.joints[jnt].name] = {{"tau_peak", m.gear_ratio * m.tau_max},
-                                      {"omega_c", m.omega_c / m.gear_ratio},
-                                      {"omega_max", m.omega_max / m.gear_ratio}};
+    motors[model.joints[jnt].name] = {
+        {"tau_peak", m.gear_ratio * m.tau_max},
+        {"omega_c", m.omega_c / m.gear_ratio},
+        {"omega_max", m.omega_max / m.gear_ratio},
+        {"braking", m.braking == MotorBraking::CurrentLimit ? "current_limit" : "mirrored"}};
   }
   j["motors"] = motors;
+  j["motor_envelope"] = task.motor_envelope == trajopt::MotorEnvelope::Paper ? "paper" : "robot";
   // The design the trajectory is for: every actuator's γ, the task's link lengths.
   json gears = json::object();
   for (std::size_t a = 0; a < t.gear_ratio.size(); ++a)

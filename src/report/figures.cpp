@@ -139,6 +139,7 @@ std::optional<Motor> motorFor(const Model* model, const SolutionData* sol, const
       m.tau_max = it->second.tau_peak;
       m.omega_c = it->second.omega_c;
       m.omega_max = it->second.omega_max;
+      m.braking = it->second.braking == "mirrored" ? MotorBraking::Mirrored : MotorBraking::CurrentLimit;
       return m;
     }
   }
@@ -381,23 +382,24 @@ Figure torque(const SimulationData* sim, const SolutionData* sol, const Model* m
     const std::optional<Motor> motor = motorFor(model, sol, a);
     std::string plots;
     if (motor) {
-      // The band ±(limit at the joint's speed) along the simulated (else the NLP's) speeds.
+      // The band the motor allows at the joint's speed (braking as the motor brakes) along the
+      // simulated (else the NLP's) speeds.
       Block band("BAND" + std::to_string(i));
       if (sim) {
         const auto& t = *col(*sim, "t");
         const auto* qd = col(*sim, "qd." + a);
         for (std::size_t k = 0; qd && k < t.size(); ++k) {
-          const double lim = motor->maxJointTorqueAt((*qd)[k]);
-          band.row({1e3 * t[k], -lim, lim});
+          const TorqueRange range = motor->jointTorqueRangeAt((*qd)[k]);
+          band.row({1e3 * t[k], range.lower, range.upper});
         }
       } else if (sol->qd.count(a)) {
         for (std::size_t k = 0; k < sol->t.size(); ++k) {
-          const double lim = motor->maxJointTorqueAt(sol->qd.at(a)[k]);
-          band.row({1e3 * sol->t[k], -lim, lim});
+          const TorqueRange range = motor->jointTorqueRangeAt(sol->qd.at(a)[k]);
+          band.row({1e3 * sol->t[k], range.lower, range.upper});
         }
       }
       f.data += band.str();
-      plots += fmt::format("$BAND{} using 1:2:3 with filledcurves fc rgb '#cfe3f3' fs solid 1.0 title 'allowed by the motor, eq. (17)', \\\n     "
+      plots += fmt::format("$BAND{} using 1:2:3 with filledcurves fc rgb '#cfe3f3' fs solid 1.0 title 'allowed by the motor', \\\n     "
                            "$BAND{} using 1:3 with lines lw 1.2 lc rgb '#6baed6' notitle, $BAND{} using 1:2 with lines lw 1.2 lc rgb '#6baed6' notitle, \\\n     ",
                            i, i, i);
       plots += fmt::format("{} with lines dt 2 lw 1.2 lc rgb '#555555' title 'peak γτ_max = {:.3g} N m', {} with lines dt 2 lw 1.2 lc rgb '#555555' notitle, \\\n     ",
@@ -503,12 +505,26 @@ Figure speedTorque(const SimulationData* sim, const SolutionData* sol, const Mod
     const std::string& a = actuators[i];
     const std::optional<Motor> motor = motorFor(model, sol, a);
     if (!motor) continue;
+    // The NLP's set (eq. 17, or the motor's own with motor_envelope: robot) and, when the
+    // simulated motor brakes beyond it, the motor's larger set underneath.
+    const bool brakes_at_current_limit = motor->braking == MotorBraking::CurrentLimit;
+    const bool planned_with_eq17 = !sol || sol->motor_envelope == "paper" || !brakes_at_current_limit;
+    std::string plots;
+    if (planned_with_eq17 && brakes_at_current_limit) {
+      Block outer("MPOLY" + std::to_string(i));
+      for (const auto& [w, tau] : currentLimitBrakingPolygon(*motor)) outer.row({w, tau});
+      f.data += outer.str();
+      plots += fmt::format("$MPOLY{} using 1:2 with filledcurves closed fc rgb '#e4e4e4' fs solid 1.0 "
+                           "title 'braking to the current limit', \\\n     ", i);
+    }
     Block poly("POLY" + std::to_string(i));
-    for (const auto& [w, tau] : motorPolygon(*motor)) poly.row({w, tau});
+    for (const auto& [w, tau] : planned_with_eq17 ? motorPolygon(*motor) : currentLimitBrakingPolygon(*motor))
+      poly.row({w, tau});
     f.data += poly.str();
-    std::string plots = fmt::format(
-        "$POLY{} using 1:2 with filledcurves closed fc rgb '#cfe3f3' fs solid 1.0 title 'feasible set, eq. (17)', \\\n     "
-        "$POLY{} using 1:2 with lines lw 1.5 lc rgb '#3182bd' notitle", i, i);
+    plots += fmt::format(
+        "$POLY{} using 1:2 with filledcurves closed fc rgb '#cfe3f3' fs solid 1.0 title '{}', \\\n     "
+        "$POLY{} using 1:2 with lines lw 1.5 lc rgb '#3182bd' notitle",
+        i, planned_with_eq17 ? "feasible set, eq. (17)" : "feasible set, motor_envelope: robot", i);
     const double t_end = sim && std::isfinite(sim->take_off_time) ? sim->take_off_time : kNaN;
     if (sim && col(*sim, "qd." + a) && col(*sim, "tau." + a)) {
       Block b("TRJ" + std::to_string(i));
@@ -566,7 +582,8 @@ Figure speedTorque(const SimulationData* sim, const SolutionData* sol, const Mod
   f.script += "set xrange [*:*]\nset yrange [*:*]\nunset xzeroaxis\nunset yzeroaxis\n";
   f.caption = "Joint speed against joint torque through the stance, over the hexagon of eq. (17): "
               "full torque γτ_max up to the corner speed ω_c/γ, then falling linearly to zero at "
-              "the no-load speed ω_max/γ.";
+              "the no-load speed ω_max/γ, mirrored into the braking quadrants. A motor that brakes "
+              "up to its current limit (the robot file's default) has the lighter set around it.";
   return f;
 }
 
@@ -731,6 +748,13 @@ std::vector<std::pair<double, double>> motorPolygon(const Motor& m) {
   const double wmax = m.jointSpeedLimit();
   const double peak = m.jointTorqueLimit();
   return {{-wmax, 0}, {-wc, peak}, {wc, peak}, {wmax, 0}, {wc, -peak}, {-wc, -peak}, {-wmax, 0}};
+}
+
+std::vector<std::pair<double, double>> currentLimitBrakingPolygon(const Motor& m) {
+  const double wc = m.omega_c / m.gear_ratio;
+  const double wmax = m.jointSpeedLimit();
+  const double peak = m.jointTorqueLimit();
+  return {{-wmax, 0}, {-wmax, peak}, {wc, peak}, {wmax, 0}, {wmax, -peak}, {-wc, -peak}, {-wmax, 0}};
 }
 
 std::vector<Figure> buildFigures(const ResultFolder& folder, const Model* model,

@@ -37,5 +37,8 @@ std::vector<Figure> buildFigures(const ResultFolder& folder, const Model* model,
 
 /// Eq. (17)'s joint-side limit polygon (θ̇ [rad/s], τ [N m]), closed (first vertex repeated).
 std::vector<std::pair<double, double>> motorPolygon(const Motor& motor);
+/// The envelope of a motor that brakes up to its current limit (MotorBraking::CurrentLimit, and
+/// the NLP's rows with motor_envelope: robot) for |θ̇| ≤ ω_max/γ, closed.
+std::vector<std::pair<double, double>> currentLimitBrakingPolygon(const Motor& motor);
 
 }  // namespace jumpopt::report

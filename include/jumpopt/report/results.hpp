@@ -83,6 +83,7 @@ struct SolutionData {
     double tau_peak = kNaN;   ///< joint-side peak torque [N m]
     double omega_c = kNaN;    ///< joint-side corner speed [rad/s]
     double omega_max = kNaN;  ///< joint-side no-load speed [rad/s]
+    std::string braking = "current_limit";  ///< the simulated motor's: current_limit | mirrored
   };
   std::filesystem::path file;
   std::string robot;
@@ -94,6 +95,8 @@ struct SolutionData {
   std::vector<double> t;
   std::map<std::string, std::vector<double>> q, qd, tau, force;
   std::map<std::string, MotorLimits> motors;
+  /// The NLP's motor rows: paper (eq. 17) | robot (each motor's braking; see trajopt::MotorEnvelope).
+  std::string motor_envelope = "paper";
 };
 
 /// sweep.csv: `# parameter: NAME`, then a header
