@@ -8,12 +8,12 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "solution_files.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/robot_file.hpp"
@@ -22,6 +22,8 @@
 #include "jumpopt/report/report.hpp"
 #include "jumpopt/sim/gait.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
+#include "solution_files.hpp"
+#include "task_overrides.hpp"
 
 namespace jumpopt::cli {
 
@@ -39,6 +41,7 @@ struct SolveArgs {
   std::string scheme;
   std::string motor_envelope;
   std::optional<double> friction;
+  std::vector<std::string> sets;  ///< --set NAME=VALUE, in order
   std::string warm_start;
   int print_level = -1;
   bool no_verify = false;
@@ -107,6 +110,7 @@ int runSolve(const SolveArgs& args) {
     else throw InputError("--motor-envelope", "", "expected paper or robot");
   }
   if (args.friction) task.model.body.coordinates[1].friction = *args.friction;
+  cli::applySettings(file, args.sets);
   trajopt::JumpSolveOptions options;
   options.solver = file.solver;
   if (args.print_level >= 0) options.solver.print_level = args.print_level;
@@ -207,6 +211,8 @@ void addSolveCommand(CLI::App& app, Action& action) {
   cmd->add_option("--transcription", args->transcription, "acceleration, projected or paper");
   cmd->add_option("--scheme", args->scheme, "trapezoidal or hermite_simpson (with transcription acceleration)");
   cmd->add_option("--friction", args->friction, "Guide friction d_f on the body's z rail [N]");
+  cmd->add_option("--set", args->sets,
+                  "NAME=VALUE: hold a task parameter at a value (the names of sweep --vary; repeatable)");
   cmd->add_option("--motor-envelope", args->motor_envelope,
                   "paper (eq. 17: braking limited like driving) or robot (each motor's braking, as simulated)");
   cmd->add_option("--warm-start", args->warm_start, "Start from a previous solution.json");

@@ -42,6 +42,7 @@
 #include "jumpopt/report/report.hpp"
 #include "jumpopt/trajopt/sweep.hpp"
 #include "solution_files.hpp"
+#include "task_overrides.hpp"
 
 namespace jumpopt::cli {
 
@@ -61,6 +62,7 @@ struct SweepArgs {
   std::string shard;
   int knots = 0;
   std::optional<double> friction;
+  std::vector<std::string> sets;  ///< --set NAME=VALUE, in order
   int starts = 0;
   int print_level = -1;
   int processes = 0;
@@ -221,6 +223,7 @@ PreparedSweep prepare(const SweepArgs& args) {
   if (args.friction) {
     trajopt::applySweepParameter(p.file, "guide_friction", *args.friction);
   }
+  cli::applySettings(p.file, args.sets);
   if (args.vary.empty()) throw InputError("--vary", "", "expected NAME=START:STOP:STEP (see --help)");
   p.spec = trajopt::parseSweepSpec(args.vary);
   if (!args.shard.empty()) trajopt::parseShard(args.shard, p.spec);
@@ -229,6 +232,7 @@ PreparedSweep prepare(const SweepArgs& args) {
   identity += fmt::format("\n--knots {} --friction {} --starts {} --cold {} --primal {} --no-verify {}\n",
                           args.knots, args.friction ? fmt::format("{}", *args.friction) : "none", args.starts,
                           args.cold, args.primal_only, args.no_verify);
+  for (const std::string& set : args.sets) identity += "--set " + set + "\n";
   identity += p.spec.parameter + "=";
   for (double v : p.spec.values) identity += fmt::format("{},", v);
   p.fingerprint = trajopt::fingerprint(identity);
@@ -604,6 +608,8 @@ void addSweepCommand(CLI::App& app, Action& action) {
   cmd->add_flag("--retry-failed", args->retry_failed, "With --resume: solve the failed points again");
   cmd->add_flag("--overwrite", args->overwrite, "Discard an existing sweep in OUTDIR");
   cmd->add_option("--knots", args->knots, "Override the task's N");
+  cmd->add_option("--set", args->sets,
+                  "NAME=VALUE: hold a task parameter at a value (any NAME of --vary; repeatable)");
   cmd->add_option("--friction", args->friction, "Guide friction d_f on the body's z rail [N]");
   cmd->add_option("--starts", args->starts, "Multistart per point (default: the task file's)");
   cmd->add_option("--print-level", args->print_level, "IPOPT output level (0-12)");

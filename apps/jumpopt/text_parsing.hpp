@@ -3,6 +3,7 @@
 // InputError naming the option (`what`) and quoting the text.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace jumpopt::cli {
@@ -15,5 +16,7 @@ std::vector<std::string> split(const std::string& text, char separator);
 std::string trim(const std::string& text);
 /// Comma-separated finite numbers.
 std::vector<double> parseList(const std::string& text, const std::string& what);
+/// NAME=VALUE with a finite number VALUE.
+std::pair<std::string, double> parseAssignment(const std::string& text, const std::string& what);
 
 }  // namespace jumpopt::cli

@@ -171,6 +171,7 @@ std::vector<std::string> sweepParameterNames(const TaskFile& file) {
   for (int f : file.task.stance_feet) names.push_back("foot_x." + model.feet[f].name + " [m]");
   if (model.bodyIndex(BodyAxis::Z) >= 0) names.push_back("z1 [m]");
   names.push_back("duration [s]");
+  names.push_back("torque_regularization [-]");
   return names;
 }
 
@@ -270,6 +271,9 @@ void applySweepParameter(TaskFile& file, const std::string& name, double value) 
   } else if (name == "duration") {
     requirePositive(name, value, "s");
     hold(task.duration);
+  } else if (name == "torque_regularization") {
+    if (value < 0) throw badValue(name, fmt::format("expected a value >= 0, got {}", value));
+    task.torque_regularization = value;
   } else {
     throw unknown();
   }

@@ -114,6 +114,8 @@ TEST(SweepParameter, SetsTheTaskAndTheModel) {
   trajopt::applySweepParameter(f, "z1", 0.03);
   EXPECT_FALSE(f.task.initial_body_height.free);
   EXPECT_EQ(f.task.initial_body_height.initial, 0.03);
+  trajopt::applySweepParameter(f, "torque_regularization", 1e-6);
+  EXPECT_EQ(f.task.torque_regularization, 1e-6);
 }
 
 TEST(SweepParameter, LinkLengthScalesTheLinkAndWhatItCarries) {
@@ -149,6 +151,8 @@ TEST(SweepParameter, UnknownNamesListTheValidOnesAndBadValuesAreRejected) {
   EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "guide_friction", -1); }).find(">= 0"), std::string::npos);
   EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "knots", 2.5); }).find("whole number"), std::string::npos);
   EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "slope", 95); }).find("degrees"), std::string::npos);
+  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "torque_regularization", -1e-6); }).find(">= 0"),
+            std::string::npos);
 }
 
 // --- sweep.csv, merge, the η minimum ---------------------------------------------------------
@@ -559,6 +563,38 @@ TEST(SweepCli, TwoShardsMergedEqualTheUnshardedSweep) {
                    dir / "merge3.log"),
             1);
   EXPECT_NE(readFile(dir / "merge3.log").find("different task"), std::string::npos) << readFile(dir / "merge3.log");
+  fs::remove_all(dir);
+}
+
+TEST(SweepCli, SetHoldsATaskParameterAndTellsSweepsApart) {
+  // --set torque_regularization=1e-3 adds ε Σ c² > 0 to the max-height objective −h: every
+  // point's objective is then above the plain sweep's −h_max (h itself can only be lower).
+  const fs::path dir = scratch("set");
+  std::vector<std::string> plain = sweepArgs("guide_friction=0,3", dir / "plain");
+  std::vector<std::string> tied = sweepArgs("guide_friction=0,3", dir / "tied");
+  tied.insert(tied.end(), {"--set", "torque_regularization=1e-3", "--processes", "1"});
+  plain.insert(plain.end(), {"--processes", "1"});
+  ASSERT_EQ(runCli(plain, dir / "plain.log"), 0) << readFile(dir / "plain.log");
+  ASSERT_EQ(runCli(tied, dir / "tied.log"), 0) << readFile(dir / "tied.log");
+  const SweepTable a = trajopt::readSweepCsv(dir / "plain" / "sweep.csv");
+  const SweepTable b = trajopt::readSweepCsv(dir / "tied" / "sweep.csv");
+  ASSERT_EQ(a.rows.size(), 2u);
+  ASSERT_EQ(b.rows.size(), 2u);
+  for (std::size_t i = 0; i < a.rows.size(); ++i) {
+    ASSERT_TRUE(a.rows[i].solved() && b.rows[i].solved()) << i;
+    EXPECT_GT(b.rows[i].objective, a.rows[i].objective + 1e-3) << i;
+  }
+  // The override is part of the sweep's identity: resuming the tied folder without it is refused.
+  std::vector<std::string> resume = sweepArgs("guide_friction=0,3", dir / "tied");
+  resume.push_back("--resume");
+  EXPECT_EQ(runCli(resume, dir / "resume.log"), 1);
+  EXPECT_NE(readFile(dir / "resume.log").find("holds a different sweep"), std::string::npos) << readFile(dir / "resume.log");
+  // A bad setting is named.
+  std::vector<std::string> bad = sweepArgs("guide_friction=0,3", dir / "bad");
+  bad.insert(bad.end(), {"--set", "torque_regularization=-1"});
+  EXPECT_EQ(runCli(bad, dir / "bad.log"), 1);
+  EXPECT_NE(readFile(dir / "bad.log").find("--set: torque_regularization: expected a value >= 0"), std::string::npos)
+      << readFile(dir / "bad.log");
   fs::remove_all(dir);
 }
 

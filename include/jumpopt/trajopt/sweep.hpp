@@ -71,7 +71,8 @@ void checkSweepParameter(const TaskFile& file, const std::string& name);
 ///  - knots [-], order [-]: N and S (whole numbers);
 ///  - p [m] (or foot_x.FOOT): the stance foot's x, held at the value (not free);
 ///  - z1 [m]: the first knot's body height, held at the value;
-///  - duration [s]: T, held at the value.
+///  - duration [s]: T, held at the value;
+///  - torque_regularization [-]: ε of the torque tie-break (JumpTask, >= 0).
 /// Throws InputError (field `--vary NAME`) for an unknown name, listing the valid ones, and for a
 /// value out of its range.
 void applySweepParameter(TaskFile& file, const std::string& name, double value);
