@@ -35,12 +35,12 @@
 ///       tau_max: 0.42              # required, motor stall torque [N m], > 0
 ///       omega_c: 1755              # required, motor speed of the torque cut-off [rad/s], > 0
 ///       omega_max: 1910            # required, no-load motor speed [rad/s], > omega_c
-///       torque_constant: 0.03      # optional k_t [N m/A], > 0, with resistance: the
-///       resistance: 0.5            #   winding's R [ohm], > 0: for energy_model electrical
-///       braking: current_limit     # optional: torque against the speed, in the simulator:
-///                                  #   current_limit (default; up to gamma tau_max at any
-///                                  #   speed) or mirrored (the driving curve, as eq. 17);
-///                                  #   the NLP always uses eq. 17
+///       torque_constant: 0.03      # optional k_t [N m/A] > 0 and the winding's R [ohm] > 0,
+///       resistance: 0.5            #   both or neither (for energy_model: electrical)
+///       braking: current_limit     # optional, the torque against the speed: current_limit
+///                                  #   (default; up to gamma tau_max at any speed) or
+///                                  #   mirrored (the driving curve, as eq. 17). The simulator
+///                                  #   uses it, the NLP with motor_envelope: robot only
 ///     link:                        # required
 ///       name: femur                # required, unique among links and the body
 ///       mass: 0.085                # required [kg], >= 0

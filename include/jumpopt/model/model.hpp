@@ -42,8 +42,9 @@ struct BodyCoordinate {
 };
 
 /// What a motor can give when its torque opposes its speed (the braking quadrants of the
-/// speed-torque plane). Only the simulator uses it: the NLP keeps the paper's eq. (17), which
-/// mirrors the driving curve into the braking quadrants, a subset of either model.
+/// speed-torque plane). The simulator uses it; the NLP keeps the paper's eq. (17), which mirrors
+/// the driving curve into the braking quadrants (a subset of either model), unless the task's
+/// motor_envelope is `robot`.
 enum class MotorBraking {
   /// Up to the peak torque at any speed: the back EMF then adds to the driver's voltage, so the
   /// current limit bounds the torque (a four-quadrant driver, as BLDC drivers are).
