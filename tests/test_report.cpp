@@ -215,6 +215,20 @@ TEST(ReportErrors, MissingGnuplotSaysWhatToInstall) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(ReportCli, ARelativeOutputFolderGetsItsFigures) {
+  // gnuplot runs in the report's temporary folder; an output folder given relative to the
+  // working directory (scripts/run.sh's out/) must not be resolved a second time from there.
+  const auto dir = jr::testing::scratch("report_relative");
+  const std::string log = (dir / "log").string();
+  ASSERT_EQ(run("cd " + dir.string() + " && " + kCli + " simulate " + kSource +
+                "/robots/single_dof_leg.yaml --until apex -o out/jump > " + log + " 2>&1"),
+            0)
+      << readFile(log);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "jump" / "report.html"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "jump" / "figures" / "snapshots.svg"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ReportCli, SimulateWritesRobotFileAndReportByDefault) {
   const auto dir = jr::testing::scratch("report_cli");
   const std::string robot = kSource + "/robots/single_dof_leg.yaml";

@@ -265,7 +265,10 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
       const std::filesystem::path svg = tmp.path() / (f.name + ".svg");
       const std::filesystem::path png = tmp.path() / (f.name + ".png");
       const std::filesystem::path script = tmp.path() / (f.name + ".gp");
-      io::writeFileAtomically(script, figureScript(f, svg, options.png ? &png : nullptr));
+      // gnuplot runs in the temporary folder (runGnuplot), so its outputs are named from there:
+      // the folder's own path may be relative to this process's working directory.
+      const std::filesystem::path svg_name = svg.filename(), png_name = png.filename();
+      io::writeFileAtomically(script, figureScript(f, svg_name, options.png ? &png_name : nullptr));
       runGnuplot(gnuplot, script, tmp.path(), f.name);
       rendered.push_back({&f, readBytes(svg)});
       io::writeFileAtomically(figure_dir / (f.name + ".svg"), rendered.back().svg);
