@@ -68,8 +68,8 @@ TEST_F(ReportFolder, LoadsEveryResult) {
   EXPECT_EQ(folder.solution->t.size(), 15u);
   EXPECT_EQ(folder.solution->force.count("foot.z"), 1u);
   EXPECT_NEAR(folder.solution->motors.at("hip").tau_peak, 10.08, 1e-12);
-  EXPECT_EQ(folder.solution->motors.at("hip").braking, "current_limit");  // the robot file's default
-  EXPECT_EQ(folder.solution->motor_envelope, "paper");
+  EXPECT_EQ(folder.solution->motors.at("hip").braking, jumpopt::MotorBraking::CurrentLimit);  // the default
+  EXPECT_FALSE(folder.solution->robot_motor_envelope);  // eq. (17)
   EXPECT_EQ(folder.sweep->parameter, "goal_height");
   ASSERT_EQ(folder.sweep->rows.size(), 9u);
   EXPECT_FALSE(folder.sweep->rows[6].solved());  // failed rows are kept, not dropped

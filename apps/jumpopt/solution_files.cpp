@@ -149,7 +149,7 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
         {"tau_peak", m.gear_ratio * m.tau_max},
         {"omega_c", m.omega_c / m.gear_ratio},
         {"omega_max", m.omega_max / m.gear_ratio},
-        {"braking", m.braking == MotorBraking::CurrentLimit ? "current_limit" : "mirrored"}};
+        {"braking", motorBrakingName(m.braking)}};
   }
   j["motors"] = motors;
   j["motor_envelope"] = task.motor_envelope == trajopt::MotorEnvelope::Paper ? "paper" : "robot";

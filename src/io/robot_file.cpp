@@ -76,8 +76,10 @@ Motor parseMotor(const YamlValue& value) {
   if (map.has("torque_constant") != map.has("resistance"))
     value.fail("give both torque_constant and resistance (the electrical model needs both), or neither");
   if (const auto braking = map.optional("braking"))
-    motor.braking = braking->choice({"current_limit", "mirrored"}) == 0 ? MotorBraking::CurrentLimit
-                                                                       : MotorBraking::Mirrored;
+    motor.braking = braking->choice({motorBrakingName(MotorBraking::CurrentLimit),
+                                     motorBrakingName(MotorBraking::Mirrored)}) == 0
+                        ? MotorBraking::CurrentLimit
+                        : MotorBraking::Mirrored;
   return motor;
 }
 
@@ -343,7 +345,7 @@ std::string robotFileText(const Model& model, const std::string& comment) {
              ", omega_c: " + number(m.omega_c) + ", omega_max: " + number(m.omega_max);
       if (m.hasElectricalModel())
         out += ", torque_constant: " + number(m.torque_constant) + ", resistance: " + number(m.resistance);
-      if (m.braking == MotorBraking::Mirrored) out += ", braking: mirrored";
+      if (m.braking != MotorBraking::CurrentLimit) out += std::string(", braking: ") + motorBrakingName(m.braking);
       out += "}\n";
     }
     const Link<double>& link = joint.link;

@@ -139,7 +139,7 @@ std::optional<Motor> motorFor(const Model* model, const SolutionData* sol, const
       m.tau_max = it->second.tau_peak;
       m.omega_c = it->second.omega_c;
       m.omega_max = it->second.omega_max;
-      m.braking = it->second.braking == "mirrored" ? MotorBraking::Mirrored : MotorBraking::CurrentLimit;
+      m.braking = it->second.braking;
       return m;
     }
   }
@@ -508,7 +508,7 @@ Figure speedTorque(const SimulationData* sim, const SolutionData* sol, const Mod
     // The NLP's set (eq. 17, or the motor's own with motor_envelope: robot) and, when the
     // simulated motor brakes beyond it, the motor's larger set underneath.
     const bool brakes_at_current_limit = motor->braking == MotorBraking::CurrentLimit;
-    const bool planned_with_eq17 = !sol || sol->motor_envelope == "paper" || !brakes_at_current_limit;
+    const bool planned_with_eq17 = !sol || !sol->robot_motor_envelope || !brakes_at_current_limit;
     std::string plots;
     if (planned_with_eq17 && brakes_at_current_limit) {
       Block outer("MPOLY" + std::to_string(i));

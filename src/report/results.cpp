@@ -344,16 +344,16 @@ SolutionData loadSolution(const std::filesystem::path& file) {
         r.fail(field, "expected tau_peak > 0 and 0 <= omega_c < omega_max");
       // Absent in files written before the motors' braking was modelled: the default.
       if (const std::string braking = r.string(motor, "braking", field + ".braking"); !braking.empty()) {
-        if (braking != "current_limit" && braking != "mirrored")
+        if (braking == motorBrakingName(MotorBraking::Mirrored)) limits.braking = MotorBraking::Mirrored;
+        else if (braking != motorBrakingName(MotorBraking::CurrentLimit))
           r.fail(field + ".braking", "expected current_limit or mirrored, got '" + braking + "'");
-        limits.braking = braking;
       }
       s.motors[name] = limits;
     }
   if (const std::string envelope = r.string(doc, "motor_envelope", "motor_envelope"); !envelope.empty()) {
     if (envelope != "paper" && envelope != "robot")
       r.fail("motor_envelope", "expected paper or robot, got '" + envelope + "'");
-    s.motor_envelope = envelope;
+    s.robot_motor_envelope = envelope == "robot";
   }
   return s;
 }

@@ -289,7 +289,7 @@ TEST(JumpSolveMultiLegLong, ExampleTasksAreConfirmedBySimulation) {
   }
 }
 
-TEST(JumpSolveMultiLegLong, FlatTwoDofPlanNeedsTheMotorsToBrakeAtTheirCurrentLimit) {
+TEST(JumpSolveMultiLegLong, FlatTwoDofPlanNeedsTheMotorsBrakingAndJumpsHigherPlanningWithIt) {
   // The flat two-DOF plan (Hermite-Simpson, N = 30) takes off with its knee braking at 1.3 N m at
   // -78.7 rad/s, 1 % under its no-load speed, on eq. (17)'s mirrored edge. Simulated motors
   // that brake only along that mirrored curve lose the torque as the knee passes the no-load
@@ -299,33 +299,26 @@ TEST(JumpSolveMultiLegLong, FlatTwoDofPlanNeedsTheMotorsToBrakeAtTheirCurrentLim
   TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_vertical_flat.yaml");
   trajopt::JumpSolveOptions options;
   options.solver = file.solver;
-  const auto s = trajopt::solveJump(file.task, options);
-  ASSERT_EQ(s.result.status, SolveStatus::Success) << s.result.message;
+  const auto paper = trajopt::solveJump(file.task, options);
+  ASSERT_EQ(paper.result.status, SolveStatus::Success) << paper.result.message;
   for (const auto& joint : file.task.model.joints)
     if (joint.motor) ASSERT_EQ(joint.motor->braking, MotorBraking::CurrentLimit);
-  ASSERT_TRUE(s.verification.simulation.ok()) << s.verification.simulation.message;
-  EXPECT_NEAR(s.verification.simulated_stance, s.trajectory.duration, 1e-6);
+  ASSERT_TRUE(paper.verification.simulation.ok()) << paper.verification.simulation.message;
+  EXPECT_NEAR(paper.verification.simulated_stance, paper.trajectory.duration, 1e-6);
 
   trajopt::JumpTask mirrored = file.task;
   for (auto& joint : mirrored.model.joints)
     if (joint.motor) joint.motor->braking = MotorBraking::Mirrored;
-  const trajopt::Verification v = trajopt::verifyBySimulation(mirrored, s.trajectory);
+  const trajopt::Verification v = trajopt::verifyBySimulation(mirrored, paper.trajectory);
   ASSERT_TRUE(v.ran);
   EXPECT_FALSE(v.simulation.ok());
   EXPECT_NE(v.simulation.message.find("friction cone"), std::string::npos) << v.simulation.message;
-}
 
-TEST(JumpSolveMultiLegLong, PlanningWithTheRobotsBrakingJumpsHigherAndIsConfirmed) {
   // motor_envelope: robot drops eq. (17)'s mirrored rows for motors that brake up to their
-  // current limit (the simulator's default). The flat two-DOF plan then brakes its knee harder
-  // at take-off (measured: 2.6965 m against 2.6745 m) and the simulation still confirms it.
-  TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_vertical_flat.yaml");
-  trajopt::JumpSolveOptions options;
-  options.solver = file.solver;
-  const auto paper = trajopt::solveJump(file.task, options);
+  // current limit. The plan then brakes its knee harder at take-off (measured: 2.6965 m against
+  // 2.6745 m) and the simulation still confirms it.
   file.task.motor_envelope = trajopt::MotorEnvelope::Robot;
   const auto robot = trajopt::solveJump(file.task, options);
-  ASSERT_EQ(paper.result.status, SolveStatus::Success) << paper.result.message;
   ASSERT_EQ(robot.result.status, SolveStatus::Success) << robot.result.message;
   // A relaxation: higher, by more than the solver's tolerance.
   EXPECT_GT(robot.verification.predicted_apex, paper.verification.predicted_apex + 1e-3);

@@ -54,6 +54,11 @@ enum class MotorBraking {
   Mirrored,
 };
 
+/// The robot file's (and solution.json's) name of a braking model: current_limit | mirrored.
+inline const char* motorBrakingName(MotorBraking braking) {
+  return braking == MotorBraking::CurrentLimit ? "current_limit" : "mirrored";
+}
+
 /// A joint torque interval [lower, upper] [N m].
 struct TorqueRange {
   double lower = 0.0;

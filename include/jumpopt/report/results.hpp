@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "jumpopt/model/model.hpp"
+
 namespace jumpopt::report {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -83,7 +85,7 @@ struct SolutionData {
     double tau_peak = kNaN;   ///< joint-side peak torque [N m]
     double omega_c = kNaN;    ///< joint-side corner speed [rad/s]
     double omega_max = kNaN;  ///< joint-side no-load speed [rad/s]
-    std::string braking = "current_limit";  ///< the simulated motor's: current_limit | mirrored
+    MotorBraking braking = MotorBraking::CurrentLimit;  ///< the simulated motor's
   };
   std::filesystem::path file;
   std::string robot;
@@ -95,8 +97,9 @@ struct SolutionData {
   std::vector<double> t;
   std::map<std::string, std::vector<double>> q, qd, tau, force;
   std::map<std::string, MotorLimits> motors;
-  /// The NLP's motor rows: paper (eq. 17) | robot (each motor's braking; see trajopt::MotorEnvelope).
-  std::string motor_envelope = "paper";
+  /// motor_envelope: robot, the NLP's motor rows by each motor's braking (else eq. 17; see
+  /// trajopt::MotorEnvelope).
+  bool robot_motor_envelope = false;
 };
 
 /// sweep.csv: `# parameter: NAME`, then a header
