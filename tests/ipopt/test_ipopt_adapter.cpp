@@ -2,6 +2,7 @@
 // answers: Hock-Schittkowski problem 71, an infeasible problem, and deliberately broken callbacks.
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -9,13 +10,18 @@
 #include <stdexcept>
 #include <string>
 
+#include <sys/resource.h>
+
 #include <gtest/gtest.h>
+
+#include <coin/IpUtils.hpp>
 
 #include "jumpopt/solve/derivative_check.hpp"
 #include "jumpopt/solve/ipopt_solver.hpp"
 #include "jumpopt/solve/nlp.hpp"
 #include "jumpopt/solve/result.hpp"
 #include "jumpopt/solve/solver_options.hpp"
+#include "ipopt_process.hpp"
 
 namespace jumpopt {
 
@@ -457,6 +463,44 @@ TEST(IpoptAdapter, ResolveWithAnotherSizeThrows) {
 // --- derivative checker -------------------------------------------------------------------------
 
 VectorXd checkPoint() { return (VectorXd(4) << 1.3, 4.1, 3.7, 1.9).finished(); }
+
+// --- The coarse CPU clock that replaces IPOPT's timers (ipopt_process.cpp) ---------------------
+
+TEST(IpoptProcess, IpoptsTimersReadTheLibrarysCoarseClock) {
+  Hs071 problem;
+  const ipopt_process::ClockCounts before = ipopt_process::clockCounts();
+  const SolveResult result = solveWithIpopt(problem);
+  ASSERT_TRUE(result.success()) << result.message;
+  const ipopt_process::ClockCounts after = ipopt_process::clockCounts();
+  const std::int64_t requests = after.requests - before.requests;
+  const std::int64_t kernel_reads = after.kernel_reads - before.kernel_reads;
+  // IPOPT times every callback and every phase of its iterations at their start and end: if
+  // its calls did not reach this library's definitions (no interposition), there would be none.
+  EXPECT_GT(requests, 4 * result.iterations);
+  // At most one kernel reading per refresh interval of the solve's wall time, plus the first.
+  EXPECT_LE(kernel_reads, 2 + result.wall_time / ipopt_process::kClockRefreshSeconds);
+  EXPECT_LT(kernel_reads, requests);
+}
+
+double kernelCpuSeconds() {
+  rusage r{};
+  getrusage(RUSAGE_SELF, &r);
+  return static_cast<double>(r.ru_utime.tv_sec + r.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(r.ru_utime.tv_usec + r.ru_stime.tv_usec);
+}
+
+TEST(IpoptProcess, CoarseCpuTimeIsTheKernelsToTheRefreshInterval) {
+  const double coarse_start = Ipopt::CpuTime() + Ipopt::SysTime();
+  const double kernel_start = kernelCpuSeconds();
+  volatile double sink = 0.0;
+  while (kernelCpuSeconds() - kernel_start < 0.03) sink = sink + std::sqrt(sink + 1.0);
+  const double coarse_elapsed = Ipopt::CpuTime() + Ipopt::SysTime() - coarse_start;
+  const double kernel_elapsed = kernelCpuSeconds() - kernel_start;
+  // Each end may be a reading up to one refresh interval old, in which this single thread ran
+  // for at most that long; the kernel's times have microsecond resolution.
+  EXPECT_NEAR(coarse_elapsed, kernel_elapsed, 2 * ipopt_process::kClockRefreshSeconds + 1e-5);
+  EXPECT_GT(coarse_elapsed, 0.0);
+}
 
 TEST(DerivativeCheck, Hs071DerivativesPass) {
   Hs071 problem;

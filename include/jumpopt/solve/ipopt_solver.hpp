@@ -14,10 +14,16 @@
 /// - objective and constraint violation of the final x are evaluated here, not taken from IPOPT;
 /// - the best evaluated point is returned, for failed solves in particular.
 ///
-/// One process-wide side effect: on glibc the first solve raises malloc's mmap and trim
-/// thresholds to 32 and 64 MB (mallopt), so that MUMPS's workspace, allocated at every
-/// factorization, is reused instead of page-faulted in again; the process may then keep up to
-/// 64 MB of freed memory instead of returning it to the kernel.
+/// Two process-wide side effects:
+/// - on glibc the first solve raises malloc's mmap and trim thresholds to 32 and 64 MB
+///   (mallopt), so that MUMPS's workspace, allocated at every factorization, is reused instead
+///   of page-faulted in again; the process may then keep up to 64 MB of freed memory instead of
+///   returning it to the kernel;
+/// - the library defines Ipopt::CpuTime() and Ipopt::SysTime(), which replace IPOPT's (ELF
+///   symbol interposition) in every program that links it: they read the kernel's CPU times at
+///   most once a millisecond per thread instead of at every start and end of IPOPT's ~240 timed
+///   tasks a solve (a system call each), so IPOPT's CPU-time figures and its max_cpu_time
+///   limit are right to a millisecond (src/solve/ipopt/ipopt_process.cpp).
 
 #include <memory>
 

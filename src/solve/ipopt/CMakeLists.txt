@@ -6,6 +6,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_library(jumpopt_ipopt
   ipopt_solver.cpp
+  ipopt_process.cpp
   ../derivative_check.cpp
 )
 add_library(jumpopt::ipopt ALIAS jumpopt_ipopt)

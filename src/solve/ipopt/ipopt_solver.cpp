@@ -16,9 +16,7 @@
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpTNLP.hpp>
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
+#include "ipopt_process.hpp"
 
 namespace jumpopt {
 namespace {
@@ -26,25 +24,6 @@ std::mutex& mumpsMutex() {
   static std::mutex mutex;
   return mutex;
 }
-
-/// MUMPS allocates its factorization workspace afresh at every factorization (one to a few MB
-/// on the gait's KKT systems). glibc serves such blocks with mmap, or trims them off the top of
-/// the heap on free, so every factorization page-faulted its workspace in again: 154 000 minor
-/// faults, 1.3 s of 4.7 s in the kernel, for ten gait solves (bench/README.md).
-/// Raising the mmap and trim thresholds to glibc's own dynamic maximum (32 MB) keeps those
-/// blocks in the heap for reuse; the process keeps at most 64 MB it has freed.
-void keepSolverWorkspaceInTheHeap() {
-#if defined(__GLIBC__)
-  static std::once_flag once;
-  std::call_once(once, [] {
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, 64 << 20);
-  });
-#endif
-}
-}  // namespace
-
-namespace {
 
 using Clock = std::chrono::steady_clock;
 using Eigen::VectorXd;
@@ -639,7 +618,7 @@ struct IpoptSolver::Impl {
   /// workspace: MUMPS's estimate leaves out the pivots it delays, and on every shipped task it
   /// needed 40 to 160 % more. Each shortfall is a failed factorization after which IPOPT doubles
   /// the margin (4 or 5 of them at the first iteration from a margin of 5 %), so the margin is
-  /// 200 %; keepSolverWorkspaceInTheHeap() makes the larger block cost no page faults.
+  /// 200 %; ipopt_process::prepare() makes the larger block cost no page faults.
   void applyLinearSolverOptions(OptionSetter& set) const {
     set.set("mumps_mem_percent", 200);
     if (!options.linear_solver_scaling) {
@@ -660,7 +639,7 @@ struct IpoptSolver::Impl {
     Ipopt::ApplicationReturnStatus app_status = Ipopt::Internal_Error;
     bool ran_ipopt = false;
     try {
-      keepSolverWorkspaceInTheHeap();
+      ipopt_process::prepare();
       ensureApplication();
       const bool exact = options.hessian == HessianMode::Exact;
       if (exact && !problem.hasExactHessian()) {
