@@ -104,11 +104,7 @@ int runSolve(const SolveArgs& args) {
     else if (args.scheme == "hermite_simpson") task.scheme = trajopt::Scheme::HermiteSimpson;
     else throw InputError("--scheme", "", "expected trapezoidal or hermite_simpson");
   }
-  if (!args.motor_envelope.empty()) {
-    if (args.motor_envelope == "paper") task.motor_envelope = trajopt::MotorEnvelope::Paper;
-    else if (args.motor_envelope == "robot") task.motor_envelope = trajopt::MotorEnvelope::Robot;
-    else throw InputError("--motor-envelope", "", "expected paper or robot");
-  }
+  cli::applyMotorEnvelope(task, args.motor_envelope);
   if (args.friction) task.model.body.coordinates[1].friction = *args.friction;
   cli::applySettings(file, args.sets);
   trajopt::JumpSolveOptions options;

@@ -63,6 +63,7 @@ struct SweepArgs {
   int knots = 0;
   std::optional<double> friction;
   std::vector<std::string> sets;  ///< --set NAME=VALUE, in order
+  std::string motor_envelope;     ///< --motor-envelope paper|robot; empty: the task's
   int starts = 0;
   int print_level = -1;
   int processes = 0;
@@ -224,6 +225,7 @@ PreparedSweep prepare(const SweepArgs& args) {
     trajopt::applySweepParameter(p.file, "guide_friction", *args.friction);
   }
   cli::applySettings(p.file, args.sets);
+  cli::applyMotorEnvelope(p.file.task, args.motor_envelope);
   if (args.vary.empty()) throw InputError("--vary", "", "expected NAME=START:STOP:STEP (see --help)");
   p.spec = trajopt::parseSweepSpec(args.vary);
   if (!args.shard.empty()) trajopt::parseShard(args.shard, p.spec);
@@ -233,6 +235,7 @@ PreparedSweep prepare(const SweepArgs& args) {
                           args.knots, args.friction ? fmt::format("{}", *args.friction) : "none", args.starts,
                           args.cold, args.primal_only, args.no_verify);
   for (const std::string& set : args.sets) identity += "--set " + set + "\n";
+  if (!args.motor_envelope.empty()) identity += "--motor-envelope " + args.motor_envelope + "\n";
   identity += p.spec.parameter + "=";
   for (double v : p.spec.values) identity += fmt::format("{},", v);
   p.fingerprint = trajopt::fingerprint(identity);
@@ -610,6 +613,8 @@ void addSweepCommand(CLI::App& app, Action& action) {
   cmd->add_option("--knots", args->knots, "Override the task's N");
   cmd->add_option("--set", args->sets,
                   "NAME=VALUE: hold a task parameter at a value (any NAME of --vary; repeatable)");
+  cmd->add_option("--motor-envelope", args->motor_envelope,
+                  "paper (eq. 17: braking limited like driving) or robot (each motor's braking, as simulated)");
   cmd->add_option("--friction", args->friction, "Guide friction d_f on the body's z rail [N]");
   cmd->add_option("--starts", args->starts, "Multistart per point (default: the task file's)");
   cmd->add_option("--print-level", args->print_level, "IPOPT output level (0-12)");

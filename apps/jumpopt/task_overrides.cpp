@@ -17,4 +17,11 @@ void applySettings(TaskFile& file, const std::vector<std::string>& settings) {
   }
 }
 
+void applyMotorEnvelope(trajopt::JumpTask& task, const std::string& text) {
+  if (text.empty()) return;
+  if (text == "paper") task.motor_envelope = trajopt::MotorEnvelope::Paper;
+  else if (text == "robot") task.motor_envelope = trajopt::MotorEnvelope::Robot;
+  else throw InputError("--motor-envelope", "", "expected paper or robot, got \"" + text + "\"");
+}
+
 }  // namespace jumpopt::cli

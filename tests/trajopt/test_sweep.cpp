@@ -4,6 +4,7 @@
 // shards merged give the rows of the unsharded sweep.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -594,6 +595,31 @@ TEST(SweepCli, SetHoldsATaskParameterAndTellsSweepsApart) {
   bad.insert(bad.end(), {"--set", "torque_regularization=-1"});
   EXPECT_EQ(runCli(bad, dir / "bad.log"), 1);
   EXPECT_NE(readFile(dir / "bad.log").find("--set: torque_regularization: expected a value >= 0"), std::string::npos)
+      << readFile(dir / "bad.log");
+  fs::remove_all(dir);
+}
+
+TEST(SweepCli, MotorEnvelopeHoldsForEveryPointAndTellsSweepsApart) {
+  const fs::path dir = scratch("envelope");
+  std::vector<std::string> robot = sweepArgs("guide_friction=0,3", dir / "robot");
+  robot.insert(robot.end(), {"--motor-envelope", "robot", "--processes", "1"});
+  ASSERT_EQ(runCli(robot, dir / "robot.log"), 0) << readFile(dir / "robot.log");
+  const SweepTable table = trajopt::readSweepCsv(dir / "robot" / "sweep.csv");
+  ASSERT_EQ(table.rows.size(), 2u);
+  for (const auto& r : table.rows) {
+    ASSERT_TRUE(r.solved()) << r.index;
+    const fs::path file = dir / "robot" / "points" / fmt::format("{:03d}_{}", r.index, r.value) / "solution.json";
+    EXPECT_EQ(nlohmann::json::parse(readFile(file))["motor_envelope"], "robot") << file;
+  }
+  // Resuming without the override is refused: the envelope is part of the sweep's identity.
+  std::vector<std::string> resume = sweepArgs("guide_friction=0,3", dir / "robot");
+  resume.push_back("--resume");
+  EXPECT_EQ(runCli(resume, dir / "resume.log"), 1);
+  EXPECT_NE(readFile(dir / "resume.log").find("holds a different sweep"), std::string::npos) << readFile(dir / "resume.log");
+  std::vector<std::string> bad = sweepArgs("guide_friction=0,3", dir / "bad");
+  bad.insert(bad.end(), {"--motor-envelope", "mirror"});
+  EXPECT_EQ(runCli(bad, dir / "bad.log"), 1);
+  EXPECT_NE(readFile(dir / "bad.log").find("--motor-envelope: expected paper or robot"), std::string::npos)
       << readFile(dir / "bad.log");
   fs::remove_all(dir);
 }
