@@ -27,7 +27,9 @@ void keepSolverWorkspaceInTheHeap() {
 #endif
 }
 
-double seconds(const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); }
+double seconds(const timeval& t) {
+  return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+}
 
 /// The last kernel reading of this thread, and when (monotonic clock) it was taken.
 struct CoarseUsage {
