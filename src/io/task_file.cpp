@@ -22,9 +22,17 @@ DesignValue parseDesignValue(const YamlValue& value, const DesignValue& fallback
   // Angles ("rad") also take units, like "5 deg".
   const bool angle = unit == "rad";
   const auto number = [&](const YamlValue& v) { return angle ? v.angle() : v.number(unit); };
-  if (value.node().IsScalar()) return {number(value), -trajopt::kInfinity, trajopt::kInfinity, false};
-  const YamlMap map = value.map({"initial", "x", "free", "bounds"});
   DesignValue out = fallback;
+  if (value.node().IsScalar()) {
+    // Held at the number. The default bounds stay, widened to it (as a sweep holds a value), so
+    // that code reading them (the guess's push ends by duration.upper) sees a range holding it.
+    out.initial = number(value);
+    out.free = false;
+    out.lower = std::min(out.lower, out.initial);
+    out.upper = std::max(out.upper, out.initial);
+    return out;
+  }
+  const YamlMap map = value.map({"initial", "x", "free", "bounds"});
   if (auto v = map.optional("initial")) out.initial = number(*v);
   if (auto v = map.optional("x")) out.initial = number(*v);
   if (auto v = map.optional("free")) out.free = v->choice({"false", "true"}) == 1;
@@ -314,7 +322,7 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.gait.enabled = true;
     task.gait.desired_velocity = gait.required("desired_velocity").number("m/s");
     task.gait.min_flight_time = gait.nonNegativeOr("min_flight_time", 0.0, "s");
-    task.gait.min_foot_clearance = gait.numberOr("min_foot_clearance", 0.0, "m");
+    task.gait.min_foot_clearance = gait.nonNegativeOr("min_foot_clearance", 0.0, "m");
     task.gait.touchdown_joint_bounds.assign(model.joints.size(), {std::nan(""), std::nan("")});
     if (auto posture = gait.optional("touchdown_posture")) {
       if (!posture->node().IsMap()) posture->fail("expected a map from joint names to [lower, upper] angles");
@@ -324,7 +332,9 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
         std::size_t j = 0;
         while (j < model.joints.size() && model.joints[j].name != key) ++j;
         if (j == model.joints.size()) item.fail("no joint named '" + key + "'");
-        task.gait.touchdown_joint_bounds[j] = item.anglePair();
+        const auto [lower, upper] = item.anglePair();
+        if (!(lower <= upper)) item.fail("expected [lower, upper] with lower <= upper");
+        task.gait.touchdown_joint_bounds[j] = {lower, upper};
       }
     }
   }

@@ -502,6 +502,27 @@ TEST(TaskFile, ErrorsNameTheFileTheFieldAndWhatWasExpected) {
                 .find("lower > 0"),
             std::string::npos);
   EXPECT_NE(errorOf(robot + "initial_body_pitch: 0.1\n").find("not a free coordinate"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "duration: 0\n").find("duration: the stance duration must be positive"), std::string::npos);
+  const std::string legs = "robot: two_dof_leg.yaml\ngait: {desired_velocity: -1, ";
+  const std::string reversed = errorOf(legs + "touchdown_posture: {hip: [30 deg, -60 deg]}}\n");
+  EXPECT_NE(reversed.find("task.yaml: gait.touchdown_posture.hip"), std::string::npos) << reversed;
+  EXPECT_NE(reversed.find("lower <= upper"), std::string::npos) << reversed;
+  const std::string clearance = errorOf(legs + "min_foot_clearance: -0.01}\n");
+  EXPECT_NE(clearance.find("min_foot_clearance"), std::string::npos) << clearance;
+}
+
+TEST(TaskFile, APlainNumberHoldsADesignValueInsideItsDefaultRange) {
+  // task_file.hpp: "each value is a number (held there) or {initial, free, bounds}".
+  const std::string robots = std::string(JUMPOPT_SOURCE_DIR) + "/robots";
+  const TaskFile held = parseTaskFile("robot: single_dof_leg.yaml\nduration: 0.09\n", "task.yaml", robots);
+  EXPECT_EQ(held.task.duration.initial, 0.09);
+  EXPECT_FALSE(held.task.duration.free);
+  EXPECT_LE(held.task.duration.lower, 0.09);
+  EXPECT_GE(held.task.duration.upper, 0.09);
+  // Beyond the default range the range is widened to hold it.
+  const TaskFile slow = parseTaskFile("robot: single_dof_leg.yaml\nduration: 0.8\n", "task.yaml", robots);
+  EXPECT_EQ(slow.task.duration.upper, 0.8);
+  EXPECT_GT(slow.task.duration.lower, 0.0);
 }
 
 TEST(TaskFile, SolverBarriersOfColdAndWarmStarts) {
