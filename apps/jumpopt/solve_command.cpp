@@ -32,18 +32,18 @@ namespace {
 struct SolveArgs {
   std::string task;
   std::string output = "out/solve";
-  int starts = 0;
+  int starts = cli::kNotGiven;
   int threads = 0;
   int processes = 0;
-  int knots = 0;
-  int order = -1;
+  int knots = cli::kNotGiven;
+  int order = cli::kNotGiven;
   std::string transcription;
   std::string scheme;
   std::string motor_envelope;
   std::optional<double> friction;
   std::vector<std::string> sets;  ///< --set NAME=VALUE, in order
   std::string warm_start;
-  int print_level = -1;
+  int print_level = cli::kNotGiven;
   bool no_verify = false;
   bool no_report = false;
 };
@@ -91,8 +91,8 @@ void simulateGaitCycles(const TaskFile& file, const trajopt::JumpSolution& s, co
 int runSolve(const SolveArgs& args) {
   TaskFile file = loadTaskFile(args.task);
   trajopt::JumpTask& task = file.task;
-  if (args.knots > 0) task.knots = args.knots;
-  if (args.order >= 0) task.order = args.order;
+  if (args.knots != cli::kNotGiven) task.knots = cli::wholeNumberOption("--knots", args.knots, 2, 2000);
+  if (args.order != cli::kNotGiven) task.order = cli::wholeNumberOption("--order", args.order, 0, 2000);
   if (!args.transcription.empty()) {
     if (args.transcription == "acceleration") task.transcription = trajopt::Transcription::AccelerationLevel;
     else if (args.transcription == "projected") task.transcription = trajopt::Transcription::Consistent;
@@ -105,13 +105,15 @@ int runSolve(const SolveArgs& args) {
     else throw InputError("--scheme", "", "expected trapezoidal or hermite_simpson");
   }
   cli::applyMotorEnvelope(task, args.motor_envelope);
-  if (args.friction) task.model.body.coordinates[1].friction = *args.friction;
+  if (args.friction) cli::applyFriction(file, *args.friction);
   cli::applySettings(file, args.sets);
   trajopt::JumpSolveOptions options;
   options.solver = file.solver;
-  if (args.print_level >= 0) options.solver.print_level = args.print_level;
-  options.starts = args.starts > 0 ? args.starts : file.starts;
-  options.threads = args.threads;
+  if (args.print_level != cli::kNotGiven)
+    options.solver.print_level = cli::wholeNumberOption("--print-level", args.print_level, 0, 12);
+  options.starts = args.starts != cli::kNotGiven ? cli::wholeNumberOption("--starts", args.starts, 1, 10000) : file.starts;
+  options.threads = cli::wholeNumberOption("--threads", args.threads, 0, 1024);
+  cli::wholeNumberOption("--processes", args.processes, 0, 1024);
   // Starts side by side need processes (IPOPT/MUMPS is one solve at a time per process).
   options.processes = args.processes > 0 ? args.processes : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   options.verify = !args.no_verify;

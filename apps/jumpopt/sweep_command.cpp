@@ -60,12 +60,12 @@ struct SweepArgs {
   std::string vary;
   std::string output = "out/sweep";
   std::string shard;
-  int knots = 0;
+  int knots = cli::kNotGiven;
   std::optional<double> friction;
   std::vector<std::string> sets;  ///< --set NAME=VALUE, in order
   std::string motor_envelope;     ///< --motor-envelope paper|robot; empty: the task's
-  int starts = 0;
-  int print_level = -1;
+  int starts = cli::kNotGiven;
+  int print_level = cli::kNotGiven;
   int processes = 0;
   bool resume = false;
   bool retry_failed = false;
@@ -220,10 +220,10 @@ struct PreparedSweep {
 PreparedSweep prepare(const SweepArgs& args) {
   PreparedSweep p;
   p.file = loadTaskFile(args.task);
-  if (args.knots > 0) p.file.task.knots = args.knots;
-  if (args.friction) {
-    trajopt::applySweepParameter(p.file, "guide_friction", *args.friction);
-  }
+  if (args.knots != cli::kNotGiven) p.file.task.knots = cli::wholeNumberOption("--knots", args.knots, 2, 2000);
+  if (args.starts != cli::kNotGiven) cli::wholeNumberOption("--starts", args.starts, 1, 10000);
+  if (args.print_level != cli::kNotGiven) cli::wholeNumberOption("--print-level", args.print_level, 0, 12);
+  if (args.friction) cli::applyFriction(p.file, *args.friction);
   cli::applySettings(p.file, args.sets);
   cli::applyMotorEnvelope(p.file.task, args.motor_envelope);
   if (args.vary.empty()) throw InputError("--vary", "", "expected NAME=START:STOP:STEP (see --help)");
@@ -232,7 +232,9 @@ PreparedSweep prepare(const SweepArgs& args) {
   trajopt::checkSweepParameter(p.file, p.spec.parameter);
   std::string identity = readText(args.task) + "\n--robot--\n" + readText(p.file.robot_path);
   identity += fmt::format("\n--knots {} --friction {} --starts {} --cold {} --primal {} --no-verify {}\n",
-                          args.knots, args.friction ? fmt::format("{}", *args.friction) : "none", args.starts,
+                          // not given: 0, as before kNotGiven, so that older sweeps still resume
+                          std::max(args.knots, 0), args.friction ? fmt::format("{}", *args.friction) : "none",
+                          std::max(args.starts, 0),
                           args.cold, args.primal_only, args.no_verify);
   for (const std::string& set : args.sets) identity += "--set " + set + "\n";
   if (!args.motor_envelope.empty()) identity += "--motor-envelope " + args.motor_envelope + "\n";
@@ -425,8 +427,8 @@ int runSweep(const SweepArgs& args) {
 
   trajopt::SweepPointOptions options;
   options.solver = p.file.solver;
-  if (args.print_level >= 0) options.solver->print_level = args.print_level;
-  if (args.starts > 0) options.starts = args.starts;
+  if (args.print_level != cli::kNotGiven) options.solver->print_level = args.print_level;
+  if (args.starts != cli::kNotGiven) options.starts = args.starts;
   options.verify = !args.no_verify;
   options.multipliers = !args.primal_only;
 

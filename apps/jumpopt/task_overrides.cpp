@@ -17,6 +17,21 @@ void applySettings(TaskFile& file, const std::vector<std::string>& settings) {
   }
 }
 
+void applyFriction(TaskFile& file, double guide_friction) {
+  try {
+    trajopt::applySweepParameter(file, "guide_friction", guide_friction);
+  } catch (const InputError& e) {
+    throw e.inFile("--friction");
+  }
+}
+
+int wholeNumberOption(const std::string& option, int value, int lowest, int highest) {
+  if (value < lowest || value > highest)
+    throw InputError(option, "", "expected a whole number from " + std::to_string(lowest) + " to " +
+                                     std::to_string(highest) + ", got " + std::to_string(value));
+  return value;
+}
+
 void applyMotorEnvelope(trajopt::JumpTask& task, const std::string& text) {
   if (text.empty()) return;
   if (text == "paper") task.motor_envelope = trajopt::MotorEnvelope::Paper;

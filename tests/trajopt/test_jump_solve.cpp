@@ -301,8 +301,11 @@ TEST(JumpSolveMultiLegLong, FlatTwoDofPlanNeedsTheMotorsBrakingAndJumpsHigherPla
   options.solver = file.solver;
   const auto paper = trajopt::solveJump(file.task, options);
   ASSERT_EQ(paper.result.status, SolveStatus::Success) << paper.result.message;
-  for (const auto& joint : file.task.model.joints)
-    if (joint.motor) ASSERT_EQ(joint.motor->braking, MotorBraking::CurrentLimit);
+  for (const auto& joint : file.task.model.joints) {
+    if (joint.motor) {
+      ASSERT_EQ(joint.motor->braking, MotorBraking::CurrentLimit);
+    }
+  }
   ASSERT_TRUE(paper.verification.simulation.ok()) << paper.verification.simulation.message;
   EXPECT_NEAR(paper.verification.simulated_stance, paper.trajectory.duration, 1e-6);
 
@@ -371,6 +374,37 @@ TEST(JumpSolveCli, WritesTheSolutionAndExitsZero) {
   }
   const std::string bad = std::string(JUMPOPT_CLI) + " solve /nonexistent.yaml > /dev/null 2>&1";
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 1);
+}
+
+TEST(JumpSolveCli, OutOfRangeOptionsAreErrorsThatNameThem) {
+  // Each was accepted and silently ignored (exit 0), or, for --friction -1, solved a wrong task;
+  // --knots 100000 built a 4 GB problem. The ranges are the task file's.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "jumpopt_test_solve_cli_ranges";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--knots 0", "--knots: expected a whole number from 2 to 2000, got 0"},
+      {"--knots 100000", "--knots: expected a whole number from 2 to 2000, got 100000"},
+      {"--order -1", "--order: expected a whole number from 0 to 2000, got -1"},
+      {"--starts 0", "--starts: expected a whole number from 1 to 10000, got 0"},
+      {"--print-level 99", "--print-level: expected a whole number from 0 to 12, got 99"},
+      {"--processes -1", "--processes: expected a whole number from 0 to 1024, got -1"},
+      {"--threads -1", "--threads: expected a whole number from 0 to 1024, got -1"},
+      {"--friction -1", "--friction: guide_friction: expected d_f >= 0 [N], got -1"},
+      {"--friction nan", "--friction: guide_friction: expected a finite value"},
+  };
+  for (const auto& [option, message] : cases) {
+    const std::filesystem::path log = dir / "log";
+    const std::string command = std::string(JUMPOPT_CLI) + " solve " + JUMPOPT_SOURCE_DIR +
+                                "/examples/tasks/single_leg_max_height.yaml " + option + " --no-report -o " +
+                                (dir / "out").string() + " > " + log.string() + " 2>&1";
+    EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 1) << option;
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find(message), std::string::npos) << option << ": " << text;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out" / "solution.json")) << option;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(JumpSolveCli, DesignTaskWritesTheOptimizedRobotThatSimulateRuns) {

@@ -624,6 +624,25 @@ TEST(SweepCli, MotorEnvelopeHoldsForEveryPointAndTellsSweepsApart) {
   fs::remove_all(dir);
 }
 
+TEST(SweepCli, OutOfRangeOptionsAreErrorsBeforeAnyWork) {
+  const fs::path dir = scratch("ranges");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--knots", "1"}, "--knots: expected a whole number from 2 to 2000, got 1"},
+      {{"--starts", "0"}, "--starts: expected a whole number from 1 to 10000, got 0"},
+      {{"--print-level", "-5"}, "--print-level: expected a whole number from 0 to 12, got -5"},
+      {{"--friction", "nan"}, "--friction: guide_friction: expected a finite value"},
+  };
+  for (const auto& [extra, message] : cases) {
+    std::vector<std::string> args = sweepArgs("guide_friction=0,3", dir / "out");
+    if (extra[0] == "--knots") args.erase(args.begin() + 4, args.begin() + 6);  // sweepArgs' own --knots
+    args.insert(args.end(), extra.begin(), extra.end());
+    EXPECT_EQ(runCli(args, dir / "log"), 1) << extra[0];
+    EXPECT_NE(readFile(dir / "log").find(message), std::string::npos) << readFile(dir / "log");
+    EXPECT_FALSE(fs::exists(dir / "out" / "sweep.csv")) << extra[0];
+  }
+  fs::remove_all(dir);
+}
+
 TEST(SweepCli, UnknownParameterIsAnErrorBeforeAnyWork) {
   const fs::path dir = scratch("unknown");
   EXPECT_EQ(runCli(sweepArgs("gear=1:2:1", dir / "out"), dir / "log"), 1);
