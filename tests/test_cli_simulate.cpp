@@ -149,6 +149,12 @@ TEST(CliSimulate, BadArguments) {
   const fs::path torque = dir / "bad_torque.csv";
   std::ofstream(torque) << "t,tau\n0,1\n0,2\n";
   expectFailure("simulate '" + kLeg + "' --torque '" + torque.string() + "'", "increase strictly");
+  expectFailure("simulate '" + kLeg + "' --flight pd --kp nan", "--kp: expected a finite gain >= 0, got nan");
+  expectFailure("simulate '" + kLeg + "' --flight pd --kd -1", "--kd: expected a finite gain >= 0, got -1");
+  const fs::path word = dir / "word_torque.csv";
+  std::ofstream(word) << "t,tau\n0,abc\n";
+  expectFailure("simulate '" + kLeg + "' --torque '" + word.string() + "'",
+                word.string() + ": line 2: expected a finite number, got 'abc'");
 }
 
 TEST(CliSearch, SmallGrid) {

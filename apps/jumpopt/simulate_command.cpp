@@ -3,6 +3,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <utility>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -81,7 +82,11 @@ sim::SampledTorque readTorqueFile(const std::string& path, const Model& model) {
     if (static_cast<int>(fields.size()) != columns)
       throw InputError(path, where, fmt::format("expected {} values, got {}", columns, fields.size()));
     std::vector<double> values;
-    for (const std::string& field : fields) values.push_back(parseNumber(trim(field), where));
+    try {
+      for (const std::string& field : fields) values.push_back(parseNumber(trim(field), where));
+    } catch (const InputError& e) {
+      throw e.inFile(path);  // parseNumber knows the line, not the file
+    }
     if (!times.empty() && !(values[0] > times.back()))
       throw InputError(path, where, "the times must increase strictly");
     times.push_back(values[0]);
@@ -199,6 +204,11 @@ int runSimulate(const SimulateArgs& args) {
   if (args.flight == "zero") {
     flight_controller = std::make_unique<sim::ZeroTorque>(model);
   } else if (args.flight == "pd") {
+    // A NaN gain made the PD torque NaN, which the motor clamp turns into zero torque: a
+    // zero-torque flight reported as a PD one.
+    for (const auto& [name, gain] : {std::pair<const char*, double>{"--kp", args.kp}, {"--kd", args.kd}})
+      if (!(std::isfinite(gain) && gain >= 0.0))
+        throw InputError("", name, fmt::format("expected a finite gain >= 0, got {}", gain));
     Eigen::VectorXd target(model.actuatorCount());
     for (int k = 0; k < model.actuatorCount(); ++k)
       target[k] = initial.q[model.joints[model.actuatedJoints()[k]].index];
