@@ -556,6 +556,14 @@ int runSweep(const SweepArgs& args) {
   }
   report::copyRobotFile(p.file.robot_path, dir);
   if (!args.no_report) writeReportFor(dir.string(), "");
+  // Failed points are results (their rows say why), but a sweep without one solved point is a
+  // failure for a script that runs it: every value invalid, or the task infeasible throughout.
+  const bool any_solved =
+      std::any_of(table.rows.begin(), table.rows.end(), [](const SweepRow& r) { return r.solved(); });
+  if (!table.rows.empty() && !any_solved) {
+    std::cerr << "jumpopt: no point of the sweep was solved (see the failed rows above)\n";
+    return 1;
+  }
   return 0;
 }
 

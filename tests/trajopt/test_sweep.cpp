@@ -643,6 +643,16 @@ TEST(SweepCli, OutOfRangeOptionsAreErrorsBeforeAnyWork) {
   fs::remove_all(dir);
 }
 
+TEST(SweepCli, ASweepWithoutASolvedPointExitsOneAndKeepsItsRows) {
+  const fs::path dir = scratch("none_solved");
+  EXPECT_EQ(runCli(sweepArgs("body_mass=-1,-2", dir / "out"), dir / "log"), 1);
+  EXPECT_NE(readFile(dir / "log").find("no point of the sweep was solved"), std::string::npos) << readFile(dir / "log");
+  const SweepTable table = trajopt::readSweepCsv(dir / "out" / "sweep.csv");
+  ASSERT_EQ(table.rows.size(), 2u);
+  for (const auto& r : table.rows) EXPECT_EQ(r.status, "invalid") << r.value;
+  fs::remove_all(dir);
+}
+
 TEST(SweepCli, UnknownParameterIsAnErrorBeforeAnyWork) {
   const fs::path dir = scratch("unknown");
   EXPECT_EQ(runCli(sweepArgs("gear=1:2:1", dir / "out"), dir / "log"), 1);
