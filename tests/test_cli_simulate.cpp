@@ -151,6 +151,17 @@ TEST(CliSimulate, BadArguments) {
   expectFailure("simulate '" + kLeg + "' --torque '" + torque.string() + "'", "increase strictly");
   expectFailure("simulate '" + kLeg + "' --flight pd --kp nan", "--kp: expected a finite gain >= 0, got nan");
   expectFailure("simulate '" + kLeg + "' --flight pd --kd -1", "--kd: expected a finite gain >= 0, got -1");
+  // A robot without a free body z cannot be placed by --p/--z1 (the error named "grid search").
+  const fs::path pinned = dir / "pinned.yaml";
+  {
+    std::ifstream in(kLeg);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string free_z = "z: {mode: free, friction: 0.0}";
+    ASSERT_NE(text.find(free_z), std::string::npos);
+    text.replace(text.find(free_z), free_z.size(), "z: {mode: fixed, value: 0.3}");
+    std::ofstream(pinned) << text;
+  }
+  expectFailure("simulate '" + pinned.string() + "'", pinned.string() + ": body.coordinates.z: the start posture from --p/--z1");
   const fs::path word = dir / "word_torque.csv";
   std::ofstream(word) << "t,tau\n0,abc\n";
   expectFailure("simulate '" + kLeg + "' --torque '" + word.string() + "'",

@@ -181,6 +181,11 @@ int runSimulate(const SimulateArgs& args) {
                                                  model.joints.size(), posture_options.joint_seed.size()));
     const double p = args.p.value_or(0.0775);
     const double z1 = args.z1.value_or(0.03);
+    const int z = model.bodyIndex(BodyAxis::Z);
+    if (z < 0 || model.body.coordinates[static_cast<int>(BodyAxis::Z)].mode != CoordinateMode::Free)
+      throw InputError(args.robot, "body.coordinates.z",
+                       "the start posture from --p/--z1 sets the body's height z, which is not a free "
+                       "coordinate of this robot; give the posture with --q");
     const sim::StartPosture posture = sim::startPosture(model, p, z1, posture_options);
     if (!posture.ok)
       throw InputError("", "--p/--z1", fmt::format("no start posture at p = {} m, z1 = {} m: {}", p,

@@ -119,7 +119,16 @@ int runSolve(const SolveArgs& args) {
   options.verify = !args.no_verify;
   if (!args.warm_start.empty()) options.warm_start = readWarmStart(args.warm_start, task);
 
-  const trajopt::JumpSolution s = trajopt::solveJump(task, options);
+  const trajopt::JumpSolution s = [&] {
+    try {
+      return trajopt::solveJump(task, options);
+    } catch (const InputError& e) {
+      // Checks of the task against its robot (a gait on guided body, the posture of the
+      // crouch, ...) know the field, not the file.
+      if (e.file().empty()) throw e.inFile(args.task);
+      throw;
+    }
+  }();
   const std::filesystem::path dir(args.output);
   std::filesystem::create_directories(dir);
   writeSolutionFiles(dir, file, s);

@@ -376,7 +376,7 @@ TEST(JumpSolveCli, WritesTheSolutionAndExitsZero) {
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 1);
 }
 
-TEST(JumpSolveCli, OutOfRangeOptionsAreErrorsThatNameThem) {
+TEST(JumpSolveCli, BadOptionsAndTaskErrorsNameTheirSource) {
   // Each was accepted and silently ignored (exit 0), or, for --friction -1, solved a wrong task;
   // --knots 100000 built a 4 GB problem. The ranges are the task file's.
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "jumpopt_test_solve_cli_ranges";
@@ -404,6 +404,15 @@ TEST(JumpSolveCli, OutOfRangeOptionsAreErrorsThatNameThem) {
     EXPECT_NE(text.find(message), std::string::npos) << option << ": " << text;
     EXPECT_FALSE(std::filesystem::exists(dir / "out" / "solution.json")) << option;
   }
+  // A check of the task against its robot names the task file too.
+  const std::filesystem::path gait = dir / "gait_on_guides.yaml";
+  std::ofstream(gait) << "robot: " << JUMPOPT_SOURCE_DIR << "/robots/single_dof_leg.yaml\ngait: {desired_velocity: -1}\n";
+  const std::string command = std::string(JUMPOPT_CLI) + " solve " + gait.string() + " -o " + (dir / "out").string() +
+                              " > " + (dir / "log").string() + " 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 1);
+  std::ifstream in(dir / "log");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find(gait.string() + ": gait: a gait needs the body's x and z free"), std::string::npos) << text;
   std::filesystem::remove_all(dir);
 }
 
