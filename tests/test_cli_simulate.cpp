@@ -168,6 +168,17 @@ TEST(CliSimulate, BadArguments) {
                 word.string() + ": line 2: expected a finite number, got 'abc'");
 }
 
+TEST(CliSearch, BadRangesAndSeedsAreNamedOnce) {
+  const fs::path dir = freshDir("search_bad");
+  const CliResult range = runCli("search '" + kLeg + "' --p 0.1:0.05:0.025 -o '" + dir.string() + "'", dir);
+  EXPECT_EQ(range.exit_code, 1);
+  EXPECT_NE(range.err.find("error: --p: expected start <= stop"), std::string::npos) << range.err;
+  // Without --seed the default seed is the single leg's: the error says so and what to give.
+  const CliResult seed = runCli("search '" + kSourceDir + "/robots/biped.yaml' -o '" + dir.string() + "'", dir);
+  EXPECT_EQ(seed.exit_code, 1);
+  EXPECT_NE(seed.err.find("give --seed with 4 joint angles"), std::string::npos) << seed.err;
+}
+
 TEST(CliSearch, SmallGrid) {
   const fs::path dir = freshDir("search");
   const CliResult r = runCli("search '" + kLeg + "' --p 0.05:0.10:0.025 --z1 0.03:0.43:0.2 "

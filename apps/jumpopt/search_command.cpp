@@ -62,7 +62,7 @@ sim::GridRange parseRange(const std::string& text, const std::string& what) {
     throw InputError("", what, "expected START:STOP:STEP (or one value), got '" + text + "'");
   }
   try {
-    range.validate(what);
+    range.validate("");  // the error names `what` once
   } catch (const std::invalid_argument& e) {
     throw InputError("", what, e.what());
   }
@@ -174,8 +174,13 @@ int runSearch(const SearchArgs& args) {
     for (const std::string& part : split(args.seed, ',')) options.joint_seed.push_back(parseNumber(part, "--seed"));
   }
   if (options.joint_seed.size() != loaded.joints.size())
-    throw InputError("", "--seed", fmt::format("expected {} joint angles, got {}",
-                                               loaded.joints.size(), options.joint_seed.size()));
+    throw InputError("", "--seed",
+                     args.seed.empty()
+                         ? fmt::format("this robot has {} joints and the default seed (the single leg's) {} angles: "
+                                       "give --seed with {} joint angles",
+                                       loaded.joints.size(), options.joint_seed.size(), loaded.joints.size())
+                         : fmt::format("expected {} joint angles, got {}", loaded.joints.size(),
+                                       options.joint_seed.size()));
   const int z_index = loaded.bodyIndex(BodyAxis::Z);
   if (z_index < 0 || loaded.body.coordinates[static_cast<int>(BodyAxis::Z)].mode != CoordinateMode::Free)
     throw InputError(args.robot, "body.coordinates.z.mode", "the search needs a free body z");

@@ -48,11 +48,12 @@ const char* toString(HeightMetric metric) {
 }
 
 void GridRange::validate(const std::string& name) const {
+  const std::string prefix = name.empty() ? std::string() : name + ": ";
   if (!std::isfinite(start) || !std::isfinite(stop) || !std::isfinite(step))
-    throw std::invalid_argument(name + ": the range must be finite");
-  if (!(step > 0)) throw std::invalid_argument(name + ": the step must be > 0");
-  if (stop < start) throw std::invalid_argument(name + ": expected start <= stop");
-  if ((stop - start) / step > 1e7) throw std::invalid_argument(name + ": more than 1e7 values");
+    throw std::invalid_argument(prefix + "the range must be finite");
+  if (!(step > 0)) throw std::invalid_argument(prefix + "the step must be > 0");
+  if (stop < start) throw std::invalid_argument(prefix + "expected start <= stop");
+  if ((stop - start) / step > 1e7) throw std::invalid_argument(prefix + "more than 1e7 values");
 }
 
 int GridRange::count() const {
