@@ -198,6 +198,27 @@ TEST(ReportErrors, NamesTheFileAndWhatWasExpected) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(ReportErrors, ASolutionWithoutJointCoordinatesIsReportedWithoutItsJointFigure) {
+  // Its joint-angle figure had no curve, and gnuplot failed on the empty plot command.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "jumpopt_report_no_joints";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::string text = readFile(kSource + "/tests/report/solution/solution.json");
+  const std::string names = "\"coordinates\": [";
+  const std::size_t at = text.find(names);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, text.find(']', at) + 1 - at, "\"coordinates\": [\"x\"]");
+  jumpopt::io::writeFileAtomically(dir / "solution.json", text);
+  jr::ReportOptions options;
+  options.png = false;
+  const jr::ReportFiles files = jr::writeReport(dir, options);
+  bool noted = false;
+  for (const std::string& note : files.notes) noted = noted || note.find("joint_angles") != std::string::npos;
+  EXPECT_TRUE(noted);
+  EXPECT_TRUE(std::filesystem::exists(dir / "report.html"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ReportErrors, MissingGnuplotSaysWhatToInstall) {
   const std::string e = errorOf([] { jr::findGnuplot("/nonexistent/gnuplot"); });
   EXPECT_NE(e.find("gnuplot-nox"), std::string::npos) << e;

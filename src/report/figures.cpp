@@ -269,6 +269,7 @@ Figure jointAngles(const SimulationData* sim, const SolutionData* sol) {
                            plots.empty() ? "" : ", \\\n     ", i, colour(i), quote(coords[i] + " (NLP knots)"));
     }
   }
+  if (plots.empty()) return Figure{};  // no joint coordinate: buildFigures notes it
   const double t1 = sim ? col(*sim, "t")->back() : sol->t.back();
   f.script = clearMarks() + takeOffMarks(sim, 0, t1) +
              fmt::format("set xrange [0:{}]\n", 1e3 * t1) +
@@ -769,7 +770,8 @@ std::vector<Figure> buildFigures(const ResultFolder& folder, const Model* model,
   if (sim && model) add(snapshots(*sim, *model));
   else if (sim) notes.push_back("snapshots: no robot file (robot.yaml) in the folder: the robot is not drawn");
   if (sim || sol) {
-    add(jointAngles(sim, sol));
+    if (Figure joints = jointAngles(sim, sol); !joints.name.empty()) add(std::move(joints));
+    else notes.push_back("joint_angles: the files name no joint coordinate with samples");
     if ((sim && col(*sim, "q.z")) || (sol && sol->q.count("z"))) add(bodyHeight(sim, sol, model));
     add(torque(sim, sol, model, notes));
     add(groundForces(sim, sol, notes));
