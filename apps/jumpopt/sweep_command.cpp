@@ -611,7 +611,7 @@ void addSweepCommand(CLI::App& app, Action& action) {
       "sweep", "Solve a task at every value of a parameter, warm-starting each point from its neighbour (Fig. 8)");
   cmd->add_option("task", args->task, "Task file (YAML)");
   cmd->add_option("--vary", args->vary,
-                  "NAME=START:STOP:STEP (STOP included) or NAME=V1,V2,...; NAME is goal_height [m], guide_friction "
+                  "NAME=START:STOP:STEP (STOP included when on the grid, else the last value before it) or NAME=V1,V2,...; NAME is goal_height [m], guide_friction "
                   "[N], slope [deg], mu, gear_ratio[.JOINT], link_length.LINK [m], body_mass [kg], "
                   "link_mass.LINK [kg], knots, order, p [m], foot_x.FOOT [m], z1 [m], duration [s], gravity, "
                   "min_takeoff_velocity");

@@ -17,7 +17,9 @@ double parseNumber(const std::string& text, const std::string& what) {
     used = 0;
   }
   while (used < text.size() && std::isspace(static_cast<unsigned char>(text[used]))) ++used;
-  if (used == 0 || used != text.size() || !std::isfinite(value))
+  // std::stod also reads hexadecimal ("0x1" is 1), which task and robot files (YAML) reject.
+  const bool hexadecimal = text.find_first_of("xX") != std::string::npos;
+  if (used == 0 || used != text.size() || !std::isfinite(value) || hexadecimal)
     throw InputError("", what, "expected a finite number, got '" + text + "'");
   return value;
 }

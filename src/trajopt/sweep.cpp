@@ -35,8 +35,10 @@ double number(const std::string& text, const std::string& field, const std::stri
   } catch (const std::exception&) {
     used = 0;
   }
-  if (t.empty() || used != t.size() || !std::isfinite(value))
-    throw InputError(field, "", fmt::format("expected a finite number for {}, got '{}'", what, t));
+  // std::stod also reads hexadecimal ("0x1" is 1), which task files (YAML) reject: so here.
+  const bool hexadecimal = t.find_first_of("xX") != std::string::npos;
+  if (t.empty() || used != t.size() || !std::isfinite(value) || hexadecimal)
+    throw InputError(field, "", fmt::format("expected a finite decimal number for {}, got '{}'", what, t));
   return value;
 }
 

@@ -75,7 +75,7 @@ TEST(SweepSpec, ParsesRangesListsAndShards) {
   spec = trajopt::parseSweepSpec(" mu = 0.5, 0.8,1 ");
   EXPECT_EQ(spec.parameter, "mu");
   EXPECT_EQ(spec.values, (std::vector<double>{0.5, 0.8, 1}));
-  for (const char* bad : {"goal_height", "=1:2:1", "x=1:2", "x=1:b:1", "x=1,,2", "x=1:2:nan"})
+  for (const char* bad : {"goal_height", "=1:2:1", "x=1:2", "x=1:b:1", "x=1,,2", "x=1:2:nan", "x=0x1,0.5"})
     EXPECT_NE(errorOf([&] { trajopt::parseSweepSpec(bad); }).find("--vary"), std::string::npos) << bad;
 
   spec = trajopt::parseSweepSpec("mu=1:5:1");
