@@ -37,7 +37,7 @@ DesignValue parseDesignValue(const YamlValue& value, const DesignValue& fallback
   if (auto v = map.optional("x")) out.initial = number(*v);
   if (auto v = map.optional("free")) out.free = v->choice({"false", "true"}) == 1;
   if (auto v = map.optional("bounds")) {
-    const auto [lower, upper] = angle ? v->anglePair() : std::pair<double, double>(v->vec2(unit)[0], v->vec2(unit)[1]);
+    const auto [lower, upper] = angle ? v->anglePair() : v->numberPair(unit);
     if (!(lower <= upper)) v->fail("expected [lower, upper] with lower <= upper");
     out.lower = lower;
     out.upper = upper;

@@ -173,6 +173,14 @@ std::pair<double, double> YamlValue::anglePair() const {
   return {items[0].angle(), items[1].angle()};
 }
 
+std::pair<double, double> YamlValue::numberPair(std::string_view unit) const {
+  if (!node_.IsDefined() || !node_.IsSequence() || node_.size() != 2)
+    fail(fmt::format("expected a list of two numbers [lower, upper]{}, got {}",
+                     unit.empty() ? "" : fmt::format(" [{}]", unit), describe()));
+  const auto items = list();
+  return {items[0].number(unit), items[1].number(unit)};
+}
+
 std::vector<YamlValue> YamlValue::list() const {
   if (!node_.IsDefined() || !node_.IsSequence()) fail("expected a list, got " + describe());
   std::vector<YamlValue> items;

@@ -48,6 +48,8 @@ class YamlValue {
   Eigen::Vector2d vec2(std::string_view unit = "m") const;
   /// A list of exactly two angles [lower, upper].
   std::pair<double, double> anglePair() const;
+  /// [lower, upper] as two numbers in `unit` (bounds; the order is the caller's to check).
+  std::pair<double, double> numberPair(std::string_view unit) const;
   /// The elements of a list.
   std::vector<YamlValue> list() const;
   /// A map whose keys must all be in `allowed` (and not repeated).

@@ -502,6 +502,8 @@ TEST(TaskFile, ErrorsNameTheFileTheFieldAndWhatWasExpected) {
                 .find("lower > 0"),
             std::string::npos);
   EXPECT_NE(errorOf(robot + "initial_body_pitch: 0.1\n").find("not a free coordinate"), std::string::npos);
+  const std::string bounds = errorOf(robot + "duration: {initial: 0.1, free: true, bounds: [0.2]}\n");
+  EXPECT_NE(bounds.find("duration.bounds: expected a list of two numbers [lower, upper] [s]"), std::string::npos) << bounds;
   EXPECT_NE(errorOf(robot + "duration: 0\n").find("duration: the stance duration must be positive"), std::string::npos);
   const std::string legs = "robot: two_dof_leg.yaml\ngait: {desired_velocity: -1, ";
   const std::string reversed = errorOf(legs + "touchdown_posture: {hip: [30 deg, -60 deg]}}\n");
