@@ -141,6 +141,7 @@ TEST(CliSimulate, BadArguments) {
   expectFailure("simulate '" + kLeg + "' --until never", "--until");
   expectFailure("simulate '" + kLeg + "' --until jumps:0", "jumps:N");
   expectFailure("simulate '" + kLeg + "' --q 1,2", "--q: expected 4 values");
+  expectFailure("simulate '" + kLeg + "' --q ''", "--q: expected 4 values (x, z, hip, knee), got 0");  // not the default posture
   expectFailure("simulate '" + kLeg + "' --p 0.5 --z1 0.03", "no start posture");
   expectFailure("simulate '" + kLeg + "' --flight maybe", "--flight");
   expectFailure("simulate '" + kLeg + "' --torque /no/such/torque.csv", "cannot open the torque file");

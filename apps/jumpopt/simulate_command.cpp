@@ -36,8 +36,8 @@ struct SimulateArgs {
   std::string torque = "max";
   std::optional<double> p;
   std::optional<double> z1;
-  std::string q;
-  std::string seed;
+  std::optional<std::string> q;     ///< given, even empty: an error rather than the default posture
+  std::optional<std::string> seed;
   std::string flight = "zero";
   double kp = 10.0;
   double kd = 0.3;
@@ -156,9 +156,9 @@ int runSimulate(const SimulateArgs& args) {
   // The initial state: a posture from (p, z1) by inverse kinematics, or given as q.
   sim::State initial;
   std::vector<int> stance;
-  if (!args.q.empty()) {
+  if (args.q) {
     if (args.p || args.z1) throw InputError("", "--q", "give either --q or --p/--z1, not both");
-    const std::vector<double> q = parseList(args.q, "--q");
+    const std::vector<double> q = parseList(*args.q, "--q");
     if (static_cast<int>(q.size()) != model.dof())
       throw InputError("", "--q", fmt::format("expected {} values ({}), got {}", model.dof(),
                                               fmt::join(model.coordinateNames(), ", "), q.size()));
@@ -175,7 +175,7 @@ int runSimulate(const SimulateArgs& args) {
   } else {
     sim::JumpSearchOptions posture_options;
     posture_options.simulation = options;
-    if (!args.seed.empty()) posture_options.joint_seed = parseList(args.seed, "--seed");
+    if (args.seed) posture_options.joint_seed = parseList(*args.seed, "--seed");
     if (static_cast<int>(posture_options.joint_seed.size()) != static_cast<int>(model.joints.size()))
       throw InputError("", "--seed", fmt::format("expected {} joint angles, got {}",
                                                  model.joints.size(), posture_options.joint_seed.size()));
