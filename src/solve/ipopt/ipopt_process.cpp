@@ -75,8 +75,8 @@ ClockCounts clockCounts() { return usageOfThisThread().counts; }
 
 // IPOPT 3.11 times each of its tasks (every callback, every linear solve, every phase of an
 // iteration: about 240 timed tasks in the paper's N = 15 solve) by calling Ipopt::CpuTime() and
-// Ipopt::SysTime() at the task's start and end. Each is a getrusage system call, 1.3 µs on this
-// machine: 967 calls, about 1.2 ms of a 16 ms solve (bench/README.md). IPOPT 3.14 stopped
+// Ipopt::SysTime() at the task's start and end. Each is a getrusage system call: 984 calls in
+// that solve, whose time fell by 11 % without them (bench/README.md). IPOPT 3.14 stopped
 // collecting these statistics by default for that reason; Debian 12 ships 3.11.9, where they
 // cannot be switched off. This library never reads them, and IPOPT uses the CPU time otherwise
 // only for its max_cpu_time limit (not set by this library; the wall-time limit is its own).
