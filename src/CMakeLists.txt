@@ -7,6 +7,7 @@ add_library(jumpopt_core
   sim/gait.cpp
   io/robot_file.cpp
   io/yaml_reader.cpp
+  io/number_text.cpp
   io/atomic_file.cpp
   io/trajectory_io.cpp
   io/csv.cpp

@@ -1,6 +1,8 @@
 // Robot files: the shipped robots, every kind of input error, robustness, and the CLI.
 
 #include <gtest/gtest.h>
+
+#include "jumpopt/io/number_text.hpp"
 #include <unistd.h>
 
 #include <sys/wait.h>
@@ -609,6 +611,14 @@ CliResult runCli(const std::string& arguments) {
   result.out = readFile(out);
   result.err = readFile(err);
   return result;
+}
+
+TEST(NumberText, ReadsWholeFiniteDecimalsOnly) {
+  EXPECT_EQ(io::parseFiniteNumber(" 0.3 "), 0.3);
+  EXPECT_EQ(io::parseFiniteNumber("+2"), 2.0);
+  EXPECT_EQ(io::parseFiniteNumber("-1e-3"), -1e-3);
+  for (const char* bad : {"", " ", "0x1", "1.5 m", "inf", "nan", "1e400", "++1", "+"})
+    EXPECT_FALSE(io::parseFiniteNumber(bad).has_value()) << "'" << bad << "'";
 }
 
 TEST(Cli, CheckGoodFile) {

@@ -152,7 +152,7 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
         {"braking", motorBrakingName(m.braking)}};
   }
   j["motors"] = motors;
-  j["motor_envelope"] = task.motor_envelope == trajopt::MotorEnvelope::Paper ? "paper" : "robot";
+  j["motor_envelope"] = trajopt::motorEnvelopeName(task.motor_envelope);
   // The design the trajectory is for: every actuator's γ, the task's link lengths.
   json gears = json::object();
   for (std::size_t a = 0; a < t.gear_ratio.size(); ++a)

@@ -34,9 +34,13 @@ int wholeNumberOption(const std::string& option, int value, int lowest, int high
 
 void applyMotorEnvelope(trajopt::JumpTask& task, const std::string& text) {
   if (text.empty()) return;
-  if (text == "paper") task.motor_envelope = trajopt::MotorEnvelope::Paper;
-  else if (text == "robot") task.motor_envelope = trajopt::MotorEnvelope::Robot;
-  else throw InputError("--motor-envelope", "", "expected paper or robot, got \"" + text + "\"");
+  for (const trajopt::MotorEnvelope envelope : {trajopt::MotorEnvelope::Paper, trajopt::MotorEnvelope::Robot}) {
+    if (text == trajopt::motorEnvelopeName(envelope)) {
+      task.motor_envelope = envelope;
+      return;
+    }
+  }
+  throw InputError("--motor-envelope", "", "expected paper or robot, got \"" + text + "\"");
 }
 
 }  // namespace jumpopt::cli

@@ -2,26 +2,18 @@
 
 #include <cctype>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/io/number_text.hpp"
 
 namespace jumpopt::cli {
 
 double parseNumber(const std::string& text, const std::string& what) {
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  while (used < text.size() && std::isspace(static_cast<unsigned char>(text[used]))) ++used;
-  // std::stod also reads hexadecimal ("0x1" is 1), which task and robot files (YAML) reject.
-  const bool hexadecimal = text.find_first_of("xX") != std::string::npos;
-  if (used == 0 || used != text.size() || !std::isfinite(value) || hexadecimal)
-    throw InputError("", what, "expected a finite number, got '" + text + "'");
-  return value;
+  const std::optional<double> value = io::parseFiniteNumber(text);
+  if (!value) throw InputError("", what, "expected a finite number, got '" + text + "'");
+  return *value;
 }
 
 std::vector<std::string> split(const std::string& text, char separator) {

@@ -211,7 +211,10 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   if (auto v = map.optional("goal_height")) task.goal_height = v->number("m");
   if (auto v = map.optional("torque_regularization")) task.torque_regularization = v->nonNegative();
   if (auto v = map.optional("motor_envelope"))
-    task.motor_envelope = v->choice({"paper", "robot"}) == 0 ? trajopt::MotorEnvelope::Paper : trajopt::MotorEnvelope::Robot;
+    task.motor_envelope = v->choice({trajopt::motorEnvelopeName(trajopt::MotorEnvelope::Paper),
+                                     trajopt::motorEnvelopeName(trajopt::MotorEnvelope::Robot)}) == 0
+                              ? trajopt::MotorEnvelope::Paper
+                              : trajopt::MotorEnvelope::Robot;
   if (auto v = map.optional("energy_model")) {
     static constexpr trajopt::EnergyModel models[] = {trajopt::EnergyModel::Mechanical,
                                                       trajopt::EnergyModel::MechanicalPaper,

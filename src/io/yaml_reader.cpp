@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -12,6 +11,8 @@
 
 #include <fmt/format.h>
 #include <yaml-cpp/eventhandler.h>
+
+#include "jumpopt/io/number_text.hpp"
 
 namespace jumpopt::io {
 
@@ -25,17 +26,6 @@ std::string_view trim(std::string_view s) {
   if (first == std::string_view::npos) return {};
   const auto last = s.find_last_not_of(" \t\r\n");
   return s.substr(first, last - first + 1);
-}
-
-/// A whole string as a finite double; nullopt if it is not exactly a number.
-std::optional<double> parseNumber(std::string_view s) {
-  s = trim(s);
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  if (s.empty() || s.front() == '+') return std::nullopt;
-  double value = 0.0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(value)) return std::nullopt;
-  return value;
 }
 
 std::string quoteValue(std::string_view s) {
@@ -101,7 +91,7 @@ std::string YamlValue::describe() const {
 
 double YamlValue::number(std::string_view unit) const {
   if (node_.IsDefined() && node_.IsScalar()) {
-    if (const auto value = parseNumber(node_.Scalar())) return *value;
+    if (const auto value = parseFiniteNumber(node_.Scalar())) return *value;
   }
   std::string hint;
   if (node_.IsDefined() && node_.IsScalar()) {
@@ -135,7 +125,7 @@ double YamlValue::angle() const {
     } else if (s.ends_with("rad")) {
       s.remove_suffix(3);
     }
-    if (const auto value = parseNumber(s)) return *value * scale;
+    if (const auto value = parseFiniteNumber(s)) return *value * scale;
   }
   fail(fmt::format("expected an angle (a number [rad], or a string like '90 deg' or '1.57 rad'), "
                    "got {}",

@@ -7,11 +7,13 @@
 #include <cstdint>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/io/number_text.hpp"
 
 namespace jumpopt::trajopt {
 
@@ -27,19 +29,11 @@ std::string trimmed(const std::string& text) {
 }
 
 double number(const std::string& text, const std::string& field, const std::string& what) {
-  const std::string t = trimmed(text);
-  std::size_t used = 0;
-  double value = kSweepNaN;
-  try {
-    value = std::stod(t, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  // std::stod also reads hexadecimal ("0x1" is 1), which task files (YAML) reject: so here.
-  const bool hexadecimal = t.find_first_of("xX") != std::string::npos;
-  if (t.empty() || used != t.size() || !std::isfinite(value) || hexadecimal)
-    throw InputError(field, "", fmt::format("expected a finite decimal number for {}, got '{}'", what, t));
-  return value;
+  const std::optional<double> value = io::parseFiniteNumber(text);
+  if (!value)
+    throw InputError(field, "",
+                     fmt::format("expected a finite decimal number for {}, got '{}'", what, trimmed(text)));
+  return *value;
 }
 
 std::vector<std::string> splitOn(const std::string& text, char separator) {

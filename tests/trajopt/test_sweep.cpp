@@ -334,8 +334,8 @@ fs::path scratch(const std::string& name) {
   return dir;
 }
 
-std::vector<std::string> sweepArgs(const std::string& vary, const fs::path& out) {
-  return {"sweep", kTask, "--vary", vary, "--knots", "10", "-o", out.string(), "--no-verify", "--no-report"};
+std::vector<std::string> sweepArgs(const std::string& vary, const fs::path& out, const std::string& knots = "10") {
+  return {"sweep", kTask, "--vary", vary, "--knots", knots, "-o", out.string(), "--no-verify", "--no-report"};
 }
 
 void expectSameRows(const SweepTable& a, const SweepTable& b, double objective_tolerance) {
@@ -356,6 +356,12 @@ void expectSameRows(const SweepTable& a, const SweepTable& b, double objective_t
 std::vector<std::string> withArgs(std::vector<std::string> args, const std::vector<std::string>& extra) {
   args.insert(args.end(), extra.begin(), extra.end());
   return args;
+}
+
+/// Runs `args` and expects exit code 1 with `message` in the output (written to `log`).
+void expectCliError(const std::vector<std::string>& args, const fs::path& log, const std::string& message) {
+  EXPECT_EQ(runCli(args, log), 1) << message;
+  EXPECT_NE(readFile(log).find(message), std::string::npos) << readFile(log);
 }
 
 /// Kills the sweep (`signal`) once a few rows are written, checks the rows, resumes it and
@@ -586,16 +592,11 @@ TEST(SweepCli, SetHoldsATaskParameterAndTellsSweepsApart) {
     EXPECT_GT(b.rows[i].objective, a.rows[i].objective + 1e-3) << i;
   }
   // The override is part of the sweep's identity: resuming the tied folder without it is refused.
-  std::vector<std::string> resume = sweepArgs("guide_friction=0,3", dir / "tied");
-  resume.push_back("--resume");
-  EXPECT_EQ(runCli(resume, dir / "resume.log"), 1);
-  EXPECT_NE(readFile(dir / "resume.log").find("holds a different sweep"), std::string::npos) << readFile(dir / "resume.log");
+  expectCliError(withArgs(sweepArgs("guide_friction=0,3", dir / "tied"), {"--resume"}), dir / "resume.log",
+                 "holds a different sweep");
   // A bad setting is named.
-  std::vector<std::string> bad = sweepArgs("guide_friction=0,3", dir / "bad");
-  bad.insert(bad.end(), {"--set", "torque_regularization=-1"});
-  EXPECT_EQ(runCli(bad, dir / "bad.log"), 1);
-  EXPECT_NE(readFile(dir / "bad.log").find("--set: torque_regularization: expected a value >= 0"), std::string::npos)
-      << readFile(dir / "bad.log");
+  expectCliError(withArgs(sweepArgs("guide_friction=0,3", dir / "bad"), {"--set", "torque_regularization=-1"}),
+                 dir / "bad.log", "--set: torque_regularization: expected a value >= 0");
   fs::remove_all(dir);
 }
 
@@ -612,41 +613,34 @@ TEST(SweepCli, MotorEnvelopeHoldsForEveryPointAndTellsSweepsApart) {
     EXPECT_EQ(nlohmann::json::parse(readFile(file))["motor_envelope"], "robot") << file;
   }
   // Resuming without the override is refused: the envelope is part of the sweep's identity.
-  std::vector<std::string> resume = sweepArgs("guide_friction=0,3", dir / "robot");
-  resume.push_back("--resume");
-  EXPECT_EQ(runCli(resume, dir / "resume.log"), 1);
-  EXPECT_NE(readFile(dir / "resume.log").find("holds a different sweep"), std::string::npos) << readFile(dir / "resume.log");
-  std::vector<std::string> bad = sweepArgs("guide_friction=0,3", dir / "bad");
-  bad.insert(bad.end(), {"--motor-envelope", "mirror"});
-  EXPECT_EQ(runCli(bad, dir / "bad.log"), 1);
-  EXPECT_NE(readFile(dir / "bad.log").find("--motor-envelope: expected paper or robot"), std::string::npos)
-      << readFile(dir / "bad.log");
+  expectCliError(withArgs(sweepArgs("guide_friction=0,3", dir / "robot"), {"--resume"}), dir / "resume.log",
+                 "holds a different sweep");
+  expectCliError(withArgs(sweepArgs("guide_friction=0,3", dir / "bad"), {"--motor-envelope", "mirror"}),
+                 dir / "bad.log", "--motor-envelope: expected paper or robot");
   fs::remove_all(dir);
 }
 
 TEST(SweepCli, OutOfRangeOptionsAreErrorsBeforeAnyWork) {
   const fs::path dir = scratch("ranges");
+  const std::string vary = "guide_friction=0,3";
+  const fs::path out = dir / "out";
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"--knots", "1"}, "--knots: expected a whole number from 2 to 2000, got 1"},
-      {{"--starts", "0"}, "--starts: expected a whole number from 1 to 10000, got 0"},
-      {{"--print-level", "-5"}, "--print-level: expected a whole number from 0 to 12, got -5"},
-      {{"--friction", "nan"}, "--friction: guide_friction: expected a finite value"},
+      {sweepArgs(vary, out, "1"), "--knots: expected a whole number from 2 to 2000, got 1"},
+      {withArgs(sweepArgs(vary, out), {"--starts", "0"}), "--starts: expected a whole number from 1 to 10000, got 0"},
+      {withArgs(sweepArgs(vary, out), {"--print-level", "-5"}),
+       "--print-level: expected a whole number from 0 to 12, got -5"},
+      {withArgs(sweepArgs(vary, out), {"--friction", "nan"}), "--friction: guide_friction: expected a finite value"},
   };
-  for (const auto& [extra, message] : cases) {
-    std::vector<std::string> args = sweepArgs("guide_friction=0,3", dir / "out");
-    if (extra[0] == "--knots") args.erase(args.begin() + 4, args.begin() + 6);  // sweepArgs' own --knots
-    args.insert(args.end(), extra.begin(), extra.end());
-    EXPECT_EQ(runCli(args, dir / "log"), 1) << extra[0];
-    EXPECT_NE(readFile(dir / "log").find(message), std::string::npos) << readFile(dir / "log");
-    EXPECT_FALSE(fs::exists(dir / "out" / "sweep.csv")) << extra[0];
+  for (const auto& [args, message] : cases) {
+    expectCliError(args, dir / "log", message);
+    EXPECT_FALSE(fs::exists(out / "sweep.csv")) << message;
   }
   fs::remove_all(dir);
 }
 
 TEST(SweepCli, ASweepWithoutASolvedPointExitsOneAndKeepsItsRows) {
   const fs::path dir = scratch("none_solved");
-  EXPECT_EQ(runCli(sweepArgs("body_mass=-1,-2", dir / "out"), dir / "log"), 1);
-  EXPECT_NE(readFile(dir / "log").find("no point of the sweep was solved"), std::string::npos) << readFile(dir / "log");
+  expectCliError(sweepArgs("body_mass=-1,-2", dir / "out"), dir / "log", "no point of the sweep was solved");
   const SweepTable table = trajopt::readSweepCsv(dir / "out" / "sweep.csv");
   ASSERT_EQ(table.rows.size(), 2u);
   for (const auto& r : table.rows) EXPECT_EQ(r.status, "invalid") << r.value;

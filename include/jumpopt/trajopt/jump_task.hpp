@@ -97,6 +97,11 @@ enum class MotorEnvelope {
   Robot,
 };
 
+/// The task file's (and solution.json's) name of an envelope: paper | robot.
+inline const char* motorEnvelopeName(MotorEnvelope envelope) {
+  return envelope == MotorEnvelope::Paper ? "paper" : "robot";
+}
+
 /// A periodic hopping gait (paper Sec. V): the stance of one cycle, starting right after the
 /// touch-down impact, with the flight as a projectile (eqs. 33–37). The paper lists the gait
 /// constraints only; without a least flight time the optimum degenerates into shuffling on a

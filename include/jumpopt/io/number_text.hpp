@@ -1,0 +1,15 @@
+#pragma once
+/// @file
+/// Numbers written as text, read one way everywhere: robot and task files (YAML), command-line
+/// options, sweep ranges.
+#include <optional>
+#include <string_view>
+
+namespace jumpopt::io {
+
+/// The whole text (surrounding blanks ignored) as a finite decimal number, e.g. "0.3", "+2",
+/// "1e-3"; nullopt for anything else: trailing text, "inf", "nan", hexadecimal ("0x1", which
+/// std::stod would read as 1) or a number beyond double's range.
+std::optional<double> parseFiniteNumber(std::string_view text);
+
+}  // namespace jumpopt::io

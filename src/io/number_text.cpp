@@ -1,0 +1,23 @@
+#include "jumpopt/io/number_text.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <system_error>
+
+namespace jumpopt::io {
+
+std::optional<double> parseFiniteNumber(std::string_view text) {
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string_view::npos) return std::nullopt;
+  text = text.substr(first, text.find_last_not_of(" \t\r\n") - first + 1);
+  // std::from_chars takes no leading '+' (and, unlike std::stod, no hexadecimal without being
+  // asked for it).
+  if (text.front() == '+') text.remove_prefix(1);
+  if (text.empty() || text.front() == '+') return std::nullopt;
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+}  // namespace jumpopt::io
