@@ -9,9 +9,13 @@ add_library(jumpopt_core
   io/yaml_reader.cpp
   io/number_text.cpp
   io/atomic_file.cpp
-  io/trajectory_io.cpp
+  files/simulation_files.cpp
+  files/result_folder.cpp
+  files/format.cpp
   io/csv.cpp
+  io/text.cpp
   io/child_process.cpp
+  io/process_pool.cpp
 )
 add_library(jumpopt::core ALIAS jumpopt_core)
 set_target_properties(jumpopt_core PROPERTIES EXPORT_NAME core OUTPUT_NAME jumpopt_core)

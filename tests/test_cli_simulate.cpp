@@ -16,7 +16,7 @@
 
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/robot_file.hpp"
-#include "jumpopt/io/trajectory_io.hpp"
+#include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/sim/grid_search.hpp"
 
 namespace jumpopt {
@@ -253,14 +253,14 @@ TEST(TrajectoryIo, CsvMatchesTheHistory) {
   options.stop = sim::StopAt::TakeOff;
   const sim::SimulationResult result = sim::simulate(model, posture.state, {0}, push, off, options);
   ASSERT_TRUE(result.ok()) << result.message;
-  ASSERT_NE(io::takeOffPhase(result), nullptr);
-  const std::string csv = io::simulationCsv(model, result);
+  ASSERT_NE(files::takeOffPhase(result), nullptr);
+  const std::string csv = files::simulationCsv(model, result);
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), 1 + result.history.size());
-  const std::vector<io::Column> columns = io::historyColumns(model);
+  const std::vector<files::Column> columns = files::historyColumns(model);
   const std::string header = firstLine(csv);
   EXPECT_EQ(static_cast<std::size_t>(std::count(header.begin(), header.end(), ',')) + 1,
             columns.size());
-  const nlohmann::json json = nlohmann::json::parse(io::simulationJson(model, result));
+  const nlohmann::json json = nlohmann::json::parse(files::simulationJson(model, result));
   EXPECT_EQ(json["history"].size(), columns.size());
   EXPECT_EQ(json["take_off"]["time"], result.events.back().time);
 }

@@ -12,7 +12,7 @@
 
 #include "gait_test_plan.hpp"
 #include "jumpopt/io/robot_file.hpp"
-#include "jumpopt/io/trajectory_io.hpp"
+#include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/sim/gait.hpp"
 
@@ -292,7 +292,7 @@ TEST(GaitSimulation, JoinedRunIsOneConsistentSimulation) {
   int touchdowns = 0;
   for (const Event& e : r.simulation.events) touchdowns += e.kind == EventKind::TouchDown;
   EXPECT_EQ(touchdowns, 5);
-  const std::string json = io::simulationJson(model, r.simulation);
+  const std::string json = files::simulationJson(model, r.simulation);
   EXPECT_NE(json.find("\"phases\""), std::string::npos);
 }
 

@@ -20,6 +20,8 @@
 
 #include "commands.hpp"
 #include "text_parsing.hpp"
+#include "jumpopt/files/result_folder.hpp"
+#include "jumpopt/io/text.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/robot_file.hpp"
@@ -49,7 +51,7 @@ struct SearchArgs {
 
 /// START:STOP:STEP, or a single value.
 sim::GridRange parseRange(const std::string& text, const std::string& what) {
-  const std::vector<std::string> parts = split(text, ':');
+  const std::vector<std::string> parts = io::split(text, ':');
   sim::GridRange range;
   if (parts.size() == 1) {
     range.start = range.stop = parseNumber(parts[0], what);
@@ -171,7 +173,7 @@ int runSearch(const SearchArgs& args) {
   if (loaded.feet.empty()) throw InputError(args.robot, "feet", "the robot has no foot");
   if (!args.seed.empty()) {
     options.joint_seed.clear();
-    for (const std::string& part : split(args.seed, ',')) options.joint_seed.push_back(parseNumber(part, "--seed"));
+    for (const std::string& part : io::split(args.seed, ',')) options.joint_seed.push_back(parseNumber(part, "--seed"));
   }
   if (options.joint_seed.size() != loaded.joints.size())
     throw InputError("", "--seed",
@@ -262,7 +264,7 @@ int runSearch(const SearchArgs& args) {
   io::writeFileAtomically(dir / "search.json", out.dump(2) + "\n");
   std::cout << "wrote " << (dir / "search.csv").string() << " and " << (dir / "search.json").string()
             << (args.calibrate_to ? " (and search_calibrated.csv)" : "") << "\n";
-  report::copyRobotFile(args.robot, dir);  // the folder is self-contained: `jumpopt report DIR`
+  files::copyRobotFile(args.robot, dir);  // the folder is self-contained: `jumpopt report DIR`
   if (!args.no_report) writeReportFor(dir.string());
   return 0;
 }

@@ -18,9 +18,11 @@
 
 #include "commands.hpp"
 #include "text_parsing.hpp"
+#include "jumpopt/files/result_folder.hpp"
+#include "jumpopt/io/text.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/robot_file.hpp"
-#include "jumpopt/io/trajectory_io.hpp"
+#include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/report/report.hpp"
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/sim/controllers.hpp"
@@ -62,9 +64,9 @@ sim::SampledTorque readTorqueFile(const std::string& path, const Model& model) {
   const int columns = 1 + model.actuatorCount();
   while (std::getline(in, line)) {
     ++line_number;
-    const std::string text = trim(line);
+    const std::string text = io::trim(line);
     if (text.empty() || text[0] == '#') continue;
-    const std::vector<std::string> fields = split(text, ',');
+    const std::vector<std::string> fields = io::split(text, ',');
     const std::string where = "line " + std::to_string(line_number);
     if (header.empty()) {
       header = fields;
@@ -74,7 +76,7 @@ sim::SampledTorque readTorqueFile(const std::string& path, const Model& model) {
                                      "[N m] per actuator), got {}",
                                      columns, fields.size()));
       double ignored = 0.0;
-      const std::string first = trim(fields[0]);
+      const std::string first = io::trim(fields[0]);
       if (std::from_chars(first.data(), first.data() + first.size(), ignored).ec == std::errc())
         throw InputError(path, where, "expected a header line of column names, got numbers");
       continue;
@@ -83,7 +85,7 @@ sim::SampledTorque readTorqueFile(const std::string& path, const Model& model) {
       throw InputError(path, where, fmt::format("expected {} values, got {}", columns, fields.size()));
     std::vector<double> values;
     try {
-      for (const std::string& field : fields) values.push_back(parseNumber(trim(field), where));
+      for (const std::string& field : fields) values.push_back(parseNumber(io::trim(field), where));
     } catch (const InputError& e) {
       throw e.inFile(path);  // parseNumber knows the line, not the file
     }
@@ -125,7 +127,7 @@ std::string stateText(const Model& model, const sim::State& state) {
   const std::vector<std::string> names = model.coordinateNames();
   std::string out;
   for (int i = 0; i < model.dof(); ++i) {
-    const std::string unit = io::coordinateUnit(model, i);
+    const std::string unit = files::coordinateUnit(model, i);
     out += fmt::format("    {:<8} q = {:>11.6f} {:<3}  qd = {:>11.6f} {}/s\n", names[i], state.q[i],
                        unit, state.qd[i], unit);
   }
@@ -239,7 +241,7 @@ int runSimulate(const SimulateArgs& args) {
   std::cout << "initial state:\n" << stateText(model, initial);
   std::cout << fmt::format("status: {}{}\n", sim::toString(result.status),
                            result.message.empty() ? "" : " (" + result.message + ")");
-  if (const sim::PhaseSummary* take_off = io::takeOffPhase(result)) {
+  if (const sim::PhaseSummary* take_off = files::takeOffPhase(result)) {
     std::cout << fmt::format("take-off: t = {:.4f} ms\n", 1e3 * take_off->end_time);
     std::cout << "take-off state:\n" << stateText(model, take_off->end);
     std::cout << fmt::format("ballistic apex from take-off: body {}, CoM {}\n",
@@ -269,10 +271,10 @@ int runSimulate(const SimulateArgs& args) {
 
   const std::filesystem::path csv = dir / "simulation.csv";
   const std::filesystem::path json = dir / "simulation.json";
-  io::writeSimulationCsv(csv, model, result);
-  io::writeSimulationJson(json, model, result);
+  files::writeSimulationCsv(csv, model, result);
+  files::writeSimulationJson(json, model, result);
   std::cout << "wrote " << csv.string() << " and " << json.string() << "\n";
-  report::copyRobotFile(args.robot, dir);  // the folder is self-contained: `jumpopt report DIR`
+  files::copyRobotFile(args.robot, dir);  // the folder is self-contained: `jumpopt report DIR`
   if (!args.no_report) writeReportFor(dir.string());
   if (!result.ok()) {
     std::cerr << "jumpopt: error: the simulation did not complete: " << sim::toString(result.status)

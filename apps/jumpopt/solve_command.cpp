@@ -15,14 +15,13 @@
 
 #include "commands.hpp"
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/files/solution_files.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/io/task_file.hpp"
-#include "jumpopt/io/trajectory_io.hpp"
 #include "jumpopt/report/report.hpp"
-#include "jumpopt/sim/gait.hpp"
+#include "jumpopt/study/verified_solve.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
-#include "solution_files.hpp"
 #include "task_overrides.hpp"
 
 namespace jumpopt::cli {
@@ -48,44 +47,24 @@ struct SolveArgs {
   bool no_report = false;
 };
 
-/// The stance tracking bandwidth ω T of the gait simulation's closed loop. 1 rather than the
-/// simulator's default 4: the planned gait presses its foot against the friction cone's edge,
-/// and stiffer corrections push it out (measured: 4 slips at the second touch-down with a 5 %
-/// mass error, 1 completes 50 jumps with ±5 %).
-constexpr double kGaitTracking = 1.0;
-
-/// A gait's plan run for 50 cycles, closed loop (with ±5 % body mass) and open loop; the
-/// closed-loop run replaces simulation.json, so that the report draws its paths (Fig. 11).
-void simulateGaitCycles(const TaskFile& file, const trajopt::JumpSolution& s, const std::filesystem::path& dir) {
-  const Model& model = file.task.model;
-  const sim::GaitPlan plan = trajopt::gaitPlan(file.task, s.trajectory);
-  sim::GaitSimulationOptions options;
-  options.tracking_bandwidth = kGaitTracking;
-  options.base.ground.mu = std::isfinite(file.task.friction_mu) ? file.task.friction_mu : options.base.ground.mu;
-  options.base.ground.slope = file.task.slope;
-  const auto cycle = sim::oneCycleError(model, plan, options);
+/// The gait check's lines: the periodicity of one cycle, then each body mass's runs.
+void printGaitCheck(const study::GaitCheck& check) {
+  const sim::CycleError& cycle = check.one_cycle;
   std::cout << fmt::format("periodic    one cycle from the planned post-impact state returns within {:.2g} m/rad, "
                            "{:.2g} m/s or rad/s, step {:.2g} m{}\n",
                            cycle.max_position_error, cycle.max_velocity_error, cycle.step_error,
                            cycle.completed ? "" : " (" + cycle.message + ")");
-  sim::GaitSimulationResult closed;
-  for (double scale : {1.0, 1.05, 0.95}) {
-    options.body_mass_scale = scale;
-    options.closed_loop = true;
-    const auto c = sim::simulateGait(model, plan, options);
-    options.closed_loop = false;
-    const auto o = sim::simulateGait(model, plan, options);
+  for (const study::GaitMassRun& run : check.runs) {
+    const auto& c = run.closed_loop;
+    const auto& o = run.open_loop;
     std::cout << fmt::format("gait sim    body mass x{:.2f}: closed loop {} of {} jumps ({}), open loop {} ({}: {})\n",
-                             scale, c.jumps_completed, options.jumps, c.stop_reason, o.jumps_completed,
+                             run.body_mass_scale, c.jumps_completed, check.jumps, c.stop_reason, o.jumps_completed,
                              o.stop_reason, o.message);
-    if (scale == 1.0) {
-      closed = c;
+    if (&run == &check.runs.front())
       std::cout << fmt::format("            eta simulated {:.4f} (open loop {:.4f}) against {:.4f} planned\n",
-                               c.cost_of_transport_simulated, o.cost_of_transport_simulated, plan.cost_of_transport);
-    }
+                               c.cost_of_transport_simulated, o.cost_of_transport_simulated,
+                               check.planned_cost_of_transport);
   }
-  io::writeSimulationJson(dir / "simulation.json", model, closed.simulation);
-  io::writeSimulationCsv(dir / "simulation.csv", model, closed.simulation);
 }
 
 int runSolve(const SolveArgs& args) {
@@ -117,7 +96,7 @@ int runSolve(const SolveArgs& args) {
   // Starts side by side need processes (IPOPT/MUMPS is one solve at a time per process).
   options.processes = args.processes > 0 ? args.processes : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   options.verify = !args.no_verify;
-  if (!args.warm_start.empty()) options.warm_start = readWarmStart(args.warm_start, task);
+  if (!args.warm_start.empty()) options.warm_start = files::readWarmStart(args.warm_start, task);
 
   const trajopt::JumpSolution s = [&] {
     try {
@@ -131,7 +110,7 @@ int runSolve(const SolveArgs& args) {
   }();
   const std::filesystem::path dir(args.output);
   std::filesystem::create_directories(dir);
-  writeSolutionFiles(dir, file, s);
+  files::writeSolutionFiles(dir, file, s);
   const bool design = !task.gear_ratio.empty() || !task.link_lengths.empty();
   if (design) {
     // The robot the trajectory is for: `jumpopt simulate` and the report's drawings use it.
@@ -150,11 +129,11 @@ int runSolve(const SolveArgs& args) {
                            task.knots, task.order,
                            task.scheme == trajopt::Scheme::HermiteSimpson ? "Hermite-Simpson" : "trapezoidal",
                            s.counts.variables, s.counts.equalities);
-  std::cout << fmt::format("status      {} ({}), {} iterations, {:.1f} ms\n", statusWord(s.result),
+  std::cout << fmt::format("status      {} ({}), {} iterations, {:.1f} ms\n", files::statusWord(s.result),
                            s.result.solver_status, s.result.iterations, 1e3 * s.result.wall_time);
   if (!s.result.message.empty() && !s.result.success()) std::cout << "message     " << s.result.message << "\n";
   std::cout << fmt::format("objective   {:.6f}\n", s.result.objective);
-  std::cout << fmt::format("h_max       {:.4f} m predicted ({})\n", s.verification.predicted_apex,
+  std::cout << fmt::format("h_max       {:.4f} m predicted ({})\n", s.predicted_apex,
                            task.height_metric == trajopt::HeightMetric::Body ? "body, eq. 11" : "CoM, eq. 10");
   for (std::size_t f = 0; f < t.foot_x.size(); ++f)
     std::cout << fmt::format("p           {:.2f} cm ({})\n", 100 * t.foot_x[f], task.model.feet[task.stance_feet[f]].name);
@@ -194,7 +173,7 @@ int runSolve(const SolveArgs& args) {
                              v.simulated_apex, 100 * v.relative_error(), 1e3 * v.simulated_stance,
                              v.simulated_flight_apex, sim::toString(v.simulation.status));
   }
-  if (t.gait && s.success() && !args.no_verify) simulateGaitCycles(file, s, dir);
+  if (solve.gait) printGaitCheck(*solve.gait);
   for (const auto& w : s.warnings) std::cout << "warning     " << w << "\n";
   if (design) std::cout << "robot       " << (dir / "robot.yaml").string() << " (the optimized design)\n";
   std::cout << "results     " << (dir / "solution.json").string() << "\n";

@@ -35,13 +35,15 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "jumpopt/files/result_folder.hpp"
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/files/solution_files.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/child_process.hpp"
 #include "jumpopt/io/task_file.hpp"
+#include "jumpopt/io/text.hpp"
 #include "jumpopt/report/report.hpp"
 #include "jumpopt/trajopt/sweep.hpp"
-#include "solution_files.hpp"
 #include "task_overrides.hpp"
 
 namespace jumpopt::cli {
@@ -94,13 +96,7 @@ extern "C" void onStopSignal(int signal) {
   std::signal(signal, SIG_DFL);
 }
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+std::string readText(const std::string& path) { return io::readTextFile(path, io::kMaxResultFileBytes); }
 
 std::string pointFolderName(int index, double value) { return fmt::format("{:03d}_{}", index, value); }
 
@@ -458,7 +454,7 @@ int runSweep(const SweepArgs& args) {
         TaskFile neighbour = p.file;
         trajopt::applySweepParameter(neighbour, spec.parameter, spec.values[j]);
         trajopt::SweepWarmStart start;
-        start.trajectory = readWarmStart(solution.string(), neighbour.task);
+        start.trajectory = files::readWarmStart(solution.string(), neighbour.task);
         const fs::path multipliers = solution.parent_path() / "multipliers.txt";
         if (fs::exists(multipliers)) trajopt::parseMultipliers(readText(multipliers.string()), multipliers.string(), start);
         warm = std::move(start);
@@ -483,7 +479,7 @@ int runSweep(const SweepArgs& args) {
     if (point.solution) {
       const fs::path folder = dir / "points" / pointFolderName(k, value);
       fs::create_directories(folder);
-      writeSolutionFiles(folder, *point.file, *point.solution, args.simulation_files);
+      files::writeSolutionFiles(folder, *point.file, *point.solution, args.simulation_files);
       if (point.solution->result.lambda.size() > 0)
         io::writeFileAtomically(folder / "multipliers.txt",
                                 trajopt::multipliersText(trajopt::warmStartFrom(*point.solution)));
@@ -554,7 +550,7 @@ int runSweep(const SweepArgs& args) {
                              static_cast<int>(g_stop_signal), left, mine.size());
     return kExitInterrupted;
   }
-  report::copyRobotFile(p.file.robot_path, dir);
+  files::copyRobotFile(p.file.robot_path, dir);
   if (!args.no_report) writeReportFor(dir.string(), "");
   // Failed points are results (their rows say why), but a sweep without one solved point is a
   // failure for a script that runs it: every value invalid, or the task infeasible throughout.

@@ -10,10 +10,6 @@ namespace jumpopt::cli {
 
 /// The whole string as a finite double (surrounding blanks allowed).
 double parseNumber(const std::string& text, const std::string& what);
-/// Splits at every separator; "a,,b," gives {"a", "", "b", ""}.
-std::vector<std::string> split(const std::string& text, char separator);
-/// Without leading and trailing blanks (space, tab, CR).
-std::string trim(const std::string& text);
 /// Comma-separated finite numbers.
 std::vector<double> parseList(const std::string& text, const std::string& what);
 /// NAME=VALUE with a finite number VALUE.

@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "jumpopt/model/dynamics.hpp"
+#include "jumpopt/io/text.hpp"
 #include "yaml_reader.hpp"
 
 namespace jumpopt {

@@ -7,6 +7,7 @@
 
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/model/dynamics.hpp"
+#include "jumpopt/io/text.hpp"
 #include "yaml_reader.hpp"
 
 namespace jumpopt {

@@ -13,20 +13,11 @@
 #include <yaml-cpp/eventhandler.h>
 
 #include "jumpopt/io/number_text.hpp"
+#include "jumpopt/io/text.hpp"
 
 namespace jumpopt::io {
 
 namespace {
-
-/// Largest robot or task file accepted (a real one is a few kilobytes).
-constexpr std::uintmax_t kMaxFileBytes = 16u << 20;
-
-std::string_view trim(std::string_view s) {
-  const auto first = s.find_first_not_of(" \t\r\n");
-  if (first == std::string_view::npos) return {};
-  const auto last = s.find_last_not_of(" \t\r\n");
-  return s.substr(first, last - first + 1);
-}
 
 std::string quoteValue(std::string_view s) {
   constexpr std::size_t kMax = 40;
@@ -95,7 +86,7 @@ double YamlValue::number(std::string_view unit) const {
   }
   std::string hint;
   if (node_.IsDefined() && node_.IsScalar()) {
-    const std::string_view s = trim(node_.Scalar());
+    const std::string s = trim(node_.Scalar());
     if (s.ends_with("deg") || s.ends_with("rad")) hint = " (units are accepted only for angles)";
   }
   fail(fmt::format("expected {}, got {}{}", withUnit("a number", unit), describe(), hint));
@@ -117,7 +108,8 @@ double YamlValue::positive(std::string_view unit) const {
 
 double YamlValue::angle() const {
   if (node_.IsDefined() && node_.IsScalar()) {
-    std::string_view s = trim(node_.Scalar());
+    const std::string trimmed = trim(node_.Scalar());
+    std::string_view s = trimmed;
     double scale = 1.0;
     if (s.ends_with("deg")) {
       scale = std::numbers::pi / 180.0;
@@ -311,38 +303,6 @@ YamlValue parseYamlDocument(const std::string& text, const std::string& file) {
     throw InputError(file, "", fmt::format("cannot parse the YAML: {}", e.what()));
   }
   return YamlValue(document, "", file);
-}
-
-std::string readTextFile(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) {
-    throw InputError(path, "",
-                     "cannot open the file: " +
-                         (ec ? ec.message() : std::string("no such file or directory")));
-  }
-  if (fs::is_directory(status))
-    throw InputError(path, "", "cannot open the file: it is a directory");
-  if (!fs::is_regular_file(status))
-    throw InputError(path, "", "cannot open the file: not a regular file");
-  const std::uintmax_t size = fs::file_size(path, ec);
-  if (!ec && size > kMaxFileBytes)
-    throw InputError(path, "",
-                     fmt::format("the file is too large ({} bytes; at most {})", size,
-                                 kMaxFileBytes));
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int error = errno;
-    throw InputError(path, "",
-                     std::string("cannot read the file: ") +
-                         (error != 0 ? std::strerror(error) : "unknown error"));
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError(path, "", "cannot read the file: read error");
-  return buffer.str();
 }
 
 }  // namespace jumpopt::io

@@ -94,8 +94,4 @@ class YamlMap {
 /// L, column C: ..."). An empty document is reported as such.
 YamlValue parseYamlDocument(const std::string& text, const std::string& file);
 
-/// Reads a text file for a loader: InputError(path, "", ...) if it is missing, not a regular
-/// file, unreadable or unreasonably large.
-std::string readTextFile(const std::string& path);
-
 }  // namespace jumpopt::io

@@ -213,17 +213,6 @@ std::string summaryTable(const std::vector<SummaryRow>& rows) {
 
 }  // namespace
 
-void copyRobotFile(const std::filesystem::path& robot_file, const std::filesystem::path& dir) {
-  const std::filesystem::path target = dir / "robot.yaml";
-  std::error_code ec;
-  if (std::filesystem::exists(target, ec) && std::filesystem::equivalent(robot_file, target, ec)) return;
-  std::ifstream in(robot_file, std::ios::binary);
-  if (!in) throw InputError(robot_file.string(), "", "cannot read the robot file to copy it");
-  std::ostringstream text;
-  text << in.rdbuf();
-  io::writeFileAtomically(target, "# Copied by jumpopt from " + robot_file.string() + "\n" + text.str());
-}
-
 ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& options) {
   const ResultFolder folder = loadResultFolder(dir);
   if (folder.empty())

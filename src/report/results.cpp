@@ -1,5 +1,6 @@
 #include "jumpopt/report/results.hpp"
 #include "jumpopt/io/csv.hpp"
+#include "jumpopt/io/text.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -9,120 +10,17 @@
 #include <nlohmann/json.hpp>
 
 #include "jumpopt/input_error.hpp"
+#include "../files/json_reader.hpp"
 
 namespace jumpopt::report {
 
 namespace {
 
-using json = nlohmann::json;
+using files::detail::json;
+using files::detail::Reader;
+using files::detail::parseJsonFile;
 
-std::string readText(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), "", "cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-json parseJson(const std::filesystem::path& file) {
-  try {
-    return json::parse(readText(file));
-  } catch (const json::parse_error& e) {
-    throw InputError(file.string(), "", std::string("not valid JSON: ") + e.what());
-  }
-}
-
-/// Reads fields of one JSON document, naming the file and the field in every error.
-class Reader {
- public:
-  explicit Reader(std::filesystem::path file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const std::string& field, const std::string& expected) const {
-    throw InputError(file_.string(), field, expected);
-  }
-  const json& require(const json& object, const std::string& key, const std::string& field) const {
-    if (!object.is_object()) fail(parentOf(field), "expected an object");
-    auto it = object.find(key);
-    if (it == object.end()) fail(field, "missing (expected " + std::string(expectedFor(key)) + ")");
-    return *it;
-  }
-  /// A number; null (NaN written by the library) and an absent key read as NaN.
-  double number(const json& object, const std::string& key, const std::string& field) const {
-    if (!object.is_object()) return kNaN;
-    auto it = object.find(key);
-    if (it == object.end() || it->is_null()) return kNaN;
-    if (!it->is_number()) fail(field, "expected a number or null");
-    return it->get<double>();
-  }
-  std::string string(const json& object, const std::string& key, const std::string& field) const {
-    if (!object.is_object()) return {};
-    auto it = object.find(key);
-    if (it == object.end() || it->is_null()) return {};
-    if (!it->is_string()) fail(field, "expected a string");
-    return it->get<std::string>();
-  }
-  std::vector<std::string> strings(const json& value, const std::string& field) const {
-    if (!value.is_array()) fail(field, "expected an array of strings");
-    std::vector<std::string> out;
-    for (const json& item : value) {
-      if (!item.is_string()) fail(field, "expected an array of strings");
-      out.push_back(item.get<std::string>());
-    }
-    return out;
-  }
-  std::vector<double> numbers(const json& value, const std::string& field) const {
-    if (!value.is_array()) fail(field, "expected an array of numbers");
-    std::vector<double> out;
-    out.reserve(value.size());
-    for (std::size_t i = 0; i < value.size(); ++i) {
-      const json& item = value[i];
-      if (item.is_null()) out.push_back(kNaN);
-      else if (item.is_number()) out.push_back(item.get<double>());
-      else fail(fmt::format("{}[{}]", field, i), "expected a number or null");
-    }
-    return out;
-  }
-  /// An object of named arrays of numbers, each of length `size`.
-  std::map<std::string, std::vector<double>> series(const json& value, const std::string& field,
-                                                    std::size_t size) const {
-    std::map<std::string, std::vector<double>> out;
-    if (value.is_null()) return out;
-    if (!value.is_object()) fail(field, "expected an object of arrays of numbers");
-    for (const auto& [name, array] : value.items()) {
-      std::vector<double> values = numbers(array, field + "." + name);
-      if (values.size() != size)
-        fail(field + "." + name, fmt::format("expected {} values (one per sample), got {}", size,
-                                             values.size()));
-      out[name] = std::move(values);
-    }
-    return out;
-  }
-  void checkFormat(const json& doc, const std::string& format) const {
-    if (!doc.is_object()) fail("", "expected a JSON object");
-    const std::string got = string(doc, "format", "format");
-    if (got != format) fail("format", "expected \"" + format + "\", got \"" + got + "\"");
-    const double version = number(doc, "version", "version");
-    if (version != 1) fail("version", "expected version 1");
-  }
-
- private:
-  static std::string parentOf(const std::string& field) {
-    const auto dot = field.rfind('.');
-    return dot == std::string::npos ? std::string() : field.substr(0, dot);
-  }
-  static const char* expectedFor(const std::string& key) {
-    if (key == "history" || key == "knots" || key == "summary") return "an object";
-    if (key == "coordinates" || key == "actuators") return "an array of names";
-    return "a value";
-  }
-  std::filesystem::path file_;
-};
-
-std::string trim(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t\r");
-  if (first == std::string::npos) return {};
-  return text.substr(first, text.find_last_not_of(" \t\r") - first + 1);
-}
+using io::trim;
 
 /// A CSV number; an empty field or "nan" is NaN.
 double csvNumber(const std::string& text, const std::filesystem::path& file, int line,
@@ -179,9 +77,9 @@ int SimulationData::stancePhaseCount() const {
 }
 
 SimulationData loadSimulation(const std::filesystem::path& file) {
-  const json doc = parseJson(file);
+  const json doc = parseJsonFile(file);
   const Reader r(file);
-  r.checkFormat(doc, "jumpopt-simulation");
+  r.checkFormat(doc, files::kSimulationJson);
   SimulationData sim;
   sim.file = file;
   sim.robot = r.string(doc, "robot", "robot");
@@ -247,9 +145,9 @@ SimulationData loadSimulation(const std::filesystem::path& file) {
 }
 
 SearchData loadSearch(const std::filesystem::path& file) {
-  const json doc = parseJson(file);
+  const json doc = parseJsonFile(file);
   const Reader r(file);
-  r.checkFormat(doc, "jumpopt-search");
+  r.checkFormat(doc, files::kSearchJson);
   SearchData out;
   out.file = file;
   out.robot = r.string(doc, "robot", "robot");
@@ -302,9 +200,9 @@ SearchData loadSearch(const std::filesystem::path& file) {
 }
 
 SolutionData loadSolution(const std::filesystem::path& file) {
-  const json doc = parseJson(file);
+  const json doc = parseJsonFile(file);
   const Reader r(file);
-  r.checkFormat(doc, "jumpopt-solution");
+  r.checkFormat(doc, files::kSolutionJson);
   SolutionData s;
   s.file = file;
   s.robot = r.string(doc, "robot", "robot");

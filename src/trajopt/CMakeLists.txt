@@ -10,6 +10,8 @@ add_library(jumpopt_trajopt
   jump_solver.cpp
   start_processes.cpp
   sweep.cpp
+  ../files/solution_files.cpp
+  ../study/verified_solve.cpp
   ../io/task_file.cpp
 )
 add_library(jumpopt::trajopt ALIAS jumpopt_trajopt)
@@ -21,5 +23,5 @@ target_include_directories(jumpopt_trajopt PUBLIC
 # stack-object check (they live on the stack of one term evaluation, 2-4 MB for the quadruped).
 target_compile_definitions(jumpopt_trajopt PRIVATE EIGEN_STACK_ALLOCATION_LIMIT=0)
 target_link_libraries(jumpopt_trajopt PUBLIC jumpopt::core jumpopt::ipopt
-  PRIVATE yaml-cpp fmt::fmt jumpopt_warnings)
+  PRIVATE yaml-cpp fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> jumpopt_warnings)
 install(TARGETS jumpopt_trajopt EXPORT jumpoptTargets)

@@ -283,6 +283,7 @@ JumpSolution solveJump(const JumpTask& task, const JumpSolveOptions& options) {
   solution.trajectory = std::move(results[best].trajectory);
   solution.counts = counts;
   solution.max_constraint_drift = constraintDrift(task, solution.trajectory);
+  solution.predicted_apex = predictedApex(task, solution.trajectory);
   if (options.verify) solution.verification = verifyBySimulation(task, solution.trajectory);
   solution.warnings = solutionWarnings(task, solution.trajectory);
   if (options.verify && solution.verification.ran && !solution.verification.simulation.ok())

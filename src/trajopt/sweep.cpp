@@ -14,6 +14,7 @@
 
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/number_text.hpp"
+#include "jumpopt/io/text.hpp"
 
 namespace jumpopt::trajopt {
 
@@ -21,34 +22,12 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string trimmed(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) return {};
-  const auto last = text.find_last_not_of(" \t\r\n");
-  return text.substr(first, last - first + 1);
-}
-
 double number(const std::string& text, const std::string& field, const std::string& what) {
   const std::optional<double> value = io::parseFiniteNumber(text);
   if (!value)
     throw InputError(field, "",
-                     fmt::format("expected a finite decimal number for {}, got '{}'", what, trimmed(text)));
+                     fmt::format("expected a finite decimal number for {}, got '{}'", what, io::trim(text)));
   return *value;
-}
-
-std::vector<std::string> splitOn(const std::string& text, char separator) {
-  std::vector<std::string> parts;
-  std::string part;
-  for (char c : text) {
-    if (c == separator) {
-      parts.push_back(part);
-      part.clear();
-    } else {
-      part += c;
-    }
-  }
-  parts.push_back(part);
-  return parts;
 }
 
 std::string csvQuoted(const std::string& text) {
@@ -117,25 +96,25 @@ std::vector<double> sweepGrid(double start, double stop, double step, const std:
 
 SweepSpec parseSweepSpec(const std::string& vary) {
   const auto eq = vary.find('=');
-  if (eq == std::string::npos || trimmed(vary.substr(0, eq)).empty())
+  if (eq == std::string::npos || io::trim(vary.substr(0, eq)).empty())
     throw InputError("--vary", "", "expected NAME=START:STOP:STEP or NAME=V1,V2,..., got '" + vary + "'");
   SweepSpec spec;
-  spec.parameter = trimmed(vary.substr(0, eq));
+  spec.parameter = io::trim(vary.substr(0, eq));
   const std::string range = vary.substr(eq + 1);
   if (range.find(':') != std::string::npos) {
-    const auto parts = splitOn(range, ':');
+    const auto parts = io::split(range, ':');
     if (parts.size() != 3)
       throw InputError("--vary", spec.parameter, "expected START:STOP:STEP, got '" + range + "'");
     spec.values = sweepGrid(number(parts[0], "--vary", "START"), number(parts[1], "--vary", "STOP"),
                             number(parts[2], "--vary", "STEP"), "--vary");
   } else {
-    for (const auto& part : splitOn(range, ',')) spec.values.push_back(number(part, "--vary", "a value"));
+    for (const auto& part : io::split(range, ',')) spec.values.push_back(number(part, "--vary", "a value"));
   }
   return spec;
 }
 
 void parseShard(const std::string& text, SweepSpec& spec) {
-  const auto parts = splitOn(text, '/');
+  const auto parts = io::split(text, '/');
   const auto fail = [&]() {
     return InputError("--shard", "", "expected i/n with 1 <= i <= n (shards count from 1), got '" + text + "'");
   };
@@ -473,24 +452,24 @@ SweepTable parseSweepCsv(const std::string& text, const std::string& file_label)
   std::map<std::string, std::size_t> column;
   while (std::getline(in, line)) {
     ++line_number;
-    const std::string t = trimmed(line);
+    const std::string t = io::trim(line);
     if (t.empty()) continue;
     const std::string where = fmt::format("line {}", line_number);
     if (t[0] == '#') {
       const auto colon = t.find(':');
       if (colon == std::string::npos) continue;
-      const std::string key = trimmed(t.substr(1, colon - 1));
-      if (key == "parameter") table.parameter = trimmed(t.substr(colon + 1));
-      if (key == "task") table.task_fingerprint = trimmed(t.substr(colon + 1));
+      const std::string key = io::trim(t.substr(1, colon - 1));
+      if (key == "parameter") table.parameter = io::trim(t.substr(colon + 1));
+      if (key == "task") table.task_fingerprint = io::trim(t.substr(colon + 1));
       if (key == "points") {
-        const double n = value_of(trimmed(t.substr(colon + 1)), where);
+        const double n = value_of(io::trim(t.substr(colon + 1)), where);
         table.points = static_cast<int>(n);
       }
       continue;
     }
     const auto fields = io::splitCsvLine(t);
     if (column.empty()) {
-      for (std::size_t c = 0; c < fields.size(); ++c) column[trimmed(fields[c])] = c;
+      for (std::size_t c = 0; c < fields.size(); ++c) column[io::trim(fields[c])] = c;
       for (const char* c : kColumns)
         if (!column.count(c))
           throw InputError(file_label, where, std::string("expected a header with the column '") + c + "'");
@@ -498,7 +477,7 @@ SweepTable parseSweepCsv(const std::string& text, const std::string& file_label)
     }
     if (fields.size() != column.size())
       throw InputError(file_label, where, fmt::format("expected {} fields, got {}", column.size(), fields.size()));
-    const auto field = [&](const char* name) { return trimmed(fields[column.at(name)]); };
+    const auto field = [&](const char* name) { return io::trim(fields[column.at(name)]); };
     const auto value = [&](const char* name) {
       const std::string f = field(name);
       if (f == "nan" || f == "NaN" || f.empty()) return kSweepNaN;
@@ -541,11 +520,7 @@ SweepTable parseSweepCsv(const std::string& text, const std::string& file_label)
 }
 
 SweepTable readSweepCsv(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), "", "cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseSweepCsv(text.str(), file.string());
+  return parseSweepCsv(io::readTextFile(file.string(), io::kMaxResultFileBytes), file.string());
 }
 
 SweepTable mergeSweepTables(const std::vector<SweepTable>& tables, const std::vector<std::string>& labels) {

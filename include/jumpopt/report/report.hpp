@@ -41,8 +41,4 @@ struct ReportFiles {
 /// an unreadable result file, GnuplotMissing without gnuplot, std::runtime_error otherwise.
 ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& options = {});
 
-/// For the commands that write a report by default: copies `robot_file` to DIR/robot.yaml
-/// (unless it is that file already), so that the folder is self-contained.
-void copyRobotFile(const std::filesystem::path& robot_file, const std::filesystem::path& dir);
-
 }  // namespace jumpopt::report

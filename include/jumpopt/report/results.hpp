@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The result files a report reads, as plain data: a simulation (simulation.json, written by
-/// io::simulationJson()), a grid search (search.json + search.csv, `jumpopt search`), an
+/// files::simulationJson()), a grid search (search.json + search.csv, `jumpopt search`), an
 /// optimizer solution (solution.json, `jumpopt solve`) and a parameter sweep (sweep.csv,
 /// `jumpopt sweep`). Each loader throws InputError naming the file, the field and what was
 /// expected; a missing optional field reads as NaN (numbers) or empty.

@@ -8,7 +8,7 @@
 /// A cycle is simulated as one run of sim::simulate (StopAt::Touchdowns, jumps = 1) from the
 /// post-impact state, so the stance controller's clock starts at the touch-down as the plan's
 /// does; the runs are joined into one SimulationResult (times, phase indices continued), which
-/// io::writeSimulationJson writes like any other run and the report draws as Fig. 11a.
+/// files::writeSimulationJson writes like any other run and the report draws as Fig. 11a.
 ///
 /// Divergence (GaitSimulationResult::stop_reason), in the order they are checked:
 ///  - "slip": a stance foot leaves the friction cone (the simulator stops: sliding is not modelled);

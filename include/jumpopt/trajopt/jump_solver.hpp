@@ -71,6 +71,9 @@ struct JumpSolution {
   TranscriptionCounts counts;
   /// Largest |h(q[k]) − p| over the knots: how far the transcription let the contact drift [m].
   double max_constraint_drift = 0.0;
+  /// The NLP's h_max (eq. 10 or 11, the task's height metric, at the last knot) [m]: known with
+  /// or without the verification.
+  double predicted_apex = 0.0;
   Verification verification;
   /// What a reader should know about the result, e.g. a degenerate gait (no real flight).
   std::vector<std::string> warnings;

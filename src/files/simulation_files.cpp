@@ -1,4 +1,4 @@
-#include "jumpopt/io/trajectory_io.hpp"
+#include "jumpopt/files/simulation_files.hpp"
 
 #include <cmath>
 #include <string>
@@ -9,7 +9,7 @@
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/model/dynamics.hpp"
 
-namespace jumpopt::io {
+namespace jumpopt::files {
 
 namespace {
 
@@ -255,12 +255,12 @@ std::string simulationJson(const Model& model, const sim::SimulationResult& resu
 
 void writeSimulationCsv(const std::filesystem::path& path, const Model& model,
                         const sim::SimulationResult& result) {
-  writeFileAtomically(path, simulationCsv(model, result));
+  io::writeFileAtomically(path, simulationCsv(model, result));
 }
 
 void writeSimulationJson(const std::filesystem::path& path, const Model& model,
                          const sim::SimulationResult& result) {
-  writeFileAtomically(path, simulationJson(model, result));
+  io::writeFileAtomically(path, simulationJson(model, result));
 }
 
-}  // namespace jumpopt::io
+}  // namespace jumpopt::files

@@ -30,7 +30,7 @@
 #include "jumpopt/model/model.hpp"
 #include "jumpopt/sim/simulator.hpp"
 
-namespace jumpopt::io {
+namespace jumpopt::files {
 
 /// A history column: its name (e.g. "q.hip") and unit (e.g. "rad"; empty for `phase`).
 struct Column {
@@ -59,4 +59,4 @@ void writeSimulationCsv(const std::filesystem::path& path, const Model& model,
 void writeSimulationJson(const std::filesystem::path& path, const Model& model,
                          const sim::SimulationResult& result);
 
-}  // namespace jumpopt::io
+}  // namespace jumpopt::files

@@ -1,22 +1,23 @@
 #pragma once
-// The optimizer's result files, shared by `jumpopt solve` and `jumpopt sweep`: solution.json
-// (format "jumpopt-solution", version 1, read by report::loadSolution and by --warm-start),
-// knots.csv, torque.csv and the verification's simulation.*.
+/// @file
+/// The optimizer's result files, written by every verified solve and every sweep point:
+/// solution.json (format "jumpopt-solution", version 1; read back by readWarmStart here and by
+/// report::loadSolution), knots.csv, midpoints.csv, torque.csv and the verification's
+/// simulation.*.
 
 #include <filesystem>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
 
-namespace jumpopt::cli {
+namespace jumpopt::files {
 
 /// "solved" or the SolveStatus name.
 std::string statusWord(const SolveResult& result);
 
-nlohmann::json solutionJson(const TaskFile& file, const trajopt::JumpSolution& solution);
+/// solution.json's text.
+std::string solutionJsonText(const TaskFile& file, const trajopt::JumpSolution& solution);
 std::string knotsCsv(const TaskFile& file, const trajopt::JumpTrajectory& trajectory);
 /// Hermite–Simpson: the same columns at the intervals' midpoints (midpoints.csv); "" otherwise.
 std::string midpointsCsv(const TaskFile& file, const trajopt::JumpTrajectory& trajectory);
@@ -33,4 +34,4 @@ void writeSolutionFiles(const std::filesystem::path& dir, const TaskFile& file, 
 /// Throws InputError naming the file.
 trajopt::JumpTrajectory readWarmStart(const std::string& path, const trajopt::JumpTask& task);
 
-}  // namespace jumpopt::cli
+}  // namespace jumpopt::files

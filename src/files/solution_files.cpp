@@ -1,6 +1,4 @@
-// The optimizer's result files (see solution_files.hpp), moved out of solve_command.cpp so that
-// `jumpopt sweep` writes the same files for every point.
-#include "solution_files.hpp"
+#include "jumpopt/files/solution_files.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,13 +8,14 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
-#include "jumpopt/io/trajectory_io.hpp"
+#include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
 
-namespace jumpopt::cli {
+namespace jumpopt::files {
 
 namespace {
 
@@ -51,6 +50,8 @@ std::vector<std::string> rowLabels(const trajopt::JumpTask& task) {
 
 std::string statusWord(const SolveResult& r) { return r.success() ? "solved" : std::string(toString(r.status)); }
 
+namespace {
+
 json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
   const trajopt::JumpTask& task = file.task;
   const trajopt::JumpTrajectory& t = s.trajectory;
@@ -71,7 +72,7 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
       {"objective", nullable(s.result.objective)},
       {"objective_name", task.objective.com_height != 0 ? "-(CoM apex), eq. (10)" : "-(body apex), eq. (11)"},
       {"constraint_violation", nullable(s.result.constraint_violation)},
-      {"h_max_predicted", v.predicted_apex},
+      {"h_max_predicted", s.predicted_apex},
       {"h_max_simulated", v.ran ? nullable(v.simulated_apex) : json(nullptr)},
       {"h_max_simulated_flight", v.ran ? nullable(v.simulated_flight_apex) : json(nullptr)},
       {"height_metric", task.height_metric == trajopt::HeightMetric::Body ? "body" : "com"},
@@ -165,8 +166,6 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
   return j;
 }
 
-namespace {
-
 /// One line per sample: t, q, q̇, τ, d (the columns of knots.csv).
 std::string samplesCsv(const TaskFile& file, const Eigen::VectorXd& time, const Eigen::MatrixXd& q,
                        const Eigen::MatrixXd& qd, const Eigen::MatrixXd& tau, const Eigen::MatrixXd& force) {
@@ -187,6 +186,10 @@ std::string samplesCsv(const TaskFile& file, const Eigen::VectorXd& time, const 
 }
 
 }  // namespace
+
+std::string solutionJsonText(const TaskFile& file, const trajopt::JumpSolution& solution) {
+  return solutionJson(file, solution).dump(2) + "\n";
+}
 
 std::string midpointsCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {
   if (!t.midpoints) return "";
@@ -277,14 +280,14 @@ trajopt::JumpTrajectory readWarmStart(const std::string& path, const trajopt::Ju
 
 void writeSolutionFiles(const std::filesystem::path& dir, const TaskFile& file, const trajopt::JumpSolution& s,
                         bool simulation) {
-  io::writeFileAtomically(dir / "solution.json", solutionJson(file, s).dump(2) + "\n");
+  io::writeFileAtomically(dir / "solution.json", solutionJsonText(file, s));
   io::writeFileAtomically(dir / "knots.csv", knotsCsv(file, s.trajectory));
   if (s.trajectory.midpoints) io::writeFileAtomically(dir / "midpoints.csv", midpointsCsv(file, s.trajectory));
   if (s.trajectory.tau_coefficients.size() > 0) io::writeFileAtomically(dir / "torque.csv", torqueCsv(file, s.trajectory));
   if (s.verification.ran && simulation) {
-    io::writeSimulationJson(dir / "simulation.json", file.task.model, s.verification.simulation);
-    io::writeSimulationCsv(dir / "simulation.csv", file.task.model, s.verification.simulation);
+    files::writeSimulationJson(dir / "simulation.json", file.task.model, s.verification.simulation);
+    files::writeSimulationCsv(dir / "simulation.csv", file.task.model, s.verification.simulation);
   }
 }
 
-}  // namespace jumpopt::cli
+}  // namespace jumpopt::files

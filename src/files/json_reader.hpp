@@ -1,0 +1,121 @@
+#pragma once
+// Reading a result file's JSON (internal to the library's readers): the document parsed with
+// the file's name in every error, and a Reader whose accessors name the field and what was
+// expected, so that a reader of a file that may come from someone else never throws a raw
+// nlohmann type_error.
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "jumpopt/files/format.hpp"
+#include "jumpopt/input_error.hpp"
+#include "jumpopt/io/text.hpp"
+
+namespace jumpopt::files::detail {
+
+using json = nlohmann::json;
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// The file's JSON document; InputError naming the file for unreadable text or invalid JSON.
+inline json parseJsonFile(const std::filesystem::path& file) {
+  try {
+    return json::parse(io::readTextFile(file.string(), io::kMaxResultFileBytes));
+  } catch (const json::parse_error& e) {
+    throw InputError(file.string(), "", std::string("not valid JSON: ") + e.what());
+  }
+}
+
+/// Reads fields of one JSON document, naming the file and the field in every error.
+class Reader {
+ public:
+  explicit Reader(std::filesystem::path file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& field, const std::string& expected) const {
+    throw InputError(file_.string(), field, expected);
+  }
+  const json& require(const json& object, const std::string& key, const std::string& field) const {
+    if (!object.is_object()) fail(parentOf(field), "expected an object");
+    auto it = object.find(key);
+    if (it == object.end()) fail(field, "missing (expected " + std::string(expectedFor(key)) + ")");
+    return *it;
+  }
+  /// A number; null (NaN written by the library) and an absent key read as NaN.
+  double number(const json& object, const std::string& key, const std::string& field) const {
+    if (!object.is_object()) return kNaN;
+    auto it = object.find(key);
+    if (it == object.end() || it->is_null()) return kNaN;
+    if (!it->is_number()) fail(field, "expected a number or null");
+    return it->get<double>();
+  }
+  std::string string(const json& object, const std::string& key, const std::string& field) const {
+    if (!object.is_object()) return {};
+    auto it = object.find(key);
+    if (it == object.end() || it->is_null()) return {};
+    if (!it->is_string()) fail(field, "expected a string");
+    return it->get<std::string>();
+  }
+  std::vector<std::string> strings(const json& value, const std::string& field) const {
+    if (!value.is_array()) fail(field, "expected an array of strings");
+    std::vector<std::string> out;
+    for (const json& item : value) {
+      if (!item.is_string()) fail(field, "expected an array of strings");
+      out.push_back(item.get<std::string>());
+    }
+    return out;
+  }
+  std::vector<double> numbers(const json& value, const std::string& field) const {
+    if (!value.is_array()) fail(field, "expected an array of numbers");
+    std::vector<double> out;
+    out.reserve(value.size());
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      const json& item = value[i];
+      if (item.is_null()) out.push_back(kNaN);
+      else if (item.is_number()) out.push_back(item.get<double>());
+      else fail(fmt::format("{}[{}]", field, i), "expected a number or null");
+    }
+    return out;
+  }
+  /// An object of named arrays of numbers, each of length `size`.
+  std::map<std::string, std::vector<double>> series(const json& value, const std::string& field,
+                                                    std::size_t size) const {
+    std::map<std::string, std::vector<double>> out;
+    if (value.is_null()) return out;
+    if (!value.is_object()) fail(field, "expected an object of arrays of numbers");
+    for (const auto& [name, array] : value.items()) {
+      std::vector<double> values = numbers(array, field + "." + name);
+      if (values.size() != size)
+        fail(field + "." + name, fmt::format("expected {} values (one per sample), got {}", size,
+                                             values.size()));
+      out[name] = std::move(values);
+    }
+    return out;
+  }
+  void checkFormat(const json& doc, Format format) const {
+    if (!doc.is_object()) fail("", "expected a JSON object");
+    const std::string got = string(doc, "format", "format");
+    if (got != format.name)
+      fail("format", fmt::format("expected \"{}\", got \"{}\"", format.name, got));
+    const double version = number(doc, "version", "version");
+    if (version != format.version) fail("version", fmt::format("expected version {}", format.version));
+  }
+
+ private:
+  static std::string parentOf(const std::string& field) {
+    const auto dot = field.rfind('.');
+    return dot == std::string::npos ? std::string() : field.substr(0, dot);
+  }
+  static const char* expectedFor(const std::string& key) {
+    if (key == "history" || key == "knots" || key == "summary") return "an object";
+    if (key == "coordinates" || key == "actuators") return "an array of names";
+    return "a value";
+  }
+  std::filesystem::path file_;
+};
+
+}  // namespace jumpopt::files::detail
