@@ -12,6 +12,9 @@ add_library(jumpopt_core
   files/simulation_files.cpp
   files/result_folder.cpp
   files/format.cpp
+  files/sweep_files.cpp
+  files/csv_table.cpp
+  files/solution_reader.cpp
   io/csv.cpp
   io/text.cpp
   io/child_process.cpp
@@ -34,8 +37,7 @@ if(JUMPOPT_BUILD_IPOPT)
   add_subdirectory(trajopt)
 endif()
 
-# jumpopt_report — figures (gnuplot, run as a subprocess) and the HTML report of a result folder.
-# Used by the CLI; not part of the installed package.
+# jumpopt::report — figures (gnuplot, run as a subprocess) and the HTML report of a result folder.
 add_library(jumpopt_report STATIC
   report/results.cpp
   report/drawing.cpp
@@ -45,6 +47,8 @@ add_library(jumpopt_report STATIC
   report/report.cpp
 )
 add_library(jumpopt::report ALIAS jumpopt_report)
+set_target_properties(jumpopt_report PROPERTIES EXPORT_NAME report OUTPUT_NAME jumpopt_report)
 target_link_libraries(jumpopt_report PUBLIC jumpopt_core
-  PRIVATE fmt::fmt nlohmann_json::nlohmann_json jumpopt_warnings)
+  PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> jumpopt_warnings)
 jumpopt_sanitized_driver(jumpopt_report)  # figures and HTML: driver code, see CMakeLists.txt
+install(TARGETS jumpopt_report EXPORT jumpoptTargets)

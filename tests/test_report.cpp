@@ -179,22 +179,20 @@ TEST(ReportErrors, NamesTheFileAndWhatWasExpected) {
       dir / "solution.json",
       R"({"format": "jumpopt-solution", "version": 1, "summary": {}, "coordinates": ["x", "z"],
           "actuators": [], "knots": {"t": [0, 1], "q": {"x": [0, 1]}}})");
-  e = errorOf([&] { jr::loadSolution(dir / "solution.json"); });
+  e = errorOf([&] { jumpopt::files::readSolutionJson(dir / "solution.json"); });
   EXPECT_NE(e.find("knots.q.z: missing"), std::string::npos) << e;
   jumpopt::io::writeFileAtomically(
       dir / "solution.json",
       R"({"format": "jumpopt-solution", "version": 1, "summary": {}, "coordinates": ["x"],
           "actuators": [], "knots": {"t": [0, 1], "q": {"x": [0, 1]}},
           "motors": {"hip": {"tau_peak": 10, "omega_c": 70, "omega_max": 80, "braking": "regenerative"}}})");
-  e = errorOf([&] { jr::loadSolution(dir / "solution.json"); });
+  e = errorOf([&] { jumpopt::files::readSolutionJson(dir / "solution.json"); });
   EXPECT_NE(e.find("motors.hip.braking: expected current_limit or mirrored, got 'regenerative'"), std::string::npos) << e;
+  // sweep.csv has one reader, the sweep's own (files::readSweepCsv, tested in test_sweep.cpp);
+  // the report reads through it.
   jumpopt::io::writeFileAtomically(dir / "sweep.csv", "value,status\n1,solved\n");
-  e = errorOf([&] { jr::loadSweep(dir / "sweep.csv"); });
-  EXPECT_NE(e.find("sweep.csv: line 1: expected a header with a column 'energy'"), std::string::npos) << e;
-  jumpopt::io::writeFileAtomically(dir / "sweep.csv",
-                                   "value,status,energy,eta\n1,solved,2,abc\n");
-  e = errorOf([&] { jr::loadSweep(dir / "sweep.csv"); });
-  EXPECT_NE(e.find("line 2, column eta: expected a number, got 'abc'"), std::string::npos) << e;
+  e = errorOf([&] { jumpopt::files::readSweepCsv(dir / "sweep.csv"); });
+  EXPECT_NE(e.find("sweep.csv: line 1: expected a jumpopt-sweep file"), std::string::npos) << e;
   std::filesystem::remove_all(dir);
 }
 

@@ -6,10 +6,14 @@
 // report) goes in its own file with its own add*Commands().
 
 #include <functional>
+#include <limits>
 
 #include <CLI/CLI.hpp>
 
 namespace jumpopt::cli {
+
+/// The value of a whole-number option that was not given (its default).
+inline constexpr int kNotGiven = std::numeric_limits<int>::min();
 
 /// The work of the chosen subcommand; returns the process exit code.
 using Action = std::function<int()>;

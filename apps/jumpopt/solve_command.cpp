@@ -20,9 +20,9 @@
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/report/report.hpp"
+#include "jumpopt/study/task_settings.hpp"
 #include "jumpopt/study/verified_solve.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
-#include "task_overrides.hpp"
 
 namespace jumpopt::cli {
 
@@ -70,8 +70,8 @@ void printGaitCheck(const study::GaitCheck& check) {
 int runSolve(const SolveArgs& args) {
   TaskFile file = loadTaskFile(args.task);
   trajopt::JumpTask& task = file.task;
-  if (args.knots != cli::kNotGiven) task.knots = cli::wholeNumberOption("--knots", args.knots, 2, 2000);
-  if (args.order != cli::kNotGiven) task.order = cli::wholeNumberOption("--order", args.order, 0, 2000);
+  if (args.knots != cli::kNotGiven) task.knots = study::checkedWholeNumber("--knots", args.knots, 2, 2000);
+  if (args.order != cli::kNotGiven) task.order = study::checkedWholeNumber("--order", args.order, 0, 2000);
   if (!args.transcription.empty()) {
     if (args.transcription == "acceleration") task.transcription = trajopt::Transcription::AccelerationLevel;
     else if (args.transcription == "projected") task.transcription = trajopt::Transcription::Consistent;
@@ -83,45 +83,24 @@ int runSolve(const SolveArgs& args) {
     else if (args.scheme == "hermite_simpson") task.scheme = trajopt::Scheme::HermiteSimpson;
     else throw InputError("--scheme", "", "expected trapezoidal or hermite_simpson");
   }
-  cli::applyMotorEnvelope(task, args.motor_envelope);
-  if (args.friction) cli::applyFriction(file, *args.friction);
-  cli::applySettings(file, args.sets);
-  trajopt::JumpSolveOptions options;
-  options.solver = file.solver;
+  study::applyMotorEnvelope(task, args.motor_envelope, "--motor-envelope");
+  if (args.friction) study::applyGuideFriction(file, *args.friction, "--friction");
+  study::applySettings(file, args.sets, "--set");
+  study::VerifiedSolveOptions verified = study::optionsFor(file);
+  trajopt::JumpSolveOptions& options = verified.solve;
   if (args.print_level != cli::kNotGiven)
-    options.solver.print_level = cli::wholeNumberOption("--print-level", args.print_level, 0, 12);
-  options.starts = args.starts != cli::kNotGiven ? cli::wholeNumberOption("--starts", args.starts, 1, 10000) : file.starts;
-  options.threads = cli::wholeNumberOption("--threads", args.threads, 0, 1024);
-  cli::wholeNumberOption("--processes", args.processes, 0, 1024);
-  // Starts side by side need processes (IPOPT/MUMPS is one solve at a time per process).
-  options.processes = args.processes > 0 ? args.processes : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    options.solver.print_level = study::checkedWholeNumber("--print-level", args.print_level, 0, 12);
+  if (args.starts != cli::kNotGiven) options.starts = study::checkedWholeNumber("--starts", args.starts, 1, 10000);
+  options.threads = study::checkedWholeNumber("--threads", args.threads, 0, 1024);
+  if (study::checkedWholeNumber("--processes", args.processes, 0, 1024) > 0) options.processes = args.processes;
   options.verify = !args.no_verify;
   if (!args.warm_start.empty()) options.warm_start = files::readWarmStart(args.warm_start, task);
 
-  const trajopt::JumpSolution s = [&] {
-    try {
-      return trajopt::solveJump(task, options);
-    } catch (const InputError& e) {
-      // Checks of the task against its robot (a gait on guided body, the posture of the
-      // crouch, ...) know the field, not the file.
-      if (e.file().empty()) throw e.inFile(args.task);
-      throw;
-    }
-  }();
+  const study::VerifiedSolve solve = study::solveVerified(file, verified, args.task);
+  const trajopt::JumpSolution& s = solve.solution;
   const std::filesystem::path dir(args.output);
-  std::filesystem::create_directories(dir);
-  files::writeSolutionFiles(dir, file, s);
-  const bool design = !task.gear_ratio.empty() || !task.link_lengths.empty();
-  if (design) {
-    // The robot the trajectory is for: `jumpopt simulate` and the report's drawings use it.
-    io::writeFileAtomically(dir / "robot.yaml",
-                            robotFileText(trajopt::designedModel(task, s.trajectory),
-                                          "The robot of " + file.robot_path + " with the design of task '" + task.name +
-                                              "' (gear ratios, link lengths),\nwritten by `jumpopt solve`" +
-                                              (task.model.body.coordinates[1].friction > 0 ? " (with the task's guide friction)" : "")));
-  } else {
-    report::copyRobotFile(file.robot_path, dir);
-  }
+  study::writeSolutionFolder(dir, file, solve);
+  const bool design = solve.has_design;
 
   const auto& t = s.trajectory;
   const int iz = task.model.bodyIndex(BodyAxis::Z);

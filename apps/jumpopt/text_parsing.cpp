@@ -22,12 +22,4 @@ std::vector<double> parseList(const std::string& text, const std::string& what) 
   return values;
 }
 
-std::pair<std::string, double> parseAssignment(const std::string& text, const std::string& what) {
-  const auto equals = text.find('=');
-  const std::string name = io::trim(text.substr(0, equals));
-  if (equals == std::string::npos || name.empty())
-    throw InputError("", what, "expected NAME=VALUE, got '" + text + "'");
-  return {name, parseNumber(io::trim(text.substr(equals + 1)), what + " " + name)};
-}
-
 }  // namespace jumpopt::cli

@@ -12,7 +12,5 @@ namespace jumpopt::cli {
 double parseNumber(const std::string& text, const std::string& what);
 /// Comma-separated finite numbers.
 std::vector<double> parseList(const std::string& text, const std::string& what);
-/// NAME=VALUE with a finite number VALUE.
-std::pair<std::string, double> parseAssignment(const std::string& text, const std::string& what);
 
 }  // namespace jumpopt::cli

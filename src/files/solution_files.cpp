@@ -10,6 +10,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "jumpopt/files/format.hpp"
+#include "jumpopt/files/solution_data.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/files/simulation_files.hpp"
@@ -58,8 +60,8 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
   const Model model = trajopt::designedModel(task, t);  // the motors' limits at the optimized γ
   const int iz = model.bodyIndex(BodyAxis::Z);
   json j;
-  j["format"] = "jumpopt-solution";
-  j["version"] = 1;
+  j["format"] = kSolutionJson.name;
+  j["version"] = kSolutionJson.version;
   j["robot"] = model.name;
   j["task"] = task.name;
   const auto& v = s.verification;
@@ -167,10 +169,10 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
 }
 
 /// One line per sample: t, q, q̇, τ, d (the columns of knots.csv).
-std::string samplesCsv(const TaskFile& file, const Eigen::VectorXd& time, const Eigen::MatrixXd& q,
+std::string samplesCsv(Format format, const TaskFile& file, const Eigen::VectorXd& time, const Eigen::MatrixXd& q,
                        const Eigen::MatrixXd& qd, const Eigen::MatrixXd& tau, const Eigen::MatrixXd& force) {
   const Model& model = file.task.model;
-  std::string out = "t [s]";
+  std::string out = csvFormatLine(format) + "t [s]";
   for (const auto& c : model.coordinateNames()) out += ",q." + c;
   for (const auto& c : model.coordinateNames()) out += ",qd." + c;
   for (const auto& a : actuatorNames(model)) out += ",tau." + a + " [N m]";
@@ -194,16 +196,17 @@ std::string solutionJsonText(const TaskFile& file, const trajopt::JumpSolution& 
 std::string midpointsCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {
   if (!t.midpoints) return "";
   const auto& mid = *t.midpoints;
-  return samplesCsv(file, mid.time, mid.q, mid.qd, mid.tau, mid.force);
+  return samplesCsv(kMidpointsCsv, file, mid.time, mid.q, mid.qd, mid.tau, mid.force);
 }
 
 std::string knotsCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {
-  return samplesCsv(file, t.time, t.q, t.qd, t.tau, t.force);
+  return samplesCsv(kKnotsCsv, file, t.time, t.q, t.qd, t.tau, t.force);
 }
 
 std::string torqueCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {
   const auto actuators = actuatorNames(file.task.model);
-  std::string out = "# tau(t) = sum_i c_i (t / T)^i, T = " + fmt::format("{:.17g}", t.duration) + " s\nactuator";
+  std::string out = csvFormatLine(kTorqueCsv) + "# tau(t) = sum_i c_i (t / T)^i, T = " +
+                    fmt::format("{:.17g}", t.duration) + " s\nactuator";
   for (int i = 0; i < t.tau_coefficients.cols(); ++i) out += ",c" + std::to_string(i) + " [N m]";
   out += "\n";
   for (int a = 0; a < t.tau_coefficients.rows(); ++a) {
@@ -214,64 +217,53 @@ std::string torqueCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {
   return out;
 }
 
-trajopt::JumpTrajectory readWarmStart(const std::string& path, const trajopt::JumpTask& task) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", "cannot open the warm-start result");
-  json j;
-  try {
-    in >> j;
-  } catch (const std::exception& e) {
-    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
+namespace {
+
+/// The rows `names` of a solution's series as a matrix (one column per knot); std::runtime_error
+/// naming the first missing or short row.
+Eigen::MatrixXd rowsOf(const std::map<std::string, std::vector<double>>& series,
+                       const std::vector<std::string>& names, std::size_t columns, const char* what) {
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(names.size()), static_cast<Eigen::Index>(columns));
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto it = series.find(names[i]);
+    if (it == series.end()) throw std::runtime_error(std::string(what) + " has no row " + names[i]);
+    if (it->second.size() != columns) throw std::runtime_error(std::string(what) + "." + names[i] + " has the wrong length");
+    for (std::size_t k = 0; k < columns; ++k) m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = it->second[k];
   }
-  if (j.value("format", "") != "jumpopt-solution")
-    throw InputError(path, "format", "expected a jumpopt-solution file (solution.json of `jumpopt solve`)");
+  return m;
+}
+
+}  // namespace
+
+trajopt::JumpTrajectory readWarmStart(const std::string& path, const trajopt::JumpTask& task) {
+  const SolutionData data = readSolutionJson(path);
   try {
     const Model& model = task.model;
-    const auto& knots = j.at("knots");
-    const auto time = knots.at("t").get<std::vector<double>>();
-    const int n = static_cast<int>(time.size());
+    const std::size_t n = data.t.size();
     trajopt::JumpTrajectory t;
-    t.time = Eigen::Map<const Eigen::VectorXd>(time.data(), n);
-    const auto fill = [&](const json& block, const std::vector<std::string>& names, Eigen::MatrixXd& m) {
-      m.resize(static_cast<Eigen::Index>(names.size()), n);
-      for (std::size_t i = 0; i < names.size(); ++i) {
-        const auto row = block.at(names[i]).get<std::vector<double>>();
-        if (static_cast<int>(row.size()) != n) throw std::runtime_error("row " + names[i] + " has the wrong length");
-        for (int k = 0; k < n; ++k) m(static_cast<Eigen::Index>(i), k) = row[k];
-      }
-    };
-    fill(knots.at("q"), model.coordinateNames(), t.q);
-    fill(knots.at("qd"), model.coordinateNames(), t.qd);
-    fill(knots.at("qdd"), model.coordinateNames(), t.qdd);
-    fill(knots.at("tau"), actuatorNames(model), t.tau);
-    fill(knots.at("force"), rowLabels(task), t.force);
-    if (j.contains("tau_polynomial")) {
+    t.time = Eigen::Map<const Eigen::VectorXd>(data.t.data(), static_cast<Eigen::Index>(n));
+    t.q = rowsOf(data.q, model.coordinateNames(), n, "knots.q");
+    t.qd = rowsOf(data.qd, model.coordinateNames(), n, "knots.qd");
+    t.qdd = rowsOf(data.qdd, model.coordinateNames(), n, "knots.qdd");
+    const std::vector<std::string> actuators = actuatorNames(model);
+    t.tau = rowsOf(data.tau, actuators, n, "knots.tau");
+    t.force = rowsOf(data.force, rowLabels(task), n, "knots.force");
+    if (!data.tau_coefficients.empty()) {
       // The coefficients themselves: the warm start then reproduces τ exactly, not a refit of
       // its knot samples (a resumed sweep gives the same points as an uninterrupted one).
-      const auto& coefficients = j.at("tau_polynomial").at("coefficients");
-      const auto names = actuatorNames(model);
-      const int terms = static_cast<int>(coefficients.at(names.at(0)).size());
-      t.tau_coefficients.resize(static_cast<Eigen::Index>(names.size()), terms);
-      for (std::size_t a = 0; a < names.size(); ++a) {
-        const auto row = coefficients.at(names[a]).get<std::vector<double>>();
-        if (static_cast<int>(row.size()) != terms) throw std::runtime_error("tau_polynomial rows differ in length");
-        for (int i = 0; i < terms; ++i) t.tau_coefficients(static_cast<Eigen::Index>(a), i) = row[i];
-      }
+      const std::size_t terms = data.tau_coefficients.begin()->second.size();
+      t.tau_coefficients = rowsOf(data.tau_coefficients, actuators, terms, "tau_polynomial.coefficients");
     }
-    t.duration = j.at("summary").at("T").get<double>();
-    t.foot_x = j.at("feet_x").get<std::vector<double>>();
-    if (j.contains("design")) {
-      // Only for the same design variables: a held value in this task wins over the file's.
-      const auto& design = j.at("design");
-      const auto names = actuatorNames(model);
-      if (design.at("gear_ratio").size() == names.size())
-        for (const auto& name : names) t.gear_ratio.push_back(design.at("gear_ratio").at(name).at("value").get<double>());
-      bool same_links = design.at("link_lengths").size() == task.link_lengths.size();
-      for (const auto& l : task.link_lengths) same_links = same_links && design.at("link_lengths").contains(l.link);
-      if (same_links)
-        for (const auto& l : task.link_lengths)
-          t.link_length.push_back(design.at("link_lengths").at(l.link).at("value").get<double>());
-    }
+    if (!std::isfinite(data.T)) throw std::runtime_error("summary.T is missing");
+    t.duration = data.T;
+    t.foot_x = data.feet_x;
+    // The design only for the same design variables: a held value in this task wins over the file's.
+    if (data.gear_ratio.size() == actuators.size())
+      for (const auto& name : actuators) t.gear_ratio.push_back(data.gear_ratio.at(name).value);
+    bool same_links = data.link_lengths.size() == task.link_lengths.size();
+    for (const auto& l : task.link_lengths) same_links = same_links && data.link_lengths.count(l.link) > 0;
+    if (same_links)
+      for (const auto& l : task.link_lengths) t.link_length.push_back(data.link_lengths.at(l.link).value);
     return t;
   } catch (const std::exception& e) {
     throw InputError(path, "knots", std::string("does not match the task's robot and stance: ") + e.what());

@@ -656,7 +656,7 @@ Figure sweepFigure(const SweepData& sweep) {
     }
   if (emin > 1e299) emin = 0;
   if (etamin > 1e299) etamin = 0;
-  const SweepData::Row* min_row = nullptr;
+  const files::SweepRow* min_row = nullptr;
   int failed = 0;
   for (const auto& r : sweep.rows) {
     if (r.solved()) {

@@ -310,7 +310,7 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
   if (folder.sweep) {
     const SweepData& s = *folder.sweep;
     int solved = 0;
-    const SweepData::Row* best = nullptr;
+    const files::SweepRow* best = nullptr;
     for (const auto& r : s.rows) {
       solved += r.solved();
       if (r.solved() && std::isfinite(r.eta) && (!best || r.eta < best->eta)) best = &r;

@@ -12,6 +12,8 @@ add_library(jumpopt_trajopt
   sweep.cpp
   ../files/solution_files.cpp
   ../study/verified_solve.cpp
+  ../study/sweep_runner.cpp
+  ../study/task_settings.cpp
   ../io/task_file.cpp
 )
 add_library(jumpopt::trajopt ALIAS jumpopt_trajopt)

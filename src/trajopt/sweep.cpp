@@ -30,19 +30,8 @@ double number(const std::string& text, const std::string& field, const std::stri
   return *value;
 }
 
-std::string csvQuoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"') out += "\"\"";
-    else if (c == '\n' || c == '\r') out += ' ';
-    else out += c;
-  }
-  return out + "\"";
-}
 
 /// Shortest text that reads back as the same double; "nan" for NaN.
-std::string num(double v) { return std::isnan(v) ? std::string("nan") : fmt::format("{}", v); }
-
 InputError badValue(const std::string& name, const std::string& message) {
   return InputError("--vary", name, message);
 }
@@ -407,122 +396,6 @@ SweepPointResult solveSweepPoint(const TaskFile& base, const std::string& parame
   return out;
 }
 
-// ---------------------------------------------------------------------------------------------
-// sweep.csv
-
-namespace {
-
-constexpr const char* kColumns[] = {"value",          "status", "objective", "energy",
-                                    "eta",            "T",      "iterations", "time_s",
-                                    "simulated_apex", "index",  "predicted_apex",
-                                    "simulated_energy", "start", "message"};
-
-}  // namespace
-
-std::string sweepCsvText(const SweepTable& table) {
-  std::string out = "# parameter: " + table.parameter + "\n";
-  out += "# task: " + table.task_fingerprint + "\n";
-  out += fmt::format("# points: {}\n", table.points);
-  std::string header;
-  for (const char* c : kColumns) header += (header.empty() ? "" : ",") + std::string(c);
-  out += header + "\n";
-  std::vector<SweepRow> rows = table.rows;
-  std::sort(rows.begin(), rows.end(), [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
-  for (const SweepRow& r : rows) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", num(r.value), r.status, num(r.objective),
-                       num(r.energy), num(r.eta), num(r.T), r.iterations, num(r.time_s), num(r.simulated_apex),
-                       r.index, num(r.predicted_apex), num(r.simulated_energy), r.start, csvQuoted(r.message));
-  }
-  return out;
-}
-
-SweepTable parseSweepCsv(const std::string& text, const std::string& file_label) {
-  SweepTable table;
-  const auto value_of = [&](const std::string& f, const std::string& where) {
-    try {
-      const double n = number(f, file_label, "the point count");
-      if (n >= 0 && n == std::floor(n) && n <= 1e7) return n;
-    } catch (const InputError&) {
-    }
-    throw InputError(file_label, where, "expected '# points: COUNT' with a whole COUNT, got '" + f + "'");
-  };
-  std::istringstream in(text);
-  std::string line;
-  int line_number = 0;
-  std::map<std::string, std::size_t> column;
-  while (std::getline(in, line)) {
-    ++line_number;
-    const std::string t = io::trim(line);
-    if (t.empty()) continue;
-    const std::string where = fmt::format("line {}", line_number);
-    if (t[0] == '#') {
-      const auto colon = t.find(':');
-      if (colon == std::string::npos) continue;
-      const std::string key = io::trim(t.substr(1, colon - 1));
-      if (key == "parameter") table.parameter = io::trim(t.substr(colon + 1));
-      if (key == "task") table.task_fingerprint = io::trim(t.substr(colon + 1));
-      if (key == "points") {
-        const double n = value_of(io::trim(t.substr(colon + 1)), where);
-        table.points = static_cast<int>(n);
-      }
-      continue;
-    }
-    const auto fields = io::splitCsvLine(t);
-    if (column.empty()) {
-      for (std::size_t c = 0; c < fields.size(); ++c) column[io::trim(fields[c])] = c;
-      for (const char* c : kColumns)
-        if (!column.count(c))
-          throw InputError(file_label, where, std::string("expected a header with the column '") + c + "'");
-      continue;
-    }
-    if (fields.size() != column.size())
-      throw InputError(file_label, where, fmt::format("expected {} fields, got {}", column.size(), fields.size()));
-    const auto field = [&](const char* name) { return io::trim(fields[column.at(name)]); };
-    const auto value = [&](const char* name) {
-      const std::string f = field(name);
-      if (f == "nan" || f == "NaN" || f.empty()) return kSweepNaN;
-      try {
-        return number(f, file_label, name);
-      } catch (const InputError&) {
-        throw InputError(file_label, where + ", column " + name, "expected a number, got '" + f + "'");
-      }
-    };
-    SweepRow r;
-    r.value = value("value");
-    if (!std::isfinite(r.value)) throw InputError(file_label, where + ", column value", "expected a finite value");
-    r.status = field("status");
-    if (r.status.empty()) throw InputError(file_label, where + ", column status", "expected a status");
-    r.objective = value("objective");
-    r.energy = value("energy");
-    r.eta = value("eta");
-    r.T = value("T");
-    const double iterations = value("iterations");
-    r.iterations = std::isfinite(iterations) ? static_cast<int>(iterations) : -1;
-    r.time_s = value("time_s");
-    r.simulated_apex = value("simulated_apex");
-    const double index = value("index");
-    if (!(index >= 0 && index == std::floor(index)))
-      throw InputError(file_label, where + ", column index", "expected a point index >= 0");
-    r.index = static_cast<int>(index);
-    r.predicted_apex = value("predicted_apex");
-    r.simulated_energy = value("simulated_energy");
-    r.start = field("start");
-    r.message = fields[column.at("message")];
-    table.rows.push_back(r);
-  }
-  if (column.empty()) throw InputError(file_label, "", "expected a header line (not a sweep.csv?)");
-  if (table.parameter.empty()) throw InputError(file_label, "", "expected a first line '# parameter: NAME'");
-  std::sort(table.rows.begin(), table.rows.end(), [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
-  for (std::size_t i = 1; i < table.rows.size(); ++i)
-    if (table.rows[i].index == table.rows[i - 1].index)
-      throw InputError(file_label, "index", fmt::format("point {} appears twice", table.rows[i].index));
-  return table;
-}
-
-SweepTable readSweepCsv(const std::filesystem::path& file) {
-  return parseSweepCsv(io::readTextFile(file.string(), io::kMaxResultFileBytes), file.string());
-}
-
 SweepTable mergeSweepTables(const std::vector<SweepTable>& tables, const std::vector<std::string>& labels) {
   if (tables.empty()) throw InputError("merge", "", "nothing to merge");
   SweepTable out;
@@ -555,49 +428,6 @@ SweepTable mergeSweepTables(const std::vector<SweepTable>& tables, const std::ve
   }
   for (auto& [index, entry] : rows) out.rows.push_back(entry.first);
   return out;
-}
-
-SweepMinimum findMinimumEta(const std::vector<SweepRow>& rows_in) {
-  std::vector<SweepRow> rows = rows_in;
-  std::sort(rows.begin(), rows.end(), [](const SweepRow& a, const SweepRow& b) { return a.value < b.value; });
-  SweepMinimum m;
-  int best = -1;
-  for (int i = 0; i < static_cast<int>(rows.size()); ++i)
-    if (rows[i].solved() && std::isfinite(rows[i].eta) && (best < 0 || rows[i].eta < rows[best].eta)) best = i;
-  if (best < 0) {
-    m.note = "no solved point with a finite eta";
-    return m;
-  }
-  m.found = true;
-  m.index = rows[best].index;
-  m.value = rows[best].value;
-  m.eta = rows[best].eta;
-  m.refined_value = m.value;
-  m.refined_eta = m.eta;
-  const auto usable = [&](int i) {
-    return i >= 0 && i < static_cast<int>(rows.size()) && rows[i].solved() && std::isfinite(rows[i].eta);
-  };
-  if (!usable(best - 1) || !usable(best + 1)) {
-    m.note = (best == 0 || best + 1 == static_cast<int>(rows.size())) ? "the minimum is at an end of the range"
-                                                                       : "a neighbour of the minimum was not solved";
-    return m;
-  }
-  const double x0 = rows[best - 1].value, x1 = rows[best].value, x2 = rows[best + 1].value;
-  const double y0 = rows[best - 1].eta, y1 = rows[best].eta, y2 = rows[best + 1].eta;
-  // Vertex of the parabola through three points (Newton's divided differences).
-  const double d01 = (y1 - y0) / (x1 - x0), d12 = (y2 - y1) / (x2 - x1);
-  const double a = (d12 - d01) / (x2 - x0);
-  if (!(a > 0)) {
-    m.note = "the three points around the minimum are not convex";
-    return m;
-  }
-  const double b = d01 - a * (x0 + x1);
-  const double xv = std::clamp(-b / (2 * a), std::min(x0, x2), std::max(x0, x2));
-  m.refined = true;
-  m.refined_value = xv;
-  m.refined_eta = y0 + d01 * (xv - x0) + a * (xv - x0) * (xv - x1);
-  m.note = "parabola through the grid minimum and its two neighbours";
-  return m;
 }
 
 std::string fingerprint(const std::string& text) {

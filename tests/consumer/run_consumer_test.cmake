@@ -1,5 +1,6 @@
 # CTest install_and_find_package: installs the build tree into a fresh prefix, builds the project
-# in this directory against it with find_package(jumpopt), and runs it on a robot file.
+# in this directory against it with find_package(jumpopt COMPONENTS ...), and runs it: a robot
+# file, the verified solve of the paper's task and a resumed sweep, in-process.
 # Fails (FATAL_ERROR) at the first step that fails.
 #
 #   cmake -DBUILD_DIR=<jumpopt build> -DSOURCE_DIR=<jumpopt source> -DWORK_DIR=<scratch>
@@ -59,12 +60,16 @@ run_step(build "${CMAKE_COMMAND}" --build "${consumer_build}" --config "${CONFIG
 
 find_program(consumer jumpopt_consumer PATHS "${consumer_build}" "${consumer_build}/${CONFIG}"
              NO_DEFAULT_PATH REQUIRED)
-run_step(run "${consumer}" "${SOURCE_DIR}/robots/single_dof_leg.yaml")
+run_step(run "${consumer}" "${SOURCE_DIR}/robots/single_dof_leg.yaml"
+         "${SOURCE_DIR}/examples/tasks/single_leg_max_height.yaml" "${WORK_DIR}/consumer-run")
 message(STATUS "[install_and_find_package] consumer output:\n${step_output}")
-if(NOT step_output MATCHES "(^|\n)dof 4\n")
-  message(FATAL_ERROR "[install_and_find_package] expected \"dof 4\" in the output, got:\n"
-                      "${step_output}")
-endif()
+foreach(expected "(^|\n)dof 4\n" "ok     the verified solve reproduces"
+                 "ok     the resumed sweep's rows equal")
+  if(NOT step_output MATCHES "${expected}")
+    message(FATAL_ERROR "[install_and_find_package] expected \"${expected}\" in the output, got:\n"
+                        "${step_output}")
+  endif()
+endforeach()
 
 # The installed package ships the robot files as well.
 if(NOT EXISTS "${prefix}/share/jumpopt/robots/single_dof_leg.yaml")

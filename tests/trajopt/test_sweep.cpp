@@ -28,8 +28,8 @@ namespace jumpopt {
 namespace {
 
 namespace fs = std::filesystem;
-using trajopt::SweepRow;
-using trajopt::SweepTable;
+using files::SweepRow;
+using files::SweepTable;
 
 const std::string kTask = std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_max_height.yaml";
 
@@ -179,7 +179,7 @@ TEST(SweepCsv, RoundTripsAndKeepsTheReportHeader) {
   t.rows[0].message = "warm start failed (\"x\", y); then, cold\nnewline";
   t.rows[1].energy = 19.72;
   t.rows[1].eta = 0.97;
-  const std::string text = trajopt::sweepCsvText(t);
+  const std::string text = files::sweepCsvText(t);
   std::istringstream lines(text);
   std::string line;
   std::getline(lines, line);
@@ -188,7 +188,7 @@ TEST(SweepCsv, RoundTripsAndKeepsTheReportHeader) {
   std::getline(lines, line);
   std::getline(lines, line);
   EXPECT_EQ(line.rfind("value,status,objective,energy,eta,T,iterations,time_s,simulated_apex,", 0), 0u) << line;
-  const SweepTable back = trajopt::parseSweepCsv(text, "sweep.csv");
+  const SweepTable back = files::parseSweepCsv(text, "sweep.csv");
   EXPECT_EQ(back.parameter, t.parameter);
   EXPECT_EQ(back.task_fingerprint, t.task_fingerprint);
   EXPECT_EQ(back.points, 3);
@@ -198,7 +198,7 @@ TEST(SweepCsv, RoundTripsAndKeepsTheReportHeader) {
   EXPECT_EQ(back.rows[0].energy, 19.72);
   EXPECT_TRUE(std::isnan(back.rows[1].energy));
   EXPECT_EQ(back.rows[1].message, "warm start failed (\"x\", y); then, cold newline");
-  EXPECT_NE(errorOf([&] { trajopt::parseSweepCsv("# parameter: x\nvalue,status\n1,solved\n", "f.csv"); }).find("f.csv"),
+  EXPECT_NE(errorOf([&] { files::parseSweepCsv("# parameter: x\nvalue,status\n1,solved\n", "f.csv"); }).find("f.csv"),
             std::string::npos);
 }
 
@@ -370,7 +370,7 @@ void interruptAndResume(int signal, const std::vector<std::string>& extra, const
   const fs::path dir = scratch(name);
   const std::string vary = "guide_friction=0:4.6:0.2";  // 24 points of about 20 ms
   ASSERT_EQ(runCli(withArgs(sweepArgs(vary, dir / "whole"), extra), dir / "whole.log"), 0) << readFile(dir / "whole.log");
-  const SweepTable whole = trajopt::readSweepCsv(dir / "whole" / "sweep.csv");
+  const SweepTable whole = files::readSweepCsv(dir / "whole" / "sweep.csv");
   ASSERT_EQ(whole.rows.size(), 24u);
 
   // Interrupted once some points are written: every finished point must be a valid row.
@@ -380,7 +380,7 @@ void interruptAndResume(int signal, const std::vector<std::string>& extra, const
   for (int wait = 0; wait < 20000; ++wait) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
     if (!fs::exists(out / "sweep.csv")) continue;
-    rows_before_kill = trajopt::readSweepCsv(out / "sweep.csv").rows.size();  // always readable
+    rows_before_kill = files::readSweepCsv(out / "sweep.csv").rows.size();  // always readable
     if (rows_before_kill >= 3) break;
   }
   ::kill(pid, signal);
@@ -393,7 +393,7 @@ void interruptAndResume(int signal, const std::vector<std::string>& extra, const
     EXPECT_EQ(WEXITSTATUS(status), 130) << readFile(dir / "killed.log");
     EXPECT_NE(readFile(dir / "killed.log").find("--resume"), std::string::npos) << readFile(dir / "killed.log");
   }
-  const SweepTable partial = trajopt::readSweepCsv(out / "sweep.csv");
+  const SweepTable partial = files::readSweepCsv(out / "sweep.csv");
   ASSERT_GE(partial.rows.size(), 3u);
   ASSERT_LT(partial.rows.size(), 24u);
 
@@ -405,7 +405,7 @@ void interruptAndResume(int signal, const std::vector<std::string>& extra, const
   resume.push_back("--resume");
   ASSERT_EQ(runCli(resume, dir / "resumed.log"), 0) << readFile(dir / "resumed.log");
   EXPECT_NE(readFile(dir / "resumed.log").find("already finished"), std::string::npos);
-  const SweepTable resumed = trajopt::readSweepCsv(out / "sweep.csv");
+  const SweepTable resumed = files::readSweepCsv(out / "sweep.csv");
   // The resumed points start from the same neighbour, multipliers included, read back exactly.
   expectSameRows(resumed, whole, 1e-12);
   // The points finished before the interruption are kept as they were (workers record them in
@@ -465,7 +465,7 @@ TEST(SweepCli, AWorkerThatDiesIsReportedAndItsPointsResume) {
   std::vector<pid_t> workers;
   for (int wait = 0; wait < 20000 && workers.size() < 2; ++wait) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    if (fs::exists(out / "sweep.csv") && trajopt::readSweepCsv(out / "sweep.csv").rows.size() >= 2)
+    if (fs::exists(out / "sweep.csv") && files::readSweepCsv(out / "sweep.csv").rows.size() >= 2)
       workers = childrenOf(pid);
   }
   ASSERT_EQ(workers.size(), 2u) << readFile(dir / "killed.log");
@@ -479,7 +479,7 @@ TEST(SweepCli, AWorkerThatDiesIsReportedAndItsPointsResume) {
   EXPECT_NE(log.find("--resume"), std::string::npos) << log;
 
   // One block is whole (the surviving worker's), the other is cut short.
-  const SweepTable partial = trajopt::readSweepCsv(out / "sweep.csv");
+  const SweepTable partial = files::readSweepCsv(out / "sweep.csv");
   ASSERT_LT(partial.rows.size(), 24u) << log;
   int first_block = 0, second_block = 0;
   for (const SweepRow& r : partial.rows) {
@@ -491,7 +491,7 @@ TEST(SweepCli, AWorkerThatDiesIsReportedAndItsPointsResume) {
   auto resume = args;
   resume.push_back("--resume");
   ASSERT_EQ(runCli(resume, dir / "resumed.log"), 0) << readFile(dir / "resumed.log");
-  const SweepTable resumed = trajopt::readSweepCsv(out / "sweep.csv");
+  const SweepTable resumed = files::readSweepCsv(out / "sweep.csv");
   ASSERT_EQ(resumed.rows.size(), 24u);
   for (const SweepRow& r : resumed.rows) EXPECT_TRUE(r.solved()) << "point " << r.index;
   for (const SweepRow& before : partial.rows)
@@ -510,8 +510,8 @@ TEST(SweepCli, WorkerProcessesGiveTheRowsOfOneProcess) {
   ASSERT_EQ(runCli(withArgs(sweepArgs(vary, dir / "two"), {"--processes", "2"}), dir / "two.log"), 0)
       << readFile(dir / "two.log");
   EXPECT_NE(readFile(dir / "two.log").find("in 2 processes"), std::string::npos) << readFile(dir / "two.log");
-  const SweepTable one = trajopt::readSweepCsv(dir / "one" / "sweep.csv");
-  const SweepTable two = trajopt::readSweepCsv(dir / "two" / "sweep.csv");
+  const SweepTable one = files::readSweepCsv(dir / "one" / "sweep.csv");
+  const SweepTable two = files::readSweepCsv(dir / "two" / "sweep.csv");
   ASSERT_EQ(two.rows.size(), 10u);
   expectSameRows(two, one, 1e-7);
   EXPECT_EQ(two.rows[2].status, "invalid");
@@ -543,10 +543,10 @@ TEST(SweepCli, TwoShardsMergedEqualTheUnshardedSweep) {
                    dir / "merge.log"),
             0)
       << readFile(dir / "merge.log");
-  const SweepTable all = trajopt::readSweepCsv(dir / "all" / "sweep.csv");
-  const SweepTable merged = trajopt::readSweepCsv(dir / "merged" / "sweep.csv");
+  const SweepTable all = files::readSweepCsv(dir / "all" / "sweep.csv");
+  const SweepTable merged = files::readSweepCsv(dir / "merged" / "sweep.csv");
   ASSERT_EQ(all.rows.size(), 7u);
-  EXPECT_EQ(trajopt::readSweepCsv(dir / "shard1" / "sweep.csv").rows.size(), 4u);
+  EXPECT_EQ(files::readSweepCsv(dir / "shard1" / "sweep.csv").rows.size(), 4u);
   // The shards warm-start from points two steps away: the same optima to the solver's tolerance.
   expectSameRows(merged, all, 1e-7);
   EXPECT_EQ(all.rows[2].status, "invalid");
@@ -583,8 +583,8 @@ TEST(SweepCli, SetHoldsATaskParameterAndTellsSweepsApart) {
   plain.insert(plain.end(), {"--processes", "1"});
   ASSERT_EQ(runCli(plain, dir / "plain.log"), 0) << readFile(dir / "plain.log");
   ASSERT_EQ(runCli(tied, dir / "tied.log"), 0) << readFile(dir / "tied.log");
-  const SweepTable a = trajopt::readSweepCsv(dir / "plain" / "sweep.csv");
-  const SweepTable b = trajopt::readSweepCsv(dir / "tied" / "sweep.csv");
+  const SweepTable a = files::readSweepCsv(dir / "plain" / "sweep.csv");
+  const SweepTable b = files::readSweepCsv(dir / "tied" / "sweep.csv");
   ASSERT_EQ(a.rows.size(), 2u);
   ASSERT_EQ(b.rows.size(), 2u);
   for (std::size_t i = 0; i < a.rows.size(); ++i) {
@@ -605,7 +605,7 @@ TEST(SweepCli, MotorEnvelopeHoldsForEveryPointAndTellsSweepsApart) {
   std::vector<std::string> robot = sweepArgs("guide_friction=0,3", dir / "robot");
   robot.insert(robot.end(), {"--motor-envelope", "robot", "--processes", "1"});
   ASSERT_EQ(runCli(robot, dir / "robot.log"), 0) << readFile(dir / "robot.log");
-  const SweepTable table = trajopt::readSweepCsv(dir / "robot" / "sweep.csv");
+  const SweepTable table = files::readSweepCsv(dir / "robot" / "sweep.csv");
   ASSERT_EQ(table.rows.size(), 2u);
   for (const auto& r : table.rows) {
     ASSERT_TRUE(r.solved()) << r.index;
@@ -641,7 +641,7 @@ TEST(SweepCli, OutOfRangeOptionsAreErrorsBeforeAnyWork) {
 TEST(SweepCli, ASweepWithoutASolvedPointExitsOneAndKeepsItsRows) {
   const fs::path dir = scratch("none_solved");
   expectCliError(sweepArgs("body_mass=-1,-2", dir / "out"), dir / "log", "no point of the sweep was solved");
-  const SweepTable table = trajopt::readSweepCsv(dir / "out" / "sweep.csv");
+  const SweepTable table = files::readSweepCsv(dir / "out" / "sweep.csv");
   ASSERT_EQ(table.rows.size(), 2u);
   for (const auto& r : table.rows) EXPECT_EQ(r.status, "invalid") << r.value;
   fs::remove_all(dir);

@@ -1,13 +1,14 @@
 #pragma once
 /// @file
 /// The optimizer's result files, written by every verified solve and every sweep point:
-/// solution.json (format "jumpopt-solution", version 1; read back by readWarmStart here and by
-/// report::loadSolution), knots.csv, midpoints.csv, torque.csv and the verification's
+/// solution.json (format kSolutionJson; its reader is files/solution_data.hpp, which
+/// readWarmStart builds on), knots.csv, midpoints.csv, torque.csv and the verification's
 /// simulation.*.
 
 #include <filesystem>
 #include <string>
 
+#include "jumpopt/files/solution_data.hpp"
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
 

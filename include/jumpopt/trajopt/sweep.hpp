@@ -4,20 +4,25 @@
 /// parameter, each point warm-started from its finished neighbour. This header holds the parts
 /// that need no files: the sweep's values and shards, the named parameters a sweep can vary, one
 /// point's solve with its warm/cold fallback, the rows of sweep.csv (written, read, merged) and
-/// the cost-of-transport minimum. `jumpopt sweep` (apps/jumpopt/sweep_command.cpp) adds the
-/// output folder, resume, signals and the progress bar.
+/// the cost-of-transport minimum. The sweep runner (study/sweep_runner.hpp) adds the output
+/// folder, resume, shards and worker processes; sweep.csv itself is files/sweep_files.hpp.
 #include <filesystem>
 #include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "jumpopt/files/sweep_files.hpp"
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
 
 namespace jumpopt::trajopt {
 
-inline constexpr double kSweepNaN = std::numeric_limits<double>::quiet_NaN();
+using files::kSweepNaN;
+using files::SweepRow;
+using files::SweepTable;
+using files::SweepMinimum;
+using files::findMinimumEta;
 
 /// What to sweep: a parameter name, its values in run order, and which share of them this
 /// process runs.
@@ -85,27 +90,6 @@ enum class SweepStart {
 };
 const char* toString(SweepStart start);
 
-/// One point of a sweep: what sweep.csv holds about it.
-struct SweepRow {
-  int index = -1;  ///< 0-based position in the unsharded run order
-  double value = kSweepNaN;
-  /// "solved", a SolveStatus name ("IterationLimit", "Infeasible", ...), or "invalid" when
-  /// the parameter value or the task it made was rejected (InputError).
-  std::string status;
-  double objective = kSweepNaN;
-  double energy = kSweepNaN;  ///< Ẽ, eq. (13) on the knots [J]
-  double eta = kSweepNaN;     ///< η, eq. (29) [-]
-  double T = kSweepNaN;       ///< stance duration [s]
-  int iterations = -1;
-  double time_s = kSweepNaN;  ///< wall time of the point, every solve it took included [s]
-  double simulated_apex = kSweepNaN;   ///< the verification's apex (eq. 10 or 11 at its take-off) [m]
-  double predicted_apex = kSweepNaN;   ///< the NLP's [m]
-  double simulated_energy = kSweepNaN; ///< ∫|τ θ̇| of the simulated stance [J]
-  std::string start;    ///< toString(SweepStart)
-  std::string message;  ///< why it failed (empty when solved)
-  bool solved() const { return status == "solved"; }
-};
-
 /// Where a point starts from: a finished neighbour's trajectory and, when the NLP has the same
 /// size (every parameter but knots and order), its multipliers, so that IPOPT starts near the
 /// neighbour's optimum with a small barrier parameter (SolverOptions::warm_start) instead of
@@ -154,42 +138,10 @@ double costOfTransport(const JumpTask& task, const JumpTrajectory& trajectory, d
 double solutionEnergy(const JumpSolution& solution);
 double simulatedEnergy(const JumpSolution& solution);
 
-/// sweep.csv. Its first comment line is `# parameter: NAME`, then `# task: FINGERPRINT` and
-/// `# points: COUNT`; the
-/// header's first nine columns are the contract with report::loadSweep:
-/// value,status,objective,energy,eta,T,iterations,time_s,simulated_apex, followed by
-/// index,predicted_apex,simulated_energy,start,message. Rows sorted by index.
-struct SweepTable {
-  std::string parameter;
-  std::string task_fingerprint;  ///< identifies the task, the overrides and the values
-  int points = 0;                ///< points of the whole (unsharded) sweep; 0 if unknown
-  std::vector<SweepRow> rows;
-};
-std::string sweepCsvText(const SweepTable& table);
-/// Throws InputError naming the file and line for anything it cannot read.
-SweepTable parseSweepCsv(const std::string& text, const std::string& file_label);
-SweepTable readSweepCsv(const std::filesystem::path& file);
-
 /// Joins shard tables: the parameter and the task fingerprint must match (InputError otherwise,
 /// naming `labels[i]`), and the point counts; rows sorted by index; a duplicate index with the same value and status
 /// is kept once, with a different value or status it is an InputError.
 SweepTable mergeSweepTables(const std::vector<SweepTable>& tables, const std::vector<std::string>& labels);
-
-/// The most efficient point: the solved row of least η, and a refined estimate from the parabola
-/// through it and its two grid neighbours (when both are solved and the minimum is interior; the
-/// vertex is kept inside the neighbours' interval). No re-solve: the parabola is exact to
-/// O(step³) for a smooth η, and it costs nothing.
-struct SweepMinimum {
-  bool found = false;
-  int index = -1;
-  double value = kSweepNaN;  ///< grid point
-  double eta = kSweepNaN;
-  bool refined = false;  ///< false: at an end of the range or a neighbour failed
-  double refined_value = kSweepNaN;
-  double refined_eta = kSweepNaN;
-  std::string note;
-};
-SweepMinimum findMinimumEta(const std::vector<SweepRow>& rows);
 
 /// A stable 64-bit FNV-1a fingerprint (hex) of a text: the task file and its overrides.
 std::string fingerprint(const std::string& text);

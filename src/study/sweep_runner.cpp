@@ -1,0 +1,363 @@
+#include "jumpopt/study/sweep_runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "jumpopt/files/result_folder.hpp"
+#include "jumpopt/files/solution_files.hpp"
+#include "jumpopt/files/sweep_files.hpp"
+#include "jumpopt/input_error.hpp"
+#include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/text.hpp"
+#include "jumpopt/study/task_settings.hpp"
+
+namespace jumpopt::study {
+
+namespace fs = std::filesystem;
+using trajopt::SweepRow;
+using trajopt::SweepTable;
+
+namespace {
+
+constexpr int kPointsPerWorker = 4;
+
+std::string readResult(const fs::path& path) {
+  return io::readTextFile(path.string(), io::kMaxResultFileBytes);
+}
+
+void writeTable(const fs::path& dir, const SweepTable& table) {
+  io::writeFileAtomically(dir / "sweep.csv", files::sweepCsvText(table));
+}
+
+void writeSummary(const fs::path& dir, const SweepTable& table) {
+  io::writeFileAtomically(dir / "sweep_summary.json",
+                          files::sweepSummaryJsonText(files::summarizeSweep(table, dir / "sweep.csv")));
+}
+
+/// The identity of a sweep: everything that decides its points' results. Its text must stay
+/// as it is (older sweeps' fingerprints are compared on resume).
+std::string sweepIdentity(const SweepSetup& setup, const SweepRequest& request) {
+  std::string identity = io::readTextFile(setup.task_path) + "\n--robot--\n" +
+                         io::readTextFile(request.file.robot_path);
+  identity += fmt::format("\n--knots {} --friction {} --starts {} --cold {} --primal {} --no-verify {}\n",
+                          // not given: 0, so that sweeps from before the options were checked resume
+                          std::max(setup.knots.value_or(0), 0),
+                          setup.friction ? fmt::format("{}", *setup.friction) : "none",
+                          std::max(setup.starts.value_or(0), 0), setup.cold, setup.primal_only,
+                          setup.no_verify);
+  for (const std::string& set : setup.sets) identity += "--set " + set + "\n";
+  if (!setup.motor_envelope.empty()) identity += "--motor-envelope " + setup.motor_envelope + "\n";
+  identity += request.spec.parameter + "=";
+  for (double v : request.spec.values) identity += fmt::format("{},", v);
+  return identity;
+}
+
+/// The finished rows of an existing sweep in `dir`, as `existing` says; creates DIR/points.
+std::vector<SweepRow> claimFolder(const fs::path& dir, const SweepTable& table, const trajopt::SweepSpec& spec,
+                                  const SweepRunOptions& options) {
+  fs::create_directories(dir / "points");
+  const fs::path csv = dir / "sweep.csv";
+  std::vector<SweepRow> rows;
+  if (!fs::exists(csv)) {
+    if (options.existing == ExistingSweep::Overwrite) {
+      fs::remove_all(dir / "points");
+      fs::create_directories(dir / "points");
+    }
+    return rows;
+  }
+  if (options.existing == ExistingSweep::Refuse)
+    throw InputError(csv.string(), "", "exists: pass --resume to continue that sweep, or --overwrite to start again");
+  if (options.existing == ExistingSweep::Overwrite) {
+    fs::remove(csv);
+    fs::remove(dir / "sweep_summary.json");
+    fs::remove_all(dir / "points");
+    fs::create_directories(dir / "points");
+    return rows;
+  }
+  const SweepTable old = files::readSweepCsv(csv);
+  if (old.parameter != table.parameter || old.task_fingerprint != table.task_fingerprint ||
+      old.points != table.points)
+    throw InputError(csv.string(), "task",
+                     fmt::format("holds a different sweep ({} over {} points, task {}) than this command "
+                                 "({} over {} points, task {}): use another -o, or --overwrite",
+                                 old.parameter, old.points, old.task_fingerprint, table.parameter, table.points,
+                                 table.task_fingerprint));
+  for (const SweepRow& r : old.rows) {
+    if (r.index >= table.points || r.value != spec.values[r.index])
+      throw InputError(csv.string(), fmt::format("point {}", r.index), "does not match this sweep's values");
+    if (r.solved() || !options.retry_failed) rows.push_back(r);
+  }
+  return rows;
+}
+
+/// A row sent from a worker to the parent: the sweep CSV of that one row, the same text the
+/// parent then writes, so a row reads back the same whichever process solved it.
+struct RowWire {
+  std::string parameter, fingerprint;
+  int points = 0;
+  std::string encode(const SweepRow& row) const {
+    SweepTable one{parameter, fingerprint, points, {row}};
+    return files::sweepCsvText(one);
+  }
+  SweepRow decode(std::string_view text) const {
+    const SweepTable one = files::parseSweepCsv(std::string(text), "a sweep worker's row");
+    if (one.rows.size() != 1) throw std::runtime_error("a sweep worker sent a malformed row");
+    return one.rows.front();
+  }
+};
+
+/// The state of one run: the table, which points are finished, the warm starts.
+class SweepRunState {
+ public:
+  SweepRunState(const SweepRequest& request, const SweepRunOptions& options)
+      : request_(request), options_(options), spec_(request.spec), dir_(options.output) {
+    table_.parameter = spec_.parameter;
+    table_.task_fingerprint = request.fingerprint;
+    table_.points = static_cast<int>(spec_.values.size());
+    table_.rows = claimFolder(dir_, table_, spec_, options);
+    index();
+    mine_ = spec_.shardPoints();
+    for (int k : mine_)
+      if (!finished_.count(k)) todo_.push_back(k);
+    workers_ = sweepWorkers(options.processes, static_cast<int>(mine_.size()));
+    // Worker processes solve contiguous blocks of this shard's points side by side, each block a
+    // warm-started chain of its own (its first point starts cold). The blocks are cut from the
+    // shard's whole point list, not from what is left, so a resumed sweep warm-starts every
+    // point from the same neighbour as the uninterrupted one.
+    for (std::size_t i = 0; i < mine_.size(); ++i)
+      block_of_[mine_[i]] = static_cast<int>(i * workers_ / mine_.size());
+  }
+
+  SweepPlan plan() const {
+    return {table_.points, static_cast<int>(mine_.size()), static_cast<int>(mine_.size() - todo_.size()),
+            static_cast<int>(todo_.size()), workers_};
+  }
+  const std::vector<int>& todo() const { return todo_; }
+  int blockOf(int k) const { return block_of_.at(k); }
+  int workers() const { return workers_; }
+  RowWire wire() const { return {table_.parameter, table_.task_fingerprint, table_.points}; }
+
+  /// One point: solved, its folder written, the warm start moved on.
+  SweepRow solvePoint(int k) {
+    // The warm start comes from the last point of this run when it was the neighbour; else from
+    // the files (first point after a resume, or after a gap).
+    if (previous_ < 0 || previous_ != k - spec_.shard_count || block_of_.at(previous_) != block_of_.at(k))
+      loadWarm(k);
+    const double value = spec_.values[k];
+    trajopt::SweepPointResult point =
+        trajopt::solveSweepPoint(request_.file, spec_.parameter, k, value, warm_ ? &*warm_ : nullptr, request_.point);
+    if (point.solution) {
+      const fs::path folder = dir_ / "points" / pointFolderName(k, value);
+      fs::create_directories(folder);
+      files::writeSolutionFiles(folder, *point.file, *point.solution, options_.simulation_files);
+      if (point.solution->result.lambda.size() > 0)
+        io::writeFileAtomically(folder / "multipliers.txt",
+                                trajopt::multipliersText(trajopt::warmStartFrom(*point.solution)));
+    }
+    if (point.row.solved() && !request_.cold) warm_ = trajopt::warmStartFrom(*point.solution);
+    previous_ = k;
+    return point.row;
+  }
+
+  /// A finished point: its row recorded (the CSV rewritten whole) and shown.
+  void record(const SweepRow& row) {
+    table_.rows.push_back(row);
+    writeTable(dir_, table_);
+    index();
+    if (options_.on_point)
+      options_.on_point({table_.rows.back(), static_cast<int>(finishedMine()), static_cast<int>(mine_.size()),
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count()});
+  }
+
+  SweepRun finish(std::string worker_failure, bool interrupted) {
+    std::sort(table_.rows.begin(), table_.rows.end(),
+              [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
+    writeTable(dir_, table_);
+    writeSummary(dir_, table_);
+    SweepRun run;
+    run.plan = plan();
+    index();
+    run.left = static_cast<int>(mine_.size() - finishedMine());
+    run.table = table_;
+    run.interrupted = interrupted;
+    run.worker_failure = std::move(worker_failure);
+    if (run.worker_failure.empty() && !interrupted) files::copyRobotFile(request_.file.robot_path, dir_);
+    return run;
+  }
+
+ private:
+  void index() {
+    finished_.clear();
+    for (const SweepRow& r : table_.rows) finished_[r.index] = &r;
+  }
+  std::size_t finishedMine() const {
+    return std::count_if(mine_.begin(), mine_.end(), [&](int k) { return finished_.count(k) > 0; });
+  }
+
+  /// The warm start of point k: the trajectory of the last solved point before it in its block,
+  /// read back from that point's solution.json (τ's coefficients included, so the resumed points
+  /// equal the uninterrupted ones) and multipliers.txt.
+  void loadWarm(int k) {
+    warm_.reset();
+    if (request_.cold) return;
+    for (int j = k - 1; j >= 0; --j) {
+      auto it = finished_.find(j);
+      if (it == finished_.end() || j % spec_.shard_count != spec_.shard_index - 1) continue;
+      if (block_of_.at(j) != block_of_.at(k)) return;  // the block starts cold
+      if (!it->second->solved()) continue;
+      const fs::path solution = dir_ / "points" / pointFolderName(j, spec_.values[j]) / "solution.json";
+      try {
+        TaskFile neighbour = request_.file;
+        trajopt::applySweepParameter(neighbour, spec_.parameter, spec_.values[j]);
+        trajopt::SweepWarmStart start;
+        start.trajectory = files::readWarmStart(solution.string(), neighbour.task);
+        const fs::path multipliers = solution.parent_path() / "multipliers.txt";
+        if (fs::exists(multipliers))
+          trajopt::parseMultipliers(readResult(multipliers), multipliers.string(), start);
+        warm_ = std::move(start);
+      } catch (const std::exception& e) {
+        if (options_.on_warning)
+          options_.on_warning(fmt::format("no warm start for point {} from {}: {}; starting cold", k,
+                                          solution.string(), e.what()));
+      }
+      return;
+    }
+  }
+
+  const SweepRequest& request_;
+  const SweepRunOptions& options_;
+  const trajopt::SweepSpec& spec_;
+  fs::path dir_;
+  SweepTable table_;
+  std::map<int, const SweepRow*> finished_;
+  std::vector<int> mine_, todo_;
+  int workers_ = 1;
+  std::map<int, int> block_of_;
+  std::optional<trajopt::SweepWarmStart> warm_;
+  int previous_ = -1;
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+};
+
+/// The points of each block, each block solved in a worker process; rows recorded as they come.
+std::string runBlocksInWorkers(SweepRunState& state, const io::StopToken& stop) {
+  std::vector<std::vector<int>> blocks(state.workers());
+  for (int k : state.todo()) blocks[state.blockOf(k)].push_back(k);
+  blocks.erase(std::remove_if(blocks.begin(), blocks.end(), [](const auto& b) { return b.empty(); }), blocks.end());
+  const RowWire wire = state.wire();
+  io::ProcessPoolJobs jobs;
+  jobs.count = static_cast<int>(blocks.size());
+  jobs.max_parallel = jobs.count;
+  jobs.run = [&](int job, const io::SendMessage& send, const io::StopToken& worker_stop) {
+    for (int k : blocks[job]) {
+      if (worker_stop.requested()) break;
+      if (!send(wire.encode(state.solvePoint(k)))) return 4;  // the parent stopped reading
+    }
+    return 0;
+  };
+  jobs.receive = [&](int, std::string_view payload) { state.record(wire.decode(payload)); };
+  const std::vector<std::string> failures = io::runInWorkerProcesses(jobs, stop);
+  std::string failure;
+  for (std::size_t b = 0; b < failures.size(); ++b) {
+    if (failures[b].empty()) continue;
+    if (!failure.empty()) failure += "; ";
+    failure += fmt::format("the worker for points {} to {}: {}", blocks[b].front(), blocks[b].back(), failures[b]);
+  }
+  return failure;
+}
+
+}  // namespace
+
+bool SweepRun::anySolved() const {
+  return std::any_of(table.rows.begin(), table.rows.end(), [](const SweepRow& r) { return r.solved(); });
+}
+
+std::string pointFolderName(int index, double value) { return fmt::format("{:03d}_{}", index, value); }
+
+int sweepWorkers(int requested, int points) {
+  if (requested < 0)
+    throw InputError("--processes", "", "expected 0 (one per core) or a positive number of processes");
+  int n = requested;
+  if (n == 0) {
+    n = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    n = std::min(n, std::max(1, points / kPointsPerWorker));
+  }
+  return std::max(1, std::min(n, points));
+}
+
+SweepRequest prepareSweep(const SweepSetup& setup) {
+  SweepRequest request;
+  request.file = loadTaskFile(setup.task_path);
+  TaskFile& file = request.file;
+  if (setup.knots) file.task.knots = checkedWholeNumber("--knots", *setup.knots, 2, 2000);
+  if (setup.starts) checkedWholeNumber("--starts", *setup.starts, 1, 10000);
+  if (setup.print_level) checkedWholeNumber("--print-level", *setup.print_level, 0, 12);
+  if (setup.friction) applyGuideFriction(file, *setup.friction, "--friction");
+  applySettings(file, setup.sets, "--set");
+  applyMotorEnvelope(file.task, setup.motor_envelope, "--motor-envelope");
+  if (setup.vary.empty()) throw InputError("--vary", "", "expected NAME=START:STOP:STEP (see --help)");
+  request.spec = trajopt::parseSweepSpec(setup.vary);
+  if (!setup.shard.empty()) trajopt::parseShard(setup.shard, request.spec);
+  trajopt::checkSweepParameter(file, request.spec.parameter);
+  request.fingerprint = trajopt::fingerprint(sweepIdentity(setup, request));
+  request.point.solver = file.solver;
+  if (setup.print_level) request.point.solver->print_level = *setup.print_level;
+  if (setup.starts) request.point.starts = *setup.starts;
+  request.point.verify = !setup.no_verify;
+  request.point.multipliers = !setup.primal_only;
+  request.cold = setup.cold;
+  return request;
+}
+
+SweepRun runSweep(const SweepRequest& request, const SweepRunOptions& options) {
+  SweepRunState state(request, options);
+  if (options.on_plan) options.on_plan(state.plan());
+  std::string worker_failure;
+  if (state.workers() == 1) {
+    for (int k : state.todo()) {
+      if (options.stop.requested()) break;
+      state.record(state.solvePoint(k));
+    }
+  } else {
+    worker_failure = runBlocksInWorkers(state, options.stop);
+  }
+  return state.finish(std::move(worker_failure), options.stop.requested());
+}
+
+SweepTable mergeSweepFolders(const fs::path& output, const std::vector<fs::path>& inputs, bool overwrite) {
+  if (inputs.empty()) throw InputError("sweep merge", "", "expected OUT and at least one DIR to merge");
+  std::vector<SweepTable> tables;
+  std::vector<std::string> labels;
+  for (const fs::path& in : inputs) {
+    tables.push_back(files::readSweepCsv(in / "sweep.csv"));
+    labels.push_back((in / "sweep.csv").string());
+  }
+  const SweepTable merged = trajopt::mergeSweepTables(tables, labels);
+  for (const fs::path& in : inputs)
+    if (fs::exists(output) && fs::exists(in) && fs::equivalent(output, in))
+      throw InputError(output.string(), "", "the output is one of the inputs: merge into a new folder");
+  if (fs::exists(output / "sweep.csv") && !overwrite)
+    throw InputError((output / "sweep.csv").string(), "", "exists: pass --overwrite to replace it");
+  fs::create_directories(output / "points");
+  // Each row's point folder from the input that holds it (copies, so the inputs can go).
+  for (std::size_t t = 0; t < tables.size(); ++t) {
+    for (const SweepRow& r : tables[t].rows) {
+      const fs::path from = inputs[t] / "points" / pointFolderName(r.index, r.value);
+      if (!fs::is_directory(from)) continue;  // an invalid point has no folder
+      const fs::path to = output / "points" / pointFolderName(r.index, r.value);
+      fs::create_directories(to);
+      for (const auto& entry : fs::directory_iterator(from))
+        if (entry.is_regular_file()) io::writeFileAtomically(to / entry.path().filename(), readResult(entry.path()));
+    }
+    if (fs::exists(inputs[t] / "robot.yaml") && !fs::exists(output / "robot.yaml"))
+      io::writeFileAtomically(output / "robot.yaml", readResult(inputs[t] / "robot.yaml"));
+  }
+  writeTable(output, merged);
+  writeSummary(output, merged);
+  return merged;
+}
+
+}  // namespace jumpopt::study
