@@ -13,22 +13,25 @@ namespace jumpopt::trajopt {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-/// How the stance phase becomes an NLP.
+/// How the stance phase becomes an NLP (docs/method.md, "Transcriptions"). The task file and CLI
+/// names are `projected`, `paper` and `acceleration` (the default).
 enum class Transcription {
-  /// The default, consistent transcription. Variables q, q̇, q̈ and the contact forces d at each
+  /// `projected`, kept for comparison. Variables q, q̇, q̈ and the contact forces d at each
   /// knot; the dynamics M q̈ + C = B τ + Jᵀ d and the constraint at acceleration level
   /// J q̈ + J̇ q̇ = 0 hold at every knot, the position and velocity constraints h(q) = p and
   /// J q̇ = 0 too, and each trapezoidal defect carries a projection slack along Jᵀ (Posa,
   /// Kuindersma and Tedrake 2016) that absorbs the O(Δt²) drift of the integration rule off the
-  /// constraint manifold. The count of equations then matches the count of unknowns.
+  /// constraint manifold. The count of equations then matches the count of unknowns, but the
+  /// Euclidean projection can add energy: the verification exposes plans that jump higher than
+  /// their torque does.
   Consistent,
   /// The paper's eq. (23) as written: d a polynomial of order S, h(q) = p and J q̇ = 0 at every
   /// knot, trapezoidal defects without slack (q̈ enters as a variable with its dynamics rows,
-  /// which changes no count). Over-determined: see docs/transcription.md.
+  /// which changes no count). Over-determined: see docs/method.md.
   Paper,
-  /// The index-reduced form: the constraint at acceleration level at every knot, at position
-  /// and velocity level at the first knot only, per-knot d, no slack. Consistent too; the
-  /// position constraint drifts by O(Δt²) over the stance.
+  /// `acceleration`, the default: the index-reduced form, the constraint at acceleration level at
+  /// every knot, at position and velocity level at the first knot only, per-knot d, no slack.
+  /// Consistent too; the position constraint drifts by O(Δt²) over the stance.
   AccelerationLevel
 };
 
@@ -123,8 +126,8 @@ struct GaitSpec {
 /// about the CoM scales by s² (the same mass distribution, stretched). The joint that carries the
 /// link stays where it is on its parent.
 struct LinkLengthDesign {
-  std::string link;     ///< the link's name in the robot file
-  DesignValue length;   ///< [m]
+  std::string link;    ///< the link's name in the robot file
+  DesignValue length;  ///< [m]
 };
 
 /// What the goal-height constraint (and the reported h_max) measures.
@@ -151,8 +154,8 @@ struct JumpTask {
   /// there and the optimum's torque is nearly arbitrary. A small ε makes the minimum strict: on
   /// the shipped goal-height sweep (N = 60, d_f = 0) 1e-6 moves the energies by at most 0.065 % and
   /// halves the warm-started iterations; with d_f = 9.126 N it is faster too, but raises the
-  /// energies by up to 0.33 % (README, "Minimum energy"). The reported energies exclude it; the
-  /// objective includes it.
+  /// energies by up to 0.33 % (docs/results.md, "The tie-break"). The reported energies exclude
+  /// it; the objective includes it.
   double torque_regularization = 0.0;
   MotorEnvelope motor_envelope = MotorEnvelope::Paper;
   HeightMetric height_metric = HeightMetric::Body;
@@ -182,7 +185,7 @@ struct JumpTask {
   DofVector<double> seed_posture;
   bool static_start = true;  ///< q̇[1] = 0 (the leg at rest before the push)
 
-  double slope = 0.0;           ///< β [rad], the ground rises toward +x
+  double slope = 0.0;              ///< β [rad], the ground rises toward +x
   double friction_mu = kInfinity;  ///< μ of the friction cone (eq. 20); infinity: no cone
   /// The NLP uses μ (1 − margin): the cone is imposed at the knots only, and the optimum presses
   /// against it, so without a margin the force between knots leaves the cone.
