@@ -17,6 +17,7 @@ add_library(jumpopt_core
   files/solution_reader.cpp
   io/csv.cpp
   io/text.cpp
+  io/names.cpp
   io/child_process.cpp
   io/process_pool.cpp
 )

@@ -330,6 +330,22 @@ TEST(RobotFileErrors, MissingField) {
   expectError(edited("name: leg\n", ""), "name", {"missing required field 'name'"});
 }
 
+TEST(RobotFileErrors, NamesWithControlCharactersOrBadUtf8) {
+  // Names reach figures, pages, CSV headers and terminals: they are checked where they are read.
+  expectError(edited("- name: hip\n", "- name: \"hip\\nset output\"\n"), "joints[0].name",
+              {"the name contains a control character (U+000A) at byte 3"});
+  expectError(edited("- name: hip\n", "- name: \"hip\\e[31m\"\n"), "joints[0].name",
+              {"control character (U+001B)"});
+  expectError(edited("{name: femur,", "{name: \"fe\\u2028mur\","), "joints[0].link.name",
+              {"control character (U+2028)"});
+  expectError(edited("{name: foot,", "{name: \"\xff\xfe\","), "feet[0].name", {"is not valid UTF-8 (byte 0)"});
+  expectError(edited("name: leg\n", "name: " + std::string(65, 'a') + "\n"), "name",
+              {"is 65 bytes long (at most 64)"});
+  // Quotes, spaces and non-ASCII letters are names like any other: the writers escape them.
+  const Model model = parseRobot(edited("- name: hip\n", "- name: \"hüft' \\\"gelenk\\\"\"\n"), "robot.yaml");
+  EXPECT_EQ(model.joints[0].name, "hüft' \"gelenk\"");
+}
+
 TEST(RobotFileErrors, UnknownField) {
   expectError(edited("{name: femur, mass:", "{name: femur, mas:"), "joints[0].link.mas",
               {"unknown field 'mas'", "did you mean 'mass'",

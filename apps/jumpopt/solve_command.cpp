@@ -20,6 +20,7 @@
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/report/report.hpp"
+#include "jumpopt/study/solve_summary.hpp"
 #include "jumpopt/study/task_settings.hpp"
 #include "jumpopt/study/verified_solve.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
@@ -46,26 +47,6 @@ struct SolveArgs {
   bool no_verify = false;
   bool no_report = false;
 };
-
-/// The gait check's lines: the periodicity of one cycle, then each body mass's runs.
-void printGaitCheck(const study::GaitCheck& check) {
-  const sim::CycleError& cycle = check.one_cycle;
-  std::cout << fmt::format("periodic    one cycle from the planned post-impact state returns within {:.2g} m/rad, "
-                           "{:.2g} m/s or rad/s, step {:.2g} m{}\n",
-                           cycle.max_position_error, cycle.max_velocity_error, cycle.step_error,
-                           cycle.completed ? "" : " (" + cycle.message + ")");
-  for (const study::GaitMassRun& run : check.runs) {
-    const auto& c = run.closed_loop;
-    const auto& o = run.open_loop;
-    std::cout << fmt::format("gait sim    body mass x{:.2f}: closed loop {} of {} jumps ({}), open loop {} ({}: {})\n",
-                             run.body_mass_scale, c.jumps_completed, check.jumps, c.stop_reason, o.jumps_completed,
-                             o.stop_reason, o.message);
-    if (&run == &check.runs.front())
-      std::cout << fmt::format("            eta simulated {:.4f} (open loop {:.4f}) against {:.4f} planned\n",
-                               c.cost_of_transport_simulated, o.cost_of_transport_simulated,
-                               check.planned_cost_of_transport);
-  }
-}
 
 int runSolve(const SolveArgs& args) {
   TaskFile file = loadTaskFile(args.task);
@@ -102,58 +83,8 @@ int runSolve(const SolveArgs& args) {
   study::writeSolutionFolder(dir, file, solve);
   const bool design = solve.has_design;
 
-  const auto& t = s.trajectory;
-  const int iz = task.model.bodyIndex(BodyAxis::Z);
-  std::cout << fmt::format("task        {} ({} knots, order {}, {}, {} variables, {} equalities)\n", task.name,
-                           task.knots, task.order,
-                           task.scheme == trajopt::Scheme::HermiteSimpson ? "Hermite-Simpson" : "trapezoidal",
-                           s.counts.variables, s.counts.equalities);
-  std::cout << fmt::format("status      {} ({}), {} iterations, {:.1f} ms\n", files::statusWord(s.result),
-                           s.result.solver_status, s.result.iterations, 1e3 * s.result.wall_time);
-  if (!s.result.message.empty() && !s.result.success()) std::cout << "message     " << s.result.message << "\n";
-  std::cout << fmt::format("objective   {:.6f}\n", s.result.objective);
-  std::cout << fmt::format("h_max       {:.4f} m predicted ({})\n", s.predicted_apex,
-                           task.height_metric == trajopt::HeightMetric::Body ? "body, eq. 11" : "CoM, eq. 10");
-  for (std::size_t f = 0; f < t.foot_x.size(); ++f)
-    std::cout << fmt::format("p           {:.2f} cm ({})\n", 100 * t.foot_x[f], task.model.feet[task.stance_feet[f]].name);
-  if (iz >= 0) std::cout << fmt::format("z[1]        {:.2f} cm\n", 100 * t.q(iz, 0));
-  std::cout << fmt::format("T           {:.1f} ms\n", 1e3 * t.duration);
-  for (std::size_t a = 0; a < task.gear_ratio.size() && a < t.gear_ratio.size(); ++a)
-    std::cout << fmt::format("gamma       {:.3f} ({}{})\n", t.gear_ratio[a],
-                             task.model.joints[task.model.actuatedJoints()[a]].name,
-                             task.gear_ratio[a].free ? ", optimized" : "");
-  for (std::size_t i = 0; i < task.link_lengths.size() && i < t.link_length.size(); ++i)
-    std::cout << fmt::format("l           {:.2f} cm ({}{})\n", 100 * t.link_length[i], task.link_lengths[i].link,
-                             task.link_lengths[i].length.free ? ", optimized" : "");
-  std::cout << fmt::format("energy      {:.4f} J (eq. 13, |tau thetadot| on the knots)\n", t.energy);
-  if (!t.gait && iz >= 0 && task.objective.cost_of_transport != 0.0) {
-    const double rise = (task.height_metric == trajopt::HeightMetric::Body ? t.body_apex : t.com_apex) - t.q(iz, 0);
-    std::cout << fmt::format("eta         {:.4f} (eq. 29, E / (m g (h_max - z[1])))\n",
-                             t.energy / (task.model.totalMass() * task.model.gravity * rise));
-  }
-  if (t.gait) {
-    const auto& g = *t.gait;
-    std::cout << fmt::format("gait        flight {:.1f} ms, step {:.2f} cm, foot clearance {:.2f} cm, eta {:.4f} (eq. 38)\n",
-                             1e3 * g.flight_time, 100 * g.step_length, 100 * g.foot_clearance, g.cost_of_transport);
-  }
-  if (options.starts > 1) {
-    int reached = 0;
-    for (const auto& st : s.starts)
-      if (std::abs(st.objective - s.result.objective) <= 1e-4 * std::abs(s.result.objective)) ++reached;
-    double lo = 1e300, hi = -1e300;
-    for (const auto& st : s.starts) lo = std::min(lo, st.apex), hi = std::max(hi, st.apex);
-    std::cout << fmt::format("starts      {}: best is start {}, {} reach it; h_max spread {:.4f}–{:.4f} m\n",
-                             options.starts, s.best_start, reached, lo, hi);
-  }
-  if (s.verification.ran) {
-    const auto& v = s.verification;
-    std::cout << fmt::format("simulated   {:.4f} m from the simulated take-off ({:+.2f} % predicted vs simulated), "
-                             "stance {:.1f} ms, flight apex {:.4f} m ({})\n",
-                             v.simulated_apex, 100 * v.relative_error(), 1e3 * v.simulated_stance,
-                             v.simulated_flight_apex, sim::toString(v.simulation.status));
-  }
-  if (solve.gait) printGaitCheck(*solve.gait);
-  for (const auto& w : s.warnings) std::cout << "warning     " << w << "\n";
+  for (const study::SummaryLine& line : study::summaryLines(file, solve))
+    std::cout << fmt::format("{:<12}{}\n", line.label, line.text);
   if (design) std::cout << "robot       " << (dir / "robot.yaml").string() << " (the optimized design)\n";
   std::cout << "results     " << (dir / "solution.json").string() << "\n";
   if (!args.no_report) writeReportFor(dir.string(), "");

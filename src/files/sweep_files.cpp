@@ -19,11 +19,7 @@ namespace jumpopt::files {
 namespace {
 
 double number(const std::string& text, const std::string& field, const std::string& what) {
-  const std::optional<double> value = io::parseFiniteNumber(text);
-  if (!value)
-    throw InputError(field, "",
-                     fmt::format("expected a finite decimal number for {}, got '{}'", what, io::trim(text)));
-  return *value;
+  return io::requireFiniteNumber(text, field, what);
 }
 
 std::string csvQuoted(const std::string& text) {

@@ -1,5 +1,8 @@
 #include "jumpopt/io/number_text.hpp"
 
+#include "jumpopt/input_error.hpp"
+#include "jumpopt/io/text.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <system_error>
@@ -18,6 +21,13 @@ std::optional<double> parseFiniteNumber(std::string_view text) {
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) return std::nullopt;
   return value;
+}
+
+double requireFiniteNumber(std::string_view text, const std::string& source, const std::string& what) {
+  const std::optional<double> value = parseFiniteNumber(text);
+  if (!value)
+    throw InputError(source, "", "expected a finite decimal number for " + what + ", got '" + trim(text) + "'");
+  return *value;
 }
 
 }  // namespace jumpopt::io

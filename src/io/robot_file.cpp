@@ -45,7 +45,7 @@ BodyCoordinate parseCoordinate(const YamlValue& value, BodyAxis axis) {
 Body<double> parseBody(const YamlValue& value) {
   const YamlMap map = value.map({"name", "mass", "inertia", "com", "coordinates"});
   Body<double> body;
-  body.name = map.textOr("name", "body");
+  body.name = map.nameOr("name", "body");
   body.mass = map.required("mass").nonNegative("kg");
   body.inertia = map.nonNegativeOr("inertia", 0.0, "kg m^2");
   if (const auto com = map.optional("com")) body.com = com->vec2();
@@ -89,7 +89,7 @@ std::pair<Link<double>, YamlValue> parseLink(const YamlValue& value) {
   const YamlMap map = value.map({"name", "mass", "length", "com", "inertia"});
   Link<double> link;
   const YamlValue name = map.required("name");
-  link.name = name.text();
+  link.name = name.name();
   link.mass = map.required("mass").nonNegative("kg");
   link.length = map.required("length").nonNegative("m");
   link.com = Vec2<double>(link.length / 2.0, 0.0);
@@ -113,7 +113,7 @@ RawJoint parseJoint(const YamlValue& value) {
   const YamlValue parent = map.required("parent");
   const YamlValue link = map.required("link");
   RawJoint raw{Joint<double>{}, name, name, parent, std::nullopt};
-  raw.joint.name = name.text();
+  raw.joint.name = name.name();
   parent.text();  // type check now; resolved once all links are known
   if (const auto position = map.optional("position")) raw.position = position->vec2();
   if (const auto limits = map.optional("limits")) {
@@ -142,7 +142,7 @@ struct RawFoot {
 RawFoot parseFoot(const YamlValue& value) {
   const YamlMap map = value.map({"name", "link", "position", "rail"});
   RawFoot raw{Foot<double>{}, map.required("name"), map.required("link"), std::nullopt};
-  raw.foot.name = raw.name.text();
+  raw.foot.name = raw.name.name();
   raw.link.text();
   if (const auto position = map.optional("position")) raw.position = position->vec2();
   if (const auto rail_value = map.optional("rail")) {
@@ -187,7 +187,7 @@ void checkUnique(const std::vector<std::pair<std::string, const YamlValue*>>& na
 Model buildModel(const YamlValue& root) {
   const YamlMap map = root.map({"name", "gravity", "body", "joints", "feet"});
   Model model;
-  model.name = map.required("name").text();
+  model.name = map.required("name").name();
   model.gravity = map.nonNegativeOr("gravity", 9.81, "m/s^2");
   model.body = parseBody(map.required("body"));
 

@@ -7,6 +7,7 @@
 
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/model/dynamics.hpp"
+#include "jumpopt/io/names.hpp"
 #include "jumpopt/io/text.hpp"
 #include "yaml_reader.hpp"
 
@@ -179,7 +180,10 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   if (auto v = map.optional("link_lengths")) task.link_lengths = parseLinkLengths(*v, task.model);
   task.model = trajopt::initialDesignModel(task);
   const Model& model = task.model;
-  task.name = map.textOr("name", std::filesystem::path(file_label).stem().string());
+  task.name = map.nameOr("name", std::filesystem::path(file_label).stem().string());
+  // The default, the file's stem, is a name too (a file name may hold any byte but '/').
+  if (const std::string problem = io::nameProblem(task.name); !problem.empty())
+    throw InputError(file_label, "name", "the task's name (the file's stem by default) " + problem);
   if (auto v = map.optional("knots")) task.knots = wholeNumber(*v, 2, 2000);
   if (auto v = map.optional("order")) task.order = wholeNumber(*v, 0, 2000);
   if (auto v = map.optional("transcription")) {

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/eventhandler.h>
 
+#include "jumpopt/io/names.hpp"
 #include "jumpopt/io/number_text.hpp"
 #include "jumpopt/io/text.hpp"
 
@@ -129,6 +130,12 @@ std::string YamlValue::text() const {
   fail("expected a name (text), got " + describe());
 }
 
+std::string YamlValue::name() const {
+  std::string value = text();
+  if (const std::string problem = nameProblem(value); !problem.empty()) fail("the name " + problem);
+  return value;
+}
+
 int YamlValue::choice(std::initializer_list<std::string_view> choices) const {
   if (node_.IsDefined() && node_.IsScalar()) {
     int index = 0;
@@ -243,6 +250,11 @@ double YamlMap::nonNegativeOr(std::string_view key, double fallback, std::string
 std::string YamlMap::textOr(std::string_view key, const std::string& fallback) const {
   const auto value = optional(key);
   return value ? value->text() : fallback;
+}
+
+std::string YamlMap::nameOr(std::string_view key, const std::string& fallback) const {
+  const auto value = optional(key);
+  return value ? value->name() : fallback;
 }
 
 // --- documents and files ----------------------------------------------------------------------

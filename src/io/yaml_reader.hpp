@@ -42,6 +42,8 @@ class YamlValue {
   double angle() const;
   /// A scalar, as text (non-empty).
   std::string text() const;
+  /// A name: text that io::nameProblem() accepts (names reach figures, pages and terminals).
+  std::string name() const;
   /// One of `choices`; returns its index.
   int choice(std::initializer_list<std::string_view> choices) const;
   /// A list of exactly two numbers [a, b].
@@ -81,6 +83,7 @@ class YamlMap {
   double numberOr(std::string_view key, double fallback, std::string_view unit = {}) const;
   double nonNegativeOr(std::string_view key, double fallback, std::string_view unit = {}) const;
   std::string textOr(std::string_view key, const std::string& fallback) const;
+  std::string nameOr(std::string_view key, const std::string& fallback) const;
 
  private:
   const YAML::Node* find(std::string_view key) const;

@@ -14,6 +14,7 @@ add_library(jumpopt_trajopt
   ../study/verified_solve.cpp
   ../study/sweep_runner.cpp
   ../study/task_settings.cpp
+  ../study/solve_summary.cpp
   ../io/task_file.cpp
 )
 add_library(jumpopt::trajopt ALIAS jumpopt_trajopt)

@@ -3,6 +3,7 @@
 /// Numbers written as text, read one way everywhere: robot and task files (YAML), command-line
 /// options, sweep ranges.
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace jumpopt::io {
@@ -11,5 +12,9 @@ namespace jumpopt::io {
 /// "1e-3"; nullopt for anything else: trailing text, "inf", "nan", hexadecimal ("0x1", which
 /// std::stod would read as 1) or a number beyond double's range.
 std::optional<double> parseFiniteNumber(std::string_view text);
+
+/// parseFiniteNumber(text), or InputError(source, "", "expected a finite decimal number for
+/// WHAT, got 'TEXT'") — `source` is the file or the option the text came from.
+double requireFiniteNumber(std::string_view text, const std::string& source, const std::string& what);
 
 }  // namespace jumpopt::io
