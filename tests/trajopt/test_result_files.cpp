@@ -195,7 +195,9 @@ TEST(SweepFiles, SummaryReadsBackWhatWasWritten) {
   EXPECT_EQ(read.failed[0].message, "did not converge");
   EXPECT_EQ(read.energy_increasing_in_value, written.energy_increasing_in_value);
   ASSERT_TRUE(read.energy_vs_simulation_max_relative_difference.has_value());
-  EXPECT_DOUBLE_EQ(*read.energy_vs_simulation_max_relative_difference, 0.01);
+  // Exact: the JSON holds the shortest text of the double; 0.01 up to the rounding of 2.02 / 2.
+  EXPECT_EQ(*read.energy_vs_simulation_max_relative_difference, *written.energy_vs_simulation_max_relative_difference);
+  EXPECT_NEAR(*read.energy_vs_simulation_max_relative_difference, 0.01, 1e-15);
   EXPECT_EQ(read.has_min_eta, written.has_min_eta);
   EXPECT_EQ(read.min_eta_value, 0.5);
   EXPECT_EQ(read.min_eta, 0.25);

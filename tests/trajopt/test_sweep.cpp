@@ -183,6 +183,8 @@ TEST(SweepCsv, RoundTripsAndKeepsTheReportHeader) {
   std::istringstream lines(text);
   std::string line;
   std::getline(lines, line);
+  EXPECT_EQ(line, "# format: jumpopt-sweep, version 1");
+  std::getline(lines, line);
   EXPECT_EQ(line, "# parameter: goal_height");
   std::getline(lines, line);
   std::getline(lines, line);
