@@ -25,6 +25,8 @@ find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(jumpopt_core PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 install(TARGETS jumpopt_core jumpopt_warnings EXPORT jumpoptTargets)
 
+add_subdirectory(urdf)
+
 if(JUMPOPT_BUILD_IPOPT)
   add_subdirectory(solve/ipopt)
   add_subdirectory(trajopt)

@@ -36,8 +36,8 @@ endfunction()
 
 file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${core_tests})
-  if(source MATCHES "/test_report[^/]*\\.cpp$")
-    continue()  # below: they link the report library
+  if(source MATCHES "/test_(report|urdf)[^/]*\\.cpp$")
+    continue()  # below: they link the report or the URDF library
   endif()
   jumpopt_add_test_file(${source})
 endforeach()
@@ -55,6 +55,20 @@ foreach(source ${report_tests})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     JUMPOPT_CHROMIUM="$<IF:$<BOOL:${JUMPOPT_CHROMIUM}>,${JUMPOPT_CHROMIUM},>")
+endforeach()
+
+# The URDF tests (test_urdf*.cpp): jumpopt::urdf, fixtures in data/urdf/; test_urdf_solve runs
+# the optimizer, so it needs the IPOPT adapter.
+file(GLOB urdf_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_urdf*.cpp)
+foreach(source ${urdf_tests})
+  get_filename_component(name ${source} NAME_WE)
+  if(name STREQUAL "test_urdf_solve")
+    if(JUMPOPT_BUILD_IPOPT)
+      jumpopt_add_test_file(${source} jumpopt::urdf jumpopt::trajopt)
+    endif()
+  else()
+    jumpopt_add_test_file(${source} jumpopt::urdf)
+  endif()
 endforeach()
 
 if(JUMPOPT_BUILD_IPOPT)
