@@ -5,7 +5,7 @@ add_executable(jumpopt main.cpp model_commands.cpp
   simulate_command.cpp search_command.cpp report_command.cpp solve_command.cpp sweep_command.cpp solution_files.cpp
   task_overrides.cpp
   text_parsing.cpp)
-target_link_libraries(jumpopt PRIVATE jumpopt::core jumpopt::trajopt jumpopt::report CLI11::CLI11 fmt::fmt
+target_link_libraries(jumpopt PRIVATE jumpopt::core jumpopt::trajopt jumpopt::report jumpopt::urdf CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json jumpopt_warnings)
 jumpopt_sanitized_driver(jumpopt)
 install(TARGETS jumpopt)

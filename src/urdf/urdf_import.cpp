@@ -103,7 +103,9 @@ class ModelBuilder {
       const BodyCoordinate& c = model_.body.coordinates[a];
       report_.coordinates.push_back(
           fmt::format("{}: the root link '{}' {} ({}{})", kBodyAxisNames[a], model_.body.name,
-                      a == 2 ? "pitch about the plane's normal" : "position",
+                      a == 0   ? "horizontal position"
+                      : a == 1 ? "height"
+                               : "pitch about the plane's normal",
                       kModes[static_cast<int>(c.mode)],
                       c.mode == CoordinateMode::Free ? "" : fmt::format(" at {}", c.value)));
     }
