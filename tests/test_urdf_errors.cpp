@@ -118,6 +118,18 @@ TEST(UrdfErrors, LimitsMassAndInertia) {
   EXPECT_HAS(errorOf(bad_inertia), "link 'base': its inertia about the plane's normal is negative");
 }
 
+TEST(UrdfErrors, TheJumpoptElementNamesItsLineAndAttribute) {
+  const std::string text =
+      urdfWithJoint(joint("continuous", R"(<axis xyz="0 1 0"/>)"),
+                    "<jumpopt>\n<coordinate axis=\"beta\" mode=\"free\"/>\n</jumpopt>\n");
+  EXPECT_HAS(errorOf(text),
+             "robot.urdf: <jumpopt>/<coordinate> (line 8).axis: expected x | z | alpha");
+  const std::string motor =
+      urdfWithJoint(joint("continuous", R"(<axis xyz="0 1 0"/>)"),
+                    "<jumpopt><motor joint=\"j\" gear_ratio=\"x\"/></jumpopt>");
+  EXPECT_HAS(errorOf(motor), "(line 7).gear_ratio: expected a finite number, got 'x'");
+}
+
 TEST(UrdfErrors, OptionsNamingWhatTheUrdfDoesNotHave) {
   const std::string text = urdfWithJoint(joint("continuous", R"(<axis xyz="0 1 0"/>)"));
   urdf::UrdfImportOptions o;

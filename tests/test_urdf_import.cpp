@@ -125,6 +125,29 @@ TEST(UrdfImport, HandWrittenChainGivesTheMassMatrixDerivedByHand) {
   EXPECT_NE(text.find("angle = −(URDF angle)"), std::string::npos);
 }
 
+// In the y–z plane the pitch axis is −x (so that a positive angle turns +y toward −z, as +y's
+// rotation turns +x in the x–z plane): a joint about +x has the angle −θ_URDF, a point (x, y, z)
+// has the planar coordinates (y, z), and the planar inertia is ixx.
+TEST(UrdfImport, TheYzPlanePitchesAboutMinusX) {
+  const std::string text = R"(<robot name="side">
+  <link name="base"><inertial><mass value="2"/><inertia ixx="0.1" iyy="0.2" izz="0.3" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="swing" type="revolute"><parent link="base"/><child link="arm"/>
+    <origin xyz="0.5 0.1 -0.2"/><axis xyz="1 0 0"/><limit lower="-1" upper="2" effort="3" velocity="4"/></joint>
+  <link name="arm"><inertial><origin xyz="0.7 0.3 0.1"/><mass value="1"/><inertia ixx="0.04" iyy="0.05" izz="0.06" ixy="0.01" ixz="0.02" iyz="0.03"/></inertial></link>
+</robot>)";
+  UrdfImportOptions options;
+  options.plane = urdf::SagittalPlane::YZ;
+  const Model model = urdf::importUrdf(text, options);
+  ASSERT_EQ(model.joints.size(), 1u);
+  const Joint<double>& swing = model.joints[0];
+  EXPECT_EQ(swing.position, Vec2<double>(0.1, -0.2));
+  EXPECT_EQ(swing.link.com, Vec2<double>(0.3, 0.1));
+  EXPECT_EQ(swing.link.inertia, 0.04);
+  EXPECT_EQ(model.body.inertia, 0.1);
+  EXPECT_EQ(swing.lower_limit, -2.0);  // the axis is +x = −normal: limits mirrored
+  EXPECT_EQ(swing.upper_limit, 1.0);
+}
+
 TEST(UrdfImport, MotorsComeFromLimitsAndOptions) {
   UrdfImportOptions options = fixedBaseOptions();
   options.motors["hip"] = urdf::MotorSpec{4.0, 30.0};
