@@ -17,8 +17,9 @@ namespace {
 
 std::vector<std::string> shippedRobots() {
   std::vector<std::string> paths;
+  // robots/*.yaml and robots/urdf/*.yaml (the leg imported from URDF, whose links hang down).
   for (const auto& entry :
-       std::filesystem::directory_iterator(std::string(JUMPOPT_SOURCE_DIR) + "/robots")) {
+       std::filesystem::recursive_directory_iterator(std::string(JUMPOPT_SOURCE_DIR) + "/robots")) {
     if (entry.path().extension() == ".yaml") paths.push_back(entry.path().string());
   }
   std::sort(paths.begin(), paths.end());
@@ -33,7 +34,7 @@ void expectRelativelyEqual(const A& a, const B& b, double tolerance, const std::
 
 TEST(UrdfRoundTrip, ShippedRobotsKeepTheirDynamicsAt100RandomStates) {
   const std::vector<std::string> robots = shippedRobots();
-  ASSERT_GE(robots.size(), 4u);
+  ASSERT_GE(robots.size(), 5u);
   for (const std::string& path : robots) {
     SCOPED_TRACE(path);
     const Model original = loadRobotFile(path);
