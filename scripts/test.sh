@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Sets up the machine and runs every test, in two stages:
+# Sets up the machine and runs every test: first the formatting check (clang-format, the repo's
+# .clang-format, on every C++ file git tracks), then two stages:
 #   1. Release build in build/ (tests and benchmarks built), ctest;
 #   2. AddressSanitizer + UBSan build in build-asan/ (benchmarks off), ctest without the tests
 #      labelled "long" (minutes-long NLP regressions; the Release stage runs them), the browser
@@ -26,6 +27,10 @@ stage_done() {
 stage "setup (scripts/setup.sh)"
 bash scripts/setup.sh
 stage_done setup
+
+stage "format: clang-format --dry-run -Werror on every tracked C++ file"
+git ls-files -z '*.cpp' '*.hpp' | xargs -0 clang-format --dry-run -Werror
+stage_done "format"
 
 stage "stage 1/2: Release build in build/"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release \
