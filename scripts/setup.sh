@@ -11,6 +11,7 @@ packages=(
   coinor-libipopt-dev
   gnuplot-nox fonts-dejavu-core  # the report's figures (jumpopt report), and their font
   chromium                       # the report tests render the HTML page headless
+  libmujoco-dev libqhull-dev libtinyxml2-dev  # jumpopt::mujoco: MJCF export, `jumpopt validate`
 )
 
 missing=()

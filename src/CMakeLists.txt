@@ -44,3 +44,23 @@ add_library(jumpopt::report ALIAS jumpopt_report)
 target_link_libraries(jumpopt_report PUBLIC jumpopt_core
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json jumpopt_warnings)
 jumpopt_sanitized_driver(jumpopt_report)  # figures and HTML: driver code, see CMakeLists.txt
+
+# jumpopt_mujoco — the independent check: MJCF export and replays of plans in MuJoCo
+# (docs/mujoco.md). Optional: built when MuJoCo 2.2 and tinyxml2 are found (scripts/setup.sh
+# installs them). Not part of the installed package, like the report library it reads through.
+find_package(mujoco 2.2 QUIET)
+find_package(tinyxml2 QUIET)
+if(mujoco_FOUND AND tinyxml2_FOUND)
+  add_library(jumpopt_mujoco STATIC
+    mujoco/mjcf.cpp
+    mujoco/engine.cpp
+    mujoco/replay.cpp
+    mujoco/validation_files.cpp
+  )
+  add_library(jumpopt::mujoco ALIAS jumpopt_mujoco)
+  target_link_libraries(jumpopt_mujoco PUBLIC jumpopt_core jumpopt_report mujoco::mujoco
+    PRIVATE tinyxml2::tinyxml2 fmt::fmt nlohmann_json::nlohmann_json jumpopt_warnings)
+  jumpopt_sanitized_driver(jumpopt_mujoco)
+else()
+  message(STATUS "jumpopt: MuJoCo 2.2 or tinyxml2 not found: no jumpopt::mujoco, no `jumpopt validate`")
+endif()

@@ -36,8 +36,8 @@ endfunction()
 
 file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${core_tests})
-  if(source MATCHES "/test_report[^/]*\\.cpp$")
-    continue()  # below: they link the report library
+  if(source MATCHES "/test_(report|mujoco)[^/]*\\.cpp$")
+    continue()  # below: they link the report or the MuJoCo library
   endif()
   jumpopt_add_test_file(${source})
 endforeach()
@@ -56,6 +56,14 @@ foreach(source ${report_tests})
   target_compile_definitions(${name} PRIVATE
     JUMPOPT_CHROMIUM="$<IF:$<BOOL:${JUMPOPT_CHROMIUM}>,${JUMPOPT_CHROMIUM},>")
 endforeach()
+
+# The MuJoCo tests (test_mujoco_*.cpp): jumpopt::mujoco, when it is built (src/CMakeLists.txt).
+if(TARGET jumpopt::mujoco)
+  file(GLOB mujoco_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_mujoco_*.cpp)
+  foreach(source ${mujoco_tests})
+    jumpopt_add_test_file(${source} jumpopt::mujoco)
+  endforeach()
+endif()
 
 if(JUMPOPT_BUILD_IPOPT)
   file(GLOB ipopt_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ipopt/test_*.cpp)

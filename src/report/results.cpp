@@ -238,6 +238,7 @@ SimulationData loadSimulation(const std::filesystem::path& file) {
   if (doc.contains("ground") && doc["ground"].is_object()) {
     const double mu = r.number(doc["ground"], "mu", "ground.mu");
     if (std::isfinite(mu)) sim.mu = mu;
+    sim.ground_slope = r.number(doc["ground"], "slope", "ground.slope");
   }
   if (doc.contains("energy") && doc["energy"].is_object() &&
       doc["energy"].contains("motor_energy") && doc["energy"]["motor_energy"].is_object())
@@ -321,6 +322,9 @@ SolutionData loadSolution(const std::filesystem::path& file) {
   s.p = r.number(summary, "p", "summary.p");
   s.z1 = r.number(summary, "z1", "summary.z1");
   s.T = r.number(summary, "T", "summary.T");
+  s.energy = r.number(summary, "energy_J", "summary.energy_J");
+  if (doc.contains("gait") && doc["gait"].is_object())
+    s.gait_flight_time = r.number(doc["gait"], "flight_time_s", "gait.flight_time_s");
   s.coordinates = r.strings(r.require(doc, "coordinates", "coordinates"), "coordinates");
   s.actuators = r.strings(r.require(doc, "actuators", "actuators"), "actuators");
   if (doc.contains("constraint_rows"))
@@ -334,6 +338,14 @@ SolutionData loadSolution(const std::filesystem::path& file) {
   s.force = r.series(knots.value("force", json()), "knots.force", n);
   for (const std::string& c : s.coordinates)
     if (!s.q.count(c)) r.fail("knots.q." + c, "missing (one array per coordinate)");
+  if (doc.contains("tau_polynomial") && doc["tau_polynomial"].is_object()) {
+    const json& coefficients =
+        r.require(doc["tau_polynomial"], "coefficients", "tau_polynomial.coefficients");
+    if (!coefficients.is_object())
+      r.fail("tau_polynomial.coefficients", "expected an object of arrays");
+    for (const auto& [name, array] : coefficients.items())
+      s.tau_coefficients[name] = r.numbers(array, "tau_polynomial.coefficients." + name);
+  }
   if (doc.contains("motors") && doc["motors"].is_object())
     for (const auto& [name, motor] : doc["motors"].items()) {
       const std::string field = "motors." + name;
@@ -417,6 +429,31 @@ SweepData loadSweep(const std::filesystem::path& file) {
   return sweep;
 }
 
+MujocoTrajectory loadMujocoTrajectory(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), "", "cannot open the file");
+  MujocoTrajectory columns;
+  std::vector<std::string> names;
+  std::string line;
+  for (int line_number = 1; std::getline(in, line); ++line_number) {
+    if (trim(line).empty()) continue;
+    const std::vector<std::string> fields = io::splitCsvLine(line);
+    if (names.empty()) {
+      for (const std::string& header : fields) names.push_back(bareName(header));
+      if (names.front() != "t")
+        throw InputError(file.string(), "line 1", "expected a header starting with 't [s]'");
+      continue;
+    }
+    if (fields.size() != names.size())
+      throw InputError(file.string(), fmt::format("line {}", line_number),
+                       fmt::format("expected {} fields, got {}", names.size(), fields.size()));
+    for (std::size_t c = 0; c < fields.size(); ++c)
+      columns[names[c]].push_back(csvNumber(fields[c], file, line_number, names[c]));
+  }
+  if (names.empty()) throw InputError(file.string(), "", "expected a header line and rows");
+  return columns;
+}
+
 ResultFolder loadResultFolder(const std::filesystem::path& dir) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec))
@@ -428,6 +465,7 @@ ResultFolder loadResultFolder(const std::filesystem::path& dir) {
   if (has("search.json")) folder.search = loadSearch(dir / "search.json");
   if (has("solution.json")) folder.solution = loadSolution(dir / "solution.json");
   if (has("sweep.csv")) folder.sweep = loadSweep(dir / "sweep.csv");
+  if (has("mujoco.csv")) folder.mujoco = loadMujocoTrajectory(dir / "mujoco.csv");
   return folder;
 }
 

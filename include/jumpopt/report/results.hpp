@@ -47,6 +47,7 @@ struct SimulationData {
   double body_apex = kNaN;            ///< simulated [m]
   double com_apex = kNaN;
   double vertical_guide_friction = kNaN;  ///< d_f [N]
+  double ground_slope = kNaN;             ///< ground.slope [rad]
   std::optional<double> mu;  ///< ground friction coefficient, if the file records one
   std::map<std::string, double> motor_energy;  ///< ∫|τθ̇|dt per actuator [J]
   /// The history, one column per name as in the CSV without units ("t", "q.hip", "foot.fz").
@@ -96,6 +97,10 @@ struct SolutionData {
   std::vector<std::string> coordinates, actuators, constraint_rows;
   std::vector<double> t;
   std::map<std::string, std::vector<double>> q, qd, tau, force;
+  /// tau_polynomial.coefficients: c_i per actuator, τ(t) = Σ c_i (t/T)^i; empty without one.
+  std::map<std::string, std::vector<double>> tau_coefficients;
+  double energy = kNaN;            ///< summary.energy_J, ∫|τθ̇| on the knots [J]
+  double gait_flight_time = kNaN;  ///< gait.flight_time_s [s]; NaN for a single jump
   std::map<std::string, MotorLimits> motors;
   /// motor_envelope: robot, the NLP's motor rows by each motor's braking (else eq. 17; see
   /// trajopt::MotorEnvelope).
@@ -118,7 +123,12 @@ struct SweepData {
   std::vector<Row> rows;
 };
 
+/// mujoco.csv (`jumpopt validate`, jumpopt/mujoco/validate.hpp): the MuJoCo replay's history,
+/// one column per name without its unit ("t", "q.z", "com.z").
+using MujocoTrajectory = std::map<std::string, std::vector<double>>;
+
 SimulationData loadSimulation(const std::filesystem::path& file);
+MujocoTrajectory loadMujocoTrajectory(const std::filesystem::path& file);
 SearchData loadSearch(const std::filesystem::path& file);  ///< reads the CSV named in it too
 SolutionData loadSolution(const std::filesystem::path& file);
 SweepData loadSweep(const std::filesystem::path& file);
@@ -130,6 +140,7 @@ struct ResultFolder {
   std::optional<SearchData> search;
   std::optional<SolutionData> solution;
   std::optional<SweepData> sweep;
+  std::optional<MujocoTrajectory> mujoco;  ///< drawn with the others, not reported alone
   bool empty() const { return !simulation && !search && !solution && !sweep; }
 };
 
