@@ -29,9 +29,6 @@ std::string numbers(std::initializer_list<double> values) {
 /// A point of the plane as MJCF's 3D position (y = 0).
 std::string planePoint(const Vec2<double>& p) { return numbers({p.x(), 0.0, p.y()}); }
 
-/// Carriage bodies are light next to any robot here (over 1 kg): 1e-4 kg moves the CoM by
-/// less than 0.01 %, and keeps the constraint solver's inverse masses within 1e4 of the robot's.
-constexpr double kCarriageMass = 1e-4;
 /// Least inertia MuJoCo is given on any axis [kg m²] (it rejects zero or non-triangular ones).
 constexpr double kLeastInertia = 1e-8;
 
@@ -72,8 +69,8 @@ class MjcfWriter {
   std::string solref() const {
     return numbers({options_.contact.time_constant, options_.contact.damping_ratio});
   }
-  std::string solimp() const {
-    const auto& s = options_.contact.solimp;
+  std::string solimp() const { return impedance(options_.contact.solimp); }
+  static std::string impedance(const std::array<double, 5>& s) {
     return numbers({s[0], s[1], s[2], s[3], s[4]});
   }
   double friction() const {
@@ -235,7 +232,7 @@ class MjcfWriter {
       slide->SetAttribute("limited", "false");
       if (axis != held && rail.friction > 0) frictionLoss(slide, rail.friction);
     }
-    writeInertial(body, kCarriageMass, Vec2<double>::Zero(), kLeastInertia);
+    writeInertial(body, options_.contact.rail_mass, Vec2<double>::Zero(), kLeastInertia);
   }
 
   void writeEqualities(XMLElement* root) {
@@ -252,13 +249,13 @@ class MjcfWriter {
       connect->SetAttribute("body2", name.c_str());
       connect->SetAttribute("anchor", planePoint(model_.feet[f].position).c_str());
       connect->SetAttribute("solref", solref().c_str());
-      connect->SetAttribute("solimp", solimp().c_str());
+      connect->SetAttribute("solimp", impedance(options_.contact.rail_solimp).c_str());
       const double offset = footAtPosture(f)[held] - footAtZero(f)[held];
       XMLElement* hold = add(equality, "joint");
       hold->SetAttribute("joint1", (name + "_" + kBodyAxisNames[held]).c_str());
       hold->SetAttribute("polycoef", numbers({offset, 0, 0, 0, 0}).c_str());
       hold->SetAttribute("solref", solref().c_str());
-      hold->SetAttribute("solimp", solimp().c_str());
+      hold->SetAttribute("solimp", impedance(options_.contact.rail_solimp).c_str());
     }
   }
 

@@ -131,6 +131,12 @@ Controllers controllers(const Model& model, const PlanKnots& plan, double durati
   return c;
 }
 
+/// How long the feet must be off the ground for a take-off [s]. A stiff soft contact chatters
+/// where its equilibrium penetration nears zero (it holds a foot at a few µm): MuJoCo drops the
+/// contact for a step or a few and makes it again. Gaps under 2 ms (20 steps of 0.1 ms, well
+/// below a stance of 70-90 ms) are stance; the take-off is the last contact before a longer gap.
+constexpr double kContactGap = 2e-3;
+
 /// The stepping loop's bookkeeping of phases and events.
 class Replay {
  public:
@@ -224,9 +230,9 @@ class Replay {
     if (!flight_) {
       if (contact) {
         last_contact_ = t, contact_seen_ = true, take_off_state_ = s;
-      } else if (contact_seen_) {
+      } else if (contact_seen_ && t - last_contact_ > kContactGap) {
         takeOff(t);
-      } else if (t - phase_start_ > 0.05) {
+      } else if (!contact_seen_ && t - phase_start_ > 0.05) {
         stop("no_contact", "the feet did not touch the ground in the first 50 ms");
         return false;
       }

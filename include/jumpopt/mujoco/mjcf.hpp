@@ -20,7 +20,7 @@
 ///    leg's body, whose pitch is fixed).
 ///  - feet: spheres of radius r at the foot points; the ground plane is lowered by r along its
 ///    normal, so a foot point touches it where jumpopt's point foot touches the ground.
-///  - foot rails (the single-DOF leg's foot guide): a light carriage body (1e-4 kg) that slides
+///  - foot rails (the single-DOF leg's foot guide): a light carriage body (ContactSettings::rail_mass) that slides
 ///    along the rail's free axis (with the rail's friction as frictionloss) and along the held
 ///    axis, the latter held by a joint equality at the rail's position, and a `connect`
 ///    equality between the foot and the carriage.
@@ -50,6 +50,11 @@ struct ContactSettings {
   double unbounded_friction = 5.0;
   double foot_radius = 0.001;  ///< [m]
   int noslip_iterations = 20;  ///< removes the soft friction cone's creep
+  /// solimp of the foot rails' equalities: as hard as MuJoCo allows (0.9999). A soft constraint
+  /// leaks (1 - d) of the unconstrained acceleration, which on a light carriage is large.
+  std::array<double, 5> rail_solimp{0.9999, 0.9999, 0.001, 0.5, 2.0};
+  /// A rail carriage's mass [kg]: 0.1 % of the single-DOF leg's; it moves with the foot in flight.
+  double rail_mass = 1e-3;
 };
 
 struct MjcfOptions {
