@@ -4,8 +4,12 @@ find_package(nlohmann_json 3 REQUIRED)
 add_executable(jumpopt main.cpp model_commands.cpp
   simulate_command.cpp search_command.cpp report_command.cpp solve_command.cpp sweep_command.cpp solution_files.cpp
   task_overrides.cpp
-  text_parsing.cpp)
+  text_parsing.cpp validate_command.cpp model_export_command.cpp)
 target_link_libraries(jumpopt PRIVATE jumpopt::core jumpopt::trajopt jumpopt::report CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json jumpopt_warnings)
+if(TARGET jumpopt::mujoco)  # `jumpopt validate` and `model export --mjcf` (src/CMakeLists.txt)
+  target_link_libraries(jumpopt PRIVATE jumpopt::mujoco)
+  target_compile_definitions(jumpopt PRIVATE JUMPOPT_HAVE_MUJOCO)
+endif()
 jumpopt_sanitized_driver(jumpopt)
 install(TARGETS jumpopt)

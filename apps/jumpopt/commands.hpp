@@ -17,6 +17,12 @@ using Action = std::function<int()>;
 /// `jumpopt model describe ROBOT.yaml` and `jumpopt model check ROBOT.yaml`.
 void addModelCommands(CLI::App& app, Action& action);
 
+/// `jumpopt model export ROBOT.yaml --mjcf -o FILE` (model_export_command.cpp).
+void addModelExportCommand(CLI::App& model, Action& action);
+
+/// `jumpopt validate OUTDIR --engine mujoco`: a solution replayed in MuJoCo (validate_command.cpp).
+void addValidateCommand(CLI::App& app, Action& action);
+
 /// `jumpopt simulate ROBOT.yaml ...`: one forward simulation (simulate_command.cpp).
 void addSimulateCommand(CLI::App& app, Action& action);
 

@@ -39,6 +39,8 @@ void addModelCommands(CLI::App& app, Action& action) {
       return 0;
     };
   });
+
+  addModelExportCommand(*model, action);
 }
 
 }  // namespace jumpopt::cli
