@@ -283,7 +283,8 @@ Figure jointAngles(const SimulationData* sim, const SolutionData* sol) {
   return f;
 }
 
-Figure bodyHeight(const SimulationData* sim, const SolutionData* sol, const Model* model) {
+Figure bodyHeight(const SimulationData* sim, const SolutionData* sol, const Model* model,
+                  const MujocoTrajectory* mujoco) {
   Figure f;
   f.name = "body_height";
   f.title = "Body height and velocity: predicted against simulated";
@@ -350,6 +351,17 @@ Figure bodyHeight(const SimulationData* sim, const SolutionData* sol, const Mode
     bottom += std::string(bottom.empty() ? "" : ", \\\n     ") +
               "$NLP using 1:3 with points pt 6 ps 1.2 lw 1.5 lc rgb '#009E73' title 'body ż (NLP knots)'";
   }
+  if (mujoco && mujoco->count("t") && mujoco->count("q.z") && mujoco->count("qd.z")) {
+    // The independent replay (`jumpopt validate`), one more line on each plot.
+    Block b("MJ");
+    for (std::size_t k = 0; k < mujoco->at("t").size(); ++k)
+      b.row({1e3 * mujoco->at("t")[k], mujoco->at("q.z")[k], mujoco->at("qd.z")[k]});
+    f.data += b.str();
+    top += std::string(top.empty() ? "" : ", \\\n     ") +
+           "$MJ using 1:2 with lines lw 1.6 dt 2 lc rgb '#CC79A7' title 'body z (MuJoCo)'";
+    bottom += std::string(bottom.empty() ? "" : ", \\\n     ") +
+              "$MJ using 1:3 with lines lw 1.6 dt 2 lc rgb '#CC79A7' title 'body ż (MuJoCo)'";
+  }
   const double t1 = sim ? col(*sim, "t")->back() : sol->t.back();
   f.script = clearMarks() + multiplotLayout(2, 1) + marks + takeOffMarks(sim, 0, t1) +
              fmt::format("set xrange [0:{}]\n", 1e3 * t1) +
@@ -360,6 +372,7 @@ Figure bodyHeight(const SimulationData* sim, const SolutionData* sol, const Mode
              "plot " + bottom + "\nunset multiplot\nset xrange [*:*]\n";
   f.caption = "Top: the body's (and centre of mass's) height, with the apex predicted at take-off "
               "(dashed) and the simulated apex (diamond). Bottom: the body's vertical velocity.";
+  if (mujoco) f.caption += " Dashed pink: the plan replayed in MuJoCo (`jumpopt validate`).";
   if (sim && !sol)
     f.caption += " Eq. (11) assumes the body flies ballistically on its own; the legs it carries "
                  "make the real body apex lower. Eq. (10), the CoM's, is exact without friction.";
@@ -772,7 +785,8 @@ std::vector<Figure> buildFigures(const ResultFolder& folder, const Model* model,
   if (sim || sol) {
     if (Figure joints = jointAngles(sim, sol); !joints.name.empty()) add(std::move(joints));
     else notes.push_back("joint_angles: the files name no joint coordinate with samples");
-    if ((sim && col(*sim, "q.z")) || (sol && sol->q.count("z"))) add(bodyHeight(sim, sol, model));
+    if ((sim && col(*sim, "q.z")) || (sol && sol->q.count("z")))
+      add(bodyHeight(sim, sol, model, folder.mujoco ? &*folder.mujoco : nullptr));
     add(torque(sim, sol, model, notes));
     add(groundForces(sim, sol, notes));
     add(speedTorque(sim, sol, model));
