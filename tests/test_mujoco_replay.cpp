@@ -66,13 +66,13 @@ void expectMatchesTheSimulator(const Replayed& r) {
       << "MuJoCo " << r.result.com_apex << " m, simulator " << r.simulation.com_apex << " m";
   EXPECT_NEAR(r.result.take_off_time, r.solution.T, 3e-3);
   EXPECT_LT(r.result.max_penetration, 1e-3);
-  // The energy ∫|τθ̇| of the same torque over nearly the same motion: MuJoCo's is 3-5 % above
-  // the simulator's (docs/mujoco.md: the soft contact's foot creep of 2-3 mm and its compression
-  // take motor work the rigid contact does not); 8 % bounds that, while a torque or speed
-  // mapping error (a gear ratio, a sign) would change it by tens of percent.
+  // The stance energy ∫|τθ̇| of the same torque over nearly the same motion: within 1 % of the
+  // simulator's on these jumps (docs/mujoco.md); 2 % leaves room for the soft contact's take-off
+  // shift, while a torque or speed mapping error (a gear ratio, a sign) would change it by tens
+  // of percent.
   double simulated = 0.0;
   for (const auto& [name, energy] : r.simulation.motor_energy) simulated += energy;
-  EXPECT_NEAR(r.result.stance_energy / simulated, 1.0, 0.08);
+  EXPECT_NEAR(r.result.stance_energy / simulated, 1.0, 0.02);
 }
 
 TEST(MujocoReplay, SingleDofLegMaxHeightMatchesTheSimulator) {

@@ -230,8 +230,9 @@ class Replay {
     if (!flight_) {
       if (contact) {
         last_contact_ = t, contact_seen_ = true, take_off_state_ = s;
+        energy_at_contact_ = stance_energy_;
       } else if (contact_seen_ && t - last_contact_ > kContactGap) {
-        takeOff(t);
+        takeOff();
       } else if (!contact_seen_ && t - phase_start_ > 0.05) {
         stop("no_contact", "the feet did not touch the ground in the first 50 ms");
         return false;
@@ -262,11 +263,11 @@ class Replay {
     return true;
   }
 
-  void takeOff(double t) {
-    flight_ = true, ++phase_, phase_start_ = t;
+  void takeOff() {
+    flight_ = true, ++phase_, phase_start_ = last_contact_;
     if (out_.jumps_completed > 0) return;
     out_.take_off_time = last_contact_;
-    out_.stance_energy = stance_energy_;
+    out_.stance_energy = energy_at_contact_;
     out_.ballistic_com_apex = sim::ballisticComApex(model_, take_off_state_);
     if (model_.bodyIndex(BodyAxis::Z) >= 0)
       out_.ballistic_body_apex = sim::ballisticBodyApex(model_, take_off_state_);
@@ -285,6 +286,7 @@ class Replay {
   bool flight_ = false, contact_seen_ = false;
   int phase_ = 0;
   double phase_start_ = 0.0, last_contact_ = kNaN, stance_energy_ = 0.0;
+  double energy_at_contact_ = 0.0;  ///< stance_energy_ at the last step in contact
   sim::State take_off_state_;
 };
 

@@ -14,7 +14,10 @@
 /// centre of mass, or, with `jumps` > 1, at the jumps-th touch-down.
 ///
 /// Take-off is the last instant of ground contact before the flight: the last step with a
-/// positive normal force on some foot. Slip is the largest distance a foot travels along the
+/// positive normal force on some foot before all feet have been off the ground for 2 ms (a stiff
+/// soft contact chatters: it drops out for a step or a few where its equilibrium penetration of
+/// a few µm nears zero). Off the ground the flight's torque law acts at once; the stance energy
+/// ends at the last contact. Slip is the largest distance a foot travels along the
 /// ground while it is in contact.
 
 #include <filesystem>
