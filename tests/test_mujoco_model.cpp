@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
@@ -17,6 +21,7 @@ namespace jumpopt {
 namespace {
 
 const std::string kSourceDir = JUMPOPT_SOURCE_DIR;
+const std::string kCli = JUMPOPT_CLI;
 const std::vector<std::string> kRobots = {"single_dof_leg", "two_dof_leg", "biped", "quadruped"};
 
 Model robot(const std::string& name) {
@@ -98,6 +103,24 @@ TEST(MujocoMjcf, LoaderReadsBackMassesAndInertias) {
       EXPECT_DOUBLE_EQ(m->actuator_ctrlrange[2 * a + 1], motor.tau_max);
     }
   }
+}
+
+TEST(MujocoMjcf, CliExportIsAFileMujocoLoads) {
+  // `jumpopt model export --mjcf` writes a file that MuJoCo's loader reads from disk, with the
+  // robot's total mass (the world body, index 0, carries none; rails' carriages are not there).
+  const std::filesystem::path file = std::filesystem::path(::testing::TempDir()) /
+                                     ("jumpopt_biped_" + std::to_string(::getpid()) + ".xml");
+  const std::string command = kCli + " model export " + kSourceDir +
+                              "/robots/biped.yaml --mjcf -o " + file.string() + " > /dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(file.string().c_str(), nullptr, error, sizeof error);
+  ASSERT_NE(m, nullptr) << error;
+  double mass = 0.0;
+  for (int b = 1; b < m->nbody; ++b) mass += m->body_mass[b];
+  EXPECT_NEAR(mass, robot("biped").totalMass(), 1e-12);
+  EXPECT_EQ(m->nu, 4);
+  mj_deleteModel(m);
 }
 
 TEST(MujocoMjcf, GuideFrictionIsTheSlidesFrictionLoss) {
