@@ -36,8 +36,8 @@ endfunction()
 
 file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${core_tests})
-  if(source MATCHES "/test_(report|urdf)[^/]*\\.cpp$")
-    continue()  # below: they link the report or the URDF library
+  if(source MATCHES "/test_(report|urdf|mujoco)[^/]*\\.cpp$")
+    continue()  # below: they link the report, the URDF or the MuJoCo library
   endif()
   jumpopt_add_test_file(${source})
 endforeach()
@@ -70,6 +70,14 @@ foreach(source ${urdf_tests})
     jumpopt_add_test_file(${source} jumpopt::urdf)
   endif()
 endforeach()
+
+# The MuJoCo tests (test_mujoco_*.cpp): jumpopt::mujoco, when it is built (src/CMakeLists.txt).
+if(TARGET jumpopt::mujoco)
+  file(GLOB mujoco_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_mujoco_*.cpp)
+  foreach(source ${mujoco_tests})
+    jumpopt_add_test_file(${source} jumpopt::mujoco)
+  endforeach()
+endif()
 
 if(JUMPOPT_BUILD_IPOPT)
   file(GLOB ipopt_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ipopt/test_*.cpp)

@@ -203,41 +203,7 @@ void addModelCommands(CLI::App& app, Action& action) {
     };
   });
 
-  auto import_paths = std::make_shared<std::pair<std::string, std::string>>();
-  auto import_flags = std::make_shared<ImportFlags>();
-  CLI::App* importer =
-      model->add_subcommand("import",
-                            "Write the robot file of a URDF's planar model (docs/urdf.md)");
-  importer->add_option("urdf", import_paths->first, "URDF file")->required();
-  importer->add_option("-o,--output", import_paths->second,
-                       "Robot file to write (default: stdout)");
-  addImportFlags(*importer, *import_flags);
-  importer->callback([&action, import_paths, import_flags] {
-    action = [import_paths, import_flags] {
-      urdf::ImportReport report;
-      const Model robot =
-          urdf::loadUrdfFile(import_paths->first, toOptions(*import_flags), &report);
-      const std::string comment = "Imported by jumpopt model import from " + import_paths->first +
-                                  "\n" + withoutLastNewline(report.text());
-      writeOrPrint(import_paths->second, robotFileText(robot, comment));
-      return 0;
-    };
-  });
-
-  // One flag per format; each format's writer is its own library call.
-  auto export_path = std::make_shared<std::pair<std::string, std::string>>();
-  auto export_urdf = std::make_shared<bool>(false);
-  CLI::App* exporter = model->add_subcommand("export", "Write a robot in another format");
-  exporter->add_option("robot", export_path->first, "Robot file (YAML)")->required();
-  exporter->add_option("-o,--output", export_path->second, "File to write (default: stdout)");
-  exporter->add_flag("--urdf", *export_urdf, "URDF (x-z plane), readable by model import");
-  exporter->callback([&action, export_path, export_urdf] {
-    if (!*export_urdf) throw CLI::ValidationError("model export", "give a format: --urdf");
-    action = [export_path] {
-      writeOrPrint(export_path->second, urdf::exportUrdf(loadRobotFile(export_path->first)));
-      return 0;
-    };
-  });
+  addModelExportCommand(*model, action);
 }
 
 }  // namespace jumpopt::cli

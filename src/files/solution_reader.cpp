@@ -72,6 +72,9 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
   s.p = r.number(summary, "p", "summary.p");
   s.z1 = r.number(summary, "z1", "summary.z1");
   s.T = r.number(summary, "T", "summary.T");
+  s.energy = r.number(summary, "energy_J", "summary.energy_J");
+  if (doc.contains("gait") && doc["gait"].is_object())
+    s.gait_flight_time = r.number(doc["gait"], "flight_time_s", "gait.flight_time_s");
   s.coordinates = r.strings(r.require(doc, "coordinates", "coordinates"), "coordinates");
   s.actuators = r.strings(r.require(doc, "actuators", "actuators"), "actuators");
   if (doc.contains("constraint_rows"))

@@ -136,6 +136,7 @@ SimulationData loadSimulation(const std::filesystem::path& file) {
   if (doc.contains("ground") && doc["ground"].is_object()) {
     const double mu = r.number(doc["ground"], "mu", "ground.mu");
     if (std::isfinite(mu)) sim.mu = mu;
+    sim.ground_slope = r.number(doc["ground"], "slope", "ground.slope");
   }
   if (doc.contains("energy") && doc["energy"].is_object() &&
       doc["energy"].contains("motor_energy") && doc["energy"]["motor_energy"].is_object())
@@ -199,6 +200,31 @@ SearchData loadSearch(const std::filesystem::path& file) {
   return out;
 }
 
+MujocoTrajectory loadMujocoTrajectory(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), "", "cannot open the file");
+  MujocoTrajectory columns;
+  std::vector<std::string> names;
+  std::string line;
+  for (int line_number = 1; std::getline(in, line); ++line_number) {
+    if (trim(line).empty()) continue;
+    const std::vector<std::string> fields = io::splitCsvLine(line);
+    if (names.empty()) {
+      for (const std::string& header : fields) names.push_back(bareName(header));
+      if (names.front() != "t")
+        throw InputError(file.string(), "line 1", "expected a header starting with 't [s]'");
+      continue;
+    }
+    if (fields.size() != names.size())
+      throw InputError(file.string(), fmt::format("line {}", line_number),
+                       fmt::format("expected {} fields, got {}", names.size(), fields.size()));
+    for (std::size_t c = 0; c < fields.size(); ++c)
+      columns[names[c]].push_back(csvNumber(fields[c], file, line_number, names[c]));
+  }
+  if (names.empty()) throw InputError(file.string(), "", "expected a header line and rows");
+  return columns;
+}
+
 ResultFolder loadResultFolder(const std::filesystem::path& dir) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec))
@@ -210,6 +236,7 @@ ResultFolder loadResultFolder(const std::filesystem::path& dir) {
   if (has("search.json")) folder.search = loadSearch(dir / "search.json");
   if (has("solution.json")) folder.solution = files::readSolutionJson(dir / "solution.json");
   if (has("sweep.csv")) folder.sweep = files::readSweepCsv(dir / "sweep.csv");
+  if (has("mujoco.csv")) folder.mujoco = loadMujocoTrajectory(dir / "mujoco.csv");
   return folder;
 }
 

@@ -38,6 +38,8 @@ struct SolutionData {
   std::vector<double> feet_x;  ///< each stance foot's x [m]
   /// τ(t) = Σ c_i (t/T)^i per actuator, when the solution has a torque polynomial.
   std::map<std::string, std::vector<double>> tau_coefficients;
+  double energy = kNoValue;            ///< summary.energy_J, ∫|τθ̇| on the knots [J]
+  double gait_flight_time = kNoValue;  ///< gait.flight_time_s [s]; NaN for a single jump
   /// The design the trajectory is for: every actuator's γ and the task's link lengths.
   struct DesignValue {
     double value = kNoValue;

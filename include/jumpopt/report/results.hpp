@@ -49,6 +49,7 @@ struct SimulationData {
   double body_apex = kNaN;            ///< simulated [m]
   double com_apex = kNaN;
   double vertical_guide_friction = kNaN;  ///< d_f [N]
+  double ground_slope = kNaN;             ///< ground.slope [rad]
   std::optional<double> mu;  ///< ground friction coefficient, if the file records one
   std::map<std::string, double> motor_energy;  ///< ∫|τθ̇|dt per actuator [J]
   /// The history, one column per name as in the CSV without units ("t", "q.hip", "foot.fz").
@@ -87,7 +88,12 @@ using SolutionData = files::SolutionData;
 /// sweep.csv, read by its one reader (files::readSweepCsv).
 using SweepData = files::SweepTable;
 
+/// mujoco.csv (`jumpopt validate`, jumpopt/mujoco/validate.hpp): the MuJoCo replay's history,
+/// one column per name without its unit ("t", "q.z", "com.z").
+using MujocoTrajectory = std::map<std::string, std::vector<double>>;
+
 SimulationData loadSimulation(const std::filesystem::path& file);
+MujocoTrajectory loadMujocoTrajectory(const std::filesystem::path& file);
 SearchData loadSearch(const std::filesystem::path& file);  ///< reads the CSV named in it too
 
 /// What a result folder holds, loaded. Files that are absent stay empty.
@@ -97,6 +103,7 @@ struct ResultFolder {
   std::optional<SearchData> search;
   std::optional<SolutionData> solution;
   std::optional<SweepData> sweep;
+  std::optional<MujocoTrajectory> mujoco;  ///< drawn with the others, not reported alone
   bool empty() const { return !simulation && !search && !solution && !sweep; }
 };
 
