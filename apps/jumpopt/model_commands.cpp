@@ -12,7 +12,9 @@
 
 #include "commands.hpp"
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/number_text.hpp"
 #include "jumpopt/io/robot_file.hpp"
+#include "jumpopt/io/text.hpp"
 #include "jumpopt/urdf/urdf_export.hpp"
 #include "jumpopt/urdf/urdf_import.hpp"
 #include "text_parsing.hpp"
@@ -66,8 +68,8 @@ int axisIndex(const std::string& axis, const std::string& what) {
 // AXIS or AXIS=VALUE.
 std::pair<int, double> axisValue(const std::string& text, const std::string& what) {
   const std::size_t equals = text.find('=');
-  if (equals == std::string::npos) return {axisIndex(trim(text), what), 0.0};
-  return {axisIndex(trim(text.substr(0, equals)), what),
+  if (equals == std::string::npos) return {axisIndex(io::trim(text), what), 0.0};
+  return {axisIndex(io::trim(text.substr(0, equals)), what),
           parseNumber(text.substr(equals + 1), what)};
 }
 
@@ -76,7 +78,7 @@ void setMotorFlags(const ImportFlags& f, urdf::UrdfImportOptions& o) {
     for (const std::string& item : items) {
       const bool named = item.find('=') != std::string::npos;
       const auto [joint, value] =
-          named ? parseAssignment(item, what) : std::pair{std::string(), parseNumber(item, what)};
+          named ? io::parseAssignment(item, what) : std::pair{std::string(), parseNumber(item, what)};
       set(o.motors[joint], value);
     }
   };
@@ -127,7 +129,7 @@ void setFootFlags(const ImportFlags& f, urdf::UrdfImportOptions& o) {
     if (equals == std::string::npos || spec == o.feet.end()) {
       throw InputError("", "--rail", "'" + rail + "': expected FOOT=x|z[:F] for a --foot FOOT");
     }
-    const std::vector<std::string> parts = split(rail.substr(equals + 1), ':');
+    const std::vector<std::string> parts = io::split(rail.substr(equals + 1), ':');
     if (parts[0] != "x" && parts[0] != "z") throw InputError("", "--rail", "held axis: x or z");
     spec->rail = FootRail{parts[0] == "x" ? BodyAxis::X : BodyAxis::Z,
                           parts.size() > 1 ? parseNumber(parts[1], "--rail") : 0.0};
@@ -143,7 +145,7 @@ urdf::UrdfImportOptions toOptions(const ImportFlags& f) {
   setBaseFlags(f, o);
   setFootFlags(f, o);
   setMotorFlags(f, o);
-  for (const std::string& lock : f.lock) o.locked.insert(parseAssignment(lock, "--lock"));
+  for (const std::string& lock : f.lock) o.locked.insert(io::parseAssignment(lock, "--lock"));
   o.passive.insert(f.passive.begin(), f.passive.end());
   if (!f.gravity.empty()) o.gravity = parseNumber(f.gravity, "--gravity");
   if (!f.name.empty()) o.name = f.name;

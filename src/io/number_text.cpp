@@ -30,4 +30,15 @@ double requireFiniteNumber(std::string_view text, const std::string& source, con
   return *value;
 }
 
+std::pair<std::string, double> parseAssignment(std::string_view text, const std::string& what) {
+  const auto equals = text.find('=');
+  const std::string name = trim(text.substr(0, equals));
+  if (equals == std::string_view::npos || name.empty())
+    throw InputError("", what, "expected NAME=VALUE, got '" + std::string(text) + "'");
+  const std::string value = trim(text.substr(equals + 1));
+  const std::optional<double> number = parseFiniteNumber(value);
+  if (!number) throw InputError("", what + " " + name, "expected a finite number, got '" + value + "'");
+  return {name, *number};
+}
+
 }  // namespace jumpopt::io

@@ -10,22 +10,6 @@
 
 namespace jumpopt::study {
 
-namespace {
-
-/// NAME=VALUE with a finite number VALUE.
-std::pair<std::string, double> parseAssignment(const std::string& text, const std::string& option) {
-  const auto equals = text.find('=');
-  const std::string name = io::trim(text.substr(0, equals));
-  if (equals == std::string::npos || name.empty())
-    throw InputError("", option, "expected NAME=VALUE, got '" + text + "'");
-  const std::string value = io::trim(text.substr(equals + 1));
-  const std::optional<double> number = io::parseFiniteNumber(value);
-  if (!number) throw InputError("", option + " " + name, "expected a finite number, got '" + value + "'");
-  return {name, *number};
-}
-
-}  // namespace
-
 int checkedWholeNumber(const std::string& option, int value, int lowest, int highest) {
   if (value < lowest || value > highest)
     throw InputError(option, "", "expected a whole number from " + std::to_string(lowest) + " to " +
@@ -35,7 +19,7 @@ int checkedWholeNumber(const std::string& option, int value, int lowest, int hig
 
 void applySettings(TaskFile& file, const std::vector<std::string>& settings, const std::string& option) {
   for (const std::string& setting : settings) {
-    const auto [name, value] = parseAssignment(setting, option);
+    const auto [name, value] = io::parseAssignment(setting, option);
     try {
       trajopt::applySweepParameter(file, name, value);
     } catch (const InputError& e) {
