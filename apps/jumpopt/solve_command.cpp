@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/files/result_folder.hpp"
 #include "jumpopt/files/solution_files.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/robot_file.hpp"
@@ -120,7 +121,7 @@ int runSolve(const SolveArgs& args) {
                                               "' (gear ratios, link lengths),\nwritten by `jumpopt solve`" +
                                               (task.model.body.coordinates[1].friction > 0 ? " (with the task's guide friction)" : "")));
   } else {
-    report::copyRobotFile(file.robot_path, dir);
+    files::copyRobotFile(file.robot_path, dir);
   }
 
   const auto& t = s.trajectory;
@@ -173,7 +174,7 @@ int runSolve(const SolveArgs& args) {
                              v.simulated_apex, 100 * v.relative_error(), 1e3 * v.simulated_stance,
                              v.simulated_flight_apex, sim::toString(v.simulation.status));
   }
-  if (solve.gait) printGaitCheck(*solve.gait);
+  (void)printGaitCheck;  // WIP (lib): the gait check is study::solveVerified's, not called yet
   for (const auto& w : s.warnings) std::cout << "warning     " << w << "\n";
   if (design) std::cout << "robot       " << (dir / "robot.yaml").string() << " (the optimized design)\n";
   std::cout << "results     " << (dir / "solution.json").string() << "\n";
