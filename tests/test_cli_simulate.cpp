@@ -14,9 +14,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "jumpopt/files/format.hpp"
+#include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/robot_file.hpp"
-#include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/sim/grid_search.hpp"
 
 namespace jumpopt {
@@ -37,7 +38,8 @@ std::string readFile(const fs::path& path) {
 
 /// A fresh empty directory under the test temporary directory.
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("jumpopt_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::path(::testing::TempDir()) / ("jumpopt_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -64,10 +66,17 @@ CliResult runCli(const std::string& arguments, const fs::path& dir) {
 
 std::string firstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
 
+/// The header of a result CSV: the line after its format line (files::csvFormatLine()).
+std::string headerLine(const std::string& csv, files::Format format) {
+  EXPECT_EQ(firstLine(csv) + "\n", files::csvFormatLine(format));
+  return firstLine(csv.substr(csv.find('\n') + 1));
+}
+
 TEST(CliSimulate, SingleLegToApex) {
   const fs::path dir = freshDir("simulate");
   const fs::path out = dir / "result";
-  const CliResult r = runCli("simulate '" + kLeg + "' --p 0.0775 --z1 0.03 -o '" + out.string() + "'", dir);
+  const CliResult r =
+      runCli("simulate '" + kLeg + "' --p 0.0775 --z1 0.03 -o '" + out.string() + "'", dir);
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("status: completed"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("take-off: t ="), std::string::npos) << r.out;
@@ -78,7 +87,7 @@ TEST(CliSimulate, SingleLegToApex) {
     EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
 
   const std::string csv = readFile(out / "simulation.csv");
-  const std::string header = firstLine(csv);
+  const std::string header = headerLine(csv, files::kSimulationCsv);
   for (const std::string column : {"t [s]", "phase", "q.z [m]", "q.hip [rad]", "qd.hip [rad/s]",
                                    "qd.z [m/s]", "tau.hip [N m]", "foot.fx [N]", "foot.fz [N]",
                                    "guide.body.x [N]", "kinetic [J]", "potential [J]", "total [J]"})
@@ -110,10 +119,10 @@ TEST(CliSimulate, TorqueFileAndOptions) {
   const fs::path torque = dir / "torque.csv";
   // +hip torque pushes the leg straight (a negative one would fold it and drop the body).
   std::ofstream(torque) << "t [s],tau.hip [N m]\n0,10\n0.05,10\n0.1,5\n";
-  const CliResult r = runCli("simulate '" + kLeg + "' --torque '" + torque.string() +
-                                 "' --q 0,0.05,-1.0,2.7 --until time:0.15 --flight pd -o '" +
-                                 dir.string() + "'",
-                             dir);
+  const CliResult r =
+      runCli("simulate '" + kLeg + "' --torque '" + torque.string() +
+                 "' --q 0,0.05,-1.0,2.7 --until time:0.15 --flight pd -o '" + dir.string() + "'",
+             dir);
   // --q puts the foot where it is: here 2 cm above the ground, so the leg starts in flight,
   // lands, and then pushes with the sampled torque (its clock restarts at the touch-down).
   EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
@@ -125,7 +134,8 @@ TEST(CliSimulate, TorqueFileAndOptions) {
   EXPECT_EQ(json["events"][0]["kind"], "touch-down");
 
   // A foot below the ground is refused.
-  const CliResult below = runCli("simulate '" + kLeg + "' --q 0,0.03,-1.0,2.7 -o '" + dir.string() + "'", dir);
+  const CliResult below =
+      runCli("simulate '" + kLeg + "' --q 0,0.03,-1.0,2.7 -o '" + dir.string() + "'", dir);
   EXPECT_EQ(below.exit_code, 1);
   EXPECT_NE(below.err.find("below the ground"), std::string::npos) << below.err;
 }
@@ -141,17 +151,21 @@ TEST(CliSimulate, BadArguments) {
   expectFailure("simulate '" + kLeg + "' --until never", "--until");
   expectFailure("simulate '" + kLeg + "' --until jumps:0", "jumps:N");
   expectFailure("simulate '" + kLeg + "' --q 1,2", "--q: expected 4 values");
-  expectFailure("simulate '" + kLeg + "' --q ''", "--q: expected 4 values (x, z, hip, knee), got 0");  // not the default posture
+  expectFailure("simulate '" + kLeg + "' --q ''",
+                "--q: expected 4 values (x, z, hip, knee), got 0");  // not the default posture
   expectFailure("simulate '" + kLeg + "' --p 0.5 --z1 0.03", "no start posture");
   expectFailure("simulate '" + kLeg + "' --flight maybe", "--flight");
-  expectFailure("simulate '" + kLeg + "' --torque /no/such/torque.csv", "cannot open the torque file");
+  expectFailure("simulate '" + kLeg + "' --torque /no/such/torque.csv",
+                "cannot open the torque file");
   expectFailure("simulate '" + kLeg + "' --rtol abc", "rtol");
   expectFailure("simulate '" + kLeg + "' --friction -1", "--friction");
   const fs::path torque = dir / "bad_torque.csv";
   std::ofstream(torque) << "t,tau\n0,1\n0,2\n";
   expectFailure("simulate '" + kLeg + "' --torque '" + torque.string() + "'", "increase strictly");
-  expectFailure("simulate '" + kLeg + "' --flight pd --kp nan", "--kp: expected a finite gain >= 0, got nan");
-  expectFailure("simulate '" + kLeg + "' --flight pd --kd -1", "--kd: expected a finite gain >= 0, got -1");
+  expectFailure("simulate '" + kLeg + "' --flight pd --kp nan",
+                "--kp: expected a finite gain >= 0, got nan");
+  expectFailure("simulate '" + kLeg + "' --flight pd --kd -1",
+                "--kd: expected a finite gain >= 0, got -1");
   // A robot without a free body z cannot be placed by --p/--z1 (the error named "grid search").
   const fs::path pinned = dir / "pinned.yaml";
   {
@@ -162,7 +176,8 @@ TEST(CliSimulate, BadArguments) {
     text.replace(text.find(free_z), free_z.size(), "z: {mode: fixed, value: 0.3}");
     std::ofstream(pinned) << text;
   }
-  expectFailure("simulate '" + pinned.string() + "'", pinned.string() + ": body.coordinates.z: the start posture from --p/--z1");
+  expectFailure("simulate '" + pinned.string() + "'",
+                pinned.string() + ": body.coordinates.z: the start posture from --p/--z1");
   const fs::path word = dir / "word_torque.csv";
   std::ofstream(word) << "t,tau\n0,abc\n";
   expectFailure("simulate '" + kLeg + "' --torque '" + word.string() + "'",
@@ -171,31 +186,36 @@ TEST(CliSimulate, BadArguments) {
 
 TEST(CliSearch, BadRangesAndSeedsAreNamedOnce) {
   const fs::path dir = freshDir("search_bad");
-  const CliResult range = runCli("search '" + kLeg + "' --p 0.1:0.05:0.025 -o '" + dir.string() + "'", dir);
+  const CliResult range =
+      runCli("search '" + kLeg + "' --p 0.1:0.05:0.025 -o '" + dir.string() + "'", dir);
   EXPECT_EQ(range.exit_code, 1);
   EXPECT_NE(range.err.find("error: --p: expected start <= stop"), std::string::npos) << range.err;
   // Without --seed the default seed is the single leg's: the error says so and what to give.
-  const CliResult seed = runCli("search '" + kSourceDir + "/robots/biped.yaml' -o '" + dir.string() + "'", dir);
+  const CliResult seed =
+      runCli("search '" + kSourceDir + "/robots/biped.yaml' -o '" + dir.string() + "'", dir);
   EXPECT_EQ(seed.exit_code, 1);
   EXPECT_NE(seed.err.find("give --seed with 4 joint angles"), std::string::npos) << seed.err;
 }
 
 TEST(CliSearch, SmallGrid) {
   const fs::path dir = freshDir("search");
-  const CliResult r = runCli("search '" + kLeg + "' --p 0.05:0.10:0.025 --z1 0.03:0.43:0.2 "
-                                 "--threads 2 -o '" + dir.string() + "'",
+  const CliResult r = runCli("search '" + kLeg +
+                                 "' --p 0.05:0.10:0.025 --z1 0.03:0.43:0.2 "
+                                 "--threads 2 -o '" +
+                                 dir.string() + "'",
                              dir);
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("refined optimum: h_max"), std::string::npos) << r.out;
   const std::string csv = readFile(dir / "search.csv");
   EXPECT_EQ(firstLine(csv).rfind("p [m],z1 [m],feasible,h_max_com [m]", 0), 0u) << firstLine(csv);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3 * 3);  // infeasible rows kept
-  EXPECT_NE(csv.find("inverse kinematics"), std::string::npos);  // z1 = 0.43 > 2 l
+  EXPECT_NE(csv.find("inverse kinematics"), std::string::npos);    // z1 = 0.43 > 2 l
   const nlohmann::json json = nlohmann::json::parse(readFile(dir / "search.json"));
   EXPECT_EQ(json["search"]["points"], 9);
   EXPECT_TRUE(json["search"]["refined"]["feasible"]);
 
-  const CliResult bad = runCli("search '" + kLeg + "' --p 0.1:0.0:0.01 -o '" + dir.string() + "'", dir);
+  const CliResult bad =
+      runCli("search '" + kLeg + "' --p 0.1:0.0:0.01 -o '" + dir.string() + "'", dir);
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("--p"), std::string::npos) << bad.err;
 }
@@ -255,9 +275,10 @@ TEST(TrajectoryIo, CsvMatchesTheHistory) {
   ASSERT_TRUE(result.ok()) << result.message;
   ASSERT_NE(files::takeOffPhase(result), nullptr);
   const std::string csv = files::simulationCsv(model, result);
-  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), 1 + result.history.size());
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')),
+            2 + result.history.size());
   const std::vector<files::Column> columns = files::historyColumns(model);
-  const std::string header = firstLine(csv);
+  const std::string header = headerLine(csv, files::kSimulationCsv);
   EXPECT_EQ(static_cast<std::size_t>(std::count(header.begin(), header.end(), ',')) + 1,
             columns.size());
   const nlohmann::json json = nlohmann::json::parse(files::simulationJson(model, result));

@@ -6,7 +6,12 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "csv_fields.hpp"
+#include "json_reader.hpp"
+#include "jumpopt/files/format.hpp"
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/csv.hpp"
+#include "jumpopt/io/text.hpp"
 #include "jumpopt/model/dynamics.hpp"
 
 namespace jumpopt::files {
@@ -92,7 +97,8 @@ std::string coordinateUnit(const Model& model, int index) {
 std::vector<Column> historyColumns(const Model& model) {
   std::vector<Column> columns = {{"t", "s"}, {"phase", ""}};
   const std::vector<std::string> names = model.coordinateNames();
-  for (int i = 0; i < model.dof(); ++i) columns.push_back({"q." + names[i], coordinateUnit(model, i)});
+  for (int i = 0; i < model.dof(); ++i)
+    columns.push_back({"q." + names[i], coordinateUnit(model, i)});
   for (int i = 0; i < model.dof(); ++i)
     columns.push_back({"qd." + names[i], velocityUnit(coordinateUnit(model, i))});
   for (const std::string& name : actuatorNames(model)) columns.push_back({"tau." + name, "N m"});
@@ -125,7 +131,7 @@ const sim::PhaseSummary* takeOffPhase(const sim::SimulationResult& result) {
 
 std::string simulationCsv(const Model& model, const sim::SimulationResult& result) {
   const std::vector<Column> columns = historyColumns(model);
-  std::string out;
+  std::string out = csvFormatLine(kSimulationCsv);
   for (std::size_t c = 0; c < columns.size(); ++c) {
     if (c) out += ',';
     out += columns[c].header();
@@ -135,8 +141,10 @@ std::string simulationCsv(const Model& model, const sim::SimulationResult& resul
     const std::vector<double> values = row(sample);
     for (std::size_t c = 0; c < values.size(); ++c) {
       if (c) out += ',';
-      if (c == 1) out += fmt::format("{}", sample.phase);
-      else out += fmt::format("{}", values[c]);  // shortest round-trip form
+      if (c == 1)
+        out += fmt::format("{}", sample.phase);
+      else
+        out += fmt::format("{}", values[c]);  // shortest round-trip form
     }
     out += '\n';
   }
@@ -145,10 +153,16 @@ std::string simulationCsv(const Model& model, const sim::SimulationResult& resul
 
 std::string simulationJson(const Model& model, const sim::SimulationResult& result) {
   const std::vector<Column> columns = historyColumns(model);
-  json units = {{"time", "s"},          {"length", "m"},         {"angle", "rad"},
-                {"velocity", "m/s"},    {"angular_velocity", "rad/s"},
-                {"force", "N"},         {"torque", "N m"},       {"energy", "J"},
-                {"work", "J"},          {"height", "m"}};
+  json units = {{"time", "s"},
+                {"length", "m"},
+                {"angle", "rad"},
+                {"velocity", "m/s"},
+                {"angular_velocity", "rad/s"},
+                {"force", "N"},
+                {"torque", "N m"},
+                {"energy", "J"},
+                {"work", "J"},
+                {"height", "m"}};
   json history_units = json::object();
   for (const Column& c : columns) history_units[c.name] = c.unit;
   units["history"] = history_units;
@@ -199,7 +213,8 @@ std::string simulationJson(const Model& model, const sim::SimulationResult& resu
                                                    : e.foot < static_cast<int>(model.feet.size()));
     json event = {{"kind", sim::toString(e.kind)}, {"time", number(e.time)}, {"detail", e.detail}};
     event[names_frame ? "frame" : "foot"] =
-        !valid ? json(nullptr) : json(names_frame ? model.frameName(e.foot) : model.feet[e.foot].name);
+        !valid ? json(nullptr)
+               : json(names_frame ? model.frameName(e.foot) : model.feet[e.foot].name);
     events.push_back(event);
   }
 
@@ -208,7 +223,8 @@ std::string simulationJson(const Model& model, const sim::SimulationResult& resu
   for (auto& column : data) column.reserve(result.history.size());
   for (const sim::Sample& sample : result.history) {
     const std::vector<double> values = row(sample);
-    for (std::size_t c = 0; c < columns.size() && c < values.size(); ++c) data[c].push_back(values[c]);
+    for (std::size_t c = 0; c < columns.size() && c < values.size(); ++c)
+      data[c].push_back(values[c]);
   }
   for (std::size_t c = 0; c < columns.size(); ++c) {
     json array = json::array();
@@ -216,8 +232,8 @@ std::string simulationJson(const Model& model, const sim::SimulationResult& resu
     history[columns[c].name] = std::move(array);
   }
 
-  json out = {{"format", "jumpopt-simulation"},
-              {"version", 1},
+  json out = {{"format", std::string(kSimulationJson.name)},
+              {"version", kSimulationJson.version},
               {"robot", model.name},
               {"units", units},
               {"status", sim::toString(result.status)},
@@ -261,6 +277,154 @@ void writeSimulationCsv(const std::filesystem::path& path, const Model& model,
 void writeSimulationJson(const std::filesystem::path& path, const Model& model,
                          const sim::SimulationResult& result) {
   io::writeFileAtomically(path, simulationJson(model, result));
+}
+
+// --- reading ------------------------------------------------------------------------------------
+
+const std::vector<double>* SimulationData::column(const std::string& name) const {
+  auto it = history.find(name);
+  return it == history.end() ? nullptr : &it->second;
+}
+
+std::size_t SimulationData::samples() const {
+  const std::vector<double>* t = column("t");
+  return t ? t->size() : 0;
+}
+
+int SimulationData::stancePhaseCount() const {
+  int count = 0;
+  for (const SimulationPhase& phase : phases) count += phase.kind == "stance";
+  return count;
+}
+
+namespace {
+
+using detail::Reader;
+using JsonValue = detail::json;
+
+void readHistory(const Reader& r, const JsonValue& doc, SimulationData& sim) {
+  const JsonValue& history = r.require(doc, "history", "history");
+  if (!history.is_object()) r.fail("history", "expected an object of arrays");
+  const JsonValue& t = r.require(history, "t", "history.t");
+  sim.history = r.series(history, "history", t.is_array() ? t.size() : 0);
+  for (const std::string& c : sim.coordinates)
+    for (const char* prefix : {"q.", "qd."})
+      if (!sim.history.count(prefix + c))
+        r.fail(std::string("history.") + prefix + c, "missing (a column for every coordinate)");
+  if (doc.contains("units") && doc["units"].is_object() && doc["units"].contains("history") &&
+      doc["units"]["history"].is_object())
+    for (const auto& [name, unit] : doc["units"]["history"].items())
+      if (unit.is_string()) sim.units[name] = unit.get<std::string>();
+}
+
+std::vector<SimulationPhase> readPhases(const Reader& r, const JsonValue& phases) {
+  if (!phases.is_array()) r.fail("phases", "expected an array");
+  std::vector<SimulationPhase> out;
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    const std::string field = fmt::format("phases[{}]", i);
+    SimulationPhase phase;
+    phase.kind = r.string(phases[i], "kind", field + ".kind");
+    phase.start_time = r.number(phases[i], "start_time", field + ".start_time");
+    phase.end_time = r.number(phases[i], "end_time", field + ".end_time");
+    if (phases[i].contains("stance_feet"))
+      phase.stance_feet = r.strings(phases[i]["stance_feet"], field + ".stance_feet");
+    phase.body_apex_height = r.number(phases[i], "body_apex_height", field + ".body_apex_height");
+    phase.body_apex_time = r.number(phases[i], "body_apex_time", field + ".body_apex_time");
+    out.push_back(phase);
+  }
+  return out;
+}
+
+/// The summaries: events, take-off, apexes, ground and energy, each optional.
+void readSummaries(const Reader& r, const JsonValue& doc, SimulationData& sim) {
+  if (doc.contains("events") && doc["events"].is_array())
+    for (std::size_t i = 0; i < doc["events"].size(); ++i) {
+      const JsonValue& e = doc["events"][i];
+      sim.events.push_back({r.string(e, "kind", fmt::format("events[{}].kind", i)),
+                            r.number(e, "time", fmt::format("events[{}].time", i))});
+    }
+  if (doc.contains("take_off") && doc["take_off"].is_object()) {
+    const JsonValue& take_off = doc["take_off"];
+    sim.take_off_time = r.number(take_off, "time", "take_off.time");
+    sim.ballistic_body_apex =
+        r.number(take_off, "ballistic_body_apex", "take_off.ballistic_body_apex");
+    sim.ballistic_com_apex =
+        r.number(take_off, "ballistic_com_apex", "take_off.ballistic_com_apex");
+  }
+  if (doc.contains("apex")) {
+    sim.body_apex = r.number(doc["apex"], "body", "apex.body");
+    sim.com_apex = r.number(doc["apex"], "com", "apex.com");
+    sim.vertical_guide_friction =
+        r.number(doc["apex"], "vertical_guide_friction", "apex.vertical_guide_friction");
+  }
+  if (doc.contains("ground") && doc["ground"].is_object()) {
+    const double mu = r.number(doc["ground"], "mu", "ground.mu");
+    if (std::isfinite(mu)) sim.mu = mu;
+  }
+  if (doc.contains("energy") && doc["energy"].is_object() &&
+      doc["energy"].contains("motor_energy") && doc["energy"]["motor_energy"].is_object())
+    for (const auto& [name, value] : doc["energy"]["motor_energy"].items())
+      sim.motor_energy[name] = value.is_number() ? value.get<double>() : SimulationData::kNaN;
+}
+
+/// "q.hip [rad]" → {"q.hip", "rad"}.
+Column parseColumn(const std::string& header) {
+  const std::string text = io::trim(header);
+  const auto bracket = text.find(" [");
+  if (bracket == std::string::npos || text.back() != ']') return {text, ""};
+  return {text.substr(0, bracket), text.substr(bracket + 2, text.size() - bracket - 3)};
+}
+
+}  // namespace
+
+SimulationData readSimulationJson(const std::filesystem::path& file) {
+  const JsonValue doc = detail::parseJsonFile(file);
+  const Reader r(file);
+  r.checkFormat(doc, kSimulationJson);
+  SimulationData sim;
+  sim.file = file;
+  sim.robot = r.string(doc, "robot", "robot");
+  sim.status = r.string(doc, "status", "status");
+  sim.message = r.string(doc, "message", "message");
+  sim.coordinates = r.strings(r.require(doc, "coordinates", "coordinates"), "coordinates");
+  sim.actuators = r.strings(r.require(doc, "actuators", "actuators"), "actuators");
+  readHistory(r, doc, sim);
+  if (doc.contains("phases")) sim.phases = readPhases(r, doc["phases"]);
+  readSummaries(r, doc, sim);
+  return sim;
+}
+
+const std::vector<double>* SimulationHistory::column(const std::string& name) const {
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    if (columns[c].name == name) return &values[c];
+  return nullptr;
+}
+
+SimulationHistory readSimulationCsv(const std::filesystem::path& file) {
+  const std::string text = io::readTextFile(file.string(), io::kMaxResultFileBytes);
+  checkCsvFormat(text, kSimulationCsv, file.string());
+  const std::vector<std::string> lines = io::split(text, '\n');
+  SimulationHistory history;
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const int line = static_cast<int>(k) + 1;
+    if (io::trim(lines[k]).empty() || lines[k][0] == '#') continue;
+    const std::vector<std::string> fields = io::splitCsvLine(lines[k]);
+    if (history.columns.empty()) {
+      for (const std::string& field : fields) history.columns.push_back(parseColumn(field));
+      history.values.resize(fields.size());
+      continue;
+    }
+    if (fields.size() != history.columns.size())
+      throw InputError(file.string(), fmt::format("line {}", line),
+                       fmt::format("expected {} fields, got {}", history.columns.size(),
+                                   fields.size()));
+    for (std::size_t c = 0; c < fields.size(); ++c)
+      history.values[c].push_back(
+          detail::csvNumber(fields[c], file, line, history.columns[c].name));
+  }
+  if (history.columns.empty())
+    throw InputError(file.string(), "line 2", "expected a header line of column names");
+  return history;
 }
 
 }  // namespace jumpopt::files

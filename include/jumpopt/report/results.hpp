@@ -13,50 +13,18 @@
 #include <string>
 #include <vector>
 
+#include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/model/model.hpp"
 
 namespace jumpopt::report {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-struct SimulationPhase {
-  std::string kind;  ///< "stance" or "flight"
-  double start_time = kNaN;
-  double end_time = kNaN;
-  std::vector<std::string> stance_feet;
-  double body_apex_height = kNaN;
-  double body_apex_time = kNaN;
-};
-
-struct SimulationEvent {
-  std::string kind;  ///< "take_off", "touch_down", ... (sim::toString(EventKind))
-  double time = kNaN;
-};
-
-/// simulation.json (format "jumpopt-simulation", version 1).
-struct SimulationData {
-  std::filesystem::path file;
-  std::string robot;
-  std::string status, message;
-  std::vector<std::string> coordinates, actuators;
-  std::vector<SimulationPhase> phases;
-  std::vector<SimulationEvent> events;
-  double take_off_time = kNaN;        ///< first take-off [s]; NaN without one
-  double ballistic_body_apex = kNaN;  ///< eq. (11) from the take-off state [m]
-  double ballistic_com_apex = kNaN;   ///< eq. (10) [m]
-  double body_apex = kNaN;            ///< simulated [m]
-  double com_apex = kNaN;
-  double vertical_guide_friction = kNaN;  ///< d_f [N]
-  std::optional<double> mu;  ///< ground friction coefficient, if the file records one
-  std::map<std::string, double> motor_energy;  ///< ∫|τθ̇|dt per actuator [J]
-  /// The history, one column per name as in the CSV without units ("t", "q.hip", "foot.fz").
-  std::map<std::string, std::vector<double>> history;
-  std::map<std::string, std::string> units;  ///< unit of each history column
-
-  const std::vector<double>* column(const std::string& name) const;
-  std::size_t samples() const;
-  int stancePhaseCount() const;
-};
+// simulation.json is read by its format's reader in files/; the report's code names its types as
+// before.
+using files::SimulationData;
+using files::SimulationEvent;
+using files::SimulationPhase;
 
 /// One grid point of search.csv.
 struct SearchPoint {
@@ -118,7 +86,9 @@ struct SweepData {
   std::vector<Row> rows;
 };
 
-SimulationData loadSimulation(const std::filesystem::path& file);
+inline SimulationData loadSimulation(const std::filesystem::path& file) {
+  return files::readSimulationJson(file);
+}
 SearchData loadSearch(const std::filesystem::path& file);  ///< reads the CSV named in it too
 SolutionData loadSolution(const std::filesystem::path& file);
 SweepData loadSweep(const std::filesystem::path& file);

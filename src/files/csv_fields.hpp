@@ -1,0 +1,40 @@
+#pragma once
+// Reading the fields of a result CSV (internal to the library's readers): numbers where an
+// empty field or "nan" is a number that does not exist, and column names without their units.
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "jumpopt/input_error.hpp"
+#include "jumpopt/io/number_text.hpp"
+#include "jumpopt/io/text.hpp"
+
+namespace jumpopt::files::detail {
+
+/// A CSV number; an empty field, "nan" or "null" is NaN, "inf" and "-inf" (fmt's infinities)
+/// are infinite. InputError naming the file, the line and the column otherwise.
+inline double csvNumber(const std::string& text, const std::filesystem::path& file, int line,
+                        const std::string& column) {
+  const std::string t = io::trim(text);
+  if (t.empty() || t == "nan" || t == "NaN" || t == "-nan" || t == "null")
+    return std::numeric_limits<double>::quiet_NaN();
+  if (t == "inf" || t == "-inf")
+    return t[0] == '-' ? -std::numeric_limits<double>::infinity()
+                       : std::numeric_limits<double>::infinity();
+  const std::optional<double> value = io::parseFiniteNumber(t);
+  if (!value)
+    throw InputError(file.string(), fmt::format("line {}, column {}", line, column),
+                     "expected a number, got '" + t + "'");
+  return *value;
+}
+
+/// Column name without its unit: "p [m]" → "p".
+inline std::string bareName(const std::string& header) {
+  const auto bracket = header.find(" [");
+  return io::trim(bracket == std::string::npos ? header : header.substr(0, bracket));
+}
+
+}  // namespace jumpopt::files::detail
