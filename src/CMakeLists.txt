@@ -10,7 +10,9 @@ add_library(jumpopt_core
   io/number_text.cpp
   io/atomic_file.cpp
   files/simulation_files.cpp
+  files/search_files.cpp
   files/torque_samples.cpp
+  study/search.cpp
   study/simulate_run.cpp
   files/result_folder.cpp
   files/format.cpp

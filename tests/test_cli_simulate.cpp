@@ -207,8 +207,9 @@ TEST(CliSearch, SmallGrid) {
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("refined optimum: h_max"), std::string::npos) << r.out;
   const std::string csv = readFile(dir / "search.csv");
-  EXPECT_EQ(firstLine(csv).rfind("p [m],z1 [m],feasible,h_max_com [m]", 0), 0u) << firstLine(csv);
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3 * 3);  // infeasible rows kept
+  const std::string header = headerLine(csv, files::kSearchCsv);
+  EXPECT_EQ(header.rfind("p [m],z1 [m],feasible,h_max_com [m]", 0), 0u) << header;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2 + 3 * 3);  // infeasible rows kept
   EXPECT_NE(csv.find("inverse kinematics"), std::string::npos);    // z1 = 0.43 > 2 l
   const nlohmann::json json = nlohmann::json::parse(readFile(dir / "search.json"));
   EXPECT_EQ(json["search"]["points"], 9);

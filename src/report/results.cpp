@@ -46,74 +46,7 @@ std::string bareName(const std::string& header) {
   return trim(bracket == std::string::npos ? header : header.substr(0, bracket));
 }
 
-SearchPoint searchPoint(const Reader& r, const json& object, const std::string& field) {
-  SearchPoint point;
-  if (!object.is_object()) return point;
-  point.p = r.number(object, "p", field + ".p");
-  point.z1 = r.number(object, "z1", field + ".z1");
-  point.feasible = object.value("feasible", false);
-  point.h_com = r.number(object, "h_max_com", field + ".h_max_com");
-  point.h_body = r.number(object, "h_max_body", field + ".h_max_body");
-  point.take_off_time = r.number(object, "take_off_time", field + ".take_off_time");
-  return point;
-}
-
 }  // namespace
-
-SearchData loadSearch(const std::filesystem::path& file) {
-  const json doc = parseJsonFile(file);
-  const Reader r(file);
-  r.checkFormat(doc, files::kSearchJson);
-  SearchData out;
-  out.file = file;
-  out.robot = r.string(doc, "robot", "robot");
-  out.metric = r.string(doc, "metric", "metric");
-  if (out.metric != "com" && out.metric != "body") r.fail("metric", "expected \"com\" or \"body\"");
-  const json& search = r.require(doc, "search", "search");
-  out.friction = r.number(search, "friction", "search.friction");
-  out.grid_seconds = r.number(search, "grid_seconds", "search.grid_seconds");
-  out.refine_seconds = r.number(search, "refine_seconds", "search.refine_seconds");
-  out.feasible = static_cast<int>(r.number(search, "feasible", "search.feasible"));
-  out.best = searchPoint(r, search.value("best", json()), "search.best");
-  out.refined = searchPoint(r, search.value("refined", json()), "search.refined");
-  std::string csv_name = r.string(search, "csv", "search.csv");
-  if (csv_name.empty()) csv_name = "search.csv";
-  const std::filesystem::path csv = file.parent_path() / csv_name;
-  std::ifstream in(csv);
-  if (!in) throw InputError(csv.string(), "", "cannot open the grid of " + file.string());
-  std::string line;
-  int line_number = 0;
-  std::map<std::string, std::size_t> index;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (trim(line).empty() || line[0] == '#') continue;
-    const std::vector<std::string> fields = io::splitCsvLine(line);
-    if (index.empty()) {
-      for (std::size_t c = 0; c < fields.size(); ++c) index[bareName(fields[c])] = c;
-      for (const char* name : {"p", "z1", "feasible", "h_max_com", "h_max_body", "T"})
-        if (!index.count(name))
-          throw InputError(csv.string(), "line 1", std::string("expected a column '") + name + "'");
-      continue;
-    }
-    auto get = [&](const char* name) {
-      const std::size_t c = index[name];
-      if (c >= fields.size())
-        throw InputError(csv.string(), fmt::format("line {}", line_number),
-                         fmt::format("expected {} fields, got {}", index.size(), fields.size()));
-      return csvNumber(fields[c], csv, line_number, name);
-    };
-    SearchPoint point;
-    point.p = get("p");
-    point.z1 = get("z1");
-    point.feasible = get("feasible") == 1.0;
-    point.h_com = get("h_max_com");
-    point.h_body = get("h_max_body");
-    point.take_off_time = get("T");
-    out.points.push_back(point);
-  }
-  if (out.points.empty()) throw InputError(csv.string(), "", "no grid points");
-  return out;
-}
 
 SolutionData loadSolution(const std::filesystem::path& file) {
   const json doc = parseJsonFile(file);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "jumpopt/files/search_files.hpp"
 #include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/model/model.hpp"
 
@@ -20,32 +21,13 @@ namespace jumpopt::report {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// simulation.json is read by its format's reader in files/; the report's code names its types as
-// before.
+// simulation.json and search.json (+ search.csv) are read by their formats' readers in files/;
+// the report's code names their types as before.
+using files::SearchData;
+using files::SearchPoint;
 using files::SimulationData;
 using files::SimulationEvent;
 using files::SimulationPhase;
-
-/// One grid point of search.csv.
-struct SearchPoint {
-  double p = kNaN, z1 = kNaN;
-  bool feasible = false;
-  double h_com = kNaN, h_body = kNaN, take_off_time = kNaN;
-};
-
-/// search.json (format "jumpopt-search") and its search.csv.
-struct SearchData {
-  std::filesystem::path file;
-  std::string robot;
-  std::string metric;  ///< "com" (eq. 10) or "body" (eq. 11)
-  double friction = kNaN;
-  double grid_seconds = kNaN, refine_seconds = kNaN;
-  int feasible = 0;
-  SearchPoint best;     ///< best grid point
-  SearchPoint refined;  ///< refined optimum
-  std::vector<SearchPoint> points;
-  double height(const SearchPoint& point) const { return metric == "body" ? point.h_body : point.h_com; }
-};
 
 /// solution.json (format "jumpopt-solution", version 1), the optimizer's result.
 struct SolutionData {
@@ -89,7 +71,10 @@ struct SweepData {
 inline SimulationData loadSimulation(const std::filesystem::path& file) {
   return files::readSimulationJson(file);
 }
-SearchData loadSearch(const std::filesystem::path& file);  ///< reads the CSV named in it too
+/// Reads the CSVs named in it too.
+inline SearchData loadSearch(const std::filesystem::path& file) {
+  return files::readSearchJson(file);
+}
 SolutionData loadSolution(const std::filesystem::path& file);
 SweepData loadSweep(const std::filesystem::path& file);
 
