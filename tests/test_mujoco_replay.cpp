@@ -47,7 +47,7 @@ struct Replayed {
 
 Replayed replay(const fs::path& dir) {
   Replayed r{files::readSolutionJson(dir / "solution.json"),
-             report::loadSimulation(dir / "simulation.json"),
+             files::readSimulationJson(dir / "simulation.json"),
              {}};
   const Model model = mujoco::resultFolderModel(dir, &r.simulation);
   mujoco::ValidateOptions options;

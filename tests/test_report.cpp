@@ -170,10 +170,10 @@ TEST(ReportErrors, NamesTheFileAndWhatWasExpected) {
   EXPECT_NE(errorOf([&] { jr::writeReport(dir); }).find("no results to report"), std::string::npos);
   EXPECT_NE(errorOf([&] { jr::writeReport(dir / "missing"); }).find("not a directory"), std::string::npos);
   jumpopt::io::writeFileAtomically(dir / "simulation.json", "{\"format\": \"jumpopt-search\", \"version\": 1}");
-  std::string e = errorOf([&] { jr::loadSimulation(dir / "simulation.json"); });
+  std::string e = errorOf([&] { jumpopt::files::readSimulationJson(dir / "simulation.json"); });
   EXPECT_NE(e.find("simulation.json: format: expected \"jumpopt-simulation\""), std::string::npos) << e;
   jumpopt::io::writeFileAtomically(dir / "simulation.json", "{not json");
-  e = errorOf([&] { jr::loadSimulation(dir / "simulation.json"); });
+  e = errorOf([&] { jumpopt::files::readSimulationJson(dir / "simulation.json"); });
   EXPECT_NE(e.find("not valid JSON"), std::string::npos) << e;
   jumpopt::io::writeFileAtomically(
       dir / "solution.json",

@@ -71,7 +71,7 @@ int runValidate(const ValidateArgs& args) {
   std::optional<report::SimulationData> simulation;
   std::error_code ec;
   if (std::filesystem::is_regular_file(dir / "simulation.json", ec))
-    simulation = report::loadSimulation(dir / "simulation.json");
+    simulation = files::readSimulationJson(dir / "simulation.json");
   const report::SimulationData* sim = simulation ? &*simulation : nullptr;
   const Model model = mujoco::resultFolderModel(dir, sim);
   mujoco::ValidateOptions options;

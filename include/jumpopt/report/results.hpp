@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "jumpopt/files/search_files.hpp"
+#include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/files/solution_data.hpp"
 #include "jumpopt/files/sweep_files.hpp"
 #include "jumpopt/model/model.hpp"
@@ -21,66 +23,13 @@ namespace jumpopt::report {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-struct SimulationPhase {
-  std::string kind;  ///< "stance" or "flight"
-  double start_time = kNaN;
-  double end_time = kNaN;
-  std::vector<std::string> stance_feet;
-  double body_apex_height = kNaN;
-  double body_apex_time = kNaN;
-};
-
-struct SimulationEvent {
-  std::string kind;  ///< "take_off", "touch_down", ... (sim::toString(EventKind))
-  double time = kNaN;
-};
-
-/// simulation.json (format "jumpopt-simulation", version 1).
-struct SimulationData {
-  std::filesystem::path file;
-  std::string robot;
-  std::string status, message;
-  std::vector<std::string> coordinates, actuators;
-  std::vector<SimulationPhase> phases;
-  std::vector<SimulationEvent> events;
-  double take_off_time = kNaN;        ///< first take-off [s]; NaN without one
-  double ballistic_body_apex = kNaN;  ///< eq. (11) from the take-off state [m]
-  double ballistic_com_apex = kNaN;   ///< eq. (10) [m]
-  double body_apex = kNaN;            ///< simulated [m]
-  double com_apex = kNaN;
-  double vertical_guide_friction = kNaN;  ///< d_f [N]
-  double ground_slope = kNaN;             ///< ground.slope [rad]
-  std::optional<double> mu;  ///< ground friction coefficient, if the file records one
-  std::map<std::string, double> motor_energy;  ///< ∫|τθ̇|dt per actuator [J]
-  /// The history, one column per name as in the CSV without units ("t", "q.hip", "foot.fz").
-  std::map<std::string, std::vector<double>> history;
-  std::map<std::string, std::string> units;  ///< unit of each history column
-
-  const std::vector<double>* column(const std::string& name) const;
-  std::size_t samples() const;
-  int stancePhaseCount() const;
-};
-
-/// One grid point of search.csv.
-struct SearchPoint {
-  double p = kNaN, z1 = kNaN;
-  bool feasible = false;
-  double h_com = kNaN, h_body = kNaN, take_off_time = kNaN;
-};
-
-/// search.json (format "jumpopt-search") and its search.csv.
-struct SearchData {
-  std::filesystem::path file;
-  std::string robot;
-  std::string metric;  ///< "com" (eq. 10) or "body" (eq. 11)
-  double friction = kNaN;
-  double grid_seconds = kNaN, refine_seconds = kNaN;
-  int feasible = 0;
-  SearchPoint best;     ///< best grid point
-  SearchPoint refined;  ///< refined optimum
-  std::vector<SearchPoint> points;
-  double height(const SearchPoint& point) const { return metric == "body" ? point.h_body : point.h_com; }
-};
+// simulation.json and search.json (+ search.csv) are read by their formats' readers in files/;
+// the report's code names their types as before.
+using files::SearchData;
+using files::SearchPoint;
+using files::SimulationData;
+using files::SimulationEvent;
+using files::SimulationPhase;
 
 /// solution.json, read by its one reader (files::readSolutionJson).
 using SolutionData = files::SolutionData;
@@ -92,9 +41,7 @@ using SweepData = files::SweepTable;
 /// one column per name without its unit ("t", "q.z", "com.z").
 using MujocoTrajectory = std::map<std::string, std::vector<double>>;
 
-SimulationData loadSimulation(const std::filesystem::path& file);
 MujocoTrajectory loadMujocoTrajectory(const std::filesystem::path& file);
-SearchData loadSearch(const std::filesystem::path& file);  ///< reads the CSV named in it too
 
 /// What a result folder holds, loaded. Files that are absent stay empty.
 struct ResultFolder {
