@@ -66,48 +66,84 @@ double boundViolation(const Eigen::Ref<const VectorXd>& value, const VectorXd& l
 
 const char* applicationStatusName(Ipopt::ApplicationReturnStatus status) {
   switch (status) {
-    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
-    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed: return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Ipopt::Invalid_Option: return "Invalid_Option";
-    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
-    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
-    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
-    case Ipopt::Internal_Error: return "Internal_Error";
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception:
+      return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory:
+      return "Insufficient_Memory";
+    case Ipopt::Internal_Error:
+      return "Internal_Error";
   }
   return "unknown ApplicationReturnStatus";
 }
 
 const char* solverReturnName(Ipopt::SolverReturn status) {
   switch (status) {
-    case Ipopt::SUCCESS: return "SUCCESS";
-    case Ipopt::MAXITER_EXCEEDED: return "MAXITER_EXCEEDED";
-    case Ipopt::CPUTIME_EXCEEDED: return "CPUTIME_EXCEEDED";
-    case Ipopt::STOP_AT_TINY_STEP: return "STOP_AT_TINY_STEP";
-    case Ipopt::STOP_AT_ACCEPTABLE_POINT: return "STOP_AT_ACCEPTABLE_POINT";
-    case Ipopt::LOCAL_INFEASIBILITY: return "LOCAL_INFEASIBILITY";
-    case Ipopt::USER_REQUESTED_STOP: return "USER_REQUESTED_STOP";
-    case Ipopt::FEASIBLE_POINT_FOUND: return "FEASIBLE_POINT_FOUND";
-    case Ipopt::DIVERGING_ITERATES: return "DIVERGING_ITERATES";
-    case Ipopt::RESTORATION_FAILURE: return "RESTORATION_FAILURE";
-    case Ipopt::ERROR_IN_STEP_COMPUTATION: return "ERROR_IN_STEP_COMPUTATION";
-    case Ipopt::INVALID_NUMBER_DETECTED: return "INVALID_NUMBER_DETECTED";
-    case Ipopt::TOO_FEW_DEGREES_OF_FREEDOM: return "TOO_FEW_DEGREES_OF_FREEDOM";
-    case Ipopt::INVALID_OPTION: return "INVALID_OPTION";
-    case Ipopt::OUT_OF_MEMORY: return "OUT_OF_MEMORY";
-    case Ipopt::INTERNAL_ERROR: return "INTERNAL_ERROR";
-    case Ipopt::UNASSIGNED: return "UNASSIGNED";
+    case Ipopt::SUCCESS:
+      return "SUCCESS";
+    case Ipopt::MAXITER_EXCEEDED:
+      return "MAXITER_EXCEEDED";
+    case Ipopt::CPUTIME_EXCEEDED:
+      return "CPUTIME_EXCEEDED";
+    case Ipopt::STOP_AT_TINY_STEP:
+      return "STOP_AT_TINY_STEP";
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT:
+      return "STOP_AT_ACCEPTABLE_POINT";
+    case Ipopt::LOCAL_INFEASIBILITY:
+      return "LOCAL_INFEASIBILITY";
+    case Ipopt::USER_REQUESTED_STOP:
+      return "USER_REQUESTED_STOP";
+    case Ipopt::FEASIBLE_POINT_FOUND:
+      return "FEASIBLE_POINT_FOUND";
+    case Ipopt::DIVERGING_ITERATES:
+      return "DIVERGING_ITERATES";
+    case Ipopt::RESTORATION_FAILURE:
+      return "RESTORATION_FAILURE";
+    case Ipopt::ERROR_IN_STEP_COMPUTATION:
+      return "ERROR_IN_STEP_COMPUTATION";
+    case Ipopt::INVALID_NUMBER_DETECTED:
+      return "INVALID_NUMBER_DETECTED";
+    case Ipopt::TOO_FEW_DEGREES_OF_FREEDOM:
+      return "TOO_FEW_DEGREES_OF_FREEDOM";
+    case Ipopt::INVALID_OPTION:
+      return "INVALID_OPTION";
+    case Ipopt::OUT_OF_MEMORY:
+      return "OUT_OF_MEMORY";
+    case Ipopt::INTERNAL_ERROR:
+      return "INTERNAL_ERROR";
+    case Ipopt::UNASSIGNED:
+      return "UNASSIGNED";
   }
   return "unknown SolverReturn";
 }
@@ -404,8 +440,8 @@ class TnlpAdapter final : public Ipopt::TNLP {
   }
 
   bool eval_h(Index n, const Number* x, bool new_x, Number obj_factor, Index m,
-              const Number* lambda, bool /*new_lambda*/, Index nele_hess, Index* iRow,
-              Index* jCol, Number* values) override {
+              const Number* lambda, bool /*new_lambda*/, Index nele_hess, Index* iRow, Index* jCol,
+              Number* values) override {
     notePoint(new_x);
     return guarded("hessianValues", [&] {
       if (!layout_.exact_hessian) return false;
@@ -435,9 +471,9 @@ class TnlpAdapter final : public Ipopt::TNLP {
   }
 
   bool intermediate_callback(Ipopt::AlgorithmMode /*mode*/, Index iter, Number /*obj_value*/,
-                             Number /*inf_pr*/, Number /*inf_du*/, Number /*mu*/,
-                             Number /*d_norm*/, Number /*regularization_size*/,
-                             Number /*alpha_du*/, Number /*alpha_pr*/, Index /*ls_trials*/,
+                             Number /*inf_pr*/, Number /*inf_du*/, Number /*mu*/, Number /*d_norm*/,
+                             Number /*regularization_size*/, Number /*alpha_du*/,
+                             Number /*alpha_pr*/, Index /*ls_trials*/,
                              const Ipopt::IpoptData* /*ip_data*/,
                              Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
     last_iteration_ = iter;
@@ -599,9 +635,9 @@ struct IpoptSolver::Impl {
     if (warm_start) {
       set.set("warm_start_init_point", "yes");
       set.set("mu_init", options.warm_start_mu_init);
-      for (const char* name : {"warm_start_bound_push", "warm_start_bound_frac",
-                               "warm_start_slack_bound_push", "warm_start_slack_bound_frac",
-                               "warm_start_mult_bound_push"}) {
+      for (const char* name :
+           {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
+            "warm_start_slack_bound_frac", "warm_start_mult_bound_push"}) {
         set.set(name, options.warm_start_bound_push);
       }
     }
@@ -651,14 +687,13 @@ struct IpoptSolver::Impl {
       if (!start) start = startFromProblem(problem, layout, warm);
       const Eigen::Index bad = firstNonFiniteIndex(start->x);
       if (bad >= 0) {
-        throw SetupError(SolveStatus::InvalidProblem,
-                         "initial point x[" + std::to_string(bad) + "] = " +
-                             formatNumber(start->x[bad]) + " is not finite");
+        throw SetupError(SolveStatus::InvalidProblem, "initial point x[" + std::to_string(bad) +
+                                                          "] = " + formatNumber(start->x[bad]) +
+                                                          " is not finite");
       }
 
       const bool reoptimize = allow_reoptimize && can_reoptimize && Ipopt::IsValid(tnlp) &&
-                              &tnlp->problem() == &problem &&
-                              tnlp->layout().sameStructure(layout);
+                              &tnlp->problem() == &problem && tnlp->layout().sameStructure(layout);
       if (!reoptimize) {
         tnlp = new TnlpAdapter(problem);
         can_reoptimize = false;
@@ -766,8 +801,8 @@ struct IpoptSolver::Impl {
       status = SolveStatus::TimeLimit;
       text = "the wall-time limit of " + formatNumber(options.max_wall_time) + " s was reached";
     }
-    if (t.nonFiniteCount() > 0 && !(status == SolveStatus::Success ||
-                                    status == SolveStatus::AcceptableLevel)) {
+    if (t.nonFiniteCount() > 0 &&
+        !(status == SolveStatus::Success || status == SolveStatus::AcceptableLevel)) {
       if (app_status == Ipopt::Invalid_Number_Detected || status == SolveStatus::UserStop) {
         status = SolveStatus::NumericalError;
       }
@@ -822,7 +857,8 @@ struct IpoptSolver::Impl {
   }
 };
 
-IpoptSolver::IpoptSolver(SolverOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
+IpoptSolver::IpoptSolver(SolverOptions options)
+    : impl_(std::make_unique<Impl>(std::move(options))) {}
 IpoptSolver::~IpoptSolver() = default;
 IpoptSolver::IpoptSolver(IpoptSolver&&) noexcept = default;
 IpoptSolver& IpoptSolver::operator=(IpoptSolver&&) noexcept = default;
