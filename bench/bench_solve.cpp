@@ -29,7 +29,7 @@ void solveRepeatedly(benchmark::State& state, const TaskFile& file) {
   trajopt::JumpProblem problem(file.task);
   SolveResult result;
   for (auto _ : state) {
-    result = solveWithIpopt(problem, file.solver);
+    result = solveWithIpopt(problem, file.solver, file.ipopt);
     benchmark::DoNotOptimize(result.objective);
   }
   if (!result.success()) state.SkipWithError("the solve failed");
@@ -84,7 +84,7 @@ void BM_SolveTwoDofGait(benchmark::State& state) {
 BENCHMARK(BM_SolveTwoDofGait)->Unit(benchmark::kMillisecond);
 
 /// A solve from a previous solution's trajectory without its multipliers (what `jumpopt solve
-/// --warm-start` does), at SolverOptions::primal_warm_start_mu_init: the gait again, from its
+/// --warm-start` does), at IpoptOptions::primal_warm_start_mu_init: the gait again, from its
 /// own solution (argument 0) and with the body 5 % heavier (1), and the max-height task (N = 15)
 /// with d_f = 9.126 N from its d_f = 0 solution (2). The previous solve and the problem's
 /// construction (which simulates the default guess) are outside the timing; the verification
@@ -92,8 +92,7 @@ BENCHMARK(BM_SolveTwoDofGait)->Unit(benchmark::kMillisecond);
 void BM_WarmStartFromASolution(benchmark::State& state) {
   const char* names[] = {"two_dof_leg_gait.yaml", "two_dof_leg_gait.yaml", "single_leg_max_height.yaml"};
   const TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/" + names[state.range(0)]);
-  trajopt::JumpSolveOptions options;
-  options.solver = file.solver;
+  trajopt::JumpSolveOptions options = solveOptions(file);
   options.verify = false;
   const trajopt::JumpSolution previous = trajopt::solveJump(file.task, options);
   TaskFile changed = file;
@@ -102,10 +101,10 @@ void BM_WarmStartFromASolution(benchmark::State& state) {
   trajopt::JumpProblem problem(changed.task);
   problem.setInitialPoint(problem.initialGuessFrom(previous.trajectory));
   SolverOptions solver = file.solver;
-  solver.mu_init = solver.primal_warm_start_mu_init;  // as solveJump does for a primal warm start
+  solver.primal_warm_start = true;  // as solveJump does for a warm start without multipliers
   SolveResult result;
   for (auto _ : state) {
-    result = solveWithIpopt(problem, solver);
+    result = solveWithIpopt(problem, solver, file.ipopt);
     benchmark::DoNotOptimize(result.objective);
   }
   if (!previous.success() || !result.success()) state.SkipWithError("a solve failed");

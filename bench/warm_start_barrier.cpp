@@ -1,6 +1,6 @@
 // Iterations of a solve started from a previous solution's trajectory without its multipliers
 // (what `jumpopt solve --warm-start` does) against the barrier IPOPT starts at
-// (SolverOptions::primal_warm_start_mu_init), for the shipped tasks: each task solved cold, then
+// (IpoptOptions::primal_warm_start_mu_init), for the shipped tasks: each task solved cold, then
 // warm from that solution, on the task itself and on a neighbouring one (one parameter changed).
 // The table of bench/README.md, "Warm starts from a previous solution".
 //
@@ -8,6 +8,7 @@
 //   build/bench/warm_start_barrier gait       # the cases whose task name contains "gait"
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,11 +37,14 @@ const std::vector<Case> kCases = {
     {"quadruped_vertical_slope10", "", 0},
 };
 
-trajopt::JumpSolution solveFrom(const trajopt::JumpTask& task, const trajopt::JumpSolveOptions& base,
-                                const trajopt::JumpTrajectory& previous, double mu) {
+trajopt::JumpSolution solveFrom(const trajopt::JumpTask& task,
+                                const trajopt::JumpSolveOptions& base,
+                                const trajopt::JumpTrajectory& previous, IpoptOptions ipopt,
+                                double mu) {
   trajopt::JumpSolveOptions options = base;
   options.warm_start = previous;
-  options.solver.primal_warm_start_mu_init = mu;
+  ipopt.primal_warm_start_mu_init = mu;
+  options.nlp_solver = std::make_shared<const IpoptNlpSolver>(ipopt);
   return trajopt::solveJump(task, options);
 }
 
@@ -58,8 +62,7 @@ int main(int argc, char** argv) {
   for (const Case& c : kCases) {
     if (std::string(c.task).find(filter) == std::string::npos) continue;
     const TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/" + c.task + ".yaml");
-    trajopt::JumpSolveOptions options;
-    options.solver = file.solver;
+    trajopt::JumpSolveOptions options = solveOptions(file);
     options.verify = false;
     const trajopt::JumpSolution previous = trajopt::solveJump(file.task, options);
     TaskFile target = file;
@@ -68,13 +71,16 @@ int main(int argc, char** argv) {
       trajopt::applySweepParameter(target, c.parameter, c.value);
       change = std::string(c.parameter) + " = " + std::to_string(c.value).substr(0, 5);
     }
-    options.solver = target.solver;
+    options = solveOptions(target);
+    options.verify = false;
     const trajopt::JumpSolution cold = trajopt::solveJump(target.task, options);
     std::printf("| %s | %s | %d | %d |", c.task, change.c_str(), cold.result.iterations,
-                iterations(solveFrom(target.task, options, previous.trajectory, file.solver.mu_init)));
+                iterations(solveFrom(target.task, options, previous.trajectory, target.ipopt,
+                                     file.ipopt.mu_init)));
     double relative = 0.0;
     for (double mu : barriers) {
-      const trajopt::JumpSolution s = solveFrom(target.task, options, previous.trajectory, mu);
+      const trajopt::JumpSolution s =
+          solveFrom(target.task, options, previous.trajectory, target.ipopt, mu);
       if (mu == 1e-4) relative = (s.result.objective - cold.result.objective) / std::abs(cold.result.objective);
       std::printf(" %d |", iterations(s));
     }

@@ -107,8 +107,7 @@ int runSolve(const SolveArgs& args) {
   cli::applyMotorEnvelope(task, args.motor_envelope);
   if (args.friction) cli::applyFriction(file, *args.friction);
   cli::applySettings(file, args.sets);
-  trajopt::JumpSolveOptions options;
-  options.solver = file.solver;
+  trajopt::JumpSolveOptions options = solveOptions(file);
   if (args.print_level != cli::kNotGiven)
     options.solver.print_level = cli::wholeNumberOption("--print-level", args.print_level, 0, 12);
   options.starts = args.starts != cli::kNotGiven ? cli::wholeNumberOption("--starts", args.starts, 1, 10000) : file.starts;

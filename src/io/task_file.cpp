@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <utility>
 
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/model/dynamics.hpp"
+#include "jumpopt/solve/ipopt_solver.hpp"
 #include "yaml_reader.hpp"
 
 namespace jumpopt {
@@ -119,15 +121,20 @@ std::vector<trajopt::LinkLengthDesign> parseLinkLengths(const YamlValue& value, 
   return out;
 }
 
-void parseSolver(const YamlValue& value, SolverOptions& solver) {
+/// The `solver:` section: one map in the file, the solver-independent keys into `solver`,
+/// IPOPT's and MUMPS's into `ipopt`.
+void parseSolver(const YamlValue& value, SolverOptions& solver, IpoptOptions& ipopt) {
   const YamlMap map = value.map({"tolerance", "constraint_tolerance", "max_iterations", "hessian",
                                  "print_level", "max_wall_time", "mu_strategy", "mu_init",
                                  "primal_warm_start_mu_init", "linear_solver_scaling"});
   if (auto v = map.optional("mu_strategy"))
-    solver.mu_strategy = v->choice({"monotone", "adaptive"}) == 0 ? MuStrategy::Monotone : MuStrategy::Adaptive;
-  if (auto v = map.optional("mu_init")) solver.mu_init = v->positive();
-  if (auto v = map.optional("primal_warm_start_mu_init")) solver.primal_warm_start_mu_init = v->positive();
-  if (auto v = map.optional("linear_solver_scaling")) solver.linear_solver_scaling = v->choice({"false", "true"}) == 1;
+    ipopt.mu_strategy =
+        v->choice({"monotone", "adaptive"}) == 0 ? MuStrategy::Monotone : MuStrategy::Adaptive;
+  if (auto v = map.optional("mu_init")) ipopt.mu_init = v->positive();
+  if (auto v = map.optional("primal_warm_start_mu_init"))
+    ipopt.primal_warm_start_mu_init = v->positive();
+  if (auto v = map.optional("linear_solver_scaling"))
+    ipopt.linear_solver_scaling = v->choice({"false", "true"}) == 1;
   if (auto v = map.optional("tolerance")) solver.tolerance = v->positive();
   if (auto v = map.optional("constraint_tolerance")) solver.constraint_tolerance = v->positive();
   if (auto v = map.optional("max_iterations")) {
@@ -341,9 +348,17 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
       }
     }
   }
-  if (auto v = map.optional("solver")) parseSolver(*v, out.solver);
+  if (auto v = map.optional("solver")) parseSolver(*v, out.solver, out.ipopt);
   if (auto v = map.optional("starts")) out.starts = wholeNumber(*v, 1, 10000);
   return out;
+}
+
+trajopt::JumpSolveOptions solveOptions(const TaskFile& file) {
+  trajopt::JumpSolveOptions options;
+  options.solver = file.solver;
+  options.nlp_solver = std::make_shared<const IpoptNlpSolver>(file.ipopt);
+  options.starts = file.starts;
+  return options;
 }
 
 TaskFile loadTaskFile(const std::string& path) {

@@ -6,10 +6,10 @@
 #include <mutex>
 #include <optional>
 #include <random>
+#include <stdexcept>
 #include <thread>
 
 #include "jumpopt/sim/controllers.hpp"
-#include "jumpopt/solve/ipopt_solver.hpp"
 #include "start_processes.hpp"
 
 namespace jumpopt::trajopt {
@@ -74,14 +74,14 @@ JumpTask startTask(const JumpTask& task, const JumpSolveOptions& options, int st
   return perturbedTask(task, options.perturbation, random);
 }
 
-/// IPOPT on a start's problem, from its guess (start 0: the warm start if given).
+/// The chosen solver on a start's problem, from its guess (start 0: the warm start if given).
 SolveResult solveStartProblem(JumpProblem& problem, const JumpSolveOptions& options, int start) {
-  if (start != 0 || !options.warm_start) return solveWithIpopt(problem, options.solver);
+  const NlpSolver& solver = *options.nlp_solver;
+  if (start != 0 || !options.warm_start) return solver.solve(problem, options.solver);
   problem.setInitialPoint(problem.initialGuessFrom(*options.warm_start));
-  if (options.solver.warm_start) return solveWithIpopt(problem, options.solver);  // with multipliers
-  SolverOptions primal = options.solver;
-  primal.mu_init = primal.primal_warm_start_mu_init;
-  return solveWithIpopt(problem, primal);
+  SolverOptions from_solution = options.solver;
+  from_solution.primal_warm_start = true;  // ignored by the solver if warm_start (multipliers)
+  return solver.solve(problem, from_solution);
 }
 
 /// A start's trajectory and apex from its solve.
@@ -232,6 +232,8 @@ Verification verifyBySimulation(const JumpTask& task, const JumpTrajectory& t) {
 }
 
 JumpSolution solveJump(const JumpTask& task, const JumpSolveOptions& options) {
+  if (!options.nlp_solver)
+    throw std::invalid_argument("solveJump: JumpSolveOptions::nlp_solver is null");
   const int starts = std::max(1, options.starts);
   std::vector<StartResult> results(starts);
   std::vector<std::string> errors(starts);

@@ -366,9 +366,10 @@ SweepPointResult solveSweepPoint(const TaskFile& base, const std::string& parame
     row.time_s = elapsed();
     return out;
   }
-  JumpSolveOptions solve;
-  solve.solver = options.solver ? *options.solver : file.solver;
-  solve.starts = options.starts ? *options.starts : file.starts;
+  JumpSolveOptions solve = solveOptions(file);
+  if (options.solver) solve.solver = *options.solver;
+  if (options.nlp_solver) solve.nlp_solver = options.nlp_solver;
+  if (options.starts) solve.starts = *options.starts;
   solve.threads = 1;
   solve.verify = options.verify;
   std::string warm_note;

@@ -242,10 +242,10 @@ TEST(IpoptAdapter, ExactHessianWithoutOneIsAnOptionError) {
 
 TEST(IpoptAdapter, UnknownPassthroughOptionIsReported) {
   Hs071 problem;
-  SolverOptions options;
+  IpoptOptions options;
   options.string_options["no_such_ipopt_option"] = "yes";
   options.numeric_options["tol"] = -1.0;  // out of range
-  const SolveResult result = solveWithIpopt(problem, options);
+  const SolveResult result = solveWithIpopt(problem, {}, options);
   EXPECT_EQ(result.status, SolveStatus::InvalidOption);
   EXPECT_NE(result.message.find("no_such_ipopt_option"), std::string::npos) << result.message;
   EXPECT_NE(result.message.find("tol"), std::string::npos) << result.message;
@@ -253,9 +253,9 @@ TEST(IpoptAdapter, UnknownPassthroughOptionIsReported) {
 
 TEST(IpoptAdapter, PassthroughOptionsReachIpopt) {
   Hs071 problem;
-  SolverOptions options;
+  IpoptOptions options;
   options.integer_options["max_iter"] = 1;  // overrides max_iterations
-  const SolveResult result = solveWithIpopt(problem, options);
+  const SolveResult result = solveWithIpopt(problem, {}, options);
   EXPECT_EQ(result.status, SolveStatus::IterationLimit) << result.message;
 }
 
@@ -439,17 +439,48 @@ TEST(IpoptAdapter, SolverRecoversAfterARejectedOption) {
   Hs071 problem;
   IpoptSolver solver;
   ASSERT_TRUE(solver.solve(problem).success());
-  SolverOptions bad;
+  IpoptOptions bad;
   bad.string_options["no_such_ipopt_option"] = "1";
-  solver.setOptions(bad);
+  solver.setIpoptOptions(bad);
   problem.product_lower = -kInf;  // structure change: a new IPOPT problem is set up, then rejected
   EXPECT_EQ(solver.resolve(problem).status, SolveStatus::InvalidOption);
-  solver.setOptions(SolverOptions{});
+  solver.setIpoptOptions(IpoptOptions{});
   problem.product_lower = 25.0;
   const SolveResult again = solver.resolve(problem);
   ASSERT_EQ(again.status, SolveStatus::Success) << again.message;
   expectHs071Optimum(again, 1e-6);
   EXPECT_EQ(solver.solve(problem).status, SolveStatus::Success);
+}
+
+// Which barrier a start gets: an invalid value is rejected by IPOPT exactly when it is used.
+TEST(IpoptAdapter, APrimalWarmStartStartsAtItsOwnBarrier) {
+  Hs071 problem;
+  IpoptOptions ipopt;
+  ipopt.primal_warm_start_mu_init = -1.0;
+  SolverOptions options;
+  EXPECT_EQ(solveWithIpopt(problem, options, ipopt).status, SolveStatus::Success);
+  options.primal_warm_start = true;
+  const SolveResult primal = solveWithIpopt(problem, options, ipopt);
+  EXPECT_EQ(primal.status, SolveStatus::InvalidOption);
+  EXPECT_NE(primal.message.find("mu_init"), std::string::npos) << primal.message;
+  options.warm_start = true;  // with multipliers: the warm start's barrier, not the primal one
+  EXPECT_NE(solveWithIpopt(problem, options, ipopt).status, SolveStatus::InvalidOption);
+}
+
+TEST(IpoptAdapter, TheNlpSolverInterfaceIsTheAdapterWithItsIpoptOptions) {
+  Hs071 problem;
+  const SolveResult direct = solveWithIpopt(problem);
+  const IpoptNlpSolver plain;
+  const NlpSolver& solver = plain;
+  const SolveResult through = solver.solve(problem, SolverOptions{});
+  ASSERT_EQ(through.status, SolveStatus::Success) << through.message;
+  EXPECT_EQ(through.iterations, direct.iterations);
+  EXPECT_EQ(through.x, direct.x);  // the same solve, to the last bit
+  IpoptOptions one_iteration;
+  one_iteration.integer_options["max_iter"] = 1;
+  const IpoptNlpSolver limited(one_iteration);
+  EXPECT_EQ(limited.solve(problem, SolverOptions{}).status, SolveStatus::IterationLimit);
+  EXPECT_EQ(limited.ipoptOptions().integer_options.at("max_iter"), 1);
 }
 
 TEST(IpoptAdapter, ResolveWithAnotherSizeThrows) {

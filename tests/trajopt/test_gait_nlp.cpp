@@ -121,14 +121,16 @@ TEST(GaitNlp, WithoutFlightBoundsTheOptimumDegeneratesAndIsReported) {
   // (η ≈ 0.080) with MUMPS's scaling on, and a short hop (η ≈ 0.17, flight 90 ms) with it off
   // (different pivots, different path). The test is about the warning, so it takes the path
   // that reaches the degenerate optimum.
-  options.solver.linear_solver_scaling = true;
+  IpoptOptions scaled;
+  scaled.linear_solver_scaling = true;
+  options.nlp_solver = std::make_shared<const IpoptNlpSolver>(scaled);
   const auto s = trajopt::solveJump(file.task, options);
   ASSERT_TRUE(s.success()) << s.result.message;
   ASSERT_FALSE(s.warnings.empty());
   EXPECT_NE(s.warnings[0].find("degenerate gait"), std::string::npos) << s.warnings[0];
   EXPECT_LT(s.trajectory.gait->flight_time, 0.02);
   // The bounded task's optimum is a real hop and carries no such warning.
-  options.solver.linear_solver_scaling = false;
+  options.nlp_solver = std::make_shared<const IpoptNlpSolver>();  // scaling off
   const auto hop = trajopt::solveJump(gaitTask().task, options);
   ASSERT_TRUE(hop.success());
   EXPECT_TRUE(hop.warnings.empty()) << hop.warnings[0];

@@ -70,7 +70,9 @@ TEST(JumpEnergy, PapersNonSmoothFormReachesTheSameMinimum) {
   // with MUMPS's own scaling of the KKT matrices (off by default; with it off this solve hits
   // the iteration limit at 6.901 J).
   trajopt::JumpSolveOptions paper_options = looseOptions();
-  paper_options.solver.linear_solver_scaling = true;
+  IpoptOptions scaled;
+  scaled.linear_solver_scaling = true;
+  paper_options.nlp_solver = std::make_shared<const IpoptNlpSolver>(scaled);
   const auto paper = trajopt::solveJump(minimumEnergyTask(0.8, trajopt::EnergyModel::MechanicalPaper), paper_options);
   ASSERT_TRUE(smooth.success());
   ASSERT_TRUE(paper.success());

@@ -530,12 +530,12 @@ TEST(TaskFile, APlainNumberHoldsADesignValueInsideItsDefaultRange) {
 TEST(TaskFile, SolverBarriersOfColdAndWarmStarts) {
   const std::string robots = std::string(JUMPOPT_SOURCE_DIR) + "/robots";
   const TaskFile plain = parseTaskFile("robot: two_dof_leg.yaml\n", "task.yaml", robots);
-  EXPECT_EQ(plain.solver.mu_init, 0.1);
-  EXPECT_EQ(plain.solver.primal_warm_start_mu_init, 1e-4);
+  EXPECT_EQ(plain.ipopt.mu_init, 0.1);
+  EXPECT_EQ(plain.ipopt.primal_warm_start_mu_init, 1e-4);
   const TaskFile set = parseTaskFile(
       "robot: two_dof_leg.yaml\nsolver: {mu_init: 1e-3, primal_warm_start_mu_init: 1e-6}\n", "task.yaml", robots);
-  EXPECT_EQ(set.solver.mu_init, 1e-3);
-  EXPECT_EQ(set.solver.primal_warm_start_mu_init, 1e-6);
+  EXPECT_EQ(set.ipopt.mu_init, 1e-3);
+  EXPECT_EQ(set.ipopt.primal_warm_start_mu_init, 1e-6);
 }
 
 TEST(TaskFile, FrictionMarginNarrowsThePlansConeOnly) {

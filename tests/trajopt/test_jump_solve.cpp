@@ -161,9 +161,11 @@ TEST(JumpSolve, WarmStartFromItsOwnSolutionFindsTheSameOptimumFaster) {
   EXPECT_NEAR(warm.result.objective, cold.result.objective, 1e-6);
   // The warm start passes the primal point only (no multipliers). At the cold start's barrier
   // (mu_init 0.1 here) IPOPT first pushes that point off the bounds it sits on and takes more
-  // iterations than cold; at SolverOptions::primal_warm_start_mu_init (1e-4) it stays. Measured:
+  // iterations than cold; at IpoptOptions::primal_warm_start_mu_init (1e-4) it stays. Measured:
   // cold 14, warm 7, warm at 0.1: 35.
-  options.solver.primal_warm_start_mu_init = options.solver.mu_init;
+  IpoptOptions pushing;
+  pushing.primal_warm_start_mu_init = pushing.mu_init;
+  options.nlp_solver = std::make_shared<const IpoptNlpSolver>(pushing);
   const auto pushed = trajopt::solveJump(task, options);
   ASSERT_TRUE(pushed.success());
   EXPECT_LT(warm.result.iterations, cold.result.iterations);

@@ -61,7 +61,9 @@
 /// to OUTDIR/robot.yaml.
 #include <string>
 
+#include "jumpopt/solve/ipopt_options.hpp"
 #include "jumpopt/solve/solver_options.hpp"
+#include "jumpopt/trajopt/jump_solver.hpp"
 #include "jumpopt/trajopt/jump_task.hpp"
 
 namespace jumpopt {
@@ -70,9 +72,18 @@ namespace jumpopt {
 struct TaskFile {
   trajopt::JumpTask task;
   std::string robot_path;  ///< resolved robot file path
+  /// The `solver:` section's solver-independent keys (tolerance, constraint_tolerance,
+  /// max_iterations, hessian, print_level, max_wall_time)...
   SolverOptions solver;
+  /// ...and its IPOPT keys (mu_strategy, mu_init, primal_warm_start_mu_init,
+  /// linear_solver_scaling): the task is solved with IPOPT.
+  IpoptOptions ipopt;
   int starts = 1;
 };
+
+/// How the file asks its task to be solved: its solver options, IPOPT with its IpoptOptions,
+/// its starts; the other JumpSolveOptions at their defaults.
+trajopt::JumpSolveOptions solveOptions(const TaskFile& file);
 
 TaskFile loadTaskFile(const std::string& path);
 /// `base_directory` resolves a relative robot path.

@@ -1,8 +1,17 @@
 #pragma once
 /// @file
 /// The IPOPT adapter (target jumpopt::ipopt). It adds no functionality to IPOPT, it only
-/// delegates: NlpProblem callbacks become IPOPT's TNLP callbacks, SolverOptions become IPOPT
-/// options, IPOPT's return codes become a SolveResult. IPOPT headers stay inside the library.
+/// delegates: NlpProblem callbacks become IPOPT's TNLP callbacks, SolverOptions and IpoptOptions
+/// become IPOPT options, IPOPT's return codes become a SolveResult. IPOPT headers stay inside the
+/// library.
+///
+/// SolverOptions in IPOPT's names: tolerance → tol, acceptable_tolerance → acceptable_tol,
+/// constraint_tolerance → constr_viol_tol, max_iterations → max_iter, print_level →
+/// print_level, hessian → hessian_approximation (exact | limited-memory), warm_start →
+/// warm_start_init_point with IpoptOptions::warm_start_mu_init and warm_start_bound_push,
+/// primal_warm_start → mu_init = IpoptOptions::primal_warm_start_mu_init. max_wall_time is
+/// checked by the adapter once per iteration (IPOPT's own limit is on CPU time). The
+/// IpoptOptions passthrough maps are applied last and override all of these.
 ///
 /// What it guarantees on top of a bare IPOPT call:
 /// - options are passed in code only; a stray ./ipopt.opt in the working directory is not read;
@@ -27,7 +36,9 @@
 
 #include <memory>
 
+#include "jumpopt/solve/ipopt_options.hpp"
 #include "jumpopt/solve/nlp.hpp"
+#include "jumpopt/solve/nlp_solver.hpp"
 #include "jumpopt/solve/result.hpp"
 #include "jumpopt/solve/solver_options.hpp"
 
@@ -37,7 +48,7 @@ namespace jumpopt {
 /// previous solution (warm start) and reuses IPOPT's internal structures (ReOptimizeTNLP).
 class IpoptSolver {
  public:
-  explicit IpoptSolver(SolverOptions options = {});
+  explicit IpoptSolver(SolverOptions options = {}, IpoptOptions ipopt = {});
   ~IpoptSolver();
   IpoptSolver(IpoptSolver&&) noexcept;
   IpoptSolver& operator=(IpoptSolver&&) noexcept;
@@ -45,8 +56,10 @@ class IpoptSolver {
   IpoptSolver& operator=(const IpoptSolver&) = delete;
 
   const SolverOptions& options() const;
+  const IpoptOptions& ipoptOptions() const;
   /// New options take effect at the next solve() or resolve().
   void setOptions(SolverOptions options);
+  void setIpoptOptions(IpoptOptions ipopt);
 
   /// Solves from the problem's initial point (warm-started with the option's multipliers if
   /// SolverOptions::warm_start is set). Never throws for solver or callback failures: these are
@@ -69,7 +82,21 @@ class IpoptSolver {
   std::unique_ptr<Impl> impl_;
 };
 
-/// One-shot convenience: IpoptSolver(options).solve(problem).
-SolveResult solveWithIpopt(NlpProblem& problem, const SolverOptions& options = {});
+/// One-shot convenience: IpoptSolver(options, ipopt).solve(problem).
+SolveResult solveWithIpopt(NlpProblem& problem, const SolverOptions& options = {},
+                           const IpoptOptions& ipopt = {});
+
+/// IPOPT behind the solver-independent interface: each solve() is a fresh
+/// IpoptSolver(options, ipoptOptions()).solve(problem). Solves from several threads run one at
+/// a time (Debian's MUMPS is not thread-safe); forked processes solve side by side.
+class IpoptNlpSolver final : public NlpSolver {
+ public:
+  explicit IpoptNlpSolver(IpoptOptions ipopt = {});
+  const IpoptOptions& ipoptOptions() const { return ipopt_; }
+  SolveResult solve(NlpProblem& problem, const SolverOptions& options) const override;
+
+ private:
+  IpoptOptions ipopt_;
+};
 
 }  // namespace jumpopt

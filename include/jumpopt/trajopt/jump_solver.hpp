@@ -1,14 +1,17 @@
 #pragma once
 /// @file
-/// Solving a jumping task: IPOPT on the JumpProblem from one or several starts, then the
-/// optimized torque simulated open-loop to confirm the predicted height (the cycle Drake's
-/// examples run: transcribe, solve, reconstruct, simulate, compare).
+/// Solving a jumping task: an NLP solver (IPOPT by default) on the JumpProblem from one or
+/// several starts, then the optimized torque simulated open-loop to confirm the predicted height
+/// (the cycle Drake's examples run: transcribe, solve, reconstruct, simulate, compare).
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "jumpopt/sim/gait.hpp"
 #include "jumpopt/sim/simulator.hpp"
+#include "jumpopt/solve/ipopt_solver.hpp"
+#include "jumpopt/solve/nlp_solver.hpp"
 #include "jumpopt/solve/result.hpp"
 #include "jumpopt/solve/solver_options.hpp"
 #include "jumpopt/trajopt/jump_problem.hpp"
@@ -16,7 +19,13 @@
 namespace jumpopt::trajopt {
 
 struct JumpSolveOptions {
+  /// The solver-independent options of every start's solve.
   SolverOptions solver;
+  /// The NLP solver of every start, with its own options: IPOPT with default IpoptOptions
+  /// unless set (a task file's are TaskFile::ipopt; solveOptions() in io/task_file.hpp uses
+  /// them). Shared and immutable: copies of these options, the threads and the forked
+  /// processes of a multistart all solve through the one object. Must not be null.
+  std::shared_ptr<const NlpSolver> nlp_solver = std::make_shared<const IpoptNlpSolver>();
   /// Number of starts. Start 0 is the default guess (or the warm start); each other start draws
   /// the free design values (T, foot x, z[1], γ, link lengths) uniformly within ±`perturbation` of their range
   /// around the default and builds its guess from a simulated push there.
@@ -31,7 +40,8 @@ struct JumpSolveOptions {
   int processes = 1;
   bool verify = true;  ///< simulate the optimized torque to the apex
   /// A previous result to start from (start 0). Without multipliers (solver.warm_start unset)
-  /// the barrier starts at solver.primal_warm_start_mu_init instead of solver.mu_init.
+  /// start 0 is solved with SolverOptions::primal_warm_start (IPOPT: its barrier starts at
+  /// IpoptOptions::primal_warm_start_mu_init instead of mu_init).
   std::optional<JumpTrajectory> warm_start;
 };
 

@@ -8,6 +8,7 @@
 /// output folder, resume, signals and the progress bar.
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -132,6 +133,8 @@ struct SweepPointResult {
 /// Options of one point's solve: the task file's solver and starts unless set.
 struct SweepPointOptions {
   std::optional<SolverOptions> solver;
+  /// The NLP solver; null: IPOPT with the task file's IpoptOptions (solveOptions()).
+  std::shared_ptr<const NlpSolver> nlp_solver;
   std::optional<int> starts;
   bool verify = true;
   /// Pass the neighbour's multipliers (when it has them); false: its primal point only.

@@ -594,13 +594,15 @@ class OptionSetter {
 
 struct IpoptSolver::Impl {
   SolverOptions options;
+  IpoptOptions ipopt;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<TnlpAdapter> tnlp;
   /// Whether IPOPT ran its algorithm on `tnlp`, so that ReOptimizeTNLP may be used.
   bool can_reoptimize = false;
   SolveResult last;
 
-  explicit Impl(SolverOptions opts) : options(std::move(opts)) {}
+  Impl(SolverOptions opts, IpoptOptions ipopt_opts)
+      : options(std::move(opts)), ipopt(std::move(ipopt_opts)) {}
 
   /// Creates the application on first use (never in a constructor that must not throw).
   void ensureApplication() {
@@ -617,6 +619,8 @@ struct IpoptSolver::Impl {
     if (Ipopt::IsValid(console)) console->SetAllPrintLevels(Ipopt::J_NONE);
   }
 
+  /// Both option sets in IPOPT's names (the mapping is in ipopt_solver.hpp); the passthrough
+  /// maps last, so that they override the rest. Returns the rejected options, empty if none.
   std::string applyOptions(bool warm_start) {
     Ipopt::OptionsList& list = *app->Options();
     list.clear();
@@ -629,22 +633,28 @@ struct IpoptSolver::Impl {
     set.set("max_iter", options.max_iterations);
     set.set("hessian_approximation",
             options.hessian == HessianMode::Exact ? "exact" : "limited-memory");
-    set.set("mu_strategy", options.mu_strategy == MuStrategy::Monotone ? "monotone" : "adaptive");
-    set.set("mu_init", options.mu_init);
+    set.set("mu_strategy", ipopt.mu_strategy == MuStrategy::Monotone ? "monotone" : "adaptive");
+    set.set("mu_init", initialBarrier(warm_start));
     applyLinearSolverOptions(set);
     if (warm_start) {
       set.set("warm_start_init_point", "yes");
-      set.set("mu_init", options.warm_start_mu_init);
       for (const char* name :
            {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
             "warm_start_slack_bound_frac", "warm_start_mult_bound_push"}) {
-        set.set(name, options.warm_start_bound_push);
+        set.set(name, ipopt.warm_start_bound_push);
       }
     }
-    for (const auto& [name, value] : options.string_options) set.set(name, value);
-    for (const auto& [name, value] : options.numeric_options) set.set(name, value);
-    for (const auto& [name, value] : options.integer_options) set.set(name, value);
+    for (const auto& [name, value] : ipopt.string_options) set.set(name, value);
+    for (const auto& [name, value] : ipopt.numeric_options) set.set(name, value);
+    for (const auto& [name, value] : ipopt.integer_options) set.set(name, value);
     return set.errors();
+  }
+
+  /// IPOPT's mu_init: a start with multipliers sits at the optimum's complementarity already, a
+  /// previous solution without them on its active bounds; a cold start needs room.
+  double initialBarrier(bool warm_start) const {
+    if (warm_start) return ipopt.warm_start_mu_init;
+    return options.primal_warm_start ? ipopt.primal_warm_start_mu_init : ipopt.mu_init;
   }
 
   /// MUMPS settings. On the KKT systems of this library (a few hundred to a few thousand rows)
@@ -657,7 +667,7 @@ struct IpoptSolver::Impl {
   /// 200 %; ipopt_process::prepare() makes the larger block cost no page faults.
   void applyLinearSolverOptions(OptionSetter& set) const {
     set.set("mumps_mem_percent", 200);
-    if (!options.linear_solver_scaling) {
+    if (!ipopt.linear_solver_scaling) {
       set.set("mumps_permuting_scaling", 0);
       set.set("mumps_scaling", 0);
     }
@@ -857,14 +867,16 @@ struct IpoptSolver::Impl {
   }
 };
 
-IpoptSolver::IpoptSolver(SolverOptions options)
-    : impl_(std::make_unique<Impl>(std::move(options))) {}
+IpoptSolver::IpoptSolver(SolverOptions options, IpoptOptions ipopt)
+    : impl_(std::make_unique<Impl>(std::move(options), std::move(ipopt))) {}
 IpoptSolver::~IpoptSolver() = default;
 IpoptSolver::IpoptSolver(IpoptSolver&&) noexcept = default;
 IpoptSolver& IpoptSolver::operator=(IpoptSolver&&) noexcept = default;
 
 const SolverOptions& IpoptSolver::options() const { return impl_->options; }
+const IpoptOptions& IpoptSolver::ipoptOptions() const { return impl_->ipopt; }
 void IpoptSolver::setOptions(SolverOptions options) { impl_->options = std::move(options); }
+void IpoptSolver::setIpoptOptions(IpoptOptions ipopt) { impl_->ipopt = std::move(ipopt); }
 const SolveResult& IpoptSolver::lastResult() const { return impl_->last; }
 
 SolveResult IpoptSolver::solve(NlpProblem& problem) {
@@ -903,9 +915,16 @@ SolveResult IpoptSolver::resolve(NlpProblem& problem) {
   return impl_->last;
 }
 
-SolveResult solveWithIpopt(NlpProblem& problem, const SolverOptions& options) {
-  IpoptSolver solver(options);
+SolveResult solveWithIpopt(NlpProblem& problem, const SolverOptions& options,
+                           const IpoptOptions& ipopt) {
+  IpoptSolver solver(options, ipopt);
   return solver.solve(problem);
+}
+
+IpoptNlpSolver::IpoptNlpSolver(IpoptOptions ipopt) : ipopt_(std::move(ipopt)) {}
+
+SolveResult IpoptNlpSolver::solve(NlpProblem& problem, const SolverOptions& options) const {
+  return solveWithIpopt(problem, options, ipopt_);
 }
 
 }  // namespace jumpopt
