@@ -146,11 +146,11 @@ TEST(GridSearch, FrictionLowersTheJump) {
   for (const double friction : {0.0, 1.0, 3.0}) {
     const Model rubbing = withBodyRailFriction(model, friction);
     EXPECT_EQ(verticalGuideFriction(rubbing), friction);
-    for (const HeightMetric metric : {HeightMetric::Com, HeightMetric::Body}) {
+    for (const HeightMetric metric : {HeightMetric::CentreOfMass, HeightMetric::Body}) {
       o.metric = metric;
       const JumpPoint point = evaluateJump(rubbing, 0.0775, 0.03, o);
       ASSERT_TRUE(point.feasible) << point.reason;
-      if (metric == HeightMetric::Com) {
+      if (metric == HeightMetric::CentreOfMass) {
         EXPECT_LT(point.h_max_com, previous);
         previous = point.h_max_com;
       }

@@ -155,9 +155,9 @@ int runSearch(const SearchArgs& args) {
   const sim::GridRange p = parseRange(args.p, "--p");
   const sim::GridRange z1 = parseRange(args.z1, "--z1");
   sim::JumpSearchOptions options;
-  if (args.metric == "com") options.metric = sim::HeightMetric::Com;
-  else if (args.metric == "body") options.metric = sim::HeightMetric::Body;
-  else throw InputError("", "--metric", "expected com or body, got '" + args.metric + "'");
+  const std::optional<sim::HeightMetric> metric = sim::heightMetricFromName(args.metric);
+  if (!metric) throw InputError("", "--metric", "expected com or body, got '" + args.metric + "'");
+  options.metric = *metric;
   if (!(args.friction >= 0)) throw InputError("", "--friction", "expected d_f >= 0 [N]");
   if (args.threads < 0) throw InputError("", "--threads", "expected a count >= 0 (0: all cores)");
   if (!(args.rtol > 0 && args.rtol < 1)) throw InputError("", "--rtol", "expected 0 < rtol < 1");

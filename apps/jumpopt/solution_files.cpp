@@ -74,7 +74,7 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
       {"h_max_predicted", v.predicted_apex},
       {"h_max_simulated", v.ran ? nullable(v.simulated_apex) : json(nullptr)},
       {"h_max_simulated_flight", v.ran ? nullable(v.simulated_flight_apex) : json(nullptr)},
-      {"height_metric", task.height_metric == trajopt::HeightMetric::Body ? "body" : "com"},
+      {"height_metric", sim::toString(task.height_metric)},
       {"p", t.foot_x.empty() ? json(nullptr) : json(t.foot_x[0])},
       {"z1", iz >= 0 ? json(t.q(iz, 0)) : json(nullptr)},
       {"T", t.duration},
@@ -101,7 +101,7 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
   }
   j["transcription"] = {{"knots", task.knots},
                         {"order", task.order},
-                        {"scheme", task.scheme == trajopt::Scheme::HermiteSimpson ? "hermite_simpson" : "trapezoidal"},
+                        {"scheme", trajopt::schemeName(task.scheme)},
                         {"variables", s.counts.variables},
                         {"fixed_variables", s.counts.fixed_variables},
                         {"equalities", s.counts.equalities},

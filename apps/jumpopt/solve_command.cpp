@@ -94,15 +94,17 @@ int runSolve(const SolveArgs& args) {
   if (args.knots != cli::kNotGiven) task.knots = cli::wholeNumberOption("--knots", args.knots, 2, 2000);
   if (args.order != cli::kNotGiven) task.order = cli::wholeNumberOption("--order", args.order, 0, 2000);
   if (!args.transcription.empty()) {
-    if (args.transcription == "acceleration") task.transcription = trajopt::Transcription::AccelerationLevel;
-    else if (args.transcription == "projected") task.transcription = trajopt::Transcription::Consistent;
-    else if (args.transcription == "paper") task.transcription = trajopt::Transcription::Paper;
-    else throw InputError("--transcription", "", "expected acceleration, projected or paper");
+    const auto transcription = trajopt::transcriptionFromName(args.transcription);
+    if (!transcription)
+      throw InputError("--transcription", "",
+                       "expected " + trajopt::namesText(trajopt::kTranscriptionNames));
+    task.transcription = *transcription;
   }
   if (!args.scheme.empty()) {
-    if (args.scheme == "trapezoidal") task.scheme = trajopt::Scheme::Trapezoidal;
-    else if (args.scheme == "hermite_simpson") task.scheme = trajopt::Scheme::HermiteSimpson;
-    else throw InputError("--scheme", "", "expected trapezoidal or hermite_simpson");
+    const auto scheme = trajopt::schemeFromName(args.scheme);
+    if (!scheme)
+      throw InputError("--scheme", "", "expected " + trajopt::namesText(trajopt::kSchemeNames));
+    task.scheme = *scheme;
   }
   cli::applyMotorEnvelope(task, args.motor_envelope);
   if (args.friction) cli::applyFriction(file, *args.friction);
@@ -214,8 +216,10 @@ void addSolveCommand(CLI::App& app, Action& action) {
   cmd->add_option("--threads", args->threads, "With --processes 1: worker threads for the starts' guesses (0: all cores)");
   cmd->add_option("--knots", args->knots, "Override the task's N");
   cmd->add_option("--order", args->order, "Override the task's S");
-  cmd->add_option("--transcription", args->transcription, "acceleration, projected or paper");
-  cmd->add_option("--scheme", args->scheme, "trapezoidal or hermite_simpson (with transcription acceleration)");
+  cmd->add_option("--transcription", args->transcription,
+                  trajopt::namesText(trajopt::kTranscriptionNames));
+  cmd->add_option("--scheme", args->scheme,
+                  trajopt::namesText(trajopt::kSchemeNames) + " (with transcription acceleration)");
   cmd->add_option("--friction", args->friction, "Guide friction d_f on the body's z rail [N]");
   cmd->add_option("--set", args->sets,
                   "NAME=VALUE: hold a task parameter at a value (the names of sweep --vary; repeatable)");

@@ -1,6 +1,7 @@
 #include "jumpopt/io/task_file.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -152,6 +153,15 @@ void parseSolver(const YamlValue& value, SolverOptions& solver, IpoptOptions& ip
   if (auto v = map.optional("max_wall_time")) solver.max_wall_time = v->positive("s");
 }
 
+/// One of a name table's enumerators (trajopt::kTranscriptionNames, ...); a wrong name's error
+/// lists the names in the table's order.
+template <class Enum, std::size_t N>
+Enum namedChoice(const YamlValue& value, const trajopt::NamedEnumerator<Enum> (&table)[N]) {
+  std::array<std::string_view, N> names;
+  for (std::size_t i = 0; i < N; ++i) names[i] = table[i].name;
+  return table[value.choice(names)].value;
+}
+
 int wholeNumber(const YamlValue& v, int lowest, int highest) {
   const double n = v.number();
   if (n != std::floor(n) || n < lowest || n > highest)
@@ -188,14 +198,10 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   task.name = map.textOr("name", std::filesystem::path(file_label).stem().string());
   if (auto v = map.optional("knots")) task.knots = wholeNumber(*v, 2, 2000);
   if (auto v = map.optional("order")) task.order = wholeNumber(*v, 0, 2000);
-  if (auto v = map.optional("transcription")) {
-    static constexpr trajopt::Transcription kinds[] = {trajopt::Transcription::AccelerationLevel,
-                                                       trajopt::Transcription::Consistent,
-                                                       trajopt::Transcription::Paper};
-    task.transcription = kinds[v->choice({"acceleration", "projected", "paper"})];
-  }
+  if (auto v = map.optional("transcription"))
+    task.transcription = namedChoice(*v, trajopt::kTranscriptionNames);
   if (auto v = map.optional("scheme")) {
-    if (v->choice({"trapezoidal", "hermite_simpson"}) == 1) {
+    if (namedChoice(*v, trajopt::kSchemeNames) == trajopt::Scheme::HermiteSimpson) {
       task.scheme = trajopt::Scheme::HermiteSimpson;
       if (task.transcription != trajopt::Transcription::AccelerationLevel)
         v->fail("hermite_simpson needs transcription: acceleration (the default)");
@@ -213,7 +219,10 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
       v->fail("every weight is zero and there is no goal_height: nothing to optimize");
   }
   if (auto v = map.optional("height_metric"))
-    task.height_metric = v->choice({"body", "com"}) == 0 ? trajopt::HeightMetric::Body : trajopt::HeightMetric::CentreOfMass;
+    task.height_metric = v->choice({sim::toString(trajopt::HeightMetric::Body),
+                                    sim::toString(trajopt::HeightMetric::CentreOfMass)}) == 0
+                             ? trajopt::HeightMetric::Body
+                             : trajopt::HeightMetric::CentreOfMass;
   if (model.bodyIndex(BodyAxis::Z) < 0 && !map.has("height_metric")) task.height_metric = trajopt::HeightMetric::CentreOfMass;
   if (auto v = map.optional("goal_height")) task.goal_height = v->number("m");
   if (auto v = map.optional("torque_regularization")) task.torque_regularization = v->nonNegative();

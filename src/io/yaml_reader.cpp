@@ -37,7 +37,7 @@ std::string quoteValue(std::string_view s) {
   return "'" + text + "'";
 }
 
-std::string joinKeys(std::initializer_list<std::string_view> keys) {
+std::string joinKeys(std::span<const std::string_view> keys) {
   std::string out;
   for (auto k : keys) {
     if (!out.empty()) out += ", ";
@@ -138,6 +138,10 @@ std::string YamlValue::text() const {
 }
 
 int YamlValue::choice(std::initializer_list<std::string_view> choices) const {
+  return choice(std::span<const std::string_view>(choices.begin(), choices.size()));
+}
+
+int YamlValue::choice(std::span<const std::string_view> choices) const {
   if (node_.IsDefined() && node_.IsScalar()) {
     int index = 0;
     for (auto c : choices) {

@@ -8,6 +8,7 @@
 
 #include <initializer_list>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -44,6 +45,7 @@ class YamlValue {
   std::string text() const;
   /// One of `choices`; returns its index.
   int choice(std::initializer_list<std::string_view> choices) const;
+  int choice(std::span<const std::string_view> choices) const;
   /// A list of exactly two numbers [a, b].
   Eigen::Vector2d vec2(std::string_view unit = "m") const;
   /// A list of exactly two angles [lower, upper].

@@ -39,14 +39,6 @@ double seconds(std::chrono::steady_clock::time_point since) {
 
 }  // namespace
 
-const char* toString(HeightMetric metric) {
-  switch (metric) {
-    case HeightMetric::Com: return "com";
-    case HeightMetric::Body: return "body";
-  }
-  return "?";
-}
-
 void GridRange::validate(const std::string& name) const {
   const std::string prefix = name.empty() ? std::string() : name + ": ";
   if (!std::isfinite(start) || !std::isfinite(stop) || !std::isfinite(step))
@@ -63,7 +55,7 @@ int GridRange::count() const {
 
 double JumpPoint::height(HeightMetric metric) const {
   if (!feasible) return -kInf;
-  return metric == HeightMetric::Com ? h_max_com : h_max_body;
+  return metric == HeightMetric::CentreOfMass ? h_max_com : h_max_body;
 }
 
 int GridSearchResult::feasibleCount() const {

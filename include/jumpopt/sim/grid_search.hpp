@@ -10,7 +10,7 @@
 /// torque its speed–torque curve allows, in the direction that pushes the body up
 /// (MaxTorque(pushDirections())), until the foot's normal force vanishes (take-off). The jump
 /// height h_max is then the ballistic apex of the take-off state:
-///  - HeightMetric::Com: the centre of mass, z_c + ż_c² / (2 g_eff) (the paper's eq. 10; exact
+///  - HeightMetric::CentreOfMass: the centre of mass, z_c + ż_c² / (2 g_eff) (the paper's eq. 10; exact
 ///    without guide friction, since the guides push only horizontally in flight);
 ///  - HeightMetric::Body: the body, z + ż² / (2 g_eff) (eq. 11, the paper's Fig. 7 metric),
 /// with g_eff = g + d_f / m_total for a rail friction d_f (Sec. IV-B: g → g + d_f / (M + 2m)).
@@ -32,12 +32,10 @@
 #include <vector>
 
 #include "jumpopt/model/model.hpp"
+#include "jumpopt/sim/height_metric.hpp"
 #include "jumpopt/sim/simulator.hpp"
 
 namespace jumpopt::sim {
-
-enum class HeightMetric { Com, Body };
-const char* toString(HeightMetric metric);
 
 /// The values start, start + step, ..., up to stop inclusive (stop is included when it lies on
 /// the grid to within 1e-9 step, as in MATLAB's start:step:stop).
@@ -58,7 +56,7 @@ struct JumpSearchOptions {
   /// default is the knee-up branch of the paper's single-DOF leg (single_dof_leg.yaml: hip
   /// -1.0 rad, femur pointing up-forward; knee +2.7 rad, folded back down to the foot).
   std::vector<double> joint_seed = {-1.0, 2.7};
-  HeightMetric metric = HeightMetric::Com;
+  HeightMetric metric = HeightMetric::CentreOfMass;  ///< the paper's search: eq. (10)
   /// Integration settings; `stop` (TakeOff), `record_history` (false) and `end_time` (at most
   /// 1 s) are overridden.
   SimulationOptions simulation;

@@ -2,12 +2,15 @@
 /// @file
 /// A jumping task: what the trajectory optimizer is asked to do (paper Sec. III), independent of
 /// how it is transcribed. Loaded from a task file by io/task_file.hpp, or filled in code.
+#include <cstddef>
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "jumpopt/model/model.hpp"
+#include "jumpopt/sim/height_metric.hpp"
 
 namespace jumpopt::trajopt {
 
@@ -50,6 +53,66 @@ enum class Scheme {
   /// minimum-energy sweep at N = 15).
   HermiteSimpson
 };
+
+/// An enumerator and its name in task files, on the command line and in solution.json.
+template <class Enum>
+struct NamedEnumerator {
+  Enum value;
+  const char* name;
+};
+
+/// The transcriptions' names, in the order the task file's errors and the CLI's help list them.
+inline constexpr NamedEnumerator<Transcription> kTranscriptionNames[] = {
+    {Transcription::AccelerationLevel, "acceleration"},
+    {Transcription::Consistent, "projected"},
+    {Transcription::Paper, "paper"},
+};
+/// The schemes' names, in the same sense.
+inline constexpr NamedEnumerator<Scheme> kSchemeNames[] = {
+    {Scheme::Trapezoidal, "trapezoidal"},
+    {Scheme::HermiteSimpson, "hermite_simpson"},
+};
+
+/// The name of `value` in its table.
+template <class Enum, std::size_t N>
+constexpr const char* nameIn(const NamedEnumerator<Enum> (&table)[N], Enum value) {
+  for (const auto& entry : table) {
+    if (entry.value == value) return entry.name;
+  }
+  return "?";  // unreachable while every enumerator is in its table
+}
+/// The enumerator a table names `name`; none for any other text.
+template <class Enum, std::size_t N>
+constexpr std::optional<Enum> valueIn(const NamedEnumerator<Enum> (&table)[N],
+                                      std::string_view name) {
+  for (const auto& entry : table) {
+    if (entry.name == name) return entry.value;
+  }
+  return std::nullopt;
+}
+
+constexpr const char* transcriptionName(Transcription transcription) {
+  return nameIn(kTranscriptionNames, transcription);
+}
+constexpr const char* schemeName(Scheme scheme) { return nameIn(kSchemeNames, scheme); }
+/// The transcription (scheme) of a name in the table; none for any other text.
+constexpr std::optional<Transcription> transcriptionFromName(std::string_view name) {
+  return valueIn(kTranscriptionNames, name);
+}
+constexpr std::optional<Scheme> schemeFromName(std::string_view name) {
+  return valueIn(kSchemeNames, name);
+}
+
+/// A table's names as a list for messages and help: "a, b or c".
+template <class Enum, std::size_t N>
+std::string namesText(const NamedEnumerator<Enum> (&table)[N]) {
+  std::string out;
+  for (std::size_t i = 0; i < N; ++i) {
+    out += i == 0 ? "" : (i + 1 == N ? " or " : ", ");
+    out += table[i].name;
+  }
+  return out;
+}
 
 /// A scalar that the NLP may treat as a decision variable.
 struct DesignValue {
@@ -128,7 +191,7 @@ struct LinkLengthDesign {
 };
 
 /// What the goal-height constraint (and the reported h_max) measures.
-enum class HeightMetric { Body, CentreOfMass };
+using sim::HeightMetric;
 
 struct JumpTask {
   std::string name;
