@@ -19,10 +19,7 @@ namespace {
 const std::string kSource = JUMPOPT_SOURCE_DIR;
 
 trajopt::JumpSolution solve(const TaskFile& file) {
-  trajopt::JumpSolveOptions options;
-  options.solver = file.solver;
-  options.starts = file.starts;
-  return trajopt::solveJump(file.task, options);
+  return trajopt::solveJump(file.task, solveOptions(file));  // as `jumpopt solve` does
 }
 
 TEST(UrdfSolve, TheSingleLegThroughUrdfJumpsAsHigh) {

@@ -66,12 +66,9 @@ study::SearchSetup setupFrom(const SearchArgs& args) {
   setup.robot_file = args.robot;
   setup.p = parseRange(args.p, "--p");
   setup.z1 = parseRange(args.z1, "--z1");
-  if (args.metric == "com")
-    setup.metric = sim::HeightMetric::Com;
-  else if (args.metric == "body")
-    setup.metric = sim::HeightMetric::Body;
-  else
-    throw InputError("", "--metric", "expected com or body, got '" + args.metric + "'");
+  const std::optional<sim::HeightMetric> metric = sim::heightMetricFromName(args.metric);
+  if (!metric) throw InputError("", "--metric", "expected com or body, got '" + args.metric + "'");
+  setup.metric = *metric;
   for (const std::string& part :
        args.seed.empty() ? std::vector<std::string>{} : io::split(args.seed, ','))
     setup.joint_seed.push_back(parseNumber(part, "--seed"));

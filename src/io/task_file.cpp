@@ -1,14 +1,17 @@
 #include "jumpopt/io/task_file.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <utility>
 
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/io/names.hpp"
 #include "jumpopt/io/text.hpp"
+#include "jumpopt/solve/ipopt_solver.hpp"
 #include "yaml_reader.hpp"
 
 namespace jumpopt {
@@ -121,15 +124,20 @@ std::vector<trajopt::LinkLengthDesign> parseLinkLengths(const YamlValue& value, 
   return out;
 }
 
-void parseSolver(const YamlValue& value, SolverOptions& solver) {
+/// The `solver:` section: one map in the file, the solver-independent keys into `solver`,
+/// IPOPT's and MUMPS's into `ipopt`.
+void parseSolver(const YamlValue& value, SolverOptions& solver, IpoptOptions& ipopt) {
   const YamlMap map = value.map({"tolerance", "constraint_tolerance", "max_iterations", "hessian",
                                  "print_level", "max_wall_time", "mu_strategy", "mu_init",
                                  "primal_warm_start_mu_init", "linear_solver_scaling"});
   if (auto v = map.optional("mu_strategy"))
-    solver.mu_strategy = v->choice({"monotone", "adaptive"}) == 0 ? MuStrategy::Monotone : MuStrategy::Adaptive;
-  if (auto v = map.optional("mu_init")) solver.mu_init = v->positive();
-  if (auto v = map.optional("primal_warm_start_mu_init")) solver.primal_warm_start_mu_init = v->positive();
-  if (auto v = map.optional("linear_solver_scaling")) solver.linear_solver_scaling = v->choice({"false", "true"}) == 1;
+    ipopt.mu_strategy =
+        v->choice({"monotone", "adaptive"}) == 0 ? MuStrategy::Monotone : MuStrategy::Adaptive;
+  if (auto v = map.optional("mu_init")) ipopt.mu_init = v->positive();
+  if (auto v = map.optional("primal_warm_start_mu_init"))
+    ipopt.primal_warm_start_mu_init = v->positive();
+  if (auto v = map.optional("linear_solver_scaling"))
+    ipopt.linear_solver_scaling = v->choice({"false", "true"}) == 1;
   if (auto v = map.optional("tolerance")) solver.tolerance = v->positive();
   if (auto v = map.optional("constraint_tolerance")) solver.constraint_tolerance = v->positive();
   if (auto v = map.optional("max_iterations")) {
@@ -145,6 +153,15 @@ void parseSolver(const YamlValue& value, SolverOptions& solver) {
     solver.print_level = static_cast<int>(n);
   }
   if (auto v = map.optional("max_wall_time")) solver.max_wall_time = v->positive("s");
+}
+
+/// One of a name table's enumerators (trajopt::kTranscriptionNames, ...); a wrong name's error
+/// lists the names in the table's order.
+template <class Enum, std::size_t N>
+Enum namedChoice(const YamlValue& value, const trajopt::NamedEnumerator<Enum> (&table)[N]) {
+  std::array<std::string_view, N> names;
+  for (std::size_t i = 0; i < N; ++i) names[i] = table[i].name;
+  return table[value.choice(names)].value;
 }
 
 int wholeNumber(const YamlValue& v, int lowest, int highest) {
@@ -186,14 +203,10 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     throw InputError(file_label, "name", "the task's name (the file's stem by default) " + problem);
   if (auto v = map.optional("knots")) task.knots = wholeNumber(*v, 2, 2000);
   if (auto v = map.optional("order")) task.order = wholeNumber(*v, 0, 2000);
-  if (auto v = map.optional("transcription")) {
-    static constexpr trajopt::Transcription kinds[] = {trajopt::Transcription::AccelerationLevel,
-                                                       trajopt::Transcription::Consistent,
-                                                       trajopt::Transcription::Paper};
-    task.transcription = kinds[v->choice({"acceleration", "projected", "paper"})];
-  }
+  if (auto v = map.optional("transcription"))
+    task.transcription = namedChoice(*v, trajopt::kTranscriptionNames);
   if (auto v = map.optional("scheme")) {
-    if (v->choice({"trapezoidal", "hermite_simpson"}) == 1) {
+    if (namedChoice(*v, trajopt::kSchemeNames) == trajopt::Scheme::HermiteSimpson) {
       task.scheme = trajopt::Scheme::HermiteSimpson;
       if (task.transcription != trajopt::Transcription::AccelerationLevel)
         v->fail("hermite_simpson needs transcription: acceleration (the default)");
@@ -211,7 +224,10 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
       v->fail("every weight is zero and there is no goal_height: nothing to optimize");
   }
   if (auto v = map.optional("height_metric"))
-    task.height_metric = v->choice({"body", "com"}) == 0 ? trajopt::HeightMetric::Body : trajopt::HeightMetric::CentreOfMass;
+    task.height_metric = v->choice({sim::toString(trajopt::HeightMetric::Body),
+                                    sim::toString(trajopt::HeightMetric::CentreOfMass)}) == 0
+                             ? trajopt::HeightMetric::Body
+                             : trajopt::HeightMetric::CentreOfMass;
   if (model.bodyIndex(BodyAxis::Z) < 0 && !map.has("height_metric")) task.height_metric = trajopt::HeightMetric::CentreOfMass;
   if (auto v = map.optional("goal_height")) task.goal_height = v->number("m");
   if (auto v = map.optional("torque_regularization")) task.torque_regularization = v->nonNegative();
@@ -346,9 +362,17 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
       }
     }
   }
-  if (auto v = map.optional("solver")) parseSolver(*v, out.solver);
+  if (auto v = map.optional("solver")) parseSolver(*v, out.solver, out.ipopt);
   if (auto v = map.optional("starts")) out.starts = wholeNumber(*v, 1, 10000);
   return out;
+}
+
+trajopt::JumpSolveOptions solveOptions(const TaskFile& file) {
+  trajopt::JumpSolveOptions options;
+  options.solver = file.solver;
+  options.nlp_solver = std::make_shared<const IpoptNlpSolver>(file.ipopt);
+  options.starts = file.starts;
+  return options;
 }
 
 TaskFile loadTaskFile(const std::string& path) {

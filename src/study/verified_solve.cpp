@@ -26,8 +26,7 @@ std::string VerifiedSolve::statusText() const { return files::statusWord(solutio
 
 VerifiedSolveOptions optionsFor(const TaskFile& file) {
   VerifiedSolveOptions options;
-  options.solve.solver = file.solver;
-  options.solve.starts = file.starts;
+  options.solve = solveOptions(file);  // the solver's options, IPOPT with the file's, the starts
   // Starts side by side need processes (IPOPT/MUMPS is one solve at a time per process).
   options.solve.processes = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return options;

@@ -47,8 +47,7 @@ struct SolvedFolder {
   trajopt::JumpSolution solution;
   fs::path dir;
   explicit SolvedFolder(const std::string& name, bool verify = true) {
-    trajopt::JumpSolveOptions options;
-    options.solver = file.solver;
+    trajopt::JumpSolveOptions options = solveOptions(file);
     options.verify = verify;
     solution = trajopt::solveJump(file.task, options);
     dir = freshDir(name);

@@ -26,7 +26,7 @@ struct SearchSetup {
   std::string robot_file;  ///< where `robot` came from (search.json, robot.yaml); may be empty
   sim::GridRange p{0.0, 0.2, 0.0025};     ///< foot positions [m], stop included
   sim::GridRange z1{0.03, 0.30, 0.0025};  ///< initial body heights [m]; start bounds the refinement
-  sim::HeightMetric metric = sim::HeightMetric::Com;
+  sim::HeightMetric metric = sim::HeightMetric::CentreOfMass;
   double friction = 0.0;               ///< d_f [N], all on the body's vertical rail
   std::optional<double> calibrate_to;  ///< find the d_f whose optimum is this height [m]
   int threads = 0;                     ///< worker threads; 0: all cores

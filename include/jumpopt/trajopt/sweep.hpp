@@ -8,6 +8,7 @@
 /// folder, resume, shards and worker processes; sweep.csv itself is files/sweep_files.hpp.
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -116,6 +117,8 @@ struct SweepPointResult {
 /// Options of one point's solve: the task file's solver and starts unless set.
 struct SweepPointOptions {
   std::optional<SolverOptions> solver;
+  /// The NLP solver; null: IPOPT with the task file's IpoptOptions (solveOptions()).
+  std::shared_ptr<const NlpSolver> nlp_solver;
   std::optional<int> starts;
   bool verify = true;
   /// Pass the neighbour's multipliers (when it has them); false: its primal point only.

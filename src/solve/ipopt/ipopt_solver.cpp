@@ -66,48 +66,84 @@ double boundViolation(const Eigen::Ref<const VectorXd>& value, const VectorXd& l
 
 const char* applicationStatusName(Ipopt::ApplicationReturnStatus status) {
   switch (status) {
-    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
-    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed: return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Ipopt::Invalid_Option: return "Invalid_Option";
-    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
-    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
-    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
-    case Ipopt::Internal_Error: return "Internal_Error";
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception:
+      return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory:
+      return "Insufficient_Memory";
+    case Ipopt::Internal_Error:
+      return "Internal_Error";
   }
   return "unknown ApplicationReturnStatus";
 }
 
 const char* solverReturnName(Ipopt::SolverReturn status) {
   switch (status) {
-    case Ipopt::SUCCESS: return "SUCCESS";
-    case Ipopt::MAXITER_EXCEEDED: return "MAXITER_EXCEEDED";
-    case Ipopt::CPUTIME_EXCEEDED: return "CPUTIME_EXCEEDED";
-    case Ipopt::STOP_AT_TINY_STEP: return "STOP_AT_TINY_STEP";
-    case Ipopt::STOP_AT_ACCEPTABLE_POINT: return "STOP_AT_ACCEPTABLE_POINT";
-    case Ipopt::LOCAL_INFEASIBILITY: return "LOCAL_INFEASIBILITY";
-    case Ipopt::USER_REQUESTED_STOP: return "USER_REQUESTED_STOP";
-    case Ipopt::FEASIBLE_POINT_FOUND: return "FEASIBLE_POINT_FOUND";
-    case Ipopt::DIVERGING_ITERATES: return "DIVERGING_ITERATES";
-    case Ipopt::RESTORATION_FAILURE: return "RESTORATION_FAILURE";
-    case Ipopt::ERROR_IN_STEP_COMPUTATION: return "ERROR_IN_STEP_COMPUTATION";
-    case Ipopt::INVALID_NUMBER_DETECTED: return "INVALID_NUMBER_DETECTED";
-    case Ipopt::TOO_FEW_DEGREES_OF_FREEDOM: return "TOO_FEW_DEGREES_OF_FREEDOM";
-    case Ipopt::INVALID_OPTION: return "INVALID_OPTION";
-    case Ipopt::OUT_OF_MEMORY: return "OUT_OF_MEMORY";
-    case Ipopt::INTERNAL_ERROR: return "INTERNAL_ERROR";
-    case Ipopt::UNASSIGNED: return "UNASSIGNED";
+    case Ipopt::SUCCESS:
+      return "SUCCESS";
+    case Ipopt::MAXITER_EXCEEDED:
+      return "MAXITER_EXCEEDED";
+    case Ipopt::CPUTIME_EXCEEDED:
+      return "CPUTIME_EXCEEDED";
+    case Ipopt::STOP_AT_TINY_STEP:
+      return "STOP_AT_TINY_STEP";
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT:
+      return "STOP_AT_ACCEPTABLE_POINT";
+    case Ipopt::LOCAL_INFEASIBILITY:
+      return "LOCAL_INFEASIBILITY";
+    case Ipopt::USER_REQUESTED_STOP:
+      return "USER_REQUESTED_STOP";
+    case Ipopt::FEASIBLE_POINT_FOUND:
+      return "FEASIBLE_POINT_FOUND";
+    case Ipopt::DIVERGING_ITERATES:
+      return "DIVERGING_ITERATES";
+    case Ipopt::RESTORATION_FAILURE:
+      return "RESTORATION_FAILURE";
+    case Ipopt::ERROR_IN_STEP_COMPUTATION:
+      return "ERROR_IN_STEP_COMPUTATION";
+    case Ipopt::INVALID_NUMBER_DETECTED:
+      return "INVALID_NUMBER_DETECTED";
+    case Ipopt::TOO_FEW_DEGREES_OF_FREEDOM:
+      return "TOO_FEW_DEGREES_OF_FREEDOM";
+    case Ipopt::INVALID_OPTION:
+      return "INVALID_OPTION";
+    case Ipopt::OUT_OF_MEMORY:
+      return "OUT_OF_MEMORY";
+    case Ipopt::INTERNAL_ERROR:
+      return "INTERNAL_ERROR";
+    case Ipopt::UNASSIGNED:
+      return "UNASSIGNED";
   }
   return "unknown SolverReturn";
 }
@@ -404,8 +440,8 @@ class TnlpAdapter final : public Ipopt::TNLP {
   }
 
   bool eval_h(Index n, const Number* x, bool new_x, Number obj_factor, Index m,
-              const Number* lambda, bool /*new_lambda*/, Index nele_hess, Index* iRow,
-              Index* jCol, Number* values) override {
+              const Number* lambda, bool /*new_lambda*/, Index nele_hess, Index* iRow, Index* jCol,
+              Number* values) override {
     notePoint(new_x);
     return guarded("hessianValues", [&] {
       if (!layout_.exact_hessian) return false;
@@ -435,9 +471,9 @@ class TnlpAdapter final : public Ipopt::TNLP {
   }
 
   bool intermediate_callback(Ipopt::AlgorithmMode /*mode*/, Index iter, Number /*obj_value*/,
-                             Number /*inf_pr*/, Number /*inf_du*/, Number /*mu*/,
-                             Number /*d_norm*/, Number /*regularization_size*/,
-                             Number /*alpha_du*/, Number /*alpha_pr*/, Index /*ls_trials*/,
+                             Number /*inf_pr*/, Number /*inf_du*/, Number /*mu*/, Number /*d_norm*/,
+                             Number /*regularization_size*/, Number /*alpha_du*/,
+                             Number /*alpha_pr*/, Index /*ls_trials*/,
                              const Ipopt::IpoptData* /*ip_data*/,
                              Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
     last_iteration_ = iter;
@@ -558,13 +594,15 @@ class OptionSetter {
 
 struct IpoptSolver::Impl {
   SolverOptions options;
+  IpoptOptions ipopt;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<TnlpAdapter> tnlp;
   /// Whether IPOPT ran its algorithm on `tnlp`, so that ReOptimizeTNLP may be used.
   bool can_reoptimize = false;
   SolveResult last;
 
-  explicit Impl(SolverOptions opts) : options(std::move(opts)) {}
+  Impl(SolverOptions opts, IpoptOptions ipopt_opts)
+      : options(std::move(opts)), ipopt(std::move(ipopt_opts)) {}
 
   /// Creates the application on first use (never in a constructor that must not throw).
   void ensureApplication() {
@@ -581,6 +619,8 @@ struct IpoptSolver::Impl {
     if (Ipopt::IsValid(console)) console->SetAllPrintLevels(Ipopt::J_NONE);
   }
 
+  /// Both option sets in IPOPT's names (the mapping is in ipopt_solver.hpp); the passthrough
+  /// maps last, so that they override the rest. Returns the rejected options, empty if none.
   std::string applyOptions(bool warm_start) {
     Ipopt::OptionsList& list = *app->Options();
     list.clear();
@@ -593,22 +633,28 @@ struct IpoptSolver::Impl {
     set.set("max_iter", options.max_iterations);
     set.set("hessian_approximation",
             options.hessian == HessianMode::Exact ? "exact" : "limited-memory");
-    set.set("mu_strategy", options.mu_strategy == MuStrategy::Monotone ? "monotone" : "adaptive");
-    set.set("mu_init", options.mu_init);
+    set.set("mu_strategy", ipopt.mu_strategy == MuStrategy::Monotone ? "monotone" : "adaptive");
+    set.set("mu_init", initialBarrier(warm_start));
     applyLinearSolverOptions(set);
     if (warm_start) {
       set.set("warm_start_init_point", "yes");
-      set.set("mu_init", options.warm_start_mu_init);
-      for (const char* name : {"warm_start_bound_push", "warm_start_bound_frac",
-                               "warm_start_slack_bound_push", "warm_start_slack_bound_frac",
-                               "warm_start_mult_bound_push"}) {
-        set.set(name, options.warm_start_bound_push);
+      for (const char* name :
+           {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
+            "warm_start_slack_bound_frac", "warm_start_mult_bound_push"}) {
+        set.set(name, ipopt.warm_start_bound_push);
       }
     }
-    for (const auto& [name, value] : options.string_options) set.set(name, value);
-    for (const auto& [name, value] : options.numeric_options) set.set(name, value);
-    for (const auto& [name, value] : options.integer_options) set.set(name, value);
+    for (const auto& [name, value] : ipopt.string_options) set.set(name, value);
+    for (const auto& [name, value] : ipopt.numeric_options) set.set(name, value);
+    for (const auto& [name, value] : ipopt.integer_options) set.set(name, value);
     return set.errors();
+  }
+
+  /// IPOPT's mu_init: a start with multipliers sits at the optimum's complementarity already, a
+  /// previous solution without them on its active bounds; a cold start needs room.
+  double initialBarrier(bool warm_start) const {
+    if (warm_start) return ipopt.warm_start_mu_init;
+    return options.primal_warm_start ? ipopt.primal_warm_start_mu_init : ipopt.mu_init;
   }
 
   /// MUMPS settings. On the KKT systems of this library (a few hundred to a few thousand rows)
@@ -621,7 +667,7 @@ struct IpoptSolver::Impl {
   /// 200 %; ipopt_process::prepare() makes the larger block cost no page faults.
   void applyLinearSolverOptions(OptionSetter& set) const {
     set.set("mumps_mem_percent", 200);
-    if (!options.linear_solver_scaling) {
+    if (!ipopt.linear_solver_scaling) {
       set.set("mumps_permuting_scaling", 0);
       set.set("mumps_scaling", 0);
     }
@@ -651,14 +697,13 @@ struct IpoptSolver::Impl {
       if (!start) start = startFromProblem(problem, layout, warm);
       const Eigen::Index bad = firstNonFiniteIndex(start->x);
       if (bad >= 0) {
-        throw SetupError(SolveStatus::InvalidProblem,
-                         "initial point x[" + std::to_string(bad) + "] = " +
-                             formatNumber(start->x[bad]) + " is not finite");
+        throw SetupError(SolveStatus::InvalidProblem, "initial point x[" + std::to_string(bad) +
+                                                          "] = " + formatNumber(start->x[bad]) +
+                                                          " is not finite");
       }
 
       const bool reoptimize = allow_reoptimize && can_reoptimize && Ipopt::IsValid(tnlp) &&
-                              &tnlp->problem() == &problem &&
-                              tnlp->layout().sameStructure(layout);
+                              &tnlp->problem() == &problem && tnlp->layout().sameStructure(layout);
       if (!reoptimize) {
         tnlp = new TnlpAdapter(problem);
         can_reoptimize = false;
@@ -766,8 +811,8 @@ struct IpoptSolver::Impl {
       status = SolveStatus::TimeLimit;
       text = "the wall-time limit of " + formatNumber(options.max_wall_time) + " s was reached";
     }
-    if (t.nonFiniteCount() > 0 && !(status == SolveStatus::Success ||
-                                    status == SolveStatus::AcceptableLevel)) {
+    if (t.nonFiniteCount() > 0 &&
+        !(status == SolveStatus::Success || status == SolveStatus::AcceptableLevel)) {
       if (app_status == Ipopt::Invalid_Number_Detected || status == SolveStatus::UserStop) {
         status = SolveStatus::NumericalError;
       }
@@ -822,13 +867,16 @@ struct IpoptSolver::Impl {
   }
 };
 
-IpoptSolver::IpoptSolver(SolverOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
+IpoptSolver::IpoptSolver(SolverOptions options, IpoptOptions ipopt)
+    : impl_(std::make_unique<Impl>(std::move(options), std::move(ipopt))) {}
 IpoptSolver::~IpoptSolver() = default;
 IpoptSolver::IpoptSolver(IpoptSolver&&) noexcept = default;
 IpoptSolver& IpoptSolver::operator=(IpoptSolver&&) noexcept = default;
 
 const SolverOptions& IpoptSolver::options() const { return impl_->options; }
+const IpoptOptions& IpoptSolver::ipoptOptions() const { return impl_->ipopt; }
 void IpoptSolver::setOptions(SolverOptions options) { impl_->options = std::move(options); }
+void IpoptSolver::setIpoptOptions(IpoptOptions ipopt) { impl_->ipopt = std::move(ipopt); }
 const SolveResult& IpoptSolver::lastResult() const { return impl_->last; }
 
 SolveResult IpoptSolver::solve(NlpProblem& problem) {
@@ -867,9 +915,16 @@ SolveResult IpoptSolver::resolve(NlpProblem& problem) {
   return impl_->last;
 }
 
-SolveResult solveWithIpopt(NlpProblem& problem, const SolverOptions& options) {
-  IpoptSolver solver(options);
+SolveResult solveWithIpopt(NlpProblem& problem, const SolverOptions& options,
+                           const IpoptOptions& ipopt) {
+  IpoptSolver solver(options, ipopt);
   return solver.solve(problem);
+}
+
+IpoptNlpSolver::IpoptNlpSolver(IpoptOptions ipopt) : ipopt_(std::move(ipopt)) {}
+
+SolveResult IpoptNlpSolver::solve(NlpProblem& problem, const SolverOptions& options) const {
+  return solveWithIpopt(problem, options, ipopt_);
 }
 
 }  // namespace jumpopt
