@@ -1,101 +1,85 @@
 #include "start_processes.hpp"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cstring>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string_view>
 
-#include "jumpopt/io/child_process.hpp"
+#include <nlohmann/json.hpp>
+
+#include "jumpopt/io/process_pool.hpp"
 
 namespace jumpopt::trajopt::detail {
 namespace {
 
-/// A flat byte encoding of a SolveResult (same binary on both ends of the pipe).
-class Writer {
- public:
-  template <class T>
-  void scalar(const T& value) {
-    const char* p = reinterpret_cast<const char*>(&value);
-    bytes_.insert(bytes_.end(), p, p + sizeof(T));
-  }
-  void text(const std::string& s) {
-    scalar(s.size());
-    bytes_.insert(bytes_.end(), s.begin(), s.end());
-  }
-  void vector(const Eigen::VectorXd& v) {
-    scalar(static_cast<Eigen::Index>(v.size()));
-    const char* p = reinterpret_cast<const char*>(v.data());
-    bytes_.insert(bytes_.end(), p, p + sizeof(double) * v.size());
-  }
-  const std::vector<char>& bytes() const { return bytes_; }
+using json = nlohmann::json;
 
- private:
-  std::vector<char> bytes_;
-};
-
-class Reader {
- public:
-  explicit Reader(const std::string& bytes) : bytes_(bytes) {}
-  template <class T>
-  T scalar() {
-    T value;
-    take(&value, sizeof(T));
-    return value;
-  }
-  std::string text() {
-    std::string s(scalar<std::size_t>(), '\0');
-    take(s.data(), s.size());
-    return s;
-  }
-  Eigen::VectorXd vector() {
-    Eigen::VectorXd v(scalar<Eigen::Index>());
-    take(v.data(), sizeof(double) * v.size());
-    return v;
-  }
-
- private:
-  void take(void* out, std::size_t size) {
-    if (offset_ + size > bytes_.size()) throw std::runtime_error("truncated result from a start's process");
-    if (size == 0) return;  // an empty vector's data() may be null, which memcpy must not get
-    std::memcpy(out, bytes_.data() + offset_, size);
-    offset_ += size;
-  }
-  const std::string& bytes_;
-  std::size_t offset_ = 0;
-};
-
-std::vector<char> encode(const SolveResult& r) {
-  Writer w;
-  w.scalar(r.status);
-  w.text(r.message);
-  w.text(r.solver_status);
-  w.scalar(r.iterations);
-  w.scalar(r.wall_time);
-  w.vector(r.x);
-  w.scalar(r.objective);
-  w.scalar(r.constraint_violation);
-  for (const Eigen::VectorXd* v : {&r.constraint_values, &r.lambda, &r.z_lower, &r.z_upper, &r.best.x}) w.vector(*v);
-  w.scalar(r.best.objective);
-  w.scalar(r.best.constraint_violation);
-  return w.bytes();
+/// A double as JSON: the number (nlohmann writes the shortest text that reads back to the same
+/// double), or "nan" / "inf" / "-inf", which JSON has no numbers for.
+json number(double v) {
+  if (std::isfinite(v)) return v;
+  return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
 }
 
-SolveResult decode(const std::string& bytes) {
-  Reader in(bytes);
+double numberOf(const json& j) {
+  if (j.is_number()) return j.get<double>();
+  const std::string s = j.get<std::string>();
+  if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
+  if (s == "inf" || s == "-inf") return (s[0] == '-' ? -1 : 1) * std::numeric_limits<double>::infinity();
+  throw std::runtime_error("a start's process sent the number '" + s + "'");
+}
+
+json vector(const Eigen::VectorXd& v) {
+  json out = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(number(v[i]));
+  return out;
+}
+
+Eigen::VectorXd vectorOf(const json& j) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
+  for (std::size_t i = 0; i < j.size(); ++i) v[static_cast<Eigen::Index>(i)] = numberOf(j[i]);
+  return v;
+}
+
+/// The pool's payload for a SolveResult (the multistart's message: one per start).
+std::string encode(const SolveResult& r) {
+  const json j = {{"status", static_cast<int>(r.status)},
+                  {"message", r.message},
+                  {"solver_status", r.solver_status},
+                  {"iterations", r.iterations},
+                  {"wall_time", number(r.wall_time)},
+                  {"x", vector(r.x)},
+                  {"objective", number(r.objective)},
+                  {"constraint_violation", number(r.constraint_violation)},
+                  {"constraint_values", vector(r.constraint_values)},
+                  {"lambda", vector(r.lambda)},
+                  {"z_lower", vector(r.z_lower)},
+                  {"z_upper", vector(r.z_upper)},
+                  {"best", {{"x", vector(r.best.x)},
+                            {"objective", number(r.best.objective)},
+                            {"constraint_violation", number(r.best.constraint_violation)}}}};
+  // Invalid UTF-8 in a solver's message is replaced rather than thrown on.
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+SolveResult decode(std::string_view payload) {
+  const json j = json::parse(payload);
   SolveResult r;
-  r.status = in.scalar<SolveStatus>();
-  r.message = in.text();
-  r.solver_status = in.text();
-  r.iterations = in.scalar<int>();
-  r.wall_time = in.scalar<double>();
-  r.x = in.vector();
-  r.objective = in.scalar<double>();
-  r.constraint_violation = in.scalar<double>();
-  for (Eigen::VectorXd* v : {&r.constraint_values, &r.lambda, &r.z_lower, &r.z_upper, &r.best.x}) *v = in.vector();
-  r.best.objective = in.scalar<double>();
-  r.best.constraint_violation = in.scalar<double>();
+  r.status = static_cast<SolveStatus>(j.at("status").get<int>());
+  r.message = j.at("message").get<std::string>();
+  r.solver_status = j.at("solver_status").get<std::string>();
+  r.iterations = j.at("iterations").get<int>();
+  r.wall_time = numberOf(j.at("wall_time"));
+  r.x = vectorOf(j.at("x"));
+  r.objective = numberOf(j.at("objective"));
+  r.constraint_violation = numberOf(j.at("constraint_violation"));
+  r.constraint_values = vectorOf(j.at("constraint_values"));
+  r.lambda = vectorOf(j.at("lambda"));
+  r.z_lower = vectorOf(j.at("z_lower"));
+  r.z_upper = vectorOf(j.at("z_upper"));
+  r.best.x = vectorOf(j.at("best").at("x"));
+  r.best.objective = numberOf(j.at("best").at("objective"));
+  r.best.constraint_violation = numberOf(j.at("best").at("constraint_violation"));
   return r;
 }
 
@@ -106,56 +90,38 @@ SolveResult failed(int start, const std::string& why) {
   return r;
 }
 
-struct Child {
-  int start;
-  pid_t pid;
-  int fd;
-};
-
-/// In the child: solve and send the result (a failed one if the solve throws).
-int runChild(int start, int fd, const std::function<SolveResult(int)>& solve) {
-  SolveResult r;
-  try {
-    r = solve(start);
-  } catch (const std::exception& e) {
-    r = failed(start, e.what());
-  } catch (...) {
-    r = failed(start, "unknown exception");
-  }
-  const std::vector<char> bytes = encode(r);
-  io::writeAll(fd, std::string_view(bytes.data(), bytes.size()));  // false: the parent is gone
-  return 0;
-}
-
-SolveResult collect(const Child& child) {
-  const std::string bytes = io::readAll(child.fd);
-  ::close(child.fd);
-  const int status = io::waitForExit(child.pid);
-  if (WIFSIGNALED(status)) return failed(child.start, "its process " + io::describeExit(status));
-  try {
-    return decode(bytes);
-  } catch (const std::exception& e) {
-    return failed(child.start, e.what());
-  }
-}
-
 }  // namespace
+
+std::string encodeSolveResult(const SolveResult& result) { return encode(result); }
+SolveResult decodeSolveResult(std::string_view payload) { return decode(payload); }
 
 std::vector<SolveResult> solveInChildProcesses(int starts, int processes,
                                                const std::function<SolveResult(int)>& solve) {
   std::vector<SolveResult> results(starts);
-  for (int first = 0; first < starts; first += processes) {
-    std::vector<Child> batch;
-    for (int start = first; start < std::min(starts, first + processes); ++start) {
-      try {
-        const io::ChildPipe child = io::forkWithPipe([&](int fd) { return runChild(start, fd, solve); });
-        batch.push_back({start, child.pid, child.fd});
-      } catch (const std::runtime_error& e) {  // pipe or fork failed
-        results[start] = failed(start, e.what());
-      }
+  std::vector<bool> received(starts, false);
+  io::ProcessPoolJobs jobs;
+  jobs.count = starts;
+  jobs.max_parallel = std::max(1, processes);
+  jobs.run = [&](int start, const io::SendMessage& send, const io::StopToken&) {
+    SolveResult r;
+    try {
+      r = solve(start);
+    } catch (const std::exception& e) {
+      r = failed(start, e.what());
+    } catch (...) {
+      r = failed(start, "unknown exception");
     }
-    // Read in order: a child blocked on a full pipe goes on once its turn comes.
-    for (const Child& child : batch) results[child.start] = collect(child);
+    send(encode(r));  // false: the parent is gone
+    return 0;
+  };
+  jobs.receive = [&](int start, std::string_view payload) {
+    results[start] = decode(payload);
+    received[start] = true;
+  };
+  const std::vector<std::string> failures = io::runInWorkerProcesses(jobs);
+  for (int start = 0; start < starts; ++start) {
+    if (!failures[start].empty()) results[start] = failed(start, failures[start]);
+    else if (!received[start]) results[start] = failed(start, "its process sent no result");
   }
   return results;
 }

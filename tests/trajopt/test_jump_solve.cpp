@@ -2,6 +2,9 @@
 // the regression of the paper experiment against results the simulator confirmed.
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <limits>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -484,6 +487,28 @@ TEST(StartProcesses, EveryStartComesBackWhateverItsProcessDid) {
   EXPECT_NE(results[1].message.find("signal 6"), std::string::npos) << results[1].message;
   EXPECT_EQ(results[3].status, SolveStatus::InternalError);
   EXPECT_NE(results[3].message.find("the guess was not finite"), std::string::npos) << results[3].message;
+}
+
+TEST(StartProcesses, TheWireCarriesEveryDoubleExactly) {
+  // The pool's message for a SolveResult is JSON: the shortest text of each double reads back to
+  // it bit for bit, and the numbers JSON has no text for (NaN, infinities) come back too.
+  SolveResult r = solvedAt(2);
+  r.x = Eigen::VectorXd(5);
+  r.x << 1.0 / 3, -0.0, 5e-324, 1.7976931348623157e308, 0.1 + 0.2;
+  r.objective = std::numeric_limits<double>::quiet_NaN();
+  r.constraint_violation = std::numeric_limits<double>::infinity();
+  r.best.objective = -std::numeric_limits<double>::infinity();
+  r.message = "quotes \" and a newline\n";
+  const SolveResult back =
+      jumpopt::trajopt::detail::decodeSolveResult(jumpopt::trajopt::detail::encodeSolveResult(r));
+  ASSERT_EQ(back.x.size(), 5);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(std::memcmp(&back.x[i], &r.x[i], sizeof(double)), 0) << i;
+  EXPECT_TRUE(std::isnan(back.objective));
+  EXPECT_EQ(back.constraint_violation, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(back.best.objective, -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(back.message, r.message);
+  EXPECT_EQ(back.lambda, r.lambda);
+  EXPECT_EQ(back.status, r.status);
 }
 
 }  // namespace
