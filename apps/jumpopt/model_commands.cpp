@@ -205,7 +205,28 @@ void addModelCommands(CLI::App& app, Action& action) {
     };
   });
 
-  addModelExportCommand(*model, action);
+  auto import_paths = std::make_shared<std::pair<std::string, std::string>>();
+  auto import_flags = std::make_shared<ImportFlags>();
+  CLI::App* importer =
+      model->add_subcommand("import",
+                            "Write the robot file of a URDF's planar model (docs/urdf.md)");
+  importer->add_option("urdf", import_paths->first, "URDF file")->required();
+  importer->add_option("-o,--output", import_paths->second,
+                       "Robot file to write (default: stdout)");
+  addImportFlags(*importer, *import_flags);
+  importer->callback([&action, import_paths, import_flags] {
+    action = [import_paths, import_flags] {
+      urdf::ImportReport report;
+      const Model robot =
+          urdf::loadUrdfFile(import_paths->first, toOptions(*import_flags), &report);
+      const std::string comment = "Imported by jumpopt model import from " + import_paths->first +
+                                  "\n" + withoutLastNewline(report.text());
+      writeOrPrint(import_paths->second, robotFileText(robot, comment));
+      return 0;
+    };
+  });
+
+  addModelExportCommand(*model, action);  // --urdf and --mjcf: model_export_command.cpp
 }
 
 }  // namespace jumpopt::cli
