@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <limits>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -42,6 +43,9 @@ void addSolveCommand(CLI::App& app, Action& action);
 /// `jumpopt sweep TASK.yaml --vary NAME=...` and `jumpopt sweep merge OUT DIR...`: parameter
 /// sweeps (sweep_command.cpp).
 void addSweepCommand(CLI::App& app, Action& action);
+
+/// Writes `text` to `path` atomically (and says so on stderr), or to stdout for "" or "-".
+void writeOrPrint(const std::string& path, const std::string& text);
 
 /// Writes DIR/report.html for a command that produced results there (robot: the robot file, or
 /// empty for DIR/robot.yaml); prints its path. Throws as report::writeReport() does.

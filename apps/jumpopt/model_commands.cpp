@@ -157,6 +157,9 @@ std::string withoutLastNewline(std::string text) {
   return text;
 }
 
+
+}  // namespace
+
 void writeOrPrint(const std::string& path, const std::string& text) {
   if (path.empty() || path == "-") {
     std::cout << text;
@@ -165,8 +168,6 @@ void writeOrPrint(const std::string& path, const std::string& text) {
     std::cerr << "wrote " << path << "\n";
   }
 }
-
-}  // namespace
 
 void addModelCommands(CLI::App& app, Action& action) {
   CLI::App* model = app.add_subcommand("model", "Inspect, validate, import and export robots");

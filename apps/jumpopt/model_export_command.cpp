@@ -28,15 +28,6 @@ struct ExportArgs {
   double slope_deg = 0.0;
 };
 
-void writeOrPrint(const std::string& path, const std::string& text) {
-  if (path.empty() || path == "-") {
-    std::cout << text;
-    return;
-  }
-  io::writeFileAtomically(path, text);
-  std::cerr << "wrote " << path << "\n";
-}
-
 std::string mjcfText(const Model& robot, double slope_deg) {
 #ifdef JUMPOPT_HAVE_MUJOCO
   mujoco::MjcfOptions options;
