@@ -39,12 +39,14 @@ const Fixture& fixture() {
 
 void BM_Gait50Jumps(benchmark::State& state) {
   const Fixture& f = fixture();
-  const sim::GaitSimulationOptions o = f.options(true, state.range(0) != 0, std::pow(10.0, -static_cast<double>(state.range(1))));
+  const sim::GaitSimulationOptions o =
+      f.options(true, state.range(0) != 0, std::pow(10.0, -static_cast<double>(state.range(1))));
   int jumps = 0, steps = 0, evaluations = 0;
   for (auto _ : state) {
     const sim::GaitSimulationResult r = sim::simulateGait(f.model, f.plan, o);
     benchmark::DoNotOptimize(r.jumps_completed);
-    jumps = r.jumps_completed, steps = r.simulation.steps, evaluations = r.simulation.rhs_evaluations;
+    jumps = r.jumps_completed, steps = r.simulation.steps,
+    evaluations = r.simulation.rhs_evaluations;
   }
   state.counters["jumps"] = jumps;
   state.counters["steps"] = steps;
@@ -52,7 +54,10 @@ void BM_Gait50Jumps(benchmark::State& state) {
 }
 // Arguments: history (1/0), −log10 of the relative tolerance (6: the gait default, 8).
 BENCHMARK(BM_Gait50Jumps)
-    ->Args({1, 8})->Args({0, 8})->Args({1, 6})->Args({0, 6})
+    ->Args({1, 8})
+    ->Args({0, 8})
+    ->Args({1, 6})
+    ->Args({0, 6})
     ->ArgNames({"history", "rtol_exp"})
     ->Unit(benchmark::kMillisecond);
 

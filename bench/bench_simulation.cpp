@@ -26,7 +26,8 @@ namespace jumpopt::sim {
 namespace {
 
 const Model& singleLeg() {
-  static const Model model = loadRobotFile(std::string(JUMPOPT_SOURCE_DIR) + "/robots/single_dof_leg.yaml");
+  static const Model model =
+      loadRobotFile(std::string(JUMPOPT_SOURCE_DIR) + "/robots/single_dof_leg.yaml");
   return model;
 }
 

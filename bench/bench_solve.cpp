@@ -16,7 +16,8 @@ namespace {
 using namespace jumpopt;
 
 TaskFile paperTaskFile(int knots) {
-  TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_max_height.yaml");
+  TaskFile file =
+      loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_max_height.yaml");
   file.task.knots = knots;
   return file;
 }
@@ -41,7 +42,13 @@ void solveRepeatedly(benchmark::State& state, const TaskFile& file) {
 void BM_SolveSingleLegMaxHeight(benchmark::State& state) {
   solveRepeatedly(state, paperTaskFile(static_cast<int>(state.range(0))));
 }
-BENCHMARK(BM_SolveSingleLegMaxHeight)->Arg(15)->Arg(30)->Arg(60)->Arg(120)->Arg(240)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SolveSingleLegMaxHeight)
+    ->Arg(15)
+    ->Arg(30)
+    ->Arg(60)
+    ->Arg(120)
+    ->Arg(240)
+    ->Unit(benchmark::kMillisecond);
 
 /// The same task with `scheme: hermite_simpson`.
 void BM_SolveSingleLegMaxHeightHermiteSimpson(benchmark::State& state) {
@@ -49,7 +56,11 @@ void BM_SolveSingleLegMaxHeightHermiteSimpson(benchmark::State& state) {
   file.task.scheme = trajopt::Scheme::HermiteSimpson;
   solveRepeatedly(state, file);
 }
-BENCHMARK(BM_SolveSingleLegMaxHeightHermiteSimpson)->Arg(15)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SolveSingleLegMaxHeightHermiteSimpson)
+    ->Arg(15)
+    ->Arg(30)
+    ->Arg(60)
+    ->Unit(benchmark::kMillisecond);
 
 /// Building the problem: terms, sparsity probing, and the simulated max-torque guess.
 void BM_BuildSingleLegProblem(benchmark::State& state) {
@@ -79,7 +90,8 @@ BENCHMARK(BM_DerivativesSingleLeg)->Unit(benchmark::kMicrosecond);
 
 /// The two-DOF leg's periodic gait (paper Sec. V, examples/tasks/two_dof_leg_gait.yaml, N = 15).
 void BM_SolveTwoDofGait(benchmark::State& state) {
-  solveRepeatedly(state, loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_gait.yaml"));
+  solveRepeatedly(state, loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) +
+                                      "/examples/tasks/two_dof_leg_gait.yaml"));
 }
 BENCHMARK(BM_SolveTwoDofGait)->Unit(benchmark::kMillisecond);
 
@@ -90,13 +102,16 @@ BENCHMARK(BM_SolveTwoDofGait)->Unit(benchmark::kMillisecond);
 /// construction (which simulates the default guess) are outside the timing; the verification
 /// simulation is left out.
 void BM_WarmStartFromASolution(benchmark::State& state) {
-  const char* names[] = {"two_dof_leg_gait.yaml", "two_dof_leg_gait.yaml", "single_leg_max_height.yaml"};
-  const TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/" + names[state.range(0)]);
+  const char* names[] = {"two_dof_leg_gait.yaml", "two_dof_leg_gait.yaml",
+                         "single_leg_max_height.yaml"};
+  const TaskFile file =
+      loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/" + names[state.range(0)]);
   trajopt::JumpSolveOptions options = solveOptions(file);
   options.verify = false;
   const trajopt::JumpSolution previous = trajopt::solveJump(file.task, options);
   TaskFile changed = file;
-  if (state.range(0) == 1) trajopt::applySweepParameter(changed, "body_mass", 1.05 * file.task.model.body.mass);
+  if (state.range(0) == 1)
+    trajopt::applySweepParameter(changed, "body_mass", 1.05 * file.task.model.body.mass);
   if (state.range(0) == 2) trajopt::applySweepParameter(changed, "guide_friction", 9.126);
   trajopt::JumpProblem problem(changed.task);
   problem.setInitialPoint(problem.initialGuessFrom(previous.trajectory));

@@ -39,7 +39,8 @@ void warmChain(benchmark::State& state, const TaskFile& file, const std::string&
     iterations = solved = 0;
     trajopt::SweepWarmStart warm = trajopt::warmStartFrom(*first.solution);
     for (std::size_t k = 1; k < values.size(); ++k) {
-      const auto p = trajopt::solveSweepPoint(file, parameter, static_cast<int>(k), values[k], &warm, options);
+      const auto p =
+          trajopt::solveSweepPoint(file, parameter, static_cast<int>(k), values[k], &warm, options);
       iterations += p.row.iterations;
       if (p.row.solved()) {
         ++solved;
@@ -51,7 +52,8 @@ void warmChain(benchmark::State& state, const TaskFile& file, const std::string&
   state.counters["points"] = points;
   state.counters["solved"] = solved;
   state.counters["iterations_per_point"] = iterations / points;
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   state.counters["ms_per_point"] = 1e3 * seconds / (chains * points);
 }
 
@@ -70,11 +72,16 @@ void BM_WarmSweepGoalHeightTieBreak(benchmark::State& state) {
   file.task.torque_regularization = 1e-6;
   warmChain(state, file, "goal_height", trajopt::sweepGrid(0.30, 1.05, 0.025));
 }
-BENCHMARK(BM_WarmSweepGoalHeightTieBreak)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_WarmSweepGoalHeightTieBreak)
+    ->Arg(30)
+    ->Arg(60)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 /// 31 values of d_f on the max-height task (0 … 7.5 N).
 void BM_WarmSweepGuideFriction(benchmark::State& state) {
-  warmChain(state, example("single_leg_max_height.yaml"), "guide_friction", trajopt::sweepGrid(0, 7.5, 0.25));
+  warmChain(state, example("single_leg_max_height.yaml"), "guide_friction",
+            trajopt::sweepGrid(0, 7.5, 0.25));
 }
 BENCHMARK(BM_WarmSweepGuideFriction)->Unit(benchmark::kMillisecond)->Iterations(3);
 
@@ -84,11 +91,15 @@ void BM_ColdPointGoalHeight(benchmark::State& state) {
   trajopt::SweepPointOptions options;
   options.verify = false;
   trajopt::SweepPointResult p;
-  for (auto _ : state) p = trajopt::solveSweepPoint(file, "goal_height", 0, state.range(0) / 100.0, nullptr, options);
+  for (auto _ : state)
+    p = trajopt::solveSweepPoint(file, "goal_height", 0, state.range(0) / 100.0, nullptr, options);
   if (!p.row.solved()) state.SkipWithError("the solve failed");
   state.counters["iterations"] = p.row.iterations;
 }
-BENCHMARK(BM_ColdPointGoalHeight)->DenseRange(50, 100, 10)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ColdPointGoalHeight)
+    ->DenseRange(50, 100, 10)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 /// One cold point of the d_f sweep.
 void BM_ColdPointGuideFriction(benchmark::State& state) {
@@ -96,11 +107,16 @@ void BM_ColdPointGuideFriction(benchmark::State& state) {
   trajopt::SweepPointOptions options;
   options.verify = false;
   trajopt::SweepPointResult p;
-  for (auto _ : state) p = trajopt::solveSweepPoint(file, "guide_friction", 0, static_cast<double>(state.range(0)), nullptr, options);
+  for (auto _ : state)
+    p = trajopt::solveSweepPoint(file, "guide_friction", 0, static_cast<double>(state.range(0)),
+                                 nullptr, options);
   if (!p.row.solved()) state.SkipWithError("the solve failed");
   state.counters["iterations"] = p.row.iterations;
 }
-BENCHMARK(BM_ColdPointGuideFriction)->DenseRange(0, 7, 1)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_ColdPointGuideFriction)
+    ->DenseRange(0, 7, 1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 

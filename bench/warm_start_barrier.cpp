@@ -27,13 +27,20 @@ struct Case {
 };
 
 const std::vector<Case> kCases = {
-    {"single_leg_max_height", "", 0},          {"single_leg_max_height", "guide_friction", 9.126},
-    {"single_leg_min_energy", "", 0},          {"single_leg_min_energy", "goal_height", 0.85},
-    {"single_leg_min_cost_of_transport", "", 0}, {"single_leg_design", "", 0},
-    {"single_leg_design", "body_mass", 0.5},   {"two_dof_leg_vertical_flat", "", 0},
-    {"two_dof_leg_vertical_flat", "slope", 10}, {"two_dof_leg_gait", "", 0},
-    {"two_dof_leg_gait", "body_mass", 1.05},   {"two_dof_leg_gait", "mu", 0.8},
-    {"biped_vertical_flat", "", 0},            {"biped_vertical_flat", "gear_ratio", 20},
+    {"single_leg_max_height", "", 0},
+    {"single_leg_max_height", "guide_friction", 9.126},
+    {"single_leg_min_energy", "", 0},
+    {"single_leg_min_energy", "goal_height", 0.85},
+    {"single_leg_min_cost_of_transport", "", 0},
+    {"single_leg_design", "", 0},
+    {"single_leg_design", "body_mass", 0.5},
+    {"two_dof_leg_vertical_flat", "", 0},
+    {"two_dof_leg_vertical_flat", "slope", 10},
+    {"two_dof_leg_gait", "", 0},
+    {"two_dof_leg_gait", "body_mass", 1.05},
+    {"two_dof_leg_gait", "mu", 0.8},
+    {"biped_vertical_flat", "", 0},
+    {"biped_vertical_flat", "gear_ratio", 20},
     {"quadruped_vertical_slope10", "", 0},
 };
 
@@ -49,7 +56,9 @@ trajopt::JumpSolution solveFrom(const trajopt::JumpTask& task,
 }
 
 /// Iterations, negative for a failed solve.
-int iterations(const trajopt::JumpSolution& s) { return s.success() ? s.result.iterations : -s.result.iterations; }
+int iterations(const trajopt::JumpSolution& s) {
+  return s.success() ? s.result.iterations : -s.result.iterations;
+}
 
 }  // namespace
 
@@ -61,7 +70,8 @@ int main(int argc, char** argv) {
   std::printf(" objective at 1e-4 vs cold |\n");
   for (const Case& c : kCases) {
     if (std::string(c.task).find(filter) == std::string::npos) continue;
-    const TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/" + c.task + ".yaml");
+    const TaskFile file =
+        loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/" + c.task + ".yaml");
     trajopt::JumpSolveOptions options = solveOptions(file);
     options.verify = false;
     const trajopt::JumpSolution previous = trajopt::solveJump(file.task, options);
@@ -81,7 +91,8 @@ int main(int argc, char** argv) {
     for (double mu : barriers) {
       const trajopt::JumpSolution s =
           solveFrom(target.task, options, previous.trajectory, target.ipopt, mu);
-      if (mu == 1e-4) relative = (s.result.objective - cold.result.objective) / std::abs(cold.result.objective);
+      if (mu == 1e-4)
+        relative = (s.result.objective - cold.result.objective) / std::abs(cold.result.objective);
       std::printf(" %d |", iterations(s));
     }
     std::printf(" %+.1e |\n", relative);

@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
     const sim::ZeroTorque motors_off(model);
     sim::SimulationOptions options;
     options.stop = sim::StopAt::Apex;
-    const sim::SimulationResult result = sim::simulate(model, start, {0}, push, motors_off, options);
+    const sim::SimulationResult result =
+        sim::simulate(model, start, {0}, push, motors_off, options);
     if (!result.ok()) {
       std::fprintf(stderr, "simulation failed: %s\n", result.message.c_str());
       return 1;

@@ -33,8 +33,14 @@ inline DofVector<double> hopperPosture(const Model& model, double phi) {
 /// For the two-DOF leg with equal links: L = 2 l cos(θ₂/2), ψ = θ₁ + θ₂/2.
 class HopperStance final : public sim::Controller {
  public:
-  HopperStance(const Model& model, double rest_length, double k, double c, double k_psi, double d_psi)
-      : l_(model.joints[0].link.length), rest_(rest_length), k_(k), c_(c), k_psi_(k_psi), d_psi_(d_psi) {}
+  HopperStance(const Model& model, double rest_length, double k, double c, double k_psi,
+               double d_psi)
+      : l_(model.joints[0].link.length),
+        rest_(rest_length),
+        k_(k),
+        c_(c),
+        k_psi_(k_psi),
+        d_psi_(d_psi) {}
   ActuatorVector<double> torque(double, const sim::State& s) const override {
     const double t1 = s.q[2], t2 = s.q[3], w1 = s.qd[2], w2 = s.qd[3];
     const double length = 2 * l_ * std::cos(t2 / 2), rate = -l_ * std::sin(t2 / 2) * w2;
@@ -53,10 +59,10 @@ class HopperStance final : public sim::Controller {
 };
 
 struct HopperGains {
-  double touchdown_phi = 0.6;   ///< half knee bend at touch-down [rad] (L = 0.33 m)
-  double rest_length = 0.36;    ///< L0 [m]
-  double stiffness = 1000.0;    ///< [N/m]: sqrt(k/m) = 31 rad/s, a stance of about 0.1 s
-  double damping = 5.0;         ///< [N s/m]
+  double touchdown_phi = 0.6;  ///< half knee bend at touch-down [rad] (L = 0.33 m)
+  double rest_length = 0.36;   ///< L0 [m]
+  double stiffness = 1000.0;   ///< [N/m]: sqrt(k/m) = 31 rad/s, a stance of about 0.1 s
+  double damping = 5.0;        ///< [N s/m]
   double k_psi = 3.0, d_psi = 0.3;
   double flight_kp = 3.0, flight_kd = 0.15;
   double touchdown_speed = 1.5;  ///< first guess of −ż⁻ [m/s]
@@ -82,7 +88,8 @@ inline sim::SimulationResult hopperCycle(const Model& model, const HopperGains& 
   const JointPd flight(model, touchdown.tail(2), g.flight_kp, g.flight_kd);
   DofVector<double> qd_minus = DofVector<double>::Zero(4);
   qd_minus[1] = -g.touchdown_speed;
-  State state{touchdown, plasticImpact(model, touchdown, qd_minus, ConstraintSet(model, {0})).qd_plus};
+  State state{touchdown,
+              plasticImpact(model, touchdown, qd_minus, ConstraintSet(model, {0})).qd_plus};
   SimulationOptions options = hopperOptions();
   options.record_history = false;
   for (int iteration = 0; iteration < 200; ++iteration) {
@@ -90,7 +97,8 @@ inline sim::SimulationResult hopperCycle(const Model& model, const HopperGains& 
     if (!run.ok()) throw std::runtime_error("hopper cycle: " + run.message);
     State next = run.phases.back().start;
     next.q[0] = 0.0;  // the gait translates: compare and restart at x = 0
-    const double change = std::max((next.q - state.q).cwiseAbs().maxCoeff(), (next.qd - state.qd).cwiseAbs().maxCoeff());
+    const double change = std::max((next.q - state.q).cwiseAbs().maxCoeff(),
+                                   (next.qd - state.qd).cwiseAbs().maxCoeff());
     state = next;
     if (change < 1e-8) {  // the integration noise floor at rtol 1e-8 is ~1e-10
       options.record_history = true;

@@ -150,7 +150,8 @@ TEST_F(EveryRobot, MassMatrixIsSymmetricPositiveDefinite) {
     StateSampler sampler(3);
     for (int trial = 0; trial < 200; ++trial) {
       const Vector q = sampler.configuration(model);
-      const DofMatrix<double> mass = massMatrix(model, kinematics(model, q, Vector::Zero(model.dof())));
+      const DofMatrix<double> mass =
+          massMatrix(model, kinematics(model, q, Vector::Zero(model.dof())));
       const double scale = mass.cwiseAbs().maxCoeff();
       EXPECT_LE((mass - mass.transpose()).cwiseAbs().maxCoeff(), 1e-15 * scale) << name;
       const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen{Eigen::MatrixXd(mass)};
@@ -350,13 +351,15 @@ TEST_F(EveryRobot, UnactuatedFlightConservesEnergy) {
       const Vector q = Eigen::Map<const Eigen::VectorXd>(s.data(), n);
       const Vector qd = Eigen::Map<const Eigen::VectorXd>(s.data() + n, n);
       const auto kin = kinematics(model, q, qd);
-      return std::pair{kineticEnergy(model, kin) + potentialEnergy(model, kin), kineticEnergy(model, kin)};
+      return std::pair{kineticEnergy(model, kin) + potentialEnergy(model, kin),
+                       kineticEnergy(model, kin)};
     };
     auto rhs = [&](const State& s, State& ds, double) {
       const Vector q = Eigen::Map<const Eigen::VectorXd>(s.data(), n);
       const Vector qd = Eigen::Map<const Eigen::VectorXd>(s.data() + n, n);
-      const auto acc = forwardDynamics(model, kinematics(model, q, qd),
-                                       ActuatorVector<double>::Zero(model.actuatorCount()), unconstrained);
+      const auto acc =
+          forwardDynamics(model, kinematics(model, q, qd),
+                          ActuatorVector<double>::Zero(model.actuatorCount()), unconstrained);
       for (int i = 0; i < n; ++i) ds[i] = qd[i], ds[n + i] = acc.qdd[i];
     };
     const double e0 = energy(x).first;
@@ -368,7 +371,8 @@ TEST_F(EveryRobot, UnactuatedFlightConservesEnergy) {
       max_kinetic = std::max(max_kinetic, t);
       max_drift = std::max(max_drift, std::abs(e - e0));
     };
-    odeint::integrate_adaptive(odeint::make_controlled<odeint::runge_kutta_dopri5<State>>(1e-11, 1e-11),
+    odeint::integrate_adaptive(odeint::make_controlled<odeint::runge_kutta_dopri5<State>>(1e-11,
+                                                                                          1e-11),
                                rhs, x, 0.0, 2.0, 1e-3, observe);
     EXPECT_LT(max_drift, 1e-6 * max_kinetic) << name << " after " << steps << " steps";
   }

@@ -11,8 +11,8 @@
 #include <Eigen/LU>
 
 #include "gait_test_plan.hpp"
-#include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/files/simulation_files.hpp"
+#include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/sim/gait.hpp"
 
@@ -35,7 +35,7 @@ GaitSimulationOptions hopperGaitOptions(bool closed_loop, double mass_scale = 1.
   GaitSimulationOptions o;
   o.closed_loop = closed_loop;
   o.body_mass_scale = mass_scale;
-  o.base.ground.mu = kInf;  // see test::hopperOptions()
+  o.base.ground.mu = kInf;         // see test::hopperOptions()
   const test::HopperGains hopper;  // the flight PD the plan was made with
   o.flight_kp = hopper.flight_kp;
   o.flight_kd = hopper.flight_kd;
@@ -72,10 +72,12 @@ TEST(GaitImpact, PlasticImpactMapOnRandomStates) {
       const Eigen::MatrixXd null = Eigen::MatrixXd(jac).fullPivLu().kernel();
       EXPECT_LT((null.transpose() * dp).norm(), 1e-9 * scale) << name;
       const FrameKinematics<double> after = forwardKinematics(model, q, impact.qd_plus);
-      const double before_energy = kineticEnergy(model, kin), after_energy = kineticEnergy(model, after);
+      const double before_energy = kineticEnergy(model, kin),
+                   after_energy = kineticEnergy(model, after);
       EXPECT_LE(after_energy, before_energy * (1 + 1e-12)) << name;
       if (std::string(name) == "two_dof_leg") {  // q = [x, z, ...]: rows x, z of M q̇ are m v_c
-        const Vec2<double> dmv = model.totalMass() * (comVelocity(model, after) - comVelocity(model, kin));
+        const Vec2<double> dmv =
+            model.totalMass() * (comVelocity(model, after) - comVelocity(model, kin));
         EXPECT_LT((dmv - impact.impulse.head(2)).norm(), 1e-9 * scale);
       }
     }
@@ -92,8 +94,8 @@ TEST(GaitPlanTracking, HermiteReferenceIsExactForCubicsAndFeedbackVanishesOnTheR
   for (int k = 0; k < 4; ++k) theta.col(k) << f(t[k]), -f(t[k]), rate.col(k) << df(t[k]), -df(t[k]);
   Eigen::MatrixXd ff(1, 2);
   ff << 0.7, -0.4;
-  const PlanTracking tracking(model, std::make_unique<SampledTorque>(std::vector<double>{0.0}, ff), t,
-                              theta, rate, Eigen::Vector2d(50, 20), Eigen::Vector2d(2, 1));
+  const PlanTracking tracking(model, std::make_unique<SampledTorque>(std::vector<double>{0.0}, ff),
+                              t, theta, rate, Eigen::Vector2d(50, 20), Eigen::Vector2d(2, 1));
   ActuatorVector<double> ref(2), ref_rate(2);
   for (double s : {0.0, 0.01, 0.04, 0.077, 0.1}) {
     tracking.reference(s, ref, ref_rate);
@@ -139,9 +141,10 @@ TEST(GaitSimulation, OneCycleReturnsToThePlannedPostImpactState) {
   EXPECT_LT(open.max_velocity_error, 1e-2);
   EXPECT_LT(open.step_error, 1e-4);
   EXPECT_NEAR(closed.cycle_time, plan().duration + plan().flight_time, 1e-5);
-  std::printf("one-cycle error closed: %.2g rad/m, %.2g rad/s, step %.2g m; open: %.2g, %.2g, %.2g\n",
-              closed.max_position_error, closed.max_velocity_error, closed.step_error,
-              open.max_position_error, open.max_velocity_error, open.step_error);
+  std::printf(
+      "one-cycle error closed: %.2g rad/m, %.2g rad/s, step %.2g m; open: %.2g, %.2g, %.2g\n",
+      closed.max_position_error, closed.max_velocity_error, closed.step_error,
+      open.max_position_error, open.max_velocity_error, open.step_error);
 }
 
 // Controller::nextBreak: the next kink in time strictly after the given phase time.
@@ -193,13 +196,15 @@ TEST(GaitSimulation, StepsEndingAtThePlanKnotsGiveTheSameCycleWithFewerEvaluatio
     const State& s = run->touchdown_states.front();
     EXPECT_LT((s.q - r.q).cwiseAbs().maxCoeff(), 1e-6);
     EXPECT_LT((s.qd - r.qd).cwiseAbs().maxCoeff(), 1e-6);
-    EXPECT_NEAR(run->cycles.front().stance_duration, reference.cycles.front().stance_duration, 1e-7);
+    EXPECT_NEAR(run->cycles.front().stance_duration, reference.cycles.front().stance_duration,
+                1e-7);
   }
   EXPECT_LT(b.simulation.rhs_evaluations, a.simulation.rhs_evaluations);
-  std::printf("one cycle: %d evaluations crossing the knots (%.2g rad/s off the reference), %d ending "
-              "steps at them (%.2g rad/s)\n",
-              a.simulation.rhs_evaluations, (a.touchdown_states.front().qd - r.qd).cwiseAbs().maxCoeff(),
-              b.simulation.rhs_evaluations, (b.touchdown_states.front().qd - r.qd).cwiseAbs().maxCoeff());
+  std::printf(
+      "one cycle: %d evaluations crossing the knots (%.2g rad/s off the reference), %d ending "
+      "steps at them (%.2g rad/s)\n",
+      a.simulation.rhs_evaluations, (a.touchdown_states.front().qd - r.qd).cwiseAbs().maxCoeff(),
+      b.simulation.rhs_evaluations, (b.touchdown_states.front().qd - r.qd).cwiseAbs().maxCoeff());
 }
 
 // The goal: 50 jumps closed-loop; open-loop the replayed torque diverges within a few.
@@ -330,7 +335,8 @@ TEST(GaitSimulation, DefaultToleranceIsFarFinerThanWhatTheRunDecides) {
     // x is not compared (the step is; it accumulates along the run), as in the neighbourhood
     const DofVector<double> dq = s.touchdown_states[k].q - r.touchdown_states[k].q;
     position = std::max(position, dq.tail(dq.size() - 1).cwiseAbs().maxCoeff());
-    rate = std::max(rate, (s.touchdown_states[k].qd - r.touchdown_states[k].qd).cwiseAbs().maxCoeff());
+    rate =
+        std::max(rate, (s.touchdown_states[k].qd - r.touchdown_states[k].qd).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(position, 1.5e-6);
   EXPECT_LT(rate, 4.4e-5);

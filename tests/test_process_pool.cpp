@@ -38,7 +38,8 @@ TEST(ProcessPool, EveryJobsMessagesArriveInOrderAndFailuresAreNamedPerJob) {
   jobs.max_parallel = 2;
   jobs.run = [](int job, const io::SendMessage& send, const io::StopToken&) {
     if (job == 2) std::abort();
-    for (int k = 0; k < 3; ++k) send("job " + std::to_string(job) + " message " + std::to_string(k));
+    for (int k = 0; k < 3; ++k)
+      send("job " + std::to_string(job) + " message " + std::to_string(k));
     return job == 3 ? 7 : 0;
   };
   jobs.receive = [&](int job, std::string_view payload) { received[job].emplace_back(payload); };
@@ -48,9 +49,10 @@ TEST(ProcessPool, EveryJobsMessagesArriveInOrderAndFailuresAreNamedPerJob) {
   EXPECT_NE(failures[2].find("killed by signal 6"), std::string::npos) << failures[2];
   EXPECT_NE(failures[3].find("exited with code 7"), std::string::npos) << failures[3];
   for (int job : {0, 1, 3})
-    EXPECT_EQ(received[job], (std::vector<std::string>{"job " + std::to_string(job) + " message 0",
-                                                       "job " + std::to_string(job) + " message 1",
-                                                       "job " + std::to_string(job) + " message 2"}))
+    EXPECT_EQ(received[job],
+              (std::vector<std::string>{"job " + std::to_string(job) + " message 0",
+                                        "job " + std::to_string(job) + " message 1",
+                                        "job " + std::to_string(job) + " message 2"}))
         << job;
   EXPECT_EQ(received.count(2), 0u);
 }

@@ -68,7 +68,8 @@ TEST_F(ReportFolder, LoadsEveryResult) {
   EXPECT_EQ(folder.solution->t.size(), 15u);
   EXPECT_EQ(folder.solution->force.count("foot.z"), 1u);
   EXPECT_NEAR(folder.solution->motors.at("hip").tau_peak, 10.08, 1e-12);
-  EXPECT_EQ(folder.solution->motors.at("hip").braking, jumpopt::MotorBraking::CurrentLimit);  // the default
+  EXPECT_EQ(folder.solution->motors.at("hip").braking,
+            jumpopt::MotorBraking::CurrentLimit);       // the default
   EXPECT_FALSE(folder.solution->robot_motor_envelope);  // eq. (17)
   EXPECT_EQ(folder.sweep->parameter, "goal_height");
   ASSERT_EQ(folder.sweep->rows.size(), 9u);
@@ -79,7 +80,8 @@ TEST_F(ReportFolder, LoadsEveryResult) {
 TEST_F(ReportFolder, WritesEveryFigureAsSvgAndPng) {
   for (const char* name : {"snapshots", "joint_angles", "body_height", "torque", "ground_forces",
                            "speed_torque", "search_heatmap", "sweep"}) {
-    EXPECT_TRUE(std::filesystem::is_regular_file(dir_ / "figures" / (std::string(name) + ".svg"))) << name;
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir_ / "figures" / (std::string(name) + ".svg")))
+        << name;
     const std::string png = readFile(dir_ / "figures" / (std::string(name) + ".png"));
     ASSERT_GT(png.size(), 8u) << name;
     EXPECT_EQ(png.substr(1, 3), "PNG") << name;
@@ -103,7 +105,8 @@ TEST_F(ReportFolder, SvgsParseAndCarryTheirAxisLabels) {
     EXPECT_NE(svg.find("<svg"), std::string::npos) << f.name;
     ASSERT_FALSE(f.axis_labels.empty()) << f.name;
     for (const std::string& label : f.axis_labels)
-      EXPECT_NE(text.find(label), std::string::npos) << f.name << " lacks the axis label '" << label << "'";
+      EXPECT_NE(text.find(label), std::string::npos)
+          << f.name << " lacks the axis label '" << label << "'";
   }
 }
 
@@ -168,10 +171,13 @@ TEST(ReportMotor, BrakingPolygonIsTheSimulatedEnvelope) {
 TEST(ReportErrors, NamesTheFileAndWhatWasExpected) {
   const auto dir = jr::testing::scratch("report_errors");
   EXPECT_NE(errorOf([&] { jr::writeReport(dir); }).find("no results to report"), std::string::npos);
-  EXPECT_NE(errorOf([&] { jr::writeReport(dir / "missing"); }).find("not a directory"), std::string::npos);
-  jumpopt::io::writeFileAtomically(dir / "simulation.json", "{\"format\": \"jumpopt-search\", \"version\": 1}");
+  EXPECT_NE(errorOf([&] { jr::writeReport(dir / "missing"); }).find("not a directory"),
+            std::string::npos);
+  jumpopt::io::writeFileAtomically(dir / "simulation.json",
+                                   "{\"format\": \"jumpopt-search\", \"version\": 1}");
   std::string e = errorOf([&] { jumpopt::files::readSimulationJson(dir / "simulation.json"); });
-  EXPECT_NE(e.find("simulation.json: format: expected \"jumpopt-simulation\""), std::string::npos) << e;
+  EXPECT_NE(e.find("simulation.json: format: expected \"jumpopt-simulation\""), std::string::npos)
+      << e;
   jumpopt::io::writeFileAtomically(dir / "simulation.json", "{not json");
   e = errorOf([&] { jumpopt::files::readSimulationJson(dir / "simulation.json"); });
   EXPECT_NE(e.find("not valid JSON"), std::string::npos) << e;
@@ -187,7 +193,9 @@ TEST(ReportErrors, NamesTheFileAndWhatWasExpected) {
           "actuators": [], "knots": {"t": [0, 1], "q": {"x": [0, 1]}},
           "motors": {"hip": {"tau_peak": 10, "omega_c": 70, "omega_max": 80, "braking": "regenerative"}}})");
   e = errorOf([&] { jumpopt::files::readSolutionJson(dir / "solution.json"); });
-  EXPECT_NE(e.find("motors.hip.braking: expected current_limit or mirrored, got 'regenerative'"), std::string::npos) << e;
+  EXPECT_NE(e.find("motors.hip.braking: expected current_limit or mirrored, got 'regenerative'"),
+            std::string::npos)
+      << e;
   // sweep.csv has one reader, the sweep's own (files::readSweepCsv, tested in test_sweep.cpp);
   // the report reads through it.
   jumpopt::io::writeFileAtomically(dir / "sweep.csv", "value,status\n1,solved\n");
@@ -198,7 +206,8 @@ TEST(ReportErrors, NamesTheFileAndWhatWasExpected) {
 
 TEST(ReportErrors, ASolutionWithoutJointCoordinatesIsReportedWithoutItsJointFigure) {
   // Its joint-angle figure had no curve, and gnuplot failed on the empty plot command.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "jumpopt_report_no_joints";
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "jumpopt_report_no_joints";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   std::string text = readFile(kSource + "/tests/report/solution/solution.json");
@@ -211,7 +220,8 @@ TEST(ReportErrors, ASolutionWithoutJointCoordinatesIsReportedWithoutItsJointFigu
   options.png = false;
   const jr::ReportFiles files = jr::writeReport(dir, options);
   bool noted = false;
-  for (const std::string& note : files.notes) noted = noted || note.find("joint_angles") != std::string::npos;
+  for (const std::string& note : files.notes)
+    noted = noted || note.find("joint_angles") != std::string::npos;
   EXPECT_TRUE(noted);
   EXPECT_TRUE(std::filesystem::exists(dir / "report.html"));
   std::filesystem::remove_all(dir);
@@ -224,10 +234,12 @@ TEST(ReportErrors, MissingGnuplotSaysWhatToInstall) {
   // Through the CLI: exit 1, the message, and no partial report.
   const auto dir = jr::testing::scratch("report_nognuplot");
   const std::string out = dir.string();
-  ASSERT_EQ(run(kCli + " simulate " + kSource + "/robots/single_dof_leg.yaml --until takeoff --no-report -o " +
-                out + " > /dev/null"), 0);
-  const int status = run("JUMPOPT_GNUPLOT=/nonexistent/gnuplot " + kCli + " report " + out + " > " + out +
-                         "/out.txt 2> " + out + "/err.txt");
+  ASSERT_EQ(run(kCli + " simulate " + kSource +
+                "/robots/single_dof_leg.yaml --until takeoff --no-report -o " + out +
+                " > /dev/null"),
+            0);
+  const int status = run("JUMPOPT_GNUPLOT=/nonexistent/gnuplot " + kCli + " report " + out + " > " +
+                         out + "/out.txt 2> " + out + "/err.txt");
   EXPECT_EQ(WEXITSTATUS(status), 1);
   EXPECT_NE(readFile(dir / "err.txt").find("apt-get install gnuplot-nox"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir / "report.html"));
@@ -257,14 +269,16 @@ TEST(ReportCli, SimulateWritesRobotFileAndReportByDefault) {
   EXPECT_TRUE(std::filesystem::exists(dir / "a" / "robot.yaml"));
   EXPECT_TRUE(std::filesystem::exists(dir / "a" / "report.html"));
   EXPECT_NE(readFile(a + ".log").find("report: " + a + "/report.html"), std::string::npos);
-  ASSERT_EQ(run(kCli + " simulate " + robot + " --until apex --no-report -o " + b + " > /dev/null"), 0);
+  ASSERT_EQ(run(kCli + " simulate " + robot + " --until apex --no-report -o " + b + " > /dev/null"),
+            0);
   EXPECT_TRUE(std::filesystem::exists(dir / "b" / "robot.yaml"));
   EXPECT_FALSE(std::filesystem::exists(dir / "b" / "report.html"));
   // The copied robot file is enough for a later `jumpopt report`.
   ASSERT_EQ(run(kCli + " report " + b + " > /dev/null"), 0);
   EXPECT_NE(readFile(dir / "b" / "report.html").find("<canvas id=\"anim\""), std::string::npos);
   // A wrong folder: exit 1 and a message naming it.
-  const int status = run(kCli + " report " + (dir / "nowhere").string() + " > /dev/null 2> " + a + ".err");
+  const int status =
+      run(kCli + " report " + (dir / "nowhere").string() + " > /dev/null 2> " + a + ".err");
   EXPECT_EQ(WEXITSTATUS(status), 1);
   EXPECT_NE(readFile(a + ".err").find("nowhere: not a directory"), std::string::npos);
   std::filesystem::remove_all(dir);

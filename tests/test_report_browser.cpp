@@ -32,15 +32,18 @@ int chromium(const std::filesystem::path& page, const std::string& mode,
       "timeout 120 " + kChromium +
       " --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking"
       " --disable-component-update --disable-sync --hide-scrollbars --virtual-time-budget=5000"
-      " --user-data-dir=" + profile.string() + " --window-size=1280,1800 " + mode +
-      " file://" + std::filesystem::absolute(page).string() + " > " + out.string() + " 2> " +
-      out.string() + ".stderr";
+      " --user-data-dir=" +
+      profile.string() + " --window-size=1280,1800 " + mode + " file://" +
+      std::filesystem::absolute(page).string() + " > " + out.string() + " 2> " + out.string() +
+      ".stderr";
   return run(command);
 }
 
 std::uint32_t bigEndian(const std::string& bytes, std::size_t at) {
-  return (std::uint32_t(std::uint8_t(bytes[at])) << 24) | (std::uint32_t(std::uint8_t(bytes[at + 1])) << 16) |
-         (std::uint32_t(std::uint8_t(bytes[at + 2])) << 8) | std::uint32_t(std::uint8_t(bytes[at + 3]));
+  return (std::uint32_t(std::uint8_t(bytes[at])) << 24) |
+         (std::uint32_t(std::uint8_t(bytes[at + 1])) << 16) |
+         (std::uint32_t(std::uint8_t(bytes[at + 2])) << 8) |
+         std::uint32_t(std::uint8_t(bytes[at + 3]));
 }
 
 class ReportInBrowser : public ::testing::Test {
@@ -70,7 +73,8 @@ TEST_F(ReportInBrowser, FiguresAndAnimationAreDrawn) {
   EXPECT_EQ(status.rfind("ok", 0), 0u) << status;
   // Every figure loaded and has ink; the canvas has a drawn robot.
   std::smatch counts;
-  ASSERT_TRUE(std::regex_search(status, counts, std::regex("figures (\\d+)/(\\d+) \\| canvas (\\d+) px")))
+  ASSERT_TRUE(
+      std::regex_search(status, counts, std::regex("figures (\\d+)/(\\d+) \\| canvas (\\d+) px")))
       << status;
   EXPECT_EQ(counts[1], counts[2]) << status;
   EXPECT_GE(std::stoi(counts[2]), 8) << status;

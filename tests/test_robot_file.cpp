@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "jumpopt/io/number_text.hpp"
 #include <unistd.h>
+#include "jumpopt/io/number_text.hpp"
 
 #include <sys/wait.h>
 
@@ -96,7 +96,8 @@ TEST(RobotFiles, WrittenTextReadsBackToTheSameModel) {
     model.joints[0].motor->torque_constant = 0.03;  // the optional electrical constants too
     model.joints[0].motor->resistance = 0.5;
     model.joints[0].motor->braking = MotorBraking::Mirrored;  // the default's opposite
-    const Model back = parseRobot(robotFileText(model, "round trip\nof " + std::string(name)), name);
+    const Model back =
+        parseRobot(robotFileText(model, "round trip\nof " + std::string(name)), name);
     ASSERT_EQ(back.joints.size(), model.joints.size()) << name;
     ASSERT_EQ(back.feet.size(), model.feet.size()) << name;
     EXPECT_EQ(back.name, model.name);
@@ -338,11 +339,13 @@ TEST(RobotFileErrors, NamesWithControlCharactersOrBadUtf8) {
               {"control character (U+001B)"});
   expectError(edited("{name: femur,", "{name: \"fe\\u2028mur\","), "joints[0].link.name",
               {"control character (U+2028)"});
-  expectError(edited("{name: foot,", "{name: \"\xff\xfe\","), "feet[0].name", {"is not valid UTF-8 (byte 0)"});
+  expectError(edited("{name: foot,", "{name: \"\xff\xfe\","), "feet[0].name",
+              {"is not valid UTF-8 (byte 0)"});
   expectError(edited("name: leg\n", "name: " + std::string(65, 'a') + "\n"), "name",
               {"is 65 bytes long (at most 64)"});
   // Quotes, spaces and non-ASCII letters are names like any other: the writers escape them.
-  const Model model = parseRobot(edited("- name: hip\n", "- name: \"hüft' \\\"gelenk\\\"\"\n"), "robot.yaml");
+  const Model model =
+      parseRobot(edited("- name: hip\n", "- name: \"hüft' \\\"gelenk\\\"\"\n"), "robot.yaml");
   EXPECT_EQ(model.joints[0].name, "hüft' \"gelenk\"");
 }
 
@@ -409,7 +412,8 @@ TEST(RobotFileErrors, BadMotor) {
               {"expected a number [N m] > 0"});
   expectError(edited("tau_max: 0.42, ", ""), "joints[0].motor.tau_max",
               {"missing required field 'tau_max'"});
-  expectError(edited("tau_max: 0.42, ", "tau_max: 0.42, braking: regenerative, "), "joints[0].motor.braking",
+  expectError(edited("tau_max: 0.42, ", "tau_max: 0.42, braking: regenerative, "),
+              "joints[0].motor.braking",
               {"expected one of", "current_limit", "mirrored", "regenerative"});
 }
 

@@ -125,9 +125,9 @@ TEST(Simulator, ConstraintDriftStaysBounded) {
   const SimulationResult result = maxTorqueJump(model, options);
   ASSERT_TRUE(result.ok());
   double worst = 0.0, worst_speed = 0.0;
-  const Vec2<double> foot0 = pointPosition(
-      forwardKinematics(model, result.history.front().q, result.history.front().qd),
-      footPoint(model, 0));
+  const Vec2<double> foot0 =
+      pointPosition(forwardKinematics(model, result.history.front().q, result.history.front().qd),
+                    footPoint(model, 0));
   for (const Sample& sample : result.history) {
     const auto kin = forwardKinematics(model, sample.q, sample.qd);
     worst = std::max(worst, (pointPosition(kin, footPoint(model, 0)) - foot0).norm());
@@ -318,7 +318,8 @@ TEST(Simulator, SymmetricBipedLandsOnBothFeetAtOnce) {
   for (const Event& e : result.events) touchdowns += e.kind == EventKind::TouchDown;
   EXPECT_EQ(touchdowns, 2);
   EXPECT_EQ(result.phases.back().stance_feet.size(), 2u);
-  const auto kin = forwardKinematics(model, result.phases.back().end.q, result.phases.back().end.qd);
+  const auto kin =
+      forwardKinematics(model, result.phases.back().end.q, result.phases.back().end.qd);
   for (int foot = 0; foot < 2; ++foot) {
     EXPECT_GT(pointPosition(kin, footPoint(model, foot)).y(), -1e-9);
     EXPECT_LT(pointVelocity(kin, footPoint(model, foot)).norm(), 1e-9);  // plastic: at rest

@@ -77,8 +77,8 @@ void setMotorFlags(const ImportFlags& f, urdf::UrdfImportOptions& o) {
   const auto each = [&](const std::vector<std::string>& items, const char* what, auto set) {
     for (const std::string& item : items) {
       const bool named = item.find('=') != std::string::npos;
-      const auto [joint, value] =
-          named ? io::parseAssignment(item, what) : std::pair{std::string(), parseNumber(item, what)};
+      const auto [joint, value] = named ? io::parseAssignment(item, what)
+                                        : std::pair{std::string(), parseNumber(item, what)};
       set(o.motors[joint], value);
     }
   };
@@ -156,7 +156,6 @@ std::string withoutLastNewline(std::string text) {
   if (!text.empty() && text.back() == '\n') text.pop_back();
   return text;
 }
-
 
 }  // namespace
 

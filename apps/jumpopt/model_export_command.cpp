@@ -39,7 +39,8 @@ std::string mjcfText(const Model& robot, double slope_deg) {
 #else
   (void)robot;
   (void)slope_deg;
-  throw InputError("--mjcf", "", "this jumpopt was built without MuJoCo (scripts/setup.sh installs it)");
+  throw InputError("--mjcf", "",
+                   "this jumpopt was built without MuJoCo (scripts/setup.sh installs it)");
 #endif
 }
 
@@ -47,17 +48,20 @@ std::string mjcfText(const Model& robot, double slope_deg) {
 
 void addModelExportCommand(CLI::App& model, Action& action) {
   auto args = std::make_shared<ExportArgs>();
-  CLI::App* cmd = model.add_subcommand("export", "Write a robot in another format (--urdf or --mjcf)");
+  CLI::App* cmd =
+      model.add_subcommand("export", "Write a robot in another format (--urdf or --mjcf)");
   cmd->add_option("robot", args->robot, "Robot file (YAML)")->required();
   cmd->add_flag("--urdf", args->urdf, "URDF (x-z plane), readable by model import (docs/urdf.md)");
   cmd->add_flag("--mjcf", args->mjcf, "MuJoCo's MJCF (docs/mujoco.md)");
   cmd->add_option("-o,--output", args->output, "File to write (default: stdout)");
   cmd->add_option("--slope", args->slope_deg, "Ground slope [deg] (MJCF)")->capture_default_str();
   cmd->callback([&action, args] {
-    if (args->urdf == args->mjcf) throw CLI::ValidationError("model export", "give one format: --urdf or --mjcf");
+    if (args->urdf == args->mjcf)
+      throw CLI::ValidationError("model export", "give one format: --urdf or --mjcf");
     action = [args]() -> int {
       const Model robot = loadRobotFile(args->robot);
-      writeOrPrint(args->output, args->urdf ? urdf::exportUrdf(robot) : mjcfText(robot, args->slope_deg));
+      writeOrPrint(args->output,
+                   args->urdf ? urdf::exportUrdf(robot) : mjcfText(robot, args->slope_deg));
       return 0;
     };
   });

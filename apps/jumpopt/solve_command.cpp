@@ -14,8 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "jumpopt/input_error.hpp"
 #include "jumpopt/files/solution_files.hpp"
+#include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/io/task_file.hpp"
@@ -51,17 +51,21 @@ struct SolveArgs {
 int runSolve(const SolveArgs& args) {
   TaskFile file = loadTaskFile(args.task);
   trajopt::JumpTask& task = file.task;
-  if (args.knots != cli::kNotGiven) task.knots = study::checkedWholeNumber("--knots", args.knots, 2, 2000);
-  if (args.order != cli::kNotGiven) task.order = study::checkedWholeNumber("--order", args.order, 0, 2000);
+  if (args.knots != cli::kNotGiven)
+    task.knots = study::checkedWholeNumber("--knots", args.knots, 2, 2000);
+  if (args.order != cli::kNotGiven)
+    task.order = study::checkedWholeNumber("--order", args.order, 0, 2000);
   if (!args.transcription.empty()) {
     const auto transcription = trajopt::transcriptionFromName(args.transcription);
     if (!transcription)
-      throw InputError("--transcription", "", "expected " + trajopt::namesText(trajopt::kTranscriptionNames));
+      throw InputError("--transcription", "",
+                       "expected " + trajopt::namesText(trajopt::kTranscriptionNames));
     task.transcription = *transcription;
   }
   if (!args.scheme.empty()) {
     const auto scheme = trajopt::schemeFromName(args.scheme);
-    if (!scheme) throw InputError("--scheme", "", "expected " + trajopt::namesText(trajopt::kSchemeNames));
+    if (!scheme)
+      throw InputError("--scheme", "", "expected " + trajopt::namesText(trajopt::kSchemeNames));
     task.scheme = *scheme;
   }
   study::applyMotorEnvelope(task, args.motor_envelope, "--motor-envelope");
@@ -70,10 +74,13 @@ int runSolve(const SolveArgs& args) {
   study::VerifiedSolveOptions verified = study::optionsFor(file);
   trajopt::JumpSolveOptions& options = verified.solve;
   if (args.print_level != cli::kNotGiven)
-    options.solver.print_level = study::checkedWholeNumber("--print-level", args.print_level, 0, 12);
-  if (args.starts != cli::kNotGiven) options.starts = study::checkedWholeNumber("--starts", args.starts, 1, 10000);
+    options.solver.print_level =
+        study::checkedWholeNumber("--print-level", args.print_level, 0, 12);
+  if (args.starts != cli::kNotGiven)
+    options.starts = study::checkedWholeNumber("--starts", args.starts, 1, 10000);
   options.threads = study::checkedWholeNumber("--threads", args.threads, 0, 1024);
-  if (study::checkedWholeNumber("--processes", args.processes, 0, 1024) > 0) options.processes = args.processes;
+  if (study::checkedWholeNumber("--processes", args.processes, 0, 1024) > 0)
+    options.processes = args.processes;
   options.verify = !args.no_verify;
   if (!args.warm_start.empty()) options.warm_start = files::readWarmStart(args.warm_start, task);
 
@@ -85,7 +92,8 @@ int runSolve(const SolveArgs& args) {
 
   for (const study::SummaryLine& line : study::summaryLines(file, solve))
     std::cout << fmt::format("{:<12}{}\n", line.label, line.text);
-  if (design) std::cout << "robot       " << (dir / "robot.yaml").string() << " (the optimized design)\n";
+  if (design)
+    std::cout << "robot       " << (dir / "robot.yaml").string() << " (the optimized design)\n";
   std::cout << "results     " << (dir / "solution.json").string() << "\n";
   if (!args.no_report) writeReportFor(dir.string(), "");
   return s.success() ? 0 : 1;
@@ -95,23 +103,31 @@ int runSolve(const SolveArgs& args) {
 
 void addSolveCommand(CLI::App& app, Action& action) {
   auto args = std::make_shared<SolveArgs>();
-  CLI::App* cmd = app.add_subcommand("solve", "Optimize a jump (direct collocation on IPOPT) and verify it by simulation");
+  CLI::App* cmd = app.add_subcommand(
+      "solve", "Optimize a jump (direct collocation on IPOPT) and verify it by simulation");
   cmd->add_option("task", args->task, "Task file (YAML)")->required();
-  cmd->add_option("-o,--output", args->output, "Output directory (created if missing)")->capture_default_str();
-  cmd->add_option("--starts", args->starts, "Multistart: solve from K perturbed guesses, keep the best");
+  cmd->add_option("-o,--output", args->output, "Output directory (created if missing)")
+      ->capture_default_str();
+  cmd->add_option("--starts", args->starts,
+                  "Multistart: solve from K perturbed guesses, keep the best");
   cmd->add_option("--processes", args->processes,
-                  "Worker processes for the starts, solved side by side (0: one per core; 1: in this process, see --threads)");
-  cmd->add_option("--threads", args->threads, "With --processes 1: worker threads for the starts' guesses (0: all cores)");
+                  "Worker processes for the starts, solved side by side (0: one per core; 1: in "
+                  "this process, see --threads)");
+  cmd->add_option("--threads", args->threads,
+                  "With --processes 1: worker threads for the starts' guesses (0: all cores)");
   cmd->add_option("--knots", args->knots, "Override the task's N");
   cmd->add_option("--order", args->order, "Override the task's S");
-  cmd->add_option("--transcription", args->transcription, trajopt::namesText(trajopt::kTranscriptionNames));
+  cmd->add_option("--transcription", args->transcription,
+                  trajopt::namesText(trajopt::kTranscriptionNames));
   cmd->add_option("--scheme", args->scheme,
                   trajopt::namesText(trajopt::kSchemeNames) + " (with transcription acceleration)");
   cmd->add_option("--friction", args->friction, "Guide friction d_f on the body's z rail [N]");
-  cmd->add_option("--set", args->sets,
-                  "NAME=VALUE: hold a task parameter at a value (the names of sweep --vary; repeatable)");
-  cmd->add_option("--motor-envelope", args->motor_envelope,
-                  "paper (eq. 17: braking limited like driving) or robot (each motor's braking, as simulated)");
+  cmd->add_option(
+      "--set", args->sets,
+      "NAME=VALUE: hold a task parameter at a value (the names of sweep --vary; repeatable)");
+  cmd->add_option(
+      "--motor-envelope", args->motor_envelope,
+      "paper (eq. 17: braking limited like driving) or robot (each motor's braking, as simulated)");
   cmd->add_option("--warm-start", args->warm_start, "Start from a previous solution.json");
   cmd->add_option("--print-level", args->print_level, "IPOPT output level (0-12)");
   cmd->add_flag("--no-verify", args->no_verify, "Skip the open-loop simulation");

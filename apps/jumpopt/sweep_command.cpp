@@ -69,18 +69,20 @@ struct StopSignals {
   }
 };
 
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("nan"); }
+std::string num(double v) {
+  return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("nan");
+}
 
 /// Progress on stderr: one redrawn bar on a terminal, one line per point otherwise.
 void showPoint(const std::string& parameter, const study::SweepProgress& p, bool tty) {
   const SweepRow& row = p.row;
   const std::string what =
       fmt::format("{} = {}: {}{}, {} it, {:.0f} ms ({})", parameter, row.value, row.status,
-                  row.solved() && std::isfinite(row.eta) ? ", eta " + num(row.eta) : "", row.iterations,
-                  1e3 * row.time_s, row.start);
+                  row.solved() && std::isfinite(row.eta) ? ", eta " + num(row.eta) : "",
+                  row.iterations, 1e3 * row.time_s, row.start);
   if (!tty) {
-    std::cerr << fmt::format("[{}/{}] {}", p.done, p.total, what) << (row.solved() ? "" : ": " + row.message)
-              << "\n";
+    std::cerr << fmt::format("[{}/{}] {}", p.done, p.total, what)
+              << (row.solved() ? "" : ": " + row.message) << "\n";
     return;
   }
   constexpr int kWidth = 30;
@@ -93,17 +95,20 @@ void showPoint(const std::string& parameter, const study::SweepProgress& p, bool
 
 void printSummary(const SweepTable& table) {
   const files::SweepSummary s = files::summarizeSweep(table, "");
-  std::cout << fmt::format("points      {} of {} finished, {} solved, {} failed\n", s.finished, s.points, s.solved,
-                           s.finished - s.solved);
+  std::cout << fmt::format("points      {} of {} finished, {} solved, {} failed\n", s.finished,
+                           s.points, s.solved, s.finished - s.solved);
   for (const auto& f : s.failed)
-    std::cout << fmt::format("failed      {} = {}: {}: {}\n", table.parameter, f.value, f.status, f.message);
+    std::cout << fmt::format("failed      {} = {}: {}: {}\n", table.parameter, f.value, f.status,
+                             f.message);
   if (!s.has_min_eta) {
     std::cout << "min eta     none (" << s.min_eta_note << ")\n";
     return;
   }
-  std::cout << fmt::format("min eta     {:.5g} at {} = {} (grid)", s.min_eta, table.parameter, s.min_eta_value);
+  std::cout << fmt::format("min eta     {:.5g} at {} = {} (grid)", s.min_eta, table.parameter,
+                           s.min_eta_value);
   if (s.min_eta_refined)
-    std::cout << fmt::format("; refined {:.5g} at {:.5g} (parabola)", s.min_eta_refined_eta, s.min_eta_refined_value);
+    std::cout << fmt::format("; refined {:.5g} at {:.5g} (parabola)", s.min_eta_refined_eta,
+                             s.min_eta_refined_value);
   else
     std::cout << " (" << s.min_eta_note << ")";
   std::cout << "\n";
@@ -128,12 +133,13 @@ int runSweep(SweepArgs args) {
   const bool tty = ::isatty(STDERR_FILENO) == 1;
   options.on_plan = [&](const study::SweepPlan& plan) {
     if (args.resume && plan.finished > 0)
-      std::cerr << fmt::format("resuming: {} of this shard's {} points already finished\n", plan.finished,
-                               plan.shard_points);
-    std::cout << fmt::format("sweep       {} over {} values ({} to {}), shard {}/{}: {} points to run{}\n",
-                             spec.parameter, spec.values.size(), spec.values.front(), spec.values.back(),
-                             spec.shard_index, spec.shard_count, plan.to_run,
-                             plan.workers > 1 ? fmt::format(" in {} processes", plan.workers) : std::string());
+      std::cerr << fmt::format("resuming: {} of this shard's {} points already finished\n",
+                               plan.finished, plan.shard_points);
+    std::cout << fmt::format(
+        "sweep       {} over {} values ({} to {}), shard {}/{}: {} points to run{}\n",
+        spec.parameter, spec.values.size(), spec.values.front(), spec.values.back(),
+        spec.shard_index, spec.shard_count, plan.to_run,
+        plan.workers > 1 ? fmt::format(" in {} processes", plan.workers) : std::string());
   };
   options.on_point = [&](const study::SweepProgress& p) { showPoint(spec.parameter, p, tty); };
   options.on_warning = [](const std::string& w) { std::cerr << "warning: " << w << "\n"; };
@@ -145,13 +151,15 @@ int runSweep(SweepArgs args) {
   const fs::path dir(args.output);
   std::cout << "results     " << (dir / "sweep.csv").string() << "\n";
   if (!run.worker_failure.empty()) {
-    std::cerr << "jumpopt: " << run.worker_failure << "; run the same command with --resume to solve its points\n";
+    std::cerr << "jumpopt: " << run.worker_failure
+              << "; run the same command with --resume to solve its points\n";
     return 1;
   }
   if (run.interrupted) {
-    std::cerr << fmt::format("jumpopt: sweep interrupted by signal {}: {} of this shard's {} points left; run the "
-                             "same command with --resume to continue\n",
-                             static_cast<int>(g_stop_signal), run.left, run.plan.shard_points);
+    std::cerr << fmt::format(
+        "jumpopt: sweep interrupted by signal {}: {} of this shard's {} points left; run the "
+        "same command with --resume to continue\n",
+        static_cast<int>(g_stop_signal), run.left, run.plan.shard_points);
     return kExitInterrupted;
   }
   if (!args.no_report) writeReportFor(dir.string(), "");
@@ -179,29 +187,38 @@ void addSweepCommand(CLI::App& app, Action& action) {
   auto args = std::make_shared<SweepArgs>();
   auto merge = std::make_shared<MergeArgs>();
   study::SweepSetup& setup = args->setup;
-  CLI::App* cmd = app.add_subcommand(
-      "sweep", "Solve a task at every value of a parameter, warm-starting each point from its neighbour (Fig. 8)");
+  CLI::App* cmd =
+      app.add_subcommand("sweep", "Solve a task at every value of a parameter, warm-starting each "
+                                  "point from its neighbour (Fig. 8)");
   cmd->add_option("task", setup.task_path, "Task file (YAML)");
-  cmd->add_option("--vary", setup.vary,
-                  "NAME=START:STOP:STEP (STOP included when on the grid, else the last value before it) or "
-                  "NAME=V1,V2,...; NAME is goal_height [m], guide_friction [N], slope [deg], mu, "
-                  "gear_ratio[.JOINT], link_length.LINK [m], body_mass [kg], link_mass.LINK [kg], knots, order, "
-                  "p [m], foot_x.FOOT [m], z1 [m], duration [s], gravity, min_takeoff_velocity");
-  cmd->add_option("-o,--output", args->output, "Output directory (created if missing)")->capture_default_str();
-  cmd->add_option("--shard", setup.shard, "i/n: run every n-th point starting at the i-th (1 <= i <= n)");
+  cmd->add_option(
+      "--vary", setup.vary,
+      "NAME=START:STOP:STEP (STOP included when on the grid, else the last value before it) or "
+      "NAME=V1,V2,...; NAME is goal_height [m], guide_friction [N], slope [deg], mu, "
+      "gear_ratio[.JOINT], link_length.LINK [m], body_mass [kg], link_mass.LINK [kg], knots, "
+      "order, "
+      "p [m], foot_x.FOOT [m], z1 [m], duration [s], gravity, min_takeoff_velocity");
+  cmd->add_option("-o,--output", args->output, "Output directory (created if missing)")
+      ->capture_default_str();
+  cmd->add_option("--shard", setup.shard,
+                  "i/n: run every n-th point starting at the i-th (1 <= i <= n)");
   cmd->add_flag("--resume", args->resume, "Continue the sweep in OUTDIR: skip its finished points");
-  cmd->add_flag("--retry-failed", args->retry_failed, "With --resume: solve the failed points again");
+  cmd->add_flag("--retry-failed", args->retry_failed,
+                "With --resume: solve the failed points again");
   cmd->add_flag("--overwrite", args->overwrite, "Discard an existing sweep in OUTDIR");
   cmd->add_option("--knots", args->knots, "Override the task's N");
-  cmd->add_option("--set", setup.sets, "NAME=VALUE: hold a task parameter at a value (any NAME of --vary; repeatable)");
-  cmd->add_option("--motor-envelope", setup.motor_envelope,
-                  "paper (eq. 17: braking limited like driving) or robot (each motor's braking, as simulated)");
+  cmd->add_option("--set", setup.sets,
+                  "NAME=VALUE: hold a task parameter at a value (any NAME of --vary; repeatable)");
+  cmd->add_option(
+      "--motor-envelope", setup.motor_envelope,
+      "paper (eq. 17: braking limited like driving) or robot (each motor's braking, as simulated)");
   cmd->add_option("--friction", args->friction, "Guide friction d_f on the body's z rail [N]");
   cmd->add_option("--starts", args->starts, "Multistart per point (default: the task file's)");
   cmd->add_option("--print-level", args->print_level, "IPOPT output level (0-12)");
-  cmd->add_option("--processes", args->processes,
-                  "Worker processes, each solving a contiguous block of the points as a warm-started chain "
-                  "(0: one per core, at most one per 4 points; 1: in this process)");
+  cmd->add_option(
+      "--processes", args->processes,
+      "Worker processes, each solving a contiguous block of the points as a warm-started chain "
+      "(0: one per core, at most one per 4 points; 1: in this process)");
   cmd->add_flag("--cold", setup.cold, "Start every point from the default guess (no warm start)");
   cmd->add_flag("--primal-warm-start", setup.primal_only,
                 "Warm-start from the neighbour's trajectory only, not its multipliers");
@@ -211,7 +228,8 @@ void addSweepCommand(CLI::App& app, Action& action) {
   cmd->add_flag("--no-report", args->no_report, "Do not write report.html");
   cmd->require_subcommand(0, 1);
 
-  CLI::App* merge_cmd = cmd->add_subcommand("merge", "Join the output folders of shards into one sweep");
+  CLI::App* merge_cmd =
+      cmd->add_subcommand("merge", "Join the output folders of shards into one sweep");
   merge_cmd->add_option("out", merge->output, "Output directory of the merged sweep")->required();
   merge_cmd->add_option("dirs", merge->inputs, "Shard output directories")->required();
   merge_cmd->add_flag("--overwrite", merge->overwrite, "Replace an existing merged sweep in OUT");

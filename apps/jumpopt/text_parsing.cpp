@@ -19,7 +19,8 @@ double parseNumber(const std::string& text, const std::string& what) {
 std::vector<double> parseList(const std::string& text, const std::string& what) {
   std::vector<double> values;
   if (text.empty()) return values;  // io::split("") is {""}: "" is an empty list, as before
-  for (const std::string& part : io::split(text, ',')) values.push_back(parseNumber(io::trim(part), what));
+  for (const std::string& part : io::split(text, ','))
+    values.push_back(parseNumber(io::trim(part), what));
   return values;
 }
 

@@ -20,7 +20,8 @@ std::pair<std::string, std::string> splitColumnHeader(const std::string& header)
   return {io::trim(h.substr(0, bracket)), h.substr(bracket + 2, h.size() - bracket - 3)};
 }
 
-const std::vector<double>& CsvTable::column(const std::string& name, const std::string& file) const {
+const std::vector<double>& CsvTable::column(const std::string& name,
+                                            const std::string& file) const {
   const auto it = numbers.find(name);
   if (it == numbers.end()) throw InputError(file, "header", "expected a column '" + name + "'");
   return it->second;
@@ -44,14 +45,17 @@ CsvTable parseCsvTable(const std::string& text, Format format, const std::string
       for (const std::string& f : fields) {
         const auto [name, unit] = splitColumnHeader(f);
         if (name.empty() || std::count(table.names.begin(), table.names.end(), name))
-          throw InputError(file, where, "expected a header of distinct column names, got '" + f + "'");
+          throw InputError(file, where,
+                           "expected a header of distinct column names, got '" + f + "'");
         table.names.push_back(name);
         table.units.push_back(unit);
       }
       continue;
     }
     if (fields.size() != table.names.size())
-      throw InputError(file, where, fmt::format("expected {} fields, got {}", table.names.size(), fields.size()));
+      throw InputError(file, where,
+                       fmt::format("expected {} fields, got {}", table.names.size(),
+                                   fields.size()));
     for (std::size_t c = 0; c < fields.size(); ++c) {
       const std::string& name = table.names[c];
       if (std::count(text_columns.begin(), text_columns.end(), name)) {
@@ -61,7 +65,8 @@ CsvTable parseCsvTable(const std::string& text, Format format, const std::string
       const std::string f = io::trim(fields[c]);
       std::optional<double> value = io::parseFiniteNumber(f);
       if (!value && (f == "nan" || f == "NaN")) value = std::numeric_limits<double>::quiet_NaN();
-      if (!value) throw InputError(file, where + ", column " + name, "expected a number, got '" + f + "'");
+      if (!value)
+        throw InputError(file, where + ", column " + name, "expected a number, got '" + f + "'");
       table.numbers[name].push_back(*value);
     }
     ++table.rows;

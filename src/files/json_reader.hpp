@@ -75,9 +75,12 @@ class Reader {
     out.reserve(value.size());
     for (std::size_t i = 0; i < value.size(); ++i) {
       const json& item = value[i];
-      if (item.is_null()) out.push_back(kNaN);
-      else if (item.is_number()) out.push_back(item.get<double>());
-      else fail(fmt::format("{}[{}]", field, i), "expected a number or null");
+      if (item.is_null())
+        out.push_back(kNaN);
+      else if (item.is_number())
+        out.push_back(item.get<double>());
+      else
+        fail(fmt::format("{}[{}]", field, i), "expected a number or null");
     }
     return out;
   }
@@ -90,8 +93,8 @@ class Reader {
     for (const auto& [name, array] : value.items()) {
       std::vector<double> values = numbers(array, field + "." + name);
       if (values.size() != size)
-        fail(field + "." + name, fmt::format("expected {} values (one per sample), got {}", size,
-                                             values.size()));
+        fail(field + "." + name,
+             fmt::format("expected {} values (one per sample), got {}", size, values.size()));
       out[name] = std::move(values);
     }
     return out;
@@ -102,7 +105,8 @@ class Reader {
     if (got != format.name)
       fail("format", fmt::format("expected \"{}\", got \"{}\"", format.name, got));
     const double version = number(doc, "version", "version");
-    if (version != format.version) fail("version", fmt::format("expected version {}", format.version));
+    if (version != format.version)
+      fail("version", fmt::format("expected version {}", format.version));
   }
 
  private:

@@ -11,10 +11,10 @@
 #include <nlohmann/json.hpp>
 
 #include "jumpopt/files/format.hpp"
+#include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/files/solution_data.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
-#include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
 
 namespace jumpopt::files {
@@ -50,7 +50,9 @@ std::vector<std::string> rowLabels(const trajopt::JumpTask& task) {
 
 }  // namespace
 
-std::string statusWord(const SolveResult& r) { return r.success() ? "solved" : std::string(toString(r.status)); }
+std::string statusWord(const SolveResult& r) {
+  return r.success() ? "solved" : std::string(toString(r.status));
+}
 
 namespace {
 
@@ -72,7 +74,8 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
       {"iterations", s.result.iterations},
       {"solve_time_s", s.result.wall_time},
       {"objective", nullable(s.result.objective)},
-      {"objective_name", task.objective.com_height != 0 ? "-(CoM apex), eq. (10)" : "-(body apex), eq. (11)"},
+      {"objective_name",
+       task.objective.com_height != 0 ? "-(CoM apex), eq. (10)" : "-(body apex), eq. (11)"},
       {"constraint_violation", nullable(s.result.constraint_violation)},
       {"h_max_predicted", s.predicted_apex},
       {"h_max_simulated", v.ran ? nullable(v.simulated_apex) : json(nullptr)},
@@ -92,7 +95,8 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
   if (t.gait) {
     const auto& g = *t.gait;
     double peak = 0.0;
-    for (int a = 0; a < t.tau.rows(); ++a) peak = std::max(peak, t.tau.row(a).cwiseAbs().maxCoeff());
+    for (int a = 0; a < t.tau.rows(); ++a)
+      peak = std::max(peak, t.tau.row(a).cwiseAbs().maxCoeff());
     j["gait"] = {{"desired_velocity", task.gait.desired_velocity},
                  {"touchdown_vertical_velocity", g.touchdown_vertical_velocity},
                  {"flight_time_s", g.flight_time},
@@ -124,8 +128,9 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
   j["constraint_rows"] = labels;
   j["feet_x"] = t.foot_x;
   // Knots and (Hermite–Simpson) midpoints carry the same columns.
-  const auto samples = [&](const Eigen::VectorXd& time, const Eigen::MatrixXd& q, const Eigen::MatrixXd& qd,
-                           const Eigen::MatrixXd& qdd, const Eigen::MatrixXd& tau, const Eigen::MatrixXd& force) {
+  const auto samples = [&](const Eigen::VectorXd& time, const Eigen::MatrixXd& q,
+                           const Eigen::MatrixXd& qd, const Eigen::MatrixXd& qdd,
+                           const Eigen::MatrixXd& tau, const Eigen::MatrixXd& force) {
     return nlohmann::json{{"t", std::vector<double>(time.data(), time.data() + time.size())},
                           {"q", rowMap(model.coordinateNames(), q)},
                           {"qd", rowMap(model.coordinateNames(), qd)},
@@ -148,11 +153,10 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
   json motors = json::object();
   for (int jnt : model.actuatedJoints()) {
     const Motor& m = *model.joints[jnt].motor;
-    motors[model.joints[jnt].name] = {
-        {"tau_peak", m.gear_ratio * m.tau_max},
-        {"omega_c", m.omega_c / m.gear_ratio},
-        {"omega_max", m.omega_max / m.gear_ratio},
-        {"braking", motorBrakingName(m.braking)}};
+    motors[model.joints[jnt].name] = {{"tau_peak", m.gear_ratio * m.tau_max},
+                                      {"omega_c", m.omega_c / m.gear_ratio},
+                                      {"omega_max", m.omega_max / m.gear_ratio},
+                                      {"braking", motorBrakingName(m.braking)}};
   }
   j["motors"] = motors;
   j["motor_envelope"] = trajopt::motorEnvelopeName(task.motor_envelope);
@@ -163,14 +167,16 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
                            {"free", a < task.gear_ratio.size() && task.gear_ratio[a].free}};
   json lengths = json::object();
   for (std::size_t i = 0; i < t.link_length.size() && i < task.link_lengths.size(); ++i)
-    lengths[task.link_lengths[i].link] = {{"value", t.link_length[i]}, {"free", task.link_lengths[i].length.free}};
+    lengths[task.link_lengths[i].link] = {{"value", t.link_length[i]},
+                                          {"free", task.link_lengths[i].length.free}};
   j["design"] = {{"gear_ratio", gears}, {"link_lengths", lengths}};
   return j;
 }
 
 /// One line per sample: t, q, q̇, τ, d (the columns of knots.csv).
-std::string samplesCsv(Format format, const TaskFile& file, const Eigen::VectorXd& time, const Eigen::MatrixXd& q,
-                       const Eigen::MatrixXd& qd, const Eigen::MatrixXd& tau, const Eigen::MatrixXd& force) {
+std::string samplesCsv(Format format, const TaskFile& file, const Eigen::VectorXd& time,
+                       const Eigen::MatrixXd& q, const Eigen::MatrixXd& qd,
+                       const Eigen::MatrixXd& tau, const Eigen::MatrixXd& force) {
   const Model& model = file.task.model;
   std::string out = csvFormatLine(format) + "t [s]";
   for (const auto& c : model.coordinateNames()) out += ",q." + c;
@@ -205,13 +211,15 @@ std::string knotsCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {
 
 std::string torqueCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {
   const auto actuators = actuatorNames(file.task.model);
-  std::string out = csvFormatLine(kTorqueCsv) + "# tau(t) = sum_i c_i (t / T)^i, T = " +
-                    fmt::format("{:.17g}", t.duration) + " s\nactuator";
+  std::string out = csvFormatLine(kTorqueCsv) +
+                    "# tau(t) = sum_i c_i (t / T)^i, T = " + fmt::format("{:.17g}", t.duration) +
+                    " s\nactuator";
   for (int i = 0; i < t.tau_coefficients.cols(); ++i) out += ",c" + std::to_string(i) + " [N m]";
   out += "\n";
   for (int a = 0; a < t.tau_coefficients.rows(); ++a) {
     out += actuators[a];
-    for (int i = 0; i < t.tau_coefficients.cols(); ++i) out += fmt::format(",{:.17g}", t.tau_coefficients(a, i));
+    for (int i = 0; i < t.tau_coefficients.cols(); ++i)
+      out += fmt::format(",{:.17g}", t.tau_coefficients(a, i));
     out += "\n";
   }
   return out;
@@ -222,13 +230,16 @@ namespace {
 /// The rows `names` of a solution's series as a matrix (one column per knot); std::runtime_error
 /// naming the first missing or short row.
 Eigen::MatrixXd rowsOf(const std::map<std::string, std::vector<double>>& series,
-                       const std::vector<std::string>& names, std::size_t columns, const char* what) {
+                       const std::vector<std::string>& names, std::size_t columns,
+                       const char* what) {
   Eigen::MatrixXd m(static_cast<Eigen::Index>(names.size()), static_cast<Eigen::Index>(columns));
   for (std::size_t i = 0; i < names.size(); ++i) {
     const auto it = series.find(names[i]);
     if (it == series.end()) throw std::runtime_error(std::string(what) + " has no row " + names[i]);
-    if (it->second.size() != columns) throw std::runtime_error(std::string(what) + "." + names[i] + " has the wrong length");
-    for (std::size_t k = 0; k < columns; ++k) m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = it->second[k];
+    if (it->second.size() != columns)
+      throw std::runtime_error(std::string(what) + "." + names[i] + " has the wrong length");
+    for (std::size_t k = 0; k < columns; ++k)
+      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = it->second[k];
   }
   return m;
 }
@@ -252,7 +263,8 @@ trajopt::JumpTrajectory readWarmStart(const std::string& path, const trajopt::Ju
       // The coefficients themselves: the warm start then reproduces τ exactly, not a refit of
       // its knot samples (a resumed sweep gives the same points as an uninterrupted one).
       const std::size_t terms = data.tau_coefficients.begin()->second.size();
-      t.tau_coefficients = rowsOf(data.tau_coefficients, actuators, terms, "tau_polynomial.coefficients");
+      t.tau_coefficients =
+          rowsOf(data.tau_coefficients, actuators, terms, "tau_polynomial.coefficients");
     }
     if (!std::isfinite(data.T)) throw std::runtime_error("summary.T is missing");
     t.duration = data.T;
@@ -261,21 +273,26 @@ trajopt::JumpTrajectory readWarmStart(const std::string& path, const trajopt::Ju
     if (data.gear_ratio.size() == actuators.size())
       for (const auto& name : actuators) t.gear_ratio.push_back(data.gear_ratio.at(name).value);
     bool same_links = data.link_lengths.size() == task.link_lengths.size();
-    for (const auto& l : task.link_lengths) same_links = same_links && data.link_lengths.count(l.link) > 0;
+    for (const auto& l : task.link_lengths)
+      same_links = same_links && data.link_lengths.count(l.link) > 0;
     if (same_links)
-      for (const auto& l : task.link_lengths) t.link_length.push_back(data.link_lengths.at(l.link).value);
+      for (const auto& l : task.link_lengths)
+        t.link_length.push_back(data.link_lengths.at(l.link).value);
     return t;
   } catch (const std::exception& e) {
-    throw InputError(path, "knots", std::string("does not match the task's robot and stance: ") + e.what());
+    throw InputError(path, "knots",
+                     std::string("does not match the task's robot and stance: ") + e.what());
   }
 }
 
-void writeSolutionFiles(const std::filesystem::path& dir, const TaskFile& file, const trajopt::JumpSolution& s,
-                        bool simulation) {
+void writeSolutionFiles(const std::filesystem::path& dir, const TaskFile& file,
+                        const trajopt::JumpSolution& s, bool simulation) {
   io::writeFileAtomically(dir / "solution.json", solutionJsonText(file, s));
   io::writeFileAtomically(dir / "knots.csv", knotsCsv(file, s.trajectory));
-  if (s.trajectory.midpoints) io::writeFileAtomically(dir / "midpoints.csv", midpointsCsv(file, s.trajectory));
-  if (s.trajectory.tau_coefficients.size() > 0) io::writeFileAtomically(dir / "torque.csv", torqueCsv(file, s.trajectory));
+  if (s.trajectory.midpoints)
+    io::writeFileAtomically(dir / "midpoints.csv", midpointsCsv(file, s.trajectory));
+  if (s.trajectory.tau_coefficients.size() > 0)
+    io::writeFileAtomically(dir / "torque.csv", torqueCsv(file, s.trajectory));
   if (s.verification.ran && simulation) {
     files::writeSimulationJson(dir / "simulation.json", file.task.model, s.verification.simulation);
     files::writeSimulationCsv(dir / "simulation.csv", file.task.model, s.verification.simulation);

@@ -3,10 +3,10 @@
 
 #include <fmt/format.h>
 
+#include "json_reader.hpp"
 #include "jumpopt/files/solution_data.hpp"
 #include "jumpopt/io/number_text.hpp"
 #include "jumpopt/io/text.hpp"
-#include "json_reader.hpp"
 
 namespace jumpopt::files {
 
@@ -17,8 +17,10 @@ using detail::Reader;
 
 void readTorquePolynomial(const Reader& r, const json& doc, SolutionData& s) {
   if (!doc.contains("tau_polynomial") || doc["tau_polynomial"].is_null()) return;
-  const json& coefficients = r.require(doc["tau_polynomial"], "coefficients", "tau_polynomial.coefficients");
-  if (!coefficients.is_object()) r.fail("tau_polynomial.coefficients", "expected an object of arrays");
+  const json& coefficients =
+      r.require(doc["tau_polynomial"], "coefficients", "tau_polynomial.coefficients");
+  if (!coefficients.is_object())
+    r.fail("tau_polynomial.coefficients", "expected an object of arrays");
   std::size_t terms = 0;
   for (const auto& [name, row] : coefficients.items()) {
     const std::string field = "tau_polynomial.coefficients." + name;
@@ -39,9 +41,11 @@ void readDesign(const Reader& r, const json& doc, SolutionData& s) {
     for (const auto& [name, entry] : it->items()) {
       SolutionData::DesignValue v;
       v.value = r.number(entry, "value", field + "." + name + ".value");
-      if (!std::isfinite(v.value)) r.fail(field + "." + name + ".value", "expected a finite number");
+      if (!std::isfinite(v.value))
+        r.fail(field + "." + name + ".value", "expected a finite number");
       const auto free = entry.find("free");
-      if (free != entry.end() && !free->is_boolean()) r.fail(field + "." + name + ".free", "expected true or false");
+      if (free != entry.end() && !free->is_boolean())
+        r.fail(field + "." + name + ".free", "expected true or false");
       v.free = free != entry.end() && free->get<bool>();
       out[name] = v;
     }
@@ -101,14 +105,17 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
       if (!(limits.tau_peak > 0 && limits.omega_c >= 0 && limits.omega_max > limits.omega_c))
         r.fail(field, "expected tau_peak > 0 and 0 <= omega_c < omega_max");
       // Absent in files written before the motors' braking was modelled: the default.
-      if (const std::string braking = r.string(motor, "braking", field + ".braking"); !braking.empty()) {
-        if (braking == motorBrakingName(MotorBraking::Mirrored)) limits.braking = MotorBraking::Mirrored;
+      if (const std::string braking = r.string(motor, "braking", field + ".braking");
+          !braking.empty()) {
+        if (braking == motorBrakingName(MotorBraking::Mirrored))
+          limits.braking = MotorBraking::Mirrored;
         else if (braking != motorBrakingName(MotorBraking::CurrentLimit))
           r.fail(field + ".braking", "expected current_limit or mirrored, got '" + braking + "'");
       }
       s.motors[name] = limits;
     }
-  if (const std::string envelope = r.string(doc, "motor_envelope", "motor_envelope"); !envelope.empty()) {
+  if (const std::string envelope = r.string(doc, "motor_envelope", "motor_envelope");
+      !envelope.empty()) {
     if (envelope != "paper" && envelope != "robot")
       r.fail("motor_envelope", "expected paper or robot, got '" + envelope + "'");
     s.robot_motor_envelope = envelope == "robot";
@@ -117,34 +124,44 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
 }
 
 CsvTable readKnotsCsv(const std::filesystem::path& file) {
-  return parseCsvTable(io::readTextFile(file.string(), io::kMaxResultFileBytes), kKnotsCsv, file.string());
+  return parseCsvTable(io::readTextFile(file.string(), io::kMaxResultFileBytes), kKnotsCsv,
+                       file.string());
 }
 
 CsvTable readMidpointsCsv(const std::filesystem::path& file) {
-  return parseCsvTable(io::readTextFile(file.string(), io::kMaxResultFileBytes), kMidpointsCsv, file.string());
+  return parseCsvTable(io::readTextFile(file.string(), io::kMaxResultFileBytes), kMidpointsCsv,
+                       file.string());
 }
 
 TorquePolynomialData readTorqueCsv(const std::filesystem::path& file) {
-  const CsvTable table = parseCsvTable(io::readTextFile(file.string(), io::kMaxResultFileBytes), kTorqueCsv,
-                                       file.string(), {"actuator"});
+  const CsvTable table = parseCsvTable(io::readTextFile(file.string(), io::kMaxResultFileBytes),
+                                       kTorqueCsv, file.string(), {"actuator"});
   TorquePolynomialData out;
   // The comment "tau(t) = sum_i c_i (t / T)^i, T = <T> s" holds the duration.
   for (const std::string& comment : table.comments) {
     const auto at = comment.find("T = ");
-    if (at == std::string::npos || comment.size() < at + 6 || comment.substr(comment.size() - 2) != " s") continue;
-    const std::optional<double> T = io::parseFiniteNumber(comment.substr(at + 4, comment.size() - at - 6));
+    if (at == std::string::npos || comment.size() < at + 6 ||
+        comment.substr(comment.size() - 2) != " s")
+      continue;
+    const std::optional<double> T =
+        io::parseFiniteNumber(comment.substr(at + 4, comment.size() - at - 6));
     if (T && *T > 0) out.T = *T;
   }
-  if (!std::isfinite(out.T)) throw InputError(file.string(), "line 2", "expected '# tau(t) = sum_i c_i (t / T)^i, T = <T> s'");
+  if (!std::isfinite(out.T))
+    throw InputError(file.string(), "line 2",
+                     "expected '# tau(t) = sum_i c_i (t / T)^i, T = <T> s'");
   if (table.names.empty() || table.names[0] != "actuator")
     throw InputError(file.string(), "header", "expected actuator,c0 [N m],c1 [N m],...");
-  out.actuators = table.text.count("actuator") ? table.text.at("actuator") : std::vector<std::string>();
+  out.actuators =
+      table.text.count("actuator") ? table.text.at("actuator") : std::vector<std::string>();
   for (std::size_t i = 1; i < table.names.size(); ++i)
     if (table.names[i] != "c" + std::to_string(i - 1))
-      throw InputError(file.string(), "header", fmt::format("expected the column c{}, got '{}'", i - 1, table.names[i]));
+      throw InputError(file.string(), "header",
+                       fmt::format("expected the column c{}, got '{}'", i - 1, table.names[i]));
   for (std::size_t a = 0; a < out.actuators.size(); ++a) {
     std::vector<double> row;
-    for (std::size_t i = 1; i < table.names.size(); ++i) row.push_back(table.numbers.at(table.names[i])[a]);
+    for (std::size_t i = 1; i < table.names.size(); ++i)
+      row.push_back(table.numbers.at(table.names[i])[a]);
     out.coefficients.push_back(std::move(row));
   }
   return out;

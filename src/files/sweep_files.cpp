@@ -7,9 +7,9 @@
 
 #include <fmt/format.h>
 
+#include "json_reader.hpp"
 #include "jumpopt/files/format.hpp"
 #include "jumpopt/input_error.hpp"
-#include "json_reader.hpp"
 #include "jumpopt/io/csv.hpp"
 #include "jumpopt/io/number_text.hpp"
 #include "jumpopt/io/text.hpp"
@@ -25,19 +25,32 @@ double number(const std::string& text, const std::string& field, const std::stri
 std::string csvQuoted(const std::string& text) {
   std::string out = "\"";
   for (char c : text) {
-    if (c == '"') out += "\"\"";
-    else if (c == '\n' || c == '\r') out += ' ';
-    else out += c;
+    if (c == '"')
+      out += "\"\"";
+    else if (c == '\n' || c == '\r')
+      out += ' ';
+    else
+      out += c;
   }
   return out + "\"";
 }
 
 std::string num(double v) { return std::isnan(v) ? std::string("nan") : fmt::format("{}", v); }
 
-constexpr const char* kColumns[] = {"value",          "status", "objective", "energy",
-                                    "eta",            "T",      "iterations", "time_s",
-                                    "simulated_apex", "index",  "predicted_apex",
-                                    "simulated_energy", "start", "message"};
+constexpr const char* kColumns[] = {"value",
+                                    "status",
+                                    "objective",
+                                    "energy",
+                                    "eta",
+                                    "T",
+                                    "iterations",
+                                    "time_s",
+                                    "simulated_apex",
+                                    "index",
+                                    "predicted_apex",
+                                    "simulated_energy",
+                                    "start",
+                                    "message"};
 
 }  // namespace
 
@@ -50,11 +63,13 @@ std::string sweepCsvText(const SweepTable& table) {
   for (const char* c : kColumns) header += (header.empty() ? "" : ",") + std::string(c);
   out += header + "\n";
   std::vector<SweepRow> rows = table.rows;
-  std::sort(rows.begin(), rows.end(), [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
+  std::sort(rows.begin(), rows.end(),
+            [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
   for (const SweepRow& r : rows) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", num(r.value), r.status, num(r.objective),
-                       num(r.energy), num(r.eta), num(r.T), r.iterations, num(r.time_s), num(r.simulated_apex),
-                       r.index, num(r.predicted_apex), num(r.simulated_energy), r.start, csvQuoted(r.message));
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", num(r.value), r.status,
+                       num(r.objective), num(r.energy), num(r.eta), num(r.T), r.iterations,
+                       num(r.time_s), num(r.simulated_apex), r.index, num(r.predicted_apex),
+                       num(r.simulated_energy), r.start, csvQuoted(r.message));
   }
   return out;
 }
@@ -68,7 +83,8 @@ SweepTable parseSweepCsv(const std::string& text, const std::string& file_label)
       if (n >= 0 && n == std::floor(n) && n <= 1e7) return n;
     } catch (const InputError&) {
     }
-    throw InputError(file_label, where, "expected '# points: COUNT' with a whole COUNT, got '" + f + "'");
+    throw InputError(file_label, where,
+                     "expected '# points: COUNT' with a whole COUNT, got '" + f + "'");
   };
   std::istringstream in(text);
   std::string line;
@@ -96,11 +112,13 @@ SweepTable parseSweepCsv(const std::string& text, const std::string& file_label)
       for (std::size_t c = 0; c < fields.size(); ++c) column[io::trim(fields[c])] = c;
       for (const char* c : kColumns)
         if (!column.count(c))
-          throw InputError(file_label, where, std::string("expected a header with the column '") + c + "'");
+          throw InputError(file_label, where,
+                           std::string("expected a header with the column '") + c + "'");
       continue;
     }
     if (fields.size() != column.size())
-      throw InputError(file_label, where, fmt::format("expected {} fields, got {}", column.size(), fields.size()));
+      throw InputError(file_label, where,
+                       fmt::format("expected {} fields, got {}", column.size(), fields.size()));
     const auto field = [&](const char* name) { return io::trim(fields[column.at(name)]); };
     const auto value = [&](const char* name) {
       const std::string f = field(name);
@@ -108,14 +126,17 @@ SweepTable parseSweepCsv(const std::string& text, const std::string& file_label)
       try {
         return number(f, file_label, name);
       } catch (const InputError&) {
-        throw InputError(file_label, where + ", column " + name, "expected a number, got '" + f + "'");
+        throw InputError(file_label, where + ", column " + name,
+                         "expected a number, got '" + f + "'");
       }
     };
     SweepRow r;
     r.value = value("value");
-    if (!std::isfinite(r.value)) throw InputError(file_label, where + ", column value", "expected a finite value");
+    if (!std::isfinite(r.value))
+      throw InputError(file_label, where + ", column value", "expected a finite value");
     r.status = field("status");
-    if (r.status.empty()) throw InputError(file_label, where + ", column status", "expected a status");
+    if (r.status.empty())
+      throw InputError(file_label, where + ", column status", "expected a status");
     r.objective = value("objective");
     r.energy = value("energy");
     r.eta = value("eta");
@@ -135,11 +156,14 @@ SweepTable parseSweepCsv(const std::string& text, const std::string& file_label)
     table.rows.push_back(r);
   }
   if (column.empty()) throw InputError(file_label, "", "expected a header line (not a sweep.csv?)");
-  if (table.parameter.empty()) throw InputError(file_label, "", "expected a first line '# parameter: NAME'");
-  std::sort(table.rows.begin(), table.rows.end(), [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
+  if (table.parameter.empty())
+    throw InputError(file_label, "", "expected a first line '# parameter: NAME'");
+  std::sort(table.rows.begin(), table.rows.end(),
+            [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
   for (std::size_t i = 1; i < table.rows.size(); ++i)
     if (table.rows[i].index == table.rows[i - 1].index)
-      throw InputError(file_label, "index", fmt::format("point {} appears twice", table.rows[i].index));
+      throw InputError(file_label, "index",
+                       fmt::format("point {} appears twice", table.rows[i].index));
   return table;
 }
 
@@ -149,11 +173,14 @@ SweepTable readSweepCsv(const std::filesystem::path& file) {
 
 SweepMinimum findMinimumEta(const std::vector<SweepRow>& rows_in) {
   std::vector<SweepRow> rows = rows_in;
-  std::sort(rows.begin(), rows.end(), [](const SweepRow& a, const SweepRow& b) { return a.value < b.value; });
+  std::sort(rows.begin(), rows.end(),
+            [](const SweepRow& a, const SweepRow& b) { return a.value < b.value; });
   SweepMinimum m;
   int best = -1;
   for (int i = 0; i < static_cast<int>(rows.size()); ++i)
-    if (rows[i].solved() && std::isfinite(rows[i].eta) && (best < 0 || rows[i].eta < rows[best].eta)) best = i;
+    if (rows[i].solved() && std::isfinite(rows[i].eta) &&
+        (best < 0 || rows[i].eta < rows[best].eta))
+      best = i;
   if (best < 0) {
     m.note = "no solved point with a finite eta";
     return m;
@@ -165,11 +192,13 @@ SweepMinimum findMinimumEta(const std::vector<SweepRow>& rows_in) {
   m.refined_value = m.value;
   m.refined_eta = m.eta;
   const auto usable = [&](int i) {
-    return i >= 0 && i < static_cast<int>(rows.size()) && rows[i].solved() && std::isfinite(rows[i].eta);
+    return i >= 0 && i < static_cast<int>(rows.size()) && rows[i].solved() &&
+           std::isfinite(rows[i].eta);
   };
   if (!usable(best - 1) || !usable(best + 1)) {
-    m.note = (best == 0 || best + 1 == static_cast<int>(rows.size())) ? "the minimum is at an end of the range"
-                                                                       : "a neighbour of the minimum was not solved";
+    m.note = (best == 0 || best + 1 == static_cast<int>(rows.size()))
+                 ? "the minimum is at an end of the range"
+                 : "a neighbour of the minimum was not solved";
     return m;
   }
   const double x0 = rows[best - 1].value, x1 = rows[best].value, x2 = rows[best + 1].value;
@@ -208,7 +237,8 @@ SweepSummary summarizeSweep(const SweepTable& table, const std::filesystem::path
     by_value.push_back(&r);
     if (std::isfinite(r.energy) && std::isfinite(r.simulated_energy) && r.energy != 0)
       worst_energy_mismatch =
-          std::max(worst_energy_mismatch, std::abs(r.simulated_energy - r.energy) / std::abs(r.energy));
+          std::max(worst_energy_mismatch,
+                   std::abs(r.simulated_energy - r.energy) / std::abs(r.energy));
   }
   std::sort(by_value.begin(), by_value.end(),
             [](const SweepRow* a, const SweepRow* b) { return a->value < b->value; });
@@ -254,7 +284,10 @@ std::string sweepSummaryJsonText(const SweepSummary& s) {
   j["points"] = s.points;
   json failed = json::array();
   for (const auto& f : s.failed)
-    failed.push_back({{"index", f.index}, {"value", nullable(f.value)}, {"status", f.status}, {"message", f.message}});
+    failed.push_back({{"index", f.index},
+                      {"value", nullable(f.value)},
+                      {"status", f.status},
+                      {"message", f.message}});
   j["finished"] = s.finished;
   j["solved"] = s.solved;
   j["missing"] = s.missing;
@@ -262,10 +295,12 @@ std::string sweepSummaryJsonText(const SweepSummary& s) {
   j["energy_increasing_in_value"] =
       s.energy_increasing_in_value ? json(*s.energy_increasing_in_value) : json(nullptr);
   j["energy_vs_simulation_max_relative_difference"] =
-      s.energy_vs_simulation_max_relative_difference ? json(*s.energy_vs_simulation_max_relative_difference)
-                                                     : json(nullptr);
+      s.energy_vs_simulation_max_relative_difference
+          ? json(*s.energy_vs_simulation_max_relative_difference)
+          : json(nullptr);
   if (s.has_min_eta) {
-    j["min_eta"] = {{"grid", {{"index", s.min_eta_index}, {"value", s.min_eta_value}, {"eta", s.min_eta}}},
+    j["min_eta"] = {{"grid",
+                     {{"index", s.min_eta_index}, {"value", s.min_eta_value}, {"eta", s.min_eta}}},
                     {"refined",
                      {{"value", nullable(s.min_eta_refined_value)},
                       {"eta", nullable(s.min_eta_refined_eta)},
@@ -286,7 +321,8 @@ SweepSummary readSweepSummary(const std::filesystem::path& file) {
   SweepSummary s;
   const auto whole = [&](const json& object, const char* key, const std::string& field) {
     const double v = r.number(object, key, field);
-    if (!(std::isfinite(v) && v >= 0 && v == std::floor(v) && v < 1e9)) r.fail(field, "expected a count");
+    if (!(std::isfinite(v) && v >= 0 && v == std::floor(v) && v < 1e9))
+      r.fail(field, "expected a count");
     return static_cast<int>(v);
   };
   s.parameter = r.string(doc, "parameter", "parameter");

@@ -71,8 +71,10 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view con
   std::filesystem::rename(temporary, path, ec);
   if (ec) {
     std::filesystem::remove(temporary);
-    throw std::runtime_error("cannot write '" + path.string() + "': renaming the temporary file "
-                             "failed: " + ec.message());
+    throw std::runtime_error("cannot write '" + path.string() +
+                             "': renaming the temporary file "
+                             "failed: " +
+                             ec.message());
   }
 }
 

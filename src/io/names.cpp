@@ -14,10 +14,14 @@ std::pair<char32_t, std::size_t> decode(std::string_view text, std::size_t at) {
   if (lead < 0x80) return {lead, 1};
   std::size_t length = 0;
   char32_t cp = 0;
-  if ((lead & 0xE0) == 0xC0) length = 2, cp = lead & 0x1F;
-  else if ((lead & 0xF0) == 0xE0) length = 3, cp = lead & 0x0F;
-  else if ((lead & 0xF8) == 0xF0) length = 4, cp = lead & 0x07;
-  else return {0, 0};
+  if ((lead & 0xE0) == 0xC0)
+    length = 2, cp = lead & 0x1F;
+  else if ((lead & 0xF0) == 0xE0)
+    length = 3, cp = lead & 0x0F;
+  else if ((lead & 0xF8) == 0xF0)
+    length = 4, cp = lead & 0x07;
+  else
+    return {0, 0};
   if (at + length > text.size()) return {0, 0};
   for (std::size_t i = 1; i < length; ++i) {
     if ((byte(at + i) & 0xC0) != 0x80) return {0, 0};
@@ -42,7 +46,9 @@ std::string nameProblem(std::string_view name) {
   for (std::size_t at = 0; at < name.size();) {
     const auto [cp, length] = decode(name, at);
     if (length == 0) return fmt::format("is not valid UTF-8 (byte {})", at);
-    if (forbidden(cp)) return fmt::format("contains a control character (U+{:04X}) at byte {}", static_cast<unsigned>(cp), at);
+    if (forbidden(cp))
+      return fmt::format("contains a control character (U+{:04X}) at byte {}",
+                         static_cast<unsigned>(cp), at);
     at += length;
   }
   return {};

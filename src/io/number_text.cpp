@@ -19,14 +19,17 @@ std::optional<double> parseFiniteNumber(std::string_view text) {
   if (text.empty() || text.front() == '+') return std::nullopt;
   double value = 0.0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) return std::nullopt;
+  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
+    return std::nullopt;
   return value;
 }
 
-double requireFiniteNumber(std::string_view text, const std::string& source, const std::string& what) {
+double requireFiniteNumber(std::string_view text, const std::string& source,
+                           const std::string& what) {
   const std::optional<double> value = parseFiniteNumber(text);
   if (!value)
-    throw InputError(source, "", "expected a finite decimal number for " + what + ", got '" + trim(text) + "'");
+    throw InputError(source, "",
+                     "expected a finite decimal number for " + what + ", got '" + trim(text) + "'");
   return *value;
 }
 
@@ -37,7 +40,8 @@ std::pair<std::string, double> parseAssignment(std::string_view text, const std:
     throw InputError("", what, "expected NAME=VALUE, got '" + std::string(text) + "'");
   const std::string value = trim(text.substr(equals + 1));
   const std::optional<double> number = parseFiniteNumber(value);
-  if (!number) throw InputError("", what + " " + name, "expected a finite number, got '" + value + "'");
+  if (!number)
+    throw InputError("", what + " " + name, "expected a finite number, got '" + value + "'");
   return {name, *number};
 }
 

@@ -67,8 +67,10 @@ void finish(Worker& w, std::vector<std::string>& failures) {
   ::close(w.fd);
   w.open = false;
   const int status = waitForExit(w.pid);
-  if (!exitedCleanly(status)) failures[w.job] = "its worker process " + describeExit(status);
-  else if (!w.buffer.empty()) failures[w.job] = "its worker process sent a truncated message";
+  if (!exitedCleanly(status))
+    failures[w.job] = "its worker process " + describeExit(status);
+  else if (!w.buffer.empty())
+    failures[w.job] = "its worker process sent a truncated message";
 }
 
 }  // namespace
@@ -120,7 +122,8 @@ std::vector<std::string> runInWorkerProcesses(const ProcessPoolJobs& jobs, const
     if (::poll(polls.data(), polls.size(), 200) < 0) {
       if (errno == EINTR) continue;  // a signal: check the stop, poll again
       // Anything else would fail again at once: stop the workers rather than spin.
-      const std::string why = std::string("polling the worker processes failed: ") + std::strerror(errno);
+      const std::string why =
+          std::string("polling the worker processes failed: ") + std::strerror(errno);
       for (Worker& w : running) {
         ::kill(w.pid, SIGKILL);
         finish(w, failures);
@@ -139,7 +142,8 @@ std::vector<std::string> runInWorkerProcesses(const ProcessPoolJobs& jobs, const
         failures[w.job] = std::string("its worker process sent what cannot be read: ") + e.what();
       }
     }
-    running.erase(std::remove_if(running.begin(), running.end(), [](const Worker& w) { return !w.open; }),
+    running.erase(std::remove_if(running.begin(), running.end(),
+                                 [](const Worker& w) { return !w.open; }),
                   running.end());
   }
   return failures;

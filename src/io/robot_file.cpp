@@ -8,8 +8,8 @@
 #include <fmt/format.h>
 #include <Eigen/Eigenvalues>
 
-#include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/io/text.hpp"
+#include "jumpopt/model/dynamics.hpp"
 #include "yaml_reader.hpp"
 
 namespace jumpopt {
@@ -59,8 +59,8 @@ Body<double> parseBody(const YamlValue& value) {
 }
 
 Motor parseMotor(const YamlValue& value) {
-  const YamlMap map =
-      value.map({"gear_ratio", "tau_max", "omega_c", "omega_max", "torque_constant", "resistance", "braking"});
+  const YamlMap map = value.map({"gear_ratio", "tau_max", "omega_c", "omega_max", "torque_constant",
+                                 "resistance", "braking"});
   Motor motor;
   motor.gear_ratio = map.required("gear_ratio").positive();
   motor.tau_max = map.required("tau_max").positive("N m");
@@ -72,10 +72,12 @@ Motor parseMotor(const YamlValue& value) {
                              "(the torque falls from the cut-off speed omega_c to zero at "
                              "omega_max)",
                              motor.omega_max, motor.omega_c));
-  if (const auto kt = map.optional("torque_constant")) motor.torque_constant = kt->positive("N m/A");
+  if (const auto kt = map.optional("torque_constant"))
+    motor.torque_constant = kt->positive("N m/A");
   if (const auto r = map.optional("resistance")) motor.resistance = r->positive("ohm");
   if (map.has("torque_constant") != map.has("resistance"))
-    value.fail("give both torque_constant and resistance (the electrical model needs both), or neither");
+    value.fail(
+        "give both torque_constant and resistance (the electrical model needs both), or neither");
   if (const auto braking = map.optional("braking"))
     motor.braking = braking->choice({motorBrakingName(MotorBraking::CurrentLimit),
                                      motorBrakingName(MotorBraking::Mirrored)}) == 0
@@ -330,8 +332,10 @@ std::string robotFileText(const Model& model, const std::string& comment) {
   for (int a = 0; a < 3; ++a) {
     const BodyCoordinate& c = model.body.coordinates[a];
     out += fmt::format("    {}: {{mode: {}", kBodyAxisNames[a], kModes[static_cast<int>(c.mode)]);
-    if (c.mode == CoordinateMode::Free) out += ", friction: " + number(c.friction);
-    else out += ", value: " + number(c.value);
+    if (c.mode == CoordinateMode::Free)
+      out += ", friction: " + number(c.friction);
+    else
+      out += ", value: " + number(c.value);
     out += "}\n";
   }
   if (!model.joints.empty()) out += "joints:\n";
@@ -345,20 +349,24 @@ std::string robotFileText(const Model& model, const std::string& comment) {
       out += "    motor: {gear_ratio: " + number(m.gear_ratio) + ", tau_max: " + number(m.tau_max) +
              ", omega_c: " + number(m.omega_c) + ", omega_max: " + number(m.omega_max);
       if (m.hasElectricalModel())
-        out += ", torque_constant: " + number(m.torque_constant) + ", resistance: " + number(m.resistance);
-      if (m.braking != MotorBraking::CurrentLimit) out += std::string(", braking: ") + motorBrakingName(m.braking);
+        out += ", torque_constant: " + number(m.torque_constant) +
+               ", resistance: " + number(m.resistance);
+      if (m.braking != MotorBraking::CurrentLimit)
+        out += std::string(", braking: ") + motorBrakingName(m.braking);
       out += "}\n";
     }
     const Link<double>& link = joint.link;
-    out += "    link: {name: " + link.name + ", mass: " + number(link.mass) + ", length: " + number(link.length) +
-           ", com: " + pair(link.com) + ", inertia: " + number(link.inertia) + "}\n";
+    out += "    link: {name: " + link.name + ", mass: " + number(link.mass) +
+           ", length: " + number(link.length) + ", com: " + pair(link.com) +
+           ", inertia: " + number(link.inertia) + "}\n";
   }
   if (!model.feet.empty()) out += "feet:\n";
   for (const auto& foot : model.feet) {
     out += "  - name: " + foot.name + "\n    link: " + model.frameName(foot.frame) +
            "\n    position: " + pair(foot.position) + "\n";
     if (foot.rail)
-      out += fmt::format("    rail: {{held: {}, friction: {}}}\n", kBodyAxisNames[static_cast<int>(foot.rail->held)],
+      out += fmt::format("    rail: {{held: {}, friction: {}}}\n",
+                         kBodyAxisNames[static_cast<int>(foot.rail->held)],
                          number(foot.rail->friction));
   }
   return out;

@@ -7,10 +7,10 @@
 #include <memory>
 #include <utility>
 
-#include "jumpopt/io/robot_file.hpp"
-#include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/io/names.hpp"
+#include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/io/text.hpp"
+#include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/solve/ipopt_solver.hpp"
 #include "yaml_reader.hpp"
 
@@ -22,7 +22,8 @@ using io::YamlMap;
 using io::YamlValue;
 using trajopt::DesignValue;
 
-DesignValue parseDesignValue(const YamlValue& value, const DesignValue& fallback, std::string_view unit) {
+DesignValue parseDesignValue(const YamlValue& value, const DesignValue& fallback,
+                             std::string_view unit) {
   // A plain number holds the value; a map makes it a decision variable with bounds.
   // Angles ("rad") also take units, like "5 deg".
   const bool angle = unit == "rad";
@@ -73,8 +74,9 @@ std::vector<DesignValue> parseGearRatios(const YamlValue& value, const Model& mo
       if (key != "initial" && key != "free" && key != "bounds") shared = false;
     }
   } else if (!shared) {
-    value.fail("expected a gear ratio, {initial, free, bounds} for every actuated joint, or a map from "
-               "actuated joint names to those");
+    value.fail(
+        "expected a gear ratio, {initial, free, bounds} for every actuated joint, or a map from "
+        "actuated joint names to those");
   }
   if (shared) {
     for (DesignValue& g : out) {
@@ -90,7 +92,8 @@ std::vector<DesignValue> parseGearRatios(const YamlValue& value, const Model& mo
     while (a < model.actuatorCount() && model.joints[model.actuatedJoints()[a]].name != key) ++a;
     if (a == model.actuatorCount()) {
       std::string names;
-      for (int j : model.actuatedJoints()) names += (names.empty() ? "" : ", ") + model.joints[j].name;
+      for (int j : model.actuatedJoints())
+        names += (names.empty() ? "" : ", ") + model.joints[j].name;
       item.fail("no actuated joint named '" + key + "' (the robot's are: " + names + ")");
     }
     out[a] = parseDesignValue(item, out[a], "");
@@ -100,8 +103,10 @@ std::vector<DesignValue> parseGearRatios(const YamlValue& value, const Model& mo
 }
 
 /// `link_lengths:` — a map from link names to lengths (values or DesignValue maps) [m].
-std::vector<trajopt::LinkLengthDesign> parseLinkLengths(const YamlValue& value, const Model& model) {
-  if (!value.node().IsMap()) value.fail("expected a map from link names to lengths, got " + value.describe());
+std::vector<trajopt::LinkLengthDesign> parseLinkLengths(const YamlValue& value,
+                                                        const Model& model) {
+  if (!value.node().IsMap())
+    value.fail("expected a map from link names to lengths, got " + value.describe());
   std::vector<trajopt::LinkLengthDesign> out;
   for (auto it = value.node().begin(); it != value.node().end(); ++it) {
     const std::string key = it->first.Scalar();
@@ -113,7 +118,8 @@ std::vector<trajopt::LinkLengthDesign> parseLinkLengths(const YamlValue& value, 
       item.fail("no link named '" + key + "' (the robot's links are: " + names + ")");
     }
     const double length = model.joints[frame - 1].link.length;
-    if (!(length > 0.0)) item.fail("the link has length 0 in the robot file: there is nothing to scale");
+    if (!(length > 0.0))
+      item.fail("the link has length 0 in the robot file: there is nothing to scale");
     trajopt::LinkLengthDesign design{key, {length, -trajopt::kInfinity, trajopt::kInfinity, false}};
     design.length = parseDesignValue(item, design.length, "m");
     if (!(design.length.initial > 0.0)) item.fail("a link length must be positive");
@@ -146,7 +152,8 @@ void parseSolver(const YamlValue& value, SolverOptions& solver, IpoptOptions& ip
     solver.max_iterations = static_cast<int>(n);
   }
   if (auto v = map.optional("hessian"))
-    solver.hessian = v->choice({"exact", "limited-memory"}) == 0 ? HessianMode::Exact : HessianMode::LimitedMemory;
+    solver.hessian = v->choice({"exact", "limited-memory"}) == 0 ? HessianMode::Exact
+                                                                 : HessianMode::LimitedMemory;
   if (auto v = map.optional("print_level")) {
     const double n = v->nonNegative();
     if (n != std::floor(n) || n > 12) v->fail("expected a whole number from 0 to 12");
@@ -167,7 +174,8 @@ Enum namedChoice(const YamlValue& value, const trajopt::NamedEnumerator<Enum> (&
 int wholeNumber(const YamlValue& v, int lowest, int highest) {
   const double n = v.number();
   if (n != std::floor(n) || n < lowest || n > highest)
-    v.fail("expected a whole number from " + std::to_string(lowest) + " to " + std::to_string(highest));
+    v.fail("expected a whole number from " + std::to_string(lowest) + " to " +
+           std::to_string(highest));
   return static_cast<int>(n);
 }
 
@@ -176,11 +184,33 @@ int wholeNumber(const YamlValue& v, int lowest, int highest) {
 TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_label,
                        const std::string& base_directory) {
   const YamlValue root = io::parseYamlDocument(yaml_text, file_label);
-  const YamlMap map = root.map({"name", "robot", "knots", "order", "transcription", "scheme", "objective",
-                                "height_metric", "goal_height", "stance_feet", "feet", "duration",
-                                "initial_body_height", "initial_body_pitch", "seed_posture", "guide_friction", "ground",
-                                "min_takeoff_velocity", "static_start", "solver", "starts", "energy_model", "gait",
-                                "gear_ratio", "link_lengths", "torque_regularization", "motor_envelope"});
+  const YamlMap map = root.map({"name",
+                                "robot",
+                                "knots",
+                                "order",
+                                "transcription",
+                                "scheme",
+                                "objective",
+                                "height_metric",
+                                "goal_height",
+                                "stance_feet",
+                                "feet",
+                                "duration",
+                                "initial_body_height",
+                                "initial_body_pitch",
+                                "seed_posture",
+                                "guide_friction",
+                                "ground",
+                                "min_takeoff_velocity",
+                                "static_start",
+                                "solver",
+                                "starts",
+                                "energy_model",
+                                "gait",
+                                "gear_ratio",
+                                "link_lengths",
+                                "torque_regularization",
+                                "motor_envelope"});
   TaskFile out;
   trajopt::JumpTask& task = out.task;
   const YamlValue robot = map.required("robot");
@@ -218,8 +248,8 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.objective.com_height = objective.numberOr("com_height", 0.0);
     task.objective.energy = objective.numberOr("energy", 0.0);
     task.objective.cost_of_transport = objective.numberOr("cost_of_transport", 0.0);
-    if (task.objective.body_height == 0.0 && task.objective.com_height == 0.0 && task.objective.energy == 0.0 &&
-        task.objective.cost_of_transport == 0.0 &&
+    if (task.objective.body_height == 0.0 && task.objective.com_height == 0.0 &&
+        task.objective.energy == 0.0 && task.objective.cost_of_transport == 0.0 &&
         !map.has("goal_height"))
       v->fail("every weight is zero and there is no goal_height: nothing to optimize");
   }
@@ -228,14 +258,16 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
                                     sim::toString(trajopt::HeightMetric::CentreOfMass)}) == 0
                              ? trajopt::HeightMetric::Body
                              : trajopt::HeightMetric::CentreOfMass;
-  if (model.bodyIndex(BodyAxis::Z) < 0 && !map.has("height_metric")) task.height_metric = trajopt::HeightMetric::CentreOfMass;
+  if (model.bodyIndex(BodyAxis::Z) < 0 && !map.has("height_metric"))
+    task.height_metric = trajopt::HeightMetric::CentreOfMass;
   if (auto v = map.optional("goal_height")) task.goal_height = v->number("m");
   if (auto v = map.optional("torque_regularization")) task.torque_regularization = v->nonNegative();
   if (auto v = map.optional("motor_envelope"))
-    task.motor_envelope = v->choice({trajopt::motorEnvelopeName(trajopt::MotorEnvelope::Paper),
-                                     trajopt::motorEnvelopeName(trajopt::MotorEnvelope::Robot)}) == 0
-                              ? trajopt::MotorEnvelope::Paper
-                              : trajopt::MotorEnvelope::Robot;
+    task.motor_envelope =
+        v->choice({trajopt::motorEnvelopeName(trajopt::MotorEnvelope::Paper),
+                   trajopt::motorEnvelopeName(trajopt::MotorEnvelope::Robot)}) == 0
+            ? trajopt::MotorEnvelope::Paper
+            : trajopt::MotorEnvelope::Robot;
   if (auto v = map.optional("energy_model")) {
     static constexpr trajopt::EnergyModel models[] = {trajopt::EnergyModel::Mechanical,
                                                       trajopt::EnergyModel::MechanicalPaper,
@@ -247,7 +279,8 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     for (const YamlValue& item : v->list()) {
       const int foot = model.findFoot(item.text());
       if (foot < 0) item.fail("no foot named '" + item.text() + "' in " + out.robot_path);
-      if (std::count(task.stance_feet.begin(), task.stance_feet.end(), foot) > 0) item.fail("foot listed twice");
+      if (std::count(task.stance_feet.begin(), task.stance_feet.end(), foot) > 0)
+        item.fail("foot listed twice");
       task.stance_feet.push_back(foot);
     }
     if (task.stance_feet.empty()) v->fail("expected at least one foot");
@@ -260,16 +293,18 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   task.seed_posture = DofVector<double>::Zero(model.dof());
   const std::vector<std::string> names = model.coordinateNames();
   if (auto v = map.optional("seed_posture")) {
-    if (!v->node().IsMap()) v->fail("expected a map from coordinate names to values, got " + v->describe());
+    if (!v->node().IsMap())
+      v->fail("expected a map from coordinate names to values, got " + v->describe());
     for (auto it = v->node().begin(); it != v->node().end(); ++it) {
       const std::string key = it->first.Scalar();
       const auto pos = std::find(names.begin(), names.end(), key);
       const YamlValue item(it->second, v->path() + "." + key, v->file());
-      if (pos == names.end()) item.fail("no coordinate named '" + key + "' (the robot has: " + [&] {
-        std::string all;
-        for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
-        return all;
-      }() + ")");
+      if (pos == names.end())
+        item.fail("no coordinate named '" + key + "' (the robot has: " + [&] {
+          std::string all;
+          for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+          return all;
+        }() + ")");
       const int index = static_cast<int>(pos - names.begin());
       const bool angle = key != "x" && key != "z";
       task.seed_posture[index] = angle ? item.angle() : item.number("m");
@@ -281,10 +316,12 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
       task.seed_posture[index] = model.body.coordinates[a].value;
   }
   if (auto v = map.optional("feet")) {
-    if (!v->node().IsMap()) v->fail("expected a map from foot names to positions, got " + v->describe());
+    if (!v->node().IsMap())
+      v->fail("expected a map from foot names to positions, got " + v->describe());
     for (auto it = v->node().begin(); it != v->node().end(); ++it) {
       const std::string key = it->first.Scalar();
-      if (model.findFoot(key) < 0) YamlValue(it->second, v->path() + "." + key, v->file()).fail("no foot named '" + key + "'");
+      if (model.findFoot(key) < 0)
+        YamlValue(it->second, v->path() + "." + key, v->file()).fail("no foot named '" + key + "'");
     }
   }
   for (int foot : task.stance_feet) {
@@ -293,13 +330,16 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     if (auto v = map.optional("feet")) {
       for (auto it = v->node().begin(); it != v->node().end(); ++it)
         if (it->first.Scalar() == model.feet[foot].name) {
-          x = parseDesignValue(YamlValue(it->second, v->path() + "." + model.feet[foot].name, v->file()), x, "m");
+          x = parseDesignValue(YamlValue(it->second, v->path() + "." + model.feet[foot].name,
+                                         v->file()),
+                               x, "m");
           given = true;
         }
     }
     if (!given) {
       // Where the seed posture puts the foot.
-      const auto kin = forwardKinematics(model, task.seed_posture, DofVector<double>(DofVector<double>::Zero(model.dof())));
+      const auto kin = forwardKinematics(model, task.seed_posture,
+                                         DofVector<double>(DofVector<double>::Zero(model.dof())));
       x.initial = pointPosition(kin, footPoint(model, foot)).x();
     }
     task.foot_x.push_back(x);
@@ -310,12 +350,15 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   if (auto v = map.optional("initial_body_height"))
     task.initial_body_height = parseDesignValue(*v, task.initial_body_height, "m");
   if (const int iz = model.bodyIndex(BodyAxis::Z); iz >= 0 && !map.has("initial_body_height")) {
-    task.initial_body_height = {task.seed_posture[iz], -trajopt::kInfinity, trajopt::kInfinity, false};
+    task.initial_body_height = {task.seed_posture[iz], -trajopt::kInfinity, trajopt::kInfinity,
+                                false};
   }
   // The body pitch at the first knot: held at the seed posture's unless the task frees it.
   if (const int ia = model.bodyIndex(BodyAxis::Alpha);
-      ia >= 0 && model.body.coordinates[static_cast<int>(BodyAxis::Alpha)].mode == CoordinateMode::Free) {
-    task.initial_body_pitch = {task.seed_posture[ia], -trajopt::kInfinity, trajopt::kInfinity, false};
+      ia >= 0 &&
+      model.body.coordinates[static_cast<int>(BodyAxis::Alpha)].mode == CoordinateMode::Free) {
+    task.initial_body_pitch = {task.seed_posture[ia], -trajopt::kInfinity, trajopt::kInfinity,
+                               false};
     if (auto v = map.optional("initial_body_pitch"))
       task.initial_body_pitch = parseDesignValue(*v, task.initial_body_pitch, "rad");
   } else if (auto v = map.optional("initial_body_pitch")) {
@@ -336,20 +379,23 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     if (auto m = ground.optional("mu")) task.friction_mu = m->positive();
     if (auto m = ground.optional("friction_margin")) {
       task.friction_margin = m->nonNegative();
-      if (!(task.friction_margin < 1.0)) m->fail("expected a fraction of mu in [0, 1): the plan uses mu (1 - margin)");
+      if (!(task.friction_margin < 1.0))
+        m->fail("expected a fraction of mu in [0, 1): the plan uses mu (1 - margin)");
     }
   }
   task.min_takeoff_velocity = map.numberOr("min_takeoff_velocity", 0.0, "m/s");
   if (auto v = map.optional("static_start")) task.static_start = v->choice({"false", "true"}) == 1;
   if (auto v = map.optional("gait")) {
-    const YamlMap gait = v->map({"desired_velocity", "min_flight_time", "min_foot_clearance", "touchdown_posture"});
+    const YamlMap gait =
+        v->map({"desired_velocity", "min_flight_time", "min_foot_clearance", "touchdown_posture"});
     task.gait.enabled = true;
     task.gait.desired_velocity = gait.required("desired_velocity").number("m/s");
     task.gait.min_flight_time = gait.nonNegativeOr("min_flight_time", 0.0, "s");
     task.gait.min_foot_clearance = gait.nonNegativeOr("min_foot_clearance", 0.0, "m");
     task.gait.touchdown_joint_bounds.assign(model.joints.size(), {std::nan(""), std::nan("")});
     if (auto posture = gait.optional("touchdown_posture")) {
-      if (!posture->node().IsMap()) posture->fail("expected a map from joint names to [lower, upper] angles");
+      if (!posture->node().IsMap())
+        posture->fail("expected a map from joint names to [lower, upper] angles");
       for (auto it = posture->node().begin(); it != posture->node().end(); ++it) {
         const std::string key = it->first.Scalar();
         const YamlValue item(it->second, posture->path() + "." + key, posture->file());

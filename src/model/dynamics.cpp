@@ -67,7 +67,8 @@ ConstraintSet ConstraintSet::allFeet(const Model& model) {
 
 bool ConstraintSet::holds(ConstraintRow::Kind kind, int foot, BodyAxis axis) const {
   return std::any_of(rows_.begin(), rows_.end(), [&](const ConstraintRow& row) {
-    return row.kind == kind && row.axis == axis && (kind == ConstraintRow::Kind::BodyGuide || row.foot == foot);
+    return row.kind == kind && row.axis == axis &&
+           (kind == ConstraintRow::Kind::BodyGuide || row.foot == foot);
   });
 }
 

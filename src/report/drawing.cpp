@@ -37,8 +37,7 @@ RobotTopology robotTopology(const Model& model) {
     // The parent's structure up to this joint, unless the joint sits at the parent's far end.
     const int parent = joint.parent_frame;
     const bool at_parent_end =
-        parent > 0 &&
-        std::abs(joint.position.x() - model.joints[parent - 1].link.length) < kSame &&
+        parent > 0 && std::abs(joint.position.x() - model.joints[parent - 1].link.length) < kSame &&
         std::abs(joint.position.y()) < kSame;
     const bool at_parent_origin = joint.position.norm() < kSame;
     if (!at_parent_end && !at_parent_origin)
@@ -50,8 +49,8 @@ RobotTopology robotTopology(const Model& model) {
     const auto& foot = model.feet[f];
     if (foot.frame > 0) {
       const auto& link = model.joints[foot.frame - 1].link;
-      const bool at_end = std::abs(foot.position.x() - link.length) < kSame &&
-                          std::abs(foot.position.y()) < kSame;
+      const bool at_end =
+          std::abs(foot.position.x() - link.length) < kSame && std::abs(foot.position.y()) < kSame;
       if (!at_end) top.segments.push_back({frameOriginPoint(foot.frame), index});
     } else {
       top.segments.push_back({0, index});

@@ -110,9 +110,11 @@ std::string takeOffMarks(const SimulationData* sim, double t0, double t1) {
     if (e.kind != "take-off" && e.kind != "touch-down") continue;
     const double ms = 1e3 * e.time;
     if (!(e.time >= t0 && e.time <= t1)) continue;
-    out += fmt::format("set arrow {} from {}, graph 0 to {}, graph 1 nohead dt 2 lw 1.2 lc rgb '#777777' back\n",
-                       100 + i, ms, ms);
-    out += fmt::format("set label {} {} at {}, graph 0.97 right rotate by 90 offset -0.7,0 tc rgb '#555555' font ',12' front\n",
+    out += fmt::format(
+        "set arrow {} from {}, graph 0 to {}, graph 1 nohead dt 2 lw 1.2 lc rgb '#777777' back\n",
+        100 + i, ms, ms);
+    out += fmt::format("set label {} {} at {}, graph 0.97 right rotate by 90 offset -0.7,0 tc rgb "
+                       "'#555555' font ',12' front\n",
                        100 + i, quote(e.kind), ms);
     ++i;
   }
@@ -129,7 +131,8 @@ const Motor* actuatorMotor(const Model* model, const std::string& actuator) {
 }
 
 /// The joint-side motor of an actuator: the robot file's, else the solution's limits.
-std::optional<Motor> motorFor(const Model* model, const SolutionData* sol, const std::string& name) {
+std::optional<Motor> motorFor(const Model* model, const SolutionData* sol,
+                              const std::string& name) {
   if (const Motor* m = actuatorMotor(model, name)) return *m;
   if (sol) {
     auto it = sol->motors.find(name);
@@ -217,16 +220,23 @@ Figure snapshots(const SimulationData& sim, const Model& model) {
   int g = 1;
   for (const auto& [vertical, value] : guideLines(model, postureAt(sim, t0))) {
     if (vertical)
-      guides += fmt::format("set arrow {} from {}, graph 0 to {}, graph 1 nohead dt 3 lc rgb '#aaaaaa' back\n", g++, value, value);
+      guides += fmt::format(
+          "set arrow {} from {}, graph 0 to {}, graph 1 nohead dt 3 lc rgb '#aaaaaa' back\n", g++,
+          value, value);
     else
-      guides += fmt::format("set arrow {} from graph 0, first {} to graph 1, first {} nohead dt 3 lc rgb '#aaaaaa' back\n", g++, value, value);
+      guides += fmt::format("set arrow {} from graph 0, first {} to graph 1, first {} nohead dt 3 "
+                            "lc rgb '#aaaaaa' back\n",
+                            g++, value, value);
   }
   f.script = clearMarks() + guides +
-             fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", xmin - pad, xmax + pad, -pad, zmax + pad) +
+             fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", xmin - pad, xmax + pad, -pad,
+                         zmax + pad) +
              "set size ratio -1\n"
              "set xlabel 'x [m]'\nset ylabel 'z [m]'\n"
              "set cblabel 't [ms]'\nset palette defined (0 '#9ecae1', 1 '#3182bd', 2 '#08306b')\n"
-             "set object 1 rect from graph 0, first " + num(-pad) + " to graph 1, first 0 fc rgb '#d9d0c1' fs solid 1.0 noborder back\n"
+             "set object 1 rect from graph 0, first " +
+             num(-pad) +
+             " to graph 1, first 0 fc rgb '#d9d0c1' fs solid 1.0 noborder back\n"
              "set key tmargin center horizontal\n"
              "plot $LEGS using 1:2:3 with lines lw 3 lc palette title 'leg (colour: time)', \\\n"
              "     $JOINTS using 1:2:3 with points pt 7 ps 0.7 lc palette notitle, \\\n"
@@ -248,7 +258,8 @@ Figure jointAngles(const SimulationData* sim, const SolutionData* sol) {
   Figure f;
   f.name = "joint_angles";
   f.title = "Joint angles";
-  const std::vector<std::string> coords = angleCoordinates(sim ? sim->coordinates : sol->coordinates);
+  const std::vector<std::string> coords =
+      angleCoordinates(sim ? sim->coordinates : sol->coordinates);
   std::string plots;
   for (std::size_t i = 0; i < coords.size(); ++i) {
     if (sim) {
@@ -257,8 +268,9 @@ Figure jointAngles(const SimulationData* sim, const SolutionData* sol) {
       const auto& q = *col(*sim, "q." + coords[i]);
       for (std::size_t k = 0; k < t.size(); ++k) b.row({1e3 * t[k], kRad2Deg * q[k]});
       f.data += b.str();
-      plots += fmt::format("{}$SIM{} using 1:2 with lines lw 2.2 lc rgb '{}' title {}", plots.empty() ? "" : ", \\\n     ",
-                           i, colour(i), quote(coords[i] + (sol ? " (simulation)" : "")));
+      plots += fmt::format("{}$SIM{} using 1:2 with lines lw 2.2 lc rgb '{}' title {}",
+                           plots.empty() ? "" : ", \\\n     ", i, colour(i),
+                           quote(coords[i] + (sol ? " (simulation)" : "")));
     }
     if (sol && sol->q.count(coords[i])) {
       Block b("NLP" + std::to_string(i));
@@ -266,18 +278,21 @@ Figure jointAngles(const SimulationData* sim, const SolutionData* sol) {
       for (std::size_t k = 0; k < sol->t.size(); ++k) b.row({1e3 * sol->t[k], kRad2Deg * q[k]});
       f.data += b.str();
       plots += fmt::format("{}$NLP{} using 1:2 with points pt 6 ps 1.2 lw 1.5 lc rgb '{}' title {}",
-                           plots.empty() ? "" : ", \\\n     ", i, colour(i), quote(coords[i] + " (NLP knots)"));
+                           plots.empty() ? "" : ", \\\n     ", i, colour(i),
+                           quote(coords[i] + " (NLP knots)"));
     }
   }
   if (plots.empty()) return Figure{};  // no joint coordinate: buildFigures notes it
   const double t1 = sim ? col(*sim, "t")->back() : sol->t.back();
-  f.script = clearMarks() + takeOffMarks(sim, 0, t1) +
-             fmt::format("set xrange [0:{}]\n", 1e3 * t1) +
-             "set xlabel 't [ms]'\nset ylabel 'joint angle [deg]'\nset key tmargin center horizontal\n"
-             "plot " + plots + "\nset xrange [*:*]\n";
+  f.script =
+      clearMarks() + takeOffMarks(sim, 0, t1) + fmt::format("set xrange [0:{}]\n", 1e3 * t1) +
+      "set xlabel 't [ms]'\nset ylabel 'joint angle [deg]'\nset key tmargin center horizontal\n"
+      "plot " +
+      plots + "\nset xrange [*:*]\n";
   f.caption = std::string("Joint angles against time") +
               (sim && sol ? ": the open-loop simulation of the optimized torques (lines) and the "
-                            "NLP's knots (markers)." : ".") +
+                            "NLP's knots (markers)."
+                          : ".") +
               " Dashed lines mark take-off and touch-down.";
   f.axis_labels = {"t [ms]", "joint angle [deg]"};
   return f;
@@ -308,33 +323,41 @@ Figure bodyHeight(const SimulationData* sim, const SolutionData* sol, const Mode
     }
     f.data += b.str();
     top = "$SIM using 1:2 with lines lw 2.2 lc rgb '#0072B2' title 'body z (simulation)'";
-    if (model) top += ", \\\n     $SIM using 1:4 with lines lw 2 dt 4 lc rgb '#D55E00' title 'CoM z (simulation)'";
+    if (model)
+      top += ", \\\n     $SIM using 1:4 with lines lw 2 dt 4 lc rgb '#D55E00' title 'CoM z "
+             "(simulation)'";
     bottom = "$SIM using 1:3 with lines lw 2.2 lc rgb '#0072B2' title 'body ż (simulation)'";
     int label = 1;
     auto hline = [&](double h, const std::string& text, const char* rgb) {
       if (!std::isfinite(h)) return;
       zmax = std::max(zmax, h);
-      marks += fmt::format("set arrow {} from graph 0, first {} to graph 1, first {} nohead dt 2 lw 1.5 lc rgb '{}' front\n",
+      marks += fmt::format("set arrow {} from graph 0, first {} to graph 1, first {} nohead dt 2 "
+                           "lw 1.5 lc rgb '{}' front\n",
                            label, h, h, rgb);
-      marks += fmt::format("set label {} {} at graph 0.17, first {} offset 0,0.6 tc rgb '{}' font ',12' front\n",
-                           label, quote(text), h, rgb);
+      marks += fmt::format(
+          "set label {} {} at graph 0.17, first {} offset 0,0.6 tc rgb '{}' font ',12' front\n",
+          label, quote(text), h, rgb);
       ++label;
     };
     if (sol) {
-      hline(sol->h_max_predicted, fmt::format("predicted by the NLP: {:.3f} m", sol->h_max_predicted), "#009E73");
+      hline(sol->h_max_predicted,
+            fmt::format("predicted by the NLP: {:.3f} m", sol->h_max_predicted), "#009E73");
     } else {
       hline(sim->ballistic_body_apex,
-            fmt::format("predicted body apex, eq. (11): {:.3f} m", sim->ballistic_body_apex), "#0072B2");
+            fmt::format("predicted body apex, eq. (11): {:.3f} m", sim->ballistic_body_apex),
+            "#0072B2");
       hline(sim->ballistic_com_apex,
-            fmt::format("predicted CoM apex, eq. (10): {:.3f} m", sim->ballistic_com_apex), "#D55E00");
+            fmt::format("predicted CoM apex, eq. (10): {:.3f} m", sim->ballistic_com_apex),
+            "#D55E00");
     }
     for (const SimulationPhase& phase : sim->phases)
       if (phase.kind == "flight" && std::isfinite(phase.body_apex_time)) {
         Block a("APEX" + std::to_string(label));
         a.row({1e3 * phase.body_apex_time, phase.body_apex_height});
         f.data += a.str();
-        top += fmt::format(", \\\n     $APEX{} using 1:2 with points pt 9 ps 2 lc rgb '#000000' title {}", label,
-                           quote(fmt::format("simulated apex {:.3f} m", phase.body_apex_height)));
+        top += fmt::format(
+            ", \\\n     $APEX{} using 1:2 with points pt 9 ps 2 lc rgb '#000000' title {}", label,
+            quote(fmt::format("simulated apex {:.3f} m", phase.body_apex_height)));
         ++label;
         break;
       }
@@ -346,10 +369,12 @@ Figure bodyHeight(const SimulationData* sim, const SolutionData* sol, const Mode
     f.data += b.str();
     for (double z : sol->q.at("z")) zmax = std::max(zmax, z);
     if (std::isfinite(sol->h_max_predicted)) zmax = std::max(zmax, sol->h_max_predicted);
-    top += std::string(top.empty() ? "" : ", \\\n     ") +
-           "$NLP using 1:2 with points pt 6 ps 1.2 lw 1.5 lc rgb '#009E73' title 'body z (NLP knots)'";
-    bottom += std::string(bottom.empty() ? "" : ", \\\n     ") +
-              "$NLP using 1:3 with points pt 6 ps 1.2 lw 1.5 lc rgb '#009E73' title 'body ż (NLP knots)'";
+    top +=
+        std::string(top.empty() ? "" : ", \\\n     ") +
+        "$NLP using 1:2 with points pt 6 ps 1.2 lw 1.5 lc rgb '#009E73' title 'body z (NLP knots)'";
+    bottom +=
+        std::string(bottom.empty() ? "" : ", \\\n     ") +
+        "$NLP using 1:3 with points pt 6 ps 1.2 lw 1.5 lc rgb '#009E73' title 'body ż (NLP knots)'";
   }
   if (mujoco && mujoco->count("t") && mujoco->count("q.z") && mujoco->count("qd.z")) {
     // The independent replay (`jumpopt validate`), one more line on each plot.
@@ -366,10 +391,11 @@ Figure bodyHeight(const SimulationData* sim, const SolutionData* sol, const Mode
   f.script = clearMarks() + multiplotLayout(2, 1) + marks + takeOffMarks(sim, 0, t1) +
              fmt::format("set xrange [0:{}]\n", 1e3 * t1) +
              "set xlabel 't [ms]'\nset ylabel 'height [m]'\nset key bottom right\n" +
-             fmt::format("set yrange [0:{}]\n", 1.12 * zmax + 0.01) +
-             "plot " + top + "\n" + clearMarks() + takeOffMarks(sim, 0, t1) +
+             fmt::format("set yrange [0:{}]\n", 1.12 * zmax + 0.01) + "plot " + top + "\n" +
+             clearMarks() + takeOffMarks(sim, 0, t1) +
              "set yrange [*:*]\nset ylabel 'vertical velocity [m/s]'\nset key top right\n"
-             "plot " + bottom + "\nunset multiplot\nset xrange [*:*]\n";
+             "plot " +
+             bottom + "\nunset multiplot\nset xrange [*:*]\n";
   f.caption = "Top: the body's (and centre of mass's) height, with the apex predicted at take-off "
               "(dashed) and the simulated apex (diamond). Bottom: the body's vertical velocity.";
   if (mujoco) f.caption += " Dashed pink: the plan replayed in MuJoCo (`jumpopt validate`).";
@@ -413,13 +439,18 @@ Figure torque(const SimulationData* sim, const SolutionData* sol, const Model* m
         }
       }
       f.data += band.str();
-      plots += fmt::format("$BAND{} using 1:2:3 with filledcurves fc rgb '#cfe3f3' fs solid 1.0 title 'allowed by the motor', \\\n     "
-                           "$BAND{} using 1:3 with lines lw 1.2 lc rgb '#6baed6' notitle, $BAND{} using 1:2 with lines lw 1.2 lc rgb '#6baed6' notitle, \\\n     ",
+      plots += fmt::format("$BAND{} using 1:2:3 with filledcurves fc rgb '#cfe3f3' fs solid 1.0 "
+                           "title 'allowed by the motor', \\\n     "
+                           "$BAND{} using 1:3 with lines lw 1.2 lc rgb '#6baed6' notitle, $BAND{} "
+                           "using 1:2 with lines lw 1.2 lc rgb '#6baed6' notitle, \\\n     ",
                            i, i, i);
-      plots += fmt::format("{} with lines dt 2 lw 1.2 lc rgb '#555555' title 'peak γτ_max = {:.3g} N m', {} with lines dt 2 lw 1.2 lc rgb '#555555' notitle, \\\n     ",
-                           motor->jointTorqueLimit(), motor->jointTorqueLimit(), -motor->jointTorqueLimit());
+      plots += fmt::format("{} with lines dt 2 lw 1.2 lc rgb '#555555' title 'peak γτ_max = {:.3g} "
+                           "N m', {} with lines dt 2 lw 1.2 lc rgb '#555555' notitle, \\\n     ",
+                           motor->jointTorqueLimit(), motor->jointTorqueLimit(),
+                           -motor->jointTorqueLimit());
     } else {
-      notes.push_back("torque: no motor data for '" + a + "' (no robot file and no `motors` in "
+      notes.push_back("torque: no motor data for '" + a +
+                      "' (no robot file and no `motors` in "
                       "solution.json): the limit envelope is not drawn");
     }
     if (sim && col(*sim, "tau." + a)) {
@@ -428,20 +459,26 @@ Figure torque(const SimulationData* sim, const SolutionData* sol, const Model* m
       const auto& tau = *col(*sim, "tau." + a);
       for (std::size_t k = 0; k < t.size(); ++k) b.row({1e3 * t[k], tau[k]});
       f.data += b.str();
-      plots += fmt::format("$TAU{} using 1:2 with lines lw 2.4 lc rgb '#D55E00' title 'τ {} (simulation)', \\\n     ", i, a);
+      plots += fmt::format("$TAU{} using 1:2 with lines lw 2.4 lc rgb '#D55E00' title 'τ {} "
+                           "(simulation)', \\\n     ",
+                           i, a);
     }
     if (sol && sol->tau.count(a)) {
       Block b("NTAU" + std::to_string(i));
       for (std::size_t k = 0; k < sol->t.size(); ++k) b.row({1e3 * sol->t[k], sol->tau.at(a)[k]});
       f.data += b.str();
-      plots += fmt::format("$NTAU{} using 1:2 with points pt 6 ps 1.2 lw 1.5 lc rgb '#000000' title 'τ {} (NLP knots)', \\\n     ", i, a);
+      plots += fmt::format("$NTAU{} using 1:2 with points pt 6 ps 1.2 lw 1.5 lc rgb '#000000' "
+                           "title 'τ {} (NLP knots)', \\\n     ",
+                           i, a);
     }
     plots.resize(plots.size() - 9);  // the last ", \\\n     "
     double peak = motor ? motor->jointTorqueLimit() : 0.0;
     f.script += takeOffMarks(sim, t0, t1) +
-                fmt::format("set yrange [{}:{}]\n", peak > 0 ? -1.25 * peak : -1, peak > 0 ? 1.6 * peak : 1) +
+                fmt::format("set yrange [{}:{}]\n", peak > 0 ? -1.25 * peak : -1,
+                            peak > 0 ? 1.6 * peak : 1) +
                 "set xlabel 't [ms]'\nset ylabel " + quote("torque " + a + " [N m]") +
-                "\nset key tmargin center horizontal maxcols 2\nplot " + plots + "\n" + clearMarks();
+                "\nset key tmargin center horizontal maxcols 2\nplot " + plots + "\n" +
+                clearMarks();
     f.axis_labels.push_back("torque " + a + " [N m]");
   }
   if (n > 1) f.script += "unset multiplot\n";
@@ -453,7 +490,8 @@ Figure torque(const SimulationData* sim, const SolutionData* sol, const Model* m
   return f;
 }
 
-Figure groundForces(const SimulationData* sim, const SolutionData* sol, std::vector<std::string>& notes) {
+Figure groundForces(const SimulationData* sim, const SolutionData* sol,
+                    std::vector<std::string>& notes) {
   Figure f;
   f.name = "ground_forces";
   f.title = "Ground reaction forces and the friction cone";
@@ -461,8 +499,8 @@ Figure groundForces(const SimulationData* sim, const SolutionData* sol, std::vec
   std::vector<std::string> feet = sim ? forceFeet(*sim) : std::vector<std::string>{};
   if (!sim && sol)
     for (const std::string& row : sol->constraint_rows)
-      if (row.size() > 2 && row.compare(row.size() - 2, 2, ".x") == 0 && row.rfind("body.", 0) != 0 &&
-          sol->force.count(row.substr(0, row.size() - 2) + ".z"))
+      if (row.size() > 2 && row.compare(row.size() - 2, 2, ".x") == 0 &&
+          row.rfind("body.", 0) != 0 && sol->force.count(row.substr(0, row.size() - 2) + ".z"))
         feet.push_back(row.substr(0, row.size() - 2));
   std::string plots;
   const std::optional<double> mu = sim ? sim->mu : std::nullopt;
@@ -473,29 +511,39 @@ Figure groundForces(const SimulationData* sim, const SolutionData* sol, std::vec
       const auto& t = *col(*sim, "t");
       const auto& fx = *col(*sim, foot + ".fx");
       const auto& fz = *col(*sim, foot + ".fz");
-      for (std::size_t k = 0; k < t.size(); ++k) b.row({1e3 * t[k], fx[k], fz[k], mu ? *mu * fz[k] : kNaN});
+      for (std::size_t k = 0; k < t.size(); ++k)
+        b.row({1e3 * t[k], fx[k], fz[k], mu ? *mu * fz[k] : kNaN});
       f.data += b.str();
       if (mu)
-        plots += fmt::format("$F{} using 1:(-$4):4 with filledcurves fc rgb '#e8e8e8' fs solid 1.0 title 'friction cone |f_x| ≤ μ f_z (μ = {:.3g})', \\\n     ", i, *mu);
-      plots += fmt::format("$F{} using 1:3 with lines lw 2.4 lc rgb '{}' title '{} f_z (normal)', \\\n     "
-                           "$F{} using 1:2 with lines lw 2.4 dt 1 lc rgb '{}' title '{} f_x (tangential)', \\\n     ",
-                           i, colour(2 * i), foot, i, colour(2 * i + 1), foot);
+        plots += fmt::format("$F{} using 1:(-$4):4 with filledcurves fc rgb '#e8e8e8' fs solid 1.0 "
+                             "title 'friction cone |f_x| ≤ μ f_z (μ = {:.3g})', \\\n     ",
+                             i, *mu);
+      plots += fmt::format(
+          "$F{} using 1:3 with lines lw 2.4 lc rgb '{}' title '{} f_z (normal)', \\\n     "
+          "$F{} using 1:2 with lines lw 2.4 dt 1 lc rgb '{}' title '{} f_x (tangential)', \\\n    "
+          " ",
+          i, colour(2 * i), foot, i, colour(2 * i + 1), foot);
     }
     if (sol && sol->force.count(foot + ".x") && sol->force.count(foot + ".z")) {
       Block b("NF" + std::to_string(i));
       for (std::size_t k = 0; k < sol->t.size(); ++k)
         b.row({1e3 * sol->t[k], sol->force.at(foot + ".x")[k], sol->force.at(foot + ".z")[k]});
       f.data += b.str();
-      plots += fmt::format("$NF{} using 1:3 with points pt 6 ps 1.2 lw 1.5 lc rgb '{}' title '{} f_z (NLP knots)', \\\n     "
-                           "$NF{} using 1:2 with points pt 4 ps 1.1 lw 1.5 lc rgb '{}' title '{} f_x (NLP knots)', \\\n     ",
+      plots += fmt::format("$NF{} using 1:3 with points pt 6 ps 1.2 lw 1.5 lc rgb '{}' title '{} "
+                           "f_z (NLP knots)', \\\n     "
+                           "$NF{} using 1:2 with points pt 4 ps 1.1 lw 1.5 lc rgb '{}' title '{} "
+                           "f_x (NLP knots)', \\\n     ",
                            i, colour(2 * i), foot, i, colour(2 * i + 1), foot);
     }
   }
   if (plots.empty()) return {};
   plots.resize(plots.size() - 9);
-  f.script = clearMarks() + takeOffMarks(sim, t0, t1) + fmt::format("set xrange [{}:{}]\n", 1e3 * t0, 1e3 * t1) +
-             "set xlabel 't [ms]'\nset ylabel 'ground reaction force [N]'\nset key tmargin center horizontal maxcols 2\n"
-             "plot " + plots + "\nset xrange [*:*]\n";
+  f.script = clearMarks() + takeOffMarks(sim, t0, t1) +
+             fmt::format("set xrange [{}:{}]\n", 1e3 * t0, 1e3 * t1) +
+             "set xlabel 't [ms]'\nset ylabel 'ground reaction force [N]'\nset key tmargin center "
+             "horizontal maxcols 2\n"
+             "plot " +
+             plots + "\nset xrange [*:*]\n";
   f.caption = "The ground's force on each stance foot, normal (f_z) and tangential (f_x).";
   if (mu) {
     f.caption += " The grey band is the friction cone |f_x| ≤ μ f_z.";
@@ -528,17 +576,23 @@ Figure speedTorque(const SimulationData* sim, const SolutionData* sol, const Mod
       Block outer("MPOLY" + std::to_string(i));
       for (const auto& [w, tau] : currentLimitBrakingPolygon(*motor)) outer.row({w, tau});
       f.data += outer.str();
-      plots += fmt::format("$MPOLY{} using 1:2 with filledcurves closed fc rgb '#e4e4e4' fs solid 1.0 "
-                           "title 'braking to the current limit', \\\n     ", i);
+      plots +=
+          fmt::format("$MPOLY{} using 1:2 with filledcurves closed fc rgb '#e4e4e4' fs solid 1.0 "
+                      "title 'braking to the current limit', \\\n     ",
+                      i);
     }
     Block poly("POLY" + std::to_string(i));
-    for (const auto& [w, tau] : planned_with_eq17 ? motorPolygon(*motor) : currentLimitBrakingPolygon(*motor))
+    for (const auto& [w, tau] :
+         planned_with_eq17 ? motorPolygon(*motor) : currentLimitBrakingPolygon(*motor))
       poly.row({w, tau});
     f.data += poly.str();
-    plots += fmt::format(
-        "$POLY{} using 1:2 with filledcurves closed fc rgb '#cfe3f3' fs solid 1.0 title '{}', \\\n     "
-        "$POLY{} using 1:2 with lines lw 1.5 lc rgb '#3182bd' notitle",
-        i, planned_with_eq17 ? "feasible set, eq. (17)" : "feasible set, motor_envelope: robot", i);
+    plots += fmt::format("$POLY{} using 1:2 with filledcurves closed fc rgb '#cfe3f3' fs solid 1.0 "
+                         "title '{}', \\\n     "
+                         "$POLY{} using 1:2 with lines lw 1.5 lc rgb '#3182bd' notitle",
+                         i,
+                         planned_with_eq17 ? "feasible set, eq. (17)"
+                                           : "feasible set, motor_envelope: robot",
+                         i);
     const double t_end = sim && std::isfinite(sim->take_off_time) ? sim->take_off_time : kNaN;
     if (sim && col(*sim, "qd." + a) && col(*sim, "tau." + a)) {
       Block b("TRJ" + std::to_string(i));
@@ -550,7 +604,10 @@ Figure speedTorque(const SimulationData* sim, const SolutionData* sol, const Mod
       const std::vector<double>* phase = col(*sim, "phase");
       int stance_index = 0;
       for (std::size_t p = 0; p < sim->phases.size(); ++p)
-        if (sim->phases[p].kind == "stance") { stance_index = static_cast<int>(p); break; }
+        if (sim->phases[p].kind == "stance") {
+          stance_index = static_cast<int>(p);
+          break;
+        }
       std::size_t last = 0;
       for (std::size_t k = 0; k < t.size(); ++k) {
         if (phase && static_cast<int>((*phase)[k]) != stance_index) {
@@ -566,24 +623,31 @@ Figure speedTorque(const SimulationData* sim, const SolutionData* sol, const Mod
       ends.row({w.front(), tau.front()});
       ends.row({w[last], tau[last]});
       f.data += ends.str();
-      plots += fmt::format(", \\\n     $TRJ{} using 1:2 with lines lw 2.6 lc rgb '#D55E00' title 'stance trajectory (simulation)', \\\n     "
-                           "$ENDS{} every ::0::0 using 1:2 with points pt 7 ps 1.4 lc rgb '#000000' title 'start', \\\n     "
-                           "$ENDS{} every ::1::1 using 1:2 with points pt 5 ps 1.4 lc rgb '#000000' title 'take-off'",
+      plots += fmt::format(", \\\n     $TRJ{} using 1:2 with lines lw 2.6 lc rgb '#D55E00' title "
+                           "'stance trajectory (simulation)', \\\n     "
+                           "$ENDS{} every ::0::0 using 1:2 with points pt 7 ps 1.4 lc rgb "
+                           "'#000000' title 'start', \\\n     "
+                           "$ENDS{} every ::1::1 using 1:2 with points pt 5 ps 1.4 lc rgb "
+                           "'#000000' title 'take-off'",
                            i, i, i);
     }
     if (sol && sol->qd.count(a) && sol->tau.count(a)) {
       Block b("NTRJ" + std::to_string(i));
       for (std::size_t k = 0; k < sol->t.size(); ++k) b.row({sol->qd.at(a)[k], sol->tau.at(a)[k]});
       f.data += b.str();
-      plots += fmt::format(", \\\n     $NTRJ{} using 1:2 with points pt 6 ps 1.2 lw 1.5 lc rgb '#000000' title 'NLP knots'", i);
+      plots += fmt::format(", \\\n     $NTRJ{} using 1:2 with points pt 6 ps 1.2 lw 1.5 lc rgb "
+                           "'#000000' title 'NLP knots'",
+                           i);
     }
     const double wmax = motor->jointSpeedLimit();
     const double tmax = motor->jointTorqueLimit();
-    panels.push_back(fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", -1.15 * wmax, 1.15 * wmax,
-                                 -1.3 * tmax, 1.75 * tmax) +
+    panels.push_back(fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", -1.15 * wmax,
+                                 1.15 * wmax, -1.3 * tmax, 1.75 * tmax) +
                      "set xlabel " + quote("joint speed θ̇ " + a + " [rad/s]") + "\nset ylabel " +
-                     quote("joint torque τ " + a + " [N m]") + "\nset key tmargin center horizontal maxcols 2\n" +
-                     "set xzeroaxis lt -1 lw 0.8\nset yzeroaxis lt -1 lw 0.8\nplot " + plots + "\n");
+                     quote("joint torque τ " + a + " [N m]") +
+                     "\nset key tmargin center horizontal maxcols 2\n" +
+                     "set xzeroaxis lt -1 lw 0.8\nset yzeroaxis lt -1 lw 0.8\nplot " + plots +
+                     "\n");
     f.axis_labels.push_back("joint speed θ̇ " + a + " [rad/s]");
     f.axis_labels.push_back("joint torque τ " + a + " [N m]");
   }
@@ -628,29 +692,37 @@ Figure searchHeatmap(const SearchData& search) {
   const double h = search.height(search.refined);
   f.script = clearMarks() +
              "set xlabel 'foot position p [cm]'\nset ylabel 'initial body height z[1] [cm]'\n"
-             "set cblabel " + quote("h_max [m] (" + metric + ")") + "\n"
-             "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\nset key tmargin center horizontal\nunset grid\n"
-             "set object 1 rect from graph 0, graph 0 to graph 1, graph 1 fc rgb '#bbbbbb' fs solid 1.0 behind\n" +
-             (image ? "set autoscale xfix\nset autoscale yfix\n" : "") +
-             "plot $GRID using 1:2:3 " +
-             (image ? "with image notitle" : "with points pt 5 ps 2 lc palette notitle") + ", \\\n"
-             "     $BEST using 1:2 with points pt 6 ps 2.4 lw 4 lc rgb '#000000' title 'best grid point', \\\n"
+             "set cblabel " +
+             quote("h_max [m] (" + metric + ")") +
+             "\n"
+             "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 "
+             "'#fde725')\nset key tmargin center horizontal\nunset grid\n"
+             "set object 1 rect from graph 0, graph 0 to graph 1, graph 1 fc rgb '#bbbbbb' fs "
+             "solid 1.0 behind\n" +
+             (image ? "set autoscale xfix\nset autoscale yfix\n" : "") + "plot $GRID using 1:2:3 " +
+             (image ? "with image notitle" : "with points pt 5 ps 2 lc palette notitle") +
+             ", \\\n"
+             "     $BEST using 1:2 with points pt 6 ps 2.4 lw 4 lc rgb '#000000' title 'best grid "
+             "point', \\\n"
              "     $BEST using 1:2 with points pt 6 ps 2.4 lw 1.5 lc rgb '#ffffff' notitle, \\\n"
              "     $OPT using 1:2 with points pt 3 ps 2.6 lw 2.5 lc rgb '#ff2020' title " +
-             quote(fmt::format("refined optimum: {:.3f} m", h)) + "\n"
+             quote(fmt::format("refined optimum: {:.3f} m", h)) +
+             "\n"
              "unset object 1\nset autoscale x\nset autoscale y\nset grid\n";
-  f.caption = fmt::format("The height h_max ({}) of the maximum-torque jump from every start posture "
-                          "of the grid ({} points, {} feasible; grey: infeasible), and its refined "
-                          "optimum h_max = {:.4f} m at p = {:.2f} cm, z[1] = {:.2f} cm, T = {:.1f} ms.",
-                          metric, search.points.size(), search.feasible, h, 100 * search.refined.p,
-                          100 * search.refined.z1, 1e3 * search.refined.take_off_time);
+  f.caption =
+      fmt::format("The height h_max ({}) of the maximum-torque jump from every start posture "
+                  "of the grid ({} points, {} feasible; grey: infeasible), and its refined "
+                  "optimum h_max = {:.4f} m at p = {:.2f} cm, z[1] = {:.2f} cm, T = {:.1f} ms.",
+                  metric, search.points.size(), search.feasible, h, 100 * search.refined.p,
+                  100 * search.refined.z1, 1e3 * search.refined.take_off_time);
   f.axis_labels = {"foot position p [cm]", "initial body height z[1] [cm]"};
   return f;
 }
 
 std::string parameterLabel(const std::string& name) {
   if (name.find("height") != std::string::npos) return name + " [m]";
-  if (name == "T" || name.find("time") != std::string::npos || name.find("duration") != std::string::npos)
+  if (name == "T" || name.find("time") != std::string::npos ||
+      name.find("duration") != std::string::npos)
     return name + " [s]";
   return name;
 }
@@ -682,27 +754,48 @@ Figure sweepFigure(const SweepData& sweep) {
       bad_eta.row({r.value, std::isfinite(r.eta) ? r.eta : etamin});
     }
   }
-  if (!failed) { bad_e.row({kNaN, kNaN}); bad_eta.row({kNaN, kNaN}); }
-  if (min_row) best.row({min_row->value, min_row->energy, min_row->eta});
-  else best.row({kNaN, kNaN, kNaN});
+  if (!failed) {
+    bad_e.row({kNaN, kNaN});
+    bad_eta.row({kNaN, kNaN});
+  }
+  if (min_row)
+    best.row({min_row->value, min_row->energy, min_row->eta});
+  else
+    best.row({kNaN, kNaN, kNaN});
   f.data = ok.str() + bad_e.str() + bad_eta.str() + best.str();
   const std::string x = parameterLabel(sweep.parameter);
-  const std::string failed_plot = failed ? fmt::format(", \\\n     $BADE using 1:2 with points pt 2 ps 1.8 lw 2.5 lc rgb '#d62728' title 'not solved ({})'", failed) : "";
-  const std::string failed_eta = failed ? ", \\\n     $BADETA using 1:2 with points pt 2 ps 1.8 lw 2.5 lc rgb '#d62728' title 'not solved'" : "";
-  const std::string min_title = min_row ? fmt::format("min η = {:.4g} at {} = {:.4g}", min_row->eta, sweep.parameter, min_row->value) : "min η";
-  f.script = clearMarks() + multiplotLayout(2, 1) + "set xlabel " + quote(x) + "\n" +
-             "set ylabel 'motor energy [J]'\nset key tmargin center horizontal\n"
-             "plot $OK using 1:2 with linespoints pt 7 ps 1.0 lw 2.2 lc rgb '#0072B2' title 'energy (solved)'" + failed_plot +
-             ", \\\n     $MIN using 1:2 with points pt 6 ps 3 lw 2.5 lc rgb '#000000' title 'at min η'\n"
-             "set ylabel 'η [-]'\nset key tmargin center horizontal\n"
-             "plot $OK using 1:3 with linespoints pt 7 ps 1.0 lw 2.2 lc rgb '#009E73' title 'η (solved)'" + failed_eta +
-             ", \\\n     $MIN using 1:3 with points pt 6 ps 3 lw 2.5 lc rgb '#000000' title " + quote(min_title) +
-             "\nunset multiplot\n";
-  f.caption = fmt::format("The motor energy and the efficiency η of each optimized jump against {}; "
-                          "the circle marks the minimum η{}.", sweep.parameter,
-                          failed ? fmt::format(", the red crosses the {} values that were not "
-                                               "solved (drawn on the lowest solved value where "
-                                               "they have none)", failed) : std::string());
+  const std::string failed_plot =
+      failed ? fmt::format(", \\\n     $BADE using 1:2 with points pt 2 ps 1.8 lw 2.5 lc rgb "
+                           "'#d62728' title 'not solved ({})'",
+                           failed)
+             : "";
+  const std::string failed_eta = failed ? ", \\\n     $BADETA using 1:2 with points pt 2 ps 1.8 lw "
+                                          "2.5 lc rgb '#d62728' title 'not solved'"
+                                        : "";
+  const std::string min_title = min_row ? fmt::format("min η = {:.4g} at {} = {:.4g}", min_row->eta,
+                                                      sweep.parameter, min_row->value)
+                                        : "min η";
+  f.script =
+      clearMarks() + multiplotLayout(2, 1) + "set xlabel " + quote(x) + "\n" +
+      "set ylabel 'motor energy [J]'\nset key tmargin center horizontal\n"
+      "plot $OK using 1:2 with linespoints pt 7 ps 1.0 lw 2.2 lc rgb '#0072B2' title 'energy "
+      "(solved)'" +
+      failed_plot +
+      ", \\\n     $MIN using 1:2 with points pt 6 ps 3 lw 2.5 lc rgb '#000000' title 'at min η'\n"
+      "set ylabel 'η [-]'\nset key tmargin center horizontal\n"
+      "plot $OK using 1:3 with linespoints pt 7 ps 1.0 lw 2.2 lc rgb '#009E73' title 'η (solved)'" +
+      failed_eta +
+      ", \\\n     $MIN using 1:3 with points pt 6 ps 3 lw 2.5 lc rgb '#000000' title " +
+      quote(min_title) + "\nunset multiplot\n";
+  f.caption =
+      fmt::format("The motor energy and the efficiency η of each optimized jump against {}; "
+                  "the circle marks the minimum η{}.",
+                  sweep.parameter,
+                  failed ? fmt::format(", the red crosses the {} values that were not "
+                                       "solved (drawn on the lowest solved value where "
+                                       "they have none)",
+                                       failed)
+                         : std::string());
   f.axis_labels = {x, "motor energy [J]", "η [-]"};
   return f;
 }
@@ -740,16 +833,22 @@ Figure gaitPaths(const SimulationData& sim, const Model* model) {
   if (model) {
     plots += ", \\\n     $PATHS using 3:4 with lines lw 2 dt 4 lc rgb '#D55E00' title 'CoM'";
     for (std::size_t i = 0; i < top.feet.size(); ++i)
-      plots += fmt::format(", \\\n     $PATHS using {}:{} with lines lw 1.8 lc rgb '{}' title {}", 5 + 2 * i,
-                           6 + 2 * i, colour(2 + i), quote(model->feet[i].name == "foot" ? std::string("foot") : "foot " + model->feet[i].name));
+      plots += fmt::format(", \\\n     $PATHS using {}:{} with lines lw 1.8 lc rgb '{}' title {}",
+                           5 + 2 * i, 6 + 2 * i, colour(2 + i),
+                           quote(model->feet[i].name == "foot" ? std::string("foot")
+                                                               : "foot " + model->feet[i].name));
   }
   const double pad = 0.05 * std::max(xmax - xmin, zmax) + 0.02;
-  f.script = clearMarks() + fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", xmin - pad, xmax + pad, -pad, zmax + pad) +
-             "set object 1 rect from graph 0, first " + num(-pad) + " to graph 1, first 0 fc rgb '#d9d0c1' fs solid 1.0 noborder back\n"
-             "set xlabel 'x [m]'\nset ylabel 'z [m]'\nset key top right\nplot " + plots +
-             "\nunset object 1\nset xrange [*:*]\nset yrange [*:*]\n";
+  f.script = clearMarks() +
+             fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", xmin - pad, xmax + pad, -pad,
+                         zmax + pad) +
+             "set object 1 rect from graph 0, first " + num(-pad) +
+             " to graph 1, first 0 fc rgb '#d9d0c1' fs solid 1.0 noborder back\n"
+             "set xlabel 'x [m]'\nset ylabel 'z [m]'\nset key top right\nplot " +
+             plots + "\nunset object 1\nset xrange [*:*]\nset yrange [*:*]\n";
   f.caption = fmt::format("The paths of the body point{} over the {} stance phases of the run.",
-                          model ? ", the centre of mass and the feet" : " (no robot file: CoM and feet not drawn)",
+                          model ? ", the centre of mass and the feet"
+                                : " (no robot file: CoM and feet not drawn)",
                           sim.stancePhaseCount());
   f.axis_labels = {"x [m]", "z [m]"};
   return f;
@@ -768,30 +867,39 @@ std::vector<std::pair<double, double>> currentLimitBrakingPolygon(const Motor& m
   const double wc = m.omega_c / m.gear_ratio;
   const double wmax = m.jointSpeedLimit();
   const double peak = m.jointTorqueLimit();
-  return {{-wmax, 0}, {-wmax, peak}, {wc, peak}, {wmax, 0}, {wmax, -peak}, {-wc, -peak}, {-wmax, 0}};
+  return {{-wmax, 0},    {-wmax, peak}, {wc, peak}, {wmax, 0},
+          {wmax, -peak}, {-wc, -peak},  {-wmax, 0}};
 }
 
 std::vector<Figure> buildFigures(const ResultFolder& folder, const Model* model,
                                  std::vector<std::string>& notes) {
   std::vector<Figure> figures;
-  const SimulationData* sim = folder.simulation && folder.simulation->samples() ? &*folder.simulation : nullptr;
-  if (folder.simulation && !sim) notes.push_back("simulation.json has no history samples: no time histories");
-  const SolutionData* sol = folder.solution && !folder.solution->t.empty() ? &*folder.solution : nullptr;
+  const SimulationData* sim =
+      folder.simulation && folder.simulation->samples() ? &*folder.simulation : nullptr;
+  if (folder.simulation && !sim)
+    notes.push_back("simulation.json has no history samples: no time histories");
+  const SolutionData* sol =
+      folder.solution && !folder.solution->t.empty() ? &*folder.solution : nullptr;
   auto add = [&](Figure f) {
     if (!f.name.empty()) figures.push_back(std::move(f));
   };
-  if (sim && model) add(snapshots(*sim, *model));
-  else if (sim) notes.push_back("snapshots: no robot file (robot.yaml) in the folder: the robot is not drawn");
+  if (sim && model)
+    add(snapshots(*sim, *model));
+  else if (sim)
+    notes.push_back("snapshots: no robot file (robot.yaml) in the folder: the robot is not drawn");
   if (sim || sol) {
-    if (Figure joints = jointAngles(sim, sol); !joints.name.empty()) add(std::move(joints));
-    else notes.push_back("joint_angles: the files name no joint coordinate with samples");
+    if (Figure joints = jointAngles(sim, sol); !joints.name.empty())
+      add(std::move(joints));
+    else
+      notes.push_back("joint_angles: the files name no joint coordinate with samples");
     if ((sim && col(*sim, "q.z")) || (sol && sol->q.count("z")))
       add(bodyHeight(sim, sol, model, folder.mujoco ? &*folder.mujoco : nullptr));
     add(torque(sim, sol, model, notes));
     add(groundForces(sim, sol, notes));
     add(speedTorque(sim, sol, model));
   }
-  if (sim && (sim->stancePhaseCount() >= 2 || (sim->stancePhaseCount() == 1 && sim->phases.size() >= 3)))
+  if (sim &&
+      (sim->stancePhaseCount() >= 2 || (sim->stancePhaseCount() == 1 && sim->phases.size() >= 3)))
     add(gaitPaths(*sim, model));
   if (folder.search) add(searchHeatmap(*folder.search));
   if (folder.sweep) add(sweepFigure(*folder.sweep));

@@ -76,17 +76,18 @@ void runGnuplot(const std::filesystem::path& gnuplot, const std::filesystem::pat
     throw GnuplotMissing("cannot run gnuplot '" + program + "': " + std::strerror(spawned));
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw std::runtime_error("waiting for gnuplot failed: " + std::string(std::strerror(errno)));
+    if (errno != EINTR)
+      throw std::runtime_error("waiting for gnuplot failed: " + std::string(std::strerror(errno)));
   std::ifstream in(log);
   std::stringstream messages;
   messages << in.rdbuf();
   const std::string text = messages.str();
   const bool failed = !WIFEXITED(status) || WEXITSTATUS(status) != 0;
   // gnuplot reports some errors (a bad data line in a plot) without failing the whole script.
-  const bool error_message = text.find("line ") != std::string::npos &&
-                             (text.find(": undefined") != std::string::npos ||
-                              text.find("invalid") != std::string::npos ||
-                              text.find("unexpected") != std::string::npos);
+  const bool error_message =
+      text.find("line ") != std::string::npos &&
+      (text.find(": undefined") != std::string::npos || text.find("invalid") != std::string::npos ||
+       text.find("unexpected") != std::string::npos);
   if (failed || error_message)
     throw std::runtime_error("gnuplot failed on the figure '" + what + "' (script " +
                              script_file.string() + "):\n" + text);

@@ -200,7 +200,8 @@ const char* kScript = R"JS(
 std::string renderPage(const PageContent& page) {
   std::string html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
                      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-                     "<title>" + page.title + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n";
+                     "<title>" +
+                     page.title + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n";
   html += "<h1>" + page.title + "</h1>\n<p class=\"sub\">" + page.subtitle + "</p>\n";
   html += "<h2>Summary</h2>\n" + page.summary;
   html += "<p class=\"sub\">h_max predicted: by the NLP, or the ballistic apex from the simulated "
@@ -210,10 +211,12 @@ std::string renderPage(const PageContent& page) {
     html += "<h2>Animation</h2>\n<div class=\"player\">\n"
             "<canvas id=\"anim\" width=\"900\" height=\"560\"></canvas>\n<div class=\"controls\">"
             "<button id=\"play\" type=\"button\">Play</button>"
-            "<input id=\"slider\" type=\"range\" min=\"0\" max=\"1000\" value=\"0\" aria-label=\"time\">"
+            "<input id=\"slider\" type=\"range\" min=\"0\" max=\"1000\" value=\"0\" "
+            "aria-label=\"time\">"
             "<label>speed <select id=\"speed\"><option value=\"0.05\">0.05×</option>"
             "<option value=\"0.1\">0.1×</option><option value=\"0.25\" selected>0.25×</option>"
-            "<option value=\"0.5\">0.5×</option><option value=\"1\">1× (real time)</option></select></label>"
+            "<option value=\"0.5\">0.5×</option><option value=\"1\">1× (real "
+            "time)</option></select></label>"
             "<label>view <select id=\"camera\"><option value=\"jump\" selected>whole jump</option>"
             "<option value=\"robot\">follow the robot</option></select></label>"
             "<label><input id=\"loop\" type=\"checkbox\" checked> loop</label>"
@@ -227,7 +230,8 @@ std::string renderPage(const PageContent& page) {
                           "class=\"files\">Files: <a href=\"figures/{0}.svg\">{0}.svg</a>{6}</span>"
                           "</figcaption></figure>\n",
                           f.name, f.title, f.width, f.height, f.data_uri, f.caption,
-                          f.png ? fmt::format(", <a href=\"figures/{0}.png\">{0}.png</a>", f.name) : "");
+                          f.png ? fmt::format(", <a href=\"figures/{0}.png\">{0}.png</a>", f.name)
+                                : "");
     }
     html += "</div>\n";
   }
@@ -238,7 +242,8 @@ std::string renderPage(const PageContent& page) {
   }
   html += "<footer>Written by jumpopt report. Self-contained: works offline. "
           "<span id=\"selfcheck\"></span></footer>\n";
-  html += "<script type=\"application/json\" id=\"animation-data\">" + page.animation_json + "</script>\n";
+  html += "<script type=\"application/json\" id=\"animation-data\">" + page.animation_json +
+          "</script>\n";
   html += std::string("<script>") + kScript + "</script>\n</body>\n</html>\n";
   return html;
 }

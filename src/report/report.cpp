@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "html_page.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/robot_file.hpp"
@@ -19,7 +20,6 @@
 #include "jumpopt/report/figures.hpp"
 #include "jumpopt/report/gnuplot.hpp"
 #include "jumpopt/report/results.hpp"
-#include "html_page.hpp"
 
 namespace jumpopt::report {
 
@@ -44,7 +44,9 @@ class TempDir {
       path_ = parent / fmt::format(".report-tmp-{}-{:08x}", ::getpid(), device());
       std::error_code ec;
       if (std::filesystem::create_directory(path_, ec)) return;
-      if (ec) throw std::runtime_error("cannot create a temporary folder in '" + parent.string() + "': " + ec.message());
+      if (ec)
+        throw std::runtime_error("cannot create a temporary folder in '" + parent.string() +
+                                 "': " + ec.message());
     }
     throw std::runtime_error("cannot create a temporary folder in '" + parent.string() + "'");
   }
@@ -75,8 +77,8 @@ std::string figureScript(const Figure& f, const std::filesystem::path& svg,
   const std::string style =
       "set border lw 1.2 lc rgb '#333333'\nset grid lc rgb '#e0e0e0' lw 1 dt 1\n"
       "set tics out nomirror\nset key opaque box lc rgb '#cccccc' samplen 2.5 spacing 1.1\n";
-  s += fmt::format("set term svg size {},{} font '{},15' noenhanced background '#ffffff'\n", f.width,
-                   f.height, kFont);
+  s += fmt::format("set term svg size {},{} font '{},15' noenhanced background '#ffffff'\n",
+                   f.width, f.height, kFont);
   s += "set output " + gnuplotPath(svg) + "\n" + style + f.script + "set output\n";
   if (png) {
     s += "reset\n";
@@ -122,11 +124,20 @@ std::string escapeHtml(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -151,7 +162,8 @@ json animationData(const Model& model, const std::vector<double>& t,
   json times = json::array(), points = json::array();
   const std::size_t stride = std::max<std::size_t>(1, t.size() / 4000 + 1);
   double xmin = 1e9, xmax = -1e9, zmin = 0, zmax = 0;
-  for (std::size_t k = 0; k < t.size(); k += (k + stride < t.size() || k + 1 == t.size()) ? stride : t.size() - 1 - k) {
+  for (std::size_t k = 0; k < t.size();
+       k += (k + stride < t.size() || k + 1 == t.size()) ? stride : t.size() - 1 - k) {
     const std::vector<Point2> pose = robotPose(model, q[k]);
     json row = json::array();
     for (const Point2& p : pose) {
@@ -170,10 +182,12 @@ json animationData(const Model& model, const std::vector<double>& t,
   json segments = json::array();
   for (const auto& [a, b] : top.segments) segments.push_back({a, b});
   json guides = json::array();
-  for (const auto& [vertical, value] : guideLines(model, q.front())) guides.push_back({vertical, value});
+  for (const auto& [vertical, value] : guideLines(model, q.front()))
+    guides.push_back({vertical, value});
   json phases = json::array(), events = json::array();
   if (sim) {
-    for (const SimulationPhase& p : sim->phases) phases.push_back({p.start_time, p.end_time, p.kind});
+    for (const SimulationPhase& p : sim->phases)
+      phases.push_back({p.start_time, p.end_time, p.kind});
     for (const SimulationEvent& e : sim->events) events.push_back({e.time, e.kind});
   }
   out["t"] = times;
@@ -183,7 +197,8 @@ json animationData(const Model& model, const std::vector<double>& t,
   out["body"] = top.body;
   out["com"] = top.com;
   out["joints"] = json::array();
-  for (int j = 0; j < static_cast<int>(model.joints.size()); ++j) out["joints"].push_back(1 + 2 * j);
+  for (int j = 0; j < static_cast<int>(model.joints.size()); ++j)
+    out["joints"].push_back(1 + 2 * j);
   out["guides"] = guides;
   out["phases"] = phases;
   out["events"] = events;
@@ -205,9 +220,9 @@ std::string summaryTable(const std::vector<SummaryRow>& rows) {
       "<th>iterations</th><th>time</th></tr></thead><tbody>\n";
   for (const SummaryRow& r : rows)
     html += "<tr><th>" + r.source + "</th><td>" + escapeHtml(r.status) + "</td><td>" +
-            escapeHtml(r.objective) + "</td><td>" + r.h_pred + "</td><td>" + r.h_sim +
-            "</td><td>" + r.T + "</td><td>" + r.p + "</td><td>" + r.z1 + "</td><td>" +
-            r.iterations + "</td><td>" + r.time + "</td></tr>\n";
+            escapeHtml(r.objective) + "</td><td>" + r.h_pred + "</td><td>" + r.h_sim + "</td><td>" +
+            r.T + "</td><td>" + r.p + "</td><td>" + r.z1 + "</td><td>" + r.iterations +
+            "</td><td>" + r.time + "</td></tr>\n";
   return html + "</tbody></table>\n";
 }
 
@@ -223,18 +238,24 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
   std::optional<Model> model;
   std::filesystem::path robot_file = options.robot;
   std::error_code ec;
-  if (robot_file.empty() && std::filesystem::is_regular_file(dir / "robot.yaml", ec)) robot_file = dir / "robot.yaml";
-  if (!robot_file.empty()) model = loadRobotFile(robot_file.string());
-  else files.notes.push_back("no robot file (DIR/robot.yaml or --robot): the robot is not drawn");
+  if (robot_file.empty() && std::filesystem::is_regular_file(dir / "robot.yaml", ec))
+    robot_file = dir / "robot.yaml";
+  if (!robot_file.empty())
+    model = loadRobotFile(robot_file.string());
+  else
+    files.notes.push_back("no robot file (DIR/robot.yaml or --robot): the robot is not drawn");
   const SimulationData* sim = folder.simulation ? &*folder.simulation : nullptr;
   const SolutionData* sol = folder.solution ? &*folder.solution : nullptr;
   if (model) {
-    for (const std::string& robot : {sim ? sim->robot : std::string(), sol ? sol->robot : std::string()})
+    for (const std::string& robot :
+         {sim ? sim->robot : std::string(), sol ? sol->robot : std::string()})
       if (!robot.empty() && robot != model->name)
         throw InputError(robot_file.string(), "name",
-                         "the results are of robot '" + robot + "', the robot file describes '" + model->name + "'");
+                         "the results are of robot '" + robot + "', the robot file describes '" +
+                             model->name + "'");
     if (sim && sim->coordinates != model->coordinateNames())
-      throw InputError(robot_file.string(), "", "the robot file's coordinates do not match simulation.json's");
+      throw InputError(robot_file.string(), "",
+                       "the robot file's coordinates do not match simulation.json's");
   }
 
   // Figures: gnuplot renders into a temporary folder, each file then goes in whole.
@@ -248,7 +269,8 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
     const std::filesystem::path gnuplot = findGnuplot(options.gnuplot);
     const std::filesystem::path figure_dir = dir / "figures";
     std::filesystem::create_directories(figure_dir, ec);
-    if (ec) throw std::runtime_error("cannot create '" + figure_dir.string() + "': " + ec.message());
+    if (ec)
+      throw std::runtime_error("cannot create '" + figure_dir.string() + "': " + ec.message());
     TempDir tmp(dir);
     for (const Figure& f : figures) {
       const std::filesystem::path svg = tmp.path() / (f.name + ".svg");
@@ -271,14 +293,21 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
 
   // Summary.
   std::vector<SummaryRow> rows;
-  std::string robot_name = model ? model->name : sim ? sim->robot : sol ? sol->robot : folder.search ? folder.search->robot : "";
+  std::string robot_name = model           ? model->name
+                           : sim           ? sim->robot
+                           : sol           ? sol->robot
+                           : folder.search ? folder.search->robot
+                                           : "";
   if (sol) {
-    rows.push_back({"optimized jump (NLP)", sol->status + (sol->message.empty() ? "" : " — " + sol->message),
-                    fmtOr(sol->objective, "{:.6g}") + (sol->objective_name.empty() ? "" : " (" + sol->objective_name + ")"),
-                    fmtOr(sol->h_max_predicted, "{:.4f}", " m"), fmtOr(sol->h_max_simulated, "{:.4f}", " m"),
-                    fmtOr(1e3 * sol->T, "{:.1f}", " ms"), fmtOr(1e2 * sol->p, "{:.2f}", " cm"),
-                    fmtOr(1e2 * sol->z1, "{:.2f}", " cm"), sol->iterations >= 0 ? std::to_string(sol->iterations) : "—",
-                    fmtOr(sol->solve_time_s, "{:.3g}", " s")});
+    rows.push_back(
+        {"optimized jump (NLP)", sol->status + (sol->message.empty() ? "" : " — " + sol->message),
+         fmtOr(sol->objective, "{:.6g}") +
+             (sol->objective_name.empty() ? "" : " (" + sol->objective_name + ")"),
+         fmtOr(sol->h_max_predicted, "{:.4f}", " m"), fmtOr(sol->h_max_simulated, "{:.4f}", " m"),
+         fmtOr(1e3 * sol->T, "{:.1f}", " ms"), fmtOr(1e2 * sol->p, "{:.2f}", " cm"),
+         fmtOr(1e2 * sol->z1, "{:.2f}", " cm"),
+         sol->iterations >= 0 ? std::to_string(sol->iterations) : "—",
+         fmtOr(sol->solve_time_s, "{:.3g}", " s")});
   }
   double p0 = kNaN, z0 = kNaN;
   if (sim && sim->samples()) {
@@ -291,21 +320,27 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
   }
   if (sim) {
     const bool verification = sol != nullptr;
-    rows.push_back({verification ? "open-loop simulation of it" : "simulated jump", sim->status + (sim->message.empty() ? "" : " — " + sim->message),
-                    "—",
-                    fmtOr(sim->ballistic_body_apex, "{:.4f}", " m") + " body (eq. 11)<br>" + fmtOr(sim->ballistic_com_apex, "{:.4f}", " m") + " CoM (eq. 10)",
-                    fmtOr(sim->body_apex, "{:.4f}", " m") + " body<br>" + fmtOr(sim->com_apex, "{:.4f}", " m") + " CoM",
-                    fmtOr(1e3 * sim->take_off_time, "{:.1f}", " ms"), fmtOr(1e2 * p0, "{:.2f}", " cm"),
-                    fmtOr(1e2 * z0, "{:.2f}", " cm"), "—", "—"});
+    rows.push_back({verification ? "open-loop simulation of it" : "simulated jump",
+                    sim->status + (sim->message.empty() ? "" : " — " + sim->message), "—",
+                    fmtOr(sim->ballistic_body_apex, "{:.4f}", " m") + " body (eq. 11)<br>" +
+                        fmtOr(sim->ballistic_com_apex, "{:.4f}", " m") + " CoM (eq. 10)",
+                    fmtOr(sim->body_apex, "{:.4f}", " m") + " body<br>" +
+                        fmtOr(sim->com_apex, "{:.4f}", " m") + " CoM",
+                    fmtOr(1e3 * sim->take_off_time, "{:.1f}", " ms"),
+                    fmtOr(1e2 * p0, "{:.2f}", " cm"), fmtOr(1e2 * z0, "{:.2f}", " cm"), "—", "—"});
   }
   if (folder.search) {
     const SearchData& s = *folder.search;
-    rows.push_back({"global search (grid + refinement)", fmt::format("{} of {} points feasible", s.feasible, s.points.size()),
-                    "h_max, " + std::string(s.metric == "body" ? "body (eq. 11)" : "CoM (eq. 10)"),
-                    fmtOr(s.height(s.refined), "{:.4f}", " m"), "—", fmtOr(1e3 * s.refined.take_off_time, "{:.1f}", " ms"),
-                    fmtOr(1e2 * s.refined.p, "{:.2f}", " cm"), fmtOr(1e2 * s.refined.z1, "{:.2f}", " cm"),
-                    std::to_string(s.points.size()) + " simulations",
-                    fmtOr(s.grid_seconds + (std::isfinite(s.refine_seconds) ? s.refine_seconds : 0.0), "{:.2f}", " s")});
+    rows.push_back(
+        {"global search (grid + refinement)",
+         fmt::format("{} of {} points feasible", s.feasible, s.points.size()),
+         "h_max, " + std::string(s.metric == "body" ? "body (eq. 11)" : "CoM (eq. 10)"),
+         fmtOr(s.height(s.refined), "{:.4f}", " m"), "—",
+         fmtOr(1e3 * s.refined.take_off_time, "{:.1f}", " ms"),
+         fmtOr(1e2 * s.refined.p, "{:.2f}", " cm"), fmtOr(1e2 * s.refined.z1, "{:.2f}", " cm"),
+         std::to_string(s.points.size()) + " simulations",
+         fmtOr(s.grid_seconds + (std::isfinite(s.refine_seconds) ? s.refine_seconds : 0.0),
+               "{:.2f}", " s")});
   }
   if (folder.sweep) {
     const SweepData& s = *folder.sweep;
@@ -315,11 +350,15 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
       solved += r.solved();
       if (r.solved() && std::isfinite(r.eta) && (!best || r.eta < best->eta)) best = &r;
     }
-    rows.push_back({"sweep of " + escapeHtml(s.parameter), fmt::format("{} of {} solved", solved, s.rows.size()),
-                    best ? fmt::format("min η = {:.4g} at {} = {:.4g}", best->eta, s.parameter, best->value) : "—",
-                    "—", best ? fmtOr(best->simulated_apex, "{:.4f}", " m") : "—", best ? fmtOr(1e3 * best->T, "{:.1f}", " ms") : "—",
-                    "—", "—", best && best->iterations >= 0 ? std::to_string(best->iterations) : "—",
-                    best ? fmtOr(best->time_s, "{:.3g}", " s") : "—"});
+    rows.push_back(
+        {"sweep of " + escapeHtml(s.parameter),
+         fmt::format("{} of {} solved", solved, s.rows.size()),
+         best ? fmt::format("min η = {:.4g} at {} = {:.4g}", best->eta, s.parameter, best->value)
+              : "—",
+         "—", best ? fmtOr(best->simulated_apex, "{:.4f}", " m") : "—",
+         best ? fmtOr(1e3 * best->T, "{:.1f}", " ms") : "—", "—", "—",
+         best && best->iterations >= 0 ? std::to_string(best->iterations) : "—",
+         best ? fmtOr(best->time_s, "{:.3g}", " s") : "—"});
   }
 
   // Animation: the simulation's samples, else the NLP's knots.
@@ -355,11 +394,13 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
       animation = animationData(*model, t, q, sim && sim->samples() ? sim : nullptr, apex, label);
     }
   }
-  if (animation.is_null()) files.notes.push_back("animation: needs the robot file and a simulation (or solution) history");
+  if (animation.is_null())
+    files.notes.push_back("animation: needs the robot file and a simulation (or solution) history");
 
   // The page.
   PageContent page;
-  page.title = "jumpopt report: " + escapeHtml(robot_name.empty() ? dir.filename().string() : robot_name);
+  page.title =
+      "jumpopt report: " + escapeHtml(robot_name.empty() ? dir.filename().string() : robot_name);
   page.subtitle = escapeHtml(std::filesystem::absolute(dir).lexically_normal().string());
   page.summary = summaryTable(rows);
   for (const Rendered& r : rendered) {
@@ -376,7 +417,8 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
   for (const std::string& n : files.notes) page.notes.push_back(escapeHtml(n));
   std::string anim = animation.is_null() ? std::string("null") : animation.dump();
   // Keep "</script>" out of the inline JSON.
-  for (std::size_t at = anim.find("</"); at != std::string::npos; at = anim.find("</", at + 2)) anim.replace(at, 2, "<\\/");
+  for (std::size_t at = anim.find("</"); at != std::string::npos; at = anim.find("</", at + 2))
+    anim.replace(at, 2, "<\\/");
   page.animation_json = anim;
   files.html = dir / "report.html";
   io::writeFileAtomically(files.html, renderPage(page));

@@ -9,8 +9,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "jumpopt/input_error.hpp"
 #include "../files/csv_fields.hpp"
+#include "jumpopt/input_error.hpp"
 
 namespace jumpopt::report {
 
@@ -54,7 +54,8 @@ ResultFolder loadResultFolder(const std::filesystem::path& dir) {
   ResultFolder folder;
   folder.dir = dir;
   auto has = [&](const char* name) { return std::filesystem::is_regular_file(dir / name, ec); };
-  if (has("simulation.json")) folder.simulation = files::readSimulationJson(dir / "simulation.json");
+  if (has("simulation.json"))
+    folder.simulation = files::readSimulationJson(dir / "simulation.json");
   if (has("search.json")) folder.search = files::readSearchJson(dir / "search.json");
   if (has("solution.json")) folder.solution = files::readSolutionJson(dir / "solution.json");
   if (has("sweep.csv")) folder.sweep = files::readSweepCsv(dir / "sweep.csv");

@@ -105,8 +105,9 @@ SampledTorque::SampledTorque(std::vector<double> times, Eigen::MatrixXd values, 
 
 ActuatorVector<double> SampledTorque::torque(double t, const State&) const {
   if (t >= times_.back())
-    return zero_after_end_ && t > times_.back() ? ActuatorVector<double>::Zero(values_.cols())
-                                                : ActuatorVector<double>(values_.row(values_.rows() - 1).transpose());
+    return zero_after_end_ && t > times_.back()
+               ? ActuatorVector<double>::Zero(values_.cols())
+               : ActuatorVector<double>(values_.row(values_.rows() - 1).transpose());
   if (t <= times_.front()) return values_.row(0).transpose();
   const auto upper = knotAfter(times_, t);
   const auto i = static_cast<Eigen::Index>(upper - times_.begin());
@@ -171,13 +172,19 @@ std::string JointPd::describe() const {
 PlanTracking::PlanTracking(const Model& model, std::unique_ptr<Controller> feedforward,
                            std::vector<double> knot_time, Eigen::MatrixXd theta,
                            Eigen::MatrixXd theta_dot, Eigen::VectorXd kp, Eigen::VectorXd kd)
-    : model_(&model), feedforward_(std::move(feedforward)), time_(std::move(knot_time)),
-      theta_(std::move(theta)), theta_dot_(std::move(theta_dot)), kp_(std::move(kp)), kd_(std::move(kd)) {
+    : model_(&model),
+      feedforward_(std::move(feedforward)),
+      time_(std::move(knot_time)),
+      theta_(std::move(theta)),
+      theta_dot_(std::move(theta_dot)),
+      kp_(std::move(kp)),
+      kd_(std::move(kd)) {
   const Eigen::Index na = model.actuatorCount();
   const auto knots = static_cast<Eigen::Index>(time_.size());
   if (!feedforward_) throw std::invalid_argument("plan tracking: no feed-forward controller");
   if (knots < 2) throw std::invalid_argument("plan tracking: expected at least two knots");
-  if (theta_.rows() != na || theta_dot_.rows() != na || theta_.cols() != knots || theta_dot_.cols() != knots)
+  if (theta_.rows() != na || theta_dot_.rows() != na || theta_.cols() != knots ||
+      theta_dot_.cols() != knots)
     throw std::invalid_argument("plan tracking: expected actuators x knots joint angles and rates");
   if (kp_.size() != na || kd_.size() != na)
     throw std::invalid_argument("plan tracking: expected one kp and one kd per actuator");
@@ -190,13 +197,16 @@ void PlanTracking::reference(double t, ActuatorVector<double>& theta,
                              ActuatorVector<double>& theta_dot) const {
   t = std::clamp(t, time_.front(), time_.back());
   const auto upper = knotAfter(time_, t);
-  const auto i = std::clamp<Eigen::Index>(upper - time_.begin(), 1, static_cast<Eigen::Index>(time_.size()) - 1);
+  const auto i = std::clamp<Eigen::Index>(upper - time_.begin(), 1,
+                                          static_cast<Eigen::Index>(time_.size()) - 1);
   const double h = time_[i] - time_[i - 1];
   const double s = (t - time_[i - 1]) / h;
   const double s2 = s * s, s3 = s2 * s;
   // Cubic Hermite basis and its derivative in s.
-  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-  const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -6 * s2 + 6 * s, d11 = 3 * s2 - 2 * s;
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
+               h11 = s3 - s2;
+  const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -6 * s2 + 6 * s,
+               d11 = 3 * s2 - 2 * s;
   theta = h00 * theta_.col(i - 1) + h10 * h * theta_dot_.col(i - 1) + h01 * theta_.col(i) +
           h11 * h * theta_dot_.col(i);
   theta_dot = (d00 * theta_.col(i - 1) + d01 * theta_.col(i)) / h + d10 * theta_dot_.col(i - 1) +

@@ -40,10 +40,14 @@ bool isBodyTranslation(const Model& model, int index) {
 
 double tolerance(const GaitNeighbourhood& n, Quantity q) {
   switch (q) {
-    case Quantity::BodyPosition: return n.body_position;
-    case Quantity::Angle: return n.joint_angle;
-    case Quantity::BodyVelocity: return n.body_velocity;
-    case Quantity::AngularVelocity: return n.joint_velocity;
+    case Quantity::BodyPosition:
+      return n.body_position;
+    case Quantity::Angle:
+      return n.joint_angle;
+    case Quantity::BodyVelocity:
+      return n.body_velocity;
+    case Quantity::AngularVelocity:
+      return n.joint_velocity;
   }
   return 0.0;
 }
@@ -63,17 +67,20 @@ NeighbourhoodCheck checkNeighbourhood(const Model& model, const GaitPlan& plan, 
     if (!(ratio <= check.ratio)) {  // NaN counts as the worst
       check.ratio = std::isnan(ratio) ? std::numeric_limits<double>::infinity() : ratio;
       std::ostringstream out;
-      out << name << " off by " << error << " " << unit << " (tolerance " << tol << " " << unit << ")";
+      out << name << " off by " << error << " " << unit << " (tolerance " << tol << " " << unit
+          << ")";
       check.worst = out.str();
     }
   };
   for (int i = 0; i < model.dof(); ++i) {
     const bool translation = isBodyTranslation(model, i);
     if (i != model.bodyIndex(BodyAxis::X))
-      consider(s.q[i] - plan.touchdown_posture[i], translation ? Quantity::BodyPosition : Quantity::Angle,
-               "q." + names[i], translation ? "m" : "rad");
-    consider(s.qd[i] - plan.post_impact_qd[i], translation ? Quantity::BodyVelocity : Quantity::AngularVelocity,
-             "qd." + names[i], translation ? "m/s" : "rad/s");
+      consider(s.q[i] - plan.touchdown_posture[i],
+               translation ? Quantity::BodyPosition : Quantity::Angle, "q." + names[i],
+               translation ? "m" : "rad");
+    consider(s.qd[i] - plan.post_impact_qd[i],
+             translation ? Quantity::BodyVelocity : Quantity::AngularVelocity, "qd." + names[i],
+             translation ? "m/s" : "rad/s");
   }
   return check;
 }
@@ -111,7 +118,8 @@ void GaitPlan::validate(const Model& model) const {
   if (q.rows() != n || qd.rows() != n || q.cols() != knots || qd.cols() != knots)
     fail("q and qd must be " + std::to_string(n) + " x " + std::to_string(knots));
   if (tau_coefficients.size() == 0 && (tau.rows() != na || tau.cols() != knots))
-    fail("tau must be " + std::to_string(na) + " x " + std::to_string(knots) + " without coefficients");
+    fail("tau must be " + std::to_string(na) + " x " + std::to_string(knots) +
+         " without coefficients");
   if (tau_coefficients.size() > 0 && tau_coefficients.rows() != na)
     fail("tau_coefficients must have one row per actuator");
   for (Eigen::Index k = 1; k < knots; ++k)
@@ -119,7 +127,8 @@ void GaitPlan::validate(const Model& model) const {
   if (!(duration > 0)) fail("duration must be > 0");
   if (touchdown_posture.size() != n || post_impact_qd.size() != n)
     fail("touchdown_posture and post_impact_qd need one entry per coordinate");
-  if (!q.allFinite() || !qd.allFinite() || !touchdown_posture.allFinite() || !post_impact_qd.allFinite())
+  if (!q.allFinite() || !qd.allFinite() || !touchdown_posture.allFinite() ||
+      !post_impact_qd.allFinite())
     fail("not finite");
 }
 
@@ -178,7 +187,8 @@ GaitSimulationResult simulateGait(const Model& nominal, const GaitPlan& plan,
   const double T = plan.duration;
   Eigen::VectorXd kp(na), kd(na), fkp(na), fkd(na);
   {
-    const Eigen::MatrixXd stance = stanceJointInertia(nominal, plan.initialState().q, plan.stance_feet);
+    const Eigen::MatrixXd stance =
+        stanceJointInertia(nominal, plan.initialState().q, plan.stance_feet);
     const double w = options.tracking_bandwidth / T;
     for (int k = 0; k < na; ++k) {
       const double inertia = stance.size() ? stance(k, k) : 0.0;
@@ -193,11 +203,13 @@ GaitSimulationResult simulateGait(const Model& nominal, const GaitPlan& plan,
       fkd[k] = std::isnan(options.flight_kd) ? 2.0 * flight(k, k) * wf : options.flight_kd;
     }
   }
-  out.kp_per_joint = kp, out.kd_per_joint = kd, out.flight_kp_per_joint = fkp, out.flight_kd_per_joint = fkd;
+  out.kp_per_joint = kp, out.kd_per_joint = kd, out.flight_kp_per_joint = fkp,
+  out.flight_kd_per_joint = fkd;
   out.kp = kp[0], out.kd = kd[0], out.flight_kp = fkp[0], out.flight_kd = fkd[0];
 
   // Controllers.
-  const std::vector<double> times(plan.knot_time.data(), plan.knot_time.data() + plan.knot_time.size());
+  const std::vector<double> times(plan.knot_time.data(),
+                                  plan.knot_time.data() + plan.knot_time.size());
   auto feedforward = [&]() -> std::unique_ptr<Controller> {
     // Held at τ(T) after T until the foot leaves: cutting it to zero presses the foot back down.
     if (plan.tau_coefficients.size() > 0)
@@ -220,9 +232,11 @@ GaitSimulationResult simulateGait(const Model& nominal, const GaitPlan& plan,
   if (options.flight_target.size() != 0 && options.flight_target.size() != na)
     throw std::invalid_argument("gait simulation: flight_target needs one angle per actuator");
   for (int k = 0; k < na; ++k)
-    posture.row(k).setConstant(options.flight_target.size() ? options.flight_target[k]
-                                                            : plan.touchdown_posture[theta_index[k]]);
-  const PlanTracking flight(model, std::make_unique<ZeroTorque>(model), {0.0, 1.0}, posture, rest, fkp, fkd);
+    posture.row(k).setConstant(options.flight_target.size()
+                                   ? options.flight_target[k]
+                                   : plan.touchdown_posture[theta_index[k]]);
+  const PlanTracking flight(model, std::make_unique<ZeroTorque>(model), {0.0, 1.0}, posture, rest,
+                            fkp, fkd);
 
   SimulationOptions run_options = options.base;
   run_options.stop = StopAt::Touchdowns;
@@ -241,16 +255,19 @@ GaitSimulationResult simulateGait(const Model& nominal, const GaitPlan& plan,
     const std::size_t first_phase = out.simulation.phases.size();
     const std::size_t first_event = out.simulation.events.size();
     const double cycle_start = time;
-    simulateAppend(out.simulation, cycle_start, model, state, plan.stance_feet, *stance, flight, run_options);
+    simulateAppend(out.simulation, cycle_start, model, state, plan.stance_feet, *stance, flight,
+                   run_options);
     const SimulationResult& sim = out.simulation;
     const bool pulled = std::any_of(sim.events.begin() + first_event, sim.events.end(),
                                     [](const Event& e) { return e.kind == EventKind::Pull; });
-    const bool flew = std::any_of(sim.phases.begin() + first_phase, sim.phases.end(),
-                                  [](const PhaseSummary& p) { return p.kind == PhaseKind::Flight; });
+    const bool flew =
+        std::any_of(sim.phases.begin() + first_phase, sim.phases.end(),
+                    [](const PhaseSummary& p) { return p.kind == PhaseKind::Flight; });
     const SimulationStatus status = sim.status;
     const std::string sim_message = sim.message;
     if (cycle == 0 && run_options.record_history && options.jumps > 1)  // the cycles are alike
-      out.simulation.history.reserve(static_cast<std::size_t>(1.1 * options.jumps * sim.history.size()));
+      out.simulation.history.reserve(
+          static_cast<std::size_t>(1.1 * options.jumps * sim.history.size()));
     const std::string where = "cycle " + std::to_string(cycle + 1) + ": ";
     if (status == SimulationStatus::Slipped) {
       out.stop_reason = "slip", out.message = where + sim_message;
@@ -260,7 +277,8 @@ GaitSimulationResult simulateGait(const Model& nominal, const GaitPlan& plan,
       out.stop_reason = "pull";
       out.message = where + "a foot would pull on the ground";
       for (const Event& e : out.simulation.events)
-        if (e.kind == EventKind::Pull) out.message = where + "pull at t = " + std::to_string(e.time) + " s: " + e.detail;
+        if (e.kind == EventKind::Pull)
+          out.message = where + "pull at t = " + std::to_string(e.time) + " s: " + e.detail;
       break;
     }
     if (status == SimulationStatus::Collided) {
@@ -285,11 +303,14 @@ GaitSimulationResult simulateGait(const Model& nominal, const GaitPlan& plan,
     summary.touchdown = last.start;
     for (std::size_t p = first_phase; p + 1 < phases.size(); ++p) {
       const double energy = phases[p].motor_energy.sum();
-      if (phases[p].kind == PhaseKind::Stance) summary.stance_duration += phases[p].duration(), summary.stance_energy += energy;
-      else summary.flight_duration += phases[p].duration(), summary.flight_energy += energy;
+      if (phases[p].kind == PhaseKind::Stance)
+        summary.stance_duration += phases[p].duration(), summary.stance_energy += energy;
+      else
+        summary.flight_duration += phases[p].duration(), summary.flight_energy += energy;
     }
     summary.step = footPosition(model, last.start, foot).x() - footPosition(model, state, foot).x();
-    const NeighbourhoodCheck check = checkNeighbourhood(model, plan, last.start, options.neighbourhood);
+    const NeighbourhoodCheck check =
+        checkNeighbourhood(model, plan, last.start, options.neighbourhood);
     summary.neighbourhood_ratio = check.ratio;
     out.cycles.push_back(summary);
     out.touchdown_states.push_back(last.start);
@@ -306,7 +327,8 @@ GaitSimulationResult simulateGait(const Model& nominal, const GaitPlan& plan,
     if (cycle + 1 < options.jumps) dropTrailingPhase(out.simulation);
   }
   out.completed = out.jumps_completed == options.jumps;
-  if (out.completed) out.message = std::to_string(out.jumps_completed) + " jumps within the neighbourhood";
+  if (out.completed)
+    out.message = std::to_string(out.jumps_completed) + " jumps within the neighbourhood";
   if (!out.cycles.empty()) {
     const GaitCycle& first = out.cycles.front();
     const double weight = model.totalMass() * model.gravity * std::abs(first.step);
@@ -316,7 +338,8 @@ GaitSimulationResult simulateGait(const Model& nominal, const GaitPlan& plan,
   return out;
 }
 
-CycleError oneCycleError(const Model& model, const GaitPlan& plan, const GaitSimulationOptions& options) {
+CycleError oneCycleError(const Model& model, const GaitPlan& plan,
+                         const GaitSimulationOptions& options) {
   GaitSimulationOptions one = options;
   one.jumps = 1;
   const double inf = std::numeric_limits<double>::infinity();
@@ -336,10 +359,14 @@ CycleError oneCycleError(const Model& model, const GaitPlan& plan, const GaitSim
   const int x = model.bodyIndex(BodyAxis::X);
   error.max_position_error = 0.0;
   for (int i = 0; i < model.dof(); ++i)
-    if (i != x) error.max_position_error = std::max(error.max_position_error, std::abs(error.position_error[i]));
+    if (i != x)
+      error.max_position_error =
+          std::max(error.max_position_error, std::abs(error.position_error[i]));
   error.max_velocity_error = error.velocity_error.cwiseAbs().maxCoeff();
   if (x >= 0) {
-    const double direction = plan.desired_velocity > 0 ? 1.0 : plan.desired_velocity < 0 ? -1.0 : 0.0;
+    const double direction = plan.desired_velocity > 0   ? 1.0
+                             : plan.desired_velocity < 0 ? -1.0
+                                                         : 0.0;
     error.position_error[x] -= direction * plan.step_length;
     error.step_error = std::abs(error.position_error[x]);
   } else {
@@ -359,7 +386,8 @@ GaitPlan gaitPlanFromSimulation(const Model& model, const SimulationResult& cycl
   const PhaseSummary& flight = cycle.phases[1];
   std::vector<const Sample*> samples;
   for (const Sample& s : cycle.history)
-    if (s.phase == 0 && (samples.empty() || s.time > samples.back()->time + 1e-12)) samples.push_back(&s);
+    if (s.phase == 0 && (samples.empty() || s.time > samples.back()->time + 1e-12))
+      samples.push_back(&s);
   if (samples.size() < 2) fail("the stance has fewer than two history samples");
   const auto knots = static_cast<Eigen::Index>(samples.size());
   GaitPlan plan;
@@ -379,11 +407,15 @@ GaitPlan gaitPlanFromSimulation(const Model& model, const SimulationResult& cycl
   plan.post_impact_qd = stance.start.qd;
   plan.flight_time = flight.duration();
   const int foot = plan.stance_feet.front();
-  const double step = footPosition(model, cycle.phases[2].start, foot).x() - footPosition(model, stance.start, foot).x();
+  const double step = footPosition(model, cycle.phases[2].start, foot).x() -
+                      footPosition(model, stance.start, foot).x();
   plan.step_length = std::abs(step);
   const int x = model.bodyIndex(BodyAxis::X);
-  plan.desired_velocity = x >= 0 && flight.duration() > 0 ? (flight.end.q[x] - flight.start.q[x]) / flight.duration() : 0.0;
-  plan.cost_of_transport = stance.motor_energy.sum() / (model.totalMass() * model.gravity * plan.step_length);
+  plan.desired_velocity = x >= 0 && flight.duration() > 0
+                              ? (flight.end.q[x] - flight.start.q[x]) / flight.duration()
+                              : 0.0;
+  plan.cost_of_transport =
+      stance.motor_energy.sum() / (model.totalMass() * model.gravity * plan.step_length);
   return plan;
 }
 

@@ -30,7 +30,8 @@ std::string formatNumber(double value) {
 int workerCount(int requested, std::size_t jobs) {
   int workers = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
   workers = std::max(workers, 1);
-  return static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(workers), std::max<std::size_t>(jobs, 1)));
+  return static_cast<int>(
+      std::min<std::size_t>(static_cast<std::size_t>(workers), std::max<std::size_t>(jobs, 1)));
 }
 
 double seconds(std::chrono::steady_clock::time_point since) {
@@ -63,18 +64,21 @@ int GridSearchResult::feasibleCount() const {
                                         [](const JumpPoint& point) { return point.feasible; }));
 }
 
-StartPosture startPosture(const Model& model, double p, double z1, const JumpSearchOptions& options) {
+StartPosture startPosture(const Model& model, double p, double z1,
+                          const JumpSearchOptions& options) {
   StartPosture posture;
   const int n = model.dof();
   const int joints = static_cast<int>(model.joints.size());
   if (options.foot < 0 || options.foot >= static_cast<int>(model.feet.size()))
-    throw std::invalid_argument("grid search: the robot has no foot " + std::to_string(options.foot));
+    throw std::invalid_argument("grid search: the robot has no foot " +
+                                std::to_string(options.foot));
   if (static_cast<int>(options.joint_seed.size()) != joints)
     throw std::invalid_argument("grid search: the joint seed has " +
                                 std::to_string(options.joint_seed.size()) + " angles, the robot " +
                                 std::to_string(joints) + " joints");
   const int z_index = model.bodyIndex(BodyAxis::Z);
-  if (z_index < 0 || model.body.coordinates[static_cast<int>(BodyAxis::Z)].mode != CoordinateMode::Free)
+  if (z_index < 0 ||
+      model.body.coordinates[static_cast<int>(BodyAxis::Z)].mode != CoordinateMode::Free)
     throw std::invalid_argument("grid search: the body's z coordinate must be free");
 
   DofVector<double> q = DofVector<double>::Zero(n);
@@ -246,7 +250,8 @@ RefinedOptimum refineOptimum(const Model& model, const JumpPoint& start, double 
         const double p = std::clamp(best.p + dp * step, bounds.p_min, bounds.p_max);
         const double z1 = std::clamp(best.z1 + dz * step, bounds.z1_min, bounds.z1_max);
         if (cache.count(key(p, z1))) continue;
-        if (std::find(candidates.begin(), candidates.end(), std::make_pair(p, z1)) == candidates.end())
+        if (std::find(candidates.begin(), candidates.end(), std::make_pair(p, z1)) ==
+            candidates.end())
           candidates.emplace_back(p, z1);
       }
     }
@@ -302,7 +307,8 @@ GridSearchResult gridSearch(const Model& model, const GridRange& p, const GridRa
   for (int i = 0; i < static_cast<int>(result.points.size()); ++i) {
     const JumpPoint& point = result.points[i];
     if (point.feasible &&
-        (result.best < 0 || point.height(options.metric) > result.points[result.best].height(options.metric)))
+        (result.best < 0 ||
+         point.height(options.metric) > result.points[result.best].height(options.metric)))
       result.best = i;
   }
   if (result.best < 0) {
@@ -327,8 +333,9 @@ Model withBodyRailFriction(const Model& model, double friction) {
   return copy;
 }
 
-FrictionCalibration calibrateGuideFriction(const Model& model, double target, const JumpPoint& start,
-                                           double initial_step, const SearchBounds& bounds,
+FrictionCalibration calibrateGuideFriction(const Model& model, double target,
+                                           const JumpPoint& start, double initial_step,
+                                           const SearchBounds& bounds,
                                            const JumpSearchOptions& options, double tolerance) {
   if (!std::isfinite(target)) throw std::invalid_argument("calibration: the target must be finite");
   if (!start.feasible) throw std::invalid_argument("calibration: the start point is infeasible");
@@ -350,8 +357,8 @@ FrictionCalibration calibrateGuideFriction(const Model& model, double target, co
   const double h0 = at_lo.point.height(options.metric);
   if (!(h0 >= target - tolerance)) {
     throw std::invalid_argument("calibration: the target height " + formatNumber(target) +
-                                " m is above the optimum without friction, " +
-                                formatNumber(h0) + " m");
+                                " m is above the optimum without friction, " + formatNumber(h0) +
+                                " m");
   }
   calibration.friction = lo;
   calibration.optimum = at_lo;
@@ -381,8 +388,10 @@ FrictionCalibration calibrateGuideFriction(const Model& model, double target, co
       calibration.converged = true;
       break;
     }
-    if (h > target) lo = mid;
-    else hi = mid;
+    if (h > target)
+      lo = mid;
+    else
+      hi = mid;
     if (hi - lo <= 1e-12 * std::max(1.0, hi)) break;
   }
   return calibration;
@@ -401,14 +410,14 @@ HeightCalibration calibrateToHeight(const Model& model, const GridRange& p, cons
   const double initial_step = step > 0 ? step : 16 * options.resolution;
   JumpPoint start = grid.refined.point;
   for (out.rounds = 1; out.rounds <= 3; ++out.rounds) {
-    out.calibration = calibrateGuideFriction(base, target, start, initial_step, bounds, options,
-                                             tolerance);
-    out.grid = gridSearch(withBodyRailFriction(base, out.calibration.friction), p, z1, options,
-                          progress);
+    out.calibration =
+        calibrateGuideFriction(base, target, start, initial_step, bounds, options, tolerance);
+    out.grid =
+        gridSearch(withBodyRailFriction(base, out.calibration.friction), p, z1, options, progress);
     const JumpPoint& check = out.grid.refined.point;
     // Done if the whole grid finds nothing better than the calibrated optimum.
-    if (!check.feasible ||
-        check.height(options.metric) <= out.calibration.optimum.point.height(options.metric) + tolerance)
+    if (!check.feasible || check.height(options.metric) <=
+                               out.calibration.optimum.point.height(options.metric) + tolerance)
       break;
     start = check;
   }

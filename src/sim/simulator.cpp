@@ -28,30 +28,48 @@ Vec2<double> Ground::tangent() const { return {std::cos(slope), std::sin(slope)}
 
 const char* toString(EventKind kind) {
   switch (kind) {
-    case EventKind::LiftOff: return "lift-off";
-    case EventKind::TakeOff: return "take-off";
-    case EventKind::TouchDown: return "touch-down";
-    case EventKind::Apex: return "apex";
-    case EventKind::ComApex: return "com-apex";
-    case EventKind::Slip: return "slip";
-    case EventKind::Pull: return "pull";
-    case EventKind::FrictionReversal: return "friction-reversal";
-    case EventKind::Stick: return "stick";
-    case EventKind::Release: return "release";
-    case EventKind::GroundCollision: return "ground-collision";
+    case EventKind::LiftOff:
+      return "lift-off";
+    case EventKind::TakeOff:
+      return "take-off";
+    case EventKind::TouchDown:
+      return "touch-down";
+    case EventKind::Apex:
+      return "apex";
+    case EventKind::ComApex:
+      return "com-apex";
+    case EventKind::Slip:
+      return "slip";
+    case EventKind::Pull:
+      return "pull";
+    case EventKind::FrictionReversal:
+      return "friction-reversal";
+    case EventKind::Stick:
+      return "stick";
+    case EventKind::Release:
+      return "release";
+    case EventKind::GroundCollision:
+      return "ground-collision";
   }
   return "?";
 }
 
 const char* toString(SimulationStatus status) {
   switch (status) {
-    case SimulationStatus::Completed: return "completed";
-    case SimulationStatus::Slipped: return "slipped";
-    case SimulationStatus::Singular: return "singular";
-    case SimulationStatus::StepFailure: return "step-failure";
-    case SimulationStatus::TimeLimit: return "time-limit";
-    case SimulationStatus::NotFinite: return "not-finite";
-    case SimulationStatus::Collided: return "collided";
+    case SimulationStatus::Completed:
+      return "completed";
+    case SimulationStatus::Slipped:
+      return "slipped";
+    case SimulationStatus::Singular:
+      return "singular";
+    case SimulationStatus::StepFailure:
+      return "step-failure";
+    case SimulationStatus::TimeLimit:
+      return "time-limit";
+    case SimulationStatus::NotFinite:
+      return "not-finite";
+    case SimulationStatus::Collided:
+      return "collided";
   }
   return "?";
 }
@@ -169,8 +187,8 @@ namespace {
 
 constexpr int kMaxOdeState = 2 * kMaxDof + 2 * kMaxDof + 1;
 using OdeState = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxOdeState, 1>;
-using Stepper = odeint::runge_kutta_dopri5<OdeState, double, OdeState, double,
-                                           odeint::vector_space_algebra>;
+using Stepper =
+    odeint::runge_kutta_dopri5<OdeState, double, OdeState, double, odeint::vector_space_algebra>;
 
 /// Everything the dynamics give at one state of one phase.
 struct Evaluation {
@@ -209,7 +227,10 @@ class Run {
   /// Appends the run to `result` (its phase indices continue those already there).
   Run(const Model& model, const Controller& stance, const Controller& flight,
       const SimulationOptions& options, SimulationResult& result)
-      : model_(model), stance_controller_(stance), flight_controller_(flight), options_(options),
+      : model_(model),
+        stance_controller_(stance),
+        flight_controller_(flight),
+        options_(options),
         result_(result) {
     result_.ground = options.ground;
     result_.status = SimulationStatus::Completed;
@@ -218,7 +239,8 @@ class Run {
     // the history from empty copied every sample some ten times over, each time into fresh
     // pages, and with about 0.5 kB a sample that cost a third of a simulated jump.
     constexpr std::size_t kHistoryChunk = 1024;
-    if (options.record_history && result_.history.capacity() - result_.history.size() < kHistoryChunk)
+    if (options.record_history &&
+        result_.history.capacity() - result_.history.size() < kHistoryChunk)
       result_.history.reserve(result_.history.size() + kHistoryChunk);
     n_ = model.dof();
     na_ = model.actuatorCount();
@@ -274,7 +296,7 @@ class Run {
   PhaseKind kind_ = PhaseKind::Stance;
   ConstraintSet constraints_;
   ConstraintVector<double> targets_;
-  double phase_start_ = 0.0;    ///< when the current stance (or flight) began: the controller's t = 0
+  double phase_start_ = 0.0;  ///< when the current stance (or flight) began: the controller's t = 0
   bool phase_started_ = false;  ///< whether a phase has started (the first one sets the clock)
   const Controller* controller_ = nullptr;
   std::vector<Watch> watches_;
@@ -416,8 +438,8 @@ void Run::startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, Ode
   // A stance foot holds its rail's coordinates itself: drop stuck rows of stance feet.
   stuck_.erase(std::remove_if(stuck_.begin(), stuck_.end(),
                               [&](const ConstraintRow& row) {
-                                return row.foot >= 0 && std::count(stance_feet.begin(),
-                                                                   stance_feet.end(), row.foot);
+                                return row.foot >= 0 &&
+                                       std::count(stance_feet.begin(), stance_feet.end(), row.foot);
                               }),
                stuck_.end());
   constraints_ = ConstraintSet(model_, stance_feet, stuck_);
@@ -459,7 +481,7 @@ void Run::startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, Ode
   summary.stance_feet = stance_feet;
   summary.start_time = t;
   summary.start = unpack(x);
-  summary.motor_energy = x.segment(2 * n_, na_);    // offsets, replaced by the differences
+  summary.motor_energy = x.segment(2 * n_, na_);  // offsets, replaced by the differences
   summary.motor_net_work = x.segment(2 * n_ + na_, na_);
   summary.friction_work = x[2 * n_ + 2 * na_];
   result_.phases.push_back(summary);
@@ -485,7 +507,8 @@ void Run::startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, Ode
     const bool lifted = std::count(just_lifted.begin(), just_lifted.end(), foot) > 0;
     watches_.push_back({EventKind::TouchDown, foot, !lifted});
     const auto& rail = model_.feet[foot].rail;
-    if (rail && rail->friction > 0) watch_rail(foot, rail->held == BodyAxis::X ? BodyAxis::Z : BodyAxis::X);
+    if (rail && rail->friction > 0)
+      watch_rail(foot, rail->held == BodyAxis::X ? BodyAxis::Z : BodyAxis::X);
   }
   for (int a = 0; a < 3; ++a) {
     const BodyCoordinate& c = model_.body.coordinates[a];
@@ -558,7 +581,8 @@ void Run::record(double t, const OdeState& x) {
   for (int foot = 0; foot < static_cast<int>(model_.feet.size()); ++foot) {
     if (!model_.feet[foot].rail) continue;
     for (int r = 0; r < constraints_.size(); ++r)
-      if (constraints_.rows()[r].kind == ConstraintRow::Kind::FootRail && constraints_.rows()[r].foot == foot)
+      if (constraints_.rows()[r].kind == ConstraintRow::Kind::FootRail &&
+          constraints_.rows()[r].foot == foot)
         sample.guide_forces[guide] = e.acc.force[r];
     ++guide;
   }
@@ -585,7 +609,8 @@ bool Run::touchDown(int foot, double t, OdeState& x) {
       const double approach = options_.ground.normal().dot(pointVelocity(kin, point));
       if (height <= 1e-9 && approach < 0) {
         stance.push_back(other);
-        result_.events.push_back({EventKind::TouchDown, t, other, "together with foot '" + model_.feet[foot].name + "'"});
+        result_.events.push_back({EventKind::TouchDown, t, other,
+                                  "together with foot '" + model_.feet[foot].name + "'"});
       }
     }
   }
@@ -611,8 +636,8 @@ bool Run::touchDown(int foot, double t, OdeState& x) {
         detail << "impulse outside the friction cone: normal " << normal << " N s, tangential "
                << options_.ground.tangent().dot(xi) << " N s";
         result_.events.push_back({EventKind::Slip, t, stance[k], detail.str()});
-        fail(SimulationStatus::Slipped, "foot '" + model_.feet[stance[k]].name +
-                                            "' slips at touch-down: " + detail.str());
+        fail(SimulationStatus::Slipped,
+             "foot '" + model_.feet[stance[k]].name + "' slips at touch-down: " + detail.str());
         return false;
       }
     }
@@ -635,8 +660,9 @@ bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
   if (watch.kind == EventKind::Slip && unloadedFoot(watch.foot, evaluate(x, t))) {
     // The cone is left as the foot unloads to lift off (normal and tangential force both
     // vanishing, their ratio not): the foot leaves rather than slides.
-    result_.events.push_back({EventKind::Slip, t, watch.foot,
-                              "at lift-off (" + forceDetail(evaluate(x, t), watch.foot) + "): the foot leaves"});
+    result_.events.push_back(
+        {EventKind::Slip, t, watch.foot,
+         "at lift-off (" + forceDetail(evaluate(x, t), watch.foot) + "): the foot leaves"});
     handled.kind = EventKind::LiftOff;
   }
   switch (handled.kind) {
@@ -682,7 +708,8 @@ bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
         phase.body_apex_height = height;
         phase.body_apex_time = t;
       }
-      result_.events.push_back({EventKind::Apex, t, -1, "body height " + std::to_string(height) + " m"});
+      result_.events.push_back(
+          {EventKind::Apex, t, -1, "body height " + std::to_string(height) + " m"});
       return options_.stop != StopAt::Apex || std::isnan(phase.com_apex_height);
     }
     case EventKind::ComApex: {
@@ -690,7 +717,8 @@ bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
       const double height = comPosition(model_, k).y();
       PhaseSummary& phase = result_.phases.back();
       if (!(phase.com_apex_height >= height)) phase.com_apex_height = height;
-      result_.events.push_back({EventKind::ComApex, t, -1, "CoM height " + std::to_string(height) + " m"});
+      result_.events.push_back(
+          {EventKind::ComApex, t, -1, "CoM height " + std::to_string(height) + " m"});
       return options_.stop != StopAt::Apex || std::isnan(phase.body_apex_height);
     }
     case EventKind::FrictionReversal: {
@@ -704,7 +732,8 @@ bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
     }
     case EventKind::Release: {
       std::ostringstream detail;
-      detail << "reaction " << std::abs(evaluate(x, t).acc.force[watch.row]) << " N exceeds the friction";
+      detail << "reaction " << std::abs(evaluate(x, t).acc.force[watch.row])
+             << " N exceeds the friction";
       result_.events.push_back({EventKind::Release, t, watch.foot, detail.str()});
       const ConstraintRow held = stuckRow(watch.foot, watch.axis);
       stuck_.erase(std::remove_if(stuck_.begin(), stuck_.end(),
@@ -714,8 +743,10 @@ bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
       return true;
     }
     case EventKind::GroundCollision: {
-      const std::string what = watch.foot == 0 ? "the body point" : "joint '" + model_.joints[watch.foot - 1].name + "'";
-      result_.events.push_back({EventKind::GroundCollision, t, watch.foot, what + " reaches the ground"});
+      const std::string what =
+          watch.foot == 0 ? "the body point" : "joint '" + model_.joints[watch.foot - 1].name + "'";
+      result_.events.push_back(
+          {EventKind::GroundCollision, t, watch.foot, what + " reaches the ground"});
       fail(SimulationStatus::Collided, what + " reaches the ground at t = " + std::to_string(t) +
                                            " s (only feet may touch it)");
       return false;
@@ -740,8 +771,10 @@ std::string Run::stickingDetail(int foot, BodyAxis axis, double t, const OdeStat
   // accelerate it by less than friction can resist: |a₀| ≤ f · (acceleration per newton).
   const State s = unpack(x);
   const FrameKinematics<double> kin = forwardKinematics(model_, s.q, s.qd);
-  const ActuatorVector<double> tau = clampToMotors(model_, controller_->torque(t - phase_start_, s), s.qd);
-  DofVector<double> direction = DofVector<double>::Zero(n_);  // the rail's generalized force per newton
+  const ActuatorVector<double> tau =
+      clampToMotors(model_, controller_->torque(t - phase_start_, s), s.qd);
+  DofVector<double> direction =
+      DofVector<double>::Zero(n_);  // the rail's generalized force per newton
   double friction = 0.0;
   std::function<double(const Acceleration<double>&)> sliding;
   if (foot < 0) {
@@ -765,12 +798,13 @@ std::string Run::stickingDetail(int foot, BodyAxis axis, double t, const OdeStat
   const double v = direction.dot(s.qd);
   if (v != 0.0) others += friction * (v > 0 ? 1.0 : -1.0) * direction;
   const double free_acceleration = sliding(forwardDynamics(model_, kin, tau, constraints_, others));
-  const double per_newton =
-      sliding(forwardDynamics(model_, kin, tau, constraints_, DofVector<double>(others + direction))) -
-      free_acceleration;
+  const double per_newton = sliding(forwardDynamics(model_, kin, tau, constraints_,
+                                                    DofVector<double>(others + direction))) -
+                            free_acceleration;
   if (std::abs(free_acceleration) > friction * per_newton) return "";
-  const std::string rail = foot < 0 ? std::string("the body's ") + kBodyAxisNames[static_cast<int>(axis)] + " rail"
-                                     : "the rail of foot '" + model_.feet[foot].name + "'";
+  const std::string rail =
+      foot < 0 ? std::string("the body's ") + kBodyAxisNames[static_cast<int>(axis)] + " rail"
+               : "the rail of foot '" + model_.feet[foot].name + "'";
   std::ostringstream out;
   out << "the friction of " << rail << " (" << friction << " N) holds it at rest (the other forces "
       << "would accelerate it at " << free_acceleration << ")";
@@ -794,8 +828,9 @@ bool Run::settleAtPhaseStart(double t, OdeState& x) {
     if (offender < 0) return true;
     const Watch watch = watches_[offender];
     if (watch.kind == EventKind::LiftOff)
-      result_.events.push_back({EventKind::Pull, t, watch.foot,
-                                "would pull on the ground: " + forceDetail(evaluate(x, t), watch.foot)});
+      result_.events.push_back(
+          {EventKind::Pull, t, watch.foot,
+           "would pull on the ground: " + forceDetail(evaluate(x, t), watch.foot)});
     if (!handleEvent(watch, t, x)) return false;
   }
   return true;
@@ -838,7 +873,8 @@ void Run::run(const State& initial, const std::vector<int>& initial_stance) {
       rail_positions_.push_back(pointPosition(kin, footPoint(model_, foot)));
   }
   double t = 0.0;
-  startPhase(initial_stance.empty() ? PhaseKind::Flight : PhaseKind::Stance, initial_stance, t, x, {});
+  startPhase(initial_stance.empty() ? PhaseKind::Flight : PhaseKind::Stance, initial_stance, t, x,
+             {});
   record(t, x);
   if (!settleAtPhaseStart(t, x)) {
     endPhase(t, x);
@@ -859,7 +895,8 @@ void Run::run(const State& initial, const std::vector<int>& initial_stance) {
   double resume_step = 0.0;  // > 0: the step size to return to after a shortened step
   while (result_.ok()) {
     if (steps_ >= options_.max_steps) {
-      fail(SimulationStatus::StepFailure, "step limit of " + std::to_string(options_.max_steps) + " reached");
+      fail(SimulationStatus::StepFailure,
+           "step limit of " + std::to_string(options_.max_steps) + " reached");
       break;
     }
     if (options_.step_to_breaks) {
@@ -888,7 +925,8 @@ void Run::run(const State& initial, const std::vector<int>& initial_stance) {
     const auto [t0, t1] = interval;
     const OdeState& x1 = stepper.current_state();
     if (!x1.allFinite()) {
-      fail(SimulationStatus::NotFinite, "the state became NaN or infinite at t = " + std::to_string(t1));
+      fail(SimulationStatus::NotFinite,
+           "the state became NaN or infinite at t = " + std::to_string(t1));
       break;
     }
     const Evaluation& check = evaluate(x1, t1);  // usually the step's own last stage
@@ -912,7 +950,8 @@ void Run::run(const State& initial, const std::vector<int>& initial_stance) {
                                 ? (values[i] > 0) != (next[i] > 0) && values[i] != 0
                                 : values[i] > 0 && next[i] <= 0;
       if (crossing) {
-        crossings.emplace_back(locate(watch, t0, values[i], t1, next[i], stepper), static_cast<int>(i));
+        crossings.emplace_back(locate(watch, t0, values[i], t1, next[i], stepper),
+                               static_cast<int>(i));
       } else if (watch.kind == EventKind::FrictionReversal && std::abs(next[i]) < kStickSpeed &&
                  !stickingDetail(watch.foot, watch.axis, t1, x1).empty()) {
         // Coulomb friction's sliding mode: a rail that slows to rest without reversing (its
@@ -931,7 +970,8 @@ void Run::run(const State& initial, const std::vector<int>& initial_stance) {
       record(t, xe);
       last = xe;
       if (options_.stop != StopAt::Time)
-        fail(SimulationStatus::TimeLimit, "no stop event before t = " + std::to_string(end_time) + " s");
+        fail(SimulationStatus::TimeLimit,
+             "no stop event before t = " + std::to_string(end_time) + " s");
       break;
     }
     if (crossings.empty()) {
@@ -946,7 +986,8 @@ void Run::run(const State& initial, const std::vector<int>& initial_stance) {
     // then at most one that changes the phase or ends the run.
     std::vector<Watch> simultaneous;
     for (const auto& [time, index] : crossings)
-      if (time <= fire_time + 10 * options_.event_time_tolerance) simultaneous.push_back(watches_[index]);
+      if (time <= fire_time + 10 * options_.event_time_tolerance)
+        simultaneous.push_back(watches_[index]);
     std::stable_sort(simultaneous.begin(), simultaneous.end(), [](const Watch& a, const Watch& b) {
       auto recording = [](const Watch& w) {
         return w.kind == EventKind::Apex || w.kind == EventKind::ComApex;
@@ -974,8 +1015,9 @@ void Run::run(const State& initial, const std::vector<int>& initial_stance) {
       break;
     }
     resume_step = 0.0;  // the new start sets its own step size
-    stepper.initialize(xe, t, std::clamp(stepper.current_time_step(), 1e-3 * options_.max_step,
-                                         options_.max_step));
+    stepper.initialize(xe, t,
+                       std::clamp(stepper.current_time_step(), 1e-3 * options_.max_step,
+                                  options_.max_step));
     values = watchValues(xe, t);
   }
   endPhase(t, last);
@@ -991,7 +1033,8 @@ void validate(const Model& model, const State& initial, const Controller& stance
               const Controller& flight, const SimulationOptions& o) {
   auto positive = [](double v, const char* name) {
     if (!(v > 0) || !std::isfinite(v))
-      throw std::invalid_argument(std::string("simulation option ") + name + " must be a positive number");
+      throw std::invalid_argument(std::string("simulation option ") + name +
+                                  " must be a positive number");
   };
   positive(o.relative_tolerance, "relative_tolerance");
   positive(o.absolute_tolerance, "absolute_tolerance");
@@ -1000,8 +1043,10 @@ void validate(const Model& model, const State& initial, const Controller& stance
   positive(o.max_step, "max_step");
   positive(o.end_time, "end_time");
   if (o.jumps < 1) throw std::invalid_argument("simulation option jumps must be at least 1");
-  if (o.max_steps < 1) throw std::invalid_argument("simulation option max_steps must be at least 1");
-  if (!(o.baumgarte_omega >= 0)) throw std::invalid_argument("simulation option baumgarte_omega must be >= 0");
+  if (o.max_steps < 1)
+    throw std::invalid_argument("simulation option max_steps must be at least 1");
+  if (!(o.baumgarte_omega >= 0))
+    throw std::invalid_argument("simulation option baumgarte_omega must be >= 0");
   if (initial.q.size() != model.dof() || initial.qd.size() != model.dof())
     throw std::invalid_argument("the initial state has " + std::to_string(initial.q.size()) +
                                 " coordinates; the robot has " + std::to_string(model.dof()));
@@ -1011,8 +1056,8 @@ void validate(const Model& model, const State& initial, const Controller& stance
     if (controller->torque(0.0, initial).size() != model.actuatorCount())
       throw std::invalid_argument("controller '" + controller->describe() + "' gives " +
                                   std::to_string(controller->torque(0.0, initial).size()) +
-                                  " torques; the robot has " + std::to_string(model.actuatorCount()) +
-                                  " actuators");
+                                  " torques; the robot has " +
+                                  std::to_string(model.actuatorCount()) + " actuators");
 }
 
 }  // namespace

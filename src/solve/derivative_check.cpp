@@ -15,8 +15,7 @@ namespace {
 using Eigen::VectorXd;
 
 double entryError(double analytic, double numeric) {
-  return std::abs(analytic - numeric) /
-         std::max({1.0, std::abs(analytic), std::abs(numeric)});
+  return std::abs(analytic - numeric) / std::max({1.0, std::abs(analytic), std::abs(numeric)});
 }
 
 void recordDeclared(DerivativeBlockError& block, int row, int col, double analytic,
@@ -34,8 +33,8 @@ void recordDeclared(DerivativeBlockError& block, int row, int col, double analyt
 
 void recordOutside(DerivativeBlockError& block, int row, int col, double numeric,
                    double zero_tolerance) {
-  const double magnitude = std::isnan(numeric) ? std::numeric_limits<double>::infinity()
-                                               : std::abs(numeric);
+  const double magnitude =
+      std::isnan(numeric) ? std::numeric_limits<double>::infinity() : std::abs(numeric);
   if (magnitude <= zero_tolerance) return;
   ++block.outside_pattern;
   if (magnitude > block.max_outside) {
@@ -120,8 +119,7 @@ std::string describe(const char* name, const DerivativeBlockError& block) {
 
 double DerivativeBlockError::worst() const {
   if (!checked) return 0.0;
-  const double outside =
-      outside_pattern > 0 ? max_outside / std::max(1.0, max_outside) : 0.0;
+  const double outside = outside_pattern > 0 ? max_outside / std::max(1.0, max_outside) : 0.0;
   return std::max(max_error, outside);
 }
 
@@ -197,8 +195,10 @@ DerivativeCheckReport checkDerivatives(NlpProblem& problem, const Eigen::Ref<con
       xp[j] += stepOf(j);
       xm[j] -= stepOf(j);
       const double width = xp[j] - xm[j];
-      const VectorXd lp = lagrangianGradient(problem, xp, options.sigma_f, lambda, grad_work, jac_work);
-      const VectorXd lm = lagrangianGradient(problem, xm, options.sigma_f, lambda, grad_work, jac_work);
+      const VectorXd lp =
+          lagrangianGradient(problem, xp, options.sigma_f, lambda, grad_work, jac_work);
+      const VectorXd lm =
+          lagrangianGradient(problem, xm, options.sigma_f, lambda, grad_work, jac_work);
       const VectorXd hcol = (lp - lm) / width;
       compareColumn(report.hessian, j, hcol, hess_columns[j], j, options.zero_tolerance, mark);
     }

@@ -35,7 +35,8 @@ void writeTable(const fs::path& dir, const SweepTable& table) {
 
 void writeSummary(const fs::path& dir, const SweepTable& table) {
   io::writeFileAtomically(dir / "sweep_summary.json",
-                          files::sweepSummaryJsonText(files::summarizeSweep(table, dir / "sweep.csv")));
+                          files::sweepSummaryJsonText(
+                              files::summarizeSweep(table, dir / "sweep.csv")));
 }
 
 /// The identity of a sweep: everything that decides its points' results. Its text must stay
@@ -43,12 +44,13 @@ void writeSummary(const fs::path& dir, const SweepTable& table) {
 std::string sweepIdentity(const SweepSetup& setup, const SweepRequest& request) {
   std::string identity = io::readTextFile(setup.task_path) + "\n--robot--\n" +
                          io::readTextFile(request.file.robot_path);
-  identity += fmt::format("\n--knots {} --friction {} --starts {} --cold {} --primal {} --no-verify {}\n",
-                          // not given: 0, so that sweeps from before the options were checked resume
-                          std::max(setup.knots.value_or(0), 0),
-                          setup.friction ? fmt::format("{}", *setup.friction) : "none",
-                          std::max(setup.starts.value_or(0), 0), setup.cold, setup.primal_only,
-                          setup.no_verify);
+  identity +=
+      fmt::format("\n--knots {} --friction {} --starts {} --cold {} --primal {} --no-verify {}\n",
+                  // not given: 0, so that sweeps from before the options were checked resume
+                  std::max(setup.knots.value_or(0), 0),
+                  setup.friction ? fmt::format("{}", *setup.friction) : "none",
+                  std::max(setup.starts.value_or(0), 0), setup.cold, setup.primal_only,
+                  setup.no_verify);
   for (const std::string& set : setup.sets) identity += "--set " + set + "\n";
   if (!setup.motor_envelope.empty()) identity += "--motor-envelope " + setup.motor_envelope + "\n";
   identity += request.spec.parameter + "=";
@@ -57,8 +59,8 @@ std::string sweepIdentity(const SweepSetup& setup, const SweepRequest& request) 
 }
 
 /// The finished rows of an existing sweep in `dir`, as `existing` says; creates DIR/points.
-std::vector<SweepRow> claimFolder(const fs::path& dir, const SweepTable& table, const trajopt::SweepSpec& spec,
-                                  const SweepRunOptions& options) {
+std::vector<SweepRow> claimFolder(const fs::path& dir, const SweepTable& table,
+                                  const trajopt::SweepSpec& spec, const SweepRunOptions& options) {
   fs::create_directories(dir / "points");
   const fs::path csv = dir / "sweep.csv";
   std::vector<SweepRow> rows;
@@ -70,7 +72,8 @@ std::vector<SweepRow> claimFolder(const fs::path& dir, const SweepTable& table, 
     return rows;
   }
   if (options.existing == ExistingSweep::Refuse)
-    throw InputError(csv.string(), "", "exists: pass --resume to continue that sweep, or --overwrite to start again");
+    throw InputError(csv.string(), "",
+                     "exists: pass --resume to continue that sweep, or --overwrite to start again");
   if (options.existing == ExistingSweep::Overwrite) {
     fs::remove(csv);
     fs::remove(dir / "sweep_summary.json");
@@ -81,14 +84,16 @@ std::vector<SweepRow> claimFolder(const fs::path& dir, const SweepTable& table, 
   const SweepTable old = files::readSweepCsv(csv);
   if (old.parameter != table.parameter || old.task_fingerprint != table.task_fingerprint ||
       old.points != table.points)
-    throw InputError(csv.string(), "task",
-                     fmt::format("holds a different sweep ({} over {} points, task {}) than this command "
-                                 "({} over {} points, task {}): use another -o, or --overwrite",
-                                 old.parameter, old.points, old.task_fingerprint, table.parameter, table.points,
-                                 table.task_fingerprint));
+    throw InputError(
+        csv.string(), "task",
+        fmt::format("holds a different sweep ({} over {} points, task {}) than this command "
+                    "({} over {} points, task {}): use another -o, or --overwrite",
+                    old.parameter, old.points, old.task_fingerprint, table.parameter, table.points,
+                    table.task_fingerprint));
   for (const SweepRow& r : old.rows) {
     if (r.index >= table.points || r.value != spec.values[r.index])
-      throw InputError(csv.string(), fmt::format("point {}", r.index), "does not match this sweep's values");
+      throw InputError(csv.string(), fmt::format("point {}", r.index),
+                       "does not match this sweep's values");
     if (r.solved() || !options.retry_failed) rows.push_back(r);
   }
   return rows;
@@ -133,8 +138,9 @@ class SweepRunState {
   }
 
   SweepPlan plan() const {
-    return {table_.points, static_cast<int>(mine_.size()), static_cast<int>(mine_.size() - todo_.size()),
-            static_cast<int>(todo_.size()), workers_};
+    return {table_.points, static_cast<int>(mine_.size()),
+            static_cast<int>(mine_.size() - todo_.size()), static_cast<int>(todo_.size()),
+            workers_};
   }
   const std::vector<int>& todo() const { return todo_; }
   int blockOf(int k) const { return block_of_.at(k); }
@@ -145,11 +151,13 @@ class SweepRunState {
   SweepRow solvePoint(int k) {
     // The warm start comes from the last point of this run when it was the neighbour; else from
     // the files (first point after a resume, or after a gap).
-    if (previous_ < 0 || previous_ != k - spec_.shard_count || block_of_.at(previous_) != block_of_.at(k))
+    if (previous_ < 0 || previous_ != k - spec_.shard_count ||
+        block_of_.at(previous_) != block_of_.at(k))
       loadWarm(k);
     const double value = spec_.values[k];
     trajopt::SweepPointResult point =
-        trajopt::solveSweepPoint(request_.file, spec_.parameter, k, value, warm_ ? &*warm_ : nullptr, request_.point);
+        trajopt::solveSweepPoint(request_.file, spec_.parameter, k, value,
+                                 warm_ ? &*warm_ : nullptr, request_.point);
     if (point.solution) {
       const fs::path folder = dir_ / "points" / pointFolderName(k, value);
       fs::create_directories(folder);
@@ -169,8 +177,9 @@ class SweepRunState {
     writeTable(dir_, table_);
     index();
     if (options_.on_point)
-      options_.on_point({table_.rows.back(), static_cast<int>(finishedMine()), static_cast<int>(mine_.size()),
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count()});
+      options_.on_point(
+          {table_.rows.back(), static_cast<int>(finishedMine()), static_cast<int>(mine_.size()),
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count()});
   }
 
   SweepRun finish(std::string worker_failure, bool interrupted) {
@@ -185,7 +194,8 @@ class SweepRunState {
     run.table = table_;
     run.interrupted = interrupted;
     run.worker_failure = std::move(worker_failure);
-    if (run.worker_failure.empty() && !interrupted) files::copyRobotFile(request_.file.robot_path, dir_);
+    if (run.worker_failure.empty() && !interrupted)
+      files::copyRobotFile(request_.file.robot_path, dir_);
     return run;
   }
 
@@ -209,7 +219,8 @@ class SweepRunState {
       if (it == finished_.end() || j % spec_.shard_count != spec_.shard_index - 1) continue;
       if (block_of_.at(j) != block_of_.at(k)) return;  // the block starts cold
       if (!it->second->solved()) continue;
-      const fs::path solution = dir_ / "points" / pointFolderName(j, spec_.values[j]) / "solution.json";
+      const fs::path solution =
+          dir_ / "points" / pointFolderName(j, spec_.values[j]) / "solution.json";
       try {
         TaskFile neighbour = request_.file;
         trajopt::applySweepParameter(neighbour, spec_.parameter, spec_.values[j]);
@@ -221,8 +232,8 @@ class SweepRunState {
         warm_ = std::move(start);
       } catch (const std::exception& e) {
         if (options_.on_warning)
-          options_.on_warning(fmt::format("no warm start for point {} from {}: {}; starting cold", k,
-                                          solution.string(), e.what()));
+          options_.on_warning(fmt::format("no warm start for point {} from {}: {}; starting cold",
+                                          k, solution.string(), e.what()));
       }
       return;
     }
@@ -246,7 +257,9 @@ class SweepRunState {
 std::string runBlocksInWorkers(SweepRunState& state, const io::StopToken& stop) {
   std::vector<std::vector<int>> blocks(state.workers());
   for (int k : state.todo()) blocks[state.blockOf(k)].push_back(k);
-  blocks.erase(std::remove_if(blocks.begin(), blocks.end(), [](const auto& b) { return b.empty(); }), blocks.end());
+  blocks.erase(std::remove_if(blocks.begin(), blocks.end(),
+                              [](const auto& b) { return b.empty(); }),
+               blocks.end());
   const RowWire wire = state.wire();
   io::ProcessPoolJobs jobs;
   jobs.count = static_cast<int>(blocks.size());
@@ -264,7 +277,8 @@ std::string runBlocksInWorkers(SweepRunState& state, const io::StopToken& stop) 
   for (std::size_t b = 0; b < failures.size(); ++b) {
     if (failures[b].empty()) continue;
     if (!failure.empty()) failure += "; ";
-    failure += fmt::format("the worker for points {} to {}: {}", blocks[b].front(), blocks[b].back(), failures[b]);
+    failure += fmt::format("the worker for points {} to {}: {}", blocks[b].front(),
+                           blocks[b].back(), failures[b]);
   }
   return failure;
 }
@@ -272,14 +286,18 @@ std::string runBlocksInWorkers(SweepRunState& state, const io::StopToken& stop) 
 }  // namespace
 
 bool SweepRun::anySolved() const {
-  return std::any_of(table.rows.begin(), table.rows.end(), [](const SweepRow& r) { return r.solved(); });
+  return std::any_of(table.rows.begin(), table.rows.end(),
+                     [](const SweepRow& r) { return r.solved(); });
 }
 
-std::string pointFolderName(int index, double value) { return fmt::format("{:03d}_{}", index, value); }
+std::string pointFolderName(int index, double value) {
+  return fmt::format("{:03d}_{}", index, value);
+}
 
 int sweepWorkers(int requested, int points) {
   if (requested < 0)
-    throw InputError("--processes", "", "expected 0 (one per core) or a positive number of processes");
+    throw InputError("--processes", "",
+                     "expected 0 (one per core) or a positive number of processes");
   int n = requested;
   if (n == 0) {
     n = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -298,7 +316,8 @@ SweepRequest prepareSweep(const SweepSetup& setup) {
   if (setup.friction) applyGuideFriction(file, *setup.friction, "--friction");
   applySettings(file, setup.sets, "--set");
   applyMotorEnvelope(file.task, setup.motor_envelope, "--motor-envelope");
-  if (setup.vary.empty()) throw InputError("--vary", "", "expected NAME=START:STOP:STEP (see --help)");
+  if (setup.vary.empty())
+    throw InputError("--vary", "", "expected NAME=START:STOP:STEP (see --help)");
   request.spec = trajopt::parseSweepSpec(setup.vary);
   if (!setup.shard.empty()) trajopt::parseShard(setup.shard, request.spec);
   trajopt::checkSweepParameter(file, request.spec.parameter);
@@ -327,8 +346,10 @@ SweepRun runSweep(const SweepRequest& request, const SweepRunOptions& options) {
   return state.finish(std::move(worker_failure), options.stop.requested());
 }
 
-SweepTable mergeSweepFolders(const fs::path& output, const std::vector<fs::path>& inputs, bool overwrite) {
-  if (inputs.empty()) throw InputError("sweep merge", "", "expected OUT and at least one DIR to merge");
+SweepTable mergeSweepFolders(const fs::path& output, const std::vector<fs::path>& inputs,
+                             bool overwrite) {
+  if (inputs.empty())
+    throw InputError("sweep merge", "", "expected OUT and at least one DIR to merge");
   std::vector<SweepTable> tables;
   std::vector<std::string> labels;
   for (const fs::path& in : inputs) {
@@ -338,7 +359,8 @@ SweepTable mergeSweepFolders(const fs::path& output, const std::vector<fs::path>
   const SweepTable merged = trajopt::mergeSweepTables(tables, labels);
   for (const fs::path& in : inputs)
     if (fs::exists(output) && fs::exists(in) && fs::equivalent(output, in))
-      throw InputError(output.string(), "", "the output is one of the inputs: merge into a new folder");
+      throw InputError(output.string(), "",
+                       "the output is one of the inputs: merge into a new folder");
   if (fs::exists(output / "sweep.csv") && !overwrite)
     throw InputError((output / "sweep.csv").string(), "", "exists: pass --overwrite to replace it");
   fs::create_directories(output / "points");
@@ -350,7 +372,8 @@ SweepTable mergeSweepFolders(const fs::path& output, const std::vector<fs::path>
       const fs::path to = output / "points" / pointFolderName(r.index, r.value);
       fs::create_directories(to);
       for (const auto& entry : fs::directory_iterator(from))
-        if (entry.is_regular_file()) io::writeFileAtomically(to / entry.path().filename(), readResult(entry.path()));
+        if (entry.is_regular_file())
+          io::writeFileAtomically(to / entry.path().filename(), readResult(entry.path()));
     }
     if (fs::exists(inputs[t] / "robot.yaml") && !fs::exists(output / "robot.yaml"))
       io::writeFileAtomically(output / "robot.yaml", readResult(inputs[t] / "robot.yaml"));

@@ -12,12 +12,14 @@ namespace jumpopt::study {
 
 int checkedWholeNumber(const std::string& option, int value, int lowest, int highest) {
   if (value < lowest || value > highest)
-    throw InputError(option, "", "expected a whole number from " + std::to_string(lowest) + " to " +
-                                     std::to_string(highest) + ", got " + std::to_string(value));
+    throw InputError(option, "",
+                     "expected a whole number from " + std::to_string(lowest) + " to " +
+                         std::to_string(highest) + ", got " + std::to_string(value));
   return value;
 }
 
-void applySettings(TaskFile& file, const std::vector<std::string>& settings, const std::string& option) {
+void applySettings(TaskFile& file, const std::vector<std::string>& settings,
+                   const std::string& option) {
   for (const std::string& setting : settings) {
     const auto [name, value] = io::parseAssignment(setting, option);
     try {
@@ -36,9 +38,11 @@ void applyGuideFriction(TaskFile& file, double guide_friction, const std::string
   }
 }
 
-void applyMotorEnvelope(trajopt::JumpTask& task, const std::string& text, const std::string& option) {
+void applyMotorEnvelope(trajopt::JumpTask& task, const std::string& text,
+                        const std::string& option) {
   if (text.empty()) return;
-  for (const trajopt::MotorEnvelope envelope : {trajopt::MotorEnvelope::Paper, trajopt::MotorEnvelope::Robot}) {
+  for (const trajopt::MotorEnvelope envelope :
+       {trajopt::MotorEnvelope::Paper, trajopt::MotorEnvelope::Robot}) {
     if (text == trajopt::motorEnvelopeName(envelope)) {
       task.motor_envelope = envelope;
       return;

@@ -7,8 +7,8 @@
 #include <Eigen/QR>
 
 #include "jumpopt/input_error.hpp"
-#include "jumpopt/sim/controllers.hpp"
 #include "jumpopt/model/dynamics.hpp"
+#include "jumpopt/sim/controllers.hpp"
 #include "jumpopt/sim/simulator.hpp"
 
 namespace jumpopt::trajopt::detail {
@@ -20,7 +20,8 @@ struct ComState {
   Vec2<double> position, velocity;
 };
 ComState comAt(const Model& model, const Eigen::MatrixXd& q, const Eigen::MatrixXd& qd, int k) {
-  const auto kin = forwardKinematics(model, DofVector<double>(q.col(k)), DofVector<double>(qd.col(k)));
+  const auto kin =
+      forwardKinematics(model, DofVector<double>(q.col(k)), DofVector<double>(qd.col(k)));
   return {comPosition(model, kin), comVelocity(model, kin)};
 }
 
@@ -61,20 +62,24 @@ void fillMidpoints(const JumpTask& task, const Layout& layout, Eigen::VectorXd& 
   for (int k = 0; k + 1 < layout.knots(); ++k) {
     DofVector<double> q(n), qd(n);
     for (int i = 0; i < n; ++i) {
-      q[i] = 0.5 * (x[layout.q(k, i)] + x[layout.q(k + 1, i)]) + h / 8 * (x[layout.qd(k, i)] - x[layout.qd(k + 1, i)]);
-      qd[i] = 0.5 * (x[layout.qd(k, i)] + x[layout.qd(k + 1, i)]) + h / 8 * (x[layout.qdd(k, i)] - x[layout.qdd(k + 1, i)]);
+      q[i] = 0.5 * (x[layout.q(k, i)] + x[layout.q(k + 1, i)]) +
+             h / 8 * (x[layout.qd(k, i)] - x[layout.qd(k + 1, i)]);
+      qd[i] = 0.5 * (x[layout.qd(k, i)] + x[layout.qd(k + 1, i)]) +
+              h / 8 * (x[layout.qdd(k, i)] - x[layout.qdd(k + 1, i)]);
       x[layout.midQ(k, i)] = q[i];
       x[layout.midQd(k, i)] = qd[i];
       x[layout.midQdd(k, i)] = 0.5 * (x[layout.qdd(k, i)] + x[layout.qdd(k + 1, i)]);
     }
-    for (int r = 0; r < layout.rows(); ++r) x[layout.midForce(k, r)] = 0.5 * (x[layout.force(k, r)] + x[layout.force(k + 1, r)]);
+    for (int r = 0; r < layout.rows(); ++r)
+      x[layout.midForce(k, r)] = 0.5 * (x[layout.force(k, r)] + x[layout.force(k + 1, r)]);
     ActuatorVector<double> tau(layout.actuators());
     for (int a = 0; a < layout.actuators(); ++a) tau[a] = combine(x, layout.torqueAtMidpoint(k, a));
     if (layout.hasPowerSplit())
       for (int a = 0; a < layout.actuators(); ++a) {
         const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
         double power = tau[a] * qd[joint.index];
-        if (task.energy_model == EnergyModel::Electrical) power += joint.motor->copperLossCoefficient() * tau[a] * tau[a];
+        if (task.energy_model == EnergyModel::Electrical)
+          power += joint.motor->copperLossCoefficient() * tau[a] * tau[a];
         x[layout.powerPlusMid(k, a)] = std::max(power, 0.0);
         x[layout.powerMinusMid(k, a)] = std::max(-power, 0.0);
       }
@@ -107,15 +112,19 @@ Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSampl
       x[layout.qdd(k, i)] = s.qdd(i, k);
     }
   // d and τ: one value per knot, or the least-squares polynomial through the samples.
-  const auto packSignal = [&](const Eigen::MatrixXd& samples, bool per_knot, auto knot_index, auto coefficient_index) {
+  const auto packSignal = [&](const Eigen::MatrixXd& samples, bool per_knot, auto knot_index,
+                              auto coefficient_index) {
     const Eigen::MatrixXd values = per_knot ? samples : fitPolynomial(layout, samples);
     for (int j = 0; j < values.cols(); ++j)
-      for (int r = 0; r < values.rows(); ++r) x[per_knot ? knot_index(j, r) : coefficient_index(j, r)] = values(r, j);
+      for (int r = 0; r < values.rows(); ++r)
+        x[per_knot ? knot_index(j, r) : coefficient_index(j, r)] = values(r, j);
   };
-  packSignal(s.force, layout.forcePerKnot(), [&](int k, int r) { return layout.force(k, r); },
-             [&](int i, int r) { return layout.forceCoefficient(i, r); });
-  packSignal(s.tau, layout.torquePerKnot(), [&](int k, int a) { return layout.torqueAtKnot(k, a); },
-             [&](int i, int a) { return layout.torqueCoefficient(i, a); });
+  packSignal(
+      s.force, layout.forcePerKnot(), [&](int k, int r) { return layout.force(k, r); },
+      [&](int i, int r) { return layout.forceCoefficient(i, r); });
+  packSignal(
+      s.tau, layout.torquePerKnot(), [&](int k, int a) { return layout.torqueAtKnot(k, a); },
+      [&](int i, int a) { return layout.torqueCoefficient(i, a); });
   if (layout.duration() >= 0)
     x[layout.duration()] = std::clamp(s.duration, task.duration.lower, task.duration.upper);
   if (layout.hasPowerSplit()) {
@@ -125,7 +134,8 @@ Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSampl
         const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
         const double tau = s.tau(a, k);
         double power = tau * s.qd(joint.index, k);
-        if (task.energy_model == EnergyModel::Electrical) power += joint.motor->copperLossCoefficient() * tau * tau;
+        if (task.energy_model == EnergyModel::Electrical)
+          power += joint.motor->copperLossCoefficient() * tau * tau;
         x[layout.powerPlus(k, a)] = std::max(power, 0.0);
         x[layout.powerMinus(k, a)] = std::max(-power, 0.0);
       }
@@ -135,12 +145,16 @@ Eigen::VectorXd pack(const JumpTask& task, const Layout& layout, const KnotSampl
   for (int a = 0; a < layout.actuators(); ++a)
     if (const int var = layout.gearRatio(a); var >= 0) {
       const DesignValue& g = task.gear_ratio[a];
-      x[var] = std::clamp(s.gear_ratio.size() == task.gear_ratio.size() ? s.gear_ratio[a] : g.initial, g.lower, g.upper);
+      x[var] =
+          std::clamp(s.gear_ratio.size() == task.gear_ratio.size() ? s.gear_ratio[a] : g.initial,
+                     g.lower, g.upper);
     }
   for (std::size_t i = 0; i < task.link_lengths.size(); ++i)
     if (const int var = layout.linkLength(static_cast<int>(i)); var >= 0) {
       const DesignValue& l = task.link_lengths[i].length;
-      x[var] = std::clamp(s.link_length.size() == task.link_lengths.size() ? s.link_length[i] : l.initial, l.lower, l.upper);
+      x[var] = std::clamp(s.link_length.size() == task.link_lengths.size() ? s.link_length[i]
+                                                                           : l.initial,
+                          l.lower, l.upper);
     }
   if (layout.hasJumpCostOfTransport()) {  // eq. (29)'s Ẽ and h_max at the guess (the trapezoid)
     const int last = layout.knots() - 1;
@@ -215,16 +229,20 @@ std::vector<double> footPositions(const JumpTask& task) {
 
 DofVector<double> crouchedPosture(const JumpTask& task) {
   DofVector<double> q = task.seed_posture;
-  if (const int iz = task.model.bodyIndex(BodyAxis::Z); iz >= 0) q[iz] = task.initial_body_height.initial;
+  if (const int iz = task.model.bodyIndex(BodyAxis::Z); iz >= 0)
+    q[iz] = task.initial_body_height.initial;
   if (const int ia = task.model.bodyIndex(BodyAxis::Alpha);
-      ia >= 0 && task.model.body.coordinates[static_cast<int>(BodyAxis::Alpha)].mode == CoordinateMode::Free)
+      ia >= 0 &&
+      task.model.body.coordinates[static_cast<int>(BodyAxis::Alpha)].mode == CoordinateMode::Free)
     q[ia] = task.initial_body_pitch.initial;
   std::vector<Vec2<double>> targets;
-  for (const auto& x : task.foot_x) targets.emplace_back(x.initial, x.initial * std::tan(task.slope));
+  for (const auto& x : task.foot_x)
+    targets.emplace_back(x.initial, x.initial * std::tan(task.slope));
   if (!sim::solveStancePosture(task.model, task.stance_feet, targets, q))
-    throw InputError("", "initial_posture",
-                     "no posture puts the stance feet at their initial x on the ground with the "
-                     "body at its initial height (check feet.x, initial_body_height, seed_posture)");
+    throw InputError(
+        "", "initial_posture",
+        "no posture puts the stance feet at their initial x on the ground with the "
+        "body at its initial height (check feet.x, initial_body_height, seed_posture)");
   return q;
 }
 
@@ -243,7 +261,8 @@ Eigen::VectorXd defaultInitialGuess(const JumpTask& task, const ConstraintSet& c
   options.ground.slope = task.slope;
   options.end_time = task.duration.upper;
   options.max_step = 1e-3;
-  const sim::SimulationResult result = sim::simulate(model, start, task.stance_feet, push, flight, options);
+  const sim::SimulationResult result =
+      sim::simulate(model, start, task.stance_feet, push, flight, options);
   const sim::PhaseSummary* stance = result.firstStance();
   if (stance != nullptr && result.history.size() >= 2) {
     // The push lasts from the start (in stance) to the take-off: feet that lift off earlier end
@@ -274,7 +293,8 @@ Eigen::VectorXd guessFromTrajectory(const JumpTask& task, const ConstraintSet& c
   s.gear_ratio = previous.gear_ratio;
   s.link_length = previous.link_length;
   const int old_knots = static_cast<int>(previous.time.size());
-  const bool same_shape = previous.q.rows() == model.dof() && previous.force.rows() == layout.rows() &&
+  const bool same_shape = previous.q.rows() == model.dof() &&
+                          previous.force.rows() == layout.rows() &&
                           previous.tau.rows() == model.actuatorCount() && old_knots >= 2;
   if (!same_shape)
     throw InputError("", "initial_guess", "the previous result is for another robot or stance");
@@ -282,7 +302,9 @@ Eigen::VectorXd guessFromTrajectory(const JumpTask& task, const ConstraintSet& c
     const double position = layout.knotPhase(k) * (old_knots - 1);
     const int i = std::min(static_cast<int>(position), old_knots - 2);
     const double w = position - i;
-    const auto blend = [&](const Eigen::MatrixXd& m) { return ((1 - w) * m.col(i) + w * m.col(i + 1)).eval(); };
+    const auto blend = [&](const Eigen::MatrixXd& m) {
+      return ((1 - w) * m.col(i) + w * m.col(i + 1)).eval();
+    };
     s.q.col(k) = blend(previous.q);
     s.qd.col(k) = blend(previous.qd);
     s.qdd.col(k) = blend(previous.qdd);
@@ -292,8 +314,10 @@ Eigen::VectorXd guessFromTrajectory(const JumpTask& task, const ConstraintSet& c
   Eigen::VectorXd x = pack(task, layout, s);
   if (!layout.torquePerKnot() && previous.tau_coefficients.cols() == layout.order() + 1) {
     for (int i = 0; i <= layout.order(); ++i)
-      for (int a = 0; a < layout.actuators(); ++a) x[layout.torqueCoefficient(i, a)] = previous.tau_coefficients(a, i);
-    if (layout.hasMidpoints()) fillMidpoints(task, layout, x);  // τ_m from the coefficients just set
+      for (int a = 0; a < layout.actuators(); ++a)
+        x[layout.torqueCoefficient(i, a)] = previous.tau_coefficients(a, i);
+    if (layout.hasMidpoints())
+      fillMidpoints(task, layout, x);  // τ_m from the coefficients just set
   }
   return x;
 }
@@ -317,7 +341,8 @@ JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& cons
   // The design at x, and the model with it: the energy's copper loss and the apexes depend on it.
   for (int a = 0; a < layout.actuators(); ++a) {
     const int var = layout.gearRatio(a);
-    t.gear_ratio.push_back(var >= 0 ? x[var] : task.model.joints[task.model.actuatedJoints()[a]].motor->gear_ratio);
+    t.gear_ratio.push_back(
+        var >= 0 ? x[var] : task.model.joints[task.model.actuatedJoints()[a]].motor->gear_ratio);
   }
   for (std::size_t i = 0; i < task.link_lengths.size(); ++i) {
     const int var = layout.linkLength(static_cast<int>(i));
@@ -346,7 +371,8 @@ JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& cons
   if (!layout.torquePerKnot()) {
     t.tau_coefficients.resize(layout.actuators(), layout.order() + 1);
     for (int i = 0; i <= layout.order(); ++i)
-      for (int a = 0; a < layout.actuators(); ++a) t.tau_coefficients(a, i) = x[layout.torqueCoefficient(i, a)];
+      for (int a = 0; a < layout.actuators(); ++a)
+        t.tau_coefficients(a, i) = x[layout.torqueCoefficient(i, a)];
   }
   for (std::size_t f = 0; f < task.foot_x.size(); ++f) {
     const int var = layout.footX(static_cast<int>(f));
@@ -364,7 +390,8 @@ JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& cons
         mid.qdd(i, k) = x[layout.midQdd(k, i)];
       }
       for (int r = 0; r < layout.rows(); ++r) mid.force(r, k) = x[layout.midForce(k, r)];
-      for (int a = 0; a < layout.actuators(); ++a) mid.tau(a, k) = combine(layout.torqueAtMidpoint(k, a));
+      for (int a = 0; a < layout.actuators(); ++a)
+        mid.tau(a, k) = combine(layout.torqueAtMidpoint(k, a));
     }
     t.midpoints = std::move(mid);
   }
@@ -373,19 +400,22 @@ JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& cons
   t.energy = 0.0;
   t.electrical_energy = 0.0;
   const double step = t.duration / (knots - 1);
-  const auto addEnergy = [&](const Eigen::MatrixXd& tau_at, const Eigen::MatrixXd& qd_at, int column, double weight) {
+  const auto addEnergy = [&](const Eigen::MatrixXd& tau_at, const Eigen::MatrixXd& qd_at,
+                             int column, double weight) {
     for (int a = 0; a < layout.actuators(); ++a) {
       const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
       const double tau = tau_at(a, column);
       const double power = tau * qd_at(joint.index, column);
       t.energy += weight * std::abs(power);
       if (joint.motor->hasElectricalModel())
-        t.electrical_energy += weight * std::max(0.0, power + joint.motor->copperLossCoefficient() * tau * tau);
+        t.electrical_energy +=
+            weight * std::max(0.0, power + joint.motor->copperLossCoefficient() * tau * tau);
       else
         t.electrical_energy = std::numeric_limits<double>::quiet_NaN();
     }
   };
-  for (int k = 0; k < knots; ++k) addEnergy(t.tau, t.qd, k, layout.quadratureWeight(k, false) * step);
+  for (int k = 0; k < knots; ++k)
+    addEnergy(t.tau, t.qd, k, layout.quadratureWeight(k, false) * step);
   if (t.midpoints)
     for (int k = 0; k + 1 < knots; ++k)
       addEnergy(t.midpoints->tau, t.midpoints->qd, k, layout.quadratureWeight(k, true) * step);
@@ -408,7 +438,8 @@ JumpTrajectory extractTrajectory(const JumpTask& task, const ConstraintSet& cons
   }
   const sim::State take_off{t.q.col(knots - 1), t.qd.col(knots - 1)};
   t.com_apex = sim::ballisticComApex(model, take_off);
-  t.body_apex = model.bodyIndex(BodyAxis::Z) >= 0 ? sim::ballisticBodyApex(model, take_off) : t.com_apex;
+  t.body_apex =
+      model.bodyIndex(BodyAxis::Z) >= 0 ? sim::ballisticBodyApex(model, take_off) : t.com_apex;
   return t;
 }
 

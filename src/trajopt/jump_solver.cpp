@@ -42,7 +42,8 @@ double constraintDrift(const JumpTask& task, const JumpTrajectory& t) {
   double worst = 0.0;
   for (int k = 0; k < t.q.cols(); ++k) {
     const DofVector<double> q = t.q.col(k);
-    const auto kin = forwardKinematics(model, q, DofVector<double>(DofVector<double>::Zero(model.dof())));
+    const auto kin =
+        forwardKinematics(model, q, DofVector<double>(DofVector<double>::Zero(model.dof())));
     const ConstraintVector<double> h = constraintValues(model, kin, cs);
     for (int r = 0; r < cs.size(); ++r) {
       const ConstraintRow& row = cs.rows()[r];
@@ -50,7 +51,8 @@ double constraintDrift(const JumpTask& task, const JumpTrajectory& t) {
       if (row.kind == ConstraintRow::Kind::BodyGuide) {
         target = model.body.coordinates[static_cast<int>(row.axis)].value;
       } else {
-        const auto s = std::find(task.stance_feet.begin(), task.stance_feet.end(), row.foot) - task.stance_feet.begin();
+        const auto s = std::find(task.stance_feet.begin(), task.stance_feet.end(), row.foot) -
+                       task.stance_feet.begin();
         const double x = t.foot_x[s];
         target = row.axis == BodyAxis::X ? x : x * std::tan(task.slope);
       }
@@ -111,8 +113,10 @@ StartResult solveStart(const JumpTask& task, const JumpSolveOptions& options, in
 
 /// The starts in child processes: each child builds and solves its start; the parent rebuilds
 /// the (deterministic) problem of each start to turn the returned x into a trajectory.
-std::vector<StartResult> solveStartsInProcesses(const JumpTask& task, const JumpSolveOptions& options,
-                                                JumpProblem& first_problem, std::vector<std::string>& errors) {
+std::vector<StartResult> solveStartsInProcesses(const JumpTask& task,
+                                                const JumpSolveOptions& options,
+                                                JumpProblem& first_problem,
+                                                std::vector<std::string>& errors) {
   const int starts = static_cast<int>(errors.size());
   const std::vector<SolveResult> solved =
       detail::solveInChildProcesses(starts, options.processes, [&](int start) {
@@ -150,8 +154,9 @@ std::vector<std::string> solutionWarnings(const JumpTask& /*task*/, const JumpTr
   if (t.gait) {
     const double clearance = t.gait->foot_clearance;
     if (t.gait->flight_time < 0.02 || clearance < 0.005)
-      out.push_back("degenerate gait: flight " + std::to_string(1e3 * t.gait->flight_time) + " ms, foot clearance " +
-                    std::to_string(1e3 * clearance) + " mm: the cost of transport is that of shuffling, not of a hop "
+      out.push_back("degenerate gait: flight " + std::to_string(1e3 * t.gait->flight_time) +
+                    " ms, foot clearance " + std::to_string(1e3 * clearance) +
+                    " mm: the cost of transport is that of shuffling, not of a hop "
                     "(set gait.min_flight_time and gait.min_foot_clearance)");
   }
   return out;
@@ -184,7 +189,8 @@ Model designedModel(const JumpTask& task, const JumpTrajectory& t) {
   std::vector<double> gears, lengths;
   for (const DesignValue& g : task.gear_ratio) gears.push_back(g.initial);
   for (const LinkLengthDesign& l : task.link_lengths) lengths.push_back(l.length.initial);
-  if (t.gear_ratio.size() == static_cast<std::size_t>(task.model.actuatorCount())) gears = t.gear_ratio;
+  if (t.gear_ratio.size() == static_cast<std::size_t>(task.model.actuatorCount()))
+    gears = t.gear_ratio;
   if (t.link_length.size() == task.link_lengths.size()) lengths = t.link_length;
   return applyDesign(task.model, task, gears, lengths);
 }
@@ -225,7 +231,8 @@ Verification verifyBySimulation(const JumpTask& task, const JumpTrajectory& t) {
       if (phase.motor_energy.size() > 0) v.simulated_energy += phase.motor_energy.sum();
       if (&phase == s) break;
     }
-    v.simulated_apex = body ? sim::ballisticBodyApex(model, s->end) : sim::ballisticComApex(model, s->end);
+    v.simulated_apex =
+        body ? sim::ballisticBodyApex(model, s->end) : sim::ballisticComApex(model, s->end);
   }
   v.simulated_flight_apex = body ? v.simulation.bodyApex() : v.simulation.comApex();
   return v;
@@ -241,7 +248,8 @@ JumpSolution solveJump(const JumpTask& task, const JumpSolveOptions& options) {
   // and start 0 solves in it.
   JumpProblem first_problem(task);
   const TranscriptionCounts counts = first_problem.counts();
-  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  int threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, starts);
   std::mutex next_mutex;
   int next = 0;
@@ -275,8 +283,8 @@ JumpSolution solveJump(const JumpTask& task, const JumpSolveOptions& options) {
   int best = -1;
   for (int s = 0; s < starts; ++s) {
     const StartResult& r = results[s];
-    solution.starts.push_back({r.result.status, r.result.iterations, r.result.wall_time, r.result.objective,
-                               r.result.constraint_violation, r.apex});
+    solution.starts.push_back({r.result.status, r.result.iterations, r.result.wall_time,
+                               r.result.objective, r.result.constraint_violation, r.apex});
     if (errors[s].empty() && (best < 0 || better(r, results[best]))) best = s;
   }
   if (best < 0) throw std::runtime_error("every start failed: " + errors[0]);

@@ -25,7 +25,8 @@ double numberOf(const json& j) {
   if (j.is_number()) return j.get<double>();
   const std::string s = j.get<std::string>();
   if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
-  if (s == "inf" || s == "-inf") return (s[0] == '-' ? -1 : 1) * std::numeric_limits<double>::infinity();
+  if (s == "inf" || s == "-inf")
+    return (s[0] == '-' ? -1 : 1) * std::numeric_limits<double>::infinity();
   throw std::runtime_error("a start's process sent the number '" + s + "'");
 }
 
@@ -55,9 +56,10 @@ std::string encode(const SolveResult& r) {
                   {"lambda", vector(r.lambda)},
                   {"z_lower", vector(r.z_lower)},
                   {"z_upper", vector(r.z_upper)},
-                  {"best", {{"x", vector(r.best.x)},
-                            {"objective", number(r.best.objective)},
-                            {"constraint_violation", number(r.best.constraint_violation)}}}};
+                  {"best",
+                   {{"x", vector(r.best.x)},
+                    {"objective", number(r.best.objective)},
+                    {"constraint_violation", number(r.best.constraint_violation)}}}};
   // Invalid UTF-8 in a solver's message is replaced rather than thrown on.
   return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
@@ -120,8 +122,10 @@ std::vector<SolveResult> solveInChildProcesses(int starts, int processes,
   };
   const std::vector<std::string> failures = io::runInWorkerProcesses(jobs);
   for (int start = 0; start < starts; ++start) {
-    if (!failures[start].empty()) results[start] = failed(start, failures[start]);
-    else if (!received[start]) results[start] = failed(start, "its process sent no result");
+    if (!failures[start].empty())
+      results[start] = failed(start, failures[start]);
+    else if (!received[start])
+      results[start] = failed(start, "its process sent no result");
   }
   return results;
 }

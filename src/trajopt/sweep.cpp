@@ -26,7 +26,6 @@ double number(const std::string& text, const std::string& field, const std::stri
   return io::requireFiniteNumber(text, field, what);
 }
 
-
 /// Shortest text that reads back as the same double; "nan" for NaN.
 InputError badValue(const std::string& name, const std::string& message) {
   return InputError("--vary", name, message);
@@ -34,12 +33,14 @@ InputError badValue(const std::string& name, const std::string& message) {
 
 int wholeNumber(const std::string& name, double value, int lowest, int highest) {
   if (value != std::floor(value) || value < lowest || value > highest)
-    throw badValue(name, fmt::format("expected a whole number from {} to {}, got {}", lowest, highest, value));
+    throw badValue(name, fmt::format("expected a whole number from {} to {}, got {}", lowest,
+                                     highest, value));
   return static_cast<int>(value);
 }
 
 void requirePositive(const std::string& name, double value, const char* unit) {
-  if (!(value > 0)) throw badValue(name, fmt::format("expected a positive value [{}], got {}", unit, value));
+  if (!(value > 0))
+    throw badValue(name, fmt::format("expected a positive value [{}], got {}", unit, value));
 }
 
 std::string validNames(const TaskFile& file) {
@@ -64,7 +65,9 @@ std::vector<double> sweepGrid(double start, double stop, double step, const std:
   if (step == 0.0) throw InputError(what, "", "the step is zero");
   const double intervals = (stop - start) / step;
   if (intervals < 0)
-    throw InputError(what, "", fmt::format("the step {} points away from STOP ({} to {})", step, start, stop));
+    throw InputError(what, "",
+                     fmt::format("the step {} points away from STOP ({} to {})", step, start,
+                                 stop));
   // STOP is on the grid when it is within 1e-9 of a step of a grid point: 0.30:1.05:0.025 is 30
   // intervals whatever the rounding of 0.025 (it computes as 29.999999999999996).
   const double rounded = std::round(intervals);
@@ -74,7 +77,8 @@ std::vector<double> sweepGrid(double start, double stop, double step, const std:
   std::vector<double> values;
   // START + k STEP rounded to 12 significant digits: 0 + 3 × 0.2 is 0.6, not 0.6000000000000001
   // (the values name the point folders and must read back equal from sweep.csv).
-  for (int k = 0; k < static_cast<int>(count); ++k) values.push_back(std::stod(fmt::format("{:.12g}", start + k * step)));
+  for (int k = 0; k < static_cast<int>(count); ++k)
+    values.push_back(std::stod(fmt::format("{:.12g}", start + k * step)));
   if (on_grid) values.back() = stop;
   return values;
 }
@@ -82,7 +86,8 @@ std::vector<double> sweepGrid(double start, double stop, double step, const std:
 SweepSpec parseSweepSpec(const std::string& vary) {
   const auto eq = vary.find('=');
   if (eq == std::string::npos || io::trim(vary.substr(0, eq)).empty())
-    throw InputError("--vary", "", "expected NAME=START:STOP:STEP or NAME=V1,V2,..., got '" + vary + "'");
+    throw InputError("--vary", "",
+                     "expected NAME=START:STOP:STEP or NAME=V1,V2,..., got '" + vary + "'");
   SweepSpec spec;
   spec.parameter = io::trim(vary.substr(0, eq));
   const std::string range = vary.substr(eq + 1);
@@ -93,7 +98,8 @@ SweepSpec parseSweepSpec(const std::string& vary) {
     spec.values = sweepGrid(number(parts[0], "--vary", "START"), number(parts[1], "--vary", "STOP"),
                             number(parts[2], "--vary", "STEP"), "--vary");
   } else {
-    for (const auto& part : io::split(range, ',')) spec.values.push_back(number(part, "--vary", "a value"));
+    for (const auto& part : io::split(range, ','))
+      spec.values.push_back(number(part, "--vary", "a value"));
   }
   return spec;
 }
@@ -101,7 +107,8 @@ SweepSpec parseSweepSpec(const std::string& vary) {
 void parseShard(const std::string& text, SweepSpec& spec) {
   const auto parts = io::split(text, '/');
   const auto fail = [&]() {
-    return InputError("--shard", "", "expected i/n with 1 <= i <= n (shards count from 1), got '" + text + "'");
+    return InputError("--shard", "",
+                      "expected i/n with 1 <= i <= n (shards count from 1), got '" + text + "'");
   };
   if (parts.size() != 2) throw fail();
   double i = 0, n = 0;
@@ -111,17 +118,20 @@ void parseShard(const std::string& text, SweepSpec& spec) {
   } catch (const InputError&) {
     throw fail();
   }
-  if (i != std::floor(i) || n != std::floor(n) || n < 1 || i < 1 || i > n || n > 100000) throw fail();
+  if (i != std::floor(i) || n != std::floor(n) || n < 1 || i < 1 || i > n || n > 100000)
+    throw fail();
   spec.shard_index = static_cast<int>(i);
   spec.shard_count = static_cast<int>(n);
 }
 
 std::vector<std::string> sweepParameterNames(const TaskFile& file) {
   const Model& model = file.task.model;
-  std::vector<std::string> names = {"goal_height [m]", "guide_friction [N]", "slope [deg]", "mu [-]",
+  std::vector<std::string> names = {"goal_height [m]", "guide_friction [N]",
+                                    "slope [deg]",     "mu [-]",
                                     "gravity [m/s^2]", "min_takeoff_velocity [m/s]"};
   if (model.actuatorCount() > 0) names.push_back("gear_ratio [-]");
-  for (int j : model.actuatedJoints()) names.push_back("gear_ratio." + model.joints[j].name + " [-]");
+  for (int j : model.actuatedJoints())
+    names.push_back("gear_ratio." + model.joints[j].name + " [-]");
   for (const auto& joint : model.joints) names.push_back("link_length." + joint.link.name + " [m]");
   names.push_back("body_mass [kg]");
   for (const auto& joint : model.joints) names.push_back("link_mass." + joint.link.name + " [kg]");
@@ -167,11 +177,14 @@ void applySweepParameter(TaskFile& file, const std::string& name, double value) 
     task.goal_height = value;
   } else if (name == "guide_friction") {
     if (model.bodyIndex(BodyAxis::Z) < 0 || model.body.coordinates[1].mode != CoordinateMode::Free)
-      throw badValue(name, "the body's z is not a free coordinate: there is no z rail to have friction");
+      throw badValue(name,
+                     "the body's z is not a free coordinate: there is no z rail to have friction");
     if (value < 0) throw badValue(name, fmt::format("expected d_f >= 0 [N], got {}", value));
     model.body.coordinates[1].friction = value;
   } else if (name == "slope") {
-    if (!(std::abs(value) < 90)) throw badValue(name, fmt::format("expected a slope in degrees between -90 and 90, got {}", value));
+    if (!(std::abs(value) < 90))
+      throw badValue(name,
+                     fmt::format("expected a slope in degrees between -90 and 90, got {}", value));
     task.slope = value * kPi / 180.0;
   } else if (name == "mu") {
     requirePositive(name, value, "-");
@@ -241,9 +254,12 @@ void applySweepParameter(TaskFile& file, const std::string& name, double value) 
 
 const char* toString(SweepStart start) {
   switch (start) {
-    case SweepStart::Cold: return "cold";
-    case SweepStart::Warm: return "warm";
-    case SweepStart::ColdFallback: return "cold-fallback";
+    case SweepStart::Cold:
+      return "cold";
+    case SweepStart::Warm:
+      return "warm";
+    case SweepStart::ColdFallback:
+      return "cold-fallback";
   }
   return "cold";
 }
@@ -273,7 +289,8 @@ SweepWarmStart warmStartFrom(const JumpSolution& solution) {
 }
 
 std::string multipliersText(const SweepWarmStart& warm) {
-  std::string out = "# jumpopt sweep warm-start multipliers (IPOPT convention, see solve/result.hpp)\n";
+  std::string out =
+      "# jumpopt sweep warm-start multipliers (IPOPT convention, see solve/result.hpp)\n";
   const auto line = [&](const char* name, const Eigen::VectorXd& v) {
     out += fmt::format("{} {}", name, v.size());
     for (Eigen::Index i = 0; i < v.size(); ++i) out += " " + fmt::format("{}", v[i]);
@@ -285,7 +302,8 @@ std::string multipliersText(const SweepWarmStart& warm) {
   return out;
 }
 
-void parseMultipliers(const std::string& text, const std::string& file_label, SweepWarmStart& warm) {
+void parseMultipliers(const std::string& text, const std::string& file_label,
+                      SweepWarmStart& warm) {
   std::istringstream in(text);
   std::string line;
   std::map<std::string, Eigen::VectorXd> found;
@@ -295,7 +313,8 @@ void parseMultipliers(const std::string& text, const std::string& file_label, Sw
     std::string name;
     long long size = -1;
     words >> name >> size;
-    if (size < 0 || size > 100000000) throw InputError(file_label, name, "expected NAME SIZE VALUES...");
+    if (size < 0 || size > 100000000)
+      throw InputError(file_label, name, "expected NAME SIZE VALUES...");
     Eigen::VectorXd v(size);
     for (long long i = 0; i < size; ++i) {
       std::string word;
@@ -311,15 +330,18 @@ void parseMultipliers(const std::string& text, const std::string& file_label, Sw
   warm.z_upper = found["z_upper"];
 }
 
-SweepPointResult solveSweepPoint(const TaskFile& base, const std::string& parameter, int index, double value,
-                                 const SweepWarmStart* warm, const SweepPointOptions& options) {
+SweepPointResult solveSweepPoint(const TaskFile& base, const std::string& parameter, int index,
+                                 double value, const SweepWarmStart* warm,
+                                 const SweepPointOptions& options) {
   using Clock = std::chrono::steady_clock;
   const auto started = Clock::now();
   SweepPointResult out;
   SweepRow& row = out.row;
   row.index = index;
   row.value = value;
-  const auto elapsed = [&]() { return std::chrono::duration<double>(Clock::now() - started).count(); };
+  const auto elapsed = [&]() {
+    return std::chrono::duration<double>(Clock::now() - started).count();
+  };
   TaskFile file = base;
   try {
     applySweepParameter(file, parameter, value);
@@ -355,7 +377,8 @@ SweepPointResult solveSweepPoint(const TaskFile& base, const std::string& parame
       iterations += solution->result.iterations;
       start = SweepStart::Warm;
       if (!solution->success()) {
-        warm_note = fmt::format("warm start failed ({}: {}); ", toString(solution->result.status), solution->result.message);
+        warm_note = fmt::format("warm start failed ({}: {}); ", toString(solution->result.status),
+                                solution->result.message);
         solve.warm_start.reset();
         solve.solver = options.solver ? *options.solver : file.solver;
         solution = solveJump(file.task, solve);
@@ -393,7 +416,8 @@ SweepPointResult solveSweepPoint(const TaskFile& base, const std::string& parame
   return out;
 }
 
-SweepTable mergeSweepTables(const std::vector<SweepTable>& tables, const std::vector<std::string>& labels) {
+SweepTable mergeSweepTables(const std::vector<SweepTable>& tables,
+                            const std::vector<std::string>& labels) {
   if (tables.empty()) throw InputError("merge", "", "nothing to merge");
   SweepTable out;
   out.parameter = tables[0].parameter;
@@ -403,13 +427,19 @@ SweepTable mergeSweepTables(const std::vector<SweepTable>& tables, const std::ve
   for (std::size_t t = 0; t < tables.size(); ++t) {
     const std::string label = t < labels.size() ? labels[t] : fmt::format("table {}", t + 1);
     if (tables[t].parameter != out.parameter)
-      throw InputError(label, "parameter", fmt::format("sweeps '{}', but {} sweeps '{}'", tables[t].parameter,
-                                                       t < labels.size() ? labels[0] : "the first", out.parameter));
+      throw InputError(label, "parameter",
+                       fmt::format("sweeps '{}', but {} sweeps '{}'", tables[t].parameter,
+                                   t < labels.size() ? labels[0] : "the first", out.parameter));
     if (tables[t].task_fingerprint != out.task_fingerprint)
-      throw InputError(label, "task", fmt::format("a different task ({} against {} in {}): not shards of one sweep",
-                                                  tables[t].task_fingerprint, out.task_fingerprint, labels.empty() ? "the first" : labels[0]));
+      throw InputError(
+          label, "task",
+          fmt::format("a different task ({} against {} in {}): not shards of one sweep",
+                      tables[t].task_fingerprint, out.task_fingerprint,
+                      labels.empty() ? "the first" : labels[0]));
     if (tables[t].points != out.points)
-      throw InputError(label, "points", fmt::format("{} points, but the first has {}", tables[t].points, out.points));
+      throw InputError(label, "points",
+                       fmt::format("{} points, but the first has {}", tables[t].points,
+                                   out.points));
     for (const SweepRow& r : tables[t].rows) {
       auto it = rows.find(r.index);
       if (it == rows.end()) {
@@ -419,8 +449,9 @@ SweepTable mergeSweepTables(const std::vector<SweepTable>& tables, const std::ve
       const SweepRow& seen = it->second.first;
       if (seen.value != r.value || seen.status != r.status)
         throw InputError(label, fmt::format("point {}", r.index),
-                         fmt::format("conflicts with {}: {} = {} ({}) against {} ({})", it->second.second,
-                                     out.parameter, r.value, r.status, seen.value, seen.status));
+                         fmt::format("conflicts with {}: {} = {} ({}) against {} ({})",
+                                     it->second.second, out.parameter, r.value, r.status,
+                                     seen.value, seen.status));
     }
   }
   for (auto& [index, entry] : rows) out.rows.push_back(entry.first);

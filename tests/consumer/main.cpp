@@ -31,23 +31,27 @@ bool check(bool ok, const std::string& what) {
 /// The paper's N = 15 jump: 2.0025 m predicted, 2.0687 m simulated (docs/results.md).
 bool verifiedSolve(const std::string& task_path, const std::filesystem::path& dir) {
   const jumpopt::TaskFile task = jumpopt::loadTaskFile(task_path);
-  const jumpopt::study::VerifiedSolve jump = jumpopt::study::solveVerified(task, jumpopt::study::optionsFor(task));
+  const jumpopt::study::VerifiedSolve jump =
+      jumpopt::study::solveVerified(task, jumpopt::study::optionsFor(task));
   const auto& v = jump.solution.verification;
-  std::printf("verified solve %s: h_max %.4f m predicted, %.4f m simulated\n", jump.statusText().c_str(),
-              jump.solution.predicted_apex, v.simulated_apex);
+  std::printf("verified solve %s: h_max %.4f m predicted, %.4f m simulated\n",
+              jump.statusText().c_str(), jump.solution.predicted_apex, v.simulated_apex);
   jumpopt::study::writeSolutionFolder(dir / "solve", task, jump);
   return check(jump.success() && std::abs(jump.solution.predicted_apex - 2.0025) < 5e-5 &&
                    std::abs(v.simulated_apex - 2.0687) < 5e-5,
                "the verified solve reproduces 2.0025 m / 2.0687 m") &&
-         check(std::filesystem::exists(dir / "solve" / "solution.json"), "its solution.json was written");
+         check(std::filesystem::exists(dir / "solve" / "solution.json"),
+               "its solution.json was written");
 }
 
-jumpopt::study::SweepRun sweep(const jumpopt::study::SweepRequest& request, const std::filesystem::path& dir,
-                               bool resume, bool stop_after_first) {
+jumpopt::study::SweepRun sweep(const jumpopt::study::SweepRequest& request,
+                               const std::filesystem::path& dir, bool resume,
+                               bool stop_after_first) {
   std::atomic<bool> stop{false};
   jumpopt::study::SweepRunOptions options;
   options.output = dir;
-  options.existing = resume ? jumpopt::study::ExistingSweep::Resume : jumpopt::study::ExistingSweep::Refuse;
+  options.existing =
+      resume ? jumpopt::study::ExistingSweep::Resume : jumpopt::study::ExistingSweep::Refuse;
   options.processes = 1;
   options.stop = jumpopt::io::StopToken(&stop);
   options.on_point = [&](const jumpopt::study::SweepProgress&) {
@@ -72,9 +76,10 @@ bool resumableSweep(const std::string& task_path, const std::filesystem::path& d
     same = whole.table.rows[i].solved() && rest.table.rows[i].solved() &&
            std::abs(whole.table.rows[i].objective - rest.table.rows[i].objective) <=
                1e-9 * std::abs(whole.table.rows[i].objective);
-  std::printf("sweep %zu points, stopped after %zu, resumed %d\n", whole.table.rows.size(), first.table.rows.size(),
-              rest.plan.to_run);
-  return check(first.interrupted && first.table.rows.size() == 1, "the stop token stopped the sweep after a point") &&
+  std::printf("sweep %zu points, stopped after %zu, resumed %d\n", whole.table.rows.size(),
+              first.table.rows.size(), rest.plan.to_run);
+  return check(first.interrupted && first.table.rows.size() == 1,
+               "the stop token stopped the sweep after a point") &&
          check(same, "the resumed sweep's rows equal the uninterrupted one's");
 }
 #endif

@@ -16,12 +16,12 @@
 
 #include <coin/IpUtils.hpp>
 
+#include "ipopt_process.hpp"
 #include "jumpopt/solve/derivative_check.hpp"
 #include "jumpopt/solve/ipopt_solver.hpp"
 #include "jumpopt/solve/nlp.hpp"
 #include "jumpopt/solve/result.hpp"
 #include "jumpopt/solve/solver_options.hpp"
-#include "ipopt_process.hpp"
 
 namespace jumpopt {
 
@@ -36,9 +36,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Ways to break HS071 on purpose.
 struct Faults {
   bool exact_hessian = true;
-  double gradient_error = 0.0;   ///< added to df/dx2
-  double jacobian_error = 0.0;   ///< added to dg1/dx1
-  double hessian_error = 0.0;    ///< added to the Hessian entry (3, 0)
+  double gradient_error = 0.0;       ///< added to df/dx2
+  double jacobian_error = 0.0;       ///< added to dg1/dx1
+  double hessian_error = 0.0;        ///< added to the Hessian entry (3, 0)
   bool drop_jacobian_entry = false;  ///< leave dg2/dx4 out of the pattern
   bool nan_objective = false;
   bool nan_jacobian = false;
@@ -117,16 +117,16 @@ class Hs071 : public NlpProblem {
     return pattern;
   }
   void DoHessianValues(const ConstRef& x, double s, const ConstRef& l, Ref h) override {
-    h[0] = s * 2 * x[3] + l[1] * 2;                        // (0, 0)
-    h[1] = s * x[3] + l[0] * x[2] * x[3];                  // (1, 0)
-    h[2] = l[1] * 2;                                       // (1, 1)
-    h[3] = s * x[3] + l[0] * x[1] * x[3];                  // (2, 0)
-    h[4] = l[0] * x[0] * x[3];                             // (2, 1)
-    h[5] = l[1] * 2;                                       // (2, 2)
+    h[0] = s * 2 * x[3] + l[1] * 2;                                                    // (0, 0)
+    h[1] = s * x[3] + l[0] * x[2] * x[3];                                              // (1, 0)
+    h[2] = l[1] * 2;                                                                   // (1, 1)
+    h[3] = s * x[3] + l[0] * x[1] * x[3];                                              // (2, 0)
+    h[4] = l[0] * x[0] * x[3];                                                         // (2, 1)
+    h[5] = l[1] * 2;                                                                   // (2, 2)
     h[6] = s * (2 * x[0] + x[1] + x[2]) + l[0] * x[1] * x[2] + faults_.hessian_error;  // (3, 0)
-    h[7] = s * x[0] + l[0] * x[0] * x[2];                  // (3, 1)
-    h[8] = s * x[0] + l[0] * x[0] * x[1];                  // (3, 2)
-    h[9] = l[1] * 2;                                       // (3, 3)
+    h[7] = s * x[0] + l[0] * x[0] * x[2];                                              // (3, 1)
+    h[8] = s * x[0] + l[0] * x[0] * x[1];                                              // (3, 2)
+    h[9] = l[1] * 2;                                                                   // (3, 3)
   }
 
   void DoFinalizeSolution(const SolveResult& result) override {
@@ -288,7 +288,7 @@ TEST(IpoptAdapter, WallTimeLimitStopsTheSolve) {
 
 TEST(IpoptAdapter, InvalidBoundsAreAnInvalidProblem) {
   Hs071 problem;
-  problem.product_lower = 100.0;  // feasible as bounds ...
+  problem.product_lower = 100.0;                                 // feasible as bounds ...
   problem.sum_upper = std::numeric_limits<double>::quiet_NaN();  // ... but NaN is not
   const SolveResult result = solveWithIpopt(problem);
   EXPECT_EQ(result.status, SolveStatus::InvalidProblem) << result.message;
@@ -341,9 +341,9 @@ TEST(IpoptAdapter, ThrowingCallbackIsReportedNotPropagated) {
 TEST(IpoptAdapter, StrayOptionFileInWorkingDirectoryIsIgnored) {
   namespace fs = std::filesystem;
   const fs::path previous = fs::current_path();
-  const fs::path dir = fs::temp_directory_path() /
-                       ("jumpopt_ipopt_opt_" + std::to_string(::testing::UnitTest::GetInstance()
-                                                                  ->random_seed()));
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("jumpopt_ipopt_opt_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
   fs::create_directories(dir);
   {
     // Each line alone would change the outcome if the file were read.

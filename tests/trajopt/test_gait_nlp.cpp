@@ -5,11 +5,11 @@
 
 #include <cmath>
 
+#include <iostream>
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/sim/gait.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
-#include <iostream>
 
 namespace jumpopt {
 namespace {
@@ -31,7 +31,8 @@ TEST(GaitNlp, SolutionIsAHopWithThePlannedImpactAndFlight) {
   EXPECT_GE(g.flight_time, file.task.gait.min_flight_time - 1e-6);
   // Eqs. (33)–(34) for the CoM, which is a projectile in flight whatever the leg does.
   const auto com = [&](int k) {
-    const auto kin = forwardKinematics(model, DofVector<double>(t.q.col(k)), DofVector<double>(t.qd.col(k)));
+    const auto kin =
+        forwardKinematics(model, DofVector<double>(t.q.col(k)), DofVector<double>(t.qd.col(k)));
     return std::make_pair(comPosition(model, kin), comVelocity(model, kin));
   };
   const auto [c_end, cd_end] = com(last);
@@ -39,7 +40,8 @@ TEST(GaitNlp, SolutionIsAHopWithThePlannedImpactAndFlight) {
   (void)cd_start;
   EXPECT_NEAR(cd_end.x(), file.task.gait.desired_velocity, 1e-6);
   const double g0 = model.gravity;
-  EXPECT_NEAR(g.touchdown_vertical_velocity * g.touchdown_vertical_velocity - cd_end.y() * cd_end.y(),
+  EXPECT_NEAR(g.touchdown_vertical_velocity * g.touchdown_vertical_velocity -
+                  cd_end.y() * cd_end.y(),
               2 * g0 * (c_end.y() - c_start.y()), 1e-6);
   // Eq. (35): M (q̇⁺ − q̇⁻) = Jᵀ ξ with q̇⁻ = (v_d, ż⁻, 0, 0), and the impact dissipates energy.
   DofVector<double> qd_minus = DofVector<double>::Zero(model.dof());
@@ -59,7 +61,8 @@ TEST(GaitNlp, SolutionIsAHopWithThePlannedImpactAndFlight) {
   // The stance, simulated open-loop from the planned post-impact state, takes off as planned.
   ASSERT_TRUE(s.verification.simulation.ok()) << s.verification.simulation.message;
   EXPECT_NEAR(s.verification.simulated_stance, t.duration, 0.002 * t.duration);
-  EXPECT_NEAR(s.verification.simulated_apex, s.verification.predicted_apex, 0.01 * s.verification.predicted_apex);
+  EXPECT_NEAR(s.verification.simulated_apex, s.verification.predicted_apex,
+              0.01 * s.verification.predicted_apex);
 }
 
 }  // namespace
@@ -86,7 +89,8 @@ TEST(GaitNlp, PlanIsPeriodicAndClosedLoopKeepsHopping) {
   for (double scale : {1.0, 1.05, 0.95}) {
     options.body_mass_scale = scale;
     const auto closed = sim::simulateGait(file.task.model, plan, options);
-    EXPECT_TRUE(closed.completed) << "mass x" << scale << ": " << closed.stop_reason << ": " << closed.message;
+    EXPECT_TRUE(closed.completed) << "mass x" << scale << ": " << closed.stop_reason << ": "
+                                  << closed.message;
   }
   options.body_mass_scale = 1.0;
   options.closed_loop = false;

@@ -29,7 +29,8 @@ trajopt::JumpSolveOptions looseOptions() {
 }
 
 TEST(JumpEnergy, SmoothEnergyIsThePapersAtTheSolutionAndTheSimulatorAgrees) {
-  const auto s = trajopt::solveJump(minimumEnergyTask(0.8, trajopt::EnergyModel::Mechanical), looseOptions());
+  const auto s =
+      trajopt::solveJump(minimumEnergyTask(0.8, trajopt::EnergyModel::Mechanical), looseOptions());
   ASSERT_TRUE(s.success()) << s.result.message;
   // The objective is Σ w Δt (P⁺ + P⁻); eq. (13) is Σ w Δt |τ θ̇| from the same knots. At a minimum
   // one of P⁺, P⁻ is zero at each knot, so the two agree to the solver's tolerance.
@@ -57,15 +58,18 @@ TEST(JumpEnergy, TorqueRegularizationIsATieBreakThatCostsAlmostNoEnergy) {
   const double norm = tied.trajectory.tau_coefficients.squaredNorm();
   // The objective's smooth energy (Σ P⁺ + P⁻) exceeds eq. (13) by up to 1e-5 of it at this
   // tolerance (the first test), the rest is ε Σ c².
-  EXPECT_NEAR(tied.result.objective - tied.trajectory.energy, 1e-6 * norm, 1e-5 * tied.trajectory.energy);
+  EXPECT_NEAR(tied.result.objective - tied.trajectory.energy, 1e-6 * norm,
+              1e-5 * tied.trajectory.energy);
   EXPECT_NEAR(tied.trajectory.energy, untied.trajectory.energy, 1e-3 * untied.trajectory.energy);
   EXPECT_LT(norm, untied.trajectory.tau_coefficients.squaredNorm());
   ASSERT_TRUE(tied.verification.ran);
-  EXPECT_NEAR(tied.verification.simulated_energy, tied.trajectory.energy, 0.01 * tied.trajectory.energy);
+  EXPECT_NEAR(tied.verification.simulated_energy, tied.trajectory.energy,
+              0.01 * tied.trajectory.energy);
 }
 
 TEST(JumpEnergy, PapersNonSmoothFormReachesTheSameMinimum) {
-  const auto smooth = trajopt::solveJump(minimumEnergyTask(0.8, trajopt::EnergyModel::Mechanical), looseOptions());
+  const auto smooth =
+      trajopt::solveJump(minimumEnergyTask(0.8, trajopt::EnergyModel::Mechanical), looseOptions());
   // The non-smooth form is why the smooth one is the default: IPOPT only gets through its kinks
   // with MUMPS's own scaling of the KKT matrices (off by default; with it off this solve hits
   // the iteration limit at 6.901 J).
@@ -73,7 +77,9 @@ TEST(JumpEnergy, PapersNonSmoothFormReachesTheSameMinimum) {
   IpoptOptions scaled;
   scaled.linear_solver_scaling = true;
   paper_options.nlp_solver = std::make_shared<const IpoptNlpSolver>(scaled);
-  const auto paper = trajopt::solveJump(minimumEnergyTask(0.8, trajopt::EnergyModel::MechanicalPaper), paper_options);
+  const auto paper =
+      trajopt::solveJump(minimumEnergyTask(0.8, trajopt::EnergyModel::MechanicalPaper),
+                         paper_options);
   ASSERT_TRUE(smooth.success());
   ASSERT_TRUE(paper.success());
   EXPECT_NEAR(paper.trajectory.energy, smooth.trajectory.energy, 0.002 * smooth.trajectory.energy);
@@ -94,7 +100,8 @@ TEST(JumpEnergy, ElectricalEnergyAddsTheCopperLoss) {
 TEST(JumpEnergy, MoreHeightCostsMoreEnergy) {
   double previous = 0.0;
   for (double goal : {0.4, 0.6, 0.8}) {
-    const auto s = trajopt::solveJump(minimumEnergyTask(goal, trajopt::EnergyModel::Mechanical), looseOptions());
+    const auto s = trajopt::solveJump(minimumEnergyTask(goal, trajopt::EnergyModel::Mechanical),
+                                      looseOptions());
     ASSERT_TRUE(s.success()) << goal;
     EXPECT_GT(s.trajectory.energy, previous) << goal;
     previous = s.trajectory.energy;
@@ -134,8 +141,10 @@ TEST(JumpEnergy, CostOfTransportObjectiveFindsTheMostEfficientHeight) {
   }
   // The simulator confirms the energy and the height, as for the fixed-height jumps.
   ASSERT_TRUE(best.verification.ran);
-  EXPECT_NEAR(best.verification.simulated_energy, best.trajectory.energy, 0.01 * best.trajectory.energy);
-  EXPECT_NEAR(best.verification.simulated_apex, best.trajectory.body_apex, 0.005 * best.trajectory.body_apex);
+  EXPECT_NEAR(best.verification.simulated_energy, best.trajectory.energy,
+              0.01 * best.trajectory.energy);
+  EXPECT_NEAR(best.verification.simulated_apex, best.trajectory.body_apex,
+              0.005 * best.trajectory.body_apex);
 }
 
 }  // namespace

@@ -34,17 +34,20 @@ void expectExactDerivatives(JumpProblem& problem, const std::string& what) {
   Eigen::VectorXd x(problem.numVariables());
   problem.initialPoint(x);
   EXPECT_TRUE(checkDerivatives(problem, x).passes(kDerivativeTolerance))
-      << what << " at the initial guess:\n" << checkDerivatives(problem, x).summary();
+      << what << " at the initial guess:\n"
+      << checkDerivatives(problem, x).summary();
   // Away from the guess too: the guess has zero slacks and rest at the first knot.
   std::mt19937 random(3);
   std::uniform_real_distribution<double> noise(-0.05, 0.05);
   for (int i = 0; i < x.size(); ++i) x[i] += noise(random) * std::max(1.0, std::abs(x[i]));
   const auto report = checkDerivatives(problem, x);
-  EXPECT_TRUE(report.passes(kDerivativeTolerance)) << what << " at a perturbed point:\n" << report.summary();
+  EXPECT_TRUE(report.passes(kDerivativeTolerance)) << what << " at a perturbed point:\n"
+                                                   << report.summary();
 }
 
 TEST(JumpProblemDerivatives, SingleLegEveryTranscription) {
-  for (auto transcription : {Transcription::AccelerationLevel, Transcription::Consistent, Transcription::Paper}) {
+  for (auto transcription :
+       {Transcription::AccelerationLevel, Transcription::Consistent, Transcription::Paper}) {
     for (int order : {3, 6}) {  // order 6 with 7 knots: one torque value per knot
       auto task = test::singleLegMaxHeightTask(7, order);
       task.transcription = transcription;
@@ -53,14 +56,16 @@ TEST(JumpProblemDerivatives, SingleLegEveryTranscription) {
       task.model.body.coordinates[1].friction = 3.0;  // the smoothed guide friction
       task.torque_regularization = 0.3;  // the tie-break on the coefficients or the knot torques
       JumpProblem problem(task);
-      expectExactDerivatives(problem, "transcription " + std::to_string(static_cast<int>(transcription)) +
+      expectExactDerivatives(problem, "transcription " +
+                                          std::to_string(static_cast<int>(transcription)) +
                                           ", order " + std::to_string(order));
     }
   }
 }
 
 /// The example task at N = 4, S = 2, in its own scheme or the one given.
-void expectExactDerivativesOfExample(const char* name, std::optional<trajopt::Scheme> scheme = std::nullopt) {
+void expectExactDerivativesOfExample(const char* name,
+                                     std::optional<trajopt::Scheme> scheme = std::nullopt) {
   TaskFile file = loadTaskFile(example(name));
   file.task.knots = 4;
   file.task.order = 2;
@@ -73,7 +78,8 @@ TEST(JumpProblemDerivatives, EveryShippedRobotFromItsExampleTask) {
   // The slope changes only the friction cone's linear rows: checked on the two-DOF leg (with
   // Hermite-Simpson, as its example, so the cone rows at the midpoints too), and the biped
   // (24-direction jets) on flat ground with the trapezoid (its Hermite-Simpson check is long).
-  for (const char* name : {"two_dof_leg_gait", "two_dof_leg_vertical_flat", "two_dof_leg_vertical_slope10"})
+  for (const char* name :
+       {"two_dof_leg_gait", "two_dof_leg_vertical_flat", "two_dof_leg_vertical_slope10"})
     expectExactDerivativesOfExample(name);
   expectExactDerivativesOfExample("biped_vertical_flat", trajopt::Scheme::Trapezoidal);
 }
@@ -113,8 +119,12 @@ TEST(JumpProblemDerivatives, MotorEnvelopeOfTheRobotDropsTheMirroredBrakingRows)
 // Hermite-Simpson with two feet (the shipped biped and quadruped examples): the midpoints' contact
 // rows of several feet. The quadruped runs the biped's terms with more feet and joints (LargeJet
 // as well). 30-40 s each under the sanitizers, so labelled long: the Release stage runs them.
-TEST(JumpProblemDerivativesLong, BipedFromItsExampleTask) { expectExactDerivativesOfExample("biped_vertical_flat"); }
-TEST(JumpProblemDerivativesLong, QuadrupedFromItsExampleTask) { expectExactDerivativesOfExample("quadruped_vertical_flat"); }
+TEST(JumpProblemDerivativesLong, BipedFromItsExampleTask) {
+  expectExactDerivativesOfExample("biped_vertical_flat");
+}
+TEST(JumpProblemDerivativesLong, QuadrupedFromItsExampleTask) {
+  expectExactDerivativesOfExample("quadruped_vertical_flat");
+}
 
 TEST(JumpProblemDerivatives, GaitWithElectricalEnergy) {
   TaskFile file = loadTaskFile(example("two_dof_leg_gait"));
@@ -168,7 +178,8 @@ TEST(JumpProblemCounts, HermiteSimpsonKeepsTheDesignFreedom) {
     const auto c = JumpProblem(task).counts();
     return c.variables - c.fixed_variables - c.equalities;
   };
-  for (int order : {5, 14}) EXPECT_EQ(freedom(Scheme::HermiteSimpson, order), freedom(Scheme::Trapezoidal, order));
+  for (int order : {5, 14})
+    EXPECT_EQ(freedom(Scheme::HermiteSimpson, order), freedom(Scheme::Trapezoidal, order));
 }
 
 TEST(JumpProblemEnergy, HermiteSimpsonIntegratesTheEnergyBySimpsonsRule) {
@@ -187,8 +198,10 @@ TEST(JumpProblemEnergy, HermiteSimpsonIntegratesTheEnergyBySimpsonsRule) {
   const double dt = t.duration / (task.knots - 1);
   double simpson = 0.0;
   for (int k = 0; k + 1 < task.knots; ++k)
-    simpson += dt / 6 * (std::abs(t.tau(0, k) * t.qd(hip, k)) + 4 * std::abs(t.midpoints->tau(0, k) * t.midpoints->qd(hip, k)) +
-                         std::abs(t.tau(0, k + 1) * t.qd(hip, k + 1)));
+    simpson += dt / 6 *
+               (std::abs(t.tau(0, k) * t.qd(hip, k)) +
+                4 * std::abs(t.midpoints->tau(0, k) * t.midpoints->qd(hip, k)) +
+                std::abs(t.tau(0, k + 1) * t.qd(hip, k + 1)));
   ASSERT_GT(simpson, 0.1);  // a real push, not an empty guess
   // Rounding only: sums of ~20 terms of ~1 J.
   EXPECT_NEAR(t.energy, simpson, 1e-12 * simpson);
@@ -236,7 +249,8 @@ TEST(JumpProblemDerivatives, SingleLegWithFreeGearRatioAndElectricalEnergy) {
 }
 
 TEST(JumpProblemDerivatives, SingleLegWithFreeLinkLengthsEveryTranscription) {
-  for (auto transcription : {Transcription::AccelerationLevel, Transcription::Consistent, Transcription::Paper}) {
+  for (auto transcription :
+       {Transcription::AccelerationLevel, Transcription::Consistent, Transcription::Paper}) {
     auto task = test::singleLegMaxHeightTask(6, 3);
     task.transcription = transcription;
     task.objective.com_height = 0.5;
@@ -244,7 +258,8 @@ TEST(JumpProblemDerivatives, SingleLegWithFreeLinkLengthsEveryTranscription) {
     task.model.body.coordinates[1].friction = 3.0;
     task.link_lengths = {{"femur", {0.22, 0.14, 0.26, true}}, {"tibia", {0.18, 0.14, 0.26, true}}};
     JumpProblem problem(task);
-    expectExactDerivatives(problem, "free lengths, transcription " + std::to_string(static_cast<int>(transcription)));
+    expectExactDerivatives(problem, "free lengths, transcription " +
+                                        std::to_string(static_cast<int>(transcription)));
   }
 }
 
@@ -271,8 +286,10 @@ TEST(JumpProblemDerivatives, JumpCostOfTransport) {
     task.objective = {0.0, 0.0, 0.0, 1.0};
     task.model.body.coordinates[1].friction = 3.0;
     JumpProblem problem(task);
-    expectExactDerivatives(problem, std::string("jump cost of transport, scheme ") +
-                                        (scheme == trajopt::Scheme::Trapezoidal ? "trapezoidal" : "hermite_simpson"));
+    expectExactDerivatives(problem,
+                           std::string("jump cost of transport, scheme ") +
+                               (scheme == trajopt::Scheme::Trapezoidal ? "trapezoidal"
+                                                                       : "hermite_simpson"));
   }
 }
 
@@ -321,11 +338,13 @@ TEST(JumpProblemDesign, FreeDesignAtAPointEqualsTheHeldDesignThere) {
   // geometry would still pass the derivative checks, its value being constant in them): the free
   // problem evaluated with femur = 0.25 m, tibia = 0.17 m and γ = 30 has the rows and objective of
   // the problem with that design held. The free problem's motor rows are divided by γ / γ₀.
-  for (auto transcription : {Transcription::Consistent, Transcription::Paper, Transcription::AccelerationLevel}) {
+  for (auto transcription :
+       {Transcription::Consistent, Transcription::Paper, Transcription::AccelerationLevel}) {
     auto held = test::singleLegMaxHeightTask(6, 3);
     held.transcription = transcription;
     // Hermite–Simpson (acceleration level only) adds the midpoints' dynamics and motor rows.
-    if (transcription == Transcription::AccelerationLevel) held.scheme = trajopt::Scheme::HermiteSimpson;
+    if (transcription == Transcription::AccelerationLevel)
+      held.scheme = trajopt::Scheme::HermiteSimpson;
     held.objective.com_height = 0.5;
     held.goal_height = 1.0;
     held.objective.energy = 0.01;
@@ -358,7 +377,8 @@ TEST(JumpProblemDesign, FreeDesignAtAPointEqualsTheHeldDesignThere) {
       const double scale = a.constraintName(r).rfind("motor_", 0) == 0 ? 30.0 / 24.0 : 1.0;
       // Rounding of the scale factors l · (1 / l₀) and γ / γ₀: ~1e-16 relative, in rows of
       // up to ~1e3 (forces, accelerations).
-      EXPECT_NEAR(gb[r] * scale, ga[r], 1e-10 * std::max(1.0, std::abs(ga[r]))) << a.constraintName(r);
+      EXPECT_NEAR(gb[r] * scale, ga[r], 1e-10 * std::max(1.0, std::abs(ga[r])))
+          << a.constraintName(r);
     }
     EXPECT_NEAR(a.objective(xa), b.objective(xb), 1e-12);
   }
@@ -437,13 +457,17 @@ TEST(TaskFile, DesignExampleLoadsAndSetsTheModelToTheInitialDesign) {
   ASSERT_EQ(file.task.link_lengths.size(), 2u);
   EXPECT_EQ(file.task.link_lengths[1].link, "tibia");
   // The shared form: every actuated joint gets the spec; the model starts at the initial values.
-  const TaskFile shared = parseTaskFile("robot: two_dof_leg.yaml\ngear_ratio: {initial: 30, free: true, bounds: [10, 50]}\n"
-                                        "link_lengths: {tibia: 0.25}\n",
-                                        "task.yaml", std::string(JUMPOPT_SOURCE_DIR) + "/robots");
+  const TaskFile shared = parseTaskFile(
+      "robot: two_dof_leg.yaml\ngear_ratio: {initial: 30, free: true, bounds: [10, 50]}\n"
+      "link_lengths: {tibia: 0.25}\n",
+      "task.yaml", std::string(JUMPOPT_SOURCE_DIR) + "/robots");
   ASSERT_EQ(shared.task.gear_ratio.size(), 2u);
-  for (const auto& g : shared.task.gear_ratio) EXPECT_TRUE(g.free && g.initial == 30.0 && g.lower == 10.0);
-  for (int j : shared.task.model.actuatedJoints()) EXPECT_DOUBLE_EQ(shared.task.model.joints[j].motor->gear_ratio, 30.0);
-  EXPECT_DOUBLE_EQ(shared.task.model.joints[shared.task.model.findFrame("tibia") - 1].link.length, 0.25);
+  for (const auto& g : shared.task.gear_ratio)
+    EXPECT_TRUE(g.free && g.initial == 30.0 && g.lower == 10.0);
+  for (int j : shared.task.model.actuatedJoints())
+    EXPECT_DOUBLE_EQ(shared.task.model.joints[j].motor->gear_ratio, 30.0);
+  EXPECT_DOUBLE_EQ(shared.task.model.joints[shared.task.model.findFrame("tibia") - 1].link.length,
+                   0.25);
   EXPECT_FALSE(shared.task.link_lengths[0].length.free);
 }
 
@@ -473,38 +497,54 @@ TEST(TaskFile, ErrorsNameTheFileTheFieldAndWhatWasExpected) {
   const std::string paper_hs = errorOf(robot + "transcription: paper\nscheme: hermite_simpson\n");
   EXPECT_NE(paper_hs.find("task.yaml: scheme"), std::string::npos) << paper_hs;
   EXPECT_NE(paper_hs.find("transcription: acceleration"), std::string::npos) << paper_hs;
-  EXPECT_NE(errorOf(robot + "stance_feet: [hand]\n").find("no foot named 'hand'"), std::string::npos);
-  EXPECT_NE(errorOf(robot + "seed_posture: {elbow: 1}\n").find("no coordinate named 'elbow'"), std::string::npos);
-  EXPECT_NE(errorOf(robot + "duration: {initial: 0.5, free: true, bounds: [0.03, 0.2]}\n").find("outside"),
+  EXPECT_NE(errorOf(robot + "stance_feet: [hand]\n").find("no foot named 'hand'"),
             std::string::npos);
-  EXPECT_NE(errorOf(robot + "duration: {bounds: [0.3, 0.2]}\n").find("lower <= upper"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "seed_posture: {elbow: 1}\n").find("no coordinate named 'elbow'"),
+            std::string::npos);
+  EXPECT_NE(errorOf(robot + "duration: {initial: 0.5, free: true, bounds: [0.03, 0.2]}\n")
+                .find("outside"),
+            std::string::npos);
+  EXPECT_NE(errorOf(robot + "duration: {bounds: [0.3, 0.2]}\n").find("lower <= upper"),
+            std::string::npos);
   EXPECT_NE(errorOf(robot + "ground: {slope: 95 deg}\n").find("slope"), std::string::npos);
   const std::string margin = errorOf(robot + "ground: {mu: 0.8, friction_margin: 1}\n");
   EXPECT_NE(margin.find("friction_margin"), std::string::npos) << margin;
   EXPECT_NE(margin.find("[0, 1)"), std::string::npos) << margin;
-  EXPECT_NE(errorOf(robot + "ground: {mu: 0.8, friction_margin: -0.1}\n").find("friction_margin"), std::string::npos);
-  EXPECT_NE(errorOf(robot + "objective: {body_height: 0}\n").find("nothing to optimize"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "ground: {mu: 0.8, friction_margin: -0.1}\n").find("friction_margin"),
+            std::string::npos);
+  EXPECT_NE(errorOf(robot + "objective: {body_height: 0}\n").find("nothing to optimize"),
+            std::string::npos);
   EXPECT_NE(errorOf(robot + "solver: {hessian: magic}\n").find("hessian"), std::string::npos);
-  EXPECT_NE(errorOf(robot + "torque_regularization: -1e-6\n").find("torque_regularization"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "torque_regularization: -1e-6\n").find("torque_regularization"),
+            std::string::npos);
   const std::string envelope = errorOf(robot + "motor_envelope: four_quadrant\n");
   EXPECT_NE(envelope.find("task.yaml: motor_envelope"), std::string::npos) << envelope;
   EXPECT_NE(envelope.find("paper, robot"), std::string::npos) << envelope;
   const std::string barrier = errorOf(robot + "solver: {primal_warm_start_mu_init: 0}\n");
   EXPECT_NE(barrier.find("primal_warm_start_mu_init"), std::string::npos) << barrier;
   EXPECT_NE(barrier.find("expected a number > 0"), std::string::npos) << barrier;
-  EXPECT_NE(errorOf(robot + "gear_ratio: {knee: 20}\n").find("no actuated joint named 'knee'"), std::string::npos);
-  EXPECT_NE(errorOf(robot + "gear_ratio: {initial: 24, free: true}\n").find("needs bounds"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "gear_ratio: {knee: 20}\n").find("no actuated joint named 'knee'"),
+            std::string::npos);
+  EXPECT_NE(errorOf(robot + "gear_ratio: {initial: 24, free: true}\n").find("needs bounds"),
+            std::string::npos);
   EXPECT_NE(errorOf(robot + "gear_ratio: -3\n").find("positive"), std::string::npos);
   EXPECT_NE(errorOf(robot + "gear_ratio: [1, 2]\n").find("gear_ratio"), std::string::npos);
-  EXPECT_NE(errorOf(robot + "link_lengths: {shin: 0.2}\n").find("no link named 'shin'"), std::string::npos);
-  EXPECT_NE(errorOf(robot + "link_lengths: {body: 0.2}\n").find("no link named 'body'"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "link_lengths: {shin: 0.2}\n").find("no link named 'shin'"),
+            std::string::npos);
+  EXPECT_NE(errorOf(robot + "link_lengths: {body: 0.2}\n").find("no link named 'body'"),
+            std::string::npos);
   EXPECT_NE(errorOf(robot + "link_lengths: {femur: {initial: 0.2, free: true, bounds: [0, 0.3]}}\n")
                 .find("lower > 0"),
             std::string::npos);
-  EXPECT_NE(errorOf(robot + "initial_body_pitch: 0.1\n").find("not a free coordinate"), std::string::npos);
-  const std::string bounds = errorOf(robot + "duration: {initial: 0.1, free: true, bounds: [0.2]}\n");
-  EXPECT_NE(bounds.find("duration.bounds: expected a list of two numbers [lower, upper] [s]"), std::string::npos) << bounds;
-  EXPECT_NE(errorOf(robot + "duration: 0\n").find("duration: the stance duration must be positive"), std::string::npos);
+  EXPECT_NE(errorOf(robot + "initial_body_pitch: 0.1\n").find("not a free coordinate"),
+            std::string::npos);
+  const std::string bounds =
+      errorOf(robot + "duration: {initial: 0.1, free: true, bounds: [0.2]}\n");
+  EXPECT_NE(bounds.find("duration.bounds: expected a list of two numbers [lower, upper] [s]"),
+            std::string::npos)
+      << bounds;
+  EXPECT_NE(errorOf(robot + "duration: 0\n").find("duration: the stance duration must be positive"),
+            std::string::npos);
   const std::string legs = "robot: two_dof_leg.yaml\ngait: {desired_velocity: -1, ";
   const std::string reversed = errorOf(legs + "touchdown_posture: {hip: [30 deg, -60 deg]}}\n");
   EXPECT_NE(reversed.find("task.yaml: gait.touchdown_posture.hip"), std::string::npos) << reversed;
@@ -516,13 +556,15 @@ TEST(TaskFile, ErrorsNameTheFileTheFieldAndWhatWasExpected) {
 TEST(TaskFile, APlainNumberHoldsADesignValueInsideItsDefaultRange) {
   // task_file.hpp: "each value is a number (held there) or {initial, free, bounds}".
   const std::string robots = std::string(JUMPOPT_SOURCE_DIR) + "/robots";
-  const TaskFile held = parseTaskFile("robot: single_dof_leg.yaml\nduration: 0.09\n", "task.yaml", robots);
+  const TaskFile held =
+      parseTaskFile("robot: single_dof_leg.yaml\nduration: 0.09\n", "task.yaml", robots);
   EXPECT_EQ(held.task.duration.initial, 0.09);
   EXPECT_FALSE(held.task.duration.free);
   EXPECT_LE(held.task.duration.lower, 0.09);
   EXPECT_GE(held.task.duration.upper, 0.09);
   // Beyond the default range the range is widened to hold it.
-  const TaskFile slow = parseTaskFile("robot: single_dof_leg.yaml\nduration: 0.8\n", "task.yaml", robots);
+  const TaskFile slow =
+      parseTaskFile("robot: single_dof_leg.yaml\nduration: 0.8\n", "task.yaml", robots);
   EXPECT_EQ(slow.task.duration.upper, 0.8);
   EXPECT_GT(slow.task.duration.lower, 0.0);
 }
@@ -533,7 +575,8 @@ TEST(TaskFile, SolverBarriersOfColdAndWarmStarts) {
   EXPECT_EQ(plain.ipopt.mu_init, 0.1);
   EXPECT_EQ(plain.ipopt.primal_warm_start_mu_init, 1e-4);
   const TaskFile set = parseTaskFile(
-      "robot: two_dof_leg.yaml\nsolver: {mu_init: 1e-3, primal_warm_start_mu_init: 1e-6}\n", "task.yaml", robots);
+      "robot: two_dof_leg.yaml\nsolver: {mu_init: 1e-3, primal_warm_start_mu_init: 1e-6}\n",
+      "task.yaml", robots);
   EXPECT_EQ(set.ipopt.mu_init, 1e-3);
   EXPECT_EQ(set.ipopt.primal_warm_start_mu_init, 1e-6);
 }
@@ -541,10 +584,12 @@ TEST(TaskFile, SolverBarriersOfColdAndWarmStarts) {
 TEST(TaskFile, FrictionMarginNarrowsThePlansConeOnly) {
   // The plan's cone is mu (1 - margin) (default 0.05); the simulation keeps mu.
   const std::string robots = std::string(JUMPOPT_SOURCE_DIR) + "/robots";
-  const TaskFile plain = parseTaskFile("robot: two_dof_leg.yaml\nground: {mu: 0.8}\n", "task.yaml", robots);
+  const TaskFile plain =
+      parseTaskFile("robot: two_dof_leg.yaml\nground: {mu: 0.8}\n", "task.yaml", robots);
   EXPECT_EQ(plain.task.friction_margin, 0.05);
   const TaskFile wide =
-      parseTaskFile("robot: two_dof_leg.yaml\nground: {mu: 0.8, friction_margin: 0.25}\n", "task.yaml", robots);
+      parseTaskFile("robot: two_dof_leg.yaml\nground: {mu: 0.8, friction_margin: 0.25}\n",
+                    "task.yaml", robots);
   EXPECT_EQ(wide.task.friction_mu, 0.8);
   EXPECT_EQ(wide.task.friction_margin, 0.25);
 }
@@ -553,7 +598,8 @@ TEST(TaskFile, FrictionMarginNarrowsThePlansConeOnly) {
 // tangential and normal force on the slope: at one x, widening the margin from 0 to m raises
 // both rows by μ m n, n the value of the knot's normal-force row. Exact up to rounding.
 TEST(JumpProblem, FrictionMarginNarrowsTheConeRowsByMuTimesMarginTimesTheNormalForce) {
-  TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_vertical_slope10.yaml");
+  TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) +
+                               "/examples/tasks/two_dof_leg_vertical_slope10.yaml");
   file.task.friction_margin = 0.0;
   JumpProblem exact(file.task);
   file.task.friction_margin = 0.25;
@@ -569,7 +615,8 @@ TEST(JumpProblem, FrictionMarginNarrowsTheConeRowsByMuTimesMarginTimesTheNormalF
   std::map<std::string, double> normal;
   for (int r = 0; r < exact.numConstraints(); ++r) {
     const std::string name = exact.constraintName(r);
-    if (name.rfind("normal_force", 0) == 0) normal[name.substr(std::string("normal_force").size())] = g0[r];
+    if (name.rfind("normal_force", 0) == 0)
+      normal[name.substr(std::string("normal_force").size())] = g0[r];
   }
   int cone_rows = 0;
   for (int r = 0; r < exact.numConstraints(); ++r) {
@@ -589,11 +636,13 @@ TEST(JumpProblem, FrictionMarginNarrowsTheConeRowsByMuTimesMarginTimesTheNormalF
 
 TEST(TaskFile, BodyPitchAtTheStartIsHeldAtTheSeedPostureUnlessFreed) {
   const std::string biped = "robot: biped.yaml\nseed_posture: {alpha: 0.1}\n";
-  const TaskFile held = parseTaskFile(biped, "task.yaml", std::string(JUMPOPT_SOURCE_DIR) + "/robots");
+  const TaskFile held =
+      parseTaskFile(biped, "task.yaml", std::string(JUMPOPT_SOURCE_DIR) + "/robots");
   EXPECT_FALSE(held.task.initial_body_pitch.free);
   EXPECT_DOUBLE_EQ(held.task.initial_body_pitch.initial, 0.1);
-  const TaskFile freed = parseTaskFile(biped + "initial_body_pitch: {initial: 2 deg, free: true, bounds: [-10 deg, 10 deg]}\n",
-                                       "task.yaml", std::string(JUMPOPT_SOURCE_DIR) + "/robots");
+  const TaskFile freed = parseTaskFile(
+      biped + "initial_body_pitch: {initial: 2 deg, free: true, bounds: [-10 deg, 10 deg]}\n",
+      "task.yaml", std::string(JUMPOPT_SOURCE_DIR) + "/robots");
   EXPECT_TRUE(freed.task.initial_body_pitch.free);
   EXPECT_NEAR(freed.task.initial_body_pitch.initial, 2 * M_PI / 180, 1e-12);
   EXPECT_NEAR(freed.task.initial_body_pitch.upper, 10 * M_PI / 180, 1e-12);

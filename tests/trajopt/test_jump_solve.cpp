@@ -69,10 +69,12 @@ TEST(JumpSolve, HermiteSimpsonPredictsTheSimulatedApexMoreCloselyThanTrapezoidal
   const double h = t.duration / 14;
   const Motor& motor = *task.model.joints[0].motor;
   for (int k = 0; k < 14; ++k) {
-    const Eigen::VectorXd hermite = (t.q.col(k) + t.q.col(k + 1)) / 2 + h / 8 * (t.qd.col(k) - t.qd.col(k + 1));
+    const Eigen::VectorXd hermite =
+        (t.q.col(k) + t.q.col(k + 1)) / 2 + h / 8 * (t.qd.col(k) - t.qd.col(k + 1));
     EXPECT_LT((mid.q.col(k) - hermite).cwiseAbs().maxCoeff(), 1e-7) << "midpoint " << k;
     EXPECT_NEAR(mid.time[k], (k + 0.5) * h, 1e-12);
-    EXPECT_LE(std::abs(mid.tau(0, k)), motor.maxJointTorqueAt(mid.qd(2, k)) + 1e-6) << "midpoint " << k;
+    EXPECT_LE(std::abs(mid.tau(0, k)), motor.maxJointTorqueAt(mid.qd(2, k)) + 1e-6)
+        << "midpoint " << k;
     EXPECT_GE(mid.force(1, k), -1e-6) << "midpoint " << k;
   }
   EXPECT_FALSE(trapezoidal.trajectory.midpoints.has_value());
@@ -109,9 +111,12 @@ TEST(JumpSolveDesign, FreeGearRatioJumpsHigherAndTheSimulationConfirmsIt) {
   // the fixed-γ test's 1e-6 would be short of it (measured excess up to 2.1e-6 N m).
   Motor motor = *freeGearTask().model.joints[0].motor;
   motor.gear_ratio = gear;
-  const double relaxed = 1e-8 * gear * motor.tau_max / (motor.omega_max - motor.omega_c) * motor.omega_max + 1e-7;
+  const double relaxed =
+      1e-8 * gear * motor.tau_max / (motor.omega_max - motor.omega_c) * motor.omega_max + 1e-7;
   for (int k = 0; k < s.trajectory.time.size(); ++k)
-    EXPECT_LE(std::abs(s.trajectory.tau(0, k)), motor.maxJointTorqueAt(s.trajectory.qd(2, k)) + relaxed) << k;
+    EXPECT_LE(std::abs(s.trajectory.tau(0, k)),
+              motor.maxJointTorqueAt(s.trajectory.qd(2, k)) + relaxed)
+        << k;
 }
 
 TEST(JumpSolveDesign, FreeGearRatioIsBestOfAScanAroundIt) {
@@ -182,7 +187,8 @@ TEST(JumpSolve, WarmStartFromItsOwnSolutionFindsTheSameOptimumFaster) {
 // The simulator must stick the rail there. It used to crawl at 1e-9 m/s into its step limit
 // (200 000 steps, 3.6 s, no CoM apex, status step-failure).
 TEST(JumpSolve, CalibratedGuideFrictionFlightSticksAtRestInsteadOfCrawling) {
-  TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_min_energy.yaml");
+  TaskFile file =
+      loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_min_energy.yaml");
   file.task.model.body.coordinates[static_cast<int>(BodyAxis::Z)].friction = 9.126;
   trajopt::JumpSolveOptions options;
   options.solver = file.solver;
@@ -248,7 +254,8 @@ TEST(JumpSolve, FailureIsReportedWithTheLastIterate) {
 /// The biped's example task with the trapezoid at `knots` (the example itself uses
 /// Hermite-Simpson at N = 30; the convergence test below measures the trapezoid).
 trajopt::JumpTask bipedFlatTrapezoidalTask(int knots) {
-  TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/biped_vertical_flat.yaml");
+  TaskFile file =
+      loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/biped_vertical_flat.yaml");
   file.task.knots = knots;
   file.task.scheme = trajopt::Scheme::Trapezoidal;
   return file.task;
@@ -278,10 +285,11 @@ TEST(JumpSolveMultiLegLong, ExampleTasksAreConfirmedBySimulation) {
   // 0.22 % on the same robots), with room for the feet unloading a fraction of a millisecond
   // apart. The quadruped on the slope is the case the trapezoid does not confirm (its front feet
   // lift 0.05 ms apart and one touches down again outside the cone).
-  for (const char* name : {"biped_vertical_flat", "biped_vertical_slope10", "quadruped_vertical_flat",
-                           "quadruped_vertical_slope10", "two_dof_leg_vertical_flat",
-                           "two_dof_leg_vertical_slope10"}) {
-    TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/" + name + ".yaml");
+  for (const char* name : {"biped_vertical_flat", "biped_vertical_slope10",
+                           "quadruped_vertical_flat", "quadruped_vertical_slope10",
+                           "two_dof_leg_vertical_flat", "two_dof_leg_vertical_slope10"}) {
+    TaskFile file =
+        loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/" + name + ".yaml");
     ASSERT_EQ(file.task.scheme, trajopt::Scheme::HermiteSimpson) << name;
     const auto s = trajopt::solveJump(file.task);
     ASSERT_EQ(s.result.status, SolveStatus::Success) << name << ": " << s.result.message;
@@ -301,7 +309,8 @@ TEST(JumpSolveMultiLegLong, FlatTwoDofPlanNeedsTheMotorsBrakingAndJumpsHigherPla
   // speed just after T: the normal force, zero at T, rises again and the foot slips (7 N normal,
   // -5.6 N tangential). Braking up to the current limit (the default) keeps it, and the foot
   // leaves at T.
-  TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_vertical_flat.yaml");
+  TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) +
+                               "/examples/tasks/two_dof_leg_vertical_flat.yaml");
   trajopt::JumpSolveOptions options;
   options.solver = file.solver;
   const auto paper = trajopt::solveJump(file.task, options);
@@ -341,7 +350,8 @@ TEST(JumpSolveMultiLegLong, FlatTwoDofPlanNeedsTheMotorsBrakingAndJumpsHigherPla
     const Motor& m = *joint.motor;
     const double b = m.jointTorqueLimit() / (m.omega_max - m.omega_c);
     for (int k = 0; k < robot.trajectory.tau.cols(); ++k) {
-      const double row = robot.trajectory.tau(a, k) - m.gear_ratio * b * robot.trajectory.qd(joint.index, k);
+      const double row =
+          robot.trajectory.tau(a, k) - m.gear_ratio * b * robot.trajectory.qd(joint.index, k);
       beyond = std::max(beyond, std::abs(row) - b * m.omega_max);
     }
   }
@@ -349,13 +359,15 @@ TEST(JumpSolveMultiLegLong, FlatTwoDofPlanNeedsTheMotorsBrakingAndJumpsHigherPla
 }
 
 TEST(JumpSolveCli, WritesTheSolutionAndExitsZero) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "jumpopt_test_solve_cli";
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "jumpopt_test_solve_cli";
   std::filesystem::remove_all(dir);
   const std::string command = std::string(JUMPOPT_CLI) + " solve " + JUMPOPT_SOURCE_DIR +
-                              "/examples/tasks/single_leg_max_height.yaml --no-report -o " + dir.string() +
-                              " > " + (dir.string() + ".log") + " 2>&1";
+                              "/examples/tasks/single_leg_max_height.yaml --no-report -o " +
+                              dir.string() + " > " + (dir.string() + ".log") + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0);
-  for (const char* f : {"solution.json", "knots.csv", "torque.csv", "simulation.json", "robot.yaml"})
+  for (const char* f :
+       {"solution.json", "knots.csv", "torque.csv", "simulation.json", "robot.yaml"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   std::ifstream log(dir.string() + ".log");
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
@@ -364,17 +376,21 @@ TEST(JumpSolveCli, WritesTheSolutionAndExitsZero) {
     // --scheme: the midpoints' file and the scheme recorded in solution.json.
     const std::filesystem::path hs = dir.string() + "_hs";
     std::filesystem::remove_all(hs);
-    const std::string run = std::string(JUMPOPT_CLI) + " solve " + JUMPOPT_SOURCE_DIR +
-                            "/examples/tasks/single_leg_max_height.yaml --scheme hermite_simpson --no-verify "
-                            "--no-report -o " + hs.string() + " > /dev/null 2>&1";
+    const std::string run =
+        std::string(JUMPOPT_CLI) + " solve " + JUMPOPT_SOURCE_DIR +
+        "/examples/tasks/single_leg_max_height.yaml --scheme hermite_simpson --no-verify "
+        "--no-report -o " +
+        hs.string() + " > /dev/null 2>&1";
     ASSERT_EQ(std::system(run.c_str()), 0);
     EXPECT_TRUE(std::filesystem::exists(hs / "midpoints.csv"));
     std::ifstream json(hs / "solution.json");
-    const std::string solution((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
+    const std::string solution((std::istreambuf_iterator<char>(json)),
+                               std::istreambuf_iterator<char>());
     EXPECT_NE(solution.find("\"scheme\": \"hermite_simpson\""), std::string::npos);
     EXPECT_NE(solution.find("\"midpoints\""), std::string::npos);
-    const std::string wrong = std::string(JUMPOPT_CLI) + " solve " + JUMPOPT_SOURCE_DIR +
-                              "/examples/tasks/single_leg_max_height.yaml --scheme simpson > /dev/null 2>&1";
+    const std::string wrong =
+        std::string(JUMPOPT_CLI) + " solve " + JUMPOPT_SOURCE_DIR +
+        "/examples/tasks/single_leg_max_height.yaml --scheme simpson > /dev/null 2>&1";
     EXPECT_EQ(WEXITSTATUS(std::system(wrong.c_str())), 1);
   }
   const std::string bad = std::string(JUMPOPT_CLI) + " solve /nonexistent.yaml > /dev/null 2>&1";
@@ -384,7 +400,8 @@ TEST(JumpSolveCli, WritesTheSolutionAndExitsZero) {
 TEST(JumpSolveCli, BadOptionsAndTaskErrorsNameTheirSource) {
   // Each was accepted and silently ignored (exit 0), or, for --friction -1, solved a wrong task;
   // --knots 100000 built a 4 GB problem. The ranges are the task file's.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "jumpopt_test_solve_cli_ranges";
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "jumpopt_test_solve_cli_ranges";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::vector<std::pair<std::string, std::string>> cases = {
@@ -401,8 +418,9 @@ TEST(JumpSolveCli, BadOptionsAndTaskErrorsNameTheirSource) {
   for (const auto& [option, message] : cases) {
     const std::filesystem::path log = dir / "log";
     const std::string command = std::string(JUMPOPT_CLI) + " solve " + JUMPOPT_SOURCE_DIR +
-                                "/examples/tasks/single_leg_max_height.yaml " + option + " --no-report -o " +
-                                (dir / "out").string() + " > " + log.string() + " 2>&1";
+                                "/examples/tasks/single_leg_max_height.yaml " + option +
+                                " --no-report -o " + (dir / "out").string() + " > " + log.string() +
+                                " 2>&1";
     EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 1) << option;
     std::ifstream in(log);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -411,23 +429,27 @@ TEST(JumpSolveCli, BadOptionsAndTaskErrorsNameTheirSource) {
   }
   // A check of the task against its robot names the task file too.
   const std::filesystem::path gait = dir / "gait_on_guides.yaml";
-  std::ofstream(gait) << "robot: " << JUMPOPT_SOURCE_DIR << "/robots/single_dof_leg.yaml\ngait: {desired_velocity: -1}\n";
-  const std::string command = std::string(JUMPOPT_CLI) + " solve " + gait.string() + " -o " + (dir / "out").string() +
-                              " > " + (dir / "log").string() + " 2>&1";
+  std::ofstream(gait) << "robot: " << JUMPOPT_SOURCE_DIR
+                      << "/robots/single_dof_leg.yaml\ngait: {desired_velocity: -1}\n";
+  const std::string command = std::string(JUMPOPT_CLI) + " solve " + gait.string() + " -o " +
+                              (dir / "out").string() + " > " + (dir / "log").string() + " 2>&1";
   EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 1);
   std::ifstream in(dir / "log");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find(gait.string() + ": gait: a gait needs the body's x and z free"), std::string::npos) << text;
+  EXPECT_NE(text.find(gait.string() + ": gait: a gait needs the body's x and z free"),
+            std::string::npos)
+      << text;
   std::filesystem::remove_all(dir);
 }
 
 TEST(JumpSolveCli, DesignTaskWritesTheOptimizedRobotThatSimulateRuns) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "jumpopt_test_solve_design";
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "jumpopt_test_solve_design";
   std::filesystem::remove_all(dir);
   const std::string log = dir.string() + ".log";
   const std::string command = std::string(JUMPOPT_CLI) + " solve " + JUMPOPT_SOURCE_DIR +
-                              "/examples/tasks/single_leg_design.yaml --no-report -o " + dir.string() + " > " + log +
-                              " 2>&1";
+                              "/examples/tasks/single_leg_design.yaml --no-report -o " +
+                              dir.string() + " > " + log + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0);
   std::ifstream in(log);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -445,11 +467,14 @@ TEST(JumpSolveCli, DesignTaskWritesTheOptimizedRobotThatSimulateRuns) {
     EXPECT_LE(joint.link.length, 0.26 + 1e-9);
     EXPECT_NE(joint.link.length, 0.2);
   }
-  EXPECT_DOUBLE_EQ(robot.joints[1].position.x(), robot.joints[0].link.length);  // the knee at the femur's end
-  EXPECT_DOUBLE_EQ(robot.feet[0].position.x(), robot.joints[1].link.length);    // the foot at the tibia's end
-  const std::string simulate = std::string(JUMPOPT_CLI) + " simulate " + (dir / "robot.yaml").string() +
-                               " --torque max --until takeoff --no-report -o " + (dir / "sim").string() +
-                               " > /dev/null 2>&1";
+  EXPECT_DOUBLE_EQ(robot.joints[1].position.x(),
+                   robot.joints[0].link.length);  // the knee at the femur's end
+  EXPECT_DOUBLE_EQ(robot.feet[0].position.x(),
+                   robot.joints[1].link.length);  // the foot at the tibia's end
+  const std::string simulate = std::string(JUMPOPT_CLI) + " simulate " +
+                               (dir / "robot.yaml").string() +
+                               " --torque max --until takeoff --no-report -o " +
+                               (dir / "sim").string() + " > /dev/null 2>&1";
   EXPECT_EQ(std::system(simulate.c_str()), 0);
 }
 
@@ -468,11 +493,12 @@ SolveResult solvedAt(int start) {
 
 TEST(StartProcesses, EveryStartComesBackWhateverItsProcessDid) {
   // Two at a time over five starts: start 1 aborts (SIGABRT), start 3 throws.
-  const auto results = jumpopt::trajopt::detail::solveInChildProcesses(5, 2, [](int start) -> SolveResult {
-    if (start == 1) std::abort();
-    if (start == 3) throw std::runtime_error("the guess was not finite");
-    return solvedAt(start);
-  });
+  const auto results =
+      jumpopt::trajopt::detail::solveInChildProcesses(5, 2, [](int start) -> SolveResult {
+        if (start == 1) std::abort();
+        if (start == 3) throw std::runtime_error("the guess was not finite");
+        return solvedAt(start);
+      });
   ASSERT_EQ(results.size(), 5u);
   for (int start : {0, 2, 4}) {
     const SolveResult expected = solvedAt(start);
@@ -486,7 +512,8 @@ TEST(StartProcesses, EveryStartComesBackWhateverItsProcessDid) {
   EXPECT_EQ(results[1].status, SolveStatus::InternalError);
   EXPECT_NE(results[1].message.find("signal 6"), std::string::npos) << results[1].message;
   EXPECT_EQ(results[3].status, SolveStatus::InternalError);
-  EXPECT_NE(results[3].message.find("the guess was not finite"), std::string::npos) << results[3].message;
+  EXPECT_NE(results[3].message.find("the guess was not finite"), std::string::npos)
+      << results[3].message;
 }
 
 TEST(StartProcesses, TheWireCarriesEveryDoubleExactly) {

@@ -57,11 +57,11 @@ namespace jumpopt {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kBodyMass = 1.0;     // M [kg]
-constexpr double kLinkMass = 1e-3;    // m [kg]
-constexpr double kLinkInertia = 1e-6; // I [kg m²]
-constexpr double kLength = 0.2;       // l [m]
-constexpr double kTorque = 8.0;       // τ̄ [N m]; the static torque is at most 3.4 N m
+constexpr double kBodyMass = 1.0;        // M [kg]
+constexpr double kLinkMass = 1e-3;       // m [kg]
+constexpr double kLinkInertia = 1e-6;    // I [kg m²]
+constexpr double kLength = 0.2;          // l [m]
+constexpr double kTorque = 8.0;          // τ̄ [N m]; the static torque is at most 3.4 N m
 constexpr double kStartAngle = kPi / 6;  // θ0: z0 = 2 l sin θ0 = 0.2 m
 constexpr double kUpperAngle = 0.9;      // θ_hi [rad], away from the stretched leg at π/2
 constexpr double kGoal = 0.45;           // h [m], above the stance's reach 2 l sin θ_hi = 0.31 m
@@ -147,7 +147,9 @@ const trajopt::JumpSolution& maximumHeight(int knots) {
   return cache.emplace(knots, trajopt::solveJump(task, options)).first->second;
 }
 
-double step(const trajopt::JumpSolution& s) { return s.trajectory.duration / (s.trajectory.time.size() - 1); }
+double step(const trajopt::JumpSolution& s) {
+  return s.trajectory.duration / (s.trajectory.time.size() - 1);
+}
 
 /// Richardson's extrapolation to Δt → 0 of a quantity with error c Δt², from two grids.
 double extrapolate(double coarse, double coarse_step, double fine, double fine_step) {
@@ -167,10 +169,12 @@ TEST(KnownOptimum, MinimumEnergyToReachAHeightIsTheWorkAgainstGravity) {
     // No negative work before take-off (P⁻ = 0 to the solver's tolerance, against a peak power of
     // 37 W). At take-off the knee must hold the foot's 1 g off the ground: τ(T) = −2.4e-3 N m, a
     // negative power at the last knot whose share of the energy is ½ Δt |τ θ̇| ≈ 7e-5 J.
-    for (int k = 0; k + 1 < knots; ++k) EXPECT_GT(t.tau(0, k) * t.qd(1, k), -1e-5) << knots << " knot " << k;
+    for (int k = 0; k + 1 < knots; ++k)
+      EXPECT_GT(t.tau(0, k) * t.qd(1, k), -1e-5) << knots << " knot " << k;
     EXPECT_NEAR(t.energy, exact, allowed(knots) * exact) << knots;
     // The knot torques, simulated open-loop, lift the body to h with that energy.
-    ASSERT_TRUE(s.verification.ran && s.verification.simulation.ok()) << s.verification.simulation.message;
+    ASSERT_TRUE(s.verification.ran && s.verification.simulation.ok())
+        << s.verification.simulation.message;
     EXPECT_NEAR(s.verification.simulated_apex, kGoal, allowed(knots) * kGoal) << knots;
     EXPECT_NEAR(s.verification.simulated_energy, t.energy, allowed(knots) * exact) << knots;
   }
@@ -180,15 +184,18 @@ TEST(KnownOptimum, MinimumEnergyToReachAHeightIsTheWorkAgainstGravity) {
   const double fine_error = fine.trajectory.energy - exact;
   // Second order: halving Δt cuts the error by about 4 (at least 2.5 asked).
   EXPECT_LT(std::abs(fine_error), std::abs(coarse_error) / 2.5);
-  const double limit = extrapolate(coarse.trajectory.energy, step(coarse), fine.trajectory.energy, step(fine));
+  const double limit =
+      extrapolate(coarse.trajectory.energy, step(coarse), fine.trajectory.energy, step(fine));
   EXPECT_NEAR(limit, exact, std::abs(fine_error) / 2.0);
-  std::printf("minimum energy: E* %.6f J, relative error %.2e (N = %d), %.2e (N = %d), extrapolated %.2e\n", exact,
-              coarse_error / exact, kCoarse, fine_error / exact, kFine, limit / exact - 1.0);
+  std::printf(
+      "minimum energy: E* %.6f J, relative error %.2e (N = %d), %.2e (N = %d), extrapolated %.2e\n",
+      exact, coarse_error / exact, kCoarse, fine_error / exact, kFine, limit / exact - 1.0);
 }
 
 TEST(KnownOptimum, MaximumHeightIsTheMotorsWorkOverTheJointRange) {
   const double z0 = startHeight();
-  const double bound = z0 + kTorque * (kUpperAngle - kStartAngle) / (kMovingMass * kGravity);  // z* = 0.5066 m
+  const double bound =
+      z0 + kTorque * (kUpperAngle - kStartAngle) / (kMovingMass * kGravity);  // z* = 0.5066 m
   std::map<int, double> residual;
   for (int knots : {kCoarse, kFine}) {
     const auto& s = maximumHeight(knots);
@@ -196,23 +203,29 @@ TEST(KnownOptimum, MaximumHeightIsTheMotorsWorkOverTheJointRange) {
     const auto& t = s.trajectory;
     const int last = knots - 1;
     // Full torque over the stroke, which ends at the joint limit; the NLP cannot beat physics.
-    for (int k = 0; k < last; ++k) EXPECT_NEAR(t.tau(0, k), kTorque, 1e-3 * kTorque) << knots << " knot " << k;
+    for (int k = 0; k < last; ++k)
+      EXPECT_NEAR(t.tau(0, k), kTorque, 1e-3 * kTorque) << knots << " knot " << k;
     EXPECT_NEAR(t.q(1, last), kUpperAngle, 1e-6) << knots;
     EXPECT_LT(t.body_apex, bound) << knots;
     // The last interval's torque ramp to τ(T) ≈ 0 misses half its work (first order in Δt).
-    const double ramp_loss = 0.5 * kTorque * (t.q(1, last) - t.q(1, last - 1)) / (kMovingMass * kGravity);
+    const double ramp_loss =
+        0.5 * kTorque * (t.q(1, last) - t.q(1, last - 1)) / (kMovingMass * kGravity);
     residual[knots] = t.body_apex + ramp_loss - bound;
     EXPECT_NEAR(t.body_apex + ramp_loss, bound, allowed(knots) * bound) << knots;
-    ASSERT_TRUE(s.verification.ran && s.verification.simulation.ok()) << s.verification.simulation.message;
+    ASSERT_TRUE(s.verification.ran && s.verification.simulation.ok())
+        << s.verification.simulation.message;
     EXPECT_NEAR(s.verification.simulated_apex, t.body_apex, allowed(knots) * t.body_apex) << knots;
   }
   EXPECT_LT(std::abs(residual[kFine]), std::abs(residual[kCoarse]) / 2.5);
   const double limit = extrapolate(residual[kCoarse], step(maximumHeight(kCoarse)), residual[kFine],
                                    step(maximumHeight(kFine)));
   EXPECT_NEAR(limit, 0.0, std::abs(residual[kFine]) / 2.0);
-  std::printf("maximum height: z* %.6f m, apex %.6f (N = %d), %.6f (N = %d); residual after the ramp loss %.2e, %.2e, "
-              "extrapolated %.2e m\n", bound, maximumHeight(kCoarse).trajectory.body_apex, kCoarse,
-              maximumHeight(kFine).trajectory.body_apex, kFine, residual[kCoarse], residual[kFine], limit);
+  std::printf("maximum height: z* %.6f m, apex %.6f (N = %d), %.6f (N = %d); residual after the "
+              "ramp loss %.2e, %.2e, "
+              "extrapolated %.2e m\n",
+              bound, maximumHeight(kCoarse).trajectory.body_apex, kCoarse,
+              maximumHeight(kFine).trajectory.body_apex, kFine, residual[kCoarse], residual[kFine],
+              limit);
 }
 
 }  // namespace

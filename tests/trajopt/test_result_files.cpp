@@ -23,7 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kTask = std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_max_height.yaml";
+const std::string kTask =
+    std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_max_height.yaml";
 
 std::string errorOf(const std::function<void()>& f) {
   try {
@@ -35,7 +36,8 @@ std::string errorOf(const std::function<void()>& f) {
 }
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("jumpopt_files_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("jumpopt_files_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -55,7 +57,8 @@ struct SolvedFolder {
   }
 };
 
-void expectRowsEqual(const Eigen::MatrixXd& expected, const std::map<std::string, std::vector<double>>& series,
+void expectRowsEqual(const Eigen::MatrixXd& expected,
+                     const std::map<std::string, std::vector<double>>& series,
                      const std::vector<std::string>& names) {
   ASSERT_EQ(static_cast<std::size_t>(expected.rows()), names.size());
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -63,7 +66,8 @@ void expectRowsEqual(const Eigen::MatrixXd& expected, const std::map<std::string
     const std::vector<double>& row = series.at(names[i]);
     ASSERT_EQ(row.size(), static_cast<std::size_t>(expected.cols())) << names[i];
     // Exact: numbers are written in the shortest form that reads back to the same double.
-    for (std::size_t k = 0; k < row.size(); ++k) EXPECT_EQ(row[k], expected(i, k)) << names[i] << "[" << k << "]";
+    for (std::size_t k = 0; k < row.size(); ++k)
+      EXPECT_EQ(row[k], expected(i, k)) << names[i] << "[" << k << "]";
   }
 }
 
@@ -86,7 +90,8 @@ TEST(SolutionFiles, SolutionJsonReadsBackTheSameTrajectory) {
   expectRowsEqual(t.tau_coefficients, data.tau_coefficients, data.actuators);
 
   // The warm start reads the same file through the same reader: the trajectory comes back whole.
-  const trajopt::JumpTrajectory back = files::readWarmStart((s.dir / "solution.json").string(), s.file.task);
+  const trajopt::JumpTrajectory back =
+      files::readWarmStart((s.dir / "solution.json").string(), s.file.task);
   EXPECT_EQ(back.q, t.q);
   EXPECT_EQ(back.qd, t.qd);
   EXPECT_EQ(back.qdd, t.qdd);
@@ -116,7 +121,8 @@ TEST(SolutionFiles, KnotsAndTorqueCsvReadBackTheSameNumbers) {
   EXPECT_EQ(torque.T, t.duration);
   ASSERT_EQ(torque.coefficients.size(), static_cast<std::size_t>(t.tau_coefficients.rows()));
   for (int a = 0; a < t.tau_coefficients.rows(); ++a)
-    for (int i = 0; i < t.tau_coefficients.cols(); ++i) EXPECT_EQ(torque.coefficients[a][i], t.tau_coefficients(a, i));
+    for (int i = 0; i < t.tau_coefficients.cols(); ++i)
+      EXPECT_EQ(torque.coefficients[a][i], t.tau_coefficients(a, i));
   fs::remove_all(s.dir);
 }
 
@@ -137,7 +143,8 @@ TEST(ResultFormats, AFileOfAnotherFormatOrVersionIsNamedAndRefused) {
   const fs::path dir = freshDir("formats");
   io::writeFileAtomically(dir / "solution.json", R"({"format": "jumpopt-search", "version": 1})");
   std::string e = errorOf([&] { files::readSolutionJson(dir / "solution.json"); });
-  EXPECT_NE(e.find("solution.json: format: expected \"jumpopt-solution\", got \"jumpopt-search\""), std::string::npos)
+  EXPECT_NE(e.find("solution.json: format: expected \"jumpopt-solution\", got \"jumpopt-search\""),
+            std::string::npos)
       << e;
   io::writeFileAtomically(dir / "solution.json", R"({"format": "jumpopt-solution", "version": 2})");
   e = errorOf([&] { files::readSolutionJson(dir / "solution.json"); });
@@ -145,18 +152,22 @@ TEST(ResultFormats, AFileOfAnotherFormatOrVersionIsNamedAndRefused) {
 
   io::writeFileAtomically(dir / "knots.csv", "t [s],q.z [m]\n0,0.03\n");
   e = errorOf([&] { files::readKnotsCsv(dir / "knots.csv"); });
-  EXPECT_NE(e.find("knots.csv: line 1: expected a jumpopt-knots file (first line '# format: jumpopt-knots, "
-                   "version 1')"),
-            std::string::npos)
+  EXPECT_NE(
+      e.find(
+          "knots.csv: line 1: expected a jumpopt-knots file (first line '# format: jumpopt-knots, "
+          "version 1')"),
+      std::string::npos)
       << e;
   io::writeFileAtomically(dir / "knots.csv", "# format: jumpopt-knots, version 7\nt [s]\n0\n");
   e = errorOf([&] { files::readKnotsCsv(dir / "knots.csv"); });
   EXPECT_NE(e.find("expected version 1 of jumpopt-knots"), std::string::npos) << e;
   // A torque file is not a knots file, though both are CSV.
-  io::writeFileAtomically(dir / "torque.csv", files::csvFormatLine(files::kKnotsCsv) + "t [s]\n0\n");
+  io::writeFileAtomically(dir / "torque.csv",
+                          files::csvFormatLine(files::kKnotsCsv) + "t [s]\n0\n");
   e = errorOf([&] { files::readTorqueCsv(dir / "torque.csv"); });
   EXPECT_NE(e.find("expected a jumpopt-torque-polynomial file"), std::string::npos) << e;
-  io::writeFileAtomically(dir / "sweep_summary.json", R"({"format": "jumpopt-sweep-summary", "version": 3})");
+  io::writeFileAtomically(dir / "sweep_summary.json",
+                          R"({"format": "jumpopt-sweep-summary", "version": 3})");
   e = errorOf([&] { files::readSweepSummary(dir / "sweep_summary.json"); });
   EXPECT_NE(e.find("version: expected version 1"), std::string::npos) << e;
   fs::remove_all(dir);
@@ -195,7 +206,8 @@ TEST(SweepFiles, SummaryReadsBackWhatWasWritten) {
   EXPECT_EQ(read.energy_increasing_in_value, written.energy_increasing_in_value);
   ASSERT_TRUE(read.energy_vs_simulation_max_relative_difference.has_value());
   // Exact: the JSON holds the shortest text of the double; 0.01 up to the rounding of 2.02 / 2.
-  EXPECT_EQ(*read.energy_vs_simulation_max_relative_difference, *written.energy_vs_simulation_max_relative_difference);
+  EXPECT_EQ(*read.energy_vs_simulation_max_relative_difference,
+            *written.energy_vs_simulation_max_relative_difference);
   EXPECT_NEAR(*read.energy_vs_simulation_max_relative_difference, 0.01, 1e-15);
   EXPECT_EQ(read.has_min_eta, written.has_min_eta);
   EXPECT_EQ(read.min_eta_value, 0.5);

@@ -21,10 +21,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kTask = std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_max_height.yaml";
+const std::string kTask =
+    std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_max_height.yaml";
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("jumpopt_study_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("jumpopt_study_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   return dir;
 }
@@ -41,9 +43,11 @@ TEST(VerifiedSolve, ThePapersTaskGivesTheReadmesNumbersAndItsFolder) {
   EXPECT_FALSE(jump.gait.has_value());  // not a gait
   const fs::path dir = freshDir("folder");
   study::writeSolutionFolder(dir, file, jump);
-  for (const char* name : {"solution.json", "knots.csv", "torque.csv", "simulation.json", "simulation.csv", "robot.yaml"})
+  for (const char* name : {"solution.json", "knots.csv", "torque.csv", "simulation.json",
+                           "simulation.csv", "robot.yaml"})
     EXPECT_TRUE(fs::exists(dir / name)) << name;
-  EXPECT_EQ(files::readSolutionJson(dir / "solution.json").h_max_predicted, jump.solution.predicted_apex);
+  EXPECT_EQ(files::readSolutionJson(dir / "solution.json").h_max_predicted,
+            jump.solution.predicted_apex);
   fs::remove_all(dir);
 }
 
@@ -68,8 +72,8 @@ study::SweepRequest smallSweep(const std::string& values) {
 }
 
 /// Runs the sweep into `dir`; with `stop_after` > 0 the token stops it after that many points.
-study::SweepRun run(const study::SweepRequest& request, const fs::path& dir, int processes, int stop_after,
-                    study::ExistingSweep existing = study::ExistingSweep::Refuse) {
+study::SweepRun run(const study::SweepRequest& request, const fs::path& dir, int processes,
+                    int stop_after, study::ExistingSweep existing = study::ExistingSweep::Refuse) {
   std::atomic<bool> stop{false};
   study::SweepRunOptions options;
   options.output = dir;
@@ -91,7 +95,8 @@ void expectSameRows(const files::SweepTable& a, const files::SweepTable& b) {
     EXPECT_EQ(a.rows[i].status, b.rows[i].status) << "point " << i;
     // A resumed point starts from the neighbour's files, which hold the same numbers as the
     // neighbour in memory (shortest round-trip text): the same solve, to rounding.
-    EXPECT_NEAR(a.rows[i].objective, b.rows[i].objective, 1e-9 * std::abs(a.rows[i].objective)) << "point " << i;
+    EXPECT_NEAR(a.rows[i].objective, b.rows[i].objective, 1e-9 * std::abs(a.rows[i].objective))
+        << "point " << i;
     EXPECT_EQ(a.rows[i].iterations, b.rows[i].iterations) << "point " << i;
   }
 }
@@ -129,7 +134,8 @@ TEST(SweepRunner, WorkerProcessesGiveTheRowsOfOneProcess) {
   EXPECT_EQ(run2.plan.workers, 2);
   ASSERT_EQ(run2.table.rows.size(), 8u);
   EXPECT_TRUE(run2.worker_failure.empty()) << run2.worker_failure;
-  for (const files::SweepRow& r : run2.table.rows) EXPECT_TRUE(r.solved()) << r.index << ": " << r.message;
+  for (const files::SweepRow& r : run2.table.rows)
+    EXPECT_TRUE(r.solved()) << r.index << ": " << r.message;
   EXPECT_EQ(run2.table.rows[4].start, "cold");  // the second block starts cold
   fs::remove_all(two);
 }

@@ -2,13 +2,13 @@
 // parameters, sweep.csv, the η minimum, failed points kept with their reason; through the CLI, a
 // sweep killed (SIGKILL) mid-run and resumed gives the rows of an uninterrupted one, and two
 // shards merged give the rows of the unsharded sweep.
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <signal.h>
-#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -31,7 +31,8 @@ namespace fs = std::filesystem;
 using files::SweepRow;
 using files::SweepTable;
 
-const std::string kTask = std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_max_height.yaml";
+const std::string kTask =
+    std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_max_height.yaml";
 
 std::string errorOf(const std::function<void()>& f) {
   try {
@@ -75,8 +76,10 @@ TEST(SweepSpec, ParsesRangesListsAndShards) {
   spec = trajopt::parseSweepSpec(" mu = 0.5, 0.8,1 ");
   EXPECT_EQ(spec.parameter, "mu");
   EXPECT_EQ(spec.values, (std::vector<double>{0.5, 0.8, 1}));
-  for (const char* bad : {"goal_height", "=1:2:1", "x=1:2", "x=1:b:1", "x=1,,2", "x=1:2:nan", "x=0x1,0.5"})
-    EXPECT_NE(errorOf([&] { trajopt::parseSweepSpec(bad); }).find("--vary"), std::string::npos) << bad;
+  for (const char* bad :
+       {"goal_height", "=1:2:1", "x=1:2", "x=1:b:1", "x=1,,2", "x=1:2:nan", "x=0x1,0.5"})
+    EXPECT_NE(errorOf([&] { trajopt::parseSweepSpec(bad); }).find("--vary"), std::string::npos)
+        << bad;
 
   spec = trajopt::parseSweepSpec("mu=1:5:1");
   trajopt::parseShard("2/2", spec);
@@ -86,7 +89,8 @@ TEST(SweepSpec, ParsesRangesListsAndShards) {
   trajopt::parseShard("3/3", spec);
   EXPECT_EQ(spec.shardPoints(), (std::vector<int>{2}));
   for (const char* bad : {"0/2", "3/2", "1/0", "a/b", "1", "1/2/3", "1.5/2"})
-    EXPECT_NE(errorOf([&] { trajopt::parseShard(bad, spec); }).find("--shard"), std::string::npos) << bad;
+    EXPECT_NE(errorOf([&] { trajopt::parseShard(bad, spec); }).find("--shard"), std::string::npos)
+        << bad;
 }
 
 // --- the parameters --------------------------------------------------------------------------
@@ -133,26 +137,38 @@ TEST(SweepParameter, LinkLengthScalesTheLinkAndWhatItCarries) {
   trajopt::applySweepParameter(f, "link_length.tibia", 0.25);
   EXPECT_DOUBLE_EQ(f.task.model.feet[0].position.x(), 0.25);
   trajopt::applySweepParameter(f, "link_mass.tibia", 0.17);
-  EXPECT_DOUBLE_EQ(f.task.model.joints[1].link.inertia, base.task.model.joints[1].link.inertia * 2 * 1.5625);
+  EXPECT_DOUBLE_EQ(f.task.model.joints[1].link.inertia,
+                   base.task.model.joints[1].link.inertia * 2 * 1.5625);
 }
 
 TEST(SweepParameter, UnknownNamesListTheValidOnesAndBadValuesAreRejected) {
   TaskFile f = loadTaskFile(kTask);
   const std::string unknown = errorOf([&] { trajopt::applySweepParameter(f, "gear", 2); });
   EXPECT_NE(unknown.find("unknown parameter"), std::string::npos) << unknown;
-  for (const char* name : {"goal_height", "guide_friction", "slope [deg]", "gear_ratio.hip", "link_length.femur",
-                           "link_length.tibia", "body_mass", "knots"})
+  for (const char* name : {"goal_height", "guide_friction", "slope [deg]", "gear_ratio.hip",
+                           "link_length.femur", "link_length.tibia", "body_mass", "knots"})
     EXPECT_NE(unknown.find(name), std::string::npos) << name << " missing from: " << unknown;
   // The knee has no motor; there is no link "shin".
-  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "gear_ratio.knee", 2); }).find("unknown"), std::string::npos);
-  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "link_length.shin", 2); }).find("unknown"), std::string::npos);
-  EXPECT_NE(errorOf([&] { trajopt::checkSweepParameter(f, "link_length"); }).find("unknown"), std::string::npos);
+  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "gear_ratio.knee", 2); }).find("unknown"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] {
+              trajopt::applySweepParameter(f, "link_length.shin", 2);
+            }).find("unknown"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { trajopt::checkSweepParameter(f, "link_length"); }).find("unknown"),
+            std::string::npos);
   EXPECT_EQ(errorOf([&] { trajopt::checkSweepParameter(f, "link_length.femur"); }), "");
-  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "mu", -1); }).find("positive"), std::string::npos);
-  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "guide_friction", -1); }).find(">= 0"), std::string::npos);
-  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "knots", 2.5); }).find("whole number"), std::string::npos);
-  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "slope", 95); }).find("degrees"), std::string::npos);
-  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "torque_regularization", -1e-6); }).find(">= 0"),
+  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "mu", -1); }).find("positive"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "guide_friction", -1); }).find(">= 0"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "knots", 2.5); }).find("whole number"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { trajopt::applySweepParameter(f, "slope", 95); }).find("degrees"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] {
+              trajopt::applySweepParameter(f, "torque_regularization", -1e-6);
+            }).find(">= 0"),
             std::string::npos);
 }
 
@@ -189,18 +205,22 @@ TEST(SweepCsv, RoundTripsAndKeepsTheReportHeader) {
   std::getline(lines, line);
   std::getline(lines, line);
   std::getline(lines, line);
-  EXPECT_EQ(line.rfind("value,status,objective,energy,eta,T,iterations,time_s,simulated_apex,", 0), 0u) << line;
+  EXPECT_EQ(line.rfind("value,status,objective,energy,eta,T,iterations,time_s,simulated_apex,", 0),
+            0u)
+      << line;
   const SweepTable back = files::parseSweepCsv(text, "sweep.csv");
   EXPECT_EQ(back.parameter, t.parameter);
   EXPECT_EQ(back.task_fingerprint, t.task_fingerprint);
   EXPECT_EQ(back.points, 3);
   ASSERT_EQ(back.rows.size(), 2u);
-  EXPECT_EQ(back.rows[0].index, 0);  // sorted by index
+  EXPECT_EQ(back.rows[0].index, 0);             // sorted by index
   EXPECT_EQ(back.rows[1].objective, -1.0 / 3);  // exact round trip
   EXPECT_EQ(back.rows[0].energy, 19.72);
   EXPECT_TRUE(std::isnan(back.rows[1].energy));
   EXPECT_EQ(back.rows[1].message, "warm start failed (\"x\", y); then, cold newline");
-  EXPECT_NE(errorOf([&] { files::parseSweepCsv("# parameter: x\nvalue,status\n1,solved\n", "f.csv"); }).find("f.csv"),
+  EXPECT_NE(errorOf([&] {
+              files::parseSweepCsv("# parameter: x\nvalue,status\n1,solved\n", "f.csv");
+            }).find("f.csv"),
             std::string::npos);
 }
 
@@ -216,13 +236,22 @@ TEST(SweepCsv, MergeJoinsShardsAndRejectsConflicts) {
   for (int i = 0; i < 4; ++i) EXPECT_EQ(m.rows[i].index, i);
   SweepTable c = b;
   c.rows[2].status = "IterationLimit";
-  EXPECT_NE(errorOf([&] { trajopt::mergeSweepTables({a, c}, {"a", "c"}); }).find("conflicts"), std::string::npos);
+  EXPECT_NE(errorOf([&] {
+              trajopt::mergeSweepTables({a, c}, {"a", "c"});
+            }).find("conflicts"),
+            std::string::npos);
   c = b;
   c.parameter = "slope";
-  EXPECT_NE(errorOf([&] { trajopt::mergeSweepTables({a, c}, {"a", "c"}); }).find("sweeps 'slope'"), std::string::npos);
+  EXPECT_NE(errorOf([&] {
+              trajopt::mergeSweepTables({a, c}, {"a", "c"});
+            }).find("sweeps 'slope'"),
+            std::string::npos);
   c = b;
   c.task_fingerprint = "g";
-  EXPECT_NE(errorOf([&] { trajopt::mergeSweepTables({a, c}, {"a", "c"}); }).find("different task"), std::string::npos);
+  EXPECT_NE(errorOf([&] {
+              trajopt::mergeSweepTables({a, c}, {"a", "c"});
+            }).find("different task"),
+            std::string::npos);
 }
 
 TEST(SweepMinimum, ParabolaFindsTheVertexBetweenGridPoints) {
@@ -279,7 +308,8 @@ TEST(SweepPoint, FailuresAreRecordedWithTheirReason) {
   options.solver->max_iterations = 1;
   const auto fallback = trajopt::solveSweepPoint(f, "guide_friction", 1, 1.0, &warm, options);
   EXPECT_EQ(fallback.row.start, "cold-fallback");
-  EXPECT_NE(fallback.row.message.find("warm start failed"), std::string::npos) << fallback.row.message;
+  EXPECT_NE(fallback.row.message.find("warm start failed"), std::string::npos)
+      << fallback.row.message;
 }
 
 TEST(SweepPoint, MultipliersRoundTripExactly) {
@@ -292,7 +322,10 @@ TEST(SweepPoint, MultipliersRoundTripExactly) {
   EXPECT_EQ(back.lambda, w.lambda);
   EXPECT_EQ(back.z_lower, w.z_lower);
   EXPECT_EQ(back.z_upper, w.z_upper);
-  EXPECT_NE(errorOf([&] { trajopt::parseMultipliers("lambda 2 1\n", "m.txt", back); }).find("m.txt"), std::string::npos);
+  EXPECT_NE(errorOf([&] {
+              trajopt::parseMultipliers("lambda 2 1\n", "m.txt", back);
+            }).find("m.txt"),
+            std::string::npos);
 }
 
 // --- the CLI: kill and resume, shards and merge ----------------------------------------------
@@ -330,14 +363,17 @@ int runCli(const std::vector<std::string>& args, const fs::path& log) {
 }
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("jumpopt_test_sweep_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("jumpopt_test_sweep_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
 }
 
-std::vector<std::string> sweepArgs(const std::string& vary, const fs::path& out, const std::string& knots = "10") {
-  return {"sweep", kTask, "--vary", vary, "--knots", knots, "-o", out.string(), "--no-verify", "--no-report"};
+std::vector<std::string> sweepArgs(const std::string& vary, const fs::path& out,
+                                   const std::string& knots = "10") {
+  return {"sweep", kTask, "--vary",     vary,          "--knots",
+          knots,   "-o",  out.string(), "--no-verify", "--no-report"};
 }
 
 void expectSameRows(const SweepTable& a, const SweepTable& b, double objective_tolerance) {
@@ -349,29 +385,34 @@ void expectSameRows(const SweepTable& a, const SweepTable& b, double objective_t
     if (std::isnan(b.rows[i].objective)) {
       EXPECT_TRUE(std::isnan(a.rows[i].objective)) << "point " << i;
     } else {
-      EXPECT_NEAR(a.rows[i].objective, b.rows[i].objective, objective_tolerance * std::abs(b.rows[i].objective))
+      EXPECT_NEAR(a.rows[i].objective, b.rows[i].objective,
+                  objective_tolerance * std::abs(b.rows[i].objective))
           << "point " << i;
     }
   }
 }
 
-std::vector<std::string> withArgs(std::vector<std::string> args, const std::vector<std::string>& extra) {
+std::vector<std::string> withArgs(std::vector<std::string> args,
+                                  const std::vector<std::string>& extra) {
   args.insert(args.end(), extra.begin(), extra.end());
   return args;
 }
 
 /// Runs `args` and expects exit code 1 with `message` in the output (written to `log`).
-void expectCliError(const std::vector<std::string>& args, const fs::path& log, const std::string& message) {
+void expectCliError(const std::vector<std::string>& args, const fs::path& log,
+                    const std::string& message) {
   EXPECT_EQ(runCli(args, log), 1) << message;
   EXPECT_NE(readFile(log).find(message), std::string::npos) << readFile(log);
 }
 
 /// Kills the sweep (`signal`) once a few rows are written, checks the rows, resumes it and
 /// compares with the uninterrupted sweep. `extra`: the sweep's options (its processes).
-void interruptAndResume(int signal, const std::vector<std::string>& extra, const std::string& name) {
+void interruptAndResume(int signal, const std::vector<std::string>& extra,
+                        const std::string& name) {
   const fs::path dir = scratch(name);
   const std::string vary = "guide_friction=0:4.6:0.2";  // 24 points of about 20 ms
-  ASSERT_EQ(runCli(withArgs(sweepArgs(vary, dir / "whole"), extra), dir / "whole.log"), 0) << readFile(dir / "whole.log");
+  ASSERT_EQ(runCli(withArgs(sweepArgs(vary, dir / "whole"), extra), dir / "whole.log"), 0)
+      << readFile(dir / "whole.log");
   const SweepTable whole = files::readSweepCsv(dir / "whole" / "sweep.csv");
   ASSERT_EQ(whole.rows.size(), 24u);
 
@@ -389,11 +430,13 @@ void interruptAndResume(int signal, const std::vector<std::string>& extra, const
   int status = 0;
   ::waitpid(pid, &status, 0);
   if (signal == SIGKILL) {
-    ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep ended before it could be killed: " << readFile(dir / "killed.log");
+    ASSERT_TRUE(WIFSIGNALED(status))
+        << "the sweep ended before it could be killed: " << readFile(dir / "killed.log");
   } else {  // asked to stop: the points under way finish and are recorded, then exit 130
     ASSERT_TRUE(WIFEXITED(status)) << readFile(dir / "killed.log");
     EXPECT_EQ(WEXITSTATUS(status), 130) << readFile(dir / "killed.log");
-    EXPECT_NE(readFile(dir / "killed.log").find("--resume"), std::string::npos) << readFile(dir / "killed.log");
+    EXPECT_NE(readFile(dir / "killed.log").find("--resume"), std::string::npos)
+        << readFile(dir / "killed.log");
   }
   const SweepTable partial = files::readSweepCsv(out / "sweep.csv");
   ASSERT_GE(partial.rows.size(), 3u);
@@ -424,7 +467,9 @@ void interruptAndResume(int signal, const std::vector<std::string>& extra, const
   fs::remove_all(dir);
 }
 
-TEST(SweepCli, KilledMidRunAndResumedLosesNothing) { interruptAndResume(SIGKILL, {"--processes", "1"}, "resume"); }
+TEST(SweepCli, KilledMidRunAndResumedLosesNothing) {
+  interruptAndResume(SIGKILL, {"--processes", "1"}, "resume");
+}
 
 // Two workers, each a block of 12 points: the parent records their rows; killed, the workers die
 // with it (PR_SET_PDEATHSIG) and the resumed blocks start from the same neighbours. Long (11 s
@@ -488,7 +533,8 @@ TEST(SweepCli, AWorkerThatDiesIsReportedAndItsPointsResume) {
     EXPECT_TRUE(r.solved()) << "point " << r.index;
     (r.index < 12 ? first_block : second_block) += 1;
   }
-  EXPECT_TRUE(first_block == 12 || second_block == 12) << first_block << " and " << second_block << " rows";
+  EXPECT_TRUE(first_block == 12 || second_block == 12)
+      << first_block << " and " << second_block << " rows";
 
   auto resume = args;
   resume.push_back("--resume");
@@ -507,11 +553,14 @@ TEST(SweepCli, WorkerProcessesGiveTheRowsOfOneProcess) {
   // point kept with its reason.
   const fs::path dir = scratch("workers");
   const std::string vary = "guide_friction=0,1,-1,2,3,4,5,6,7,8";
-  ASSERT_EQ(runCli(withArgs(sweepArgs(vary, dir / "one"), {"--processes", "1"}), dir / "one.log"), 0)
+  ASSERT_EQ(runCli(withArgs(sweepArgs(vary, dir / "one"), {"--processes", "1"}), dir / "one.log"),
+            0)
       << readFile(dir / "one.log");
-  ASSERT_EQ(runCli(withArgs(sweepArgs(vary, dir / "two"), {"--processes", "2"}), dir / "two.log"), 0)
+  ASSERT_EQ(runCli(withArgs(sweepArgs(vary, dir / "two"), {"--processes", "2"}), dir / "two.log"),
+            0)
       << readFile(dir / "two.log");
-  EXPECT_NE(readFile(dir / "two.log").find("in 2 processes"), std::string::npos) << readFile(dir / "two.log");
+  EXPECT_NE(readFile(dir / "two.log").find("in 2 processes"), std::string::npos)
+      << readFile(dir / "two.log");
   const SweepTable one = files::readSweepCsv(dir / "one" / "sweep.csv");
   const SweepTable two = files::readSweepCsv(dir / "two" / "sweep.csv");
   ASSERT_EQ(two.rows.size(), 10u);
@@ -521,12 +570,15 @@ TEST(SweepCli, WorkerProcessesGiveTheRowsOfOneProcess) {
   EXPECT_EQ(two.rows[6].start, "warm");
   for (const SweepRow& r : two.rows) {
     if (r.solved()) {
-      EXPECT_TRUE(fs::exists(dir / "two" / "points" / fmt::format("{:03d}_{}", r.index, r.value) / "solution.json"));
+      EXPECT_TRUE(fs::exists(dir / "two" / "points" / fmt::format("{:03d}_{}", r.index, r.value) /
+                             "solution.json"));
     }
   }
   // Bad counts are input errors.
-  EXPECT_EQ(runCli(withArgs(sweepArgs(vary, dir / "bad"), {"--processes", "-1"}), dir / "bad.log"), 1);
-  EXPECT_NE(readFile(dir / "bad.log").find("--processes"), std::string::npos) << readFile(dir / "bad.log");
+  EXPECT_EQ(runCli(withArgs(sweepArgs(vary, dir / "bad"), {"--processes", "-1"}), dir / "bad.log"),
+            1);
+  EXPECT_NE(readFile(dir / "bad.log").find("--processes"), std::string::npos)
+      << readFile(dir / "bad.log");
   fs::remove_all(dir);
 }
 
@@ -540,8 +592,8 @@ TEST(SweepCli, TwoShardsMergedEqualTheUnshardedSweep) {
     args.insert(args.end(), {"--shard", shard});
     ASSERT_EQ(runCli(args, dir / "shard.log"), 0) << readFile(dir / "shard.log");
   }
-  ASSERT_EQ(runCli({"sweep", "merge", (dir / "merged").string(), (dir / "shard1").string(), (dir / "shard2").string(),
-                    "--no-report"},
+  ASSERT_EQ(runCli({"sweep", "merge", (dir / "merged").string(), (dir / "shard1").string(),
+                    (dir / "shard2").string(), "--no-report"},
                    dir / "merge.log"),
             0)
       << readFile(dir / "merge.log");
@@ -555,23 +607,25 @@ TEST(SweepCli, TwoShardsMergedEqualTheUnshardedSweep) {
   EXPECT_NE(all.rows[2].message.find(">= 0"), std::string::npos) << all.rows[2].message;
   for (const auto& r : merged.rows)
     if (r.solved()) {
-      const fs::path folder = dir / "merged" / "points" / fmt::format("{:03d}_{}", r.index, r.value);
+      const fs::path folder =
+          dir / "merged" / "points" / fmt::format("{:03d}_{}", r.index, r.value);
       EXPECT_TRUE(fs::exists(folder / "solution.json")) << folder;
     }
   EXPECT_TRUE(fs::exists(dir / "merged" / "sweep_summary.json"));
   // Merging a shard twice with itself is fine (same rows); with a different sweep, not.
-  ASSERT_EQ(runCli({"sweep", "merge", (dir / "other").string(), (dir / "shard1").string(), (dir / "all").string(),
-                    "--no-report"},
+  ASSERT_EQ(runCli({"sweep", "merge", (dir / "other").string(), (dir / "shard1").string(),
+                    (dir / "all").string(), "--no-report"},
                    dir / "merge2.log"),
             0)
       << readFile(dir / "merge2.log");
   auto args = sweepArgs("guide_friction=0,1", dir / "small");
   ASSERT_EQ(runCli(args, dir / "small.log"), 0);
-  EXPECT_EQ(runCli({"sweep", "merge", (dir / "bad").string(), (dir / "all").string(), (dir / "small").string(),
-                    "--no-report"},
+  EXPECT_EQ(runCli({"sweep", "merge", (dir / "bad").string(), (dir / "all").string(),
+                    (dir / "small").string(), "--no-report"},
                    dir / "merge3.log"),
             1);
-  EXPECT_NE(readFile(dir / "merge3.log").find("different task"), std::string::npos) << readFile(dir / "merge3.log");
+  EXPECT_NE(readFile(dir / "merge3.log").find("different task"), std::string::npos)
+      << readFile(dir / "merge3.log");
   fs::remove_all(dir);
 }
 
@@ -594,10 +648,11 @@ TEST(SweepCli, SetHoldsATaskParameterAndTellsSweepsApart) {
     EXPECT_GT(b.rows[i].objective, a.rows[i].objective + 1e-3) << i;
   }
   // The override is part of the sweep's identity: resuming the tied folder without it is refused.
-  expectCliError(withArgs(sweepArgs("guide_friction=0,3", dir / "tied"), {"--resume"}), dir / "resume.log",
-                 "holds a different sweep");
+  expectCliError(withArgs(sweepArgs("guide_friction=0,3", dir / "tied"), {"--resume"}),
+                 dir / "resume.log", "holds a different sweep");
   // A bad setting is named.
-  expectCliError(withArgs(sweepArgs("guide_friction=0,3", dir / "bad"), {"--set", "torque_regularization=-1"}),
+  expectCliError(withArgs(sweepArgs("guide_friction=0,3", dir / "bad"),
+                          {"--set", "torque_regularization=-1"}),
                  dir / "bad.log", "--set: torque_regularization: expected a value >= 0");
   fs::remove_all(dir);
 }
@@ -611,13 +666,15 @@ TEST(SweepCli, MotorEnvelopeHoldsForEveryPointAndTellsSweepsApart) {
   ASSERT_EQ(table.rows.size(), 2u);
   for (const auto& r : table.rows) {
     ASSERT_TRUE(r.solved()) << r.index;
-    const fs::path file = dir / "robot" / "points" / fmt::format("{:03d}_{}", r.index, r.value) / "solution.json";
+    const fs::path file =
+        dir / "robot" / "points" / fmt::format("{:03d}_{}", r.index, r.value) / "solution.json";
     EXPECT_EQ(nlohmann::json::parse(readFile(file))["motor_envelope"], "robot") << file;
   }
   // Resuming without the override is refused: the envelope is part of the sweep's identity.
-  expectCliError(withArgs(sweepArgs("guide_friction=0,3", dir / "robot"), {"--resume"}), dir / "resume.log",
-                 "holds a different sweep");
-  expectCliError(withArgs(sweepArgs("guide_friction=0,3", dir / "bad"), {"--motor-envelope", "mirror"}),
+  expectCliError(withArgs(sweepArgs("guide_friction=0,3", dir / "robot"), {"--resume"}),
+                 dir / "resume.log", "holds a different sweep");
+  expectCliError(withArgs(sweepArgs("guide_friction=0,3", dir / "bad"),
+                          {"--motor-envelope", "mirror"}),
                  dir / "bad.log", "--motor-envelope: expected paper or robot");
   fs::remove_all(dir);
 }
@@ -628,10 +685,12 @@ TEST(SweepCli, OutOfRangeOptionsAreErrorsBeforeAnyWork) {
   const fs::path out = dir / "out";
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {sweepArgs(vary, out, "1"), "--knots: expected a whole number from 2 to 2000, got 1"},
-      {withArgs(sweepArgs(vary, out), {"--starts", "0"}), "--starts: expected a whole number from 1 to 10000, got 0"},
+      {withArgs(sweepArgs(vary, out), {"--starts", "0"}),
+       "--starts: expected a whole number from 1 to 10000, got 0"},
       {withArgs(sweepArgs(vary, out), {"--print-level", "-5"}),
        "--print-level: expected a whole number from 0 to 12, got -5"},
-      {withArgs(sweepArgs(vary, out), {"--friction", "nan"}), "--friction: guide_friction: expected a finite value"},
+      {withArgs(sweepArgs(vary, out), {"--friction", "nan"}),
+       "--friction: guide_friction: expected a finite value"},
   };
   for (const auto& [args, message] : cases) {
     expectCliError(args, dir / "log", message);
@@ -642,7 +701,8 @@ TEST(SweepCli, OutOfRangeOptionsAreErrorsBeforeAnyWork) {
 
 TEST(SweepCli, ASweepWithoutASolvedPointExitsOneAndKeepsItsRows) {
   const fs::path dir = scratch("none_solved");
-  expectCliError(sweepArgs("body_mass=-1,-2", dir / "out"), dir / "log", "no point of the sweep was solved");
+  expectCliError(sweepArgs("body_mass=-1,-2", dir / "out"), dir / "log",
+                 "no point of the sweep was solved");
   const SweepTable table = files::readSweepCsv(dir / "out" / "sweep.csv");
   ASSERT_EQ(table.rows.size(), 2u);
   for (const auto& r : table.rows) EXPECT_EQ(r.status, "invalid") << r.value;

@@ -93,14 +93,15 @@ class Jet {
     Jet r(a.value_ * b.value_);
     const int n = a.size_;
     r.size_ = n;
-    for (int i = 0; i < n; ++i) r.gradient_[i] = a.value_ * b.gradient_[i] + b.value_ * a.gradient_[i];
+    for (int i = 0; i < n; ++i)
+      r.gradient_[i] = a.value_ * b.gradient_[i] + b.value_ * a.gradient_[i];
     int k = 0;
     for (int i = 0; i < n; ++i) {
       const double ai = a.gradient_[i];
       const double bi = b.gradient_[i];
       for (int j = 0; j <= i; ++j, ++k) {
-        r.hessian_[k] = a.value_ * b.hessian_[k] + b.value_ * a.hessian_[k] +
-                        ai * b.gradient_[j] + bi * a.gradient_[j];
+        r.hessian_[k] = a.value_ * b.hessian_[k] + b.value_ * a.hessian_[k] + ai * b.gradient_[j] +
+                        bi * a.gradient_[j];
       }
     }
     return r;
@@ -124,7 +125,8 @@ class Jet {
     int k = 0;
     for (int i = 0; i < n; ++i) {
       const double scaled = d2f * u.gradient_[i];
-      for (int j = 0; j <= i; ++j, ++k) r.hessian_[k] = df * u.hessian_[k] + scaled * u.gradient_[j];
+      for (int j = 0; j <= i; ++j, ++k)
+        r.hessian_[k] = df * u.hessian_[k] + scaled * u.gradient_[j];
     }
     return r;
   }

@@ -13,10 +13,10 @@
 namespace jumpopt::files {
 
 struct CsvTable {
-  std::vector<std::string> names;  ///< bare column names, e.g. "q.hip"
-  std::vector<std::string> units;  ///< "rad", or "" without a unit
+  std::vector<std::string> names;     ///< bare column names, e.g. "q.hip"
+  std::vector<std::string> units;     ///< "rad", or "" without a unit
   std::vector<std::string> comments;  ///< the '#' lines after the format line, without '# '
-  std::map<std::string, std::vector<double>> numbers;  ///< by bare name
+  std::map<std::string, std::vector<double>> numbers;    ///< by bare name
   std::map<std::string, std::vector<std::string>> text;  ///< the text columns, by bare name
   std::size_t rows = 0;
   /// The column `name`; InputError naming `file` if there is none.

@@ -20,9 +20,9 @@ inline constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
 /// solution.json (format "jumpopt-solution", version 1), the optimizer's result.
 struct SolutionData {
   struct MotorLimits {
-    double tau_peak = kNoValue;   ///< joint-side peak torque [N m]
-    double omega_c = kNoValue;    ///< joint-side corner speed [rad/s]
-    double omega_max = kNoValue;  ///< joint-side no-load speed [rad/s]
+    double tau_peak = kNoValue;                         ///< joint-side peak torque [N m]
+    double omega_c = kNoValue;                          ///< joint-side corner speed [rad/s]
+    double omega_max = kNoValue;                        ///< joint-side no-load speed [rad/s]
     MotorBraking braking = MotorBraking::CurrentLimit;  ///< the simulated motor's
   };
   std::filesystem::path file;

@@ -28,8 +28,8 @@ std::string torqueCsv(const TaskFile& file, const trajopt::JumpTrajectory& traje
 /// Writes DIR/solution.json, DIR/knots.csv, DIR/midpoints.csv (Hermite–Simpson only),
 /// DIR/torque.csv (polynomial τ only) and, when the verification ran and `simulation` is true,
 /// DIR/simulation.{json,csv} (about 0.5 MB); each file atomically. DIR must exist.
-void writeSolutionFiles(const std::filesystem::path& dir, const TaskFile& file, const trajopt::JumpSolution& solution,
-                        bool simulation = true);
+void writeSolutionFiles(const std::filesystem::path& dir, const TaskFile& file,
+                        const trajopt::JumpSolution& solution, bool simulation = true);
 
 /// A previous solution.json as a warm start for `task` (its robot and stance must match).
 /// Throws InputError naming the file.

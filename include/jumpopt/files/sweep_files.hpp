@@ -25,11 +25,12 @@ struct SweepRow {
   double T = kSweepNaN;       ///< stance duration [s]
   int iterations = -1;
   double time_s = kSweepNaN;  ///< wall time of the point, every solve it took included [s]
-  double simulated_apex = kSweepNaN;   ///< the verification's apex (eq. 10 or 11 at its take-off) [m]
-  double predicted_apex = kSweepNaN;   ///< the NLP's [m]
-  double simulated_energy = kSweepNaN; ///< ∫|τ θ̇| of the simulated stance [J]
-  std::string start;    ///< toString(SweepStart)
-  std::string message;  ///< why it failed (empty when solved)
+  double simulated_apex =
+      kSweepNaN;  ///< the verification's apex (eq. 10 or 11 at its take-off) [m]
+  double predicted_apex = kSweepNaN;    ///< the NLP's [m]
+  double simulated_energy = kSweepNaN;  ///< ∫|τ θ̇| of the simulated stance [J]
+  std::string start;                    ///< toString(SweepStart)
+  std::string message;                  ///< why it failed (empty when solved)
   bool solved() const { return status == "solved"; }
 };
 
@@ -73,7 +74,7 @@ struct SweepSummary {
   int points = 0;    ///< of the whole sweep
   int finished = 0;  ///< rows
   int solved = 0;
-  int missing = 0;   ///< points without a row (an unfinished or sharded run)
+  int missing = 0;  ///< points without a row (an unfinished or sharded run)
   struct Failure {
     int index = -1;
     double value = kSweepNaN;

@@ -16,7 +16,8 @@ std::optional<double> parseFiniteNumber(std::string_view text);
 
 /// parseFiniteNumber(text), or InputError(source, "", "expected a finite decimal number for
 /// WHAT, got 'TEXT'") — `source` is the file or the option the text came from.
-double requireFiniteNumber(std::string_view text, const std::string& source, const std::string& what);
+double requireFiniteNumber(std::string_view text, const std::string& source,
+                           const std::string& what);
 
 /// "NAME=VALUE" with a finite number VALUE (blanks around either allowed). InputError with
 /// field `what` for a missing '=' or name, field "WHAT NAME" for a bad number.

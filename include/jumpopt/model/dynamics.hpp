@@ -31,10 +31,10 @@ namespace jumpopt {
 /// forwardKinematics(). Every other function reads from it, so kinematics runs once per state.
 template <class Scalar>
 struct FrameKinematics {
-  Eigen::Matrix<Scalar, 2, Eigen::Dynamic, 0, 2, kMaxFrames> origin;           ///< [m]
-  Eigen::Matrix<Scalar, 2, Eigen::Dynamic, 0, 2, kMaxFrames> origin_velocity;  ///< [m/s]
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, kMaxFrames, 1> angle;            ///< pitch [rad]
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, kMaxFrames, 1> angular_velocity; ///< [rad/s]
+  Eigen::Matrix<Scalar, 2, Eigen::Dynamic, 0, 2, kMaxFrames> origin;            ///< [m]
+  Eigen::Matrix<Scalar, 2, Eigen::Dynamic, 0, 2, kMaxFrames> origin_velocity;   ///< [m/s]
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, kMaxFrames, 1> angle;             ///< pitch [rad]
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, kMaxFrames, 1> angular_velocity;  ///< [rad/s]
   /// cos and sin of each frame's pitch, computed once (trigonometry dominated the cost).
   Eigen::Matrix<Scalar, 2, Eigen::Dynamic, 0, 2, kMaxFrames> cos_sin;
   DofVector<Scalar> qd;  ///< the generalized velocity the velocities were computed from
@@ -63,7 +63,8 @@ template <class Scalar>
 Vec2<Scalar> pointVelocity(const FrameKinematics<Scalar>& kin, const FramePoint<Scalar>& point);
 /// ∂p/∂q, 2 x n.
 template <class Scalar>
-PointJacobian<Scalar> pointJacobian(const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin,
+PointJacobian<Scalar> pointJacobian(const ModelTpl<Scalar>& model,
+                                    const FrameKinematics<Scalar>& kin,
                                     const FramePoint<Scalar>& point);
 /// J̇(q, q̇) q̇ of the point: its acceleration when q̈ = 0.
 template <class Scalar>
@@ -95,7 +96,8 @@ Vec2<Scalar> comPosition(const ModelTpl<Scalar>& model, const FrameKinematics<Sc
 template <class Scalar>
 Vec2<Scalar> comVelocity(const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin);
 template <class Scalar>
-PointJacobian<Scalar> comJacobian(const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin);
+PointJacobian<Scalar> comJacobian(const ModelTpl<Scalar>& model,
+                                  const FrameKinematics<Scalar>& kin);
 
 /// M(q), symmetric positive definite for a valid model.
 template <class Scalar>
@@ -106,8 +108,9 @@ DofVector<Scalar> nonlinearEffects(const ModelTpl<Scalar>& model,
                                    const FrameKinematics<Scalar>& kin);
 /// M(q) and C(q, q̇) together, sharing the bodies' Jacobians (what forward dynamics needs).
 template <class Scalar>
-void massMatrixAndNonlinearEffects(const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin,
-                                   DofMatrix<Scalar>& mass, DofVector<Scalar>& nonlinear);
+void massMatrixAndNonlinearEffects(const ModelTpl<Scalar>& model,
+                                   const FrameKinematics<Scalar>& kin, DofMatrix<Scalar>& mass,
+                                   DofVector<Scalar>& nonlinear);
 /// The gravity part of C alone, ∂V/∂q.
 template <class Scalar>
 DofVector<Scalar> gravityForces(const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin);
@@ -216,18 +219,17 @@ struct Acceleration {
 template <class Scalar>
 Acceleration<Scalar> forwardDynamics(
     const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin,
-    const std::type_identity_t<ActuatorVector<Scalar>>& tau,
-    const ConstraintSet& constraints,
+    const std::type_identity_t<ActuatorVector<Scalar>>& tau, const ConstraintSet& constraints,
     const std::type_identity_t<DofVector<Scalar>>& external_force = {},
     const std::type_identity_t<ConstraintVector<Scalar>>& desired_constraint_acceleration = {});
 
 /// Convenience overload computing the kinematics first.
 template <class Scalar>
-Acceleration<Scalar> forwardDynamics(
-    const ModelTpl<Scalar>& model, const std::type_identity_t<DofVector<Scalar>>& q,
-    const std::type_identity_t<DofVector<Scalar>>& qd,
-    const std::type_identity_t<ActuatorVector<Scalar>>& tau,
-    const ConstraintSet& constraints) {
+Acceleration<Scalar> forwardDynamics(const ModelTpl<Scalar>& model,
+                                     const std::type_identity_t<DofVector<Scalar>>& q,
+                                     const std::type_identity_t<DofVector<Scalar>>& qd,
+                                     const std::type_identity_t<ActuatorVector<Scalar>>& tau,
+                                     const ConstraintSet& constraints) {
   return forwardDynamics(model, forwardKinematics(model, q, qd), tau, constraints);
 }
 

@@ -133,8 +133,8 @@ class SmallCholesky {
 template <class Scalar>
 struct ChainColumns {
   int count = 0;
-  std::array<int, kMaxDof> index;        ///< the coordinate of each column
-  std::array<bool, kMaxDof> is_angle;    ///< a pitch angle: the body's rotation depends on it
+  std::array<int, kMaxDof> index;      ///< the coordinate of each column
+  std::array<bool, kMaxDof> is_angle;  ///< a pitch angle: the body's rotation depends on it
   std::array<Vec2<Scalar>, kMaxDof> column;
   Vec2<Scalar> bias = Vec2<Scalar>::Zero();  ///< J̇ q̇ of the point, if asked for
 
@@ -149,7 +149,8 @@ struct ChainColumns {
 /// The chain columns of a point, and with `with_bias` its J̇ q̇ from the same walk up the chain.
 template <class Scalar>
 void fillChainColumns(const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin,
-                      const FramePoint<Scalar>& point, bool with_bias, ChainColumns<Scalar>& chain) {
+                      const FramePoint<Scalar>& point, bool with_bias,
+                      ChainColumns<Scalar>& chain) {
   chain.count = 0;
   chain.bias.setZero();
   if (const int ix = model.bodyIndex(BodyAxis::X); ix >= 0)
@@ -160,7 +161,8 @@ void fillChainColumns(const ModelTpl<Scalar>& model, const FrameKinematics<Scala
   const Vec2<Scalar> p = kin.origin.col(point.frame) + arm;
   Vec2<Scalar> v = Vec2<Scalar>::Zero();
   if (with_bias)
-    v = kin.origin_velocity.col(point.frame) + kin.angular_velocity[point.frame] * perpendicular<Scalar>(arm);
+    v = kin.origin_velocity.col(point.frame) +
+        kin.angular_velocity[point.frame] * perpendicular<Scalar>(arm);
   for (int f = point.frame; f >= 0; f = model.parentFrame(f)) {
     const int a = model.angleIndex(f);
     if (a < 0) continue;
@@ -289,7 +291,8 @@ Vec2<Scalar> pointVelocity(const FrameKinematics<Scalar>& kin, const FramePoint<
 }
 
 template <class Scalar>
-PointJacobian<Scalar> pointJacobian(const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin,
+PointJacobian<Scalar> pointJacobian(const ModelTpl<Scalar>& model,
+                                    const FrameKinematics<Scalar>& kin,
                                     const FramePoint<Scalar>& point) {
   PointJacobian<Scalar> jac = PointJacobian<Scalar>::Zero(2, model.dof());
   const detail::ChainColumns<Scalar> chain = detail::chainColumns(model, kin, point, false);
@@ -328,7 +331,8 @@ Vec2<Scalar> comVelocity(const ModelTpl<Scalar>& model, const FrameKinematics<Sc
 }
 
 template <class Scalar>
-PointJacobian<Scalar> comJacobian(const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin) {
+PointJacobian<Scalar> comJacobian(const ModelTpl<Scalar>& model,
+                                  const FrameKinematics<Scalar>& kin) {
   PointJacobian<Scalar> weighted = PointJacobian<Scalar>::Zero(2, model.dof());
   for (int f = 0; f < model.frameCount(); ++f)
     weighted += frameMass(model, f) * pointJacobian(model, kin, centreOfMassPoint(model, f));
@@ -344,12 +348,14 @@ DofMatrix<Scalar> massMatrix(const ModelTpl<Scalar>& model, const FrameKinematic
 }
 
 template <class Scalar>
-void massMatrixAndNonlinearEffects(const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin,
-                                   DofMatrix<Scalar>& mass, DofVector<Scalar>& nonlinear) {
+void massMatrixAndNonlinearEffects(const ModelTpl<Scalar>& model,
+                                   const FrameKinematics<Scalar>& kin, DofMatrix<Scalar>& mass,
+                                   DofVector<Scalar>& nonlinear) {
   const int n = model.dof();
   mass.setZero(n, n);
   nonlinear.setZero(n);
-  for (int f = 0; f < model.frameCount(); ++f) detail::addBodyDynamics(model, kin, f, mass, &nonlinear);
+  for (int f = 0; f < model.frameCount(); ++f)
+    detail::addBodyDynamics(model, kin, f, mass, &nonlinear);
 }
 
 template <class Scalar>
@@ -402,7 +408,8 @@ template <class Scalar>
 Scalar potentialEnergy(const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin) {
   Scalar energy(0.0);
   for (int f = 0; f < model.frameCount(); ++f)
-    energy += frameMass(model, f) * model.gravity * pointPosition(kin, centreOfMassPoint(model, f)).y();
+    energy +=
+        frameMass(model, f) * model.gravity * pointPosition(kin, centreOfMassPoint(model, f)).y();
   return energy;
 }
 
@@ -467,7 +474,8 @@ ConstraintVector<Scalar> constraintBiasAcceleration(const ModelTpl<Scalar>& mode
   for (int r = 0; r < constraints.size(); ++r) {
     const ConstraintRow& row = constraints.rows()[r];
     if (row.kind != ConstraintRow::Kind::BodyGuide)
-      bias[r] = pointBiasAcceleration(model, kin, footPoint(model, row.foot))[static_cast<int>(row.axis)];
+      bias[r] =
+          pointBiasAcceleration(model, kin, footPoint(model, row.foot))[static_cast<int>(row.axis)];
   }
   return bias;
 }
@@ -489,7 +497,8 @@ DofVector<Scalar> guideFrictionForces(const ModelTpl<Scalar>& model,
     const auto& rail = model.feet[foot].rail;
     if (!rail || rail->friction <= 0.0 || constraints.inStance(foot)) continue;
     const int along = rail->held == BodyAxis::X ? 1 : 0;  // the rail's free direction
-    if (constraints.holds(ConstraintRow::Kind::FootRail, foot, static_cast<BodyAxis>(along))) continue;
+    if (constraints.holds(ConstraintRow::Kind::FootRail, foot, static_cast<BodyAxis>(along)))
+      continue;
     const FramePoint<Scalar> point = footPoint(model, foot);
     const double sign = detail::signOf(pointVelocity(kin, point)[along]);
     forces -= (rail->friction * sign) * pointJacobian(model, kin, point).row(along).transpose();
@@ -530,8 +539,8 @@ void constraintTransposeAndBias(const ModelTpl<Scalar>& model, const FrameKinema
 
 /// The lower triangle of Yᵀ Y for the first m columns Y of `work` (the upper one is left unset).
 template <class Scalar, int MaxSize, class Work>
-Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, MaxSize, MaxSize> lowerGram(const Work& work,
-                                                                                    int m) {
+Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, MaxSize, MaxSize> lowerGram(
+    const Work& work, int m) {
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, MaxSize, MaxSize> gram(m, m);
   const int n = static_cast<int>(work.rows());
   for (int s = 0; s < m; ++s) {
@@ -549,12 +558,11 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, MaxSize, MaxSize> lower
 }  // namespace detail
 
 template <class Scalar>
-Acceleration<Scalar> forwardDynamics(const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin,
-                                     const std::type_identity_t<ActuatorVector<Scalar>>& tau,
-                                     const ConstraintSet& constraints,
-                                     const std::type_identity_t<DofVector<Scalar>>& external_force,
-                                     const std::type_identity_t<ConstraintVector<Scalar>>&
-                                         desired_constraint_acceleration) {
+Acceleration<Scalar> forwardDynamics(
+    const ModelTpl<Scalar>& model, const FrameKinematics<Scalar>& kin,
+    const std::type_identity_t<ActuatorVector<Scalar>>& tau, const ConstraintSet& constraints,
+    const std::type_identity_t<DofVector<Scalar>>& external_force,
+    const std::type_identity_t<ConstraintVector<Scalar>>& desired_constraint_acceleration) {
   // With M = L Lᵀ, Y = L⁻¹ Jᵀ and u = L⁻¹ f (f = B τ + Q_ext - C), eq. (28) becomes
   //   (Yᵀ Y) d = ḧ_desired - J̇ q̇ - Yᵀ u,   q̈ = L⁻ᵀ (u + Y d):
   // one forward substitution for the m + 1 columns [Jᵀ f] and one back substitution, instead of
@@ -575,7 +583,8 @@ Acceleration<Scalar> forwardDynamics(const ModelTpl<Scalar>& model, const FrameK
   result.ok = true;
 
   // work = [Jᵀ f], then [Y u].
-  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxConstraints + 1> work(n, m + 1);
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxConstraints + 1> work(
+      n, m + 1);
   ConstraintVector<Scalar> target;  // J̇ q̇ for now
   detail::constraintTransposeAndBias(model, kin, constraints, work, target);
   auto f = work.col(m);

@@ -90,7 +90,9 @@ struct Motor {
   /// Slope of the falling part of the curve at the joint: torque lost per joint speed
   /// [N m s/rad]. This is gamma * b with b = gamma tau_max / (omega_max - omega_c) (paper eq. 17
   /// with the sign of b corrected, see shared/seed/NOTES.md).
-  double jointTorqueSlope() const { return gear_ratio * gear_ratio * tau_max / (omega_max - omega_c); }
+  double jointTorqueSlope() const {
+    return gear_ratio * gear_ratio * tau_max / (omega_max - omega_c);
+  }
   /// Largest joint torque the motor can give at a joint speed, in the direction of that speed
   /// (Fig. 2, first quadrant, mirrored for negative speeds). Zero beyond the maximum speed.
   double maxJointTorqueAt(double joint_speed) const;
@@ -102,16 +104,16 @@ struct Motor {
 template <class Scalar>
 struct Link {
   std::string name;
-  Scalar mass{0.0};     ///< [kg]
-  Scalar length{0.0};   ///< from the joint to the link's far end along its x axis [m]
+  Scalar mass{0.0};    ///< [kg]
+  Scalar length{0.0};  ///< from the joint to the link's far end along its x axis [m]
   Vec2<Scalar> com{Vec2<Scalar>::Zero()};  ///< centre of mass in the link frame [m]
-  Scalar inertia{0.0};  ///< about the centre of mass [kg m^2]
+  Scalar inertia{0.0};                     ///< about the centre of mass [kg m^2]
 };
 
 template <class Scalar>
 struct Joint {
   std::string name;
-  int parent_frame = 0;  ///< 0 = body, j + 1 = the link of joint j
+  int parent_frame = 0;                         ///< 0 = body, j + 1 = the link of joint j
   Vec2<Scalar> position{Vec2<Scalar>::Zero()};  ///< joint point in the parent frame [m]
   std::optional<Motor> motor;  ///< present for an actuated joint, absent for a passive one
   double lower_limit = -1e9;   ///< [rad]
@@ -132,7 +134,7 @@ struct FootRail {
 template <class Scalar>
 struct Foot {
   std::string name;
-  int frame = 1;  ///< frame of the link carrying the foot
+  int frame = 1;                                ///< frame of the link carrying the foot
   Vec2<Scalar> position{Vec2<Scalar>::Zero()};  ///< in that frame [m]
   std::optional<FootRail> rail;
 };
@@ -141,7 +143,7 @@ template <class Scalar>
 struct Body {
   std::string name = "body";
   Scalar mass{0.0};
-  Scalar inertia{0.0};  ///< about the body's centre of mass [kg m^2]
+  Scalar inertia{0.0};                     ///< about the body's centre of mass [kg m^2]
   Vec2<Scalar> com{Vec2<Scalar>::Zero()};  ///< in the body frame [m]
   std::array<BodyCoordinate, 3> coordinates{};
 };

@@ -59,7 +59,8 @@ void sortJointsParentsFirst(std::vector<Joint<Scalar>>& joints, std::vector<Foot
       }
     }
     if (!progress) {
-      const int j = static_cast<int>(std::find(placed.begin(), placed.end(), false) - placed.begin());
+      const int j =
+          static_cast<int>(std::find(placed.begin(), placed.end(), false) - placed.begin());
       throw InputError("", jointField(j) + ".parent",
                        "the joints form a cycle; expected a tree rooted at the body");
     }

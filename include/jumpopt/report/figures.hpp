@@ -21,12 +21,12 @@
 namespace jumpopt::report {
 
 struct Figure {
-  std::string name;     ///< file stem: figures/NAME.svg, figures/NAME.png
-  std::string title;    ///< heading in the report
-  std::string caption;  ///< what it shows, in a sentence or two
+  std::string name;               ///< file stem: figures/NAME.svg, figures/NAME.png
+  std::string title;              ///< heading in the report
+  std::string caption;            ///< what it shows, in a sentence or two
   int width = 720, height = 480;  ///< SVG size [px]; the PNG is twice as large
-  std::string data;    ///< gnuplot datablocks ($NAME << EOD ... EOD)
-  std::string script;  ///< gnuplot commands (after the terminal is set), idempotent
+  std::string data;               ///< gnuplot datablocks ($NAME << EOD ... EOD)
+  std::string script;             ///< gnuplot commands (after the terminal is set), idempotent
   std::vector<std::string> axis_labels;  ///< the labels the figure carries (checked by tests)
 };
 

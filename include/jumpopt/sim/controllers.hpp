@@ -43,7 +43,9 @@ class Controller {
   /// Runge–Kutta error estimate assumes a smooth right-hand side, so a step across a kink fails
   /// its error test and is retried smaller, a whole step's evaluations lost per kink. Kinks that
   /// depend on the state (the motor clamp) are not breaks.
-  virtual double nextBreak(double /*phase_time*/) const { return std::numeric_limits<double>::infinity(); }
+  virtual double nextBreak(double /*phase_time*/) const {
+    return std::numeric_limits<double>::infinity();
+  }
 };
 
 /// All motors off.

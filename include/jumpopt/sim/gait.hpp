@@ -27,20 +27,20 @@ namespace jumpopt::sim {
 
 /// One planned cycle, starting right after the touch-down impact (filled by the gait NLP).
 struct GaitPlan {
-  std::vector<int> stance_feet{0};       ///< feet in stance, usually {0}
-  Eigen::VectorXd knot_time;             ///< t[k], k = 0..N-1, t[0] = 0, t[N-1] = T [s]
-  Eigen::MatrixXd q, qd, tau;            ///< n x N, n x N, actuators x N (the planned stance)
+  std::vector<int> stance_feet{0};  ///< feet in stance, usually {0}
+  Eigen::VectorXd knot_time;        ///< t[k], k = 0..N-1, t[0] = 0, t[N-1] = T [s]
+  Eigen::MatrixXd q, qd, tau;       ///< n x N, n x N, actuators x N (the planned stance)
   /// actuators x (S+1), τ(t) = Σ c_i (t/T)^i; empty: the knot torques, linear between knots.
   Eigen::MatrixXd tau_coefficients;
-  double duration = 0.0;                 ///< T [s]
-  DofVector<double> touchdown_posture;   ///< q⁻ (= q[0] up to the x translation)
-  DofVector<double> post_impact_qd;      ///< planned q̇[0] right after the impact
-  double flight_time = 0.0;              ///< planned [s]
+  double duration = 0.0;                ///< T [s]
+  DofVector<double> touchdown_posture;  ///< q⁻ (= q[0] up to the x translation)
+  DofVector<double> post_impact_qd;     ///< planned q̇[0] right after the impact
+  double flight_time = 0.0;             ///< planned [s]
   /// Planned Δx per cycle (eq. 36, the change of foothold): a distance ≥ 0 [m], travelled in the
   /// direction of desired_velocity.
   double step_length = 0.0;
-  double cost_of_transport = 0.0;        ///< planned η (eq. 38)
-  double desired_velocity = 0.0;         ///< v_d [m/s]
+  double cost_of_transport = 0.0;  ///< planned η (eq. 38)
+  double desired_velocity = 0.0;   ///< v_d [m/s]
 
   /// The planned post-impact state: q[0] (or touchdown_posture without knots) and post_impact_qd.
   State initialState() const;
@@ -66,8 +66,8 @@ struct GaitNeighbourhood {
 };
 
 struct GaitSimulationOptions {
-  int jumps = 50;            ///< cycles to simulate (the goal)
-  bool closed_loop = true;   ///< stance: PlanTracking (true) or the plan's torque alone (false)
+  int jumps = 50;           ///< cycles to simulate (the goal)
+  bool closed_loop = true;  ///< stance: PlanTracking (true) or the plan's torque alone (false)
   /// Stance tracking gains [N m/rad, N m s/rad]; NaN: derived per joint from the stance joint
   /// inertia I (the stance-constrained mass matrix in joint coordinates at the first knot) as
   /// kp = I ω², kd = 2 ζ I ω with ω = tracking_bandwidth / T, ζ = tracking_damping. The errors
@@ -82,7 +82,7 @@ struct GaitSimulationOptions {
   /// leg must arrive at rest, as the plan assumes (q̇⁻ of the joints = 0).
   double flight_kp = std::numeric_limits<double>::quiet_NaN();
   double flight_kd = std::numeric_limits<double>::quiet_NaN();
-  double flight_bandwidth = 8.0;    ///< ω t_f [-]
+  double flight_bandwidth = 8.0;  ///< ω t_f [-]
   /// The flight PD's target joint angles (one per actuator); empty: the plan's touch-down posture.
   /// A PD that has not settled by the touch-down lands short of its target, so a plan made from
   /// a simulated cycle (gaitPlanFromSimulation) needs the target that cycle used.
@@ -151,8 +151,8 @@ GaitSimulationResult simulateGait(const Model& model, const GaitPlan& plan,
 /// The periodicity check: one cycle simulated from the planned post-impact state, its
 /// post-impact state at the next touch-down compared with the planned one.
 struct CycleError {
-  bool completed = false;   ///< the cycle reached a touch-down
-  std::string message;      ///< why not, if not
+  bool completed = false;  ///< the cycle reached a touch-down
+  std::string message;     ///< why not, if not
   /// q⁺ − q[0] per coordinate; for x: (x⁺ − x[0]) − the planned step (step_length in the
   /// direction of desired_velocity) [m, rad].
   DofVector<double> position_error;
@@ -160,7 +160,7 @@ struct CycleError {
   double max_position_error = std::numeric_limits<double>::infinity();  ///< over body z, angles
   double max_velocity_error = std::numeric_limits<double>::infinity();
   double step_error = std::numeric_limits<double>::infinity();  ///< |x error| [m]
-  double cycle_time = 0.0;  ///< stance + flight [s]
+  double cycle_time = 0.0;                                      ///< stance + flight [s]
 };
 CycleError oneCycleError(const Model& model, const GaitPlan& plan,
                          const GaitSimulationOptions& options = {});

@@ -70,9 +70,9 @@ struct JumpPoint {
   double p = kNaN;   ///< foot position along the ground [m]
   double z1 = kNaN;  ///< initial body height [m]
   bool feasible = false;
-  std::string reason;         ///< why it is infeasible (empty if feasible)
-  double h_max_com = kNaN;    ///< ballistic CoM apex of the take-off state [m]
-  double h_max_body = kNaN;   ///< ballistic body apex of the take-off state [m]
+  std::string reason;           ///< why it is infeasible (empty if feasible)
+  double h_max_com = kNaN;      ///< ballistic CoM apex of the take-off state [m]
+  double h_max_body = kNaN;     ///< ballistic body apex of the take-off state [m]
   double take_off_time = kNaN;  ///< T [s]
   double take_off_z = kNaN;     ///< body height at take-off [m]
   double take_off_zd = kNaN;    ///< body vertical velocity at take-off [m/s]
@@ -89,7 +89,8 @@ struct StartPosture {
   std::string reason;
   State state;
 };
-StartPosture startPosture(const Model& model, double p, double z1, const JumpSearchOptions& options);
+StartPosture startPosture(const Model& model, double p, double z1,
+                          const JumpSearchOptions& options);
 
 /// Simulates one start posture to take-off with maximum torque.
 JumpPoint evaluateJump(const Model& model, double p, double z1, const JumpSearchOptions& options);
@@ -124,7 +125,7 @@ struct GridSearchResult {
   GridRange p, z1;
   /// All points, p-major: index = i_p * z1.count() + i_z1; infeasible ones included.
   std::vector<JumpPoint> points;
-  int best = -1;  ///< index of the best feasible point, -1 if none
+  int best = -1;           ///< index of the best feasible point, -1 if none
   RefinedOptimum refined;  ///< refinement of the best point (point.feasible false if none)
   double grid_seconds = 0.0;
   double refine_seconds = 0.0;
@@ -135,16 +136,17 @@ struct GridSearchResult {
 /// Evaluates the whole grid, then refines its best point within the grid's bounds (starting
 /// with the larger grid step).
 GridSearchResult gridSearch(const Model& model, const GridRange& p, const GridRange& z1,
-                            const JumpSearchOptions& options, const ProgressCallback& progress = {});
+                            const JumpSearchOptions& options,
+                            const ProgressCallback& progress = {});
 
 /// A copy of the model with all of the guide friction d_f on the body's vertical rail.
 Model withBodyRailFriction(const Model& model, double friction);
 
 struct FrictionCalibration {
-  double friction = 0.0;   ///< d_f [N]
-  RefinedOptimum optimum;  ///< the refined optimum at that d_f
-  bool converged = false;  ///< |h - target| ≤ tolerance
-  int iterations = 0;      ///< refined searches run
+  double friction = 0.0;                         ///< d_f [N]
+  RefinedOptimum optimum;                        ///< the refined optimum at that d_f
+  bool converged = false;                        ///< |h - target| ≤ tolerance
+  int iterations = 0;                            ///< refined searches run
   std::vector<std::pair<double, double>> trace;  ///< (d_f, refined optimum height) per search
 };
 
@@ -153,8 +155,9 @@ struct FrictionCalibration {
 /// started from the previous optimum with `initial_step` (the optimum moves little with d_f;
 /// calibrateToHeight() checks that with a whole grid). Throws std::invalid_argument if the
 /// target is not below the optimum at d_f = 0.
-FrictionCalibration calibrateGuideFriction(const Model& model, double target, const JumpPoint& start,
-                                           double initial_step, const SearchBounds& bounds,
+FrictionCalibration calibrateGuideFriction(const Model& model, double target,
+                                           const JumpPoint& start, double initial_step,
+                                           const SearchBounds& bounds,
                                            const JumpSearchOptions& options,
                                            double tolerance = 1e-5);
 
@@ -170,7 +173,6 @@ struct HeightCalibration {
 HeightCalibration calibrateToHeight(const Model& model, const GridRange& p, const GridRange& z1,
                                     double target, const JumpSearchOptions& options,
                                     const GridSearchResult* frictionless = nullptr,
-                                    double tolerance = 1e-5,
-                                    const ProgressCallback& progress = {});
+                                    double tolerance = 1e-5, const ProgressCallback& progress = {});
 
 }  // namespace jumpopt::sim

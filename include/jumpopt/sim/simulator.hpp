@@ -59,10 +59,10 @@ struct Ground {
 };
 
 enum class StopAt {
-  TakeOff,    ///< the first take-off (all feet in the air): stance-only runs, grid searches
-  Apex,       ///< the first flight's apexes of both the body and the CoM (or its touch-down)
-  Touchdowns, ///< the `jumps`-th touch-down after a flight
-  Time        ///< `end_time`
+  TakeOff,     ///< the first take-off (all feet in the air): stance-only runs, grid searches
+  Apex,        ///< the first flight's apexes of both the body and the CoM (or its touch-down)
+  Touchdowns,  ///< the `jumps`-th touch-down after a flight
+  Time         ///< `end_time`
 };
 
 struct SimulationOptions {
@@ -74,10 +74,10 @@ struct SimulationOptions {
   double baumgarte_omega = 100.0;       ///< [rad/s], 0 disables stabilization
   StopAt stop = StopAt::Apex;
   int jumps = 1;
-  double end_time = 2.0;                ///< [s]; with Apex and Touchdowns: the time limit
+  double end_time = 2.0;  ///< [s]; with Apex and Touchdowns: the time limit
   int max_steps = 200000;
   Ground ground;
-  bool record_history = true;           ///< false: only phases and events (grid searches)
+  bool record_history = true;  ///< false: only phases and events (grid searches)
   /// End a step at a break of the phase's controller (Controller::nextBreak: a knot of a sampled
   /// torque or of a tracked plan) that lies in the step's later three quarters, instead of
   /// stepping across the kink; the next step starts again from the size it would have had. At
@@ -99,14 +99,21 @@ struct PhaseSummary {
   double body_apex_height = std::numeric_limits<double>::quiet_NaN();  ///< flight only [m]
   double body_apex_time = std::numeric_limits<double>::quiet_NaN();
   double com_apex_height = std::numeric_limits<double>::quiet_NaN();
-  Eigen::VectorXd motor_energy;      ///< ∫ |τ θ̇| dt per actuator [J]
-  Eigen::VectorXd motor_net_work;    ///< ∫ τ θ̇ dt per actuator [J]
-  double friction_work = 0.0;        ///< work of guide friction (≤ 0) [J]
+  Eigen::VectorXd motor_energy;    ///< ∫ |τ θ̇| dt per actuator [J]
+  Eigen::VectorXd motor_net_work;  ///< ∫ τ θ̇ dt per actuator [J]
+  double friction_work = 0.0;      ///< work of guide friction (≤ 0) [J]
   double duration() const { return end_time - start_time; }
 };
 
 enum class EventKind {
-  LiftOff, TakeOff, TouchDown, Apex, ComApex, Slip, Pull, FrictionReversal,
+  LiftOff,
+  TakeOff,
+  TouchDown,
+  Apex,
+  ComApex,
+  Slip,
+  Pull,
+  FrictionReversal,
   Stick,           ///< a rail's static friction holds it at rest: it becomes a constraint row
   Release,         ///< a stuck rail's reaction exceeds its friction: it slides again
   GroundCollision  ///< the body point or a joint reaches the ground: the run stops
@@ -121,13 +128,13 @@ struct Event {
 };
 
 enum class SimulationStatus {
-  Completed,     ///< reached the stop condition
-  Slipped,       ///< a foot left its friction cone
-  Singular,      ///< the constraint rows became dependent (e.g. a stretched leg on a rail)
-  StepFailure,   ///< the integrator could not meet the tolerance, or the step limit was hit
-  TimeLimit,     ///< end_time reached before the Apex / Touchdowns condition
-  NotFinite,     ///< NaN or infinity in the state
-  Collided       ///< the body or a joint hit the ground (only feet may touch it)
+  Completed,    ///< reached the stop condition
+  Slipped,      ///< a foot left its friction cone
+  Singular,     ///< the constraint rows became dependent (e.g. a stretched leg on a rail)
+  StepFailure,  ///< the integrator could not meet the tolerance, or the step limit was hit
+  TimeLimit,    ///< end_time reached before the Apex / Touchdowns condition
+  NotFinite,    ///< NaN or infinity in the state
+  Collided      ///< the body or a joint hit the ground (only feet may touch it)
 };
 const char* toString(SimulationStatus status);
 
@@ -137,9 +144,9 @@ struct Sample {
   int phase;  ///< index into SimulationResult::phases
   DofVector<double> q;
   DofVector<double> qd;
-  ActuatorVector<double> tau;      ///< applied (clamped) torques
-  Eigen::VectorXd foot_forces;     ///< (f_x, f_z) per foot, zero in the air [N]
-  Eigen::VectorXd guide_forces;    ///< reaction per guided body coordinate and rail [N]
+  ActuatorVector<double> tau;    ///< applied (clamped) torques
+  Eigen::VectorXd foot_forces;   ///< (f_x, f_z) per foot, zero in the air [N]
+  Eigen::VectorXd guide_forces;  ///< reaction per guided body coordinate and rail [N]
   double kinetic_energy;
   double potential_energy;
 };

@@ -25,11 +25,11 @@ namespace jumpopt {
 
 /// The worst mismatch in one derivative block.
 struct DerivativeBlockError {
-  bool checked = false;     ///< false when the block does not exist (e.g. no exact Hessian)
-  double max_error = 0.0;   ///< worst error over the declared entries (see the file comment)
-  int row = -1;             ///< position of that entry (row = -1 for the gradient)
+  bool checked = false;    ///< false when the block does not exist (e.g. no exact Hessian)
+  double max_error = 0.0;  ///< worst error over the declared entries (see the file comment)
+  int row = -1;            ///< position of that entry (row = -1 for the gradient)
   int col = -1;
-  double analytic = 0.0;    ///< the two values at that position
+  double analytic = 0.0;  ///< the two values at that position
   double numeric = 0.0;
   /// Entries without a declared position whose difference quotient exceeds zero_tolerance.
   int outside_pattern = 0;
@@ -67,7 +67,8 @@ struct DerivativeCheckOptions {
 
 /// Checks all derivative blocks at x. Evaluation errors propagate (std::invalid_argument for size
 /// mismatches).
-DerivativeCheckReport checkDerivatives(NlpProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& x,
+DerivativeCheckReport checkDerivatives(NlpProblem& problem,
+                                       const Eigen::Ref<const Eigen::VectorXd>& x,
                                        const DerivativeCheckOptions& options);
 
 /// checkDerivatives with the default options and the given relative step.

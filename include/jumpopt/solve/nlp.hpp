@@ -150,7 +150,8 @@ class NlpProblem {
   virtual SparsityPattern DoHessianSparsity() const { return {}; }
   virtual void DoHessianValues(const ConstRef& /*x*/, double /*sigma_f*/,
                                const ConstRef& /*lambda*/, Ref /*values*/) {
-    throw std::logic_error("NlpProblem: DoHasExactHessian() is true but DoHessianValues() is missing");
+    throw std::logic_error(
+        "NlpProblem: DoHasExactHessian() is true but DoHessianValues() is missing");
   }
   virtual void DoFinalizeSolution(const SolveResult& /*result*/) {}
 

@@ -14,21 +14,21 @@ namespace jumpopt {
 /// How a solve ended. Solver-specific codes are mapped onto these; the original code is kept in
 /// SolveResult::solver_status.
 enum class SolveStatus {
-  NotSolved,           ///< no solve has run (default-constructed result)
-  Success,             ///< converged to the requested tolerance
-  AcceptableLevel,     ///< converged only to the "acceptable" tolerance
-  Infeasible,          ///< converged to a point of locally minimal constraint violation
-  IterationLimit,      ///< maximum number of iterations reached
-  TimeLimit,           ///< maximum (wall or CPU) time reached
-  NumericalError,      ///< NaN/Inf in an evaluation, or the step computation failed
-  RestorationFailed,   ///< the feasibility restoration phase failed
-  StepTooSmall,        ///< the search direction became too small to make progress
-  Diverging,           ///< the iterates became too large
-  InvalidProblem,      ///< the problem definition is inconsistent (sizes, bounds, sparsity)
-  InvalidOption,       ///< an option name or value was rejected
-  UserStop,            ///< stopped on request (not by one of the reasons above)
-  CallbackError,       ///< a problem callback threw an exception
-  InternalError        ///< anything else (solver exception, out of memory)
+  NotSolved,          ///< no solve has run (default-constructed result)
+  Success,            ///< converged to the requested tolerance
+  AcceptableLevel,    ///< converged only to the "acceptable" tolerance
+  Infeasible,         ///< converged to a point of locally minimal constraint violation
+  IterationLimit,     ///< maximum number of iterations reached
+  TimeLimit,          ///< maximum (wall or CPU) time reached
+  NumericalError,     ///< NaN/Inf in an evaluation, or the step computation failed
+  RestorationFailed,  ///< the feasibility restoration phase failed
+  StepTooSmall,       ///< the search direction became too small to make progress
+  Diverging,          ///< the iterates became too large
+  InvalidProblem,     ///< the problem definition is inconsistent (sizes, bounds, sparsity)
+  InvalidOption,      ///< an option name or value was rejected
+  UserStop,           ///< stopped on request (not by one of the reasons above)
+  CallbackError,      ///< a problem callback threw an exception
+  InternalError       ///< anything else (solver exception, out of memory)
 };
 
 /// The enumerator's name, for example "Infeasible".
@@ -54,8 +54,8 @@ struct SolveResult {
   /// The solver's own return code, for example "Infeasible_Problem_Detected (LOCAL_INFEASIBILITY)".
   std::string solver_status;
 
-  int iterations = 0;     ///< iterations taken
-  double wall_time = 0;   ///< wall-clock time of the whole solve call [s]
+  int iterations = 0;    ///< iterations taken
+  double wall_time = 0;  ///< wall-clock time of the whole solve call [s]
 
   /// Final primal point (the last iterate when the solve failed; empty if the solver never
   /// produced one). objective and constraint_violation are evaluated by jumpopt at this x, not
@@ -82,21 +82,36 @@ struct SolveResult {
 
 inline std::string_view toString(SolveStatus status) {
   switch (status) {
-    case SolveStatus::NotSolved: return "NotSolved";
-    case SolveStatus::Success: return "Success";
-    case SolveStatus::AcceptableLevel: return "AcceptableLevel";
-    case SolveStatus::Infeasible: return "Infeasible";
-    case SolveStatus::IterationLimit: return "IterationLimit";
-    case SolveStatus::TimeLimit: return "TimeLimit";
-    case SolveStatus::NumericalError: return "NumericalError";
-    case SolveStatus::RestorationFailed: return "RestorationFailed";
-    case SolveStatus::StepTooSmall: return "StepTooSmall";
-    case SolveStatus::Diverging: return "Diverging";
-    case SolveStatus::InvalidProblem: return "InvalidProblem";
-    case SolveStatus::InvalidOption: return "InvalidOption";
-    case SolveStatus::UserStop: return "UserStop";
-    case SolveStatus::CallbackError: return "CallbackError";
-    case SolveStatus::InternalError: return "InternalError";
+    case SolveStatus::NotSolved:
+      return "NotSolved";
+    case SolveStatus::Success:
+      return "Success";
+    case SolveStatus::AcceptableLevel:
+      return "AcceptableLevel";
+    case SolveStatus::Infeasible:
+      return "Infeasible";
+    case SolveStatus::IterationLimit:
+      return "IterationLimit";
+    case SolveStatus::TimeLimit:
+      return "TimeLimit";
+    case SolveStatus::NumericalError:
+      return "NumericalError";
+    case SolveStatus::RestorationFailed:
+      return "RestorationFailed";
+    case SolveStatus::StepTooSmall:
+      return "StepTooSmall";
+    case SolveStatus::Diverging:
+      return "Diverging";
+    case SolveStatus::InvalidProblem:
+      return "InvalidProblem";
+    case SolveStatus::InvalidOption:
+      return "InvalidOption";
+    case SolveStatus::UserStop:
+      return "UserStop";
+    case SolveStatus::CallbackError:
+      return "CallbackError";
+    case SolveStatus::InternalError:
+      return "InternalError";
   }
   return "Unknown";
 }

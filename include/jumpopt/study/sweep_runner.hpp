@@ -67,11 +67,11 @@ enum class ExistingSweep {
 
 /// What runSweep() tells before its first point.
 struct SweepPlan {
-  int values = 0;         ///< of the whole sweep
-  int shard_points = 0;   ///< this shard's
-  int finished = 0;       ///< of this shard's, read back on a resume
+  int values = 0;        ///< of the whole sweep
+  int shard_points = 0;  ///< this shard's
+  int finished = 0;      ///< of this shard's, read back on a resume
   int to_run = 0;
-  int workers = 1;        ///< processes solving side by side
+  int workers = 1;  ///< processes solving side by side
 };
 
 /// One finished point, for a progress display.

@@ -16,13 +16,15 @@ int checkedWholeNumber(const std::string& option, int value, int lowest, int hig
 
 /// Each NAME=VALUE in order, with the names and checks of a sweep parameter
 /// (trajopt::applySweepParameter).
-void applySettings(TaskFile& file, const std::vector<std::string>& settings, const std::string& option);
+void applySettings(TaskFile& file, const std::vector<std::string>& settings,
+                   const std::string& option);
 
 /// The guide friction d_f of the body's z rail, with the checks of the sweep parameter
 /// guide_friction (finite, >= 0, a z rail to have it).
 void applyGuideFriction(TaskFile& file, double guide_friction, const std::string& option);
 
 /// "paper" or "robot" (trajopt::MotorEnvelope); an empty text leaves the task's.
-void applyMotorEnvelope(trajopt::JumpTask& task, const std::string& text, const std::string& option);
+void applyMotorEnvelope(trajopt::JumpTask& task, const std::string& text,
+                        const std::string& option);
 
 }  // namespace jumpopt::study

@@ -46,7 +46,7 @@ struct JumpTrajectory {
   Eigen::MatrixXd tau;    ///< actuators x N
   /// τ(t) = Σ_i c_i (t / T)^i, actuators x (S + 1); empty when τ has one value per knot.
   Eigen::MatrixXd tau_coefficients;
-  double duration = 0.0;  ///< T [s]
+  double duration = 0.0;       ///< T [s]
   std::vector<double> foot_x;  ///< stance feet positions [m]
   /// The design: γ per actuator (the motors' when held) and the lengths of the task's
   /// link_lengths, in their order (held ones at their value) [m].
@@ -62,13 +62,13 @@ struct JumpTrajectory {
   /// Gaits: the impact and the flight of the cycle.
   struct Gait {
     double touchdown_vertical_velocity = 0.0;  ///< ż⁻ [m/s]
-    Eigen::VectorXd impulse;                    ///< ξ, one per constraint row [N s]
-    double flight_time = 0.0;                   ///< [s]
-    double step_length = 0.0;                   ///< |Δx| per cycle [m]
+    Eigen::VectorXd impulse;                   ///< ξ, one per constraint row [N s]
+    double flight_time = 0.0;                  ///< [s]
+    double step_length = 0.0;                  ///< |Δx| per cycle [m]
     /// The CoM's flight apex above its touch-down height: the clearance of the foot held in
     /// the touch-down posture [m].
     double foot_clearance = 0.0;
-    double cost_of_transport = 0.0;             ///< η of eq. (38)
+    double cost_of_transport = 0.0;  ///< η of eq. (38)
   };
   std::optional<Gait> gait;
   /// Hermite–Simpson: the intervals' midpoints, one column per interval (N − 1). q and q̇ are the

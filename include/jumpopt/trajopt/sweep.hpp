@@ -19,11 +19,11 @@
 
 namespace jumpopt::trajopt {
 
+using files::findMinimumEta;
 using files::kSweepNaN;
+using files::SweepMinimum;
 using files::SweepRow;
 using files::SweepTable;
-using files::SweepMinimum;
-using files::findMinimumEta;
 
 /// What to sweep: a parameter name, its values in run order, and which share of them this
 /// process runs.
@@ -44,7 +44,8 @@ struct SweepSpec {
 /// START + k STEP (no accumulated rounding), and the last one is snapped to STOP. STEP may be
 /// negative for a descending sweep. Throws InputError (field `what`) for a zero step, a step
 /// pointing away from STOP, or more than 100000 values.
-std::vector<double> sweepGrid(double start, double stop, double step, const std::string& what = "--vary");
+std::vector<double> sweepGrid(double start, double stop, double step,
+                              const std::string& what = "--vary");
 
 /// "NAME=START:STOP:STEP", "NAME=V1,V2,..." or "NAME=V". The name is checked later, against a
 /// task (applySweepParameter). Throws InputError naming `--vary`.
@@ -129,8 +130,9 @@ struct SweepPointOptions {
 /// parameter is knots or order, which change the NLP's size); if that solve fails, solves again
 /// cold (row.start = "cold-fallback", and the message says what the warm solve did). Never
 /// throws for a bad value: it becomes status "invalid" with the error in the message.
-SweepPointResult solveSweepPoint(const TaskFile& base, const std::string& parameter, int index, double value,
-                                 const SweepWarmStart* warm, const SweepPointOptions& options = {});
+SweepPointResult solveSweepPoint(const TaskFile& base, const std::string& parameter, int index,
+                                 double value, const SweepWarmStart* warm,
+                                 const SweepPointOptions& options = {});
 
 /// η of eq. (29): Ẽ / (M_total g (h − z[1])), h the task's goal height or else the predicted
 /// apex, z[1] the first knot's body height. NaN without energy or without a body z.
@@ -144,7 +146,8 @@ double simulatedEnergy(const JumpSolution& solution);
 /// Joins shard tables: the parameter and the task fingerprint must match (InputError otherwise,
 /// naming `labels[i]`), and the point counts; rows sorted by index; a duplicate index with the same value and status
 /// is kept once, with a different value or status it is an InputError.
-SweepTable mergeSweepTables(const std::vector<SweepTable>& tables, const std::vector<std::string>& labels);
+SweepTable mergeSweepTables(const std::vector<SweepTable>& tables,
+                            const std::vector<std::string>& labels);
 
 /// A stable 64-bit FNV-1a fingerprint (hex) of a text: the task file and its overrides.
 std::string fingerprint(const std::string& text);
