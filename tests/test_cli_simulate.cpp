@@ -19,50 +19,20 @@
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/sim/grid_search.hpp"
+#include "test_support.hpp"
 
 namespace jumpopt {
 namespace {
 
 namespace fs = std::filesystem;
+using test::CliResult;
+using test::freshDir;
+using test::readFile;
+using test::runCli;
 
 const std::string kSourceDir = JUMPOPT_SOURCE_DIR;
 const std::string kCli = JUMPOPT_CLI;
 const std::string kLeg = kSourceDir + "/robots/single_dof_leg.yaml";
-
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// A fresh empty directory under the test temporary directory.
-fs::path freshDir(const std::string& name) {
-  const fs::path dir =
-      fs::path(::testing::TempDir()) / ("jumpopt_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-struct CliResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-CliResult runCli(const std::string& arguments, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt";
-  const fs::path err = dir / "stderr.txt";
-  const std::string command =
-      "'" + kCli + "' " + arguments + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  CliResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = readFile(out);
-  result.err = readFile(err);
-  return result;
-}
 
 std::string firstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
 

@@ -24,21 +24,15 @@
 #include "jumpopt/io/text.hpp"
 #include "jumpopt/study/search.hpp"
 #include "jumpopt/study/simulate_run.hpp"
+#include "test_support.hpp"
 
 namespace jumpopt {
 namespace {
 
 namespace fs = std::filesystem;
+using test::freshDir;
 
 const std::string kLeg = std::string(JUMPOPT_SOURCE_DIR) + "/robots/single_dof_leg.yaml";
-
-fs::path freshDir(const std::string& name) {
-  const fs::path dir =
-      fs::path(::testing::TempDir()) / ("jumpopt_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 /// The files hold numbers in a form that reads back to the same double (shortest round-trip in
 /// CSV, 17 digits in JSON), so "equal" is exact; NaN (no value) equals NaN.

@@ -13,45 +13,22 @@
 #include <gtest/gtest.h>
 
 #include "jumpopt/io/robot_file.hpp"
+#include "test_support.hpp"
 
 namespace jumpopt {
 namespace {
 
 namespace fs = std::filesystem;
+using test::CliResult;
+using test::freshDir;
+using test::readFile;
+using test::runCli;
 
 const std::string kSource = JUMPOPT_SOURCE_DIR;
 const std::string kCli = JUMPOPT_CLI;
 const std::string kLegUrdf = kSource + "/robots/urdf/two_dof_leg.urdf";
 // docs/urdf.md's import of the shipped leg.
 const std::string kLegFlags = " --fix alpha --foot foot=foot --gear-ratio 24 --corner-speed 1755";
-
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path freshDir(const std::string& name) {
-  const fs::path dir =
-      fs::path(::testing::TempDir()) / ("jumpopt_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-CliResult runCli(const std::string& arguments, const fs::path& dir) {
-  const std::string command = "'" + kCli + "' " + arguments + " >'" + (dir / "out").string() +
-                              "' 2>'" + (dir / "err").string() + "'";
-  const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readFile(dir / "out"),
-          readFile(dir / "err")};
-}
 
 TEST(UrdfCli, ImportWritesTheShippedRobotFile) {
   const fs::path dir = freshDir("urdf_import");

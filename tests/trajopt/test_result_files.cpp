@@ -8,6 +8,7 @@
 #include <functional>
 #include <string>
 
+#include "../test_support.hpp"
 #include "jumpopt/files/format.hpp"
 #include "jumpopt/files/solution_data.hpp"
 #include "jumpopt/files/solution_files.hpp"
@@ -22,26 +23,11 @@ namespace jumpopt {
 namespace {
 
 namespace fs = std::filesystem;
+using test::errorOf;
+using test::freshDir;
 
 const std::string kTask =
     std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_max_height.yaml";
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-fs::path freshDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("jumpopt_files_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 /// The paper's task at N = 15, solved, its files in a fresh folder.
 struct SolvedFolder {

@@ -10,6 +10,7 @@
 #include <functional>
 #include <string>
 
+#include "../test_support.hpp"
 #include "jumpopt/files/solution_data.hpp"
 #include "jumpopt/files/sweep_files.hpp"
 #include "jumpopt/input_error.hpp"
@@ -20,16 +21,10 @@ namespace jumpopt {
 namespace {
 
 namespace fs = std::filesystem;
+using test::freshDir;
 
 const std::string kTask =
     std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/single_leg_max_height.yaml";
-
-fs::path freshDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("jumpopt_study_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
 
 TEST(VerifiedSolve, ThePapersTaskGivesTheReadmesNumbersAndItsFolder) {
   const TaskFile file = loadTaskFile(kTask);
