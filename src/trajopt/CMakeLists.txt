@@ -1,12 +1,32 @@
 # jumpopt::trajopt — the trajectory optimizer: the jumping NLP (direct collocation with exact
 # derivatives through second-order jets), task files, and the solve driver on IPOPT.
+
+# The NLP's term families (docs/nlp_terms.md): one file each, the only files that instantiate
+# their evaluation for double and the jets.
+set(jumpopt_term_sources
+  terms/assembly.cpp
+  terms/evaluator.cpp
+  terms/linear_rows.cpp
+  terms/dynamics.cpp
+  terms/trapezoidal_defects.cpp
+  terms/hermite_simpson.cpp
+  terms/take_off.cpp
+  terms/motor_envelope.cpp
+  terms/contact.cpp
+  terms/energy.cpp
+  terms/gait.cpp
+  terms/cost_of_transport.cpp
+  terms/torque_regularization.cpp
+)
 add_library(jumpopt_trajopt
   ../autodiff/jet_dynamics_small.cpp
   ../autodiff/jet_dynamics_large.cpp
   layout.cpp
   design.cpp
   initial_guess.cpp
+  variable_bounds.cpp
   jump_problem.cpp
+  ${jumpopt_term_sources}
   jump_solver.cpp
   start_processes.cpp
   sweep.cpp

@@ -8,22 +8,35 @@ namespace jumpopt::trajopt {
 
 namespace detail {
 
-LinkScaling linkScaling(const Model& model, const std::string& link_name, const std::string& field) {
+LinkScaling linkScaling(const Model& model, const std::string& link_name,
+                        const std::string& field) {
   const int frame = model.findFrame(link_name);
-  if (frame < 0) throw InputError("", field, "no link named '" + link_name + "' in robot '" + model.name + "'");
-  if (frame == 0) throw InputError("", field, "'" + link_name + "' is the body, not a link: it has no length");
+  if (frame < 0)
+    throw InputError("", field, "no link named '" + link_name + "' in robot '" + model.name + "'");
+  if (frame == 0)
+    throw InputError("", field, "'" + link_name + "' is the body, not a link: it has no length");
   LinkScaling out;
   out.joint = frame - 1;
   const Link<double>& link = model.joints[out.joint].link;
   if (!(link.length > 0.0))
-    throw InputError("", field, "link '" + link_name + "' has length 0 in the robot file: nothing to scale");
+    throw InputError("", field,
+                     "link '" + link_name + "' has length 0 in the robot file: nothing to scale");
   out.length = link.length;
   out.inertia = link.inertia;
   out.com = link.com;
   for (std::size_t j = 0; j < model.joints.size(); ++j)
-    if (model.joints[j].parent_frame == frame) out.child_joints.emplace_back(static_cast<int>(j), model.joints[j].position);
+    if (model.joints[j].parent_frame == frame)
+      out.child_joints.emplace_back(static_cast<int>(j), model.joints[j].position);
   for (std::size_t f = 0; f < model.feet.size(); ++f)
-    if (model.feet[f].frame == frame) out.feet.emplace_back(static_cast<int>(f), model.feet[f].position);
+    if (model.feet[f].frame == frame)
+      out.feet.emplace_back(static_cast<int>(f), model.feet[f].position);
+  return out;
+}
+
+std::vector<LinkScaling> freeLinkScalings(const JumpTask& task) {
+  std::vector<LinkScaling> out;
+  for (const LinkLengthDesign& l : task.link_lengths)
+    if (l.length.free) out.push_back(linkScaling(task.model, l.link, "link_lengths"));
   return out;
 }
 
@@ -46,11 +59,13 @@ Model applyDesign(const Model& model, const JumpTask& task, const std::vector<do
   Model out = model;
   if (!gear_ratio.empty()) {
     if (static_cast<int>(gear_ratio.size()) != model.actuatorCount())
-      throw InputError("", "gear_ratio", "expected one gear ratio per actuator (" +
-                                             std::to_string(model.actuatorCount()) + "), got " +
-                                             std::to_string(gear_ratio.size()));
+      throw InputError("", "gear_ratio",
+                       "expected one gear ratio per actuator (" +
+                           std::to_string(model.actuatorCount()) + "), got " +
+                           std::to_string(gear_ratio.size()));
     for (int a = 0; a < model.actuatorCount(); ++a) {
-      if (!(gear_ratio[a] > 0.0)) throw InputError("", "gear_ratio", "gear ratios must be positive");
+      if (!(gear_ratio[a] > 0.0))
+        throw InputError("", "gear_ratio", "gear ratios must be positive");
       out.joints[model.actuatedJoints()[a]].motor->gear_ratio = gear_ratio[a];
     }
   }
@@ -59,7 +74,8 @@ Model applyDesign(const Model& model, const JumpTask& task, const std::vector<do
       throw InputError("", "link_lengths", "expected one length per listed link");
     for (std::size_t i = 0; i < lengths.size(); ++i) {
       const std::string& name = task.link_lengths[i].link;
-      if (!(lengths[i] > 0.0)) throw InputError("", "link_lengths." + name, "link lengths must be positive");
+      if (!(lengths[i] > 0.0))
+        throw InputError("", "link_lengths." + name, "link lengths must be positive");
       // Scaled from the geometry it has now (scalings compose: s₁ s₂ = the product).
       const detail::LinkScaling ref = detail::linkScaling(out, name, "link_lengths." + name);
       detail::scaleLink(out, ref, lengths[i]);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "jumpopt/model/model.hpp"
+#include "jumpopt/trajopt/jump_task.hpp"
 
 namespace jumpopt::trajopt::detail {
 
@@ -22,6 +23,10 @@ struct LinkScaling {
 /// `field`) for an unknown link, the body or a link of zero length.
 LinkScaling linkScaling(const Model& model, const std::string& link_name, const std::string& field);
 
+/// The scalings of the task's free link lengths, in the order of their variables (from the
+/// geometry of task.model, the reference design).
+std::vector<LinkScaling> freeLinkScalings(const JumpTask& task);
+
 /// Sets the link's fields for length `length`: cheap field assignments from the reference.
 template <class S>
 void scaleLink(ModelTpl<S>& model, const LinkScaling& ref, const S& length) {
@@ -30,7 +35,8 @@ void scaleLink(ModelTpl<S>& model, const LinkScaling& ref, const S& length) {
   link.length = length;
   link.com = Vec2<S>(s * ref.com.x(), s * ref.com.y());
   link.inertia = s * s * ref.inertia;
-  for (const auto& [j, p] : ref.child_joints) model.joints[j].position = Vec2<S>(s * p.x(), s * p.y());
+  for (const auto& [j, p] : ref.child_joints)
+    model.joints[j].position = Vec2<S>(s * p.x(), s * p.y());
   for (const auto& [f, p] : ref.feet) model.feet[f].position = Vec2<S>(s * p.x(), s * p.y());
 }
 

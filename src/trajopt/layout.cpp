@@ -28,7 +28,8 @@ Layout::Layout(const JumpTask& task, const ConstraintSet& constraints)
   for (const DesignValue& x : task.foot_x) foot_x_.push_back(x.free ? next++ : -1);
   const bool gait = task.gait.enabled;
   const bool jump_cot = task.objective.cost_of_transport != 0.0 && !gait;
-  if ((task.objective.energy != 0.0 || gait || jump_cot) && task.energy_model != EnergyModel::MechanicalPaper) {
+  if ((task.objective.energy != 0.0 || gait || jump_cot) &&
+      task.energy_model != EnergyModel::MechanicalPaper) {
     power_ = next;
     next += knots_ * actuators_ * 2;
   }
@@ -86,6 +87,14 @@ Combination Layout::forceAt(int k, int r) const {
   return out;
 }
 
+std::vector<PathPoint> Layout::pathPoints() const {
+  std::vector<PathPoint> out;
+  for (int k = 0; k < knots_; ++k) out.push_back({k, false});
+  if (hasMidpoints())
+    for (int k = 0; k + 1 < knots_; ++k) out.push_back({k, true});
+  return out;
+}
+
 std::string Layout::name(int index, const std::vector<std::string>& coordinates,
                          const std::vector<std::string>& actuator_names,
                          const std::vector<std::string>& row_names) const {
@@ -94,7 +103,8 @@ std::string Layout::name(int index, const std::vector<std::string>& coordinates,
   };
   if (mid_power_ >= 0 && index >= mid_power_) {
     const int i = index - mid_power_;
-    return at(i % 2 == 0 ? "power+_mid" : "power-_mid", i / 2 / actuators_, actuator_names[(i / 2) % actuators_]);
+    return at(i % 2 == 0 ? "power+_mid" : "power-_mid", i / 2 / actuators_,
+              actuator_names[(i / 2) % actuators_]);
   }
   if (midpoint_ >= 0 && index >= midpoint_) {
     const int k = (index - midpoint_) / stride_;
@@ -120,7 +130,8 @@ std::string Layout::name(int index, const std::vector<std::string>& coordinates,
   const int torque_end = torque_ + (torque_per_knot_ ? knots_ : order_ + 1) * actuators_;
   if (index < torque_end) {
     const int k = (index - torque_) / actuators_;
-    return at(torque_per_knot_ ? "tau" : "tau_coef", k, actuator_names[(index - torque_) % actuators_]);
+    return at(torque_per_knot_ ? "tau" : "tau_coef", k,
+              actuator_names[(index - torque_) % actuators_]);
   }
   if (force_poly_ >= 0 && index < force_poly_ + (order_ + 1) * m_)
     return at("d_coef", (index - force_poly_) / m_, row_names[(index - force_poly_) % m_]);
@@ -140,7 +151,8 @@ std::string Layout::name(int index, const std::vector<std::string>& coordinates,
   }
   if (power_ >= 0 && index >= power_) {
     const int i = index - power_;
-    return at(i % 2 == 0 ? "power+" : "power-", i / 2 / actuators_, actuator_names[(i / 2) % actuators_]);
+    return at(i % 2 == 0 ? "power+" : "power-", i / 2 / actuators_,
+              actuator_names[(i / 2) % actuators_]);
   }
   for (std::size_t s = 0; s < foot_x_.size(); ++s)
     if (foot_x_[s] == index) return "foot_x[" + std::to_string(s) + "]";

@@ -12,6 +12,14 @@ namespace jumpopt::trajopt::detail {
 /// A linear combination of variables: Σ weight · x[index].
 using Combination = std::vector<std::pair<int, double>>;
 
+/// Where the path constraints of Sec. III-C (motor polyhedron, friction cone, normal force) and
+/// the power balance hold: at the knots, and with Hermite–Simpson at the intervals' midpoints
+/// too (linear rows in the midpoint's τ, q̇ and d, as at the knots).
+struct PathPoint {
+  int k = 0;
+  bool midpoint = false;  ///< the midpoint of interval k → k + 1
+};
+
 /// The variable vector, in this order: per knot q, q̇, q̈ and (per-knot forces) d; per interval
 /// the projection slacks of the q and q̇ defects; τ (coefficients or per-knot values); the
 /// polynomial coefficients of d (Paper); T; the stance feet's x; the power split; the gait's
@@ -99,6 +107,23 @@ class Layout {
   Combination torqueAt(int k, int a) const;
   /// d_r at knot k as a combination of variables.
   Combination forceAt(int k, int r) const;
+
+  /// The knots, then with Hermite–Simpson the midpoints.
+  std::vector<PathPoint> pathPoints() const;
+  Combination torqueAt(PathPoint p, int a) const {
+    return p.midpoint ? torqueAtMidpoint(p.k, a) : torqueAt(p.k, a);
+  }
+  Combination forceAt(PathPoint p, int r) const {
+    return p.midpoint ? Combination{{midForce(p.k, r), 1.0}} : forceAt(p.k, r);
+  }
+  int qdAt(PathPoint p, int i) const { return p.midpoint ? midQd(p.k, i) : qd(p.k, i); }
+  int powerPlusAt(PathPoint p, int a) const {
+    return p.midpoint ? powerPlusMid(p.k, a) : powerPlus(p.k, a);
+  }
+  int powerMinusAt(PathPoint p, int a) const {
+    return p.midpoint ? powerMinusMid(p.k, a) : powerMinus(p.k, a);
+  }
+  double quadratureWeight(PathPoint p) const { return quadratureWeight(p.k, p.midpoint); }
 
   std::string name(int index, const std::vector<std::string>& coordinates,
                    const std::vector<std::string>& actuators,

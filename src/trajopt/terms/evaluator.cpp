@@ -1,0 +1,267 @@
+// The jets of the terms: the only file that evaluates them in SmallJet and LargeJet outside the
+// families' own files.
+#include "evaluator.hpp"
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <string>
+#include <type_traits>
+
+#include "jumpopt/input_error.hpp"
+
+namespace jumpopt::trajopt::detail {
+
+/// Derivatives through one jet type (chosen by the largest number of directions of a term).
+class DerivativeEngine {
+ public:
+  virtual ~DerivativeEngine() = default;
+  /// Each term's structurally nonzero Jacobian and Hessian entries, found by evaluating at two
+  /// points (slots not yet assigned).
+  virtual void analyze(const TermList& terms, const Eigen::VectorXd& x1, const Eigen::VectorXd& x2,
+                       std::vector<TermEntries>& entries) const = 0;
+  /// Jacobian values, objective gradient and the Hessian coefficients of every term at x.
+  virtual void evaluate(const TermList& terms, const std::vector<TermEntries>& entries,
+                        const Eigen::VectorXd& x, Eigen::VectorXd& jacobian,
+                        Eigen::VectorXd& gradient, std::vector<double>& hessian) const = 0;
+};
+
+namespace {
+
+/// One term's jets at a point: its inputs, the rows f + G w, and G.
+template <class J>
+struct TermJets {
+  std::vector<J> inputs, rows, g;
+};
+
+template <class J>
+void evaluateJets(Evaluation<J>& e, const Term& term, const Eigen::VectorXd& x, TermJets<J>& out) {
+  const TermShape& shape = term.shape();
+  const int k = term.nonlinearCount();
+  const int lin = term.linearCount();
+  const int rows = term.rowCount();
+  out.inputs.resize(k);
+  for (int i = 0; i < k; ++i) out.inputs[i] = J::variable(x[shape.nonlinear[i]], i, k);
+  out.rows.assign(rows, J(0.0));
+  out.g.assign(static_cast<std::size_t>(rows) * lin, J(0.0));
+  term.evaluate(e, out.inputs.data(), out.rows.data(), out.g.data());
+  for (int r = 0; r < rows; ++r)
+    for (int j = 0; j < lin; ++j) {
+      const J& coefficient = out.g[r * lin + j];
+      if (coefficient.size() == 0 && coefficient.value() == 0.0) continue;
+      out.rows[r] += coefficient * x[shape.linear[j]];
+    }
+}
+
+template <class J>
+double jacobianValue(const Term& term, const TermJets<J>& jets, const JacobianEntry& e) {
+  const int k = term.nonlinearCount();
+  if (e.input < k) return jets.rows[e.local_row].gradient(e.input);
+  return jets.g[e.local_row * term.linearCount() + (e.input - k)].value();
+}
+
+template <class J>
+double hessianValue(const Term& term, const TermJets<J>& jets, const HessianEntry& e) {
+  if (!e.cross) return jets.rows[e.local_row].hessian(e.a, e.b);
+  return e.factor * jets.g[e.local_row * term.linearCount() + e.b].gradient(e.a);
+}
+
+template <class J>
+class JetEngine final : public DerivativeEngine {
+ public:
+  JetEngine(const Model& model, const ConstraintSet& constraints,
+            std::vector<LinkScaling> free_links)
+      : model_(model.cast<J>()), constraints_(constraints), free_links_(std::move(free_links)) {}
+
+  void analyze(const TermList& terms, const Eigen::VectorXd& x1, const Eigen::VectorXd& x2,
+               std::vector<TermEntries>& entries) const override {
+    Evaluation<J> e(model_, constraints_, free_links_);
+    TermJets<J> a, b;
+    entries.assign(terms.size(), {});
+    for (std::size_t t = 0; t < terms.size(); ++t) {
+      const Term& term = *terms[t];
+      evaluateJets(e, term, x1, a);
+      evaluateJets(e, term, x2, b);
+      const auto nonzero = [&](const auto& entry) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(entry)>, JacobianEntry>)
+          return jacobianValue(term, a, entry) != 0.0 || jacobianValue(term, b, entry) != 0.0;
+        else
+          return hessianValue(term, a, entry) != 0.0 || hessianValue(term, b, entry) != 0.0;
+      };
+      const int k = term.nonlinearCount();
+      const int lin = term.linearCount();
+      TermEntries& out = entries[t];
+      for (int r = 0; r < term.rowCount(); ++r) {
+        for (int input = 0; input < k + lin; ++input)
+          if (const JacobianEntry entry{-1, r, input}; nonzero(entry))
+            out.jacobian.push_back(entry);
+        for (int i = 0; i < k; ++i) {
+          for (int j = 0; j <= i; ++j)
+            if (const HessianEntry entry{-1, r, i, j, false, 1.0}; nonzero(entry))
+              out.hessian.push_back(entry);
+          for (int j = 0; j < lin; ++j)
+            if (const HessianEntry entry{-1, r, i, j, true, 1.0}; nonzero(entry))
+              out.hessian.push_back(entry);
+        }
+      }
+    }
+  }
+
+  void evaluate(const TermList& terms, const std::vector<TermEntries>& entries,
+                const Eigen::VectorXd& x, Eigen::VectorXd& jacobian, Eigen::VectorXd& gradient,
+                std::vector<double>& hessian) const override {
+    jacobian.setZero();
+    gradient.setZero();
+    Evaluation<J> e(model_, constraints_, free_links_);
+    TermJets<J> jets;
+    for (std::size_t t = 0; t < terms.size(); ++t) {
+      const Term& term = *terms[t];
+      const TermEntries& out = entries[t];
+      evaluateJets(e, term, x, jets);
+      for (const JacobianEntry& entry : out.jacobian) {
+        const double value = jacobianValue(term, jets, entry);
+        if (term.shape().rows[entry.local_row] == kObjectiveRow)
+          gradient[entry.slot] += value;
+        else
+          jacobian[entry.slot] += value;
+      }
+      for (std::size_t i = 0; i < out.hessian.size(); ++i)
+        hessian[out.hessian_offset + i] = hessianValue(term, jets, out.hessian[i]);
+    }
+  }
+
+ private:
+  const ModelTpl<J> model_;
+  const ConstraintSet& constraints_;
+  const std::vector<LinkScaling> free_links_;
+};
+
+std::unique_ptr<DerivativeEngine> engineFor(const TermList& terms, const Model& model,
+                                            const ConstraintSet& constraints,
+                                            const std::vector<LinkScaling>& free_links) {
+  int directions = 0;
+  for (const auto& term : terms) directions = std::max(directions, term->nonlinearCount());
+  if (directions <= SmallJet::kCapacity)
+    return std::make_unique<JetEngine<SmallJet>>(model, constraints, free_links);
+  if (directions <= LargeJet::kCapacity)
+    return std::make_unique<JetEngine<LargeJet>>(model, constraints, free_links);
+  throw InputError("", "",
+                   "a knot of this robot has " + std::to_string(directions) +
+                       " derivative directions (2 n, plus the free link lengths); at most " +
+                       std::to_string(LargeJet::kCapacity) + " are supported");
+}
+
+}  // namespace
+
+TermEvaluator::TermEvaluator(const TermList& terms, const Model& model,
+                             const ConstraintSet& constraints, std::vector<LinkScaling> free_links,
+                             int variables)
+    : terms_(&terms),
+      model_(&model),
+      constraints_(&constraints),
+      free_links_(std::move(free_links)) {
+  engine_ = engineFor(terms, model, constraints, free_links_);
+  // Two generic points: structural zeros are exact zeros of the jet arithmetic at both, any
+  // other entry is nonzero at a random point with probability one. The second point is small,
+  // so that saturating functions (the tanh of the smoothed guide friction, flat to the last bit
+  // at speeds of 1 m/s) still show their derivatives.
+  std::mt19937 random(12345);
+  std::uniform_real_distribution<double> uniform(0.3, 1.3);
+  Eigen::VectorXd x1(variables), x2(variables);
+  for (int i = 0; i < variables; ++i) {
+    x1[i] = uniform(random);
+    x2[i] = 1e-4 * uniform(random);
+  }
+  engine_->analyze(terms, x1, x2, entries_);
+  assignSlots();
+}
+
+TermEvaluator::~TermEvaluator() = default;
+TermEvaluator::TermEvaluator(TermEvaluator&&) noexcept = default;
+
+/// Numbers the distinct (row, variable) pairs of the Jacobian and (variable, variable) pairs of
+/// the Hessian's lower triangle in the order the terms first meet them.
+void TermEvaluator::assignSlots() {
+  std::map<std::pair<int, int>, int> jacobian_slot, hessian_slots;
+  for (std::size_t t = 0; t < terms_->size(); ++t) {
+    const TermShape& shape = (*terms_)[t]->shape();
+    TermEntries& entries = entries_[t];
+    const int k = static_cast<int>(shape.nonlinear.size());
+    const auto variable = [&](int input) {
+      return input < k ? shape.nonlinear[input] : shape.linear[input - k];
+    };
+    for (JacobianEntry& e : entries.jacobian) {
+      const int row = shape.rows[e.local_row];
+      const int col = variable(e.input);
+      if (row == kObjectiveRow) {
+        e.slot = col;
+        continue;
+      }
+      auto [it, inserted] =
+          jacobian_slot.emplace(std::make_pair(row, col), jacobian_pattern_.size());
+      if (inserted) jacobian_pattern_.add(row, col);
+      e.slot = it->second;
+    }
+    entries.hessian_offset = static_cast<int>(hessian_slot_.size());
+    for (HessianEntry& e : entries.hessian) {
+      const int va = shape.nonlinear[e.a];
+      const int vb = e.cross ? shape.linear[e.b] : shape.nonlinear[e.b];
+      if (e.cross && va == vb) e.factor = 2.0;
+      const auto key = std::make_pair(std::max(va, vb), std::min(va, vb));
+      auto [it, inserted] = hessian_slots.emplace(key, hessian_pattern_.size());
+      if (inserted) hessian_pattern_.add(key.first, key.second);
+      e.slot = it->second;
+      hessian_slot_.push_back(e.slot);
+      hessian_row_.push_back(shape.rows[e.local_row]);
+    }
+  }
+}
+
+void TermEvaluator::values(const Eigen::VectorXd& x, ValueWorkspace& workspace, int rows, double& f,
+                           Eigen::VectorXd& g) const {
+  g.setZero(rows);
+  f = 0.0;
+  Evaluation<double> e(*model_, *constraints_, free_links_);
+  for (const auto& term : *terms_) {
+    const TermShape& shape = term->shape();
+    const int k = term->nonlinearCount();
+    const int lin = term->linearCount();
+    const int nrows = term->rowCount();
+    workspace.inputs.resize(k);
+    for (int i = 0; i < k; ++i) workspace.inputs[i] = x[shape.nonlinear[i]];
+    workspace.rows.assign(nrows, 0.0);
+    workspace.coefficients.assign(static_cast<std::size_t>(nrows) * lin, 0.0);
+    term->evaluate(e, workspace.inputs.data(), workspace.rows.data(),
+                   workspace.coefficients.data());
+    for (int r = 0; r < nrows; ++r) {
+      double value = workspace.rows[r];
+      for (int j = 0; j < lin; ++j)
+        value += workspace.coefficients[r * lin + j] * x[shape.linear[j]];
+      if (shape.rows[r] == kObjectiveRow)
+        f += value;
+      else
+        g[shape.rows[r]] += value;
+    }
+  }
+}
+
+void TermEvaluator::derivatives(const Eigen::VectorXd& x, Eigen::VectorXd& jacobian,
+                                Eigen::VectorXd& gradient, std::vector<double>& hessian) const {
+  jacobian.resize(jacobian_pattern_.size());
+  gradient.resize(x.size());
+  hessian.resize(hessian_slot_.size());
+  engine_->evaluate(*terms_, entries_, x, jacobian, gradient, hessian);
+}
+
+void TermEvaluator::hessianValues(const std::vector<double>& coefficients, double sigma_f,
+                                  const Eigen::Ref<const Eigen::VectorXd>& lambda,
+                                  Eigen::Ref<Eigen::VectorXd> values) const {
+  values.setZero();
+  for (std::size_t i = 0; i < hessian_slot_.size(); ++i) {
+    const int row = hessian_row_[i];
+    const double weight = row == kObjectiveRow ? sigma_f : lambda[row];
+    values[hessian_slot_[i]] += weight * coefficients[i];
+  }
+}
+
+}  // namespace jumpopt::trajopt::detail
