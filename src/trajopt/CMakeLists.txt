@@ -34,8 +34,8 @@ add_library(jumpopt_trajopt
 )
 add_library(jumpopt::trajopt ALIAS jumpopt_trajopt)
 # The term families compile as one translation unit: apart, each compiles Eigen and the jets'
-# arithmetic for itself, 2.7 times the CPU time (docs/nlp_terms.md, "Build time"). Names in their
-# anonymous namespaces must therefore differ between the files.
+# arithmetic for itself, 108 s of CPU instead of 38 s (docs/nlp_terms.md, "Build time"). Names
+# in their anonymous namespaces must therefore differ between the files.
 set_target_properties(jumpopt_trajopt PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
 set_source_files_properties(${jumpopt_term_sources} PROPERTIES UNITY_GROUP terms)
 set_target_properties(jumpopt_trajopt PROPERTIES EXPORT_NAME trajopt OUTPUT_NAME jumpopt_trajopt)

@@ -6,7 +6,6 @@
 #include <map>
 #include <random>
 #include <string>
-#include <type_traits>
 
 #include "jumpopt/input_error.hpp"
 
@@ -53,15 +52,17 @@ void evaluateJets(Evaluation<J>& e, const Term& term, const Eigen::VectorXd& x, 
     }
 }
 
+/// A Jacobian entry from the term's jets: ∂row/∂u, or G's coefficient of a linear input.
 template <class J>
-double jacobianValue(const Term& term, const TermJets<J>& jets, const JacobianEntry& e) {
+double entryValue(const Term& term, const TermJets<J>& jets, const JacobianEntry& e) {
   const int k = term.nonlinearCount();
   if (e.input < k) return jets.rows[e.local_row].gradient(e.input);
   return jets.g[e.local_row * term.linearCount() + (e.input - k)].value();
 }
 
+/// A Hessian coefficient from the term's jets: ∂²row/∂u_a∂u_b, or ∂G/∂u_a of a linear input.
 template <class J>
-double hessianValue(const Term& term, const TermJets<J>& jets, const HessianEntry& e) {
+double entryValue(const Term& term, const TermJets<J>& jets, const HessianEntry& e) {
   if (!e.cross) return jets.rows[e.local_row].hessian(e.a, e.b);
   return e.factor * jets.g[e.local_row * term.linearCount() + e.b].gradient(e.a);
 }
@@ -82,11 +83,8 @@ class JetEngine final : public DerivativeEngine {
       const Term& term = *terms[t];
       evaluateJets(e, term, x1, a);
       evaluateJets(e, term, x2, b);
-      const auto nonzero = [&](const auto& entry) {
-        if constexpr (std::is_same_v<std::decay_t<decltype(entry)>, JacobianEntry>)
-          return jacobianValue(term, a, entry) != 0.0 || jacobianValue(term, b, entry) != 0.0;
-        else
-          return hessianValue(term, a, entry) != 0.0 || hessianValue(term, b, entry) != 0.0;
+      const auto nonzero = [&](const auto& entry) {  // at either point
+        return entryValue(term, a, entry) != 0.0 || entryValue(term, b, entry) != 0.0;
       };
       const int k = term.nonlinearCount();
       const int lin = term.linearCount();
@@ -119,14 +117,14 @@ class JetEngine final : public DerivativeEngine {
       const TermEntries& out = entries[t];
       evaluateJets(e, term, x, jets);
       for (const JacobianEntry& entry : out.jacobian) {
-        const double value = jacobianValue(term, jets, entry);
+        const double value = entryValue(term, jets, entry);
         if (term.shape().rows[entry.local_row] == kObjectiveRow)
           gradient[entry.slot] += value;
         else
           jacobian[entry.slot] += value;
       }
       for (std::size_t i = 0; i < out.hessian.size(); ++i)
-        hessian[out.hessian_offset + i] = hessianValue(term, jets, out.hessian[i]);
+        hessian[out.hessian_offset + i] = entryValue(term, jets, out.hessian[i]);
     }
   }
 
