@@ -1,12 +1,32 @@
 # jumpopt::trajopt — the trajectory optimizer: the jumping NLP (direct collocation with exact
 # derivatives through second-order jets), task files, and the solve driver on IPOPT.
+
+# The NLP's term families (docs/nlp_terms.md): one file each, the only files that instantiate
+# their evaluation for double and the jets.
+set(jumpopt_term_sources
+  terms/assembly.cpp
+  terms/evaluator.cpp
+  terms/linear_rows.cpp
+  terms/dynamics.cpp
+  terms/trapezoidal_defects.cpp
+  terms/hermite_simpson.cpp
+  terms/take_off.cpp
+  terms/motor_envelope.cpp
+  terms/contact.cpp
+  terms/energy.cpp
+  terms/gait.cpp
+  terms/cost_of_transport.cpp
+  terms/torque_regularization.cpp
+)
 add_library(jumpopt_trajopt
   ../autodiff/jet_dynamics_small.cpp
   ../autodiff/jet_dynamics_large.cpp
   layout.cpp
   design.cpp
   initial_guess.cpp
+  variable_bounds.cpp
   jump_problem.cpp
+  ${jumpopt_term_sources}
   jump_solver.cpp
   start_processes.cpp
   sweep.cpp
@@ -18,6 +38,11 @@ add_library(jumpopt_trajopt
   ../io/task_file.cpp
 )
 add_library(jumpopt::trajopt ALIAS jumpopt_trajopt)
+# The term families compile as one translation unit: apart, each compiles Eigen and the jets'
+# arithmetic for itself, 108 s of CPU instead of 38 s (docs/nlp_terms.md, "Build time"). Names
+# in their anonymous namespaces must therefore differ between the files.
+set_target_properties(jumpopt_trajopt PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+set_source_files_properties(${jumpopt_term_sources} PROPERTIES UNITY_GROUP terms)
 set_target_properties(jumpopt_trajopt PROPERTIES EXPORT_NAME trajopt OUTPUT_NAME jumpopt_trajopt)
 target_include_directories(jumpopt_trajopt PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
