@@ -144,7 +144,7 @@ enum class EnergyModel {
   Mechanical,
   /// Eq. (13) as the paper writes it, |τ| |θ̇| in the objective: not differentiable where τ or θ̇
   /// is zero (kept for comparison). IPOPT gets through its kinks only with
-  /// SolverOptions::linear_solver_scaling on (task key solver: {linear_solver_scaling: true}).
+  /// IpoptOptions::linear_solver_scaling on (task key solver: {linear_solver_scaling: true}).
   MechanicalPaper,
   /// What the battery pays: the positive part of the electrical power τ θ̇ + R (τ / γ k_t)², with
   /// regeneration not credited (needs torque_constant and resistance in the robot file).
