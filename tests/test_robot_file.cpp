@@ -641,6 +641,25 @@ TEST(NumberText, ReadsWholeFiniteDecimalsOnly) {
     EXPECT_FALSE(io::parseFiniteNumber(bad).has_value()) << "'" << bad << "'";
 }
 
+TEST(NumberText, OneParserReadsStartStopStepForSweepsAndSearches) {
+  const io::RangeText r = io::parseRangeText(" 0.30 : 1.05 :0.025", "--vary", "goal_height");
+  EXPECT_EQ(r.start, 0.30);
+  EXPECT_EQ(r.stop, 1.05);
+  EXPECT_EQ(r.step, 0.025);
+  try {
+    io::parseRangeText("0:1", "--vary", "goal_height");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--vary: goal_height: expected START:STOP:STEP, got '0:1'");
+  }
+  try {
+    io::parseRangeText("0:0x1:1", "", "--p");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--p: expected a finite decimal number for STOP, got '0x1'");
+  }
+}
+
 TEST(Cli, CheckGoodFile) {
   for (const std::string name : {"single_dof_leg", "two_dof_leg", "biped", "quadruped"}) {
     const CliResult r = runCli("model check '" + robotPath(name) + "'");

@@ -20,6 +20,7 @@
 #include "jumpopt/files/search_files.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/number_text.hpp"
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/io/text.hpp"
 #include "jumpopt/sim/grid_search.hpp"
@@ -43,18 +44,16 @@ struct SearchArgs {
 
 /// START:STOP:STEP, or a single value.
 sim::GridRange parseRange(const std::string& text, const std::string& what) {
-  const std::vector<std::string> parts = io::split(text, ':');
   sim::GridRange range;
-  if (parts.size() == 1) {
-    range.start = range.stop = parseNumber(parts[0], what);
+  if (text.find(':') == std::string::npos) {  // one value
+    range.start = range.stop = parseNumber(text, what);
     range.step = 1.0;
-  } else if (parts.size() == 3) {
-    range.start = parseNumber(parts[0], what);
-    range.stop = parseNumber(parts[1], what);
-    range.step = parseNumber(parts[2], what);
-  } else {
-    throw InputError("", what, "expected START:STOP:STEP (or one value), got '" + text + "'");
+    return range;
   }
+  const io::RangeText r = io::parseRangeText(text, "", what);
+  range.start = r.start;
+  range.stop = r.stop;
+  range.step = r.step;
   return range;
 }
 

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <system_error>
+#include <vector>
 
 namespace jumpopt::io {
 
@@ -31,6 +32,24 @@ double requireFiniteNumber(std::string_view text, const std::string& source,
     throw InputError(source, "",
                      "expected a finite decimal number for " + what + ", got '" + trim(text) + "'");
   return *value;
+}
+
+RangeText parseRangeText(std::string_view text, const std::string& file, const std::string& field) {
+  const std::vector<std::string> parts = split(text, ':');
+  if (parts.size() != 3)
+    throw InputError(file, field, "expected START:STOP:STEP, got '" + std::string(text) + "'");
+  RangeText range;
+  double* values[] = {&range.start, &range.stop, &range.step};
+  const char* names[] = {"START", "STOP", "STEP"};
+  for (int i = 0; i < 3; ++i) {
+    const std::optional<double> value = parseFiniteNumber(parts[i]);
+    if (!value)
+      throw InputError(file, field,
+                       std::string("expected a finite decimal number for ") + names[i] + ", got '" +
+                           trim(parts[i]) + "'");
+    *values[i] = *value;
+  }
+  return range;
 }
 
 std::pair<std::string, double> parseAssignment(std::string_view text, const std::string& what) {

@@ -92,11 +92,8 @@ SweepSpec parseSweepSpec(const std::string& vary) {
   spec.parameter = io::trim(vary.substr(0, eq));
   const std::string range = vary.substr(eq + 1);
   if (range.find(':') != std::string::npos) {
-    const auto parts = io::split(range, ':');
-    if (parts.size() != 3)
-      throw InputError("--vary", spec.parameter, "expected START:STOP:STEP, got '" + range + "'");
-    spec.values = sweepGrid(number(parts[0], "--vary", "START"), number(parts[1], "--vary", "STOP"),
-                            number(parts[2], "--vary", "STEP"), "--vary");
+    const io::RangeText r = io::parseRangeText(range, "--vary", spec.parameter);
+    spec.values = sweepGrid(r.start, r.stop, r.step, "--vary");
   } else {
     for (const auto& part : io::split(range, ','))
       spec.values.push_back(number(part, "--vary", "a value"));

@@ -19,6 +19,17 @@ std::optional<double> parseFiniteNumber(std::string_view text);
 double requireFiniteNumber(std::string_view text, const std::string& source,
                            const std::string& what);
 
+/// START:STOP:STEP as written: three finite numbers (what a sweep and a grid search then make of
+/// them is theirs: trajopt::sweepGrid, sim::GridRange).
+struct RangeText {
+  double start = 0.0, stop = 0.0, step = 0.0;
+};
+
+/// "START:STOP:STEP" (blanks around the numbers allowed). InputError(file, field, ...) for
+/// another count of parts ("expected START:STOP:STEP, got '...'") or a part that is not a finite
+/// decimal number ("expected a finite decimal number for STEP, got '...'").
+RangeText parseRangeText(std::string_view text, const std::string& file, const std::string& field);
+
 /// "NAME=VALUE" with a finite number VALUE (blanks around either allowed). InputError with
 /// field `what` for a missing '=' or name, field "WHAT NAME" for a bad number.
 std::pair<std::string, double> parseAssignment(std::string_view text, const std::string& what);
