@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "jumpopt/files/sweep_files.hpp"
+#include "jumpopt/study/solve_summary.hpp"
 #include "jumpopt/study/sweep_runner.hpp"
 
 namespace jumpopt::cli {
@@ -69,49 +70,25 @@ struct StopSignals {
   }
 };
 
-std::string num(double v) {
-  return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("nan");
-}
-
 /// Progress on stderr: one redrawn bar on a terminal, one line per point otherwise.
 void showPoint(const std::string& parameter, const study::SweepProgress& p, bool tty) {
-  const SweepRow& row = p.row;
-  const std::string what =
-      fmt::format("{} = {}: {}{}, {} it, {:.0f} ms ({})", parameter, row.value, row.status,
-                  row.solved() && std::isfinite(row.eta) ? ", eta " + num(row.eta) : "",
-                  row.iterations, 1e3 * row.time_s, row.start);
+  const std::string what = study::pointText(parameter, p.row);
   if (!tty) {
     std::cerr << fmt::format("[{}/{}] {}", p.done, p.total, what)
-              << (row.solved() ? "" : ": " + row.message) << "\n";
+              << (p.row.solved() ? "" : ": " + p.row.message) << "\n";
     return;
   }
   constexpr int kWidth = 30;
   const int filled = p.total > 0 ? kWidth * p.done / p.total : kWidth;
-  const double left_s = p.done > 0 ? p.elapsed_s / p.done * (p.total - p.done) : 0.0;
   std::cerr << fmt::format("\r\x1b[2K[{}{}] {}/{} {} | ETA {:.1f} s", std::string(filled, '#'),
-                           std::string(kWidth - filled, '.'), p.done, p.total, what, left_s)
+                           std::string(kWidth - filled, '.'), p.done, p.total, what,
+                           study::secondsLeft(p))
             << std::flush;
 }
 
 void printSummary(const SweepTable& table) {
-  const files::SweepSummary s = files::summarizeSweep(table, "");
-  std::cout << fmt::format("points      {} of {} finished, {} solved, {} failed\n", s.finished,
-                           s.points, s.solved, s.finished - s.solved);
-  for (const auto& f : s.failed)
-    std::cout << fmt::format("failed      {} = {}: {}: {}\n", table.parameter, f.value, f.status,
-                             f.message);
-  if (!s.has_min_eta) {
-    std::cout << "min eta     none (" << s.min_eta_note << ")\n";
-    return;
-  }
-  std::cout << fmt::format("min eta     {:.5g} at {} = {} (grid)", s.min_eta, table.parameter,
-                           s.min_eta_value);
-  if (s.min_eta_refined)
-    std::cout << fmt::format("; refined {:.5g} at {:.5g} (parabola)", s.min_eta_refined_eta,
-                             s.min_eta_refined_value);
-  else
-    std::cout << " (" << s.min_eta_note << ")";
-  std::cout << "\n";
+  for (const study::SummaryLine& line : study::sweepSummaryLines(table))
+    std::cout << fmt::format("{:<12}{}\n", line.label, line.text);
 }
 
 int runSweep(SweepArgs args) {

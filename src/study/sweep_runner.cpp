@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <thread>
 
@@ -288,6 +289,42 @@ std::string runBlocksInWorkers(SweepRunState& state, const io::StopToken& stop) 
 bool SweepRun::anySolved() const {
   return std::any_of(table.rows.begin(), table.rows.end(),
                      [](const SweepRow& r) { return r.solved(); });
+}
+
+std::string pointText(const std::string& parameter, const SweepRow& row) {
+  const auto num = [](double v) {
+    return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("nan");
+  };
+  return fmt::format("{} = {}: {}{}, {} it, {:.0f} ms ({})", parameter, row.value, row.status,
+                     row.solved() && std::isfinite(row.eta) ? ", eta " + num(row.eta) : "",
+                     row.iterations, 1e3 * row.time_s, row.start);
+}
+
+double secondsLeft(const SweepProgress& p) {
+  return p.done > 0 ? p.elapsed_s / p.done * (p.total - p.done) : 0.0;
+}
+
+std::vector<SummaryLine> sweepSummaryLines(const SweepTable& table) {
+  const files::SweepSummary s = files::summarizeSweep(table, "");
+  std::vector<SummaryLine> out;
+  out.push_back({"points", fmt::format("{} of {} finished, {} solved, {} failed", s.finished,
+                                       s.points, s.solved, s.finished - s.solved)});
+  for (const auto& f : s.failed)
+    out.push_back(
+        {"failed", fmt::format("{} = {}: {}: {}", table.parameter, f.value, f.status, f.message)});
+  if (!s.has_min_eta) {
+    out.push_back({"min eta", "none (" + s.min_eta_note + ")"});
+    return out;
+  }
+  std::string text =
+      fmt::format("{:.5g} at {} = {} (grid)", s.min_eta, table.parameter, s.min_eta_value);
+  if (s.min_eta_refined)
+    text += fmt::format("; refined {:.5g} at {:.5g} (parabola)", s.min_eta_refined_eta,
+                        s.min_eta_refined_value);
+  else
+    text += " (" + s.min_eta_note + ")";
+  out.push_back({"min eta", text});
+  return out;
 }
 
 std::string pointFolderName(int index, double value) {

@@ -21,6 +21,7 @@
 
 #include "jumpopt/io/process_pool.hpp"
 #include "jumpopt/io/task_file.hpp"
+#include "jumpopt/study/solve_summary.hpp"
 #include "jumpopt/trajopt/sweep.hpp"
 
 namespace jumpopt::study {
@@ -122,6 +123,16 @@ trajopt::SweepTable mergeSweepFolders(const std::filesystem::path& output,
 /// 4 points (each block's first point starts cold, and a short chain gains little), never more
 /// than there are points. Throws InputError naming --processes for a negative request.
 int sweepWorkers(int requested, int points);
+
+/// A finished point on one line: "goal_height = 0.5: solved, eta 0.31, 12 it, 40 ms (warm)".
+std::string pointText(const std::string& parameter, const trajopt::SweepRow& row);
+
+/// The time the shard's points left will take at the pace so far [s] (0 before the first).
+double secondsLeft(const SweepProgress& progress);
+
+/// The run's outcome as labelled lines ("points", one "failed" per failed point, "min eta"), as
+/// `jumpopt sweep` prints them.
+std::vector<SummaryLine> sweepSummaryLines(const trajopt::SweepTable& table);
 
 /// A point's folder name under DIR/points: "<index, 3 digits>_<value>".
 std::string pointFolderName(int index, double value);
