@@ -6,6 +6,8 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_library(jumpopt_ipopt
   ipopt_solver.cpp
+  ipopt_status.cpp
+  tnlp_adapter.cpp
   ipopt_process.cpp
   ../derivative_check.cpp
 )
