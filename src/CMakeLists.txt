@@ -49,6 +49,10 @@ add_library(jumpopt_report STATIC
   report/results.cpp
   report/drawing.cpp
   report/figures.cpp
+  report/figure_helpers.cpp
+  report/figures_jump.cpp
+  report/figures_motion.cpp
+  report/figures_studies.cpp
   report/gnuplot.cpp
   report/html_page.cpp
   report/report.cpp

@@ -1,0 +1,94 @@
+#pragma once
+// Shared pieces of the report's figures (private to the report library): gnuplot text helpers,
+// the samples of a run, the motors of its actuators, and the figure builders that figures.cpp
+// assembles. The builders live by topic in figures_jump.cpp (a jump's time histories and its
+// speed-torque plane), figures_motion.cpp (the robot and its paths in the x-z plane) and
+// figures_studies.cpp (the global search and the sweep).
+
+#include <cstddef>
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "jumpopt/report/figures.hpp"
+
+namespace jumpopt::report::figure_detail {
+
+inline constexpr double kRad2Deg = 180.0 / 3.14159265358979323846;
+
+/// A line colour of the palette, cycling.
+const char* colour(std::size_t i);
+/// A number for gnuplot ("?" when not finite).
+std::string num(double v);
+/// Gnuplot string literal (single quotes; a quote is doubled).
+std::string quote(const std::string& text);
+
+/// A datablock of rows; an empty row is a blank line (a break in a line plot).
+class Block {
+ public:
+  explicit Block(std::string name) : name_(std::move(name)) {}
+  void row(std::initializer_list<double> values) {
+    bool first = true;
+    for (double v : values) {
+      if (!first) text_ += ' ';
+      text_ += num(v);
+      first = false;
+    }
+    text_ += '\n';
+  }
+  void row(const std::vector<double>& values) {
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (i) text_ += ' ';
+      text_ += num(values[i]);
+    }
+    text_ += '\n';
+  }
+  void gap() { text_ += '\n'; }
+  std::string str() const { return "$" + name_ + " << EOD\n" + text_ + "EOD\n"; }
+
+ private:
+  std::string name_;
+  std::string text_;
+};
+
+/// A history column of the simulation (null when absent).
+const std::vector<double>* col(const SimulationData& sim, const std::string& name);
+/// The posture (one value per coordinate) at time `at`, interpolated linearly.
+std::vector<double> postureAt(const SimulationData& sim, double at);
+/// Time range of the stance-focused plots (see figure_helpers.cpp).
+std::pair<double, double> stanceWindow(const SimulationData* sim, const SolutionData* sol);
+/// Dashed vertical marks, labelled, at the take-offs and touch-downs within [t0, t1] [s].
+std::string takeOffMarks(const SimulationData* sim, double t0, double t1);
+/// Removes the marks of takeOffMarks (and every other arrow and label).
+std::string clearMarks();
+/// The joint-side motor of an actuator: the robot file's, else the solution's limits.
+std::optional<Motor> motorFor(const Model* model, const SolutionData* sol, const std::string& name);
+/// The coordinates that are joint angles (all but x and z).
+std::vector<std::string> angleCoordinates(const std::vector<std::string>& coordinates);
+/// Feet with force columns in the history ("foot.fx").
+std::vector<std::string> forceFeet(const SimulationData& sim);
+std::string multiplotLayout(int rows, int cols);
+
+// --- the figure builders (an empty name: nothing to draw) ---------------------------------
+
+// figures_motion.cpp
+Figure snapshots(const SimulationData& sim, const Model& model);
+Figure gaitPaths(const SimulationData& sim, const Model* model);
+
+// figures_jump.cpp
+Figure jointAngles(const SimulationData* sim, const SolutionData* sol);
+Figure bodyHeight(const SimulationData* sim, const SolutionData* sol, const Model* model,
+                  const MujocoTrajectory* mujoco);
+Figure torque(const SimulationData* sim, const SolutionData* sol, const Model* model,
+              std::vector<std::string>& notes);
+Figure groundForces(const SimulationData* sim, const SolutionData* sol,
+                    std::vector<std::string>& notes);
+Figure speedTorque(const SimulationData* sim, const SolutionData* sol, const Model* model);
+
+// figures_studies.cpp
+Figure searchHeatmap(const SearchData& search);
+Figure sweepFigure(const SweepData& sweep);
+
+}  // namespace jumpopt::report::figure_detail
