@@ -3,6 +3,8 @@ add_library(jumpopt_core
   model/dynamics.cpp
   sim/controllers.cpp
   sim/simulator.cpp
+  sim/simulator_events.cpp
+  sim/simulator_phases.cpp
   sim/grid_search.cpp
   sim/gait.cpp
   io/robot_file.cpp
