@@ -13,7 +13,7 @@ packages=(
   liburdfdom-dev libtinyxml2-dev  # URDF import (urdfdom) and export (tinyxml2)
   gnuplot-nox fonts-dejavu-core  # the report's figures (jumpopt report), and their font
   chromium                       # the report tests render the HTML page headless
-  libmujoco-dev libqhull-dev libtinyxml2-dev  # jumpopt::mujoco: MJCF export, `jumpopt validate`
+  libmujoco-dev libqhull-dev  # jumpopt::mujoco: MJCF export, `jumpopt validate`
 )
 
 missing=()

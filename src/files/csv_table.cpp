@@ -1,14 +1,12 @@
 #include "jumpopt/files/csv_table.hpp"
 
 #include <algorithm>
-#include <limits>
-#include <optional>
 
 #include <fmt/format.h>
 
+#include "csv_fields.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/csv.hpp"
-#include "jumpopt/io/number_text.hpp"
 #include "jumpopt/io/text.hpp"
 
 namespace jumpopt::files {
@@ -62,12 +60,8 @@ CsvTable parseCsvTable(const std::string& text, Format format, const std::string
         table.text[name].push_back(fields[c]);
         continue;
       }
-      const std::string f = io::trim(fields[c]);
-      std::optional<double> value = io::parseFiniteNumber(f);
-      if (!value && (f == "nan" || f == "NaN")) value = std::numeric_limits<double>::quiet_NaN();
-      if (!value)
-        throw InputError(file, where + ", column " + name, "expected a number, got '" + f + "'");
-      table.numbers[name].push_back(*value);
+      table.numbers[name].push_back(
+          detail::csvNumber(fields[c], file, static_cast<int>(i + 1), name));
     }
     ++table.rows;
   }
