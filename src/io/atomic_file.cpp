@@ -4,6 +4,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -76,6 +78,31 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view con
                              "failed: " +
                              ec.message());
   }
+}
+
+bool isAtomicTemporaryName(const std::string& name) {
+  static constexpr std::string_view kMarker = ".tmp-";
+  constexpr std::size_t kRandom = 6;  // mkstemp's XXXXXX
+  if (name.size() < kMarker.size() + kRandom + 1) return false;
+  const std::size_t marker = name.size() - kRandom - kMarker.size();
+  if (name.compare(marker, kMarker.size(), kMarker) != 0) return false;
+  return std::all_of(name.end() - kRandom, name.end(),
+                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; });
+}
+
+std::vector<std::filesystem::path> removeAbandonedTemporaryFiles(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> found, removed;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return removed;
+  // Not following symbolic links: a link to a folder elsewhere is not this folder's content.
+  for (auto it = std::filesystem::recursive_directory_iterator(dir, ec);
+       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+    if (it->is_regular_file(ec) && isAtomicTemporaryName(it->path().filename().string()))
+      found.push_back(it->path());
+  }
+  for (const std::filesystem::path& file : found)  // after the walk, which removal would upset
+    if (std::filesystem::remove(file, ec)) removed.push_back(file);
+  return removed;
 }
 
 }  // namespace jumpopt::io
