@@ -20,6 +20,7 @@
 #include "jumpopt/files/search_files.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/folder_lock.hpp"
 #include "jumpopt/io/number_text.hpp"
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/io/text.hpp"
@@ -121,6 +122,8 @@ int runSearch(const SearchArgs& args) {
   if (ec)
     throw std::runtime_error("cannot create the output directory '" + dir.string() +
                              "': " + ec.message());
+  // One writer per folder, claimed for the whole run (io/folder_lock.hpp).
+  const io::FolderLock claim = io::FolderLock::claim(dir);
 
   const sim::GridRange& p = setup.p;
   const sim::GridRange& z1 = setup.z1;

@@ -17,6 +17,7 @@
 #include "jumpopt/files/solution_files.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/folder_lock.hpp"
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/report/report.hpp"
@@ -84,9 +85,12 @@ int runSolve(const SolveArgs& args) {
   options.verify = !args.no_verify;
   if (!args.warm_start.empty()) options.warm_start = files::readWarmStart(args.warm_start, task);
 
+  // Claimed before the solve, so that a second run into the same folder fails at once rather
+  // than after minutes of solving (the library's writer claims it again, re-entrantly).
+  const std::filesystem::path dir(args.output);
+  const io::FolderLock claim = io::FolderLock::claim(dir);
   const study::VerifiedSolve solve = study::solveVerified(file, verified, args.task);
   const trajopt::JumpSolution& s = solve.solution;
-  const std::filesystem::path dir(args.output);
   study::writeSolutionFolder(dir, file, solve);
   const bool design = solve.has_design;
 

@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "jumpopt/files/sweep_files.hpp"
+#include "jumpopt/io/folder_lock.hpp"
 #include "jumpopt/study/solve_summary.hpp"
 #include "jumpopt/study/sweep_runner.hpp"
 
@@ -97,6 +98,8 @@ int runSweep(SweepArgs args) {
   if (args.print_level != kNotGiven) args.setup.print_level = args.print_level;
   args.setup.friction = args.friction;
   const study::SweepRequest request = study::prepareSweep(args.setup);
+  // One writer per folder, claimed for the sweep and its report (io/folder_lock.hpp).
+  const io::FolderLock claim = io::FolderLock::claim(args.output);
   const trajopt::SweepSpec& spec = request.spec;
   study::SweepRunOptions options;
   options.output = args.output;
@@ -151,6 +154,7 @@ int runSweep(SweepArgs args) {
 
 int runMerge(const MergeArgs& args) {
   std::vector<fs::path> inputs(args.inputs.begin(), args.inputs.end());
+  const io::FolderLock claim = io::FolderLock::claim(args.output);
   const SweepTable merged = study::mergeSweepFolders(args.output, inputs, args.overwrite);
   printSummary(merged);
   std::cout << "results     " << (fs::path(args.output) / "sweep.csv").string() << "\n";

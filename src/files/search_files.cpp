@@ -13,6 +13,7 @@
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/csv.hpp"
+#include "jumpopt/io/folder_lock.hpp"
 #include "jumpopt/io/text.hpp"
 
 namespace jumpopt::files {
@@ -284,7 +285,7 @@ SearchData readSearchJson(const std::filesystem::path& file) {
 
 void writeSearchFolder(const std::filesystem::path& dir, const study::SearchSetup& setup,
                        const study::SearchResult& result) {
-  std::filesystem::create_directories(dir);
+  const io::FolderLock claim = io::FolderLock::claim(dir);
   io::writeFileAtomically(dir / kGridCsv, searchCsv(result.grid));
   if (result.calibration)
     io::writeFileAtomically(dir / kCalibratedCsv, searchCsv(result.calibration->result.grid));

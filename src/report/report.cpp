@@ -15,6 +15,7 @@
 #include "html_page.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/folder_lock.hpp"
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/report/drawing.hpp"
 #include "jumpopt/report/figures.hpp"
@@ -234,6 +235,7 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
     throw InputError(dir.string(), "",
                      "no results to report: expected simulation.json, search.json, solution.json "
                      "or sweep.csv in the folder");
+  const io::FolderLock claim = io::FolderLock::claim(dir);  // one writer per folder
   ReportFiles files;
   std::optional<Model> model;
   std::filesystem::path robot_file = options.robot;

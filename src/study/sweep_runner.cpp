@@ -13,6 +13,8 @@
 #include "jumpopt/files/sweep_files.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/folder_lock.hpp"
+#include "jumpopt/io/number_text.hpp"
 #include "jumpopt/io/text.hpp"
 #include "jumpopt/study/task_settings.hpp"
 
@@ -59,29 +61,68 @@ std::string sweepIdentity(const SweepSetup& setup, const SweepRequest& request) 
   return identity;
 }
 
+/// The files a point's folder holds (files::writeSolutionFiles, multipliers.txt).
+constexpr const char* kPointFiles[] = {"solution.json",  "knots.csv",       "midpoints.csv",
+                                       "torque.csv",     "simulation.json", "simulation.csv",
+                                       "multipliers.txt"};
+
+/// Whether `name` is one pointFolderName() makes: three or more digits, '_', a number.
+bool isPointFolderName(const std::string& name) {
+  const std::size_t underscore = name.find('_');
+  if (underscore == std::string::npos || underscore < 3 || underscore + 1 == name.size())
+    return false;
+  if (name.find_first_not_of("0123456789") != underscore) return false;
+  return io::parseFiniteNumber(name.substr(underscore + 1)).has_value();
+}
+
+/// The point folders' files that a sweep writes, and then the folders if that emptied them.
+/// Whatever else DIR/points holds (a user's folder, notes) stays.
+void removePointFolders(const fs::path& points) {
+  std::error_code ec;
+  if (!fs::is_directory(points, ec)) return;
+  std::vector<fs::path> folders;
+  for (const auto& entry : fs::directory_iterator(points, ec))
+    if (entry.is_directory(ec) && !entry.is_symlink(ec) &&
+        isPointFolderName(entry.path().filename().string()))
+      folders.push_back(entry.path());
+  for (const fs::path& folder : folders) {
+    for (const char* name : kPointFiles) fs::remove(folder / name, ec);
+    fs::remove(folder, ec);  // only if empty: a file of the user's keeps it
+  }
+}
+
+/// --overwrite: removes what a sweep run wrote in `dir`, by name, and nothing else. Known
+/// names rather than a manifest: a killed run may not have written its manifest, and the
+/// names are few and fixed (sweep.csv, sweep_summary.json, points/NNN_VALUE/'s files, the
+/// atomic writer's temporary files). robot.yaml and the report are rewritten by the run.
+void removeSweepOutputs(const fs::path& dir) {
+  fs::remove(dir / "sweep.csv");
+  fs::remove(dir / "sweep_summary.json");
+  io::removeAbandonedTemporaryFiles(dir);
+  removePointFolders(dir / "points");
+}
+
 /// The finished rows of an existing sweep in `dir`, as `existing` says; creates DIR/points.
+/// The caller holds the folder (FolderLock), so temporary files in it are a killed run's.
 std::vector<SweepRow> claimFolder(const fs::path& dir, const SweepTable& table,
                                   const trajopt::SweepSpec& spec, const SweepRunOptions& options) {
-  fs::create_directories(dir / "points");
   const fs::path csv = dir / "sweep.csv";
   std::vector<SweepRow> rows;
+  if (options.existing == ExistingSweep::Overwrite) {
+    removeSweepOutputs(dir);
+    fs::create_directories(dir / "points");
+    return rows;
+  }
   if (!fs::exists(csv)) {
-    if (options.existing == ExistingSweep::Overwrite) {
-      fs::remove_all(dir / "points");
-      fs::create_directories(dir / "points");
-    }
+    fs::create_directories(dir / "points");
     return rows;
   }
   if (options.existing == ExistingSweep::Refuse)
     throw InputError(csv.string(), "",
                      "exists: pass --resume to continue that sweep, or --overwrite to start again");
-  if (options.existing == ExistingSweep::Overwrite) {
-    fs::remove(csv);
-    fs::remove(dir / "sweep_summary.json");
-    fs::remove_all(dir / "points");
-    fs::create_directories(dir / "points");
-    return rows;
-  }
+  // Resume: a killed run's half-written files (NAME.tmp-XXXXXX) go; its finished files stay.
+  io::removeAbandonedTemporaryFiles(dir);
+  fs::create_directories(dir / "points");
   const SweepTable old = files::readSweepCsv(csv);
   if (old.parameter != table.parameter || old.task_fingerprint != table.task_fingerprint ||
       old.points != table.points)
@@ -369,6 +410,7 @@ SweepRequest prepareSweep(const SweepSetup& setup) {
 }
 
 SweepRun runSweep(const SweepRequest& request, const SweepRunOptions& options) {
+  const io::FolderLock claim = io::FolderLock::claim(options.output);
   SweepRunState state(request, options);
   if (options.on_plan) options.on_plan(state.plan());
   std::string worker_failure;
@@ -398,6 +440,7 @@ SweepTable mergeSweepFolders(const fs::path& output, const std::vector<fs::path>
     if (fs::exists(output) && fs::exists(in) && fs::equivalent(output, in))
       throw InputError(output.string(), "",
                        "the output is one of the inputs: merge into a new folder");
+  const io::FolderLock claim = io::FolderLock::claim(output);
   if (fs::exists(output / "sweep.csv") && !overwrite)
     throw InputError((output / "sweep.csv").string(), "", "exists: pass --overwrite to replace it");
   fs::create_directories(output / "points");

@@ -72,7 +72,8 @@ GaitCheck checkGait(const TaskFile& file, const trajopt::JumpSolution& solution,
 /// Writes a verified solve's result folder `dir` (created if missing): solution.json, knots.csv,
 /// midpoints.csv, torque.csv, simulation.{json,csv} (the gait's nominal closed-loop run when it
 /// has one, else the open-loop verification) and robot.yaml (the designed robot, or a copy of
-/// the task's robot file). Each file atomically.
+/// the task's robot file). Each file atomically, with the folder claimed (io/folder_lock.hpp:
+/// throws InputError if another run writes it).
 void writeSolutionFolder(const std::filesystem::path& dir, const TaskFile& file,
                          const VerifiedSolve& solve);
 
