@@ -6,6 +6,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "initial_guess.hpp"
 #include "jumpopt/input_error.hpp"
 #include "layout.hpp"
@@ -54,6 +56,7 @@ struct JumpProblem::Impl {
   }
   void validate() const;
   void validateDesign() const;
+  void validateStartHeight() const;
   int rowCount() const { return assembly.rows().size(); }
 
   void ensureValues(const Eigen::VectorXd& x) {
@@ -99,6 +102,7 @@ void JumpProblem::Impl::validate() const {
   if (task.goal_height && task.height_metric == HeightMetric::Body &&
       task.model.bodyIndex(BodyAxis::Z) < 0)
     throw InputError("", "goal_height", "the body's z is fixed: measure the height at the CoM");
+  validateStartHeight();
   if (task.seed_posture.size() != task.model.dof())
     throw InputError("", "seed_posture",
                      "expected " + std::to_string(task.model.dof()) + " coordinates");
@@ -112,6 +116,22 @@ void JumpProblem::Impl::validate() const {
         "a polynomial and is over-determined whatever the scheme; projected's slacks project "
         "the trapezoidal defects)");
   validateDesign();
+}
+
+void JumpProblem::Impl::validateStartHeight() const {
+  // The simulator stops a plan whose body point starts below the ground as a collision, so the
+  // NLP must not start there either. Rejected rather than clamped to 0: a bound the solver
+  // quietly moves hides a typo, and the user learns which field to fix. The ground is the
+  // plane through the origin, where the stance foot stands at the start.
+  const int iz = task.model.bodyIndex(BodyAxis::Z);
+  if (iz < 0) return;
+  const DesignValue& z1 = task.initial_body_height;
+  const double lowest = z1.free ? z1.lower : z1.initial;
+  if (lowest < 0.0)
+    throw InputError("", z1.free ? "initial_body_height.bounds" : "initial_body_height",
+                     fmt::format("z[1] = {} m puts the body below the ground (z = 0), where the "
+                                 "simulator stops it as a collision: expected {} >= 0",
+                                 lowest, z1.free ? "a lower bound" : "a height"));
 }
 
 void JumpProblem::Impl::validateDesign() const {
