@@ -294,8 +294,11 @@ void writeSolutionFiles(const std::filesystem::path& dir, const TaskFile& file,
   if (s.trajectory.tau_coefficients.size() > 0)
     io::writeFileAtomically(dir / "torque.csv", torqueCsv(file, s.trajectory));
   if (s.verification.ran && simulation) {
-    files::writeSimulationJson(dir / "simulation.json", file.task.model, s.verification.simulation);
-    files::writeSimulationCsv(dir / "simulation.csv", file.task.model, s.verification.simulation);
+    // The robot the verification simulated: a design task's, with the optimized γ and links
+    // (the task's model would put the take-off state on other legs: another ballistic apex).
+    const Model designed = trajopt::designedModel(file.task, s.trajectory);
+    files::writeSimulationJson(dir / "simulation.json", designed, s.verification.simulation);
+    files::writeSimulationCsv(dir / "simulation.csv", designed, s.verification.simulation);
   }
 }
 

@@ -34,7 +34,8 @@ VerifiedSolveOptions optionsFor(const TaskFile& file) {
 }
 
 GaitCheck checkGait(const TaskFile& file, const trajopt::JumpSolution& solution, int jumps) {
-  const Model& model = file.task.model;
+  // The robot the plan is for (a gait task may optimize γ or link lengths too).
+  const Model model = trajopt::designedModel(file.task, solution.trajectory);
   const sim::GaitPlan plan = trajopt::gaitPlan(file.task, solution.trajectory);
   sim::GaitSimulationOptions options;
   options.jumps = jumps;
@@ -101,8 +102,8 @@ void writeSolutionFolder(const std::filesystem::path& dir, const TaskFile& file,
     // The nominal closed-loop run replaces the one-jump verification, so that the report draws
     // its paths (Fig. 11).
     const sim::SimulationResult& run = solve.gait->runs.front().closed_loop.simulation;
-    files::writeSimulationJson(dir / "simulation.json", task.model, run);
-    files::writeSimulationCsv(dir / "simulation.csv", task.model, run);
+    files::writeSimulationJson(dir / "simulation.json", solve.designed_model, run);
+    files::writeSimulationCsv(dir / "simulation.csv", solve.designed_model, run);
   }
 }
 

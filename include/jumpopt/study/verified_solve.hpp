@@ -65,15 +65,15 @@ VerifiedSolve solveVerified(const TaskFile& file, const VerifiedSolveOptions& op
 /// The stance tracking bandwidth ω T of the gait check's closed loop (see the .cpp for why 1).
 inline constexpr double kGaitTrackingBandwidth = 1.0;
 
-/// The gait check of a solved gait task (throws std::invalid_argument for a solution that is
-/// not a gait's).
+/// The gait check of a solved gait task, on the designed robot (throws std::invalid_argument
+/// for a solution that is not a gait's).
 GaitCheck checkGait(const TaskFile& file, const trajopt::JumpSolution& solution, int jumps = 50);
 
 /// Writes a verified solve's result folder `dir` (created if missing): solution.json, knots.csv,
 /// midpoints.csv, torque.csv, simulation.{json,csv} (the gait's nominal closed-loop run when it
-/// has one, else the open-loop verification) and robot.yaml (the designed robot, or a copy of
-/// the task's robot file). Each file atomically, with the folder claimed (io/folder_lock.hpp:
-/// throws InputError if another run writes it).
+/// has one, else the open-loop verification; both with the designed robot) and robot.yaml (the
+/// designed robot, or a copy of the task's robot file). Each file atomically, with the folder
+/// claimed (io/folder_lock.hpp: throws InputError if another run writes it).
 void writeSolutionFolder(const std::filesystem::path& dir, const TaskFile& file,
                          const VerifiedSolve& solve);
 
