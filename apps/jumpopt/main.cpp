@@ -1,7 +1,8 @@
 // jumpopt: the command-line interface. Thin subcommands over the library; see commands.hpp.
 //
 // Exit codes: 0 success, 1 invalid input or failed work (the message goes to stderr),
-// 2 command-line usage error.
+// 2 command-line usage error; `solve` also 3, a plan the simulation contradicts
+// (solve_command.cpp), and `sweep` 130, interrupted.
 
 #include <exception>
 #include <iostream>

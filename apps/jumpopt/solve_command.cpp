@@ -30,6 +30,10 @@ namespace jumpopt::cli {
 
 namespace {
 
+/// A plan the solver solved and the open-loop simulation contradicts (main.cpp has the others:
+/// 0 success, 1 invalid input or a failed solve, 2 usage).
+constexpr int kExitContradicted = 3;
+
 struct SolveArgs {
   std::string task;
   std::string output = "out/solve";
@@ -47,7 +51,30 @@ struct SolveArgs {
   int print_level = cli::kNotGiven;
   bool no_verify = false;
   bool no_report = false;
+  bool accept_unverified = false;
 };
+
+/// The outcome on stderr (where the README says errors go; stdout has the summary) and as the
+/// exit code: a failed solve 1, a contradicted plan kExitContradicted unless accepted.
+int exitCode(const study::VerifiedSolve& solve, bool accept_unverified) {
+  const trajopt::JumpSolution& s = solve.solution;
+  if (!s.success()) {
+    std::cerr << fmt::format("jumpopt: error: the solve failed: {} ({}){}\n", solve.statusText(),
+                             s.result.solver_status,
+                             s.result.message.empty() ? "" : ": " + s.result.message);
+    return 1;
+  }
+  if (!solve.contradicted()) return 0;
+  const std::string reason = s.verification.reason;
+  if (accept_unverified) {
+    std::cerr << "jumpopt: warning: the open-loop simulation contradicts the plan (" << reason
+              << "); accepted (--accept-unverified)\n";
+    return 0;
+  }
+  std::cerr << "jumpopt: error: the open-loop simulation contradicts the plan: " << reason
+            << " (pass --accept-unverified to accept it)\n";
+  return kExitContradicted;
+}
 
 int runSolve(const SolveArgs& args) {
   TaskFile file = loadTaskFile(args.task);
@@ -90,17 +117,15 @@ int runSolve(const SolveArgs& args) {
   const std::filesystem::path dir(args.output);
   const io::FolderLock claim = io::FolderLock::claim(dir);
   const study::VerifiedSolve solve = study::solveVerified(file, verified, args.task);
-  const trajopt::JumpSolution& s = solve.solution;
   study::writeSolutionFolder(dir, file, solve);
-  const bool design = solve.has_design;
 
   for (const study::SummaryLine& line : study::summaryLines(file, solve))
     std::cout << fmt::format("{:<12}{}\n", line.label, line.text);
-  if (design)
+  if (solve.has_design)
     std::cout << "robot       " << (dir / "robot.yaml").string() << " (the optimized design)\n";
   std::cout << "results     " << (dir / "solution.json").string() << "\n";
   if (!args.no_report) writeReportFor(dir.string(), "");
-  return s.success() ? 0 : 1;
+  return exitCode(solve, args.accept_unverified);
 }
 
 }  // namespace
@@ -136,6 +161,8 @@ void addSolveCommand(CLI::App& app, Action& action) {
   cmd->add_option("--print-level", args->print_level, "IPOPT output level (0-12)");
   cmd->add_flag("--no-verify", args->no_verify, "Skip the open-loop simulation");
   cmd->add_flag("--no-report", args->no_report, "Do not write report.html");
+  cmd->add_flag("--accept-unverified", args->accept_unverified,
+                "Exit 0 for a plan the open-loop simulation contradicts (else exit code 3)");
   cmd->callback([args, &action]() { action = [args]() { return runSolve(*args); }; });
 }
 

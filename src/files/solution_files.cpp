@@ -80,6 +80,9 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
       {"h_max_predicted", s.predicted_apex},
       {"h_max_simulated", v.ran ? nullable(v.simulated_apex) : json(nullptr)},
       {"h_max_simulated_flight", v.ran ? nullable(v.simulated_flight_apex) : json(nullptr)},
+      // The simulation's verdict on the plan (trajopt/verification_verdict.hpp): a plan can be
+      // "solved" by the solver and "contradicted" by the simulation.
+      {"verification", {{"status", trajopt::toString(v.status)}, {"reason", v.reason}}},
       {"height_metric", sim::toString(task.height_metric)},
       {"p", t.foot_x.empty() ? json(nullptr) : json(t.foot_x[0])},
       {"z1", iz >= 0 ? json(t.q(iz, 0)) : json(nullptr)},

@@ -67,6 +67,16 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
   s.status = r.string(summary, "status", "summary.status");
   s.message = r.string(summary, "message", "summary.message");
   s.objective_name = r.string(summary, "objective_name", "summary.objective_name");
+  if (summary.contains("verification")) {
+    const json& verification = summary["verification"];
+    if (!verification.is_object())
+      r.fail("summary.verification", "expected an object with status and reason");
+    s.verification_status = r.string(verification, "status", "summary.verification.status");
+    s.verification_reason = r.string(verification, "reason", "summary.verification.reason");
+    if (s.verification_status != "verified" && s.verification_status != "contradicted" &&
+        s.verification_status != "not run")
+      r.fail("summary.verification.status", "expected verified, contradicted or not run");
+  }
   const double iterations = r.number(summary, "iterations", "summary.iterations");
   s.iterations = std::isfinite(iterations) ? static_cast<int>(iterations) : -1;
   s.solve_time_s = r.number(summary, "solve_time_s", "summary.solve_time_s");

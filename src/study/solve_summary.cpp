@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "jumpopt/files/solution_files.hpp"
+#include "jumpopt/trajopt/verification_verdict.hpp"
 
 namespace jumpopt::study {
 
@@ -72,6 +73,14 @@ void addEnergyLines(const trajopt::JumpTask& task, const trajopt::JumpTrajectory
   }
 }
 
+/// The simulation's verdict on the plan: confirmed within the tolerances, or what contradicts it.
+std::string verdictText(const trajopt::Verification& v) {
+  if (!v.contradicted())
+    return fmt::format("{} (the simulation confirms h_max within {:.0f} %)", toString(v.status),
+                       100 * trajopt::kApexTolerance);
+  return fmt::format("{}: {}", toString(v.status), v.reason);
+}
+
 void addStartsAndVerification(const trajopt::JumpSolution& s, Lines& out) {
   if (s.starts.size() > 1) {
     int reached = 0;
@@ -91,6 +100,7 @@ void addStartsAndVerification(const trajopt::JumpSolution& s, Lines& out) {
                                "simulated), stance {:.1f} ms, flight apex {:.4f} m ({})",
                                v.simulated_apex, 100 * v.relative_error(), 1e3 * v.simulated_stance,
                                v.simulated_flight_apex, sim::toString(v.simulation.status))});
+    out.push_back({"verdict", verdictText(v)});
   }
 }
 

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <fmt/format.h>
+
 #include "jumpopt/files/result_folder.hpp"
 #include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/files/solution_files.hpp"
@@ -12,6 +14,7 @@
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/folder_lock.hpp"
 #include "jumpopt/io/robot_file.hpp"
+#include "jumpopt/trajopt/verification_verdict.hpp"
 
 namespace jumpopt::study {
 
@@ -23,7 +26,22 @@ bool hasDesign(const trajopt::JumpTask& task) {
 
 }  // namespace
 
-std::string VerifiedSolve::statusText() const { return files::statusWord(solution.result); }
+std::string gaitContradiction(const GaitCheck& check) {
+  if (!check.one_cycle.completed)
+    return "gait: one cycle from the planned post-impact state does not reach its touch-down (" +
+           check.one_cycle.message + ")";
+  if (!check.runs.empty() && !check.runs.front().closed_loop.completed) {
+    const sim::GaitSimulationResult& run = check.runs.front().closed_loop;
+    return fmt::format("gait: the closed loop completes {} of {} cycles ({}: {})",
+                       run.jumps_completed, check.jumps, run.stop_reason, run.message);
+  }
+  return "";
+}
+
+std::string VerifiedSolve::statusText() const {
+  if (contradicted()) return trajopt::toString(trajopt::VerificationStatus::Contradicted);
+  return files::statusWord(solution.result);
+}
 
 VerifiedSolveOptions optionsFor(const TaskFile& file) {
   VerifiedSolveOptions options;
@@ -76,8 +94,16 @@ VerifiedSolve solveVerified(const TaskFile& file, const VerifiedSolveOptions& op
   out.has_design = hasDesign(file.task);
   out.designed_model = trajopt::designedModel(file.task, out.solution.trajectory);
   const bool verified = out.solution.verification.ran;
-  if (out.solution.trajectory.gait && out.solution.success() && verified && options.gait_cycles)
+  if (out.solution.trajectory.gait && out.solution.success() && verified && options.gait_cycles) {
     out.gait = checkGait(file, out.solution, options.gait_jumps);
+    const std::string reason = gaitContradiction(*out.gait);
+    trajopt::Verification& v = out.solution.verification;
+    if (!reason.empty() && !v.contradicted()) {
+      v.status = trajopt::VerificationStatus::Contradicted;
+      v.reason = reason;
+      out.solution.warnings.push_back("the simulation contradicts the plan: " + reason);
+    }
+  }
   return out;
 }
 

@@ -28,6 +28,7 @@ add_library(jumpopt_trajopt
   jump_problem.cpp
   ${jumpopt_term_sources}
   jump_solver.cpp
+  verification_verdict.cpp
   start_processes.cpp
   sweep.cpp
   ../files/solution_files.cpp

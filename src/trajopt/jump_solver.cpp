@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "jumpopt/sim/controllers.hpp"
+#include "jumpopt/trajopt/verification_verdict.hpp"
 #include "start_processes.hpp"
 
 namespace jumpopt::trajopt {
@@ -235,6 +236,9 @@ Verification verifyBySimulation(const JumpTask& task, const JumpTrajectory& t) {
         body ? sim::ballisticBodyApex(model, s->end) : sim::ballisticComApex(model, s->end);
   }
   v.simulated_flight_apex = body ? v.simulation.bodyApex() : v.simulation.comApex();
+  const VerificationVerdict verdict = judgeVerification(task, t, v);
+  v.status = verdict.status;
+  v.reason = verdict.reason;
   return v;
 }
 
@@ -296,9 +300,9 @@ JumpSolution solveJump(const JumpTask& task, const JumpSolveOptions& options) {
   solution.predicted_apex = predictedApex(task, solution.trajectory);
   if (options.verify) solution.verification = verifyBySimulation(task, solution.trajectory);
   solution.warnings = solutionWarnings(task, solution.trajectory);
-  if (options.verify && solution.verification.ran && !solution.verification.simulation.ok())
-    solution.warnings.push_back("the open-loop simulation did not confirm the plan: " +
-                                solution.verification.simulation.message);
+  if (solution.verification.contradicted())
+    solution.warnings.push_back("the open-loop simulation contradicts the plan: " +
+                                solution.verification.reason);
   return solution;
 }
 

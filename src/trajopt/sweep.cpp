@@ -373,9 +373,14 @@ SweepPointResult solveSweepPoint(const TaskFile& base, const std::string& parame
       solution = solveJump(file.task, solve);
       iterations += solution->result.iterations;
       start = SweepStart::Warm;
-      if (!solution->success()) {
-        warm_note = fmt::format("warm start failed ({}: {}); ", toString(solution->result.status),
-                                solution->result.message);
+      // A warm start the simulation contradicts (a neighbour's crouch that puts the body on
+      // the ground) is retried cold too.
+      if (!solution->success() || solution->verification.contradicted()) {
+        warm_note =
+            solution->success()
+                ? fmt::format("warm start contradicted ({}); ", solution->verification.reason)
+                : fmt::format("warm start failed ({}: {}); ", toString(solution->result.status),
+                              solution->result.message);
         solve.warm_start.reset();
         solve.solver = options.solver ? *options.solver : file.solver;
         solution = solveJump(file.task, solve);
@@ -388,8 +393,15 @@ SweepPointResult solveSweepPoint(const TaskFile& base, const std::string& parame
     }
     const JumpSolution& s = *solution;
     row.start = toString(start);
-    row.status = s.success() ? "solved" : std::string(jumpopt::toString(s.result.status));
-    row.message = s.success() ? warm_note : warm_note + s.result.message;
+    // A plan the simulation contradicts is not a solved point: it is neither counted nor used
+    // as the next point's warm start (a resume or --retry-failed solves it again).
+    const bool contradicted = s.success() && s.verification.contradicted();
+    row.status = contradicted  ? std::string(toString(VerificationStatus::Contradicted))
+                 : s.success() ? "solved"
+                               : std::string(jumpopt::toString(s.result.status));
+    row.message = contradicted  ? warm_note + s.verification.reason
+                  : s.success() ? warm_note
+                                : warm_note + s.result.message;
     row.objective = s.result.objective;
     row.energy = solutionEnergy(s);
     row.eta = costOfTransport(file.task, s.trajectory, row.energy);

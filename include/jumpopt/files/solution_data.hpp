@@ -28,6 +28,9 @@ struct SolutionData {
   std::filesystem::path file;
   std::string robot;
   std::string status, message, objective_name;
+  /// summary.verification: "verified", "contradicted" or "not run", and why it is contradicted;
+  /// "" for a file written before jumpopt recorded it.
+  std::string verification_status, verification_reason;
   int iterations = -1;
   double solve_time_s = kNoValue, objective = kNoValue;
   double h_max_predicted = kNoValue, h_max_simulated = kNoValue;

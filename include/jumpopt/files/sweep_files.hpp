@@ -16,8 +16,10 @@ inline constexpr double kSweepNaN = std::numeric_limits<double>::quiet_NaN();
 struct SweepRow {
   int index = -1;  ///< 0-based position in the unsharded run order
   double value = kSweepNaN;
-  /// "solved", a SolveStatus name ("IterationLimit", "Infeasible", ...), or "invalid" when
-  /// the parameter value or the task it made was rejected (InputError).
+  /// "solved", a SolveStatus name ("IterationLimit", "Infeasible", ...), "contradicted" when
+  /// the solver succeeded but the open-loop simulation contradicts the plan (the reason is in
+  /// `message`; trajopt/verification_verdict.hpp), or "invalid" when the parameter value or
+  /// the task it made was rejected (InputError).
   std::string status;
   double objective = kSweepNaN;
   double energy = kSweepNaN;  ///< Ẽ, eq. (13) on the knots [J]

@@ -17,8 +17,8 @@ struct SummaryLine {
 };
 
 /// The task and its transcription, the solver's status, the objective, the predicted h_max, the
-/// design values, the energy (and η), the multistart's spread, the verification, the gait
-/// check and the warnings.
+/// design values, the energy (and η), the multistart's spread, the verification and its verdict
+/// ("verdict": verified, or contradicted with the reason), the gait check and the warnings.
 std::vector<SummaryLine> summaryLines(const TaskFile& file, const VerifiedSolve& solve);
 
 }  // namespace jumpopt::study

@@ -51,9 +51,14 @@ struct VerifiedSolve {
   Model designed_model;
   bool has_design = false;  ///< the task frees or holds gear ratios or link lengths
   std::optional<GaitCheck> gait;
-  /// "solved", or the solver status's name (SolveStatus).
+  /// "solved", "contradicted" (solved, but the open-loop simulation contradicts the plan), or
+  /// the solver status's name (SolveStatus).
   std::string statusText() const;
+  /// The solver succeeded (whatever the simulation says; see contradicted()).
   bool success() const { return solution.success(); }
+  /// The solver succeeded and the simulation contradicts the plan
+  /// (trajopt/verification_verdict.hpp): not a result to use.
+  bool contradicted() const { return success() && solution.verification.contradicted(); }
 };
 
 /// Solves and verifies `file`'s task. Throws InputError for a task the transcription rejects
@@ -68,6 +73,12 @@ inline constexpr double kGaitTrackingBandwidth = 1.0;
 /// The gait check of a solved gait task, on the designed robot (throws std::invalid_argument
 /// for a solution that is not a gait's).
 GaitCheck checkGait(const TaskFile& file, const trajopt::JumpSolution& solution, int jumps = 50);
+
+/// Why the gait check contradicts its plan, or "" (the gait's own measure, its cycle): one
+/// cycle from the planned post-impact state must reach its touch-down, and the closed loop at
+/// the nominal mass must complete every cycle. The ±5 % mass runs measure robustness; they are
+/// reported, not judged. solveVerified() makes a non-empty reason the plan's verdict.
+std::string gaitContradiction(const GaitCheck& check);
 
 /// Writes a verified solve's result folder `dir` (created if missing): solution.json, knots.csv,
 /// midpoints.csv, torque.csv, simulation.{json,csv} (the gait's nominal closed-loop run when it

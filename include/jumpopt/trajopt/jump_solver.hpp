@@ -55,9 +55,22 @@ struct StartOutcome {
   double apex = 0.0;  ///< predicted h_max of the task's height metric [m]
 };
 
+/// What the open-loop simulation says of a plan (trajopt/verification_verdict.hpp decides).
+enum class VerificationStatus {
+  NotRun,       ///< the verification was skipped (JumpSolveOptions::verify false)
+  Verified,     ///< the simulation confirms the plan within the documented tolerances
+  Contradicted  ///< a collision, a slip, no take-off, or a prediction off by more than its tolerance
+};
+/// "not run", "verified", "contradicted" (the words of solution.json and the summary line).
+const char* toString(VerificationStatus status);
+
 /// The optimized torque simulated open-loop from the first knot's state.
 struct Verification {
   bool ran = false;
+  VerificationStatus status = VerificationStatus::NotRun;
+  /// Why the simulation contradicts the plan ("collision: ...", "apex: ..."); empty otherwise.
+  std::string reason;
+  bool contradicted() const { return status == VerificationStatus::Contradicted; }
   sim::SimulationResult simulation;
   double predicted_apex = 0.0;  ///< from the NLP's last knot (eq. 10 or 11) [m]
   /// The same formula (eq. 10 or 11) at the simulated take-off state: what the NLP predicts, so
