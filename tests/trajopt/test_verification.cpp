@@ -9,6 +9,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "../test_support.hpp"
 #include "jumpopt/files/simulation_files.hpp"
@@ -170,6 +171,17 @@ TEST(VerifiedSolve, AVerifiedPlanSaysSoInItsSolutionJson) {
   const files::SolutionData data = files::readSolutionJson(dir / "solution.json");
   EXPECT_EQ(data.verification_status, "verified");
   EXPECT_EQ(data.verification_reason, "");
+  // A file from before the verdict was recorded reads as "not recorded"; a bad one is refused.
+  nlohmann::json doc = nlohmann::json::parse(test::readFile(dir / "solution.json"));
+  doc["summary"].erase("verification");
+  std::ofstream(dir / "old.json") << doc.dump();
+  EXPECT_EQ(files::readSolutionJson(dir / "old.json").verification_status, "");
+  doc["summary"]["verification"] = {{"status", "fine"}, {"reason", ""}};
+  std::ofstream(dir / "bad.json") << doc.dump();
+  EXPECT_NE(test::errorOf([&] {
+              files::readSolutionJson(dir / "bad.json");
+            }).find("summary.verification.status"),
+            std::string::npos);
   fs::remove_all(dir);
 }
 
