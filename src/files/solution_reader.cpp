@@ -54,6 +54,23 @@ void readDesign(const Reader& r, const json& doc, SolutionData& s) {
   values("link_lengths", s.link_lengths);
 }
 
+void readSummaryExtras(const Reader& r, const json& doc, const json& summary, SolutionData& s) {
+  s.task = r.string(doc, "task", "task");
+  s.solver_status = r.string(summary, "solver_status", "summary.solver_status");
+  s.height_metric = r.string(summary, "height_metric", "summary.height_metric");
+  s.constraint_violation =
+      r.number(summary, "constraint_violation", "summary.constraint_violation");
+  s.h_max_simulated_flight =
+      r.number(summary, "h_max_simulated_flight", "summary.h_max_simulated_flight");
+  s.simulated_stance_s = r.number(summary, "simulated_stance_s", "summary.simulated_stance_s");
+  s.max_constraint_drift_m =
+      r.number(summary, "max_constraint_drift_m", "summary.max_constraint_drift_m");
+  s.electrical_energy = r.number(summary, "electrical_energy_J", "summary.electrical_energy_J");
+  s.simulated_energy = r.number(summary, "simulated_energy_J", "summary.simulated_energy_J");
+  const double best_start = r.number(summary, "best_start", "summary.best_start");
+  s.best_start = std::isfinite(best_start) ? static_cast<int>(best_start) : -1;
+}
+
 }  // namespace
 
 SolutionData readSolutionJson(const std::filesystem::path& file) {
@@ -77,6 +94,7 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
   s.z1 = r.number(summary, "z1", "summary.z1");
   s.T = r.number(summary, "T", "summary.T");
   s.energy = r.number(summary, "energy_J", "summary.energy_J");
+  readSummaryExtras(r, doc, summary, s);
   if (doc.contains("gait") && doc["gait"].is_object())
     s.gait_flight_time = r.number(doc["gait"], "flight_time_s", "gait.flight_time_s");
   s.coordinates = r.strings(r.require(doc, "coordinates", "coordinates"), "coordinates");

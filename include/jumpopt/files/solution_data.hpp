@@ -40,6 +40,17 @@ struct SolutionData {
   std::map<std::string, std::vector<double>> tau_coefficients;
   double energy = kNoValue;            ///< summary.energy_J, ∫|τθ̇| on the knots [J]
   double gait_flight_time = kNoValue;  ///< gait.flight_time_s [s]; NaN for a single jump
+
+  /// The rest of the summary, as solution.json names them (docs/formats.md); units in [].
+  std::string task, solver_status, height_metric;
+  double constraint_violation = kNoValue;
+  double h_max_simulated_flight = kNoValue;  ///< [m]
+  double simulated_stance_s = kNoValue;      ///< [s]
+  double max_constraint_drift_m = kNoValue;  ///< [m]
+  double electrical_energy = kNoValue;       ///< summary.electrical_energy_J [J]
+  double simulated_energy = kNoValue;        ///< summary.simulated_energy_J [J]
+  int best_start = -1;                       ///< the multistart start kept (0-based)
+
   /// The design the trajectory is for: every actuator's γ and the task's link lengths.
   struct DesignValue {
     double value = kNoValue;
