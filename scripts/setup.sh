@@ -14,6 +14,7 @@ packages=(
   gnuplot-nox fonts-dejavu-core  # the report's figures (jumpopt report), and their font
   chromium                       # the report tests render the HTML page headless
   libmujoco-dev libqhull-dev  # jumpopt::mujoco: MJCF export, `jumpopt validate`
+  libmatio-dev python3-scipy  # jumpopt::mat: --mat (.mat results), and their scipy loadmat test
 )
 
 missing=()

@@ -85,3 +85,23 @@ if(mujoco_FOUND AND tinyxml2_FOUND)
 else()
   message(STATUS "jumpopt: MuJoCo 2.2 or tinyxml2 not found: no jumpopt::mujoco, no `jumpopt validate`")
 endif()
+
+# jumpopt_mat — MATLAB results (solution.mat, sweep.mat; files/mat_files.hpp). Optional: built
+# when matio is found (Debian libmatio-dev; scripts/setup.sh installs it); without it the CLI's
+# --mat says so. Not part of the installed package (its users would need matio's pkg-config).
+option(JUMPOPT_WITH_MATIO "Build the .mat writer (jumpopt::mat) when matio is found" ON)
+if(JUMPOPT_WITH_MATIO)
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    # GLOBAL: the tests read the files back through matio too.
+    pkg_check_modules(MATIO QUIET IMPORTED_TARGET GLOBAL matio)
+  endif()
+endif()
+if(TARGET PkgConfig::MATIO)
+  add_library(jumpopt_mat STATIC files/mat_files.cpp files/mat_variables.cpp)
+  add_library(jumpopt::mat ALIAS jumpopt_mat)
+  target_link_libraries(jumpopt_mat PUBLIC jumpopt_core PRIVATE PkgConfig::MATIO fmt::fmt
+    jumpopt_warnings)
+else()
+  message(STATUS "jumpopt: matio not found (or JUMPOPT_WITH_MATIO=OFF): no jumpopt::mat, no --mat")
+endif()

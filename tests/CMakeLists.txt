@@ -36,8 +36,8 @@ endfunction()
 
 file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${core_tests})
-  if(source MATCHES "/test_(report|urdf|mujoco)[^/]*\\.cpp$")
-    continue()  # below: they link the report, the URDF or the MuJoCo library
+  if(source MATCHES "/test_(report|urdf|mujoco|mat_)[^/]*\\.cpp$")
+    continue()  # below: they link the report, the URDF, the MuJoCo or the .mat library
   endif()
   jumpopt_add_test_file(${source})
 endforeach()
@@ -76,6 +76,19 @@ if(TARGET jumpopt::mujoco)
   file(GLOB mujoco_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_mujoco_*.cpp)
   foreach(source ${mujoco_tests})
     jumpopt_add_test_file(${source} jumpopt::mujoco)
+  endforeach()
+endif()
+
+# The .mat tests (test_mat_*.cpp): jumpopt::mat and matio to read the files back, when the
+# writer is built (src/CMakeLists.txt).
+if(TARGET jumpopt::mat)
+  file(GLOB mat_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_mat_*.cpp)
+  foreach(source ${mat_tests})
+    jumpopt_add_test_file(${source} jumpopt::mat PkgConfig::MATIO)
+    get_filename_component(name ${source} NAME_WE)
+    if(TARGET ${name})
+      target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    endif()
   endforeach()
 endif()
 
