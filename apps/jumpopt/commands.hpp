@@ -44,6 +44,18 @@ void addSolveCommand(CLI::App& app, Action& action);
 /// sweeps (sweep_command.cpp).
 void addSweepCommand(CLI::App& app, Action& action);
 
+/// `jumpopt export DIR --mat`: solution.mat / sweep.mat beside a folder's results
+/// (export_command.cpp).
+void addExportCommand(CLI::App& app, Action& action);
+
+/// Adds the --mat flag (`what`: the files it writes) to `cmd`; in a build without matio the
+/// flag is refused while parsing, with a message saying what to install.
+CLI::Option* addMatFlag(CLI::App& cmd, bool& mat, const std::string& what);
+
+/// Writes DIR/solution.mat and/or DIR/sweep.mat from the folder's files and prints their paths.
+/// Throws InputError for a folder without results, std::runtime_error without matio.
+void writeMatFor(const std::string& dir);
+
 /// Writes `text` to `path` atomically (and says so on stderr), or to stdout for "" or "-".
 void writeOrPrint(const std::string& path, const std::string& text);
 

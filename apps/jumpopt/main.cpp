@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
     jumpopt::cli::addSolveCommand(app, action);
     jumpopt::cli::addSweepCommand(app, action);
     jumpopt::cli::addValidateCommand(app, action);
+    jumpopt::cli::addExportCommand(app, action);
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // prints help, or the error and a usage hint

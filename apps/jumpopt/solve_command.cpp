@@ -46,6 +46,7 @@ struct SolveArgs {
   int print_level = cli::kNotGiven;
   bool no_verify = false;
   bool no_report = false;
+  bool mat = false;
 };
 
 int runSolve(const SolveArgs& args) {
@@ -96,6 +97,7 @@ int runSolve(const SolveArgs& args) {
     std::cout << "robot       " << (dir / "robot.yaml").string() << " (the optimized design)\n";
   std::cout << "results     " << (dir / "solution.json").string() << "\n";
   if (!args.no_report) writeReportFor(dir.string(), "");
+  if (args.mat) writeMatFor(dir.string());
   return s.success() ? 0 : 1;
 }
 
@@ -132,6 +134,7 @@ void addSolveCommand(CLI::App& app, Action& action) {
   cmd->add_option("--print-level", args->print_level, "IPOPT output level (0-12)");
   cmd->add_flag("--no-verify", args->no_verify, "Skip the open-loop simulation");
   cmd->add_flag("--no-report", args->no_report, "Do not write report.html");
+  addMatFlag(*cmd, args->mat, "Also write OUTDIR/solution.mat");
   cmd->callback([args, &action]() { action = [args]() { return runSolve(*args); }; });
 }
 

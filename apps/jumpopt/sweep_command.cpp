@@ -36,6 +36,7 @@ struct SweepArgs {
   int processes = 0;
   bool resume = false, retry_failed = false, overwrite = false;
   bool simulation_files = false, no_report = false;
+  bool mat = false;
 };
 
 struct MergeArgs {
@@ -43,6 +44,7 @@ struct MergeArgs {
   std::vector<std::string> inputs;
   bool overwrite = false;
   bool no_report = false;
+  bool mat = false;
 };
 
 // SIGINT / SIGTERM: the first asks the sweep to stop after the current point; the handler then
@@ -140,6 +142,7 @@ int runSweep(SweepArgs args) {
     return kExitInterrupted;
   }
   if (!args.no_report) writeReportFor(dir.string(), "");
+  if (args.mat) writeMatFor(dir.string());
   // Failed points are results (their rows say why), but a sweep without one solved point is a
   // failure for a script that runs it: every value invalid, or the task infeasible throughout.
   if (!run.table.rows.empty() && !run.anySolved()) {
@@ -155,6 +158,7 @@ int runMerge(const MergeArgs& args) {
   printSummary(merged);
   std::cout << "results     " << (fs::path(args.output) / "sweep.csv").string() << "\n";
   if (!args.no_report) writeReportFor(args.output, "");
+  if (args.mat) writeMatFor(args.output);
   return 0;
 }
 
@@ -203,6 +207,7 @@ void addSweepCommand(CLI::App& app, Action& action) {
   cmd->add_flag("--simulation-files", args->simulation_files,
                 "Also write each point's simulation.{json,csv} (about 0.5 MB a point)");
   cmd->add_flag("--no-report", args->no_report, "Do not write report.html");
+  addMatFlag(*cmd, args->mat, "Also write OUTDIR/sweep.mat");
   cmd->require_subcommand(0, 1);
 
   CLI::App* merge_cmd =
@@ -211,6 +216,7 @@ void addSweepCommand(CLI::App& app, Action& action) {
   merge_cmd->add_option("dirs", merge->inputs, "Shard output directories")->required();
   merge_cmd->add_flag("--overwrite", merge->overwrite, "Replace an existing merged sweep in OUT");
   merge_cmd->add_flag("--no-report", merge->no_report, "Do not write report.html");
+  addMatFlag(*merge_cmd, merge->mat, "Also write OUT/sweep.mat");
   merge_cmd->callback([merge, &action]() { action = [merge]() { return runMerge(*merge); }; });
 
   cmd->callback([args, merge_cmd, &action]() {
