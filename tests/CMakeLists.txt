@@ -80,7 +80,9 @@ if(TARGET jumpopt::mujoco)
 endif()
 
 # The .mat tests (test_mat_*.cpp): jumpopt::mat and matio to read the files back, when the
-# writer is built (src/CMakeLists.txt).
+# writer is built (src/CMakeLists.txt); test_mat_cli runs the CLI. mat/test_mat_scipy.py reads
+# the CLI's .mat files with scipy.io.loadmat (Debian python3-scipy), under Debian's python3: the
+# pyenv python3 first on PATH has no scipy. It exits 77 (skipped, with its reason) without scipy.
 if(TARGET jumpopt::mat)
   file(GLOB mat_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_mat_*.cpp)
   foreach(source ${mat_tests})
@@ -90,6 +92,11 @@ if(TARGET jumpopt::mat)
       target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     endif()
   endforeach()
+  add_test(NAME mat_scipy_loadmat
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mat/test_mat_scipy.py
+      --cli $<TARGET_FILE:jumpopt> --source ${PROJECT_SOURCE_DIR}
+      --work ${CMAKE_CURRENT_BINARY_DIR}/mat_scipy)
+  set_tests_properties(mat_scipy_loadmat PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 if(JUMPOPT_BUILD_IPOPT)
