@@ -20,7 +20,7 @@ namespace jumpopt::cli {
 namespace {
 
 constexpr const char* kNoMatio =
-    "--mat needs matio, and this jumpopt was built without it: install libmatio-dev "
+    "needs matio, and this jumpopt was built without it: install libmatio-dev "
     "(scripts/setup.sh does) and build again";
 
 struct ExportArgs {
@@ -28,20 +28,21 @@ struct ExportArgs {
   bool mat = false;
 };
 
+constexpr bool kHaveMatio =
+#ifdef JUMPOPT_HAVE_MATIO
+    true;
+#else
+    false;
+#endif
+
 }  // namespace
 
-bool matAvailable() {
-#ifdef JUMPOPT_HAVE_MATIO
-  return true;
-#else
-  return false;
-#endif
-}
-
 CLI::Option* addMatFlag(CLI::App& cmd, bool& mat, const std::string& what) {
-  CLI::Option* flag = cmd.add_flag("--mat", mat, what + " (MATLAB, docs/formats.md)");
+  CLI::Option* flag = cmd.add_flag("--mat", mat,
+                                   what + (kHaveMatio ? " (MATLAB, docs/formats.md)"
+                                                      : " (unavailable: built without matio)"));
   // Checked while parsing, so that a solve or sweep does not run first and fail at its end.
-  if (!matAvailable()) flag->check([](const std::string&) { return std::string(kNoMatio); });
+  if (!kHaveMatio) flag->check([](const std::string&) { return std::string(kNoMatio); });
   return flag;
 }
 
@@ -51,7 +52,7 @@ void writeMatFor(const std::string& dir) {
     std::cout << fmt::format("{:<12}{}\n", "mat", file.string());
 #else
   (void)dir;
-  throw std::runtime_error(kNoMatio);
+  throw std::runtime_error(std::string("--mat ") + kNoMatio);
 #endif
 }
 
