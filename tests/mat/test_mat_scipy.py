@@ -49,9 +49,14 @@ def load(name):
     return scipy.io.loadmat(os.path.join(FOLDERS[name], name + ".mat"))
 
 
+def text(char):
+    """A char array as str ('' loads as an empty array)."""
+    return str(char[0]) if char.size else ""
+
+
 def names(cell):
     """A 1xn cell of char as a list of str."""
-    return [str(item[0]) if item.size else "" for item in cell.ravel()]
+    return [text(item) for item in cell.ravel()]
 
 
 def solution_json():
@@ -66,7 +71,7 @@ def field(struct, name):
 def test_solution_has_every_documented_variable():
     m = load("solution")
     assert [k for k in m if not k.startswith("__")] == SOLUTION_VARIABLES
-    assert str(m["format"][0]) == "jumpopt-solution-mat"
+    assert text(m["format"]) == "jumpopt-solution-mat"
     assert m["version"].shape == (1, 1) and m["version"][0, 0] == 1
     assert m["__header__"].startswith(b"MATLAB 5.0 MAT-file")
 
@@ -104,14 +109,20 @@ def test_summary_struct_holds_the_json_scalars():
     summary = m["summary"]
     assert summary.shape == (1, 1)
     assert list(summary.dtype.names) == SUMMARY_TEXT + SUMMARY_NUMBERS
-    assert str(field(summary, "status")[0]) == s["summary"]["status"] == "solved"
+    assert text(field(summary, "status")) == s["summary"]["status"] == "solved"
     for name in SUMMARY_NUMBERS:
         assert field(summary, name).shape == (1, 1), name
-    json_names = {"energy_J": "energy_J", "T": "T", "p": "p", "z1": "z1",
-                  "h_max_predicted": "h_max_predicted", "objective": "objective",
-                  "iterations": "iterations"}
-    for mat_name, json_name in json_names.items():
-        assert field(summary, mat_name)[0, 0] == s["summary"][json_name], mat_name
+    # Every field but flight_time_s (the gait's) is solution.json's summary field of that name,
+    # a null there being NaN here; numbers exactly (their 8 bytes are copied).
+    for name in SUMMARY_TEXT[:-1]:
+        assert text(field(summary, name)) == s["summary"][name], name
+    assert text(field(summary, "motor_envelope")) == s["motor_envelope"]
+    for name in SUMMARY_NUMBERS[:-1]:
+        value, expected = field(summary, name)[0, 0], s["summary"][name]
+        if expected is None:
+            assert math.isnan(value), name
+        else:
+            assert value == expected, name
     # A single jump has no flight time of a gait: NaN, as a null would be.
     assert math.isnan(field(summary, "flight_time_s")[0, 0])
 
@@ -137,8 +148,8 @@ def test_design_motors_and_torque_polynomial():
 
 def test_sweep_is_a_struct_of_columns_with_the_csv_names():
     m = load("sweep")
-    assert str(m["format"][0]) == "jumpopt-sweep-mat"
-    assert str(m["parameter"][0]) == "guide_friction"
+    assert text(m["format"]) == "jumpopt-sweep-mat"
+    assert text(m["parameter"]) == "guide_friction"
     assert names(m["columns"]) == SWEEP_COLUMNS
     sweep = m["sweep"]
     assert list(sweep.dtype.names) == SWEEP_COLUMNS
@@ -150,7 +161,7 @@ def test_sweep_is_a_struct_of_columns_with_the_csv_names():
     for name in SWEEP_COLUMNS:
         assert field(sweep, name).shape == (rows, 1), name
         assert (field(sweep, name).dtype == object) == (name in SWEEP_TEXT), name
-    assert [str(v[0]) for v in field(sweep, "status")[:, 0]] == ["solved"] * 3
+    assert [text(v) for v in field(sweep, "status")[:, 0]] == ["solved"] * 3
     assert np.allclose(field(sweep, "value")[:, 0], [0.0, 0.2, 0.4], rtol=0, atol=1e-12)
 
 
