@@ -1,6 +1,7 @@
-// The CLI's .mat output: `jumpopt solve --mat`, `jumpopt sweep --mat` and `jumpopt export DIR
-// --mat` on real results (the paper's N = 15 max-height task solves in about 20 ms; the sweep
-// runs three points at N = 10 without verification), and the export's errors and exit codes.
+// The CLI's .mat output: `jumpopt solve --mat`, `jumpopt sweep --mat`, `jumpopt sweep merge
+// --mat` and `jumpopt export DIR --mat` on real results (the paper's N = 15 max-height task
+// solves in about 20 ms; the sweeps run three points at N = 10 without verification), and the
+// export's errors and exit codes.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -106,6 +107,29 @@ TEST(MatCli, SweepWritesSweepMatWithItsRowsAndParameter) {
   EXPECT_EQ(doublesOf(fieldOf(columns.get(), "value")), value);
   EXPECT_EQ(textsOf(fieldOf(columns.get(), "status")),
             (std::vector<std::string>{"solved", "solved", "solved"}));
+}
+
+TEST(MatCli, SweepMergeWritesTheMergedSweepMat) {
+  const fs::path dir = test::freshDir("mat_cli_merge");
+  const std::string sweep = "sweep " + shellQuoted(kTask) +
+                            " --vary guide_friction=0:0.4:0.2 --knots 10 --no-verify --no-report";
+  for (const std::string shard : {"1", "2"}) {
+    const test::CliResult r =
+        runCli(sweep + " --shard " + shard + "/2 -o " + shellQuoted(dir / shard), dir);
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_FALSE(fs::exists(dir / shard / "sweep.mat")) << "no --mat, no sweep.mat";
+  }
+  const test::CliResult merged =
+      runCli("sweep merge " + shellQuoted(dir / "all") + " " + shellQuoted(dir / "1") + " " +
+                 shellQuoted(dir / "2") + " --no-report --mat",
+             dir);
+  ASSERT_EQ(merged.exit_code, 0) << merged.out << merged.err;
+  const MatFileReader mat(dir / "all" / "sweep.mat");
+  ASSERT_TRUE(mat.open());
+  const MatVariable columns = mat.read("sweep");
+  ASSERT_NE(columns, nullptr);
+  // Row k is the point of index k: the shards' rows interleaved back into the run's order.
+  EXPECT_EQ(doublesOf(fieldOf(columns.get(), "index")), (std::vector<double>{0, 1, 2}));
 }
 
 TEST(MatCli, ExportOfAFolderWithoutResultsFailsWithTheReason) {
