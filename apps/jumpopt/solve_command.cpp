@@ -52,6 +52,7 @@ struct SolveArgs {
   bool no_verify = false;
   bool no_report = false;
   bool accept_unverified = false;
+  bool mat = false;
 };
 
 /// The outcome on stderr (where the README says errors go; stdout has the summary) and as the
@@ -125,6 +126,7 @@ int runSolve(const SolveArgs& args) {
     std::cout << "robot       " << (dir / "robot.yaml").string() << " (the optimized design)\n";
   std::cout << "results     " << (dir / "solution.json").string() << "\n";
   if (!args.no_report) writeReportFor(dir.string(), "");
+  if (args.mat) writeMatFor(dir.string());
   return exitCode(solve, args.accept_unverified);
 }
 
@@ -163,6 +165,7 @@ void addSolveCommand(CLI::App& app, Action& action) {
   cmd->add_flag("--no-report", args->no_report, "Do not write report.html");
   cmd->add_flag("--accept-unverified", args->accept_unverified,
                 "Exit 0 for a plan the open-loop simulation contradicts (else exit code 3)");
+  addMatFlag(*cmd, args->mat, "Also write OUTDIR/solution.mat");
   cmd->callback([args, &action]() { action = [args]() { return runSolve(*args); }; });
 }
 
