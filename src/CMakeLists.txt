@@ -24,6 +24,7 @@ add_library(jumpopt_core
   io/csv.cpp
   io/text.cpp
   io/names.cpp
+  io/escape.cpp
   io/child_process.cpp
   io/process_pool.cpp
 )
