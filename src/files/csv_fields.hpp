@@ -8,7 +8,9 @@
 
 #include <fmt/format.h>
 
+#include "jumpopt/files/csv_table.hpp"
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/io/names.hpp"
 #include "jumpopt/io/number_text.hpp"
 #include "jumpopt/io/text.hpp"
 
@@ -31,10 +33,15 @@ inline double csvNumber(const std::string& text, const std::filesystem::path& fi
   return *value;
 }
 
-/// Column name without its unit: "p [m]" → "p".
-inline std::string bareName(const std::string& header) {
-  const auto bracket = header.find(" [");
-  return io::trim(bracket == std::string::npos ? header : header.substr(0, bracket));
+/// A column name without its unit ("p [m]" → "p"), checked as a name: InputError naming the
+/// file, the line and the column if it is not one (a result file may come from anyone).
+inline std::string checkedColumnName(const std::string& header, const std::filesystem::path& file,
+                                     int line, std::size_t column) {
+  const std::string name = splitColumnHeader(header).first;
+  if (const std::string problem = io::nameProblem(name, io::kMaxLabelBytes); !problem.empty())
+    throw InputError(file.string(), fmt::format("line {}, column {}", line, column + 1),
+                     "the column name " + problem);
+  return name;
 }
 
 }  // namespace jumpopt::files::detail

@@ -7,15 +7,24 @@
 #include "csv_fields.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/csv.hpp"
+#include "jumpopt/io/escape.hpp"
+#include "jumpopt/io/names.hpp"
 #include "jumpopt/io/text.hpp"
 
 namespace jumpopt::files {
 
 std::pair<std::string, std::string> splitColumnHeader(const std::string& header) {
   const std::string h = io::trim(header);
-  const auto bracket = h.find(" [");
+  const auto bracket = h.rfind(" [");
   if (bracket == std::string::npos || h.back() != ']') return {h, ""};
   return {io::trim(h.substr(0, bracket)), h.substr(bracket + 2, h.size() - bracket - 3)};
+}
+
+std::string columnHeader(const std::string& name, const std::string& unit) {
+  const bool looks_like_unit =
+      !name.empty() && name.back() == ']' && name.find(" [") != std::string::npos;
+  if (unit.empty() && !looks_like_unit) return io::csvField(name);
+  return io::csvField(name + " [" + unit + "]");
 }
 
 const std::vector<double>& CsvTable::column(const std::string& name,
@@ -42,7 +51,10 @@ CsvTable parseCsvTable(const std::string& text, Format format, const std::string
     if (table.names.empty()) {
       for (const std::string& f : fields) {
         const auto [name, unit] = splitColumnHeader(f);
-        if (name.empty() || std::count(table.names.begin(), table.names.end(), name))
+        if (const std::string problem = io::nameProblem(name, io::kMaxLabelBytes); !problem.empty())
+          throw InputError(file, fmt::format("{}, column {}", where, table.names.size() + 1),
+                           "the column name " + problem);
+        if (std::count(table.names.begin(), table.names.end(), name))
           throw InputError(file, where,
                            "expected a header of distinct column names, got '" + f + "'");
         table.names.push_back(name);

@@ -15,6 +15,7 @@
 
 #include "jumpopt/files/format.hpp"
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/io/names.hpp"
 #include "jumpopt/io/text.hpp"
 
 namespace jumpopt::files::detail {
@@ -60,6 +61,38 @@ class Reader {
     if (!it->is_string()) fail(field, "expected a string");
     return it->get<std::string>();
   }
+  /// InputError naming `field` unless `name` is a name (io::nameProblem) of at most
+  /// `max_bytes` bytes: names in a result file reach figures, pages and terminals as names from
+  /// a robot file do, and the file may come from anyone.
+  void checkName(const std::string& name, const std::string& field,
+                 std::size_t max_bytes = io::kMaxNameBytes) const {
+    if (const std::string problem = io::nameProblem(name, max_bytes); !problem.empty())
+      fail(field, "the name " + problem);
+  }
+  /// A name (checkName), or "" when the key is absent or null.
+  std::string name(const json& object, const std::string& key, const std::string& field,
+                   std::size_t max_bytes = io::kMaxNameBytes) const {
+    std::string value = string(object, key, field);
+    if (!value.empty()) checkName(value, field, max_bytes);
+    return value;
+  }
+  /// An array of names (checkName), the field of each named by its index.
+  std::vector<std::string> names(const json& value, const std::string& field,
+                                 std::size_t max_bytes = io::kMaxNameBytes) const {
+    std::vector<std::string> out = strings(value, field);
+    for (std::size_t i = 0; i < out.size(); ++i)
+      checkName(out[i], fmt::format("{}[{}]", field, i), max_bytes);
+    return out;
+  }
+  /// Checks that every key of the object `value` is a name (checkName); the field of a bad key
+  /// is named by its position, not by the key itself.
+  void checkKeys(const json& value, const std::string& field,
+                 std::size_t max_bytes = io::kMaxNameBytes) const {
+    if (!value.is_object()) return;
+    std::size_t i = 0;
+    for (const auto& item : value.items())
+      checkName(item.key(), fmt::format("{} (key {})", field, ++i), max_bytes);
+  }
   std::vector<std::string> strings(const json& value, const std::string& field) const {
     if (!value.is_array()) fail(field, "expected an array of strings");
     std::vector<std::string> out;
@@ -90,6 +123,7 @@ class Reader {
     std::map<std::string, std::vector<double>> out;
     if (value.is_null()) return out;
     if (!value.is_object()) fail(field, "expected an object of arrays of numbers");
+    checkKeys(value, field, io::kMaxLabelBytes);  // labels: "q.hip", "foot.rail.x"
     for (const auto& [name, array] : value.items()) {
       std::vector<double> values = numbers(array, field + "." + name);
       if (values.size() != size)

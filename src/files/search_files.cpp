@@ -13,6 +13,7 @@
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/csv.hpp"
+#include "jumpopt/io/escape.hpp"
 #include "jumpopt/io/text.hpp"
 
 namespace jumpopt::files {
@@ -27,13 +28,6 @@ constexpr const char* kGridCsv = "search.csv";
 constexpr const char* kCalibratedCsv = "search_calibrated.csv";
 
 // --- writing ------------------------------------------------------------------------------------
-
-std::string csvQuote(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 ordered_json number(double value) {
   return std::isfinite(value) ? ordered_json(value) : ordered_json(nullptr);
@@ -152,9 +146,14 @@ SearchPoint csvPoint(const std::vector<std::string>& fields,
   return point;
 }
 
-std::vector<SearchPoint> readGridOf(const std::filesystem::path& json_file,
-                                    const std::string& csv_name) {
-  return readSearchCsv(json_file.parent_path() / (csv_name.empty() ? kGridCsv : csv_name));
+/// The grid CSV a search.json names (`field`): a file beside it, never a path elsewhere (the
+/// JSON may come from anyone; "../x" or "/etc/x" would make the report read any file).
+std::vector<SearchPoint> readGridOf(const Reader& r, const std::filesystem::path& json_file,
+                                    const std::string& csv_name, const std::string& field) {
+  const std::filesystem::path name = csv_name.empty() ? kGridCsv : csv_name;
+  if (name != name.filename() || name == "." || name == "..")
+    r.fail(field, "expected the name of a CSV file in the same folder, without a path");
+  return readSearchCsv(json_file.parent_path() / name);
 }
 
 SearchCalibrationData readCalibration(const Reader& r, const json& c,
@@ -179,7 +178,8 @@ SearchCalibrationData readCalibration(const Reader& r, const json& c,
   const json& grid = r.require(c, "grid", "calibration.grid");
   out.check_friction = r.number(grid, "friction", "calibration.grid.friction");
   out.check_refined = searchPoint(r, grid.value("refined", json()), "calibration.grid.refined");
-  out.check_points = readGridOf(file, r.string(grid, "csv", "calibration.grid.csv"));
+  out.check_points =
+      readGridOf(r, file, r.string(grid, "csv", "calibration.grid.csv"), "calibration.grid.csv");
   return out;
 }
 
@@ -194,7 +194,7 @@ std::string searchCsv(const sim::GridSearchResult& grid) {
     out += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", point.p, point.z1, point.feasible ? 1 : 0,
                        num(point.h_max_com), num(point.h_max_body), num(point.take_off_time),
                        num(point.take_off_z), num(point.take_off_zd), point.steps,
-                       csvQuote(point.reason));
+                       io::csvField(point.reason));
   }
   return out;
 }
@@ -213,7 +213,8 @@ std::vector<SearchPoint> readSearchCsv(const std::filesystem::path& file) {
       points.push_back(csvPoint(fields, index, file, line));
       continue;
     }
-    for (std::size_t c = 0; c < fields.size(); ++c) index[detail::bareName(fields[c])] = c;
+    for (std::size_t c = 0; c < fields.size(); ++c)
+      index[detail::checkedColumnName(fields[c], file, line, c)] = c;
     for (const char* name : {"p", "z1", "feasible", "h_max_com", "h_max_body", "T", "takeoff.z",
                              "takeoff.zd", "steps", "reason"})
       if (!index.count(name))
@@ -257,7 +258,7 @@ SearchData readSearchJson(const std::filesystem::path& file) {
   r.checkFormat(doc, kSearchJson);
   SearchData out;
   out.file = file;
-  out.robot = r.string(doc, "robot", "robot");
+  out.robot = r.name(doc, "robot", "robot");
   out.robot_file = r.string(doc, "robot_file", "robot_file");
   out.metric = r.string(doc, "metric", "metric");
   if (out.metric != "com" && out.metric != "body") r.fail("metric", "expected \"com\" or \"body\"");
@@ -276,7 +277,7 @@ SearchData readSearchJson(const std::filesystem::path& file) {
   out.refined = searchPoint(r, search.value("refined", json()), "search.refined");
   out.refine_evaluations = count(r, search, "refine_evaluations", "search.refine_evaluations", 0);
   out.refine_final_step = r.number(search, "refine_final_step", "search.refine_final_step");
-  out.points = readGridOf(file, r.string(search, "csv", "search.csv"));
+  out.points = readGridOf(r, file, r.string(search, "csv", "search.csv"), "search.csv");
   if (doc.contains("calibration") && !doc["calibration"].is_null())
     out.calibration = readCalibration(r, doc["calibration"], file);
   return out;

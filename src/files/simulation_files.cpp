@@ -8,6 +8,7 @@
 
 #include "csv_fields.hpp"
 #include "json_reader.hpp"
+#include "jumpopt/files/csv_table.hpp"
 #include "jumpopt/files/format.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/csv.hpp"
@@ -134,7 +135,7 @@ std::string simulationCsv(const Model& model, const sim::SimulationResult& resul
   std::string out = csvFormatLine(kSimulationCsv);
   for (std::size_t c = 0; c < columns.size(); ++c) {
     if (c) out += ',';
-    out += columns[c].header();
+    out += columnHeader(columns[c].name, columns[c].unit);
   }
   out += '\n';
   for (const sim::Sample& sample : result.history) {
@@ -327,7 +328,7 @@ std::vector<SimulationPhase> readPhases(const Reader& r, const JsonValue& phases
     phase.start_time = r.number(phases[i], "start_time", field + ".start_time");
     phase.end_time = r.number(phases[i], "end_time", field + ".end_time");
     if (phases[i].contains("stance_feet"))
-      phase.stance_feet = r.strings(phases[i]["stance_feet"], field + ".stance_feet");
+      phase.stance_feet = r.names(phases[i]["stance_feet"], field + ".stance_feet");
     phase.body_apex_height = r.number(phases[i], "body_apex_height", field + ".body_apex_height");
     phase.body_apex_time = r.number(phases[i], "body_apex_time", field + ".body_apex_time");
     out.push_back(phase);
@@ -363,17 +364,12 @@ void readSummaries(const Reader& r, const JsonValue& doc, SimulationData& sim) {
     sim.ground_slope = r.number(doc["ground"], "slope", "ground.slope");
   }
   if (doc.contains("energy") && doc["energy"].is_object() &&
-      doc["energy"].contains("motor_energy") && doc["energy"]["motor_energy"].is_object())
-    for (const auto& [name, value] : doc["energy"]["motor_energy"].items())
+      doc["energy"].contains("motor_energy") && doc["energy"]["motor_energy"].is_object()) {
+    const JsonValue& motor_energy = doc["energy"]["motor_energy"];
+    r.checkKeys(motor_energy, "energy.motor_energy");
+    for (const auto& [name, value] : motor_energy.items())
       sim.motor_energy[name] = value.is_number() ? value.get<double>() : SimulationData::kNaN;
-}
-
-/// "q.hip [rad]" → {"q.hip", "rad"}.
-Column parseColumn(const std::string& header) {
-  const std::string text = io::trim(header);
-  const auto bracket = text.find(" [");
-  if (bracket == std::string::npos || text.back() != ']') return {text, ""};
-  return {text.substr(0, bracket), text.substr(bracket + 2, text.size() - bracket - 3)};
+  }
 }
 
 }  // namespace
@@ -384,11 +380,11 @@ SimulationData readSimulationJson(const std::filesystem::path& file) {
   r.checkFormat(doc, kSimulationJson);
   SimulationData sim;
   sim.file = file;
-  sim.robot = r.string(doc, "robot", "robot");
+  sim.robot = r.name(doc, "robot", "robot");
   sim.status = r.string(doc, "status", "status");
   sim.message = r.string(doc, "message", "message");
-  sim.coordinates = r.strings(r.require(doc, "coordinates", "coordinates"), "coordinates");
-  sim.actuators = r.strings(r.require(doc, "actuators", "actuators"), "actuators");
+  sim.coordinates = r.names(r.require(doc, "coordinates", "coordinates"), "coordinates");
+  sim.actuators = r.names(r.require(doc, "actuators", "actuators"), "actuators");
   readHistory(r, doc, sim);
   if (doc.contains("phases")) sim.phases = readPhases(r, doc["phases"]);
   readSummaries(r, doc, sim);
@@ -411,7 +407,9 @@ SimulationHistory readSimulationCsv(const std::filesystem::path& file) {
     if (io::trim(lines[k]).empty() || lines[k][0] == '#') continue;
     const std::vector<std::string> fields = io::splitCsvLine(lines[k]);
     if (history.columns.empty()) {
-      for (const std::string& field : fields) history.columns.push_back(parseColumn(field));
+      for (std::size_t c = 0; c < fields.size(); ++c)
+        history.columns.push_back({detail::checkedColumnName(fields[c], file, line, c),
+                                   splitColumnHeader(fields[c]).second});
       history.values.resize(fields.size());
       continue;
     }

@@ -10,11 +10,13 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "jumpopt/files/csv_table.hpp"
 #include "jumpopt/files/format.hpp"
 #include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/files/solution_data.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/escape.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
 
 namespace jumpopt::files {
@@ -179,10 +181,10 @@ std::string samplesCsv(Format format, const TaskFile& file, const Eigen::VectorX
                        const Eigen::MatrixXd& tau, const Eigen::MatrixXd& force) {
   const Model& model = file.task.model;
   std::string out = csvFormatLine(format) + "t [s]";
-  for (const auto& c : model.coordinateNames()) out += ",q." + c;
-  for (const auto& c : model.coordinateNames()) out += ",qd." + c;
-  for (const auto& a : actuatorNames(model)) out += ",tau." + a + " [N m]";
-  for (const auto& r : rowLabels(file.task)) out += ",d." + r + " [N]";
+  for (const auto& c : model.coordinateNames()) out += "," + columnHeader("q." + c, "");
+  for (const auto& c : model.coordinateNames()) out += "," + columnHeader("qd." + c, "");
+  for (const auto& a : actuatorNames(model)) out += "," + columnHeader("tau." + a, "N m");
+  for (const auto& r : rowLabels(file.task)) out += "," + columnHeader("d." + r, "N");
   out += "\n";
   for (int k = 0; k < time.size(); ++k) {
     out += fmt::format("{:.17g}", time[k]);
@@ -217,7 +219,7 @@ std::string torqueCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {
   for (int i = 0; i < t.tau_coefficients.cols(); ++i) out += ",c" + std::to_string(i) + " [N m]";
   out += "\n";
   for (int a = 0; a < t.tau_coefficients.rows(); ++a) {
-    out += actuators[a];
+    out += io::csvField(actuators[a]);
     for (int i = 0; i < t.tau_coefficients.cols(); ++i)
       out += fmt::format(",{:.17g}", t.tau_coefficients(a, i));
     out += "\n";

@@ -21,6 +21,7 @@ void readTorquePolynomial(const Reader& r, const json& doc, SolutionData& s) {
       r.require(doc["tau_polynomial"], "coefficients", "tau_polynomial.coefficients");
   if (!coefficients.is_object())
     r.fail("tau_polynomial.coefficients", "expected an object of arrays");
+  r.checkKeys(coefficients, "tau_polynomial.coefficients");
   std::size_t terms = 0;
   for (const auto& [name, row] : coefficients.items()) {
     const std::string field = "tau_polynomial.coefficients." + name;
@@ -38,6 +39,7 @@ void readDesign(const Reader& r, const json& doc, SolutionData& s) {
     const auto it = doc["design"].find(key);
     if (it == doc["design"].end() || it->is_null()) return;
     if (!it->is_object()) r.fail(field, "expected an object");
+    r.checkKeys(*it, field);
     for (const auto& [name, entry] : it->items()) {
       SolutionData::DesignValue v;
       v.value = r.number(entry, "value", field + "." + name + ".value");
@@ -62,7 +64,7 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
   r.checkFormat(doc, kSolutionJson);
   SolutionData s;
   s.file = file;
-  s.robot = r.string(doc, "robot", "robot");
+  s.robot = r.name(doc, "robot", "robot");
   const json& summary = r.require(doc, "summary", "summary");
   s.status = r.string(summary, "status", "summary.status");
   s.message = r.string(summary, "message", "summary.message");
@@ -79,10 +81,11 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
   s.energy = r.number(summary, "energy_J", "summary.energy_J");
   if (doc.contains("gait") && doc["gait"].is_object())
     s.gait_flight_time = r.number(doc["gait"], "flight_time_s", "gait.flight_time_s");
-  s.coordinates = r.strings(r.require(doc, "coordinates", "coordinates"), "coordinates");
-  s.actuators = r.strings(r.require(doc, "actuators", "actuators"), "actuators");
+  s.coordinates = r.names(r.require(doc, "coordinates", "coordinates"), "coordinates");
+  s.actuators = r.names(r.require(doc, "actuators", "actuators"), "actuators");
   if (doc.contains("constraint_rows"))
-    s.constraint_rows = r.strings(doc["constraint_rows"], "constraint_rows");
+    s.constraint_rows =
+        r.names(doc["constraint_rows"], "constraint_rows", io::kMaxLabelBytes);  // "foot.x"
   const json& knots = r.require(doc, "knots", "knots");
   s.t = r.numbers(r.require(knots, "t", "knots.t"), "knots.t");
   const std::size_t n = s.t.size();
@@ -96,7 +99,8 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
   if (doc.contains("feet_x")) s.feet_x = r.numbers(doc["feet_x"], "feet_x");
   readTorquePolynomial(r, doc, s);
   readDesign(r, doc, s);
-  if (doc.contains("motors") && doc["motors"].is_object())
+  if (doc.contains("motors") && doc["motors"].is_object()) {
+    r.checkKeys(doc["motors"], "motors");  // the keys are the actuators' names
     for (const auto& [name, motor] : doc["motors"].items()) {
       const std::string field = "motors." + name;
       SolutionData::MotorLimits limits{r.number(motor, "tau_peak", field + ".tau_peak"),
@@ -114,6 +118,7 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
       }
       s.motors[name] = limits;
     }
+  }
   if (const std::string envelope = r.string(doc, "motor_envelope", "motor_envelope");
       !envelope.empty()) {
     if (envelope != "paper" && envelope != "robot")

@@ -11,6 +11,8 @@
 #include "jumpopt/files/format.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/csv.hpp"
+#include "jumpopt/io/escape.hpp"
+#include "jumpopt/io/names.hpp"
 #include "jumpopt/io/number_text.hpp"
 #include "jumpopt/io/text.hpp"
 
@@ -20,19 +22,6 @@ namespace {
 
 double number(const std::string& text, const std::string& field, const std::string& what) {
   return io::requireFiniteNumber(text, field, what);
-}
-
-std::string csvQuoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"')
-      out += "\"\"";
-    else if (c == '\n' || c == '\r')
-      out += ' ';
-    else
-      out += c;
-  }
-  return out + "\"";
 }
 
 std::string num(double v) { return std::isnan(v) ? std::string("nan") : fmt::format("{}", v); }
@@ -69,7 +58,8 @@ std::string sweepCsvText(const SweepTable& table) {
     out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", num(r.value), r.status,
                        num(r.objective), num(r.energy), num(r.eta), num(r.T), r.iterations,
                        num(r.time_s), num(r.simulated_apex), r.index, num(r.predicted_apex),
-                       num(r.simulated_energy), r.start, csvQuoted(r.message));
+                       num(r.simulated_energy), r.start,
+                       io::csvField(r.message, io::CsvQuoting::Always));
   }
   return out;
 }
@@ -158,6 +148,9 @@ SweepTable parseSweepCsv(const std::string& text, const std::string& file_label)
   if (column.empty()) throw InputError(file_label, "", "expected a header line (not a sweep.csv?)");
   if (table.parameter.empty())
     throw InputError(file_label, "", "expected a first line '# parameter: NAME'");
+  if (const std::string problem = io::nameProblem(table.parameter, io::kMaxLabelBytes);
+      !problem.empty())
+    throw InputError(file_label, "parameter", "the parameter's name " + problem);
   std::sort(table.rows.begin(), table.rows.end(),
             [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
   for (std::size_t i = 1; i < table.rows.size(); ++i)
@@ -325,7 +318,7 @@ SweepSummary readSweepSummary(const std::filesystem::path& file) {
       r.fail(field, "expected a count");
     return static_cast<int>(v);
   };
-  s.parameter = r.string(doc, "parameter", "parameter");
+  s.parameter = r.name(doc, "parameter", "parameter", io::kMaxLabelBytes);
   s.task_fingerprint = r.string(doc, "task", "task");
   s.points = whole(doc, "points", "points");
   s.finished = whole(doc, "finished", "finished");

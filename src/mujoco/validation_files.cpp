@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "jumpopt/files/csv_table.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/mujoco/validate.hpp"
@@ -81,10 +82,10 @@ json settingsJson(const ValidateOptions& o) {
 
 std::string historyCsv(const ValidationResult& r) {
   std::string out = "t [s],phase";
-  for (const auto& c : r.coordinates) out += ",q." + c;
-  for (const auto& c : r.coordinates) out += ",qd." + c;
-  for (const auto& a : r.actuators) out += ",tau." + a + " [N m]";
-  for (const auto& f : r.feet) out += "," + f + ".fn [N]";
+  for (const auto& c : r.coordinates) out += "," + files::columnHeader("q." + c, "");
+  for (const auto& c : r.coordinates) out += "," + files::columnHeader("qd." + c, "");
+  for (const auto& a : r.actuators) out += "," + files::columnHeader("tau." + a, "N m");
+  for (const auto& f : r.feet) out += "," + files::columnHeader(f + ".fn", "N");
   out += ",com.x [m],com.z [m]\n";
   for (const ValidationSample& s : r.history) {
     out += fmt::format("{},{}", s.time, s.phase);

@@ -16,7 +16,7 @@ namespace jumpopt::report {
 
 namespace {
 
-using files::detail::bareName;
+using files::detail::checkedColumnName;
 using files::detail::csvNumber;
 using io::trim;
 
@@ -32,7 +32,8 @@ MujocoTrajectory loadMujocoTrajectory(const std::filesystem::path& file) {
     if (trim(line).empty()) continue;
     const std::vector<std::string> fields = io::splitCsvLine(line);
     if (names.empty()) {
-      for (const std::string& header : fields) names.push_back(bareName(header));
+      for (std::size_t c = 0; c < fields.size(); ++c)
+        names.push_back(checkedColumnName(fields[c], file, line_number, c));
       if (names.front() != "t")
         throw InputError(file.string(), "line 1", "expected a header starting with 't [s]'");
       continue;

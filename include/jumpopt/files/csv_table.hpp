@@ -27,7 +27,14 @@ struct CsvTable {
 CsvTable parseCsvTable(const std::string& text, Format format, const std::string& file,
                        const std::vector<std::string>& text_columns = {});
 
-/// "name [unit]" → {"name", "unit"}; "name" → {"name", ""}.
+/// "name [unit]" → {"name", "unit"}; "name" → {"name", ""}. The unit is the last bracket, so a
+/// name may hold " [" itself: "q.hip [x] []" → {"q.hip [x]", ""}.
 std::pair<std::string, std::string> splitColumnHeader(const std::string& header);
+
+/// The header field of a column, the inverse of splitColumnHeader() after io::splitCsvLine():
+/// "name [unit]", or "name" without a unit, as one CSV field (io::csvField()). A name that would
+/// read as having a unit ("hip [x]") gets an empty one ("hip [x] []"); an ordinary name is
+/// written as before.
+std::string columnHeader(const std::string& name, const std::string& unit);
 
 }  // namespace jumpopt::files

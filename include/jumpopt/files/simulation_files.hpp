@@ -41,8 +41,6 @@ namespace jumpopt::files {
 struct Column {
   std::string name;
   std::string unit;
-  /// "q.hip [rad]", or the bare name without a unit.
-  std::string header() const { return unit.empty() ? name : name + " [" + unit + "]"; }
 };
 
 /// The history columns of a model, in CSV order.
