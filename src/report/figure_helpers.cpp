@@ -35,13 +35,6 @@ const char* colour(std::size_t i) { return kColours[i % 6]; }
 
 std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.7g}", v) : std::string("?"); }
 
-/// Gnuplot string literal (single quotes; a quote is doubled).
-std::string quote(const std::string& text) {
-  std::string out = "'";
-  for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
-
 const std::vector<double>* col(const SimulationData& sim, const std::string& name) {
   return sim.column(name);
 }
@@ -93,7 +86,7 @@ std::string takeOffMarks(const SimulationData* sim, double t0, double t1) {
         100 + i, ms, ms);
     out += fmt::format("set label {} {} at {}, graph 0.97 right rotate by 90 offset -0.7,0 tc rgb "
                        "'#555555' font ',12' front\n",
-                       100 + i, quote(e.kind), ms);
+                       100 + i, io::gnuplotString(e.kind), ms);
     ++i;
   }
   return out;

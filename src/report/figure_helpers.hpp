@@ -1,5 +1,6 @@
 #pragma once
-// Shared pieces of the report's figures (private to the report library): gnuplot text helpers,
+// Shared pieces of the report's figures (private to the report library): gnuplot text helpers
+// (every string in a script is an io::gnuplotString(), the one gnuplot escaping),
 // the samples of a run, the motors of its actuators, and the figure builders that figures.cpp
 // assembles. The builders live by topic in figures_jump.cpp (a jump's time histories and its
 // speed-torque plane), figures_motion.cpp (the robot and its paths in the x-z plane) and
@@ -12,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "jumpopt/io/escape.hpp"
 #include "jumpopt/report/figures.hpp"
 
 namespace jumpopt::report::figure_detail {
@@ -22,8 +24,6 @@ inline constexpr double kRad2Deg = 180.0 / 3.14159265358979323846;
 const char* colour(std::size_t i);
 /// A number for gnuplot ("?" when not finite).
 std::string num(double v);
-/// Gnuplot string literal (single quotes; a quote is doubled).
-std::string quote(const std::string& text);
 
 /// A datablock of rows; an empty row is a blank line (a break in a line plot).
 class Block {

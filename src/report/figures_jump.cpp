@@ -27,7 +27,7 @@ Figure jointAngles(const SimulationData* sim, const SolutionData* sol) {
       f.data += b.str();
       plots += fmt::format("{}$SIM{} using 1:2 with lines lw 2.2 lc rgb '{}' title {}",
                            plots.empty() ? "" : ", \\\n     ", i, colour(i),
-                           quote(coords[i] + (sol ? " (simulation)" : "")));
+                           io::gnuplotString(coords[i] + (sol ? " (simulation)" : "")));
     }
     if (sol && sol->q.count(coords[i])) {
       Block b("NLP" + std::to_string(i));
@@ -36,7 +36,7 @@ Figure jointAngles(const SimulationData* sim, const SolutionData* sol) {
       f.data += b.str();
       plots += fmt::format("{}$NLP{} using 1:2 with points pt 6 ps 1.2 lw 1.5 lc rgb '{}' title {}",
                            plots.empty() ? "" : ", \\\n     ", i, colour(i),
-                           quote(coords[i] + " (NLP knots)"));
+                           io::gnuplotString(coords[i] + " (NLP knots)"));
     }
   }
   if (plots.empty()) return Figure{};  // no joint coordinate: buildFigures notes it
@@ -93,7 +93,7 @@ Figure bodyHeight(const SimulationData* sim, const SolutionData* sol, const Mode
                            label, h, h, rgb);
       marks += fmt::format(
           "set label {} {} at graph 0.17, first {} offset 0,0.6 tc rgb '{}' font ',12' front\n",
-          label, quote(text), h, rgb);
+          label, io::gnuplotString(text), h, rgb);
       ++label;
     };
     if (sol) {
@@ -114,7 +114,7 @@ Figure bodyHeight(const SimulationData* sim, const SolutionData* sol, const Mode
         f.data += a.str();
         top += fmt::format(
             ", \\\n     $APEX{} using 1:2 with points pt 9 ps 2 lc rgb '#000000' title {}", label,
-            quote(fmt::format("simulated apex {:.3f} m", phase.body_apex_height)));
+            io::gnuplotString(fmt::format("simulated apex {:.3f} m", phase.body_apex_height)));
         ++label;
         break;
       }
@@ -216,24 +216,24 @@ Figure torque(const SimulationData* sim, const SolutionData* sol, const Model* m
       const auto& tau = *col(*sim, "tau." + a);
       for (std::size_t k = 0; k < t.size(); ++k) b.row({1e3 * t[k], tau[k]});
       f.data += b.str();
-      plots += fmt::format("$TAU{} using 1:2 with lines lw 2.4 lc rgb '#D55E00' title 'τ {} "
-                           "(simulation)', \\\n     ",
-                           i, a);
+      plots +=
+          fmt::format("$TAU{} using 1:2 with lines lw 2.4 lc rgb '#D55E00' title {}, \\\n     ", i,
+                      io::gnuplotString("τ " + a + " (simulation)"));
     }
     if (sol && sol->tau.count(a)) {
       Block b("NTAU" + std::to_string(i));
       for (std::size_t k = 0; k < sol->t.size(); ++k) b.row({1e3 * sol->t[k], sol->tau.at(a)[k]});
       f.data += b.str();
       plots += fmt::format("$NTAU{} using 1:2 with points pt 6 ps 1.2 lw 1.5 lc rgb '#000000' "
-                           "title 'τ {} (NLP knots)', \\\n     ",
-                           i, a);
+                           "title {}, \\\n     ",
+                           i, io::gnuplotString("τ " + a + " (NLP knots)"));
     }
     plots.resize(plots.size() - 9);  // the last ", \\\n     "
     double peak = motor ? motor->jointTorqueLimit() : 0.0;
     f.script += takeOffMarks(sim, t0, t1) +
                 fmt::format("set yrange [{}:{}]\n", peak > 0 ? -1.25 * peak : -1,
                             peak > 0 ? 1.6 * peak : 1) +
-                "set xlabel 't [ms]'\nset ylabel " + quote("torque " + a + " [N m]") +
+                "set xlabel 't [ms]'\nset ylabel " + io::gnuplotString("torque " + a + " [N m]") +
                 "\nset key tmargin center horizontal maxcols 2\nplot " + plots + "\n" +
                 clearMarks();
     f.axis_labels.push_back("torque " + a + " [N m]");
@@ -275,22 +275,22 @@ Figure groundForces(const SimulationData* sim, const SolutionData* sol,
         plots += fmt::format("$F{} using 1:(-$4):4 with filledcurves fc rgb '#e8e8e8' fs solid 1.0 "
                              "title 'friction cone |f_x| ≤ μ f_z (μ = {:.3g})', \\\n     ",
                              i, *mu);
-      plots += fmt::format(
-          "$F{} using 1:3 with lines lw 2.4 lc rgb '{}' title '{} f_z (normal)', \\\n     "
-          "$F{} using 1:2 with lines lw 2.4 dt 1 lc rgb '{}' title '{} f_x (tangential)', \\\n    "
-          " ",
-          i, colour(2 * i), foot, i, colour(2 * i + 1), foot);
+      plots += fmt::format("$F{} using 1:3 with lines lw 2.4 lc rgb '{}' title {}, \\\n     "
+                           "$F{} using 1:2 with lines lw 2.4 dt 1 lc rgb '{}' title {}, \\\n     ",
+                           i, colour(2 * i), io::gnuplotString(foot + " f_z (normal)"), i,
+                           colour(2 * i + 1), io::gnuplotString(foot + " f_x (tangential)"));
     }
     if (sol && sol->force.count(foot + ".x") && sol->force.count(foot + ".z")) {
       Block b("NF" + std::to_string(i));
       for (std::size_t k = 0; k < sol->t.size(); ++k)
         b.row({1e3 * sol->t[k], sol->force.at(foot + ".x")[k], sol->force.at(foot + ".z")[k]});
       f.data += b.str();
-      plots += fmt::format("$NF{} using 1:3 with points pt 6 ps 1.2 lw 1.5 lc rgb '{}' title '{} "
-                           "f_z (NLP knots)', \\\n     "
-                           "$NF{} using 1:2 with points pt 4 ps 1.1 lw 1.5 lc rgb '{}' title '{} "
-                           "f_x (NLP knots)', \\\n     ",
-                           i, colour(2 * i), foot, i, colour(2 * i + 1), foot);
+      plots += fmt::format("$NF{} using 1:3 with points pt 6 ps 1.2 lw 1.5 lc rgb '{}' title {}, "
+                           "\\\n     "
+                           "$NF{} using 1:2 with points pt 4 ps 1.1 lw 1.5 lc rgb '{}' title {}, "
+                           "\\\n     ",
+                           i, colour(2 * i), io::gnuplotString(foot + " f_z (NLP knots)"), i,
+                           colour(2 * i + 1), io::gnuplotString(foot + " f_x (NLP knots)"));
     }
   }
   if (plots.empty()) return {};
@@ -400,8 +400,8 @@ Figure speedTorque(const SimulationData* sim, const SolutionData* sol, const Mod
     const double tmax = motor->jointTorqueLimit();
     panels.push_back(fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", -1.15 * wmax,
                                  1.15 * wmax, -1.3 * tmax, 1.75 * tmax) +
-                     "set xlabel " + quote("joint speed θ̇ " + a + " [rad/s]") + "\nset ylabel " +
-                     quote("joint torque τ " + a + " [N m]") +
+                     "set xlabel " + io::gnuplotString("joint speed θ̇ " + a + " [rad/s]") +
+                     "\nset ylabel " + io::gnuplotString("joint torque τ " + a + " [N m]") +
                      "\nset key tmargin center horizontal maxcols 2\n" +
                      "set xzeroaxis lt -1 lw 0.8\nset yzeroaxis lt -1 lw 0.8\nplot " + plots +
                      "\n");

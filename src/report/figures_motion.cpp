@@ -126,8 +126,9 @@ Figure gaitPaths(const SimulationData& sim, const Model* model) {
     for (std::size_t i = 0; i < top.feet.size(); ++i)
       plots += fmt::format(", \\\n     $PATHS using {}:{} with lines lw 1.8 lc rgb '{}' title {}",
                            5 + 2 * i, 6 + 2 * i, colour(2 + i),
-                           quote(model->feet[i].name == "foot" ? std::string("foot")
-                                                               : "foot " + model->feet[i].name));
+                           io::gnuplotString(model->feet[i].name == "foot"
+                                                 ? std::string("foot")
+                                                 : "foot " + model->feet[i].name));
   }
   const double pad = 0.05 * std::max(xmax - xmin, zmax) + 0.02;
   f.script = clearMarks() +

@@ -50,7 +50,7 @@ Figure searchHeatmap(const SearchData& search) {
   f.script = clearMarks() +
              "set xlabel 'foot position p [cm]'\nset ylabel 'initial body height z[1] [cm]'\n"
              "set cblabel " +
-             quote("h_max [m] (" + metric + ")") +
+             io::gnuplotString("h_max [m] (" + metric + ")") +
              "\n"
              "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 "
              "'#fde725')\nset key tmargin center horizontal\nunset grid\n"
@@ -63,7 +63,7 @@ Figure searchHeatmap(const SearchData& search) {
              "point', \\\n"
              "     $BEST using 1:2 with points pt 6 ps 2.4 lw 1.5 lc rgb '#ffffff' notitle, \\\n"
              "     $OPT using 1:2 with points pt 3 ps 2.6 lw 2.5 lc rgb '#ff2020' title " +
-             quote(fmt::format("refined optimum: {:.3f} m", h)) +
+             io::gnuplotString(fmt::format("refined optimum: {:.3f} m", h)) +
              "\n"
              "unset object 1\nset autoscale x\nset autoscale y\nset grid\n";
   f.caption =
@@ -125,7 +125,7 @@ Figure sweepFigure(const SweepData& sweep) {
                                                       sweep.parameter, min_row->value)
                                         : "min η";
   f.script =
-      clearMarks() + multiplotLayout(2, 1) + "set xlabel " + quote(x) + "\n" +
+      clearMarks() + multiplotLayout(2, 1) + "set xlabel " + io::gnuplotString(x) + "\n" +
       "set ylabel 'motor energy [J]'\nset key tmargin center horizontal\n"
       "plot $OK using 1:2 with linespoints pt 7 ps 1.0 lw 2.2 lc rgb '#0072B2' title 'energy "
       "(solved)'" +
@@ -135,7 +135,7 @@ Figure sweepFigure(const SweepData& sweep) {
       "plot $OK using 1:3 with linespoints pt 7 ps 1.0 lw 2.2 lc rgb '#009E73' title 'η (solved)'" +
       failed_eta +
       ", \\\n     $MIN using 1:3 with points pt 6 ps 3 lw 2.5 lc rgb '#000000' title " +
-      quote(min_title) + "\nunset multiplot\n";
+      io::gnuplotString(min_title) + "\nunset multiplot\n";
   f.caption =
       fmt::format("The motor energy and the efficiency η of each optimized jump against {}; "
                   "the circle marks the minimum η{}.",

@@ -1,6 +1,7 @@
 #pragma once
 // The report's HTML page (private to the report library): the template, its style and its
-// script. Everything passed in is already HTML-escaped (or a data: URI, or JSON).
+// script. Everything passed in is already HTML (text through io::htmlText()), a data: URI, or
+// JSON through io::scriptJson().
 
 #include <string>
 #include <vector>

@@ -15,6 +15,7 @@
 #include "html_page.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/escape.hpp"
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/report/drawing.hpp"
 #include "jumpopt/report/figures.hpp"
@@ -62,12 +63,6 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-std::string gnuplotPath(const std::filesystem::path& p) {
-  std::string out = "'";
-  for (char c : p.string()) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
-
 const char* kFont = "DejaVu Sans";
 
 /// The whole script: the data once, then the figure for each terminal.
@@ -79,13 +74,14 @@ std::string figureScript(const Figure& f, const std::filesystem::path& svg,
       "set tics out nomirror\nset key opaque box lc rgb '#cccccc' samplen 2.5 spacing 1.1\n";
   s += fmt::format("set term svg size {},{} font '{},15' noenhanced background '#ffffff'\n",
                    f.width, f.height, kFont);
-  s += "set output " + gnuplotPath(svg) + "\n" + style + f.script + "set output\n";
+  s += "set output " + io::gnuplotString(svg.string()) + "\n" + style + f.script + "set output\n";
   if (png) {
     s += "reset\n";
     s += fmt::format("set term pngcairo size {},{} font '{},15' fontscale 2 linewidth 2 noenhanced "
                      "background '#ffffff'\n",
                      2 * f.width, 2 * f.height, kFont);
-    s += "set output " + gnuplotPath(*png) + "\n" + style + f.script + "set output\n";
+    s +=
+        "set output " + io::gnuplotString(png->string()) + "\n" + style + f.script + "set output\n";
   }
   return s;
 }
@@ -116,29 +112,6 @@ std::string base64(std::string_view bytes) {
     out += table[(v >> 12) & 63];
     out += table[(v >> 6) & 63];
     out += '=';
-  }
-  return out;
-}
-
-std::string escapeHtml(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
   }
   return out;
 }
@@ -209,6 +182,9 @@ json animationData(const Model& model, const std::vector<double>& t,
   return out;
 }
 
+/// One row of the summary table: source, status and objective are text (escaped when the table
+/// is built: a status or message may come from a result file); the others are HTML made of
+/// numbers and fixed words.
 struct SummaryRow {
   std::string source, status, objective, h_pred, h_sim, T, p, z1, iterations, time;
 };
@@ -219,10 +195,10 @@ std::string summaryTable(const std::vector<SummaryRow>& rows) {
       "<th>h_max predicted</th><th>h_max simulated</th><th>T (stance)</th><th>p</th><th>z[1]</th>"
       "<th>iterations</th><th>time</th></tr></thead><tbody>\n";
   for (const SummaryRow& r : rows)
-    html += "<tr><th>" + r.source + "</th><td>" + escapeHtml(r.status) + "</td><td>" +
-            escapeHtml(r.objective) + "</td><td>" + r.h_pred + "</td><td>" + r.h_sim + "</td><td>" +
-            r.T + "</td><td>" + r.p + "</td><td>" + r.z1 + "</td><td>" + r.iterations +
-            "</td><td>" + r.time + "</td></tr>\n";
+    html += "<tr><th>" + io::htmlText(r.source) + "</th><td>" + io::htmlText(r.status) +
+            "</td><td>" + io::htmlText(r.objective) + "</td><td>" + r.h_pred + "</td><td>" +
+            r.h_sim + "</td><td>" + r.T + "</td><td>" + r.p + "</td><td>" + r.z1 + "</td><td>" +
+            r.iterations + "</td><td>" + r.time + "</td></tr>\n";
   return html + "</tbody></table>\n";
 }
 
@@ -351,8 +327,7 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
       if (r.solved() && std::isfinite(r.eta) && (!best || r.eta < best->eta)) best = &r;
     }
     rows.push_back(
-        {"sweep of " + escapeHtml(s.parameter),
-         fmt::format("{} of {} solved", solved, s.rows.size()),
+        {"sweep of " + s.parameter, fmt::format("{} of {} solved", solved, s.rows.size()),
          best ? fmt::format("min η = {:.4g} at {} = {:.4g}", best->eta, s.parameter, best->value)
               : "—",
          "—", best ? fmtOr(best->simulated_apex, "{:.4f}", " m") : "—",
@@ -400,26 +375,27 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
   // The page.
   PageContent page;
   page.title =
-      "jumpopt report: " + escapeHtml(robot_name.empty() ? dir.filename().string() : robot_name);
-  page.subtitle = escapeHtml(std::filesystem::absolute(dir).lexically_normal().string());
+      "jumpopt report: " + io::htmlText(robot_name.empty() ? dir.filename().string() : robot_name);
+  page.subtitle = io::htmlText(std::filesystem::absolute(dir).lexically_normal().string());
   page.summary = summaryTable(rows);
   for (const Rendered& r : rendered) {
     PageFigure pf;
     pf.name = r.figure->name;
-    pf.title = escapeHtml(r.figure->title);
-    pf.caption = escapeHtml(r.figure->caption);
+    pf.title = io::htmlText(r.figure->title);
+    pf.caption = io::htmlText(r.figure->caption);
     pf.data_uri = "data:image/svg+xml;base64," + base64(r.svg);
     pf.width = r.figure->width;
     pf.height = r.figure->height;
     pf.png = options.png;
     page.figures.push_back(pf);
   }
-  for (const std::string& n : files.notes) page.notes.push_back(escapeHtml(n));
-  std::string anim = animation.is_null() ? std::string("null") : animation.dump();
-  // Keep "</script>" out of the inline JSON.
-  for (std::size_t at = anim.find("</"); at != std::string::npos; at = anim.find("</", at + 2))
-    anim.replace(at, 2, "<\\/");
-  page.animation_json = anim;
+  for (const std::string& n : files.notes) page.notes.push_back(io::htmlText(n));
+  // Names in the animation come from files that may be anyone's: invalid UTF-8 is replaced (not
+  // thrown on), and the text is made safe inside its <script> element.
+  page.animation_json =
+      animation.is_null()
+          ? std::string("null")
+          : io::scriptJson(animation.dump(-1, ' ', false, json::error_handler_t::replace));
   files.html = dir / "report.html";
   io::writeFileAtomically(files.html, renderPage(page));
   return files;
