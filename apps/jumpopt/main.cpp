@@ -1,7 +1,8 @@
 // jumpopt: the command-line interface. Thin subcommands over the library; see commands.hpp.
 //
 // Exit codes: 0 success, 1 invalid input or failed work (the message goes to stderr),
-// 2 command-line usage error.
+// 2 command-line usage error. An error message may quote a file's bytes: it is printed through
+// io::terminalText(), so no escape sequence reaches the terminal.
 
 #include <exception>
 #include <iostream>
@@ -11,6 +12,7 @@
 
 #include "commands.hpp"
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/io/escape.hpp"
 
 namespace {
 
@@ -36,7 +38,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);  // prints help, or the error and a usage hint
     return code == 0 ? 0 : kExitUsage;
   } catch (const std::exception& e) {
-    std::cerr << "jumpopt: error: " << e.what() << "\n";
+    std::cerr << "jumpopt: error: " << jumpopt::io::terminalText(e.what()) << "\n";
     return kExitFailure;
   }
   if (!action) {
@@ -46,11 +48,11 @@ int main(int argc, char** argv) {
   try {
     return action();
   } catch (const jumpopt::InputError& e) {
-    std::cerr << "jumpopt: error: " << e.what() << "\n";
+    std::cerr << "jumpopt: error: " << jumpopt::io::terminalText(e.what()) << "\n";
   } catch (const std::bad_alloc&) {
     std::cerr << "jumpopt: error: out of memory\n";
   } catch (const std::exception& e) {
-    std::cerr << "jumpopt: error: " << e.what() << "\n";
+    std::cerr << "jumpopt: error: " << jumpopt::io::terminalText(e.what()) << "\n";
   } catch (...) {
     std::cerr << "jumpopt: error: unknown failure\n";
   }

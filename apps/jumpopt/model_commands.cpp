@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/escape.hpp"
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/urdf/urdf_export.hpp"
 #include "jumpopt/urdf/urdf_import.hpp"
@@ -58,8 +59,9 @@ void addModelCommands(CLI::App& app, Action& action) {
       const Model robot =
           is_urdf ? urdf::loadUrdfFile(*describe_path, toOptions(*describe_flags), &report)
                   : loadRobotFile(*describe_path);
-      std::cout << "file: " << *describe_path << "\n" << describeRobot(robot);
-      if (is_urdf) std::cout << report.text();
+      std::cout << "file: " << io::terminalText(*describe_path) << "\n"
+                << io::terminalText(describeRobot(robot));
+      if (is_urdf) std::cout << io::terminalText(report.text());
       return 0;
     };
   });
@@ -70,8 +72,9 @@ void addModelCommands(CLI::App& app, Action& action) {
   check->callback([&action, check_path] {
     action = [check_path] {
       const Model robot = loadRobotFile(*check_path);
-      std::cout << fmt::format("{}: ok ({} coordinates, {} actuators, {} feet)\n", *check_path,
-                               robot.dof(), robot.actuatorCount(), robot.feet.size());
+      std::cout << fmt::format("{}: ok ({} coordinates, {} actuators, {} feet)\n",
+                               io::terminalText(*check_path), robot.dof(), robot.actuatorCount(),
+                               robot.feet.size());
       return 0;
     };
   });

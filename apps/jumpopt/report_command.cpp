@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "jumpopt/io/escape.hpp"
 #include "jumpopt/report/report.hpp"
 
 namespace jumpopt::cli {
@@ -25,9 +26,10 @@ int run(const std::string& dir, const report::ReportOptions& options) {
   const report::ReportFiles files = report::writeReport(dir, options);
   std::size_t svgs = 0;
   for (const auto& f : files.figures) svgs += f.extension() == ".svg";
-  for (const std::string& note : files.notes) std::cout << "report: not shown: " << note << "\n";
-  std::cout << fmt::format("report: {} ({} figures in {})\n", files.html.string(), svgs,
-                           (files.html.parent_path() / "figures").string());
+  for (const std::string& note : files.notes)
+    std::cout << "report: not shown: " << io::terminalText(note) << "\n";
+  std::cout << fmt::format("report: {} ({} figures in {})\n", io::terminalText(files.html.string()),
+                           svgs, io::terminalText((files.html.parent_path() / "figures").string()));
   return 0;
 }
 

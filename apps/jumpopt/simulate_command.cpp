@@ -18,6 +18,7 @@
 #include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/files/torque_samples.hpp"
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/io/escape.hpp"
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/sim/grid_search.hpp"
 #include "jumpopt/study/simulate_run.hpp"
@@ -121,8 +122,8 @@ int runSimulate(const SimulateArgs& args) {
     throw std::runtime_error("cannot create the output directory '" + dir.string() +
                              "': " + ec.message());
   const study::SimulateRun run = study::runSimulation(setup);
-  std::cout << fmt::format("robot: {} ({})\n", setup.model.name, args.robot)
-            << study::summaryText(setup, run);
+  std::cout << io::terminalText(fmt::format("robot: {} ({})\n", setup.model.name, args.robot) +
+                                study::summaryText(setup, run));
   const std::filesystem::path csv = dir / "simulation.csv";
   const std::filesystem::path json = dir / "simulation.json";
   files::writeSimulationCsv(csv, setup.model, run.result);
@@ -132,7 +133,8 @@ int runSimulate(const SimulateArgs& args) {
   if (!args.no_report) writeReportFor(dir.string());
   if (!run.result.ok()) {
     std::cerr << "jumpopt: error: the simulation did not complete: "
-              << sim::toString(run.result.status) << ": " << run.result.message << "\n";
+              << sim::toString(run.result.status) << ": " << io::terminalText(run.result.message)
+              << "\n";
     return 1;
   }
   return 0;
