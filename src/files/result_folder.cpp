@@ -1,6 +1,7 @@
 #include "jumpopt/files/result_folder.hpp"
 
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/escape.hpp"
 #include "jumpopt/io/text.hpp"
 
 namespace jumpopt::files {
@@ -11,7 +12,8 @@ void copyRobotFile(const std::filesystem::path& robot_file, const std::filesyste
   if (std::filesystem::exists(target, ec) && std::filesystem::equivalent(robot_file, target, ec))
     return;
   const std::string text = io::readTextFile(robot_file.string());
-  io::writeFileAtomically(target, "# Copied by jumpopt from " + robot_file.string() + "\n" + text);
+  io::writeFileAtomically(target,
+                          io::yamlComment("Copied by jumpopt from " + robot_file.string()) + text);
 }
 
 }  // namespace jumpopt::files

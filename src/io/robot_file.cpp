@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <Eigen/Eigenvalues>
 
+#include "jumpopt/io/escape.hpp"
 #include "jumpopt/io/text.hpp"
 #include "jumpopt/model/dynamics.hpp"
 #include "yaml_reader.hpp"
@@ -315,17 +316,12 @@ std::string pair(const Vec2<double>& v) { return "[" + number(v.x()) + ", " + nu
 
 std::string robotFileText(const Model& model, const std::string& comment) {
   std::string out;
-  if (!comment.empty()) {
-    std::size_t start = 0;
-    while (start <= comment.size()) {
-      const std::size_t end = std::min(comment.find('\n', start), comment.size());
-      out += "# " + comment.substr(start, end - start) + "\n";
-      start = end + 1;
-    }
-  }
-  out += "name: " + model.name + "\n";
+  if (!comment.empty()) out += io::yamlComment(comment);
+  // Names as YAML scalars: a name may hold '#', ',', ':' or quotes (io/names.hpp).
+  const auto name = [](const std::string& text) { return io::yamlString(text); };
+  out += "name: " + name(model.name) + "\n";
   out += "gravity: " + number(model.gravity) + "\n";
-  out += "body:\n  name: " + model.body.name + "\n  mass: " + number(model.body.mass) +
+  out += "body:\n  name: " + name(model.body.name) + "\n  mass: " + number(model.body.mass) +
          "\n  inertia: " + number(model.body.inertia) + "\n  com: " + pair(model.body.com) +
          "\n  coordinates:\n";
   static constexpr const char* kModes[] = {"free", "guided", "fixed"};
@@ -340,7 +336,8 @@ std::string robotFileText(const Model& model, const std::string& comment) {
   }
   if (!model.joints.empty()) out += "joints:\n";
   for (const auto& joint : model.joints) {
-    out += "  - name: " + joint.name + "\n    parent: " + model.frameName(joint.parent_frame) +
+    out += "  - name: " + name(joint.name) +
+           "\n    parent: " + name(model.frameName(joint.parent_frame)) +
            "\n    position: " + pair(joint.position) + "\n";
     if (std::abs(joint.lower_limit) < 1e8 || std::abs(joint.upper_limit) < 1e8)
       out += "    limits: [" + number(joint.lower_limit) + ", " + number(joint.upper_limit) + "]\n";
@@ -356,13 +353,13 @@ std::string robotFileText(const Model& model, const std::string& comment) {
       out += "}\n";
     }
     const Link<double>& link = joint.link;
-    out += "    link: {name: " + link.name + ", mass: " + number(link.mass) +
+    out += "    link: {name: " + name(link.name) + ", mass: " + number(link.mass) +
            ", length: " + number(link.length) + ", com: " + pair(link.com) +
            ", inertia: " + number(link.inertia) + "}\n";
   }
   if (!model.feet.empty()) out += "feet:\n";
   for (const auto& foot : model.feet) {
-    out += "  - name: " + foot.name + "\n    link: " + model.frameName(foot.frame) +
+    out += "  - name: " + name(foot.name) + "\n    link: " + name(model.frameName(foot.frame)) +
            "\n    position: " + pair(foot.position) + "\n";
     if (foot.rail)
       out += fmt::format("    rail: {{held: {}, friction: {}}}\n",
