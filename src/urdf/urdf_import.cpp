@@ -14,6 +14,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/io/names.hpp"
 #include "jumpopt/model/dynamics.hpp"
 #include "planar_tree.hpp"
 #include "urdf_xml.hpp"
@@ -73,6 +74,7 @@ class ModelBuilder {
     setLinkLengths();
     orderJointsAsInFile();
     checkNames();
+    checkModelNames();
     report_.dropped.push_back(
         "every link's inertia about the in-plane axes and its visual and collision geometry "
         "(planar motion rotates about the normal only)");
@@ -279,6 +281,23 @@ class ModelBuilder {
         throw error("motor " + name, "the URDF has no joint '" + name + "'");
       }
     }
+  }
+
+  // The robot's names reach figures, pages and terminals: the rule of a robot file's names
+  // (io::nameProblem), whether they come from the URDF, its <jumpopt> element or the options.
+  void checkModelNames() const {
+    const auto check = [&](const std::string& name, const std::string& field) {
+      if (const std::string problem = io::nameProblem(name); !problem.empty())
+        throw error(field, "the name " + problem);
+    };
+    check(model_.name, "robot name");
+    check(model_.body.name, "link name (the root link)");
+    for (std::size_t j = 0; j < model_.joints.size(); ++j) {
+      check(model_.joints[j].name, fmt::format("joint name (joint {} of the planar tree)", j + 1));
+      check(model_.joints[j].link.name, fmt::format("link name (the child of joint {})", j + 1));
+    }
+    for (std::size_t f = 0; f < model_.feet.size(); ++f)
+      check(model_.feet[f].name, fmt::format("foot {} name", f + 1));
   }
 
   static constexpr double kDefaultCornerFraction = 0.9;
