@@ -144,7 +144,7 @@ std::vector<std::string> sweepParameterNames(const TaskFile& file) {
 
 void checkSweepParameter(const TaskFile& file, const std::string& name) {
   for (const auto& entry : sweepParameterNames(file))
-    if (entry.substr(0, entry.find(' ')) == name) return;
+    if (entry.substr(0, entry.rfind(" [")) == name) return;  // "NAME [unit]": NAME may hold spaces
   throw badValue(name, "unknown parameter; valid ones for this task: " + validNames(file));
 }
 
