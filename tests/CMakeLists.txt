@@ -8,7 +8,10 @@ set(JUMPOPT_MIXED_TESTS test_jump_solve test_jump_problem test_sweep)
 # Executables the sanitized stage does not build: those of long tests only (it runs no long
 # test), and the browser test, whose time (19 s there) is Chromium's, which is not instrumented,
 # rendering a page that the other report tests write under the sanitizers.
-set(JUMPOPT_UNSANITIZED_TESTS ${JUMPOPT_LONG_TESTS} test_report_browser)
+# The hostile-name tests run every command and Chromium twice; their escaping and readers run
+# under the sanitizers in test_escape and the report tests.
+set(JUMPOPT_UNSANITIZED_TESTS ${JUMPOPT_LONG_TESTS} test_report_browser test_hostile_names
+    test_hostile_result_files)
 
 function(jumpopt_add_test_file source)
   get_filename_component(name ${source} NAME_WE)
@@ -36,7 +39,7 @@ endfunction()
 
 file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${core_tests})
-  if(source MATCHES "/test_(report|urdf|mujoco)[^/]*\\.cpp$")
+  if(source MATCHES "/test_(report|urdf|mujoco|hostile)[^/]*\\.cpp$")
     continue()  # below: they link the report, the URDF or the MuJoCo library
   endif()
   jumpopt_add_test_file(${source})
@@ -45,7 +48,9 @@ endforeach()
 # The report tests (test_report*.cpp): the report library, fixtures in report/, and headless
 # Chromium for the page (Debian's chromium; scripts/setup.sh installs it).
 find_program(JUMPOPT_CHROMIUM NAMES chromium chromium-browser)
-file(GLOB report_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_report*.cpp)
+# The hostile-name tests (test_hostile*.cpp, issue 24) check reports the same way.
+file(GLOB report_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_report*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile*.cpp)
 foreach(source ${report_tests})
   jumpopt_add_test_file(${source} jumpopt::report)
   get_filename_component(name ${source} NAME_WE)
