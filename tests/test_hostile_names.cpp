@@ -131,7 +131,9 @@ TEST_F(HostileNames, AllowedNamesFlowThroughSearch) {
 }
 
 TEST_F(HostileNames, AllowedNamesFlowThroughSolveAndItsReport) {
-  const hostile::Run run = cli({"solve", "task.yaml", "-o", "solve"});
+  // Hermite–Simpson, so that midpoints.csv is written too.
+  const hostile::Run run =
+      cli({"solve", "task.yaml", "--scheme", "hermite_simpson", "-o", "solve"});
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
   const fs::path out = dir_ / "solve";
   const files::SolutionData sol = files::readSolutionJson(out / "solution.json");
@@ -144,6 +146,8 @@ TEST_F(HostileNames, AllowedNamesFlowThroughSolveAndItsReport) {
        {"q." + names_.hip, "qd." + names_.knee, "tau." + names_.hip, "d." + names_.foot + ".z"})
     EXPECT_TRUE(contains(knots.names, column)) << column;
   EXPECT_EQ(knots.column("tau." + names_.hip, "knots.csv"), sol.tau.at(names_.hip));
+  const files::CsvTable midpoints = files::readMidpointsCsv(out / "midpoints.csv");
+  EXPECT_EQ(midpoints.names, knots.names);
   const files::TorquePolynomialData torque = files::readTorqueCsv(out / "torque.csv");
   EXPECT_EQ(torque.actuators, std::vector<std::string>{names_.hip});
   files::readSimulationCsv(out / "simulation.csv");
