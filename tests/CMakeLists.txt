@@ -39,8 +39,8 @@ endfunction()
 
 file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${core_tests})
-  if(source MATCHES "/test_(report|urdf|mujoco|hostile)[^/]*\\.cpp$")
-    continue()  # below: they link the report, the URDF or the MuJoCo library
+  if(source MATCHES "/test_(report|urdf|mujoco|mat_|hostile)[^/]*\\.cpp$")
+    continue()  # below: they link the report, the URDF, the MuJoCo or the .mat library
   endif()
   jumpopt_add_test_file(${source})
 endforeach()
@@ -82,6 +82,26 @@ if(TARGET jumpopt::mujoco)
   foreach(source ${mujoco_tests})
     jumpopt_add_test_file(${source} jumpopt::mujoco)
   endforeach()
+endif()
+
+# The .mat tests (test_mat_*.cpp): jumpopt::mat and matio to read the files back, when the
+# writer is built (src/CMakeLists.txt); test_mat_cli runs the CLI. mat/test_mat_scipy.py reads
+# the CLI's .mat files with scipy.io.loadmat (Debian python3-scipy), under Debian's python3: the
+# pyenv python3 first on PATH has no scipy. It exits 77 (skipped, with its reason) without scipy.
+if(TARGET jumpopt::mat)
+  file(GLOB mat_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_mat_*.cpp)
+  foreach(source ${mat_tests})
+    jumpopt_add_test_file(${source} jumpopt::mat PkgConfig::MATIO)
+    get_filename_component(name ${source} NAME_WE)
+    if(TARGET ${name})
+      target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    endif()
+  endforeach()
+  add_test(NAME mat_scipy_loadmat
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mat/test_mat_scipy.py
+      --cli $<TARGET_FILE:jumpopt> --source ${PROJECT_SOURCE_DIR}
+      --work ${CMAKE_CURRENT_BINARY_DIR}/mat_scipy)
+  set_tests_properties(mat_scipy_loadmat PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 if(JUMPOPT_BUILD_IPOPT)
