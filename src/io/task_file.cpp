@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <utility>
 
@@ -66,13 +67,22 @@ std::vector<DesignValue> parseGearRatios(const YamlValue& value, const Model& mo
     if (g.free && !(g.lower > 0.0 && std::isfinite(g.upper)))
       item.fail("a free gear ratio needs bounds: [lower, upper] with lower > 0");
   };
+  const auto jointIndex = [&](const std::string& name) {
+    int a = 0;
+    while (a < model.actuatorCount() && model.joints[model.actuatedJoints()[a]].name != name) ++a;
+    return a;
+  };
+  // One value for all joints: a number, or a map of a design value's keys (whose own unknown
+  // keys DesignValue's reader names); a map of joint names otherwise.
   bool shared = value.node().IsScalar();
   if (value.node().IsMap()) {
-    shared = true;
+    bool design_key = false, joint_key = false;
     for (auto it = value.node().begin(); it != value.node().end(); ++it) {
-      const std::string key = it->first.Scalar();
-      if (key != "initial" && key != "free" && key != "bounds") shared = false;
+      const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
+      design_key = design_key || key == "initial" || key == "x" || key == "free" || key == "bounds";
+      joint_key = joint_key || jointIndex(key) < model.actuatorCount();
     }
+    shared = design_key && !joint_key;
   } else if (!shared) {
     value.fail(
         "expected a gear ratio, {initial, free, bounds} for every actuated joint, or a map from "
@@ -85,11 +95,8 @@ std::vector<DesignValue> parseGearRatios(const YamlValue& value, const Model& mo
     }
     return out;
   }
-  for (auto it = value.node().begin(); it != value.node().end(); ++it) {
-    const std::string key = it->first.Scalar();
-    const YamlValue item(it->second, value.path() + "." + key, value.file());
-    int a = 0;
-    while (a < model.actuatorCount() && model.joints[model.actuatedJoints()[a]].name != key) ++a;
+  for (const auto& [key, item] : value.namedEntries("a map from actuated joint names to ratios")) {
+    const int a = jointIndex(key);
     if (a == model.actuatorCount()) {
       std::string names;
       for (int j : model.actuatedJoints())
@@ -105,12 +112,8 @@ std::vector<DesignValue> parseGearRatios(const YamlValue& value, const Model& mo
 /// `link_lengths:` — a map from link names to lengths (values or DesignValue maps) [m].
 std::vector<trajopt::LinkLengthDesign> parseLinkLengths(const YamlValue& value,
                                                         const Model& model) {
-  if (!value.node().IsMap())
-    value.fail("expected a map from link names to lengths, got " + value.describe());
   std::vector<trajopt::LinkLengthDesign> out;
-  for (auto it = value.node().begin(); it != value.node().end(); ++it) {
-    const std::string key = it->first.Scalar();
-    const YamlValue item(it->second, value.path() + "." + key, value.file());
+  for (const auto& [key, item] : value.namedEntries("a map from link names to lengths")) {
     const int frame = model.findFrame(key);
     if (frame <= 0) {
       std::string names;
@@ -293,12 +296,8 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   task.seed_posture = DofVector<double>::Zero(model.dof());
   const std::vector<std::string> names = model.coordinateNames();
   if (auto v = map.optional("seed_posture")) {
-    if (!v->node().IsMap())
-      v->fail("expected a map from coordinate names to values, got " + v->describe());
-    for (auto it = v->node().begin(); it != v->node().end(); ++it) {
-      const std::string key = it->first.Scalar();
+    for (const auto& [key, item] : v->namedEntries("a map from coordinate names to values")) {
       const auto pos = std::find(names.begin(), names.end(), key);
-      const YamlValue item(it->second, v->path() + "." + key, v->file());
       if (pos == names.end())
         item.fail("no coordinate named '" + key + "' (the robot has: " + [&] {
           std::string all;
@@ -315,28 +314,20 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     if (index >= 0 && model.body.coordinates[a].mode == CoordinateMode::Guided)
       task.seed_posture[index] = model.body.coordinates[a].value;
   }
+  // Every listed foot's value is read (and so checked), a foot out of the stance too.
+  std::map<std::string, DesignValue> given_x;
   if (auto v = map.optional("feet")) {
-    if (!v->node().IsMap())
-      v->fail("expected a map from foot names to positions, got " + v->describe());
-    for (auto it = v->node().begin(); it != v->node().end(); ++it) {
-      const std::string key = it->first.Scalar();
-      if (model.findFoot(key) < 0)
-        YamlValue(it->second, v->path() + "." + key, v->file()).fail("no foot named '" + key + "'");
+    for (const auto& [key, item] : v->namedEntries("a map from foot names to positions")) {
+      if (model.findFoot(key) < 0) item.fail("no foot named '" + key + "'");
+      given_x[key] =
+          parseDesignValue(item, {0.0, -trajopt::kInfinity, trajopt::kInfinity, false}, "m");
     }
   }
   for (int foot : task.stance_feet) {
     DesignValue x{0.0, -trajopt::kInfinity, trajopt::kInfinity, false};
-    bool given = false;
-    if (auto v = map.optional("feet")) {
-      for (auto it = v->node().begin(); it != v->node().end(); ++it)
-        if (it->first.Scalar() == model.feet[foot].name) {
-          x = parseDesignValue(YamlValue(it->second, v->path() + "." + model.feet[foot].name,
-                                         v->file()),
-                               x, "m");
-          given = true;
-        }
-    }
-    if (!given) {
+    if (const auto it = given_x.find(model.feet[foot].name); it != given_x.end()) {
+      x = it->second;
+    } else {
       // Where the seed posture puts the foot.
       const auto kin = forwardKinematics(model, task.seed_posture,
                                          DofVector<double>(DofVector<double>::Zero(model.dof())));
@@ -394,11 +385,8 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.gait.min_foot_clearance = gait.nonNegativeOr("min_foot_clearance", 0.0, "m");
     task.gait.touchdown_joint_bounds.assign(model.joints.size(), {std::nan(""), std::nan("")});
     if (auto posture = gait.optional("touchdown_posture")) {
-      if (!posture->node().IsMap())
-        posture->fail("expected a map from joint names to [lower, upper] angles");
-      for (auto it = posture->node().begin(); it != posture->node().end(); ++it) {
-        const std::string key = it->first.Scalar();
-        const YamlValue item(it->second, posture->path() + "." + key, posture->file());
+      for (const auto& [key, item] :
+           posture->namedEntries("a map from joint names to [lower, upper] angles")) {
         std::size_t j = 0;
         while (j < model.joints.size() && model.joints[j].name != key) ++j;
         if (j == model.joints.size()) item.fail("no joint named '" + key + "'");

@@ -215,6 +215,28 @@ YamlMap YamlValue::map(std::initializer_list<std::string_view> allowed) const {
   return YamlMap(*this, std::move(entries));
 }
 
+std::vector<std::pair<std::string, YamlValue>> YamlValue::namedEntries(
+    std::string_view what) const {
+  if (!node_.IsDefined() || !node_.IsMap())
+    fail(fmt::format("expected {}, got {}", what, describe()));
+  std::vector<std::pair<std::string, YamlValue>> entries;
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const YAML::Node key = it->first;
+    const std::string key_name = key.IsScalar() ? key.Scalar() : std::string("?");
+    const YamlValue key_value(key, path_.empty() ? key_name : path_ + "." + key_name, *file_);
+    if (!key.IsScalar()) fail("expected names as keys, got a key that is " + key_value.describe());
+    // yaml-cpp keeps both entries of a repeated key; the map would silently take the last one.
+    for (const auto& [name, first] : entries)
+      if (name == key_name) {
+        const std::string where = formatMark(first.node().Mark());
+        key_value.fail(fmt::format("duplicate key '{}'{}", key_name,
+                                   where.empty() ? "" : " (first given at " + where + ")"));
+      }
+    entries.emplace_back(key_name, YamlValue(it->second, key_value.path(), *file_));
+  }
+  return entries;
+}
+
 // --- YamlMap ----------------------------------------------------------------------------------
 
 const YAML::Node* YamlMap::find(std::string_view key) const {

@@ -58,6 +58,11 @@ class YamlValue {
   std::vector<YamlValue> list() const;
   /// A map whose keys must all be in `allowed` (and not repeated).
   YamlMap map(std::initializer_list<std::string_view> allowed) const;
+  /// A map whose keys the file chooses (names of feet, joints, links, coordinates): its entries
+  /// in file order, each value with its path. Every key a scalar, none repeated; `what`
+  /// describes the map in the error for a value that is not one ("a map from foot names to
+  /// positions").
+  std::vector<std::pair<std::string, YamlValue>> namedEntries(std::string_view what) const;
 
   /// Throws InputError for this field, adding the line and column when known.
   [[noreturn]] void fail(const std::string& message) const;
