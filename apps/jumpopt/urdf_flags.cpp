@@ -127,7 +127,11 @@ urdf::UrdfImportOptions toOptions(const ImportFlags& f) {
   setMotorFlags(f, o);
   for (const std::string& lock : f.lock) o.locked.insert(io::parseAssignment(lock, "--lock"));
   o.passive.insert(f.passive.begin(), f.passive.end());
-  if (!f.gravity.empty()) o.gravity = parseNumber(f.gravity, "--gravity");
+  if (!f.gravity.empty()) {
+    o.gravity = parseNumber(f.gravity, "--gravity");
+    if (!(*o.gravity > 0.0))
+      throw InputError("", "--gravity", "expected the magnitude of gravity, a number > 0 [m/s^2]");
+  }
   if (!f.name.empty()) o.name = f.name;
   return o;
 }

@@ -190,7 +190,13 @@ Model buildModel(const YamlValue& root) {
   const YamlMap map = root.map({"name", "gravity", "body", "joints", "feet"});
   Model model;
   model.name = map.required("name").name();
-  model.gravity = map.nonNegativeOr("gravity", 9.81, "m/s^2");
+  if (const auto gravity = map.optional("gravity")) {
+    model.gravity = gravity->number("m/s^2");
+    if (!(model.gravity > 0.0))
+      gravity->fail("expected the magnitude of gravity, a number > 0 [m/s^2] (it acts along -z), "
+                    "got " +
+                    gravity->node().Scalar());
+  }
   model.body = parseBody(map.required("body"));
 
   std::vector<RawJoint> joints;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 namespace jumpopt {
 
 JUMPOPT_DYNAMICS_INSTANTIATIONS(, double)
@@ -99,20 +101,47 @@ std::string coordinateField(const Model& model, int index) {
 
 void checkMassMatrix(const Model& model) {
   const DofVector<double> zero = DofVector<double>::Zero(model.dof());
-  const DofMatrix<double> mass = massMatrix(model, forwardKinematics(model, zero, zero));
-  // A coordinate that moves nothing has a zero row and column; relative to the largest diagonal
-  // entry, 1e-12 is far below any physical ratio (a 1 g point 1 mm from a joint next to a 100 kg
-  // body still gives 1e-8) and far above rounding (1e-16).
-  const double scale = mass.diagonal().cwiseAbs().maxCoeff();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen{Eigen::MatrixXd(mass)};
-  if (scale > 0.0 && eigen.eigenvalues()[0] > 1e-12 * scale) return;
-  // The coordinate that the null direction moves most is the one without inertia.
+  const Eigen::MatrixXd mass = massMatrix(model, forwardKinematics(model, zero, zero));
+  const Eigen::VectorXd diagonal = mass.diagonal();
+  int largest = 0;
+  const double scale = diagonal.maxCoeff(&largest);
+  // A diagonal entry is a sum of non-negative terms (m |r|² + I over what the coordinate
+  // moves), so it is zero only when every term is: rounding cannot make a moved mass vanish.
+  // 1e-30 of the largest entry is below any robot (a 1 mg point 1 µm from its joint next to a
+  // 1000 kg body is 1e-21) and above the rounding of a position meant to be on the axis.
+  constexpr double kNothing = 1e-30;
+  // Entries further apart than 1e-12 leave the small coordinate's acceleration to the last few
+  // digits of a double (the old test's threshold, now on the entries themselves).
+  constexpr double kTooFarApart = 1e-12;
+  for (int i = 0; i < model.dof(); ++i) {
+    if (!(diagonal[i] > kNothing * scale))
+      throw InputError("", coordinateField(model, i),
+                       "the mass matrix is singular: this coordinate moves no mass and no inertia "
+                       "(expected mass away from the joint axis, or a positive inertia, on what "
+                       "it moves)");
+  }
+  int smallest = 0;
+  if (diagonal.minCoeff(&smallest) < kTooFarApart * scale)
+    throw InputError(
+        "", coordinateField(model, smallest),
+        fmt::format("the masses are too far apart for double precision: what this coordinate "
+                    "moves has a mass-matrix entry of {:.3g}, {:.1e} times the {:.3g} of {}; "
+                    "expected at least {:g} of it (is a mass or an inertia in the wrong unit?)",
+                    diagonal[smallest], diagonal[smallest] / scale, scale,
+                    coordinateField(model, largest), kTooFarApart));
+  // Scaled to a unit diagonal, the matrix is singular only when coordinates move the same
+  // masses the same way, whatever the masses' sizes.
+  const Eigen::VectorXd inverse_root = diagonal.cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd scaled = inverse_root.asDiagonal() * mass * inverse_root.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
+  if (eigen.eigenvalues()[0] > kTooFarApart) return;
+  // The coordinate that the null direction moves most is the redundant one.
   int weakest = 0;
   eigen.eigenvectors().col(0).cwiseAbs().maxCoeff(&weakest);
   throw InputError("", coordinateField(model, weakest),
-                   "the mass matrix is singular: this coordinate moves no mass and no inertia "
-                   "(expected mass away from the joint axis, or a positive inertia, on what it "
-                   "moves)");
+                   "the mass matrix is singular: this coordinate moves the same masses, the same "
+                   "way, as a combination of the other coordinates (expected each coordinate to "
+                   "move some mass or inertia of its own)");
 }
 
 }  // namespace jumpopt

@@ -4,6 +4,7 @@
 #include "jumpopt/urdf/urdf_import.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <mutex>
 #include <numeric>
@@ -67,6 +68,11 @@ class ModelBuilder {
     tree_ = detail::reduceTree(urdf_, options_, report_);
     model_.name = options_.name.value_or(embedded_.name.value_or(urdf_.getName()));
     model_.gravity = options_.gravity.value_or(embedded_.gravity.value_or(9.81));
+    // The embedded value is checked where it is read; the option (--gravity) here.
+    if (!(std::isfinite(model_.gravity) && model_.gravity > 0.0))
+      throw error("gravity", fmt::format("expected the magnitude of gravity, a finite number > 0 "
+                                         "[m/s^2] (it acts along -z), got {}",
+                                         model_.gravity));
     buildBody();
     for (const detail::PlanarJoint& planar : tree_.joints) buildJoint(planar);
     buildFeet();

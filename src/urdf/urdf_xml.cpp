@@ -115,7 +115,14 @@ class EmbeddedReader {
       if (!data.plane) throw error(root, "plane", "expected xz | yz");
     }
     if (const char* name = root.Attribute("name")) data.name = name;
-    if (root.Attribute("gravity")) data.gravity = number(root, "gravity");
+    if (root.Attribute("gravity")) {
+      data.gravity = number(root, "gravity");
+      if (!(*data.gravity > 0.0))
+        throw error(root, "gravity",
+                    fmt::format("expected the magnitude of gravity, a number > 0 [m/s^2] (it acts "
+                                "along -z), got {}",
+                                *data.gravity));
+    }
     for (const XMLElement* e = root.FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string tag = e->Name();
       if (tag == "coordinate") {

@@ -11,7 +11,7 @@
 ///
 /// @code{.yaml}
 /// name: single_dof_leg             # required, any text
-/// gravity: 9.81                    # optional, default 9.81 [m/s^2], acts along -z, >= 0
+/// gravity: 9.81                    # optional, default 9.81 [m/s^2], acts along -z, > 0
 /// body:                            # required
 ///   name: body                     # optional, default "body"
 ///   mass: 0.88                     # required [kg], >= 0
