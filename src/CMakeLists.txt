@@ -11,6 +11,7 @@ add_library(jumpopt_core
   io/yaml_reader.cpp
   io/number_text.cpp
   io/atomic_file.cpp
+  io/output_folder.cpp
   files/simulation_files.cpp
   files/search_files.cpp
   files/torque_samples.cpp

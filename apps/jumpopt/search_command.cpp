@@ -21,6 +21,7 @@
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/number_text.hpp"
+#include "jumpopt/io/output_folder.hpp"
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/io/text.hpp"
 #include "jumpopt/sim/grid_search.hpp"
@@ -116,11 +117,7 @@ sim::ProgressCallback progressBar(const std::string& label) {
 int runSearch(const SearchArgs& args) {
   const study::SearchSetup setup = setupFrom(args);
   const std::filesystem::path dir(args.output);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec)
-    throw std::runtime_error("cannot create the output directory '" + dir.string() +
-                             "': " + ec.message());
+  io::createOutputFolder(dir);
 
   const sim::GridRange& p = setup.p;
   const sim::GridRange& z1 = setup.z1;

@@ -13,6 +13,7 @@
 #include "jumpopt/files/sweep_files.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/output_folder.hpp"
 #include "jumpopt/io/text.hpp"
 #include "jumpopt/study/task_settings.hpp"
 
@@ -62,6 +63,7 @@ std::string sweepIdentity(const SweepSetup& setup, const SweepRequest& request) 
 /// The finished rows of an existing sweep in `dir`, as `existing` says; creates DIR/points.
 std::vector<SweepRow> claimFolder(const fs::path& dir, const SweepTable& table,
                                   const trajopt::SweepSpec& spec, const SweepRunOptions& options) {
+  io::createOutputFolder(dir);
   fs::create_directories(dir / "points");
   const fs::path csv = dir / "sweep.csv";
   std::vector<SweepRow> rows;
@@ -400,6 +402,7 @@ SweepTable mergeSweepFolders(const fs::path& output, const std::vector<fs::path>
                        "the output is one of the inputs: merge into a new folder");
   if (fs::exists(output / "sweep.csv") && !overwrite)
     throw InputError((output / "sweep.csv").string(), "", "exists: pass --overwrite to replace it");
+  io::createOutputFolder(output);
   fs::create_directories(output / "points");
   // Each row's point folder from the input that holds it (copies, so the inputs can go).
   for (std::size_t t = 0; t < tables.size(); ++t) {

@@ -10,6 +10,7 @@
 #include "jumpopt/files/solution_files.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/output_folder.hpp"
 #include "jumpopt/io/robot_file.hpp"
 
 namespace jumpopt::study {
@@ -81,7 +82,7 @@ VerifiedSolve solveVerified(const TaskFile& file, const VerifiedSolveOptions& op
 
 void writeSolutionFolder(const std::filesystem::path& dir, const TaskFile& file,
                          const VerifiedSolve& solve) {
-  std::filesystem::create_directories(dir);
+  io::createOutputFolder(dir);
   files::writeSolutionFiles(dir, file, solve.solution);
   const trajopt::JumpTask& task = file.task;
   if (solve.has_design) {
