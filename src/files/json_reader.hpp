@@ -31,6 +31,18 @@ inline json parseJsonFile(const std::filesystem::path& file) {
   }
 }
 
+/// `read()`'s result; a nlohmann exception that escapes it (a reader's unguarded access to a
+/// value of the wrong type) becomes an InputError naming the file, never a raw type_error.
+template <class Read>
+auto guardedRead(const std::filesystem::path& file, Read read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const json::exception& e) {
+    throw InputError(file.string(), "",
+                     std::string("a value of an unexpected type or shape: ") + e.what());
+  }
+}
+
 /// Reads fields of one JSON document, naming the file and the field in every error.
 class Reader {
  public:
@@ -45,16 +57,17 @@ class Reader {
     if (it == object.end()) fail(field, "missing (expected " + std::string(expectedFor(key)) + ")");
     return *it;
   }
-  /// A number; null (NaN written by the library) and an absent key read as NaN.
+  /// A number; null (NaN written by the library) and an absent key read as NaN, so does a key
+  /// of an absent (null) object; a parent that is not an object is an error.
   double number(const json& object, const std::string& key, const std::string& field) const {
-    if (!object.is_object()) return kNaN;
+    if (!isObjectOrNull(object, field)) return kNaN;
     auto it = object.find(key);
     if (it == object.end() || it->is_null()) return kNaN;
     if (!it->is_number()) fail(field, "expected a number or null");
     return it->get<double>();
   }
   std::string string(const json& object, const std::string& key, const std::string& field) const {
-    if (!object.is_object()) return {};
+    if (!isObjectOrNull(object, field)) return {};
     auto it = object.find(key);
     if (it == object.end() || it->is_null()) return {};
     if (!it->is_string()) fail(field, "expected a string");
@@ -110,6 +123,12 @@ class Reader {
   }
 
  private:
+  /// True for an object; false for null (an absent parent); fails for any other value.
+  bool isObjectOrNull(const json& object, const std::string& field) const {
+    if (object.is_object()) return true;
+    if (!object.is_null()) fail(parentOf(field), "expected an object");
+    return false;
+  }
   static std::string parentOf(const std::string& field) {
     const auto dot = field.rfind('.');
     return dot == std::string::npos ? std::string() : field.substr(0, dot);

@@ -13,6 +13,7 @@
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/csv.hpp"
+#include "jumpopt/io/output_folder.hpp"
 #include "jumpopt/io/text.hpp"
 
 namespace jumpopt::files {
@@ -248,10 +249,14 @@ std::string searchJson(const study::SearchSetup& setup, const study::SearchResul
                       {"search", gridJson(grid, setup.friction, kGridCsv)}};
   if (result.calibration)
     out["calibration"] = calibrationJson(*result.calibration, result.options.metric);
-  return out.dump(2) + "\n";
+  // The robot file's path may hold bytes that are not UTF-8 (Linux paths are bytes): written
+  // with U+FFFD, since the path is for the reader's information and the search's work is done.
+  return out.dump(2, ' ', false, ordered_json::error_handler_t::replace) + "\n";
 }
 
-SearchData readSearchJson(const std::filesystem::path& file) {
+namespace {
+
+SearchData readSearchJsonUnguarded(const std::filesystem::path& file) {
   const json doc = detail::parseJsonFile(file);
   const Reader r(file);
   r.checkFormat(doc, kSearchJson);
@@ -282,9 +287,15 @@ SearchData readSearchJson(const std::filesystem::path& file) {
   return out;
 }
 
+}  // namespace
+
+SearchData readSearchJson(const std::filesystem::path& file) {
+  return detail::guardedRead(file, [&] { return readSearchJsonUnguarded(file); });
+}
+
 void writeSearchFolder(const std::filesystem::path& dir, const study::SearchSetup& setup,
                        const study::SearchResult& result) {
-  std::filesystem::create_directories(dir);
+  io::createOutputFolder(dir);
   io::writeFileAtomically(dir / kGridCsv, searchCsv(result.grid));
   if (result.calibration)
     io::writeFileAtomically(dir / kCalibratedCsv, searchCsv(result.calibration->result.grid));

@@ -257,12 +257,15 @@ std::string simulationJson(const Model& model, const sim::SimulationResult& resu
                 {"friction_work", number(friction_work)}}},
               {"events", events}};
   // Indented, except the long history arrays, which go last on one line each.
-  std::string text = out.dump(2);
+  // A message may hold bytes that are not UTF-8 (a path): written with U+FFFD.
+  std::string text = out.dump(2, ' ', false, json::error_handler_t::replace);
   text.pop_back();  // the closing brace
   text += ",\n  \"history\": {";
   bool first = true;
   for (const Column& c : columns) {
-    text += (first ? "\n    " : ",\n    ") + json(c.name).dump() + ": " + history[c.name].dump();
+    text += (first ? "\n    " : ",\n    ") +
+            json(c.name).dump(-1, ' ', false, json::error_handler_t::replace) + ": " +
+            history[c.name].dump();
     first = false;
   }
   text += "\n  }\n}\n";
@@ -378,7 +381,9 @@ Column parseColumn(const std::string& header) {
 
 }  // namespace
 
-SimulationData readSimulationJson(const std::filesystem::path& file) {
+namespace {
+
+SimulationData readSimulationJsonUnguarded(const std::filesystem::path& file) {
   const JsonValue doc = detail::parseJsonFile(file);
   const Reader r(file);
   r.checkFormat(doc, kSimulationJson);
@@ -393,6 +398,12 @@ SimulationData readSimulationJson(const std::filesystem::path& file) {
   if (doc.contains("phases")) sim.phases = readPhases(r, doc["phases"]);
   readSummaries(r, doc, sim);
   return sim;
+}
+
+}  // namespace
+
+SimulationData readSimulationJson(const std::filesystem::path& file) {
+  return detail::guardedRead(file, [&] { return readSimulationJsonUnguarded(file); });
 }
 
 const std::vector<double>* SimulationHistory::column(const std::string& name) const {

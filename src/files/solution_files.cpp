@@ -50,6 +50,31 @@ std::vector<std::string> rowLabels(const trajopt::JumpTask& task) {
 
 }  // namespace
 
+std::string objectiveName(const trajopt::JumpTask& task) {
+  const trajopt::ObjectiveWeights& w = task.objective;
+  const char* energy = task.energy_model == trajopt::EnergyModel::Electrical
+                           ? "electrical energy [J]"
+                       : task.energy_model == trajopt::EnergyModel::MechanicalPaper
+                           ? "mechanical energy [J], eq. (13) with |tau| |thetadot|"
+                           : "mechanical energy [J], eq. (13)";
+  const std::pair<double, std::string> terms[] = {
+      {w.body_height, "-(body apex), eq. (11)"},
+      {w.com_height, "-(CoM apex), eq. (10)"},
+      {w.energy, energy},
+      {w.cost_of_transport,
+       task.gait.enabled ? "cost of transport, eq. (38)" : "cost of transport, eq. (29)"},
+      {task.torque_regularization, "sum of squared torque coefficients"},
+  };
+  std::string out;
+  for (const auto& [weight, name] : terms) {
+    if (weight == 0.0) continue;
+    out += out.empty() ? "" : " + ";
+    out += weight == 1.0 ? name : fmt::format("{:g} x ({})", weight, name);
+  }
+  // A task with a goal height and no weight: any feasible jump to the goal.
+  return out.empty() ? std::string("0 (feasibility only)") : out;
+}
+
 std::string statusWord(const SolveResult& r) {
   return r.success() ? "solved" : std::string(toString(r.status));
 }
@@ -74,8 +99,7 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
       {"iterations", s.result.iterations},
       {"solve_time_s", s.result.wall_time},
       {"objective", nullable(s.result.objective)},
-      {"objective_name",
-       task.objective.com_height != 0 ? "-(CoM apex), eq. (10)" : "-(body apex), eq. (11)"},
+      {"objective_name", objectiveName(task)},
       {"constraint_violation", nullable(s.result.constraint_violation)},
       {"h_max_predicted", s.predicted_apex},
       {"h_max_simulated", v.ran ? nullable(v.simulated_apex) : json(nullptr)},
@@ -196,7 +220,9 @@ std::string samplesCsv(Format format, const TaskFile& file, const Eigen::VectorX
 }  // namespace
 
 std::string solutionJsonText(const TaskFile& file, const trajopt::JumpSolution& solution) {
-  return solutionJson(file, solution).dump(2) + "\n";
+  // Every name was checked at load; a path or a message may hold bytes that are not UTF-8
+  // (Linux paths are bytes): they are written with U+FFFD rather than losing the results.
+  return solutionJson(file, solution).dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 std::string midpointsCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {

@@ -56,7 +56,9 @@ void readDesign(const Reader& r, const json& doc, SolutionData& s) {
 
 }  // namespace
 
-SolutionData readSolutionJson(const std::filesystem::path& file) {
+namespace {
+
+SolutionData readSolutionJsonUnguarded(const std::filesystem::path& file) {
   const json doc = detail::parseJsonFile(file);
   const Reader r(file);
   r.checkFormat(doc, kSolutionJson);
@@ -121,6 +123,12 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
     s.robot_motor_envelope = envelope == "robot";
   }
   return s;
+}
+
+}  // namespace
+
+SolutionData readSolutionJson(const std::filesystem::path& file) {
+  return detail::guardedRead(file, [&] { return readSolutionJsonUnguarded(file); });
 }
 
 CsvTable readKnotsCsv(const std::filesystem::path& file) {

@@ -311,10 +311,13 @@ std::string sweepSummaryJsonText(const SweepSummary& s) {
     j["min_eta_note"] = s.min_eta_note;
   }
   j["csv"] = s.csv;
-  return j.dump(2) + "\n";
+  // Paths and messages may hold bytes that are not UTF-8: written with U+FFFD.
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
-SweepSummary readSweepSummary(const std::filesystem::path& file) {
+namespace {
+
+SweepSummary readSweepSummaryUnguarded(const std::filesystem::path& file) {
   const json doc = detail::parseJsonFile(file);
   const detail::Reader r(file);
   r.checkFormat(doc, kSweepSummaryJson);
@@ -364,6 +367,12 @@ SweepSummary readSweepSummary(const std::filesystem::path& file) {
   }
   s.csv = r.string(doc, "csv", "csv");
   return s;
+}
+
+}  // namespace
+
+SweepSummary readSweepSummary(const std::filesystem::path& file) {
+  return detail::guardedRead(file, [&] { return readSweepSummaryUnguarded(file); });
 }
 
 }  // namespace jumpopt::files

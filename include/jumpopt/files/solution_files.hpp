@@ -17,6 +17,11 @@ namespace jumpopt::files {
 /// "solved" or the SolveStatus name.
 std::string statusWord(const SolveResult& result);
 
+/// What the task's NLP minimizes, as solution.json's summary.objective_name says it: its terms
+/// with their weights (a weight of 1 unwritten), joined by " + ", e.g. "-(body apex), eq. (11)",
+/// "mechanical energy [J], eq. (13) + 1e-06 x (sum of squared torque coefficients)".
+std::string objectiveName(const trajopt::JumpTask& task);
+
 /// solution.json's text.
 std::string solutionJsonText(const TaskFile& file, const trajopt::JumpSolution& solution);
 std::string knotsCsv(const TaskFile& file, const trajopt::JumpTrajectory& trajectory);
