@@ -246,7 +246,7 @@ TEST(TorqueSamples, ReadBackEqual) {
   EXPECT_EQ(read.torque, samples.torque);
   // One actuator fewer than the file has columns for: the header is refused, naming the line.
   const std::string e = inputError([&] { files::readTorqueSamplesCsv(file, 1); });
-  EXPECT_NE(e.find(file.string() + ": line 2: expected a header with 2 columns"), std::string::npos)
+  EXPECT_NE(e.find(file.string() + ": line 3: expected a header with 2 columns"), std::string::npos)
       << e;
 }
 

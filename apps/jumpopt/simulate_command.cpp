@@ -16,8 +16,8 @@
 #include "commands.hpp"
 #include "jumpopt/files/result_folder.hpp"
 #include "jumpopt/files/simulation_files.hpp"
-#include "jumpopt/files/torque_samples.hpp"
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/io/output_folder.hpp"
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/sim/grid_search.hpp"
 #include "jumpopt/study/simulate_run.hpp"
@@ -73,8 +73,9 @@ study::SimulationStart startFrom(const SimulateArgs& args, const Model& model,
 /// knows the flags.
 study::SimulateSetup setupFrom(const SimulateArgs& args) {
   static const std::map<std::string, std::string> kFlags = {
-      {"rtol", "--rtol"}, {"q", "--q"},   {"joint_seed", "--seed"}, {"p/z1", "--p/--z1"},
-      {"kp", "--kp"},     {"kd", "--kd"}, {"samples", "--torque"},  {"until", "--until"}};
+      {"rtol", "--rtol"},      {"q", "--q"},         {"joint_seed", "--seed"},
+      {"p/z1", "--p/--z1"},    {"kp", "--kp"},       {"kd", "--kd"},
+      {"samples", "--torque"}, {"until", "--until"}, {"polynomial", "--torque"}};
   try {
     study::SimulateSetup setup;
     setup.model = loadRobotFile(args.robot);
@@ -94,8 +95,7 @@ study::SimulateSetup setupFrom(const SimulateArgs& args) {
     if (args.torque == "zero") {
       setup.stance_torque = study::StanceTorque::Zero;
     } else if (args.torque != "max") {
-      setup.stance_torque = study::StanceTorque::Samples;
-      setup.samples = files::readTorqueSamplesCsv(args.torque, model.actuatorCount());
+      study::setStanceTorqueFile(setup, args.torque);
     }
     if (args.flight == "pd")
       setup.flight_torque = study::FlightTorque::Pd;
@@ -115,11 +115,7 @@ study::SimulateSetup setupFrom(const SimulateArgs& args) {
 int runSimulate(const SimulateArgs& args) {
   const study::SimulateSetup setup = setupFrom(args);
   const std::filesystem::path dir(args.output);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec)
-    throw std::runtime_error("cannot create the output directory '" + dir.string() +
-                             "': " + ec.message());
+  io::createOutputFolder(dir);
   const study::SimulateRun run = study::runSimulation(setup);
   std::cout << fmt::format("robot: {} ({})\n", setup.model.name, args.robot)
             << study::summaryText(setup, run);
@@ -147,26 +143,33 @@ void addSimulateCommand(CLI::App& app, Action& action) {
       "Simulate one jump: stance with a torque law, take-off, flight; write simulation.csv/.json");
   cmd->add_option("robot", args->robot, "Robot file (YAML)")->required();
   cmd->add_option("--torque", args->torque,
-                  "Stance torque: max (the motors' speed-torque limit, pushing up), zero, or a "
-                  "CSV file (header line; t [s], then one torque [N m] per actuator; linear "
-                  "between samples, zero after the last)")
+                  "Stance torque: max (the motors' speed-torque limit, pushing up), zero, a "
+                  "CSV file of samples (header line; t [s], then one torque [N m] per actuator; "
+                  "linear between samples, zero after the last), or the torque.csv of a "
+                  "`jumpopt solve` folder (its polynomial, held after T until take-off)")
       ->capture_default_str();
-  cmd->add_option("--p", args->p, "Foot position along the ground [m] (default 0.0775)");
-  cmd->add_option("--z1", args->z1, "Initial body height [m] (default 0.03)");
-  cmd->add_option("--q", args->q,
-                  "Initial coordinates instead of --p/--z1, comma-separated in q order, e.g. "
-                  "\"0,0.03,-1,2.7\"; feet within 1 um of the ground start in stance");
-  cmd->add_option("--seed", args->seed,
-                  "Inverse-kinematics seed for --p/--z1, one angle per joint [rad] "
-                  "(default -1,2.7: the single leg's knee-up branch)");
+  CLI::Option* p =
+      cmd->add_option("--p", args->p, "Foot position along the ground [m] (default 0.0775)");
+  CLI::Option* z1 = cmd->add_option("--z1", args->z1, "Initial body height [m] (default 0.03)");
+  CLI::Option* q =
+      cmd->add_option("--q", args->q,
+                      "Initial coordinates instead of --p/--z1, comma-separated in q order, e.g. "
+                      "\"0,0.03,-1,2.7\"; feet within 1 um of the ground start in stance");
+  CLI::Option* seed =
+      cmd->add_option("--seed", args->seed,
+                      "Inverse-kinematics seed for --p/--z1, one angle per joint [rad] "
+                      "(default -1,2.7: the single leg's knee-up branch)");
   cmd->add_option("--flight", args->flight, "Flight torque: zero or pd")->capture_default_str();
-  cmd->add_option("--kp", args->kp, "PD stiffness [N m/rad] toward the initial posture")
-      ->capture_default_str();
-  cmd->add_option("--kd", args->kd, "PD damping [N m s/rad]")->capture_default_str();
+  CLI::Option* kp =
+      cmd->add_option("--kp", args->kp, "PD stiffness [N m/rad] toward the initial posture")
+          ->capture_default_str();
+  CLI::Option* kd =
+      cmd->add_option("--kd", args->kd, "PD damping [N m s/rad]")->capture_default_str();
   cmd->add_option("--until", args->until, "Stop at: takeoff, apex, jumps:N or time:T")
       ->capture_default_str();
-  cmd->add_option("--time-limit", args->time_limit, "Time limit for apex and jumps:N [s]")
-      ->capture_default_str();
+  CLI::Option* time_limit =
+      cmd->add_option("--time-limit", args->time_limit, "Time limit for apex and jumps:N [s]")
+          ->capture_default_str();
   cmd->add_option("--rtol", args->rtol, "Relative tolerance of the integrator")
       ->capture_default_str();
   cmd->add_option("--friction", args->friction,
@@ -175,7 +178,16 @@ void addSimulateCommand(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_flag("--no-report", args->no_report,
                 "Do not write OUTDIR/report.html and OUTDIR/figures/ (jumpopt report OUTDIR does)");
-  cmd->callback([&action, args] { action = [args] { return runSimulate(*args); }; });
+  // --q gives the start itself: the posture flags would be ignored.
+  q->excludes(p)->excludes(z1)->excludes(seed);
+  cmd->callback([&action, args, kp, kd, time_limit] {
+    // Flags that the chosen stop condition or flight law would ignore.
+    if ((kp->count() > 0 || kd->count() > 0) && args->flight != "pd")
+      throw CLI::ValidationError("--kp/--kd", "the PD gains need --flight pd");
+    if (time_limit->count() > 0 && args->until.rfind("time:", 0) == 0)
+      throw CLI::ValidationError("--time-limit", "--until time:T sets the end time itself");
+    action = [args] { return runSimulate(*args); };
+  });
 }
 
 }  // namespace jumpopt::cli

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "jumpopt/files/format.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/number_text.hpp"
 #include "jumpopt/io/text.hpp"
@@ -50,6 +51,9 @@ TorqueSamples readTorqueSamplesCsv(const std::filesystem::path& file, int actuat
   std::string line;
   for (int line_number = 1; std::getline(in, line); ++line_number) {
     const std::string text = io::trim(line);
+    // A format line is optional, but if there is one it must be this format's.
+    if (line_number == 1 && text.rfind("# format:", 0) == 0)
+      checkCsvFormat(text, kTorqueSamplesCsv, name);
     if (text.empty() || text[0] == '#') continue;
     const std::vector<std::string> fields = io::split(text, ',');
     const std::string where = "line " + std::to_string(line_number);
@@ -76,7 +80,7 @@ TorqueSamples readTorqueSamplesCsv(const std::filesystem::path& file, int actuat
 }
 
 std::string torqueSamplesCsv(const TorqueSamples& samples) {
-  std::string out;
+  std::string out = csvFormatLine(kTorqueSamplesCsv);
   for (std::size_t c = 0; c < samples.columns.size(); ++c)
     out += (c ? "," : "") + samples.columns[c];
   out += '\n';

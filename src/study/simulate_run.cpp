@@ -1,6 +1,8 @@
 #include "jumpopt/study/simulate_run.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -18,6 +20,26 @@
 namespace jumpopt::study {
 
 namespace {
+
+std::unique_ptr<sim::Controller> polynomialController(const SimulateSetup& setup) {
+  const files::TorquePolynomialData& p = setup.polynomial;
+  const auto actuators = static_cast<Eigen::Index>(setup.model.actuatorCount());
+  if (static_cast<Eigen::Index>(p.coefficients.size()) != actuators || p.coefficients.empty() ||
+      !(p.T > 0.0))
+    throw InputError("", "polynomial",
+                     fmt::format("expected T > 0 and one row of coefficients per actuator ({})",
+                                 actuators));
+  Eigen::MatrixXd coefficients(actuators, static_cast<Eigen::Index>(p.coefficients[0].size()));
+  for (Eigen::Index a = 0; a < actuators; ++a) {
+    if (static_cast<Eigen::Index>(p.coefficients[a].size()) != coefficients.cols())
+      throw InputError("", "polynomial", "expected as many coefficients for every actuator");
+    for (Eigen::Index i = 0; i < coefficients.cols(); ++i)
+      coefficients(a, i) = p.coefficients[a][i];
+  }
+  // Held past T until the foot leaves, as the solve's verification does (the plan's stance
+  // ends where the normal force reaches zero; cutting the torque there presses the foot back).
+  return std::make_unique<sim::PolynomialTorque>(coefficients, p.T, false);
+}
 
 std::unique_ptr<sim::Controller> stanceController(const SimulateSetup& setup) {
   const Model& model = setup.model;
@@ -39,6 +61,8 @@ std::unique_ptr<sim::Controller> stanceController(const SimulateSetup& setup) {
                                      model.actuatorCount()));
       // After the last sample the motors are off (an optimized stance profile ends at take-off).
       return std::make_unique<sim::SampledTorque>(setup.samples.times, setup.samples.torque, true);
+    case StanceTorque::Polynomial:
+      return polynomialController(setup);
   }
   throw std::invalid_argument("runSimulation: unknown stance torque");
 }
@@ -91,6 +115,45 @@ double stopNumber(const std::string& text) {
 }
 
 }  // namespace
+
+void setStanceTorqueFile(SimulateSetup& setup, const std::filesystem::path& file) {
+  const std::string name = file.string();
+  // The first line tells the formats apart: only a solution's torque.csv starts with its own.
+  // (A file that cannot be read goes to the samples' reader, which says so.)
+  std::ifstream in(file);
+  std::string first_line;
+  std::getline(in, first_line);
+  const std::string polynomial_prefix = "# format: " + std::string(files::kTorqueCsv.name) + ",";
+  if (!in || first_line.rfind(polynomial_prefix, 0) != 0) {
+    setup.stance_torque = StanceTorque::Samples;
+    setup.samples = files::readTorqueSamplesCsv(file, setup.model.actuatorCount());
+    return;
+  }
+  files::TorquePolynomialData read = files::readTorqueCsv(file);
+  const Model& model = setup.model;
+  std::string expected;
+  for (int j : model.actuatedJoints())
+    expected += (expected.empty() ? "" : ", ") + model.joints[j].name;
+  if (read.actuators.size() != static_cast<std::size_t>(model.actuatorCount()))
+    throw InputError(name, "actuator",
+                     fmt::format("expected one row per actuator of {} ({}), got {}", model.name,
+                                 expected, read.actuators.size()));
+  // The file's rows in the model's order, matched by name.
+  files::TorquePolynomialData ordered = read;
+  for (int k = 0; k < model.actuatorCount(); ++k) {
+    const std::string& joint = model.joints[model.actuatedJoints()[k]].name;
+    const auto row = std::find(read.actuators.begin(), read.actuators.end(), joint);
+    if (row == read.actuators.end())
+      throw InputError(name, "actuator",
+                       fmt::format("no row for the actuator '{}' (expected the rows {})", joint,
+                                   expected));
+    const auto index = static_cast<std::size_t>(row - read.actuators.begin());
+    ordered.actuators[k] = joint;
+    ordered.coefficients[k] = read.coefficients[index];
+  }
+  setup.stance_torque = StanceTorque::Polynomial;
+  setup.polynomial = std::move(ordered);
+}
 
 void setStopCondition(sim::SimulationOptions& options, const std::string& until) {
   if (until == "takeoff") {

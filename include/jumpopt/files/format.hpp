@@ -20,6 +20,8 @@ inline constexpr Format kSolutionJson{"jumpopt-solution", 1};
 inline constexpr Format kKnotsCsv{"jumpopt-knots", 1};
 inline constexpr Format kMidpointsCsv{"jumpopt-midpoints", 1};
 inline constexpr Format kTorqueCsv{"jumpopt-torque-polynomial", 1};
+/// Optional in a samples file (people write them by hand): see files/torque_samples.hpp.
+inline constexpr Format kTorqueSamplesCsv{"jumpopt-torque-samples", 1};
 inline constexpr Format kSearchJson{"jumpopt-search", 1};
 inline constexpr Format kSearchCsv{"jumpopt-search-grid", 1};
 inline constexpr Format kSweepCsv{"jumpopt-sweep", 1};

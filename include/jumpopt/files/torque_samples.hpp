@@ -3,7 +3,11 @@
 /// A sampled stance torque, the input of `jumpopt simulate --torque FILE.csv`: a header line
 /// (t [s], then one name per actuator), then one row of numbers per sample time, the times
 /// strictly increasing. Lines starting with '#' and blank lines are skipped, so a file may start
-/// with comments. It is a file people write by hand, so it carries no format line of its own.
+/// with comments. It is a file people write by hand, so its format line
+/// ("# format: jumpopt-torque-samples, version 1", files::kTorqueSamplesCsv) is optional: the
+/// writer below puts it first, and a file that starts with another format's line (a solution's
+/// torque.csv, whose polynomial `simulate --torque` reads by study::setStanceTorqueFile()) is
+/// refused saying what it is.
 #include <filesystem>
 #include <string>
 #include <vector>

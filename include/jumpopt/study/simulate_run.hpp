@@ -11,9 +11,11 @@
 ///     setup.start = study::startAtPosture(setup.model, 0.0775, 0.03);
 ///     const study::SimulateRun run = study::runSimulation(setup);
 ///     // run.result.bodyApex(), run.result.phases, ...
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "jumpopt/files/solution_data.hpp"
 #include "jumpopt/files/torque_samples.hpp"
 #include "jumpopt/model/model.hpp"
 #include "jumpopt/sim/simulator.hpp"
@@ -51,9 +53,12 @@ SimulationStart startAtCoordinates(const Model& model, const std::vector<double>
                                    const sim::Ground& ground = {});
 
 enum class StanceTorque {
-  Max,     ///< sim::MaxTorque pushing up (sim::pushDirections) from the stance feet
-  Zero,    ///< motors off
-  Samples  ///< SimulateSetup::samples, linear between samples, zero after the last
+  Max,      ///< sim::MaxTorque pushing up (sim::pushDirections) from the stance feet
+  Zero,     ///< motors off
+  Samples,  ///< SimulateSetup::samples, linear between samples, zero after the last
+  /// SimulateSetup::polynomial (a solution's torque.csv), held at τ(T) after T until the
+  /// take-off, as the solve's verification replays it
+  Polynomial
 };
 
 enum class FlightTorque {
@@ -66,6 +71,8 @@ struct SimulateSetup {
   SimulationStart start;
   StanceTorque stance_torque = StanceTorque::Max;
   files::TorqueSamples samples;  ///< for StanceTorque::Samples
+  /// For StanceTorque::Polynomial: one row of coefficients per actuator, in the model's order.
+  files::TorquePolynomialData polynomial;
   FlightTorque flight_torque = FlightTorque::Zero;
   double kp = 10.0;                ///< PD stiffness [N m/rad]
   double kd = 0.3;                 ///< PD damping [N m s/rad]
@@ -77,6 +84,12 @@ struct SimulateRun {
   std::string flight_controller;
   sim::SimulationResult result;
 };
+
+/// Sets the stance torque from a file, told apart by its first line: a solution's torque.csv
+/// (format jumpopt-torque-polynomial, files::readTorqueCsv(); its actuators matched to the
+/// model's by name) or samples (files::readTorqueSamplesCsv(), with or without their format
+/// line). Throws InputError naming the file.
+void setStanceTorqueFile(SimulateSetup& setup, const std::filesystem::path& file);
 
 /// Throws InputError for a PD gain that is not finite and ≥ 0 (fields "kp", "kd", with
 /// FlightTorque::Pd) or samples whose columns do not match the actuators ("samples").
