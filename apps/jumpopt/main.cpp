@@ -6,6 +6,7 @@
 #include <exception>
 #include <iostream>
 #include <new>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -16,6 +17,30 @@ namespace {
 
 constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
+
+/// CLI11 answers a word that names no command with "A subcommand is required". The first word
+/// of the command line (after the commands it names) that names none of the commands of a
+/// command that needs one gets its own message, with the commands there are; "" if none.
+std::string unknownCommand(const CLI::App& app, int argc, char** argv) {
+  const CLI::App* command = &app;
+  std::string path = "jumpopt";
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word[0] == '-' || command->get_require_subcommand_min() == 0) return {};
+    const auto named =
+        command->get_subcommands([&](const CLI::App* sub) { return sub->check_name(word); });
+    if (named.empty()) {
+      std::string names;
+      for (const CLI::App* sub : command->get_subcommands({}))
+        if (!sub->get_name().empty())  // option groups are nameless subcommands
+          names += (names.empty() ? "" : ", ") + sub->get_name();
+      return "unknown command '" + word + "' for " + path + "; the commands are: " + names;
+    }
+    command = named.front();
+    path += " " + word;
+  }
+  return {};
+}
 
 }  // namespace
 
@@ -31,6 +56,10 @@ int main(int argc, char** argv) {
     jumpopt::cli::addSolveCommand(app, action);
     jumpopt::cli::addSweepCommand(app, action);
     jumpopt::cli::addValidateCommand(app, action);
+    if (const std::string unknown = unknownCommand(app, argc, argv); !unknown.empty()) {
+      std::cerr << "jumpopt: error: " << unknown << "\nRun with --help for more information.\n";
+      return kExitUsage;
+    }
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // prints help, or the error and a usage hint

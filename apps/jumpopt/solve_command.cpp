@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,6 +25,7 @@
 #include "jumpopt/study/task_settings.hpp"
 #include "jumpopt/study/verified_solve.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
+#include "option_conflicts.hpp"
 
 namespace jumpopt::cli {
 
@@ -110,18 +112,21 @@ void addSolveCommand(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--starts", args->starts,
                   "Multistart: solve from K perturbed guesses, keep the best");
-  cmd->add_option("--processes", args->processes,
-                  "Worker processes for the starts, solved side by side (0: one per core; 1: in "
-                  "this process, see --threads)");
-  cmd->add_option("--threads", args->threads,
-                  "With --processes 1: worker threads for the starts' guesses (0: all cores)");
-  cmd->add_option("--knots", args->knots, "Override the task's N");
-  cmd->add_option("--order", args->order, "Override the task's S");
+  CLI::Option* processes = cmd->add_option(
+      "--processes", args->processes,
+      "Worker processes for the starts, solved side by side (0: one per core; 1: in "
+      "this process, see --threads)");
+  CLI::Option* threads =
+      cmd->add_option("--threads", args->threads,
+                      "With --processes 1: worker threads for the starts' guesses (0: all cores)");
+  CLI::Option* knots = cmd->add_option("--knots", args->knots, "Override the task's N");
+  CLI::Option* order = cmd->add_option("--order", args->order, "Override the task's S");
   cmd->add_option("--transcription", args->transcription,
                   trajopt::namesText(trajopt::kTranscriptionNames));
   cmd->add_option("--scheme", args->scheme,
                   trajopt::namesText(trajopt::kSchemeNames) + " (with transcription acceleration)");
-  cmd->add_option("--friction", args->friction, "Guide friction d_f on the body's z rail [N]");
+  CLI::Option* friction =
+      cmd->add_option("--friction", args->friction, "Guide friction d_f on the body's z rail [N]");
   cmd->add_option(
       "--set", args->sets,
       "NAME=VALUE: hold a task parameter at a value (the names of sweep --vary; repeatable)");
@@ -132,7 +137,19 @@ void addSolveCommand(CLI::App& app, Action& action) {
   cmd->add_option("--print-level", args->print_level, "IPOPT output level (0-12)");
   cmd->add_flag("--no-verify", args->no_verify, "Skip the open-loop simulation");
   cmd->add_flag("--no-report", args->no_report, "Do not write report.html");
-  cmd->callback([args, &action]() { action = [args]() { return runSolve(*args); }; });
+  threads->needs(processes);
+  cmd->callback([args, threads, knots, order, friction, &action]() {
+    // --threads is for the starts' guesses in this process: other --processes ignore it.
+    if (threads->count() > 0 && args->processes != 1)
+      throw CLI::ValidationError("--threads", "needs --processes 1 (got --processes " +
+                                                  std::to_string(args->processes) + ")");
+    std::map<std::string, std::string> given;
+    if (knots->count() > 0) given["knots"] = "--knots";
+    if (order->count() > 0) given["order"] = "--order";
+    if (friction->count() > 0) given["guide_friction"] = "--friction";
+    checkSettings(args->sets, "--set", given);
+    action = [args]() { return runSolve(*args); };
+  });
 }
 
 }  // namespace jumpopt::cli

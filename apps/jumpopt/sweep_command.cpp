@@ -6,6 +6,7 @@
 #include <atomic>
 #include <csignal>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -17,6 +18,7 @@
 #include "jumpopt/files/sweep_files.hpp"
 #include "jumpopt/study/solve_summary.hpp"
 #include "jumpopt/study/sweep_runner.hpp"
+#include "option_conflicts.hpp"
 
 namespace jumpopt::cli {
 
@@ -179,30 +181,42 @@ void addSweepCommand(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--shard", setup.shard,
                   "i/n: run every n-th point starting at the i-th (1 <= i <= n)");
-  cmd->add_flag("--resume", args->resume, "Continue the sweep in OUTDIR: skip its finished points");
-  cmd->add_flag("--retry-failed", args->retry_failed,
-                "With --resume: solve the failed points again");
-  cmd->add_flag("--overwrite", args->overwrite, "Discard an existing sweep in OUTDIR");
-  cmd->add_option("--knots", args->knots, "Override the task's N");
+  CLI::Option* resume = cmd->add_flag("--resume", args->resume,
+                                      "Continue the sweep in OUTDIR: skip its finished points");
+  CLI::Option* retry = cmd->add_flag("--retry-failed", args->retry_failed,
+                                     "With --resume: solve the failed points again");
+  CLI::Option* overwrite =
+      cmd->add_flag("--overwrite", args->overwrite, "Discard an existing sweep in OUTDIR");
+  CLI::Option* knots = cmd->add_option("--knots", args->knots, "Override the task's N");
   cmd->add_option("--set", setup.sets,
                   "NAME=VALUE: hold a task parameter at a value (any NAME of --vary; repeatable)");
   cmd->add_option(
       "--motor-envelope", setup.motor_envelope,
       "paper (eq. 17: braking limited like driving) or robot (each motor's braking, as simulated)");
-  cmd->add_option("--friction", args->friction, "Guide friction d_f on the body's z rail [N]");
+  CLI::Option* friction =
+      cmd->add_option("--friction", args->friction, "Guide friction d_f on the body's z rail [N]");
   cmd->add_option("--starts", args->starts, "Multistart per point (default: the task file's)");
   cmd->add_option("--print-level", args->print_level, "IPOPT output level (0-12)");
   cmd->add_option(
       "--processes", args->processes,
       "Worker processes, each solving a contiguous block of the points as a warm-started chain "
       "(0: one per core, at most one per 4 points; 1: in this process)");
-  cmd->add_flag("--cold", setup.cold, "Start every point from the default guess (no warm start)");
-  cmd->add_flag("--primal-warm-start", setup.primal_only,
-                "Warm-start from the neighbour's trajectory only, not its multipliers");
-  cmd->add_flag("--no-verify", setup.no_verify, "Skip the open-loop simulations");
-  cmd->add_flag("--simulation-files", args->simulation_files,
-                "Also write each point's simulation.{json,csv} (about 0.5 MB a point)");
+  CLI::Option* cold = cmd->add_flag("--cold", setup.cold,
+                                    "Start every point from the default guess (no warm start)");
+  CLI::Option* primal =
+      cmd->add_flag("--primal-warm-start", setup.primal_only,
+                    "Warm-start from the neighbour's trajectory only, not its multipliers");
+  CLI::Option* no_verify =
+      cmd->add_flag("--no-verify", setup.no_verify, "Skip the open-loop simulations");
+  CLI::Option* simulation_files =
+      cmd->add_flag("--simulation-files", args->simulation_files,
+                    "Also write each point's simulation.{json,csv} (about 0.5 MB a point)");
   cmd->add_flag("--no-report", args->no_report, "Do not write report.html");
+  // Contradictions are usage errors (exit 2), not a silent choice of one of the two.
+  resume->excludes(overwrite);
+  retry->needs(resume);
+  cold->excludes(primal);
+  no_verify->excludes(simulation_files);  // the simulation files are the verification's
   cmd->require_subcommand(0, 1);
 
   CLI::App* merge_cmd =
@@ -213,9 +227,19 @@ void addSweepCommand(CLI::App& app, Action& action) {
   merge_cmd->add_flag("--no-report", merge->no_report, "Do not write report.html");
   merge_cmd->callback([merge, &action]() { action = [merge]() { return runMerge(*merge); }; });
 
-  cmd->callback([args, merge_cmd, &action]() {
+  cmd->callback([args, merge_cmd, knots, friction, &action]() {
     if (merge_cmd->parsed()) return;
     if (args->setup.task_path.empty()) throw CLI::RequiredError("task");
+    std::map<std::string, std::string> given;
+    if (knots->count() > 0) given["knots"] = "--knots";
+    if (friction->count() > 0) given["guide_friction"] = "--friction";
+    if (const std::string varied = settingName(args->setup.vary); !varied.empty()) {
+      if (given.count(varied) > 0)
+        throw CLI::ValidationError("--vary", "varies " + varied + ", which " + given[varied] +
+                                                 " holds at one value");
+      given[varied] = "--vary " + args->setup.vary;
+    }
+    checkSettings(args->setup.sets, "--set", given);
     action = [args]() { return runSweep(*args); };
   });
 }

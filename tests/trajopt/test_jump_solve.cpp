@@ -411,7 +411,7 @@ TEST(JumpSolveCli, BadOptionsAndTaskErrorsNameTheirSource) {
       {"--starts 0", "--starts: expected a whole number from 1 to 10000, got 0"},
       {"--print-level 99", "--print-level: expected a whole number from 0 to 12, got 99"},
       {"--processes -1", "--processes: expected a whole number from 0 to 1024, got -1"},
-      {"--threads -1", "--threads: expected a whole number from 0 to 1024, got -1"},
+      {"--threads -1 --processes 1", "--threads: expected a whole number from 0 to 1024, got -1"},
       {"--friction -1", "--friction: guide_friction: expected d_f >= 0 [N], got -1"},
       {"--friction nan", "--friction: guide_friction: expected a finite value"},
   };
