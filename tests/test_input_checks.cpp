@@ -197,6 +197,7 @@ TEST(CommandLine, ContradictoryOptionsAreUsageErrors) {
       {"simulate '" + kLeg + "' --q 0,0.05,-1,2.7 --seed -1,2.7", "--seed"},
       {"simulate '" + kLeg + "' --kp 5", "--flight pd"},
       {"simulate '" + kLeg + "' --until time:0.1 --time-limit 1", "--until time:T"},
+      {"model export '" + kLeg + "' --urdf --slope 10", "--slope requires --mjcf"},
   };
   for (const auto& [arguments, named] : cases) {
     const CliResult r = runCli(arguments + out, dir);

@@ -52,9 +52,11 @@ void addModelExportCommand(CLI::App& model, Action& action) {
       model.add_subcommand("export", "Write a robot in another format (--urdf or --mjcf)");
   cmd->add_option("robot", args->robot, "Robot file (YAML)")->required();
   cmd->add_flag("--urdf", args->urdf, "URDF (x-z plane), readable by model import (docs/urdf.md)");
-  cmd->add_flag("--mjcf", args->mjcf, "MuJoCo's MJCF (docs/mujoco.md)");
+  CLI::Option* mjcf = cmd->add_flag("--mjcf", args->mjcf, "MuJoCo's MJCF (docs/mujoco.md)");
   cmd->add_option("-o,--output", args->output, "File to write (default: stdout)");
-  cmd->add_option("--slope", args->slope_deg, "Ground slope [deg] (MJCF)")->capture_default_str();
+  cmd->add_option("--slope", args->slope_deg, "Ground slope [deg] (MJCF)")
+      ->capture_default_str()
+      ->needs(mjcf);  // the URDF has no ground: a slope there would be ignored
   cmd->callback([&action, args] {
     if (args->urdf == args->mjcf)
       throw CLI::ValidationError("model export", "give one format: --urdf or --mjcf");
