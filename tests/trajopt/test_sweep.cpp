@@ -689,7 +689,8 @@ TEST(SweepCli, OutOfRangeOptionsAreErrorsBeforeAnyWork) {
        "--starts: expected a whole number from 1 to 10000, got 0"},
       {withArgs(sweepArgs(vary, out), {"--print-level", "-5"}),
        "--print-level: expected a whole number from 0 to 12, got -5"},
-      {withArgs(sweepArgs(vary, out), {"--friction", "nan"}),
+      // (Not with --vary guide_friction, which --friction would contradict: a usage error.)
+      {withArgs(sweepArgs("slope=0,5", out), {"--friction", "nan"}),
        "--friction: guide_friction: expected a finite value"},
   };
   for (const auto& [args, message] : cases) {
