@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
     jumpopt::cli::addSolveCommand(app, action);
     jumpopt::cli::addSweepCommand(app, action);
     jumpopt::cli::addValidateCommand(app, action);
+    jumpopt::cli::addExportCommand(app, action);
     if (const std::string unknown = unknownCommand(app, argc, argv); !unknown.empty()) {
       std::cerr << "jumpopt: error: " << unknown << "\nRun with --help for more information.\n";
       return kExitUsage;

@@ -48,6 +48,7 @@ struct SolveArgs {
   int print_level = cli::kNotGiven;
   bool no_verify = false;
   bool no_report = false;
+  bool mat = false;
 };
 
 int runSolve(const SolveArgs& args) {
@@ -98,6 +99,7 @@ int runSolve(const SolveArgs& args) {
     std::cout << "robot       " << (dir / "robot.yaml").string() << " (the optimized design)\n";
   std::cout << "results     " << (dir / "solution.json").string() << "\n";
   if (!args.no_report) writeReportFor(dir.string(), "");
+  if (args.mat) writeMatFor(dir.string());
   return s.success() ? 0 : 1;
 }
 
@@ -137,6 +139,7 @@ void addSolveCommand(CLI::App& app, Action& action) {
   cmd->add_option("--print-level", args->print_level, "IPOPT output level (0-12)");
   cmd->add_flag("--no-verify", args->no_verify, "Skip the open-loop simulation");
   cmd->add_flag("--no-report", args->no_report, "Do not write report.html");
+  addMatFlag(*cmd, args->mat, "Also write OUTDIR/solution.mat");
   threads->needs(processes);
   cmd->callback([args, threads, knots, order, friction, &action]() {
     // --threads is for the starts' guesses in this process: other --processes ignore it.
