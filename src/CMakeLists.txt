@@ -12,6 +12,7 @@ add_library(jumpopt_core
   io/number_text.cpp
   io/atomic_file.cpp
   io/folder_lock.cpp
+  io/output_folder.cpp
   files/simulation_files.cpp
   files/search_files.cpp
   files/torque_samples.cpp

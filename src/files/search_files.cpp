@@ -250,10 +250,14 @@ std::string searchJson(const study::SearchSetup& setup, const study::SearchResul
                       {"search", gridJson(grid, setup.friction, kGridCsv)}};
   if (result.calibration)
     out["calibration"] = calibrationJson(*result.calibration, result.options.metric);
-  return out.dump(2) + "\n";
+  // The robot file's path may hold bytes that are not UTF-8 (Linux paths are bytes): written
+  // with U+FFFD, since the path is for the reader's information and the search's work is done.
+  return out.dump(2, ' ', false, ordered_json::error_handler_t::replace) + "\n";
 }
 
-SearchData readSearchJson(const std::filesystem::path& file) {
+namespace {
+
+SearchData readSearchJsonUnguarded(const std::filesystem::path& file) {
   const json doc = detail::parseJsonFile(file);
   const Reader r(file);
   r.checkFormat(doc, kSearchJson);
@@ -282,6 +286,12 @@ SearchData readSearchJson(const std::filesystem::path& file) {
   if (doc.contains("calibration") && !doc["calibration"].is_null())
     out.calibration = readCalibration(r, doc["calibration"], file);
   return out;
+}
+
+}  // namespace
+
+SearchData readSearchJson(const std::filesystem::path& file) {
+  return detail::guardedRead(file, [&] { return readSearchJsonUnguarded(file); });
 }
 
 void writeSearchFolder(const std::filesystem::path& dir, const study::SearchSetup& setup,

@@ -75,7 +75,9 @@ void readSummaryExtras(const Reader& r, const json& doc, const json& summary, So
 
 }  // namespace
 
-SolutionData readSolutionJson(const std::filesystem::path& file) {
+namespace {
+
+SolutionData readSolutionJsonUnguarded(const std::filesystem::path& file) {
   const json doc = detail::parseJsonFile(file);
   const Reader r(file);
   r.checkFormat(doc, kSolutionJson);
@@ -154,6 +156,12 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
     s.robot_motor_envelope = envelope == "robot";
   }
   return s;
+}
+
+}  // namespace
+
+SolutionData readSolutionJson(const std::filesystem::path& file) {
+  return detail::guardedRead(file, [&] { return readSolutionJsonUnguarded(file); });
 }
 
 CsvTable readKnotsCsv(const std::filesystem::path& file) {

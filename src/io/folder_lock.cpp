@@ -12,6 +12,7 @@
 #include <string>
 
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/io/output_folder.hpp"
 
 namespace jumpopt::io {
 
@@ -54,7 +55,7 @@ void recordHolder(int fd) {
 }  // namespace
 
 FolderLock FolderLock::claim(const std::filesystem::path& dir) {
-  std::filesystem::create_directories(dir);
+  createOutputFolder(dir);  // says what is wrong with the path (a file, a parent a file)
   std::string key = std::filesystem::weakly_canonical(dir).string();
   const std::lock_guard<std::mutex> guard(registryMutex());
   HeldFolder& held = registry()[key];
