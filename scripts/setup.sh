@@ -14,6 +14,7 @@ packages=(
   gnuplot-nox fonts-dejavu-core  # the report's figures (jumpopt report), and their font
   chromium                       # the report tests render the HTML page headless
   libmujoco-dev libqhull-dev  # jumpopt::mujoco: MJCF export, `jumpopt validate`
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib  # python/, its tests
 )
 
 missing=()

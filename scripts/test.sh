@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up the machine and runs every test: first the formatting check (clang-format, the repo's
 # .clang-format, on every C++ file git tracks), then two stages:
-#   1. Release build in build/ (tests and benchmarks built), ctest;
+#   1. Release build in build/ (tests, benchmarks and the Python package built), ctest (with
+#      the pytest suite, python/tests/);
 #   2. AddressSanitizer + UBSan build in build-asan/ (benchmarks off), ctest without the tests
 #      labelled "long" (minutes-long NLP regressions; the Release stage runs them), the browser
 #      test and the packaging test (tests/CMakeLists.txt: they check nothing instrumented). Debug at -O1 -g1:
@@ -46,7 +47,7 @@ stage_done "Release tests"
 stage "stage 2/2: sanitized build (ASan + UBSan, Debug -O1 -g1) in build-asan/"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
   -DJUMPOPT_BUILD_TESTS=ON -DJUMPOPT_BUILD_BENCHMARKS=OFF -DJUMPOPT_BUILD_EXAMPLES=OFF -DJUMPOPT_BUILD_IPOPT=ON \
-  -DJUMPOPT_SANITIZE=ON
+  -DJUMPOPT_BUILD_PYTHON=OFF -DJUMPOPT_SANITIZE=ON
 cmake --build build-asan -j "${jobs}"
 stage_done "sanitized build"
 
