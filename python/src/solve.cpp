@@ -21,6 +21,7 @@ namespace {
 struct SolveHandle {
   TaskHandle task;
   study::VerifiedSolve solve;
+  double solve_seconds = 0.0;  ///< the wall time of study::solveVerified inside the call
   const trajopt::JumpTrajectory& trajectory() const { return solve.solution.trajectory; }
 };
 
@@ -48,9 +49,12 @@ SolveHandle solveTask(const TaskHandle& task, std::optional<int> starts, bool ve
                       const std::string& warm_start) {
   const study::VerifiedSolveOptions options =
       solveOptions(task, starts, verify, processes, threads, print_level, warm_start);
-  SolveHandle handle{task, {}};
+  SolveHandle handle{task, {}, 0.0};
   py::gil_scoped_release release;  // minutes for a large task; nothing here touches Python
+  const auto start = std::chrono::steady_clock::now();
   handle.solve = study::solveVerified(task.file, options, task.label);
+  handle.solve_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return handle;
 }
 
@@ -121,6 +125,9 @@ void bindResult(py::class_<SolveHandle>& c) {
             return files::solutionJsonText(s.task.file, s.solve.solution);
           },
           "solution.json's text, as save() writes it.")
+      .def_property_readonly(
+          "_solve_seconds", [](const SolveHandle& s) { return s.solve_seconds; },
+          "The wall time of the library's solve inside the call [s] (the overhead benchmark).")
       .def_property_readonly("summary_lines", &summaryLines,
                              "The (label, text) lines `jumpopt solve` prints.")
       .def("__str__", &summaryText)
