@@ -94,10 +94,12 @@ class Task:
         return cls(data, base_dir, label)
 
     def _checked(self, data, settings, path=""):
+        """The task of `data` (or of the file `path`, unchanged) with `settings`, checked."""
         text = "" if path else _yaml_text(data)
         return _jumpopt._parse_task(text, self._label, self._base_dir, settings, path)
 
     def _change(self, data=None, settings=None):
+        """Replaces the fields or the settings if the task they make passes the checks."""
         data = self._data if data is None else data
         settings = self._settings if settings is None else settings
         path = self._path if data is self._data else ""  # else no longer the file's content

@@ -72,20 +72,20 @@ py::dict kinematicsDict(const Model& model, const FrameKinematics<double>& kin) 
   return out;
 }
 
-}  // namespace
+constexpr const char* kRobotDoc =
+    R"(A planar robot: a robot file's model (the body, the joints with their links, the feet, the
+motors, the guides) and its kinematics and dynamics, the same C++ code the simulator and the
+optimizer run. q and qd are 1-D arrays in the order of `coordinates`.)";
 
-void bindModel(py::module_& m) {
-  py::class_<RobotHandle>(m, "Robot",
-                          R"(A planar robot: a robot file's model (the body, the joints with
-their links, the feet, the motors, the guides) and its kinematics and dynamics, the same C++ code
-the simulator and the optimizer run. q and qd are 1-D arrays in the order of `coordinates`.)")
-      .def_static(
-          "load",
-          [](const std::filesystem::path& path) {
-            return RobotHandle{loadRobotFile(path.string()), path.string()};
-          },
-          py::arg("path"),
-          "Loads a robot file (YAML). Raises InputError naming the file and the field.")
+/// Loading and what the robot file describes.
+void bindDescription(py::class_<RobotHandle>& c) {
+  c.def_static(
+       "load",
+       [](const std::filesystem::path& path) {
+         return RobotHandle{loadRobotFile(path.string()), path.string()};
+       },
+       py::arg("path"),
+       "Loads a robot file (YAML). Raises InputError naming the file and the field.")
       .def_static(
           "from_yaml",
           [](const std::string& text, const std::string& label) {
@@ -129,14 +129,18 @@ the simulator and the optimizer run. q and qd are 1-D arrays in the order of `co
           "mass", [](const RobotHandle& r) { return r.model.totalMass(); }, "The total mass [kg].")
       .def_property_readonly(
           "gravity", [](const RobotHandle& r) { return r.model.gravity; },
-          "The magnitude of gravity along -z [m/s^2].")
-      .def(
-          "mass_matrix",
-          [](const RobotHandle& r, const py::handle& q) {
-            const auto kin = kinematics(r.model, q, py::none());
-            return toArray(Eigen::MatrixXd(massMatrix(r.model, kin)));
-          },
-          py::arg("q"), "M(q), n x n, symmetric positive definite.")
+          "The magnitude of gravity along -z [m/s^2].");
+}
+
+/// The kinematics and dynamics at a state, and the robot as text.
+void bindDynamics(py::class_<RobotHandle>& c) {
+  c.def(
+       "mass_matrix",
+       [](const RobotHandle& r, const py::handle& q) {
+         const auto kin = kinematics(r.model, q, py::none());
+         return toArray(Eigen::MatrixXd(massMatrix(r.model, kin)));
+       },
+       py::arg("q"), "M(q), n x n, symmetric positive definite.")
       .def(
           "nonlinear_effects",
           [](const RobotHandle& r, const py::handle& q, const py::handle& qd) {
@@ -189,6 +193,14 @@ the simulator and the optimizer run. q and qd are 1-D arrays in the order of `co
         return "<jumpopt.Robot '" + r.model.name + "', " + std::to_string(r.model.dof()) +
                " coordinates>";
       });
+}
+
+}  // namespace
+
+void bindModel(py::module_& m) {
+  py::class_<RobotHandle> robot(m, "Robot", kRobotDoc);
+  bindDescription(robot);
+  bindDynamics(robot);
 }
 
 }  // namespace jumpopt::python

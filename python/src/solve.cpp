@@ -103,7 +103,8 @@ std::string summaryText(const SolveHandle& s) {
   return text;
 }
 
-void bindResult(py::class_<SolveHandle>& c) {
+/// How the solve ended and what it found, as solution.json and `jumpopt solve` say.
+void bindOutcome(py::class_<SolveHandle>& c) {
   c.def_property_readonly(
        "status", [](const SolveHandle& s) { return s.solve.statusText(); },
        "\"solved\", or the solver status's name (\"Infeasible\", \"IterationLimit\", ...).")
@@ -130,10 +131,14 @@ void bindResult(py::class_<SolveHandle>& c) {
           "The wall time of the library's solve inside the call [s] (the overhead benchmark).")
       .def_property_readonly("summary_lines", &summaryLines,
                              "The (label, text) lines `jumpopt solve` prints.")
-      .def("__str__", &summaryText)
-      .def_property_readonly(
-          "t", [](const SolveHandle& s) { return toArray(s.trajectory().time); },
-          "The knots' times [s], shape (N,).")
+      .def("__str__", &summaryText);
+}
+
+/// The trajectory as arrays, the torque polynomial, the verification, the files.
+void bindTrajectory(py::class_<SolveHandle>& c) {
+  c.def_property_readonly(
+       "t", [](const SolveHandle& s) { return toArray(s.trajectory().time); },
+       "The knots' times [s], shape (N,).")
       .def_property_readonly(
           "q", [](const SolveHandle& s) { return byKnot(s.trajectory().q); },
           "The coordinates at the knots, shape (N, n), columns in `coordinates` order.")
@@ -200,13 +205,16 @@ void bindResult(py::class_<SolveHandle>& c) {
           "simulation.json/csv, robot.yaml, ...), without the report (jumpopt.report(DIR)).");
 }
 
+constexpr const char* kResultDoc =
+    R"(A verified solve's outcome: a failed solve is a Result with its status (and the last
+iterate), not an exception. Arrays are time-major: one row per knot.)";
+
 }  // namespace
 
 void bindSolve(py::module_& m) {
-  py::class_<SolveHandle> result(m, "Result",
-                                 R"(A verified solve's outcome: a failed solve is a Result
-with its status (and the last iterate), not an exception. Arrays are time-major: one row per knot.)");
-  bindResult(result);
+  py::class_<SolveHandle> result(m, "Result", kResultDoc);
+  bindOutcome(result);
+  bindTrajectory(result);
   m.def("_solve", &solveTask, py::arg("task"), py::arg("starts"), py::arg("verify"),
         py::arg("processes"), py::arg("threads"), py::arg("print_level"), py::arg("warm_start"),
         "study::solveVerified on a checked task (jumpopt.solve's engine).");

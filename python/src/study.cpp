@@ -311,7 +311,7 @@ py::dict runSweep(const TaskHandle& task, const SweepArgs& args) {
 }
 
 void bindSweep(py::module_& m) {
-  py::class_<SweepArgs>(m, "_SweepArgs")
+  py::class_<SweepArgs>(m, "_SweepArgs", "jumpopt.sweep's keyword arguments.")
       .def(py::init<>())
       .def_readwrite("parameter", &SweepArgs::parameter)
       .def_readwrite("values", &SweepArgs::values)
@@ -334,7 +334,7 @@ void bindSweep(py::module_& m) {
 }  // namespace
 
 void bindStudy(py::module_& m) {
-  py::class_<SimulateArgs>(m, "_SimulateArgs")
+  py::class_<SimulateArgs>(m, "_SimulateArgs", "jumpopt.simulate's keyword arguments.")
       .def(py::init<>())
       .def_readwrite("p", &SimulateArgs::p)
       .def_readwrite("z1", &SimulateArgs::z1)

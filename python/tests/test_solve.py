@@ -126,3 +126,27 @@ def test_a_changed_task_solves_as_the_cli_with_set(tmp_path):
     cli = read_json(tmp_path / "solution.json")
     assert ours.summary["h_max_predicted"] == pytest.approx(cli["summary"]["h_max_predicted"], rel=TOLERANCE)
     assert ours.summary["h_max_predicted"] < 1.9  # friction lowers the jump
+
+
+def test_a_solve_releases_the_gil():
+    # A thread counts while the main thread solves: with the GIL released it runs alongside
+    # (tens of thousands of increments in a 60 ms solve); with the GIL held through the C++ call
+    # it could not run at all until the call returned (a handful at most).
+    import threading
+
+    counter, done = [0], threading.Event()
+
+    def count():
+        while not done.is_set():
+            counter[0] += 1
+
+    thread = threading.Thread(target=count)
+    thread.start()
+    try:
+        result = jumpopt.solve(MAX_HEIGHT, verify=False)
+        during = counter[0]
+    finally:
+        done.set()
+        thread.join()
+    assert result.success
+    assert during > 100
