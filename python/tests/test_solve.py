@@ -129,24 +129,32 @@ def test_a_changed_task_solves_as_the_cli_with_set(tmp_path):
 
 
 def test_a_solve_releases_the_gil():
-    # A thread counts while the main thread solves: with the GIL released it runs alongside
-    # (tens of thousands of increments in a 60 ms solve); with the GIL held through the C++ call
-    # it could not run at all until the call returned (a handful at most).
+    # A second thread notes the time as it runs while the main thread solves (N = 60: about half
+    # a second). With the GIL held through the C++ call it could not run between the call's
+    # start plus one switch interval (5 ms) and the call's end; released, it runs all along.
+    import sys
     import threading
+    import time
 
-    counter, done = [0], threading.Event()
+    task = jumpopt.Task.load(MAX_HEIGHT)
+    task.set("knots", 60)
+    seen, done = [], threading.Event()
 
-    def count():
+    def note_times():
         while not done.is_set():
-            counter[0] += 1
+            seen.append(time.perf_counter())
+            time.sleep(0.001)
 
-    thread = threading.Thread(target=count)
+    thread = threading.Thread(target=note_times)
     thread.start()
     try:
-        result = jumpopt.solve(MAX_HEIGHT, verify=False)
-        during = counter[0]
+        start = time.perf_counter()
+        result = jumpopt.solve(task, verify=False)
+        end = time.perf_counter()
     finally:
         done.set()
         thread.join()
     assert result.success
-    assert during > 100
+    margin = 4 * sys.getswitchinterval()
+    inside = [t for t in seen if start + margin < t < end - margin]
+    assert end - start > 4 * margin and len(inside) >= 10
