@@ -59,14 +59,21 @@ install(FILES ${python_sources} DESTINATION ${JUMPOPT_PYTHON_INSTALL_DIR}/jumpop
 
 # The pytest suite (python/tests/), one CTest test per test file so that ctest -j spreads them.
 if(JUMPOPT_BUILD_TESTS)
+  # The package from the build tree, the CLI to compare with, figures without a display, and no
+  # __pycache__ written into the source tree.
+  set(python_test_environment
+    PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}
+    JUMPOPT_CLI=$<TARGET_FILE:jumpopt>
+    JUMPOPT_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    MPLBACKEND=Agg
+    PYTHONDONTWRITEBYTECODE=1)
   file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(test ${python_tests})
     get_filename_component(name ${test} NAME_WE)
     add_test(NAME python_${name}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test}
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-    set_tests_properties(python_${name} PROPERTIES ENVIRONMENT
-      "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};JUMPOPT_CLI=$<TARGET_FILE:jumpopt>;JUMPOPT_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+    set_tests_properties(python_${name} PROPERTIES ENVIRONMENT "${python_test_environment}")
   endforeach()
   add_test(NAME python_install_and_import
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
