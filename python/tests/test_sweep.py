@@ -137,3 +137,18 @@ def test_an_unknown_parameter_is_an_input_error():
 def test_a_bad_value_is_a_row_not_an_exception():
     (row,) = jumpopt.sweep(quick_task(), "mu", [-1.0])
     assert row["status"] == "invalid" and row["message"]
+
+
+def test_a_python_sweep_of_the_task_file_resumes_the_clis(tmp_path):
+    # The same request as the CLI's (the file, the parameter, the values): the same fingerprint,
+    # so resume=True finds every point finished instead of refusing another sweep.
+    from conftest import MAX_HEIGHT
+    run_cli("sweep", MAX_HEIGHT, "--vary", "guide_friction=0,1", "--processes", "1", "--no-report",
+            "-o", tmp_path)
+    solved_again = []
+    rows = jumpopt.sweep(MAX_HEIGHT, "guide_friction", [0, 1], output=tmp_path, resume=True,
+                         progress=solved_again.append)
+    assert len(rows) == 2 and solved_again == []
+    with pytest.raises(jumpopt.InputError) as error:
+        jumpopt.sweep(MAX_HEIGHT, "guide_friction", [0, 2], output=tmp_path, resume=True)
+    assert "different sweep" in error.value.message
