@@ -80,6 +80,9 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
       {"h_max_predicted", s.predicted_apex},
       {"h_max_simulated", v.ran ? nullable(v.simulated_apex) : json(nullptr)},
       {"h_max_simulated_flight", v.ran ? nullable(v.simulated_flight_apex) : json(nullptr)},
+      // The simulation's verdict on the plan (trajopt/verification_verdict.hpp): a plan can be
+      // "solved" by the solver and "contradicted" by the simulation.
+      {"verification", {{"status", trajopt::toString(v.status)}, {"reason", v.reason}}},
       {"height_metric", sim::toString(task.height_metric)},
       {"p", t.foot_x.empty() ? json(nullptr) : json(t.foot_x[0])},
       {"z1", iz >= 0 ? json(t.q(iz, 0)) : json(nullptr)},
@@ -294,8 +297,11 @@ void writeSolutionFiles(const std::filesystem::path& dir, const TaskFile& file,
   if (s.trajectory.tau_coefficients.size() > 0)
     io::writeFileAtomically(dir / "torque.csv", torqueCsv(file, s.trajectory));
   if (s.verification.ran && simulation) {
-    files::writeSimulationJson(dir / "simulation.json", file.task.model, s.verification.simulation);
-    files::writeSimulationCsv(dir / "simulation.csv", file.task.model, s.verification.simulation);
+    // The robot the verification simulated: a design task's, with the optimized γ and links
+    // (the task's model would put the take-off state on other legs: another ballistic apex).
+    const Model designed = trajopt::designedModel(file.task, s.trajectory);
+    files::writeSimulationJson(dir / "simulation.json", designed, s.verification.simulation);
+    files::writeSimulationCsv(dir / "simulation.csv", designed, s.verification.simulation);
   }
 }
 
