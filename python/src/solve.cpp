@@ -107,10 +107,15 @@ std::string summaryText(const SolveHandle& s) {
 void bindOutcome(py::class_<SolveHandle>& c) {
   c.def_property_readonly(
        "status", [](const SolveHandle& s) { return s.solve.statusText(); },
-       "\"solved\", or the solver status's name (\"Infeasible\", \"IterationLimit\", ...).")
+       "\"solved\", \"contradicted\" (solved, but the simulation contradicts the plan), or the "
+       "solver status's name (\"Infeasible\", \"IterationLimit\", ...).")
       .def_property_readonly(
           "success", [](const SolveHandle& s) { return s.solve.success(); },
           "Whether the solver converged (to its tolerance or its acceptable level).")
+      .def_property_readonly(
+          "contradicted", [](const SolveHandle& s) { return s.solve.contradicted(); },
+          "The solver succeeded but the open-loop simulation contradicts the plan (status "
+          "\"contradicted\"): not a result to use.")
       .def_property_readonly(
           "message", [](const SolveHandle& s) { return s.solve.solution.result.message; },
           "What the solver said, and for a failure why.")

@@ -45,6 +45,7 @@ def test_the_arrays_are_the_knots_of_solution_json(max_height_result):
 def test_status_and_summary(max_height_result):
     r = max_height_result
     assert r.status == "solved" and r.success and r.iterations > 0
+    assert not r.contradicted  # the simulation confirms the plan (within 3.2 % at N = 15)
     s = r.summary
     assert s["h_max_predicted"] == pytest.approx(r.predicted_apex, rel=1e-15)
     # The paper's optimum: about 2 m (README: 2.07 m simulated at N = 60; N = 15 predicts 3 % low).
