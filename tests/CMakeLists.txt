@@ -9,9 +9,12 @@ set(JUMPOPT_MIXED_TESTS test_jump_solve test_jump_problem test_sweep)
 # test), and the browser test, whose time (19 s there) is Chromium's, which is not instrumented,
 # rendering a page that the other report tests write under the sanitizers.
 # The hostile-name tests run every command and Chromium twice; their escaping and readers run
-# under the sanitizers in test_escape and the report tests.
+# under the sanitizers in test_escape and the report tests. The MuJoCo tests' time is MuJoCo's
+# (not instrumented) and the model they export is built by code test_urdf_* checks sanitized;
+# test_urdf_solve and test_mat_cli run whole CLI solves whose code paths the trajopt and
+# test_mat_files tests run sanitized. Left out to keep CI's time (about 40 s of compiling each).
 set(JUMPOPT_UNSANITIZED_TESTS ${JUMPOPT_LONG_TESTS} test_report_browser test_hostile_names
-    test_hostile_result_files)
+    test_hostile_result_files test_mujoco_model test_mujoco_replay test_urdf_solve test_mat_cli)
 
 function(jumpopt_add_test_file source)
   get_filename_component(name ${source} NAME_WE)
