@@ -14,11 +14,9 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "jumpopt/files/result_folder.hpp"
-#include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/escape.hpp"
-#include "jumpopt/io/output_folder.hpp"
+#include "jumpopt/io/folder_lock.hpp"
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/sim/grid_search.hpp"
 #include "jumpopt/study/simulate_run.hpp"
@@ -116,16 +114,14 @@ study::SimulateSetup setupFrom(const SimulateArgs& args) {
 int runSimulate(const SimulateArgs& args) {
   const study::SimulateSetup setup = setupFrom(args);
   const std::filesystem::path dir(args.output);
-  io::createOutputFolder(dir);
+  // Claimed before simulating, so that a second run into the folder fails at once.
+  const io::FolderLock claim = io::FolderLock::claim(dir);
   const study::SimulateRun run = study::runSimulation(setup);
   std::cout << io::terminalText(fmt::format("robot: {} ({})\n", setup.model.name, args.robot) +
                                 study::summaryText(setup, run));
-  const std::filesystem::path csv = dir / "simulation.csv";
-  const std::filesystem::path json = dir / "simulation.json";
-  files::writeSimulationCsv(csv, setup.model, run.result);
-  files::writeSimulationJson(json, setup.model, run.result);
-  std::cout << "wrote " << csv.string() << " and " << json.string() << "\n";
-  files::copyRobotFile(args.robot, dir);  // the folder is self-contained: `jumpopt report DIR`
+  const auto written = study::writeSimulateFolder(dir, setup, run, args.robot);
+  std::cout << io::terminalText("wrote " + written[0].string() + " and " + written[1].string())
+            << "\n";
   if (!args.no_report) writeReportFor(dir.string());
   if (!run.result.ok()) {
     std::cerr << "jumpopt: error: the simulation did not complete: "

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/io/folder_lock.hpp"
 #include "mat_variables.hpp"
 
 namespace jumpopt::files {
@@ -241,6 +242,7 @@ std::vector<fs::path> exportMatFiles(const fs::path& dir) {
     throw InputError(dir.string(), "",
                      "no solution.json or sweep.csv here: expected a folder written by jumpopt "
                      "solve or jumpopt sweep");
+  const io::FolderLock claim = io::FolderLock::claim(dir);  // one writer per folder
   std::vector<fs::path> written;
   if (fs::exists(solution)) {
     writeSolutionMat(dir / "solution.mat", readSolutionJson(solution));

@@ -10,8 +10,10 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "jumpopt/files/result_folder.hpp"
 #include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/io/folder_lock.hpp"
 #include "jumpopt/io/number_text.hpp"
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/sim/controllers.hpp"
@@ -281,6 +283,19 @@ std::string summaryText(const SimulateSetup& setup, const SimulateRun& run) {
       fmt::format("phases: {}, events: {}, steps: {}, rhs evaluations: {}\n", result.phases.size(),
                   result.events.size(), result.steps, result.rhs_evaluations);
   return out;
+}
+
+std::vector<std::filesystem::path> writeSimulateFolder(const std::filesystem::path& dir,
+                                                       const SimulateSetup& setup,
+                                                       const SimulateRun& run,
+                                                       const std::filesystem::path& robot_file) {
+  const io::FolderLock claim = io::FolderLock::claim(dir);
+  const std::filesystem::path csv = dir / "simulation.csv";
+  const std::filesystem::path json = dir / "simulation.json";
+  files::writeSimulationCsv(csv, setup.model, run.result);
+  files::writeSimulationJson(json, setup.model, run.result);
+  files::copyRobotFile(robot_file, dir);
+  return {csv, json};
 }
 
 }  // namespace jumpopt::study

@@ -138,5 +138,24 @@ TEST(SolveCli, ASecondRunIntoAHeldFolderFailsAtOnceNamingTheFolderAndThePid) {
   fs::remove_all(dir);
 }
 
+TEST(SimulateCli, ASecondRunIntoAHeldFolderFailsAtOnceAndWritesNothing) {
+  const fs::path dir = freshDir("held_simulate");
+  const fs::path out = dir / "out";
+  const pid_t holder = holdInChild(out);
+  const std::string robot = std::string(JUMPOPT_SOURCE_DIR) + "/robots/single_dof_leg.yaml";
+  const test::CliResult r =
+      test::runCli("simulate '" + robot + "' --p 0.0775 --z1 0.03 --until apex --no-report -o '" +
+                       out.string() + "'",
+                   dir);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("another jumpopt run (pid " + std::to_string(holder) + ")"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.out.find("take-off"), std::string::npos) << "it simulated before claiming: " << r.out;
+  EXPECT_FALSE(fs::exists(out / "simulation.json"));
+  endChild(holder);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace jumpopt

@@ -99,6 +99,14 @@ void validate(const SimulateSetup& setup);
 /// complete is a value (result.status).
 SimulateRun runSimulation(const SimulateSetup& setup);
 
+/// Writes what `jumpopt simulate` writes into `dir`: simulation.csv, simulation.json and a copy
+/// of `robot_file` (so that `jumpopt report DIR` needs nothing else), under the folder's claim
+/// (io::FolderLock: a second writer fails at once). Returns the two simulation files' paths.
+std::vector<std::filesystem::path> writeSimulateFolder(const std::filesystem::path& dir,
+                                                       const SimulateSetup& setup,
+                                                       const SimulateRun& run,
+                                                       const std::filesystem::path& robot_file);
+
 /// Totals over all phases of a run.
 struct EnergyTotals {
   Eigen::VectorXd motor_energy;    ///< ∫|τ θ̇| dt per actuator [J]
