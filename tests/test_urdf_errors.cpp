@@ -97,6 +97,12 @@ TEST(UrdfErrors, MimicJointsAndClosedLoops) {
       R"(<joint name="back" type="fixed"><parent link="base"/><child link="tip"/></joint>)");
   EXPECT_HAS(errorOf(loop), "robot.urdf: link 'tip': is the child of two joints, 'pitch' and "
                             "'back' (line 7): a closed kinematic loop");
+  // A cycle with one parent per link, away from the root: urdfdom accepts it, and its links,
+  // holding each other, leaked (found by fuzz_urdf).
+  const std::string cycle = urdfWithJoint(
+      R"(<joint name="j" type="continuous"><parent link="tip"/><child link="arm"/><axis xyz="0 1 0"/></joint>)");
+  EXPECT_HAS(errorOf(cycle), "robot.urdf: link 'arm': is its own ancestor through joint 'j': a "
+                             "closed kinematic loop");
 }
 
 TEST(UrdfErrors, WhatUrdfdomRejectsIsQuoted) {

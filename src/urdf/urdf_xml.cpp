@@ -142,9 +142,12 @@ class EmbeddedReader {
 };
 
 // A link that is the child of two joints closes a loop (or gives it two parents): urdfdom keeps
-// one of them silently.
+// one of them silently. Joints whose links form a cycle with one parent each (a's parent b, b's
+// parent a) are a loop too: urdfdom accepts a cycle away from the root and its links, which hold
+// their children, then never free each other.
 void checkSingleParents(const XMLElement& robot, const std::string& file_label) {
   std::map<std::string, std::string> parent_joint;
+  std::map<std::string, std::string> parent_link;
   for (const XMLElement* j = robot.FirstChildElement("joint"); j;
        j = j->NextSiblingElement("joint")) {
     const XMLElement* child = j->FirstChildElement("child");
@@ -157,6 +160,22 @@ void checkSingleParents(const XMLElement& robot, const std::string& file_label) 
                        fmt::format("is the child of two joints, '{}' and '{}' (line {}): a closed "
                                    "kinematic loop, which a tree model cannot express",
                                    it->second, joint, j->GetLineNum()));
+    }
+    const XMLElement* parent = j->FirstChildElement("parent");
+    if (const char* name = parent ? parent->Attribute("link") : nullptr) parent_link[link] = name;
+  }
+  // With one parent each, a chain longer than the number of links with a parent is a cycle, and
+  // after that many steps up the walk is on the cycle.
+  for (const auto& entry : parent_link) {
+    std::string link = entry.first;
+    for (std::size_t steps = 0; parent_link.count(link); ++steps) {
+      if (steps == parent_link.size()) {
+        throw InputError(file_label, fmt::format("link '{}'", link),
+                         fmt::format("is its own ancestor through joint '{}': a closed kinematic "
+                                     "loop, which a tree model cannot express",
+                                     parent_joint.at(link)));
+      }
+      link = parent_link.at(link);
     }
   }
 }
