@@ -14,6 +14,7 @@ option(JUMPOPT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(JUMPOPT_BUILD_IPOPT "Build the IPOPT solver adapter (jumpopt::ipopt)" ON)
 option(JUMPOPT_BUILD_EXAMPLES "Build the example programs (examples/)" ON)
 option(JUMPOPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(JUMPOPT_BUILD_FUZZERS "Build the libFuzzer harnesses (fuzz/; clang, own build dir)" OFF)
 
 # Warnings for our own targets only (not for consumers of the installed package).
 add_library(jumpopt_warnings INTERFACE)
@@ -59,6 +60,9 @@ if(JUMPOPT_BUILD_BENCHMARKS)
 endif()
 if(JUMPOPT_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(JUMPOPT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # --- installable CMake package: find_package(jumpopt) -------------------------------------------
