@@ -53,6 +53,33 @@ class Reader {
     if (!it->is_number()) fail(field, "expected a number or null");
     return it->get<double>();
   }
+  /// A whole number an int holds; null and an absent key read as `missing`. (A cast of any other
+  /// double to int is undefined behaviour, and a count of 2.5 is no count.)
+  int integer(const json& object, const std::string& key, const std::string& field,
+              int missing) const {
+    const double value = number(object, key, field);
+    if (std::isnan(value)) return missing;
+    if (!(value == std::floor(value) && std::abs(value) <= std::numeric_limits<int>::max()))
+      fail(field, "expected a whole number");
+    return static_cast<int>(value);
+  }
+  /// true or false; null and an absent key read as `missing`.
+  bool boolean(const json& object, const std::string& key, const std::string& field,
+               bool missing) const {
+    if (!object.is_object()) return missing;
+    auto it = object.find(key);
+    if (it == object.end() || it->is_null()) return missing;
+    if (!it->is_boolean()) fail(field, "expected true or false");
+    return it->get<bool>();
+  }
+  /// The value of `key`, or null when `object` is not an object or has no such key: nlohmann's
+  /// value(key, default) throws a raw type_error for a non-object.
+  const json& member(const json& object, const std::string& key) const {
+    static const json null;
+    if (!object.is_object()) return null;
+    auto it = object.find(key);
+    return it == object.end() ? null : *it;
+  }
   std::string string(const json& object, const std::string& key, const std::string& field) const {
     if (!object.is_object()) return {};
     auto it = object.find(key);

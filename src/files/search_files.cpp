@@ -96,8 +96,7 @@ ordered_json calibrationJson(const study::SearchCalibration& calibration,
 /// A count; absent or null reads as `missing`.
 int count(const Reader& r, const json& object, const std::string& key, const std::string& field,
           int missing) {
-  const double value = r.number(object, key, field);
-  return std::isfinite(value) ? static_cast<int>(value) : missing;
+  return r.integer(object, key, field, missing);
 }
 
 SearchPoint searchPoint(const Reader& r, const json& object, const std::string& field) {
@@ -159,13 +158,14 @@ std::vector<SearchPoint> readGridOf(const std::filesystem::path& json_file,
 
 SearchCalibrationData readCalibration(const Reader& r, const json& c,
                                       const std::filesystem::path& file) {
+  if (!c.is_object()) r.fail("calibration", "expected an object or null");
   SearchCalibrationData out;
   out.target = r.number(c, "target", "calibration.target");
   out.friction = r.number(c, "friction", "calibration.friction");
-  out.converged = c.value("converged", false);
+  out.converged = r.boolean(c, "converged", "calibration.converged", false);
   out.iterations = count(r, c, "iterations", "calibration.iterations", 0);
   out.rounds = count(r, c, "rounds", "calibration.rounds", 0);
-  out.optimum = searchPoint(r, c.value("optimum", json()), "calibration.optimum");
+  out.optimum = searchPoint(r, r.member(c, "optimum"), "calibration.optimum");
   if (c.contains("trace")) {
     const json& trace = c["trace"];
     if (!trace.is_array()) r.fail("calibration.trace", "expected an array of [d_f, height]");
@@ -178,7 +178,7 @@ SearchCalibrationData readCalibration(const Reader& r, const json& c,
   }
   const json& grid = r.require(c, "grid", "calibration.grid");
   out.check_friction = r.number(grid, "friction", "calibration.grid.friction");
-  out.check_refined = searchPoint(r, grid.value("refined", json()), "calibration.grid.refined");
+  out.check_refined = searchPoint(r, r.member(grid, "refined"), "calibration.grid.refined");
   out.check_points = readGridOf(file, r.string(grid, "csv", "calibration.grid.csv"));
   return out;
 }
@@ -266,14 +266,15 @@ SearchData readSearchJson(const std::filesystem::path& file) {
   out.threads = count(r, doc, "threads", "threads", 0);
   if (doc.contains("joint_seed")) out.joint_seed = r.numbers(doc["joint_seed"], "joint_seed");
   const json& search = r.require(doc, "search", "search");
+  if (!search.is_object()) r.fail("search", "expected an object");
   out.friction = r.number(search, "friction", "search.friction");
-  out.p = gridRange(r, search.value("p", json()), "search.p");
-  out.z1 = gridRange(r, search.value("z1", json()), "search.z1");
+  out.p = gridRange(r, r.member(search, "p"), "search.p");
+  out.z1 = gridRange(r, r.member(search, "z1"), "search.z1");
   out.grid_seconds = r.number(search, "grid_seconds", "search.grid_seconds");
   out.refine_seconds = r.number(search, "refine_seconds", "search.refine_seconds");
   out.feasible = count(r, search, "feasible", "search.feasible", 0);
-  out.best = searchPoint(r, search.value("best", json()), "search.best");
-  out.refined = searchPoint(r, search.value("refined", json()), "search.refined");
+  out.best = searchPoint(r, r.member(search, "best"), "search.best");
+  out.refined = searchPoint(r, r.member(search, "refined"), "search.refined");
   out.refine_evaluations = count(r, search, "refine_evaluations", "search.refine_evaluations", 0);
   out.refine_final_step = r.number(search, "refine_final_step", "search.refine_final_step");
   out.points = readGridOf(file, r.string(search, "csv", "search.csv"));

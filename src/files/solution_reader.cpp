@@ -67,8 +67,7 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
   s.status = r.string(summary, "status", "summary.status");
   s.message = r.string(summary, "message", "summary.message");
   s.objective_name = r.string(summary, "objective_name", "summary.objective_name");
-  const double iterations = r.number(summary, "iterations", "summary.iterations");
-  s.iterations = std::isfinite(iterations) ? static_cast<int>(iterations) : -1;
+  s.iterations = r.integer(summary, "iterations", "summary.iterations", -1);
   s.solve_time_s = r.number(summary, "solve_time_s", "summary.solve_time_s");
   s.objective = r.number(summary, "objective", "summary.objective");
   s.h_max_predicted = r.number(summary, "h_max_predicted", "summary.h_max_predicted");

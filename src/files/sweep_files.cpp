@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 
@@ -141,14 +142,20 @@ SweepTable parseSweepCsv(const std::string& text, const std::string& file_label)
     r.energy = value("energy");
     r.eta = value("eta");
     r.T = value("T");
-    const double iterations = value("iterations");
-    r.iterations = std::isfinite(iterations) ? static_cast<int>(iterations) : -1;
+    // Counts as int: a cast of a double outside int's range (or of NaN) is undefined behaviour.
+    const auto count = [&](const char* name) {
+      const double v = value(name);
+      if (std::isnan(v)) return -1;
+      if (!(v >= 0 && v == std::floor(v) && v <= std::numeric_limits<int>::max()))
+        throw InputError(file_label, where + ", column " + name, "expected a whole number >= 0");
+      return static_cast<int>(v);
+    };
+    r.iterations = count("iterations");
     r.time_s = value("time_s");
     r.simulated_apex = value("simulated_apex");
-    const double index = value("index");
-    if (!(index >= 0 && index == std::floor(index)))
+    r.index = count("index");
+    if (r.index < 0)
       throw InputError(file_label, where + ", column index", "expected a point index >= 0");
-    r.index = static_cast<int>(index);
     r.predicted_apex = value("predicted_apex");
     r.simulated_energy = value("simulated_energy");
     r.start = field("start");
@@ -335,7 +342,7 @@ SweepSummary readSweepSummary(const std::filesystem::path& file) {
   if (!failed.is_array()) r.fail("failed", "expected an array");
   for (std::size_t i = 0; i < failed.size(); ++i) {
     const std::string field = fmt::format("failed[{}]", i);
-    s.failed.push_back({static_cast<int>(r.number(failed[i], "index", field + ".index")),
+    s.failed.push_back({whole(failed[i], "index", field + ".index"),
                         r.number(failed[i], "value", field + ".value"),
                         r.string(failed[i], "status", field + ".status"),
                         r.string(failed[i], "message", field + ".message")});
@@ -351,13 +358,13 @@ SweepSummary readSweepSummary(const std::filesystem::path& file) {
   s.has_min_eta = min_eta != doc.end() && min_eta->is_object();
   if (s.has_min_eta) {
     const json& grid = r.require(*min_eta, "grid", "min_eta.grid");
-    s.min_eta_index = static_cast<int>(r.number(grid, "index", "min_eta.grid.index"));
+    s.min_eta_index = whole(grid, "index", "min_eta.grid.index");
     s.min_eta_value = r.number(grid, "value", "min_eta.grid.value");
     s.min_eta = r.number(grid, "eta", "min_eta.grid.eta");
     const json& refined = r.require(*min_eta, "refined", "min_eta.refined");
     s.min_eta_refined_value = r.number(refined, "value", "min_eta.refined.value");
     s.min_eta_refined_eta = r.number(refined, "eta", "min_eta.refined.eta");
-    s.min_eta_refined = refined.is_object() && refined.value("refined", false);
+    s.min_eta_refined = r.boolean(refined, "refined", "min_eta.refined.refined", false);
     s.min_eta_note = r.string(*min_eta, "method", "min_eta.method");
   } else {
     s.min_eta_note = r.string(doc, "min_eta_note", "min_eta_note");
