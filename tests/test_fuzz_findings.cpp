@@ -48,6 +48,16 @@ TEST(FuzzFindings, SolutionIterationsOutsideIntAreAnError) {
              "summary.iterations: expected a whole number");
 }
 
+TEST(FuzzFindings, ANumberBeyondADoubleIsInvalidJson) {
+  // nlohmann throws out_of_range.406, not parse_error, for it: every JSON reader let it escape.
+  const auto dir = test::freshDir("fuzz_overflow");
+  const auto file = written(dir, "solution.json",
+                            edited(kCorpus / "solution_json/report_fixture.json",
+                                   "\"iterations\": 23", "\"iterations\": 1e400"));
+  EXPECT_HAS(errorOf([&] { files::readSolutionJson(file); }),
+             "solution.json: not valid JSON: [json.exception.out_of_range.406] number overflow");
+}
+
 TEST(FuzzFindings, SearchJsonOfTheWrongShapeIsAnInputError) {
   const auto dir = test::freshDir("fuzz_search");
   for (const char* csv : {"search.csv", "search_calibrated.csv"})

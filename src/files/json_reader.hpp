@@ -26,7 +26,8 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 inline json parseJsonFile(const std::filesystem::path& file) {
   try {
     return json::parse(io::readTextFile(file.string(), io::kMaxResultFileBytes));
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number beyond a double's range ("1e400").
     throw InputError(file.string(), "", std::string("not valid JSON: ") + e.what());
   }
 }
