@@ -32,8 +32,10 @@ list(TRANSFORM jumpopt_fuzzed_sources PREPEND ${PROJECT_SOURCE_DIR}/src/)
 # sanitizer report aborts the run (no recover), which libFuzzer records as a crash.
 set(jumpopt_fuzz_flags -fsanitize=address,undefined -fno-sanitize-recover=all
                        -fno-omit-frame-pointer)
-# One section per function, and the harnesses link with --gc-sections: a reader's file also holds
-# its writer, which calls the simulator; unreached, the writer is dropped with its references.
+# One section per function, and the harnesses link with lld's --gc-sections: a reader's file also
+# holds its writer, which calls the simulator; unreached, the writer is dropped with its
+# references. (GNU ld keeps every function: the coverage tables, reached through __start_
+# symbols, name them all; lld's -z start-stop-gc lets them go.)
 add_library(jumpopt_fuzzed STATIC ${jumpopt_fuzzed_sources})
 target_compile_options(jumpopt_fuzzed PRIVATE -fsanitize=fuzzer-no-link ${jumpopt_fuzz_flags}
                                               -ffunction-sections -fdata-sections)
@@ -50,7 +52,8 @@ add_custom_target(jumpopt_fuzzers)
 function(jumpopt_add_fuzzer name source)
   add_executable(fuzz_${name} ${source})
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${jumpopt_fuzz_flags})
-  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${jumpopt_fuzz_flags} -Wl,--gc-sections)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${jumpopt_fuzz_flags} -fuse-ld=lld
+                      -Wl,--gc-sections -Wl,-z,start-stop-gc)
   target_link_libraries(fuzz_${name} PRIVATE jumpopt_fuzzed jumpopt_warnings)
   target_compile_definitions(fuzz_${name} PRIVATE ${ARGN})
   add_dependencies(jumpopt_fuzzers fuzz_${name})
