@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Sets up the machine and runs every test: first the formatting check (clang-format, the repo's
-# .clang-format, on every C++ file git tracks), then two stages:
+# .clang-format, on every C++ file git tracks), then three stages:
 #   1. Release build in build/ (tests and benchmarks built), ctest;
 #   2. AddressSanitizer + UBSan build in build-asan/ (benchmarks off), ctest without the tests
 #      labelled "long" (minutes-long NLP regressions; the Release stage runs them), the browser
 #      test and the packaging test (tests/CMakeLists.txt: they check nothing instrumented). Debug at -O1 -g1:
 #      asserts are on, reports have file and line, and -g1 compiles about 40 % faster than -g; the
-#      CLI and the test files at -O0 (jumpopt_sanitized_driver in CMakeLists.txt).
+#      CLI and the test files at -O0 (jumpopt_sanitized_driver in CMakeLists.txt);
+#   3. the libFuzzer harnesses (fuzz/, clang, ASan + UBSan) in build-fuzz/, each run for
+#      FUZZ_SECONDS (default 3) on its seed corpus; any crash fails (docs/fuzzing.md).
 # Fails at the first failing step. Re-runs reuse the build directories (incremental).
 # JOBS sets the build and ctest parallelism (default 2).
 set -euo pipefail
@@ -32,30 +34,38 @@ stage "format: clang-format --dry-run -Werror on every tracked C++ file"
 git ls-files -z '*.cpp' '*.hpp' | xargs -0 clang-format --dry-run -Werror
 stage_done "format"
 
-stage "stage 1/2: Release build in build/"
+stage "stage 1/3: Release build in build/"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DJUMPOPT_BUILD_TESTS=ON -DJUMPOPT_BUILD_BENCHMARKS=ON -DJUMPOPT_BUILD_IPOPT=ON \
   -DJUMPOPT_SANITIZE=OFF
 cmake --build build -j "${jobs}"
 stage_done "Release build"
 
-stage "stage 1/2: Release tests (ctest --test-dir build)"
+stage "stage 1/3: Release tests (ctest --test-dir build)"
 ctest --test-dir build --output-on-failure -j "${jobs}"
 stage_done "Release tests"
 
-stage "stage 2/2: sanitized build (ASan + UBSan, Debug -O1 -g1) in build-asan/"
+stage "stage 2/3: sanitized build (ASan + UBSan, Debug -O1 -g1) in build-asan/"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
   -DJUMPOPT_BUILD_TESTS=ON -DJUMPOPT_BUILD_BENCHMARKS=OFF -DJUMPOPT_BUILD_EXAMPLES=OFF -DJUMPOPT_BUILD_IPOPT=ON \
   -DJUMPOPT_SANITIZE=ON
 cmake --build build-asan -j "${jobs}"
 stage_done "sanitized build"
 
-stage "stage 2/2: sanitized tests (ctest --test-dir build-asan)"
+stage "stage 2/3: sanitized tests (ctest --test-dir build-asan)"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 # -LE long: the NLP regressions that take minutes under the sanitizers (see tests/CMakeLists.txt).
 ctest --test-dir build-asan --output-on-failure -j "${jobs}" -LE long
 stage_done "sanitized tests"
+
+stage "stage 3/3: fuzz harnesses (clang, libFuzzer + ASan + UBSan) in build-fuzz/"
+cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+  -DCMAKE_CXX_COMPILER=clang++ -DJUMPOPT_BUILD_FUZZERS=ON -DJUMPOPT_BUILD_TESTS=OFF \
+  -DJUMPOPT_BUILD_BENCHMARKS=OFF -DJUMPOPT_BUILD_EXAMPLES=OFF -DJUMPOPT_BUILD_IPOPT=ON
+cmake --build build-fuzz -j "${jobs}" --target jumpopt_fuzzers
+bash fuzz/run_fuzzers.sh build-fuzz "${FUZZ_SECONDS:-3}"
+stage_done "fuzz"
 
 echo
 echo "==== test.sh: all stages passed in $((SECONDS - start)) s ===="
