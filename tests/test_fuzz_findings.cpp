@@ -78,6 +78,25 @@ TEST(FuzzFindings, SearchJsonOfTheWrongShapeIsAnInputError) {
              "calibration.iterations: expected a whole number");
 }
 
+TEST(FuzzFindings, ACsvHeaderNamingAColumnTwiceIsAnError) {
+  // fuzz_search_csv: the rows were checked against the number of distinct names and read by the
+  // header's positions, past the end of a row (ASan: SEGV). sweep.csv read its header the same way.
+  const auto dir = test::freshDir("fuzz_header");
+  const std::filesystem::path search_seed = kCorpus / "search_csv/search.csv";
+  const auto search =
+      written(dir, "search.csv", edited(search_seed, ",T [s],", ",T [s],feasible,h_max_com [m],"));
+  EXPECT_HAS(
+      errorOf([&] { files::readSearchCsv(search); }),
+      "search.csv: line 2: expected a header of distinct column names, got 'feasible' twice");
+  const auto steps = written(dir, "search.csv", edited(search_seed, ",22,", ",1e300,"));
+  EXPECT_HAS(errorOf([&] { files::readSearchCsv(steps); }),
+             "column steps: expected a whole number of steps");
+  const std::string sweep =
+      edited(kCorpus / "sweep_csv/sweep.csv", "value,status,", "value,status,value,");
+  EXPECT_HAS(errorOf([&] { files::parseSweepCsv(sweep, "sweep.csv"); }),
+             "sweep.csv: line 5: expected a header of distinct column names, got 'value' twice");
+}
+
 TEST(FuzzFindings, SweepCsvCountsOutsideIntAreAnError) {
   const std::filesystem::path seed = kCorpus / "sweep_csv/sweep.csv";
   const std::string iterations = edited(seed, ",13,0.073761713,", ",1e300,0.073761713,");

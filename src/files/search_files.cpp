@@ -146,6 +146,9 @@ SearchPoint csvPoint(const std::vector<std::string>& fields,
   point.take_off_z = num("takeoff.z");
   point.take_off_zd = num("takeoff.zd");
   const double steps = num("steps");
+  if (std::isfinite(steps) && !(steps >= 0 && steps == std::floor(steps) && steps <= 1e9))
+    throw InputError(file.string(), fmt::format("line {}, column steps", line),
+                     "expected a whole number of steps");
   point.steps = std::isfinite(steps) ? static_cast<int>(steps) : -1;
   point.reason = fields[index.at("reason")];
   return point;
@@ -213,7 +216,13 @@ std::vector<SearchPoint> readSearchCsv(const std::filesystem::path& file) {
       points.push_back(csvPoint(fields, index, file, line));
       continue;
     }
-    for (std::size_t c = 0; c < fields.size(); ++c) index[detail::bareName(fields[c])] = c;
+    for (std::size_t c = 0; c < fields.size(); ++c)
+      // A name twice would leave the header wider than `index`, and rows of index's width
+      // would be read past their end.
+      if (!index.emplace(detail::bareName(fields[c]), c).second)
+        throw InputError(file.string(), fmt::format("line {}", line),
+                         "expected a header of distinct column names, got '" + fields[c] +
+                             "' twice");
     for (const char* name : {"p", "z1", "feasible", "h_max_com", "h_max_body", "T", "takeoff.z",
                              "takeoff.zd", "steps", "reason"})
       if (!index.count(name))

@@ -110,7 +110,13 @@ SweepTable parseSweepCsv(const std::string& text, const std::string& file_label)
     }
     const auto fields = io::splitCsvLine(t);
     if (column.empty()) {
-      for (std::size_t c = 0; c < fields.size(); ++c) column[io::trim(fields[c])] = c;
+      for (std::size_t c = 0; c < fields.size(); ++c)
+        // A name twice would leave the header wider than `column`, and rows of column's width
+        // would be read past their end.
+        if (!column.emplace(io::trim(fields[c]), c).second)
+          throw InputError(file_label, where,
+                           "expected a header of distinct column names, got '" + fields[c] +
+                               "' twice");
       for (const char* c : kColumns)
         if (!column.count(c))
           throw InputError(file_label, where,
