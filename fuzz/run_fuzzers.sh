@@ -2,7 +2,8 @@
 # Runs every libFuzzer harness of a fuzz build on its seed corpus (fuzz/corpus/NAME/) and fails on
 # the first crash, sanitizer report, leak, timeout or out-of-memory (docs/fuzzing.md).
 #   fuzz/run_fuzzers.sh BUILD_DIR SECONDS        each harness for SECONDS (scripts/test.sh)
-#   fuzz/run_fuzzers.sh BUILD_DIR --runs=N       each harness for N executions (the long run)
+#   fuzz/run_fuzzers.sh BUILD_DIR --runs=N       each harness for N executions (the long run);
+#                                                FUZZ_MAX_SECONDS also stops each at that time
 # New inputs go to a scratch folder, never into the committed seeds; a crashing input is kept in
 # OUT/crashes/ (OUT: $FUZZ_OUT, default a temporary folder, printed) with the harness's log.
 # HARNESSES (space-separated names, default all) picks some.
@@ -12,6 +13,7 @@ build=${1:?usage: run_fuzzers.sh BUILD_DIR SECONDS|--runs=N}
 budget=${2:?usage: run_fuzzers.sh BUILD_DIR SECONDS|--runs=N}
 if [[ ${budget} == --runs=* ]]; then
   limit=("-runs=${budget#--runs=}")
+  [[ -z ${FUZZ_MAX_SECONDS:-} ]] || limit+=("-max_total_time=${FUZZ_MAX_SECONDS}")
 else
   limit=("-max_total_time=${budget}")
 fi
