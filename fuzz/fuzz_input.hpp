@@ -21,18 +21,15 @@ inline std::string inputText(const std::uint8_t* data, std::size_t size) {
   return std::string(reinterpret_cast<const char*>(data), size);
 }
 
-/// This process's scratch folder, created on first use and removed at exit: one per process, so
-/// harnesses run side by side (-jobs=, -fork=) never share a file. TMPDIR=/dev/shm keeps the
-/// writes in memory (docs/fuzzing.md).
+/// This process's scratch folder under TMPDIR, created on first use: one per process, so
+/// harnesses run side by side (-jobs=, -fork=) never share a file. libFuzzer ends a run with
+/// _Exit (no atexit, no destructors), so run_fuzzers.sh gives each run a TMPDIR of its own on
+/// /dev/shm and removes it.
 inline const std::filesystem::path& scratchFolder() {
   static const std::filesystem::path folder = [] {
     const std::filesystem::path path =
         std::filesystem::temp_directory_path() / ("jumpopt-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(path);
-    std::atexit([] {
-      std::error_code ignored;
-      std::filesystem::remove_all(scratchFolder(), ignored);
-    });
     return path;
   }();
   return folder;

@@ -19,8 +19,13 @@ else
 fi
 out=${FUZZ_OUT:-$(mktemp -d -t jumpopt-fuzz-run.XXXXXX)}
 mkdir -p "${out}/crashes"
-# The readers write each input to a file: in memory when /dev/shm exists.
-[[ -d /dev/shm && -w /dev/shm ]] && export TMPDIR=/dev/shm
+# The harnesses write each input to a file under TMPDIR (in memory on /dev/shm when it exists),
+# one folder per run, removed at the end.
+scratch_parent=/tmp
+[[ -d /dev/shm && -w /dev/shm ]] && scratch_parent=/dev/shm
+TMPDIR=$(mktemp -d -p "${scratch_parent}" jumpopt-fuzz-scratch.XXXXXX)
+export TMPDIR
+trap 'rm -rf "${TMPDIR}"' EXIT
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
 names=${HARNESSES:-$(cd "${here}/corpus" && echo *)}
