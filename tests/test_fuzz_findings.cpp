@@ -101,11 +101,11 @@ TEST(FuzzFindings, SweepCsvCountsOutsideIntAreAnError) {
   const std::filesystem::path seed = kCorpus / "sweep_csv/sweep.csv";
   const std::string iterations = edited(seed, ",13,0.073761713,", ",1e300,0.073761713,");
   EXPECT_HAS(errorOf([&] { files::parseSweepCsv(iterations, "sweep.csv"); }),
-             "sweep.csv: line 6, column iterations: expected a whole number >= 0");
+             "sweep.csv: line 6, column iterations: expected a whole number");
   const std::string index =
       edited(seed, ",nan,0,1.000000000000003,", ",nan,4e9,1.000000000000003,");
   EXPECT_HAS(errorOf([&] { files::parseSweepCsv(index, "sweep.csv"); }),
-             "sweep.csv: line 6, column index: expected a whole number >= 0");
+             "sweep.csv: line 6, column index: expected a whole number");
 }
 
 TEST(FuzzFindings, SweepSummaryOfTheWrongShapeIsAnInputError) {

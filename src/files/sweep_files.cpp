@@ -152,8 +152,9 @@ SweepTable parseSweepCsv(const std::string& text, const std::string& file_label)
     const auto count = [&](const char* name) {
       const double v = value(name);
       if (std::isnan(v)) return -1;
-      if (!(v >= 0 && v == std::floor(v) && v <= std::numeric_limits<int>::max()))
-        throw InputError(file_label, where + ", column " + name, "expected a whole number >= 0");
+      // -1: the writer's "unknown" (the iterations of an invalid point).
+      if (!(v == std::floor(v) && std::abs(v) <= std::numeric_limits<int>::max()))
+        throw InputError(file_label, where + ", column " + name, "expected a whole number");
       return static_cast<int>(v);
     };
     r.iterations = count("iterations");
