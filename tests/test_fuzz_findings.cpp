@@ -72,6 +72,11 @@ TEST(FuzzFindings, SearchJsonOfTheWrongShapeIsAnInputError) {
       written(dir, "search.json", edited(seed, "\"converged\": true", "\"converged\": \"yes\""));
   EXPECT_HAS(errorOf([&] { files::readSearchJson(converged); }),
              "calibration.converged: expected true or false");
+  // The CSV it names is a file beside it, not any path.
+  const auto path = written(dir, "search.json",
+                            edited(seed, "\"csv\": \"search.csv\"", "\"csv\": \"../search.csv\""));
+  EXPECT_HAS(errorOf([&] { files::readSearchJson(path); }),
+             "search.csv: expected the name of a file beside search.json, got '../search.csv'");
   const auto iterations =
       written(dir, "search.json", edited(seed, "\"iterations\": 15", "\"iterations\": -1e300"));
   EXPECT_HAS(errorOf([&] { files::readSearchJson(iterations); }),

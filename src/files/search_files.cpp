@@ -154,9 +154,14 @@ SearchPoint csvPoint(const std::vector<std::string>& fields,
   return point;
 }
 
-std::vector<SearchPoint> readGridOf(const std::filesystem::path& json_file,
-                                    const std::string& csv_name) {
-  return readSearchCsv(json_file.parent_path() / (csv_name.empty() ? kGridCsv : csv_name));
+std::vector<SearchPoint> readGridOf(const Reader& r, const std::filesystem::path& json_file,
+                                    const std::string& csv_name, const std::string& field) {
+  // A bare file name beside search.json: a result folder from someone else must not make the
+  // reader open a file elsewhere ("/etc/...", "../...").
+  const std::filesystem::path name = csv_name.empty() ? kGridCsv : csv_name;
+  if (name != name.filename() || name == "." || name == "..")
+    r.fail(field, "expected the name of a file beside search.json, got '" + csv_name + "'");
+  return readSearchCsv(json_file.parent_path() / name);
 }
 
 SearchCalibrationData readCalibration(const Reader& r, const json& c,
@@ -182,7 +187,8 @@ SearchCalibrationData readCalibration(const Reader& r, const json& c,
   const json& grid = r.require(c, "grid", "calibration.grid");
   out.check_friction = r.number(grid, "friction", "calibration.grid.friction");
   out.check_refined = searchPoint(r, r.member(grid, "refined"), "calibration.grid.refined");
-  out.check_points = readGridOf(file, r.string(grid, "csv", "calibration.grid.csv"));
+  out.check_points =
+      readGridOf(r, file, r.string(grid, "csv", "calibration.grid.csv"), "calibration.grid.csv");
   return out;
 }
 
@@ -286,7 +292,7 @@ SearchData readSearchJson(const std::filesystem::path& file) {
   out.refined = searchPoint(r, r.member(search, "refined"), "search.refined");
   out.refine_evaluations = count(r, search, "refine_evaluations", "search.refine_evaluations", 0);
   out.refine_final_step = r.number(search, "refine_final_step", "search.refine_final_step");
-  out.points = readGridOf(file, r.string(search, "csv", "search.csv"));
+  out.points = readGridOf(r, file, r.string(search, "csv", "search.csv"), "search.csv");
   if (doc.contains("calibration") && !doc["calibration"].is_null())
     out.calibration = readCalibration(r, doc["calibration"], file);
   return out;
