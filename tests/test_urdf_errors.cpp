@@ -105,6 +105,19 @@ TEST(UrdfErrors, MimicJointsAndClosedLoops) {
                              "closed kinematic loop");
 }
 
+TEST(UrdfErrors, AJointOrLinkNameWithAControlCharacterIsAnError) {
+  // fuzz_urdf: a joint named "knee\r": tinyxml2 reads "knee\n", urdfdom "knee\r", and the
+  // importer's lookup of the file's joint order threw std::out_of_range.
+  const std::string joint_name = urdfWithJoint(
+      R"(<joint name="j&#13;" type="continuous"><parent link="base"/><child link="arm"/><axis xyz="0 1 0"/></joint>)");
+  EXPECT_HAS(errorOf(joint_name),
+             "robot.urdf: line 5: the joint's name contains a control character");
+  const std::string raw_cr = urdfWithJoint(
+      "<joint name=\"j\r\r\" type=\"continuous\"><parent link=\"base\"/><child link=\"arm\"/>"
+      "<axis xyz=\"0 1 0\"/></joint>");
+  EXPECT_HAS(errorOf(raw_cr), "the joint's name contains a control character");
+}
+
 TEST(UrdfErrors, WhatUrdfdomRejectsIsQuoted) {
   const std::string missing_link = R"(<robot name="r"><link name="base"/>
     <joint name="j" type="fixed"><parent link="base"/><child link="nowhere"/></joint></robot>)";

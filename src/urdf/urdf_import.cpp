@@ -254,10 +254,14 @@ class ModelBuilder {
     const int n = static_cast<int>(model_.joints.size());
     std::vector<int> order(n);  // order[new] = old
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return embedded_.joint_order.at(model_.joints[a].name) <
-             embedded_.joint_order.at(model_.joints[b].name);
-    });
+    // A joint the file's order lacks (the two XML readers disagreeing on a name) goes last.
+    const auto position = [&](int j) {
+      const auto it = embedded_.joint_order.find(model_.joints[j].name);
+      return it == embedded_.joint_order.end() ? static_cast<int>(embedded_.joint_order.size())
+                                               : it->second;
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return position(a) < position(b); });
     std::vector<int> new_frame(n + 1, 0);
     for (int k = 0; k < n; ++k) new_frame[order[k] + 1] = k + 1;
     std::vector<Joint<double>> sorted;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/io/names.hpp"
 #include "jumpopt/io/number_text.hpp"
 
 namespace jumpopt::urdf::detail {
@@ -180,6 +181,22 @@ void checkSingleParents(const XMLElement& robot, const std::string& file_label) 
   }
 }
 
+// Joint and link names become the model's names (io/names.hpp), and urdfdom reads them with
+// another XML parser: tinyxml2 turns a carriage return in an attribute into a newline, urdfdom's
+// keeps it, so a name with control characters is not even the same name in both (fuzz_urdf: the
+// file's joint order then had no entry for a joint urdfdom named).
+void checkElementNames(const XMLElement& robot, const std::string& file_label) {
+  for (const char* kind : {"joint", "link"}) {
+    for (const XMLElement* e = robot.FirstChildElement(kind); e; e = e->NextSiblingElement(kind)) {
+      const char* name = e->Attribute("name");
+      if (name == nullptr) continue;  // urdfdom names these
+      if (const std::string problem = io::nameProblem(name); !problem.empty())
+        throw InputError(file_label, fmt::format("line {}", e->GetLineNum()),
+                         fmt::format("the {}'s name {}", kind, problem));
+    }
+  }
+}
+
 }  // namespace
 
 EmbeddedData checkXmlAndReadEmbedded(const std::string& text, const std::string& file_label) {
@@ -195,6 +212,7 @@ EmbeddedData checkXmlAndReadEmbedded(const std::string& text, const std::string&
   checkSingleParents(*robot, file_label);
   const XMLElement* embedded = robot->FirstChildElement("jumpopt");
   EmbeddedData data = embedded ? EmbeddedReader(file_label).read(*embedded) : EmbeddedData{};
+  checkElementNames(*robot, file_label);
   for (const XMLElement* j = robot->FirstChildElement("joint"); j;
        j = j->NextSiblingElement("joint")) {
     if (j->Attribute("name"))
