@@ -11,6 +11,8 @@ add_library(jumpopt_core
   io/yaml_reader.cpp
   io/number_text.cpp
   io/atomic_file.cpp
+  io/folder_lock.cpp
+  io/output_folder.cpp
   files/simulation_files.cpp
   files/search_files.cpp
   files/torque_samples.cpp
@@ -24,6 +26,7 @@ add_library(jumpopt_core
   io/csv.cpp
   io/text.cpp
   io/names.cpp
+  io/escape.cpp
   io/child_process.cpp
   io/process_pool.cpp
 )
@@ -84,4 +87,24 @@ if(mujoco_FOUND AND tinyxml2_FOUND)
   jumpopt_sanitized_driver(jumpopt_mujoco)
 else()
   message(STATUS "jumpopt: MuJoCo 2.2 or tinyxml2 not found: no jumpopt::mujoco, no `jumpopt validate`")
+endif()
+
+# jumpopt_mat — MATLAB results (solution.mat, sweep.mat; files/mat_files.hpp). Optional: built
+# when matio is found (Debian libmatio-dev; scripts/setup.sh installs it); without it the CLI's
+# --mat says so. Not part of the installed package (its users would need matio's pkg-config).
+option(JUMPOPT_WITH_MATIO "Build the .mat writer (jumpopt::mat) when matio is found" ON)
+if(JUMPOPT_WITH_MATIO)
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    # GLOBAL: the tests read the files back through matio too.
+    pkg_check_modules(MATIO QUIET IMPORTED_TARGET GLOBAL matio)
+  endif()
+endif()
+if(TARGET PkgConfig::MATIO)
+  add_library(jumpopt_mat STATIC files/mat_files.cpp files/mat_variables.cpp)
+  add_library(jumpopt::mat ALIAS jumpopt_mat)
+  target_link_libraries(jumpopt_mat PUBLIC jumpopt_core PRIVATE PkgConfig::MATIO fmt::fmt
+    jumpopt_warnings)
+else()
+  message(STATUS "jumpopt: matio not found (or JUMPOPT_WITH_MATIO=OFF): no jumpopt::mat, no --mat")
 endif()

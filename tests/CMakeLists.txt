@@ -8,7 +8,10 @@ set(JUMPOPT_MIXED_TESTS test_jump_solve test_jump_problem test_sweep)
 # Executables the sanitized stage does not build: those of long tests only (it runs no long
 # test), and the browser test, whose time (19 s there) is Chromium's, which is not instrumented,
 # rendering a page that the other report tests write under the sanitizers.
-set(JUMPOPT_UNSANITIZED_TESTS ${JUMPOPT_LONG_TESTS} test_report_browser)
+# The hostile-name tests run every command and Chromium twice; their escaping and readers run
+# under the sanitizers in test_escape and the report tests.
+set(JUMPOPT_UNSANITIZED_TESTS ${JUMPOPT_LONG_TESTS} test_report_browser test_hostile_names
+    test_hostile_result_files)
 
 function(jumpopt_add_test_file source)
   get_filename_component(name ${source} NAME_WE)
@@ -36,8 +39,8 @@ endfunction()
 
 file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${core_tests})
-  if(source MATCHES "/test_(report|urdf|mujoco)[^/]*\\.cpp$")
-    continue()  # below: they link the report, the URDF or the MuJoCo library
+  if(source MATCHES "/test_(report|urdf|mujoco|mat_|hostile)[^/]*\\.cpp$")
+    continue()  # below: they link the report, the URDF, the MuJoCo or the .mat library
   endif()
   jumpopt_add_test_file(${source})
 endforeach()
@@ -45,7 +48,9 @@ endforeach()
 # The report tests (test_report*.cpp): the report library, fixtures in report/, and headless
 # Chromium for the page (Debian's chromium; scripts/setup.sh installs it).
 find_program(JUMPOPT_CHROMIUM NAMES chromium chromium-browser)
-file(GLOB report_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_report*.cpp)
+# The hostile-name tests (test_hostile*.cpp, issue 24) check reports the same way.
+file(GLOB report_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_report*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile*.cpp)
 foreach(source ${report_tests})
   jumpopt_add_test_file(${source} jumpopt::report)
   get_filename_component(name ${source} NAME_WE)
@@ -77,6 +82,26 @@ if(TARGET jumpopt::mujoco)
   foreach(source ${mujoco_tests})
     jumpopt_add_test_file(${source} jumpopt::mujoco)
   endforeach()
+endif()
+
+# The .mat tests (test_mat_*.cpp): jumpopt::mat and matio to read the files back, when the
+# writer is built (src/CMakeLists.txt); test_mat_cli runs the CLI. mat/test_mat_scipy.py reads
+# the CLI's .mat files with scipy.io.loadmat (Debian python3-scipy), under Debian's python3: the
+# pyenv python3 first on PATH has no scipy. It exits 77 (skipped, with its reason) without scipy.
+if(TARGET jumpopt::mat)
+  file(GLOB mat_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_mat_*.cpp)
+  foreach(source ${mat_tests})
+    jumpopt_add_test_file(${source} jumpopt::mat PkgConfig::MATIO)
+    get_filename_component(name ${source} NAME_WE)
+    if(TARGET ${name})
+      target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    endif()
+  endforeach()
+  add_test(NAME mat_scipy_loadmat
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mat/test_mat_scipy.py
+      --cli $<TARGET_FILE:jumpopt> --source ${PROJECT_SOURCE_DIR}
+      --work ${CMAKE_CURRENT_BINARY_DIR}/mat_scipy)
+  set_tests_properties(mat_scipy_loadmat PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 if(JUMPOPT_BUILD_IPOPT)

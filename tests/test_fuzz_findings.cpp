@@ -76,7 +76,7 @@ TEST(FuzzFindings, SearchJsonOfTheWrongShapeIsAnInputError) {
   const auto path = written(dir, "search.json",
                             edited(seed, "\"csv\": \"search.csv\"", "\"csv\": \"../search.csv\""));
   EXPECT_HAS(errorOf([&] { files::readSearchJson(path); }),
-             "search.csv: expected the name of a file beside search.json, got '../search.csv'");
+             "search.csv: expected the name of a CSV file in the same folder, without a path");
   const auto iterations =
       written(dir, "search.json", edited(seed, "\"iterations\": 15", "\"iterations\": -1e300"));
   EXPECT_HAS(errorOf([&] { files::readSearchJson(iterations); }),

@@ -15,6 +15,7 @@
 
 #include "jumpopt/files/format.hpp"
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/io/names.hpp"
 #include "jumpopt/io/text.hpp"
 
 namespace jumpopt::files::detail {
@@ -32,6 +33,18 @@ inline json parseJsonFile(const std::filesystem::path& file) {
   }
 }
 
+/// `read()`'s result; a nlohmann exception that escapes it (a reader's unguarded access to a
+/// value of the wrong type) becomes an InputError naming the file, never a raw type_error.
+template <class Read>
+auto guardedRead(const std::filesystem::path& file, Read read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const json::exception& e) {
+    throw InputError(file.string(), "",
+                     std::string("a value of an unexpected type or shape: ") + e.what());
+  }
+}
+
 /// Reads fields of one JSON document, naming the file and the field in every error.
 class Reader {
  public:
@@ -46,9 +59,10 @@ class Reader {
     if (it == object.end()) fail(field, "missing (expected " + std::string(expectedFor(key)) + ")");
     return *it;
   }
-  /// A number; null (NaN written by the library) and an absent key read as NaN.
+  /// A number; null (NaN written by the library) and an absent key read as NaN, so does a key
+  /// of an absent (null) object; a parent that is not an object is an error.
   double number(const json& object, const std::string& key, const std::string& field) const {
-    if (!object.is_object()) return kNaN;
+    if (!isObjectOrNull(object, field)) return kNaN;
     auto it = object.find(key);
     if (it == object.end() || it->is_null()) return kNaN;
     if (!it->is_number()) fail(field, "expected a number or null");
@@ -82,11 +96,43 @@ class Reader {
     return it == object.end() ? null : *it;
   }
   std::string string(const json& object, const std::string& key, const std::string& field) const {
-    if (!object.is_object()) return {};
+    if (!isObjectOrNull(object, field)) return {};
     auto it = object.find(key);
     if (it == object.end() || it->is_null()) return {};
     if (!it->is_string()) fail(field, "expected a string");
     return it->get<std::string>();
+  }
+  /// InputError naming `field` unless `name` is a name (io::nameProblem) of at most
+  /// `max_bytes` bytes: names in a result file reach figures, pages and terminals as names from
+  /// a robot file do, and the file may come from anyone.
+  void checkName(const std::string& name, const std::string& field,
+                 std::size_t max_bytes = io::kMaxNameBytes) const {
+    if (const std::string problem = io::nameProblem(name, max_bytes); !problem.empty())
+      fail(field, "the name " + problem);
+  }
+  /// A name (checkName), or "" when the key is absent or null.
+  std::string name(const json& object, const std::string& key, const std::string& field,
+                   std::size_t max_bytes = io::kMaxNameBytes) const {
+    std::string value = string(object, key, field);
+    if (!value.empty()) checkName(value, field, max_bytes);
+    return value;
+  }
+  /// An array of names (checkName), the field of each named by its index.
+  std::vector<std::string> names(const json& value, const std::string& field,
+                                 std::size_t max_bytes = io::kMaxNameBytes) const {
+    std::vector<std::string> out = strings(value, field);
+    for (std::size_t i = 0; i < out.size(); ++i)
+      checkName(out[i], fmt::format("{}[{}]", field, i), max_bytes);
+    return out;
+  }
+  /// Checks that every key of the object `value` is a name (checkName); the field of a bad key
+  /// is named by its position, not by the key itself.
+  void checkKeys(const json& value, const std::string& field,
+                 std::size_t max_bytes = io::kMaxNameBytes) const {
+    if (!value.is_object()) return;
+    std::size_t i = 0;
+    for (const auto& item : value.items())
+      checkName(item.key(), fmt::format("{} (key {})", field, ++i), max_bytes);
   }
   std::vector<std::string> strings(const json& value, const std::string& field) const {
     if (!value.is_array()) fail(field, "expected an array of strings");
@@ -118,6 +164,7 @@ class Reader {
     std::map<std::string, std::vector<double>> out;
     if (value.is_null()) return out;
     if (!value.is_object()) fail(field, "expected an object of arrays of numbers");
+    checkKeys(value, field, io::kMaxLabelBytes);  // labels: "q.hip", "foot.rail.x"
     for (const auto& [name, array] : value.items()) {
       std::vector<double> values = numbers(array, field + "." + name);
       if (values.size() != size)
@@ -138,6 +185,12 @@ class Reader {
   }
 
  private:
+  /// True for an object; false for null (an absent parent); fails for any other value.
+  bool isObjectOrNull(const json& object, const std::string& field) const {
+    if (object.is_object()) return true;
+    if (!object.is_null()) fail(parentOf(field), "expected an object");
+    return false;
+  }
   static std::string parentOf(const std::string& field) {
     const auto dot = field.rfind('.');
     return dot == std::string::npos ? std::string() : field.substr(0, dot);

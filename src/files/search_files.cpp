@@ -13,6 +13,8 @@
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/csv.hpp"
+#include "jumpopt/io/escape.hpp"
+#include "jumpopt/io/folder_lock.hpp"
 #include "jumpopt/io/text.hpp"
 
 namespace jumpopt::files {
@@ -27,13 +29,6 @@ constexpr const char* kGridCsv = "search.csv";
 constexpr const char* kCalibratedCsv = "search_calibrated.csv";
 
 // --- writing ------------------------------------------------------------------------------------
-
-std::string csvQuote(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 ordered_json number(double value) {
   return std::isfinite(value) ? ordered_json(value) : ordered_json(nullptr);
@@ -154,13 +149,13 @@ SearchPoint csvPoint(const std::vector<std::string>& fields,
   return point;
 }
 
+/// The grid CSV a search.json names (`field`): a file beside it, never a path elsewhere (the
+/// JSON may come from anyone; "../x" or "/etc/x" would make the report read any file).
 std::vector<SearchPoint> readGridOf(const Reader& r, const std::filesystem::path& json_file,
                                     const std::string& csv_name, const std::string& field) {
-  // A bare file name beside search.json: a result folder from someone else must not make the
-  // reader open a file elsewhere ("/etc/...", "../...").
   const std::filesystem::path name = csv_name.empty() ? kGridCsv : csv_name;
   if (name != name.filename() || name == "." || name == "..")
-    r.fail(field, "expected the name of a file beside search.json, got '" + csv_name + "'");
+    r.fail(field, "expected the name of a CSV file in the same folder, without a path");
   return readSearchCsv(json_file.parent_path() / name);
 }
 
@@ -203,7 +198,7 @@ std::string searchCsv(const sim::GridSearchResult& grid) {
     out += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", point.p, point.z1, point.feasible ? 1 : 0,
                        num(point.h_max_com), num(point.h_max_body), num(point.take_off_time),
                        num(point.take_off_z), num(point.take_off_zd), point.steps,
-                       csvQuote(point.reason));
+                       io::csvField(point.reason));
   }
   return out;
 }
@@ -225,7 +220,7 @@ std::vector<SearchPoint> readSearchCsv(const std::filesystem::path& file) {
     for (std::size_t c = 0; c < fields.size(); ++c)
       // A name twice would leave the header wider than `index`, and rows of index's width
       // would be read past their end.
-      if (!index.emplace(detail::bareName(fields[c]), c).second)
+      if (!index.emplace(detail::checkedColumnName(fields[c], file, line, c), c).second)
         throw InputError(file.string(), fmt::format("line {}", line),
                          "expected a header of distinct column names, got '" + fields[c] +
                              "' twice");
@@ -263,16 +258,20 @@ std::string searchJson(const study::SearchSetup& setup, const study::SearchResul
                       {"search", gridJson(grid, setup.friction, kGridCsv)}};
   if (result.calibration)
     out["calibration"] = calibrationJson(*result.calibration, result.options.metric);
-  return out.dump(2) + "\n";
+  // The robot file's path may hold bytes that are not UTF-8 (Linux paths are bytes): written
+  // with U+FFFD, since the path is for the reader's information and the search's work is done.
+  return out.dump(2, ' ', false, ordered_json::error_handler_t::replace) + "\n";
 }
 
-SearchData readSearchJson(const std::filesystem::path& file) {
+namespace {
+
+SearchData readSearchJsonUnguarded(const std::filesystem::path& file) {
   const json doc = detail::parseJsonFile(file);
   const Reader r(file);
   r.checkFormat(doc, kSearchJson);
   SearchData out;
   out.file = file;
-  out.robot = r.string(doc, "robot", "robot");
+  out.robot = r.name(doc, "robot", "robot");
   out.robot_file = r.string(doc, "robot_file", "robot_file");
   out.metric = r.string(doc, "metric", "metric");
   if (out.metric != "com" && out.metric != "body") r.fail("metric", "expected \"com\" or \"body\"");
@@ -298,9 +297,15 @@ SearchData readSearchJson(const std::filesystem::path& file) {
   return out;
 }
 
+}  // namespace
+
+SearchData readSearchJson(const std::filesystem::path& file) {
+  return detail::guardedRead(file, [&] { return readSearchJsonUnguarded(file); });
+}
+
 void writeSearchFolder(const std::filesystem::path& dir, const study::SearchSetup& setup,
                        const study::SearchResult& result) {
-  std::filesystem::create_directories(dir);
+  const io::FolderLock claim = io::FolderLock::claim(dir);
   io::writeFileAtomically(dir / kGridCsv, searchCsv(result.grid));
   if (result.calibration)
     io::writeFileAtomically(dir / kCalibratedCsv, searchCsv(result.calibration->result.grid));

@@ -10,11 +10,13 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "jumpopt/files/csv_table.hpp"
 #include "jumpopt/files/format.hpp"
 #include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/files/solution_data.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/atomic_file.hpp"
+#include "jumpopt/io/escape.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
 
 namespace jumpopt::files {
@@ -50,6 +52,31 @@ std::vector<std::string> rowLabels(const trajopt::JumpTask& task) {
 
 }  // namespace
 
+std::string objectiveName(const trajopt::JumpTask& task) {
+  const trajopt::ObjectiveWeights& w = task.objective;
+  const char* energy = task.energy_model == trajopt::EnergyModel::Electrical
+                           ? "electrical energy [J]"
+                       : task.energy_model == trajopt::EnergyModel::MechanicalPaper
+                           ? "mechanical energy [J], eq. (13) with |tau| |thetadot|"
+                           : "mechanical energy [J], eq. (13)";
+  const std::pair<double, std::string> terms[] = {
+      {w.body_height, "-(body apex), eq. (11)"},
+      {w.com_height, "-(CoM apex), eq. (10)"},
+      {w.energy, energy},
+      {w.cost_of_transport,
+       task.gait.enabled ? "cost of transport, eq. (38)" : "cost of transport, eq. (29)"},
+      {task.torque_regularization, "sum of squared torque coefficients"},
+  };
+  std::string out;
+  for (const auto& [weight, name] : terms) {
+    if (weight == 0.0) continue;
+    out += out.empty() ? "" : " + ";
+    out += weight == 1.0 ? name : fmt::format("{:g} x ({})", weight, name);
+  }
+  // A task with a goal height and no weight: any feasible jump to the goal.
+  return out.empty() ? std::string("0 (feasibility only)") : out;
+}
+
 std::string statusWord(const SolveResult& r) {
   return r.success() ? "solved" : std::string(toString(r.status));
 }
@@ -74,12 +101,14 @@ json solutionJson(const TaskFile& file, const trajopt::JumpSolution& s) {
       {"iterations", s.result.iterations},
       {"solve_time_s", s.result.wall_time},
       {"objective", nullable(s.result.objective)},
-      {"objective_name",
-       task.objective.com_height != 0 ? "-(CoM apex), eq. (10)" : "-(body apex), eq. (11)"},
+      {"objective_name", objectiveName(task)},
       {"constraint_violation", nullable(s.result.constraint_violation)},
       {"h_max_predicted", s.predicted_apex},
       {"h_max_simulated", v.ran ? nullable(v.simulated_apex) : json(nullptr)},
       {"h_max_simulated_flight", v.ran ? nullable(v.simulated_flight_apex) : json(nullptr)},
+      // The simulation's verdict on the plan (trajopt/verification_verdict.hpp): a plan can be
+      // "solved" by the solver and "contradicted" by the simulation.
+      {"verification", {{"status", trajopt::toString(v.status)}, {"reason", v.reason}}},
       {"height_metric", sim::toString(task.height_metric)},
       {"p", t.foot_x.empty() ? json(nullptr) : json(t.foot_x[0])},
       {"z1", iz >= 0 ? json(t.q(iz, 0)) : json(nullptr)},
@@ -179,10 +208,10 @@ std::string samplesCsv(Format format, const TaskFile& file, const Eigen::VectorX
                        const Eigen::MatrixXd& tau, const Eigen::MatrixXd& force) {
   const Model& model = file.task.model;
   std::string out = csvFormatLine(format) + "t [s]";
-  for (const auto& c : model.coordinateNames()) out += ",q." + c;
-  for (const auto& c : model.coordinateNames()) out += ",qd." + c;
-  for (const auto& a : actuatorNames(model)) out += ",tau." + a + " [N m]";
-  for (const auto& r : rowLabels(file.task)) out += ",d." + r + " [N]";
+  for (const auto& c : model.coordinateNames()) out += "," + columnHeader("q." + c, "");
+  for (const auto& c : model.coordinateNames()) out += "," + columnHeader("qd." + c, "");
+  for (const auto& a : actuatorNames(model)) out += "," + columnHeader("tau." + a, "N m");
+  for (const auto& r : rowLabels(file.task)) out += "," + columnHeader("d." + r, "N");
   out += "\n";
   for (int k = 0; k < time.size(); ++k) {
     out += fmt::format("{:.17g}", time[k]);
@@ -196,7 +225,9 @@ std::string samplesCsv(Format format, const TaskFile& file, const Eigen::VectorX
 }  // namespace
 
 std::string solutionJsonText(const TaskFile& file, const trajopt::JumpSolution& solution) {
-  return solutionJson(file, solution).dump(2) + "\n";
+  // Every name was checked at load; a path or a message may hold bytes that are not UTF-8
+  // (Linux paths are bytes): they are written with U+FFFD rather than losing the results.
+  return solutionJson(file, solution).dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 std::string midpointsCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {
@@ -217,7 +248,7 @@ std::string torqueCsv(const TaskFile& file, const trajopt::JumpTrajectory& t) {
   for (int i = 0; i < t.tau_coefficients.cols(); ++i) out += ",c" + std::to_string(i) + " [N m]";
   out += "\n";
   for (int a = 0; a < t.tau_coefficients.rows(); ++a) {
-    out += actuators[a];
+    out += io::csvField(actuators[a]);
     for (int i = 0; i < t.tau_coefficients.cols(); ++i)
       out += fmt::format(",{:.17g}", t.tau_coefficients(a, i));
     out += "\n";
@@ -294,8 +325,11 @@ void writeSolutionFiles(const std::filesystem::path& dir, const TaskFile& file,
   if (s.trajectory.tau_coefficients.size() > 0)
     io::writeFileAtomically(dir / "torque.csv", torqueCsv(file, s.trajectory));
   if (s.verification.ran && simulation) {
-    files::writeSimulationJson(dir / "simulation.json", file.task.model, s.verification.simulation);
-    files::writeSimulationCsv(dir / "simulation.csv", file.task.model, s.verification.simulation);
+    // The robot the verification simulated: a design task's, with the optimized γ and links
+    // (the task's model would put the take-off state on other legs: another ballistic apex).
+    const Model designed = trajopt::designedModel(file.task, s.trajectory);
+    files::writeSimulationJson(dir / "simulation.json", designed, s.verification.simulation);
+    files::writeSimulationCsv(dir / "simulation.csv", designed, s.verification.simulation);
   }
 }
 

@@ -21,6 +21,7 @@ void readTorquePolynomial(const Reader& r, const json& doc, SolutionData& s) {
       r.require(doc["tau_polynomial"], "coefficients", "tau_polynomial.coefficients");
   if (!coefficients.is_object())
     r.fail("tau_polynomial.coefficients", "expected an object of arrays");
+  r.checkKeys(coefficients, "tau_polynomial.coefficients");
   std::size_t terms = 0;
   for (const auto& [name, row] : coefficients.items()) {
     const std::string field = "tau_polynomial.coefficients." + name;
@@ -38,6 +39,7 @@ void readDesign(const Reader& r, const json& doc, SolutionData& s) {
     const auto it = doc["design"].find(key);
     if (it == doc["design"].end() || it->is_null()) return;
     if (!it->is_object()) r.fail(field, "expected an object");
+    r.checkKeys(*it, field);
     for (const auto& [name, entry] : it->items()) {
       SolutionData::DesignValue v;
       v.value = r.number(entry, "value", field + "." + name + ".value");
@@ -54,19 +56,48 @@ void readDesign(const Reader& r, const json& doc, SolutionData& s) {
   values("link_lengths", s.link_lengths);
 }
 
+void readSummaryExtras(const Reader& r, const json& doc, const json& summary, SolutionData& s) {
+  s.task = r.name(doc, "task", "task");
+  s.solver_status = r.string(summary, "solver_status", "summary.solver_status");
+  s.height_metric = r.string(summary, "height_metric", "summary.height_metric");
+  s.constraint_violation =
+      r.number(summary, "constraint_violation", "summary.constraint_violation");
+  s.h_max_simulated_flight =
+      r.number(summary, "h_max_simulated_flight", "summary.h_max_simulated_flight");
+  s.simulated_stance_s = r.number(summary, "simulated_stance_s", "summary.simulated_stance_s");
+  s.max_constraint_drift_m =
+      r.number(summary, "max_constraint_drift_m", "summary.max_constraint_drift_m");
+  s.electrical_energy = r.number(summary, "electrical_energy_J", "summary.electrical_energy_J");
+  s.simulated_energy = r.number(summary, "simulated_energy_J", "summary.simulated_energy_J");
+  const double best_start = r.number(summary, "best_start", "summary.best_start");
+  s.best_start = std::isfinite(best_start) ? static_cast<int>(best_start) : -1;
+}
+
 }  // namespace
 
-SolutionData readSolutionJson(const std::filesystem::path& file) {
+namespace {
+
+SolutionData readSolutionJsonUnguarded(const std::filesystem::path& file) {
   const json doc = detail::parseJsonFile(file);
   const Reader r(file);
   r.checkFormat(doc, kSolutionJson);
   SolutionData s;
   s.file = file;
-  s.robot = r.string(doc, "robot", "robot");
+  s.robot = r.name(doc, "robot", "robot");
   const json& summary = r.require(doc, "summary", "summary");
   s.status = r.string(summary, "status", "summary.status");
   s.message = r.string(summary, "message", "summary.message");
   s.objective_name = r.string(summary, "objective_name", "summary.objective_name");
+  if (summary.contains("verification")) {
+    const json& verification = summary["verification"];
+    if (!verification.is_object())
+      r.fail("summary.verification", "expected an object with status and reason");
+    s.verification_status = r.string(verification, "status", "summary.verification.status");
+    s.verification_reason = r.string(verification, "reason", "summary.verification.reason");
+    if (s.verification_status != "verified" && s.verification_status != "contradicted" &&
+        s.verification_status != "not run")
+      r.fail("summary.verification.status", "expected verified, contradicted or not run");
+  }
   s.iterations = r.integer(summary, "iterations", "summary.iterations", -1);
   s.solve_time_s = r.number(summary, "solve_time_s", "summary.solve_time_s");
   s.objective = r.number(summary, "objective", "summary.objective");
@@ -76,12 +107,14 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
   s.z1 = r.number(summary, "z1", "summary.z1");
   s.T = r.number(summary, "T", "summary.T");
   s.energy = r.number(summary, "energy_J", "summary.energy_J");
+  readSummaryExtras(r, doc, summary, s);
   if (doc.contains("gait") && doc["gait"].is_object())
     s.gait_flight_time = r.number(doc["gait"], "flight_time_s", "gait.flight_time_s");
-  s.coordinates = r.strings(r.require(doc, "coordinates", "coordinates"), "coordinates");
-  s.actuators = r.strings(r.require(doc, "actuators", "actuators"), "actuators");
+  s.coordinates = r.names(r.require(doc, "coordinates", "coordinates"), "coordinates");
+  s.actuators = r.names(r.require(doc, "actuators", "actuators"), "actuators");
   if (doc.contains("constraint_rows"))
-    s.constraint_rows = r.strings(doc["constraint_rows"], "constraint_rows");
+    s.constraint_rows =
+        r.names(doc["constraint_rows"], "constraint_rows", io::kMaxLabelBytes);  // "foot.x"
   const json& knots = r.require(doc, "knots", "knots");
   s.t = r.numbers(r.require(knots, "t", "knots.t"), "knots.t");
   const std::size_t n = s.t.size();
@@ -95,7 +128,8 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
   if (doc.contains("feet_x")) s.feet_x = r.numbers(doc["feet_x"], "feet_x");
   readTorquePolynomial(r, doc, s);
   readDesign(r, doc, s);
-  if (doc.contains("motors") && doc["motors"].is_object())
+  if (doc.contains("motors") && doc["motors"].is_object()) {
+    r.checkKeys(doc["motors"], "motors");  // the keys are the actuators' names
     for (const auto& [name, motor] : doc["motors"].items()) {
       const std::string field = "motors." + name;
       SolutionData::MotorLimits limits{r.number(motor, "tau_peak", field + ".tau_peak"),
@@ -113,6 +147,7 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
       }
       s.motors[name] = limits;
     }
+  }
   if (const std::string envelope = r.string(doc, "motor_envelope", "motor_envelope");
       !envelope.empty()) {
     if (envelope != "paper" && envelope != "robot")
@@ -120,6 +155,12 @@ SolutionData readSolutionJson(const std::filesystem::path& file) {
     s.robot_motor_envelope = envelope == "robot";
   }
   return s;
+}
+
+}  // namespace
+
+SolutionData readSolutionJson(const std::filesystem::path& file) {
+  return detail::guardedRead(file, [&] { return readSolutionJsonUnguarded(file); });
 }
 
 CsvTable readKnotsCsv(const std::filesystem::path& file) {

@@ -12,6 +12,8 @@
 #include "jumpopt/files/format.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/csv.hpp"
+#include "jumpopt/io/escape.hpp"
+#include "jumpopt/io/names.hpp"
 #include "jumpopt/io/number_text.hpp"
 #include "jumpopt/io/text.hpp"
 
@@ -21,19 +23,6 @@ namespace {
 
 double number(const std::string& text, const std::string& field, const std::string& what) {
   return io::requireFiniteNumber(text, field, what);
-}
-
-std::string csvQuoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"')
-      out += "\"\"";
-    else if (c == '\n' || c == '\r')
-      out += ' ';
-    else
-      out += c;
-  }
-  return out + "\"";
 }
 
 std::string num(double v) { return std::isnan(v) ? std::string("nan") : fmt::format("{}", v); }
@@ -70,7 +59,8 @@ std::string sweepCsvText(const SweepTable& table) {
     out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", num(r.value), r.status,
                        num(r.objective), num(r.energy), num(r.eta), num(r.T), r.iterations,
                        num(r.time_s), num(r.simulated_apex), r.index, num(r.predicted_apex),
-                       num(r.simulated_energy), r.start, csvQuoted(r.message));
+                       num(r.simulated_energy), r.start,
+                       io::csvField(r.message, io::CsvQuoting::Always));
   }
   return out;
 }
@@ -172,6 +162,9 @@ SweepTable parseSweepCsv(const std::string& text, const std::string& file_label)
   if (column.empty()) throw InputError(file_label, "", "expected a header line (not a sweep.csv?)");
   if (table.parameter.empty())
     throw InputError(file_label, "", "expected a first line '# parameter: NAME'");
+  if (const std::string problem = io::nameProblem(table.parameter, io::kMaxLabelBytes);
+      !problem.empty())
+    throw InputError(file_label, "parameter", "the parameter's name " + problem);
   std::sort(table.rows.begin(), table.rows.end(),
             [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
   for (std::size_t i = 1; i < table.rows.size(); ++i)
@@ -325,10 +318,13 @@ std::string sweepSummaryJsonText(const SweepSummary& s) {
     j["min_eta_note"] = s.min_eta_note;
   }
   j["csv"] = s.csv;
-  return j.dump(2) + "\n";
+  // Paths and messages may hold bytes that are not UTF-8: written with U+FFFD.
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
-SweepSummary readSweepSummary(const std::filesystem::path& file) {
+namespace {
+
+SweepSummary readSweepSummaryUnguarded(const std::filesystem::path& file) {
   const json doc = detail::parseJsonFile(file);
   const detail::Reader r(file);
   r.checkFormat(doc, kSweepSummaryJson);
@@ -339,7 +335,7 @@ SweepSummary readSweepSummary(const std::filesystem::path& file) {
       r.fail(field, "expected a count");
     return static_cast<int>(v);
   };
-  s.parameter = r.string(doc, "parameter", "parameter");
+  s.parameter = r.name(doc, "parameter", "parameter", io::kMaxLabelBytes);
   s.task_fingerprint = r.string(doc, "task", "task");
   s.points = whole(doc, "points", "points");
   s.finished = whole(doc, "finished", "finished");
@@ -378,6 +374,12 @@ SweepSummary readSweepSummary(const std::filesystem::path& file) {
   }
   s.csv = r.string(doc, "csv", "csv");
   return s;
+}
+
+}  // namespace
+
+SweepSummary readSweepSummary(const std::filesystem::path& file) {
+  return detail::guardedRead(file, [&] { return readSweepSummaryUnguarded(file); });
 }
 
 }  // namespace jumpopt::files

@@ -28,6 +28,9 @@ struct SolutionData {
   std::filesystem::path file;
   std::string robot;
   std::string status, message, objective_name;
+  /// summary.verification: "verified", "contradicted" or "not run", and why it is contradicted;
+  /// "" for a file written before jumpopt recorded it.
+  std::string verification_status, verification_reason;
   int iterations = -1;
   double solve_time_s = kNoValue, objective = kNoValue;
   double h_max_predicted = kNoValue, h_max_simulated = kNoValue;
@@ -40,6 +43,17 @@ struct SolutionData {
   std::map<std::string, std::vector<double>> tau_coefficients;
   double energy = kNoValue;            ///< summary.energy_J, ∫|τθ̇| on the knots [J]
   double gait_flight_time = kNoValue;  ///< gait.flight_time_s [s]; NaN for a single jump
+
+  /// The rest of the summary, as solution.json names them (docs/formats.md); units in [].
+  std::string task, solver_status, height_metric;
+  double constraint_violation = kNoValue;
+  double h_max_simulated_flight = kNoValue;  ///< [m]
+  double simulated_stance_s = kNoValue;      ///< [s]
+  double max_constraint_drift_m = kNoValue;  ///< [m]
+  double electrical_energy = kNoValue;       ///< summary.electrical_energy_J [J]
+  double simulated_energy = kNoValue;        ///< summary.simulated_energy_J [J]
+  int best_start = -1;                       ///< the multistart start kept (0-based)
+
   /// The design the trajectory is for: every actuator's γ and the task's link lengths.
   struct DesignValue {
     double value = kNoValue;
