@@ -55,7 +55,18 @@ class ConsoleCapture : public console_bridge::OutputHandler {
                      "urdfdom cannot read it: " +
                          (capture.text().empty() ? "no reason given" : capture.text()));
   }
-  return model;
+  // urdfdom's links hold their children by shared_ptr, so a cycle of links is never freed.
+  // checkXmlAndReadEmbedded() rejects cycles, but urdfdom's XML parser reads some malformed
+  // names differently from tinyxml2 ("s&hank"), and sees a cycle where it saw none (fuzz_urdf:
+  // LeakSanitizer). The returned model drops its links' children when it goes.
+  ::urdf::ModelInterface* raw = model.get();
+  return ::urdf::ModelInterfaceSharedPtr(raw, [owner = model](::urdf::ModelInterface* m) mutable {
+    for (auto& entry : m->links_) {
+      entry.second->child_links.clear();
+      entry.second->child_joints.clear();
+    }
+    owner.reset();
+  });
 }
 
 // Fills the model from the reduced tree, the options and the `<jumpopt>` element.
