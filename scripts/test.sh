@@ -63,7 +63,8 @@ stage_done "sanitized tests"
 stage "stage 3/3: fuzz harnesses (clang, libFuzzer + ASan + UBSan) in build-fuzz/"
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
   -DCMAKE_CXX_COMPILER=clang++ -DJUMPOPT_BUILD_FUZZERS=ON -DJUMPOPT_BUILD_TESTS=OFF \
-  -DJUMPOPT_BUILD_BENCHMARKS=OFF -DJUMPOPT_BUILD_EXAMPLES=OFF -DJUMPOPT_BUILD_IPOPT=ON
+  -DJUMPOPT_BUILD_BENCHMARKS=OFF -DJUMPOPT_BUILD_EXAMPLES=OFF -DJUMPOPT_BUILD_IPOPT=ON \
+  -DJUMPOPT_BUILD_PYTHON=OFF
 cmake --build build-fuzz -j "${jobs}" --target jumpopt_fuzzers
 bash fuzz/run_fuzzers.sh build-fuzz "${FUZZ_SECONDS:-3}"
 stage_done "fuzz"
