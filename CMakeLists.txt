@@ -16,6 +16,7 @@ option(JUMPOPT_BUILD_EXAMPLES "Build the example programs (examples/)" ON)
 option(JUMPOPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(JUMPOPT_BUILD_PYTHON
        "Build the Python package (python/) when pybind11 and NumPy are found (needs IPOPT)" ON)
+option(JUMPOPT_BUILD_FUZZERS "Build the libFuzzer harnesses (fuzz/; clang, own build dir)" OFF)
 
 # Warnings for our own targets only (not for consumers of the installed package).
 add_library(jumpopt_warnings INTERFACE)
@@ -64,6 +65,9 @@ if(JUMPOPT_BUILD_EXAMPLES)
 endif()
 if(JUMPOPT_BUILD_PYTHON AND JUMPOPT_BUILD_IPOPT)
   add_subdirectory(python)  # the `jumpopt` Python package (docs/python.md)
+endif()
+if(JUMPOPT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # --- installable CMake package: find_package(jumpopt) -------------------------------------------

@@ -27,7 +27,8 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 inline json parseJsonFile(const std::filesystem::path& file) {
   try {
     return json::parse(io::readTextFile(file.string(), io::kMaxResultFileBytes));
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number beyond a double's range ("1e400").
     throw InputError(file.string(), "", std::string("not valid JSON: ") + e.what());
   }
 }
@@ -66,6 +67,33 @@ class Reader {
     if (it == object.end() || it->is_null()) return kNaN;
     if (!it->is_number()) fail(field, "expected a number or null");
     return it->get<double>();
+  }
+  /// A whole number an int holds; null and an absent key read as `missing`. (A cast of any other
+  /// double to int is undefined behaviour, and a count of 2.5 is no count.)
+  int integer(const json& object, const std::string& key, const std::string& field,
+              int missing) const {
+    const double value = number(object, key, field);
+    if (std::isnan(value)) return missing;
+    if (!(value == std::floor(value) && std::abs(value) <= std::numeric_limits<int>::max()))
+      fail(field, "expected a whole number");
+    return static_cast<int>(value);
+  }
+  /// true or false; null and an absent key read as `missing`.
+  bool boolean(const json& object, const std::string& key, const std::string& field,
+               bool missing) const {
+    if (!object.is_object()) return missing;
+    auto it = object.find(key);
+    if (it == object.end() || it->is_null()) return missing;
+    if (!it->is_boolean()) fail(field, "expected true or false");
+    return it->get<bool>();
+  }
+  /// The value of `key`, or null when `object` is not an object or has no such key: nlohmann's
+  /// value(key, default) throws a raw type_error for a non-object.
+  const json& member(const json& object, const std::string& key) const {
+    static const json null;
+    if (!object.is_object()) return null;
+    auto it = object.find(key);
+    return it == object.end() ? null : *it;
   }
   std::string string(const json& object, const std::string& key, const std::string& field) const {
     if (!isObjectOrNull(object, field)) return {};

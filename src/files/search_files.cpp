@@ -91,8 +91,7 @@ ordered_json calibrationJson(const study::SearchCalibration& calibration,
 /// A count; absent or null reads as `missing`.
 int count(const Reader& r, const json& object, const std::string& key, const std::string& field,
           int missing) {
-  const double value = r.number(object, key, field);
-  return std::isfinite(value) ? static_cast<int>(value) : missing;
+  return r.integer(object, key, field, missing);
 }
 
 SearchPoint searchPoint(const Reader& r, const json& object, const std::string& field) {
@@ -142,6 +141,9 @@ SearchPoint csvPoint(const std::vector<std::string>& fields,
   point.take_off_z = num("takeoff.z");
   point.take_off_zd = num("takeoff.zd");
   const double steps = num("steps");
+  if (std::isfinite(steps) && !(steps >= 0 && steps == std::floor(steps) && steps <= 1e9))
+    throw InputError(file.string(), fmt::format("line {}, column steps", line),
+                     "expected a whole number of steps");
   point.steps = std::isfinite(steps) ? static_cast<int>(steps) : -1;
   point.reason = fields[index.at("reason")];
   return point;
@@ -159,13 +161,14 @@ std::vector<SearchPoint> readGridOf(const Reader& r, const std::filesystem::path
 
 SearchCalibrationData readCalibration(const Reader& r, const json& c,
                                       const std::filesystem::path& file) {
+  if (!c.is_object()) r.fail("calibration", "expected an object or null");
   SearchCalibrationData out;
   out.target = r.number(c, "target", "calibration.target");
   out.friction = r.number(c, "friction", "calibration.friction");
-  out.converged = c.value("converged", false);
+  out.converged = r.boolean(c, "converged", "calibration.converged", false);
   out.iterations = count(r, c, "iterations", "calibration.iterations", 0);
   out.rounds = count(r, c, "rounds", "calibration.rounds", 0);
-  out.optimum = searchPoint(r, c.value("optimum", json()), "calibration.optimum");
+  out.optimum = searchPoint(r, r.member(c, "optimum"), "calibration.optimum");
   if (c.contains("trace")) {
     const json& trace = c["trace"];
     if (!trace.is_array()) r.fail("calibration.trace", "expected an array of [d_f, height]");
@@ -178,7 +181,7 @@ SearchCalibrationData readCalibration(const Reader& r, const json& c,
   }
   const json& grid = r.require(c, "grid", "calibration.grid");
   out.check_friction = r.number(grid, "friction", "calibration.grid.friction");
-  out.check_refined = searchPoint(r, grid.value("refined", json()), "calibration.grid.refined");
+  out.check_refined = searchPoint(r, r.member(grid, "refined"), "calibration.grid.refined");
   out.check_points =
       readGridOf(r, file, r.string(grid, "csv", "calibration.grid.csv"), "calibration.grid.csv");
   return out;
@@ -215,7 +218,12 @@ std::vector<SearchPoint> readSearchCsv(const std::filesystem::path& file) {
       continue;
     }
     for (std::size_t c = 0; c < fields.size(); ++c)
-      index[detail::checkedColumnName(fields[c], file, line, c)] = c;
+      // A name twice would leave the header wider than `index`, and rows of index's width
+      // would be read past their end.
+      if (!index.emplace(detail::checkedColumnName(fields[c], file, line, c), c).second)
+        throw InputError(file.string(), fmt::format("line {}", line),
+                         "expected a header of distinct column names, got '" + fields[c] +
+                             "' twice");
     for (const char* name : {"p", "z1", "feasible", "h_max_com", "h_max_body", "T", "takeoff.z",
                              "takeoff.zd", "steps", "reason"})
       if (!index.count(name))
@@ -272,14 +280,15 @@ SearchData readSearchJsonUnguarded(const std::filesystem::path& file) {
   out.threads = count(r, doc, "threads", "threads", 0);
   if (doc.contains("joint_seed")) out.joint_seed = r.numbers(doc["joint_seed"], "joint_seed");
   const json& search = r.require(doc, "search", "search");
+  if (!search.is_object()) r.fail("search", "expected an object");
   out.friction = r.number(search, "friction", "search.friction");
-  out.p = gridRange(r, search.value("p", json()), "search.p");
-  out.z1 = gridRange(r, search.value("z1", json()), "search.z1");
+  out.p = gridRange(r, r.member(search, "p"), "search.p");
+  out.z1 = gridRange(r, r.member(search, "z1"), "search.z1");
   out.grid_seconds = r.number(search, "grid_seconds", "search.grid_seconds");
   out.refine_seconds = r.number(search, "refine_seconds", "search.refine_seconds");
   out.feasible = count(r, search, "feasible", "search.feasible", 0);
-  out.best = searchPoint(r, search.value("best", json()), "search.best");
-  out.refined = searchPoint(r, search.value("refined", json()), "search.refined");
+  out.best = searchPoint(r, r.member(search, "best"), "search.best");
+  out.refined = searchPoint(r, r.member(search, "refined"), "search.refined");
   out.refine_evaluations = count(r, search, "refine_evaluations", "search.refine_evaluations", 0);
   out.refine_final_step = r.number(search, "refine_final_step", "search.refine_final_step");
   out.points = readGridOf(r, file, r.string(search, "csv", "search.csv"), "search.csv");

@@ -98,8 +98,7 @@ SolutionData readSolutionJsonUnguarded(const std::filesystem::path& file) {
         s.verification_status != "not run")
       r.fail("summary.verification.status", "expected verified, contradicted or not run");
   }
-  const double iterations = r.number(summary, "iterations", "summary.iterations");
-  s.iterations = std::isfinite(iterations) ? static_cast<int>(iterations) : -1;
+  s.iterations = r.integer(summary, "iterations", "summary.iterations", -1);
   s.solve_time_s = r.number(summary, "solve_time_s", "summary.solve_time_s");
   s.objective = r.number(summary, "objective", "summary.objective");
   s.h_max_predicted = r.number(summary, "h_max_predicted", "summary.h_max_predicted");

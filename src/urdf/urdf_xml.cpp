@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/io/names.hpp"
 #include "jumpopt/io/number_text.hpp"
 
 namespace jumpopt::urdf::detail {
@@ -149,9 +150,12 @@ class EmbeddedReader {
 };
 
 // A link that is the child of two joints closes a loop (or gives it two parents): urdfdom keeps
-// one of them silently.
+// one of them silently. Joints whose links form a cycle with one parent each (a's parent b, b's
+// parent a) are a loop too: urdfdom accepts a cycle away from the root and its links, which hold
+// their children, then never free each other.
 void checkSingleParents(const XMLElement& robot, const std::string& file_label) {
   std::map<std::string, std::string> parent_joint;
+  std::map<std::string, std::string> parent_link;
   for (const XMLElement* j = robot.FirstChildElement("joint"); j;
        j = j->NextSiblingElement("joint")) {
     const XMLElement* child = j->FirstChildElement("child");
@@ -164,6 +168,38 @@ void checkSingleParents(const XMLElement& robot, const std::string& file_label) 
                        fmt::format("is the child of two joints, '{}' and '{}' (line {}): a closed "
                                    "kinematic loop, which a tree model cannot express",
                                    it->second, joint, j->GetLineNum()));
+    }
+    const XMLElement* parent = j->FirstChildElement("parent");
+    if (const char* name = parent ? parent->Attribute("link") : nullptr) parent_link[link] = name;
+  }
+  // With one parent each, a chain longer than the number of links with a parent is a cycle, and
+  // after that many steps up the walk is on the cycle.
+  for (const auto& entry : parent_link) {
+    std::string link = entry.first;
+    for (std::size_t steps = 0; parent_link.count(link); ++steps) {
+      if (steps == parent_link.size()) {
+        throw InputError(file_label, fmt::format("link '{}'", link),
+                         fmt::format("is its own ancestor through joint '{}': a closed kinematic "
+                                     "loop, which a tree model cannot express",
+                                     parent_joint.at(link)));
+      }
+      link = parent_link.at(link);
+    }
+  }
+}
+
+// Joint and link names become the model's names (io/names.hpp), and urdfdom reads them with
+// another XML parser: tinyxml2 turns a carriage return in an attribute into a newline, urdfdom's
+// keeps it, so a name with control characters is not even the same name in both (fuzz_urdf: the
+// file's joint order then had no entry for a joint urdfdom named).
+void checkElementNames(const XMLElement& robot, const std::string& file_label) {
+  for (const char* kind : {"joint", "link"}) {
+    for (const XMLElement* e = robot.FirstChildElement(kind); e; e = e->NextSiblingElement(kind)) {
+      const char* name = e->Attribute("name");
+      if (name == nullptr) continue;  // urdfdom names these
+      if (const std::string problem = io::nameProblem(name); !problem.empty())
+        throw InputError(file_label, fmt::format("line {}", e->GetLineNum()),
+                         fmt::format("the {}'s name {}", kind, problem));
     }
   }
 }
@@ -183,6 +219,7 @@ EmbeddedData checkXmlAndReadEmbedded(const std::string& text, const std::string&
   checkSingleParents(*robot, file_label);
   const XMLElement* embedded = robot->FirstChildElement("jumpopt");
   EmbeddedData data = embedded ? EmbeddedReader(file_label).read(*embedded) : EmbeddedData{};
+  checkElementNames(*robot, file_label);
   for (const XMLElement* j = robot->FirstChildElement("joint"); j;
        j = j->NextSiblingElement("joint")) {
     if (j->Attribute("name"))
