@@ -74,7 +74,8 @@ study::SimulateSetup setupFrom(const SimulateArgs& args) {
   static const std::map<std::string, std::string> kFlags = {
       {"rtol", "--rtol"},      {"q", "--q"},         {"joint_seed", "--seed"},
       {"p/z1", "--p/--z1"},    {"kp", "--kp"},       {"kd", "--kd"},
-      {"samples", "--torque"}, {"until", "--until"}, {"polynomial", "--torque"}};
+      {"samples", "--torque"}, {"until", "--until"}, {"polynomial", "--torque"},
+      {"flight", "--flight"}};
   try {
     study::SimulateSetup setup;
     setup.model = loadRobotFile(args.robot);
@@ -91,17 +92,7 @@ study::SimulateSetup setupFrom(const SimulateArgs& args) {
     setup.options.end_time = args.time_limit;
     study::setStopCondition(setup.options, args.until);
     setup.start = startFrom(args, model, setup.options);
-    if (args.torque == "zero") {
-      setup.stance_torque = study::StanceTorque::Zero;
-    } else if (args.torque != "max") {
-      study::setStanceTorqueFile(setup, args.torque);
-    }
-    if (args.flight == "pd")
-      setup.flight_torque = study::FlightTorque::Pd;
-    else if (args.flight != "zero")
-      throw InputError("", "--flight", "expected zero or pd, got '" + args.flight + "'");
-    setup.kp = args.kp;
-    setup.kd = args.kd;
+    study::setTorqueLaws(setup, args.torque, args.flight, args.kp, args.kd);
     study::validate(setup);
     return setup;
   } catch (const InputError& e) {

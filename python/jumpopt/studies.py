@@ -47,7 +47,8 @@ def simulate(robot, *, p=None, z1=None, q=None, seed=None, torque="max", flight=
     The start: the foot at ``p`` on the ground and the body at height ``z1`` [m] by inverse
     kinematics from ``seed`` (joint angles [rad]; defaults: the paper's p = 7.75 cm, z1 = 3 cm and
     the single leg's seed), or the coordinates ``q`` at rest. ``torque``: "max" (the motors'
-    limit pushing up), "zero" or a torque samples CSV file (t, one column per actuator);
+    limit pushing up), "zero" or a CSV file: torque samples (t, one column per actuator) or
+    a solution folder's torque.csv (the plan's polynomial, replayed as the verification does);
     ``flight``: "zero" or "pd" (``kp``, ``kd`` toward the start posture); ``until``: "takeoff",
     "apex", "jumps:N" or "time:T"; ``friction``: d_f on the body's z rail [N].
 

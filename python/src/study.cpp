@@ -65,18 +65,7 @@ study::SimulateSetup simulateSetup(const RobotHandle& robot, const SimulateArgs&
     setup.start = study::startAtPosture(setup.model, a.p.value_or(0.0775), a.z1.value_or(0.03),
                                         a.seed, setup.options, robot.path);
   }
-  if (a.torque == "zero") {
-    setup.stance_torque = study::StanceTorque::Zero;
-  } else if (a.torque != "max") {
-    setup.stance_torque = study::StanceTorque::Samples;
-    setup.samples = files::readTorqueSamplesCsv(a.torque, setup.model.actuatorCount());
-  }
-  if (a.flight == "pd")
-    setup.flight_torque = study::FlightTorque::Pd;
-  else if (a.flight != "zero")
-    throw InputError("", "flight", "expected zero or pd, got '" + a.flight + "'");
-  setup.kp = a.kp;
-  setup.kd = a.kd;
+  study::setTorqueLaws(setup, a.torque, a.flight, a.kp, a.kd);
   study::validate(setup);
   return setup;
 }

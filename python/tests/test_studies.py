@@ -33,6 +33,18 @@ def test_simulate_replays_a_torque_file(tmp_path):
     assert sim.ok and sim.tau.max() <= 10.0 + 1e-12
 
 
+def test_simulate_replays_a_solutions_torque_csv_as_its_verification(max_height_cli):
+    # The CLI's solve folder: its torque.csv (the plan's polynomial) from its first knot, to the
+    # apex, is the run the solve's own verification made, so the apex is the same number.
+    solution = read_json(max_height_cli / "solution.json")
+    q0 = [solution["knots"]["q"][name][0] for name in solution["coordinates"]]
+    sim = jumpopt.simulate(max_height_cli / "robot.yaml", q=q0,
+                           torque=max_height_cli / "torque.csv", until="apex")
+    verification = read_json(max_height_cli / "simulation.json")
+    assert sim.ok
+    assert sim.data["apex"]["body"] == pytest.approx(verification["apex"]["body"], abs=1e-6)
+
+
 def test_simulate_save_writes_the_clis_files(tmp_path):
     jumpopt.simulate(SINGLE_LEG).save(tmp_path)
     assert {"simulation.csv", "simulation.json", "robot.yaml"} <= {p.name for p in tmp_path.iterdir()}

@@ -285,6 +285,20 @@ std::string summaryText(const SimulateSetup& setup, const SimulateRun& run) {
   return out;
 }
 
+void setTorqueLaws(SimulateSetup& setup, const std::string& torque, const std::string& flight,
+                   double kp, double kd) {
+  if (torque == "zero")
+    setup.stance_torque = StanceTorque::Zero;
+  else if (torque != "max")
+    setStanceTorqueFile(setup, torque);
+  if (flight == "pd")
+    setup.flight_torque = FlightTorque::Pd;
+  else if (flight != "zero")
+    throw InputError("", "flight", "expected zero or pd, got '" + flight + "'");
+  setup.kp = kp;
+  setup.kd = kd;
+}
+
 std::vector<std::filesystem::path> writeSimulateFolder(const std::filesystem::path& dir,
                                                        const SimulateSetup& setup,
                                                        const SimulateRun& run,

@@ -91,6 +91,13 @@ struct SimulateRun {
 /// line). Throws InputError naming the file.
 void setStanceTorqueFile(SimulateSetup& setup, const std::filesystem::path& file);
 
+/// Sets the torque laws from their words, as `jumpopt simulate` and the Python package take
+/// them: `torque` "max" (the motors' limit, the default), "zero" or a file
+/// (setStanceTorqueFile()); `flight` "zero" or "pd" with the gains kp, kd [N m/rad, N m s/rad].
+/// Throws InputError naming the field "flight" for another word (a file's errors name the file).
+void setTorqueLaws(SimulateSetup& setup, const std::string& torque, const std::string& flight,
+                   double kp, double kd);
+
 /// Throws InputError for a PD gain that is not finite and ≥ 0 (fields "kp", "kd", with
 /// FlightTorque::Pd) or samples whose columns do not match the actuators ("samples").
 void validate(const SimulateSetup& setup);
