@@ -188,7 +188,10 @@ TEST_F(HostileNames, UrdfNamesFollowTheSameRuleAndSurviveTheImport) {
   writeText(dir_ / "bad.urdf", withHip("hip&#10;!touch $S"));
   const hostile::Run bad = command({"model", "describe", "bad.urdf"});
   EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_NE(bad.err.find("bad.urdf: joint name (joint"), std::string::npos) << bad.err;
+  // The XML check (src/urdf/urdf_xml.cpp) refuses it before the import's name rule sees it.
+  EXPECT_NE(bad.err.find("bad.urdf: line 20: the joint's name contains a control character"),
+            std::string::npos)
+      << bad.err;
   // The allowed hip name, as XML: the robot file written by the import reads it back.
   writeText(dir_ / "ok.urdf", withHip("#h&apos;ip &quot;a,b&quot; `touch $S`"));
   const hostile::Run ok = command({"model", "import", "ok.urdf", "-o", "imported.yaml"});

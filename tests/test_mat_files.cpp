@@ -295,12 +295,13 @@ TEST(ExportMat, WritesBesideTheCommittedSolutionAndSweep) {
       EXPECT_EQ(values[c * n + k], json.q.at(json.coordinates[c])[k]) << json.coordinates[c];
   expectTexts(mat.read("coordinates").get(), {1, json.coordinates.size()}, json.coordinates,
               "coordinates");
-  // Nothing but the results and the .mat files: no temporary file is left behind.
+  // Nothing but the results, the .mat files and the folder's claim (io::FolderLock's
+  // .jumpopt.lock, which every jumpopt writer leaves): no temporary file is left behind.
   std::vector<std::string> names;
   for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
   std::sort(names.begin(), names.end());
-  EXPECT_EQ(names,
-            (std::vector<std::string>{"solution.json", "solution.mat", "sweep.csv", "sweep.mat"}));
+  EXPECT_EQ(names, (std::vector<std::string>{".jumpopt.lock", "solution.json", "solution.mat",
+                                             "sweep.csv", "sweep.mat"}));
 }
 
 TEST(ExportMat, AFolderWithoutResultsIsAnErrorThatSaysWhatItExpected) {
