@@ -85,10 +85,7 @@ void removePointFolders(const fs::path& points) {
     if (entry.is_directory(ec) && !entry.is_symlink(ec) &&
         isPointFolderName(entry.path().filename().string()))
       folders.push_back(entry.path());
-  for (const fs::path& folder : folders) {
-    for (const char* name : kPointFiles) fs::remove(folder / name, ec);
-    fs::remove(folder, ec);  // only if empty: a file of the user's keeps it
-  }
+  for (const fs::path& folder : folders) removePointFolder(folder);
 }
 
 /// --overwrite: removes what a sweep run wrote in `dir`, by name, and nothing else. Known
@@ -200,14 +197,7 @@ class SweepRunState {
     trajopt::SweepPointResult point =
         trajopt::solveSweepPoint(request_.file, spec_.parameter, k, value,
                                  warm_ ? &*warm_ : nullptr, request_.point);
-    if (point.solution) {
-      const fs::path folder = dir_ / "points" / pointFolderName(k, value);
-      fs::create_directories(folder);
-      files::writeSolutionFiles(folder, *point.file, *point.solution, options_.simulation_files);
-      if (point.solution->result.lambda.size() > 0)
-        io::writeFileAtomically(folder / "multipliers.txt",
-                                trajopt::multipliersText(trajopt::warmStartFrom(*point.solution)));
-    }
+    writePointFolder(dir_ / "points" / pointFolderName(k, value), point, options_.simulation_files);
     if (point.row.solved() && !request_.cold) warm_ = trajopt::warmStartFrom(*point.solution);
     previous_ = k;
     return point.row;
@@ -266,12 +256,7 @@ class SweepRunState {
       try {
         TaskFile neighbour = request_.file;
         trajopt::applySweepParameter(neighbour, spec_.parameter, spec_.values[j]);
-        trajopt::SweepWarmStart start;
-        start.trajectory = files::readWarmStart(solution.string(), neighbour.task);
-        const fs::path multipliers = solution.parent_path() / "multipliers.txt";
-        if (fs::exists(multipliers))
-          trajopt::parseMultipliers(readResult(multipliers), multipliers.string(), start);
-        warm_ = std::move(start);
+        warm_ = readPointWarmStart(solution.parent_path(), neighbour);
       } catch (const std::exception& e) {
         if (options_.on_warning)
           options_.on_warning(fmt::format("no warm start for point {} from {}: {}; starting cold",
@@ -366,6 +351,31 @@ std::vector<SummaryLine> sweepSummaryLines(const SweepTable& table) {
     text += " (" + s.min_eta_note + ")";
   out.push_back({"min eta", text});
   return out;
+}
+
+void writePointFolder(const fs::path& folder, const trajopt::SweepPointResult& point,
+                      bool simulation_files) {
+  if (!point.solution) return;
+  fs::create_directories(folder);
+  files::writeSolutionFiles(folder, *point.file, *point.solution, simulation_files);
+  if (point.solution->result.lambda.size() > 0)
+    io::writeFileAtomically(folder / "multipliers.txt",
+                            trajopt::multipliersText(trajopt::warmStartFrom(*point.solution)));
+}
+
+trajopt::SweepWarmStart readPointWarmStart(const fs::path& folder, const TaskFile& neighbour) {
+  trajopt::SweepWarmStart start;
+  start.trajectory = files::readWarmStart((folder / "solution.json").string(), neighbour.task);
+  const fs::path multipliers = folder / "multipliers.txt";
+  if (fs::exists(multipliers))
+    trajopt::parseMultipliers(readResult(multipliers), multipliers.string(), start);
+  return start;
+}
+
+void removePointFolder(const fs::path& folder) {
+  std::error_code ec;
+  for (const char* name : kPointFiles) fs::remove(folder / name, ec);
+  fs::remove(folder, ec);  // only if empty: a file of the user's keeps it
 }
 
 std::string pointFolderName(int index, double value) {

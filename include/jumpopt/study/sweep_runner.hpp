@@ -137,4 +137,21 @@ std::vector<SummaryLine> sweepSummaryLines(const trajopt::SweepTable& table);
 /// A point's folder name under DIR/points: "<index, 3 digits>_<value>".
 std::string pointFolderName(int index, double value);
 
+/// A point's folder, as the sweep and the design study (design_study.hpp) write it: the solution
+/// files (files::writeSolutionFiles, each atomically) and multipliers.txt when the solve has
+/// multipliers. Nothing for a point without a solution (an invalid value).
+void writePointFolder(const std::filesystem::path& folder, const trajopt::SweepPointResult& point,
+                      bool simulation_files);
+
+/// The warm start a point folder holds for the task `neighbour` (the task at that point's
+/// parameters): its trajectory from solution.json (τ's coefficients included, so a resumed point
+/// starts as the uninterrupted one did) and multipliers.txt if present. Throws what the readers
+/// throw.
+trajopt::SweepWarmStart readPointWarmStart(const std::filesystem::path& folder,
+                                           const TaskFile& neighbour);
+
+/// Removes the files a point folder holds by the names writePointFolder() writes, then the
+/// folder if that emptied it (a user's file keeps it).
+void removePointFolder(const std::filesystem::path& folder);
+
 }  // namespace jumpopt::study
