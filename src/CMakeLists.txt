@@ -21,6 +21,7 @@ add_library(jumpopt_core
   files/result_folder.cpp
   files/format.cpp
   files/sweep_files.cpp
+  files/study_files.cpp
   files/csv_table.cpp
   files/solution_reader.cpp
   io/csv.cpp

@@ -44,6 +44,10 @@ void addSolveCommand(CLI::App& app, Action& action);
 /// sweeps (sweep_command.cpp).
 void addSweepCommand(CLI::App& app, Action& action);
 
+/// `jumpopt study TASK.yaml --vary A=... --vary B=...` (or --sample, --points) and `jumpopt
+/// study merge OUT DIR...`: design studies over several parameters (study_command.cpp).
+void addStudyCommand(CLI::App& app, Action& action);
+
 /// `jumpopt export DIR --mat`: solution.mat / sweep.mat beside a folder's results
 /// (export_command.cpp).
 void addExportCommand(CLI::App& app, Action& action);

@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
     jumpopt::cli::addReportCommand(app, action);
     jumpopt::cli::addSolveCommand(app, action);
     jumpopt::cli::addSweepCommand(app, action);
+    jumpopt::cli::addStudyCommand(app, action);
     jumpopt::cli::addValidateCommand(app, action);
     jumpopt::cli::addExportCommand(app, action);
     if (const std::string unknown = unknownCommand(app, argc, argv); !unknown.empty()) {

@@ -34,6 +34,8 @@ add_library(jumpopt_trajopt
   ../files/solution_files.cpp
   ../study/verified_solve.cpp
   ../study/sweep_runner.cpp
+  ../study/design_points.cpp
+  ../study/design_study.cpp
   ../study/task_settings.cpp
   ../study/solve_summary.cpp
   ../io/task_file.cpp
