@@ -59,6 +59,7 @@ add_library(jumpopt_report STATIC
   report/figures_jump.cpp
   report/figures_motion.cpp
   report/figures_studies.cpp
+  report/figures_design_study.cpp
   report/gnuplot.cpp
   report/html_page.cpp
   report/report.cpp

@@ -90,5 +90,8 @@ Figure speedTorque(const SimulationData* sim, const SolutionData* sol, const Mod
 // figures_studies.cpp
 Figure searchHeatmap(const SearchData& search);
 Figure sweepFigure(const SweepData& sweep);
+/// figures_design_study.cpp: a design study's heat map, slice and Pareto front.
+std::vector<Figure> designStudyFigures(const files::StudyTable& study,
+                                       std::vector<std::string>& notes);
 
 }  // namespace jumpopt::report::figure_detail

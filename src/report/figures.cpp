@@ -38,6 +38,8 @@ std::vector<Figure> buildFigures(const ResultFolder& folder, const Model* model,
     add(gaitPaths(*sim, model));
   if (folder.search) add(searchHeatmap(*folder.search));
   if (folder.sweep) add(sweepFigure(*folder.sweep));
+  if (folder.study)
+    for (Figure& f : designStudyFigures(*folder.study, notes)) add(std::move(f));
   return figures;
 }
 

@@ -203,6 +203,27 @@ std::string summaryTable(const std::vector<SummaryRow>& rows) {
   return html + "</tbody></table>\n";
 }
 
+/// The design study's row: its size and its best design (figures_design_study.cpp draws it).
+SummaryRow studySummaryRow(const files::StudyTable& s) {
+  int solved = 0;
+  for (const auto& r : s.rows) solved += r.point.solved();
+  const int b = files::bestStudyRow(s);
+  const files::StudyRow* best = b >= 0 ? &s.rows[b] : nullptr;
+  std::string at;
+  for (std::size_t p = 0; best && p < s.parameters.size(); ++p)
+    at += fmt::format("{}{} = {:.4g}", p ? ", " : "", s.parameters[p], best->values[p]);
+  return {"design study (" + s.kind + ")",
+          fmt::format("{} of {} solved", solved, s.rows.size()),
+          best ? fmt::format("{:.6g} at {}", best->point.objective, at) : "—",
+          best ? fmtOr(best->point.predicted_apex, "{:.4f}", " m") : "—",
+          best ? fmtOr(best->point.simulated_apex, "{:.4f}", " m") : "—",
+          best ? fmtOr(1e3 * best->point.T, "{:.1f}", " ms") : "—",
+          "—",
+          "—",
+          best && best->point.iterations >= 0 ? std::to_string(best->point.iterations) : "—",
+          best ? fmtOr(best->point.time_s, "{:.3g}", " s") : "—"};
+}
+
 }  // namespace
 
 ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& options) {
@@ -210,7 +231,7 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
   if (folder.empty())
     throw InputError(dir.string(), "",
                      "no results to report: expected simulation.json, search.json, solution.json "
-                     "or sweep.csv in the folder");
+                     "sweep.csv or study.csv in the folder");
   const io::FolderLock claim = io::FolderLock::claim(dir);  // one writer per folder
   ReportFiles files;
   std::optional<Model> model;
@@ -337,6 +358,8 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
          best && best->iterations >= 0 ? std::to_string(best->iterations) : "—",
          best ? fmtOr(best->time_s, "{:.3g}", " s") : "—"});
   }
+
+  if (folder.study) rows.push_back(studySummaryRow(*folder.study));
 
   // Animation: the simulation's samples, else the NLP's knots.
   json animation = nullptr;

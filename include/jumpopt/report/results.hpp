@@ -16,6 +16,7 @@
 #include "jumpopt/files/search_files.hpp"
 #include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/files/solution_data.hpp"
+#include "jumpopt/files/study_files.hpp"
 #include "jumpopt/files/sweep_files.hpp"
 #include "jumpopt/model/model.hpp"
 
@@ -50,8 +51,9 @@ struct ResultFolder {
   std::optional<SearchData> search;
   std::optional<SolutionData> solution;
   std::optional<SweepData> sweep;
+  std::optional<files::StudyTable> study;  ///< study.csv (files::readStudyCsv)
   std::optional<MujocoTrajectory> mujoco;  ///< drawn with the others, not reported alone
-  bool empty() const { return !simulation && !search && !solution && !sweep; }
+  bool empty() const { return !simulation && !search && !solution && !sweep && !study; }
 };
 
 /// Loads every known result file in `dir`; throws InputError if `dir` is not a directory.
