@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <regex>
 #include <set>
 
 #include <fmt/format.h>
@@ -66,10 +67,13 @@ std::vector<std::vector<double>> rotatedSobol(int count, std::size_t sides, std:
   std::vector<double> shift(sides);
   for (double& s : shift) s = unit(rng);
   std::vector<std::vector<double>> u(static_cast<std::size_t>(count), std::vector<double>(sides));
-  for (auto& point : u)
+  // Boost's sequence starts after the origin, Sobol's point 0: the origin is put first, so that
+  // the first 2^k points are the balanced net (one point in each of 2^k strata of each side).
+  for (std::size_t d = 0; d < sides; ++d) u[0][d] = shift[d];
+  for (std::size_t i = 1; i < u.size(); ++i)
     for (std::size_t d = 0; d < sides; ++d) {
       const double x = static_cast<double>(sobol()) * 0x1.0p-64 + shift[d];
-      point[d] = x - std::floor(x);
+      u[i][d] = x - std::floor(x);
     }
   return u;
 }
@@ -178,9 +182,21 @@ StudyPoints sampleStudy(int count, const std::vector<BoxSide>& box, std::uint64_
 
 StudyPoints readStudyPoints(const std::string& path) {
   std::string text = io::readTextFile(path);
-  // The format line is optional; the reader wants one.
-  if (text.rfind("# format:", 0) != 0) text = files::csvFormatLine(kStudyPointsCsv) + text;
-  const files::CsvTable table = files::parseCsvTable(text, kStudyPointsCsv, path);
+  // The format line is optional; the reader wants one, so it is added, and the line numbers of
+  // its errors are then the file's plus one.
+  const bool added = text.rfind("# format:", 0) != 0;
+  if (added) text = files::csvFormatLine(kStudyPointsCsv) + text;
+  files::CsvTable table;
+  try {
+    table = files::parseCsvTable(text, kStudyPointsCsv, path);
+  } catch (const InputError& e) {
+    std::smatch line;
+    const std::string field = e.field();
+    if (!added || !std::regex_search(field, line, std::regex("^line ([0-9]+)"))) throw;
+    throw InputError(e.file(),
+                     fmt::format("line {}{}", std::stoi(line[1]) - 1, line.suffix().str()),
+                     e.message());
+  }
   StudyPoints out;
   out.kind = StudyKind::List;
   out.names = table.names;
