@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -262,11 +263,16 @@ class StudyRunState {
   /// nearest solved. The same choice whether the points were solved in this run or read back.
   int warmSource(int k) const {
     if (request_.cold) return -1;
+    // The solved points: those read back (finished_) and, in a worker process, whose rows the
+    // parent records, those this process solved (warm_).
+    std::set<int> solved;
+    for (const auto& [j, row] : finished_)
+      if (row->point.solved()) solved.insert(j);
+    for (const auto& [j, start] : warm_) solved.insert(j);
     int best = -1;
     double best_distance = std::numeric_limits<double>::infinity();
-    for (const auto& [j, row] : finished_) {
+    for (int j : solved) {
       if (j >= k || !block_of_.count(j) || block_of_.at(j) != block_of_.at(k)) continue;
-      if (!row->point.solved()) continue;
       const double d = distance_(request_.points.values[j], request_.points.values[k]);
       if (d <= best_distance) {
         best = j;
@@ -279,7 +285,10 @@ class StudyRunState {
   /// Point j's warm start: from memory when this process solved it, else from its folder.
   const trajopt::SweepWarmStart* warmStart(int j) {
     if (auto it = warm_.find(j); it != warm_.end()) return &it->second;
-    const fs::path folder = dir_ / "points" / studyPointFolderName(*finished_.at(j));
+    StudyRow named;
+    named.point.index = j;
+    named.values = request_.points.values[j];
+    const fs::path folder = dir_ / "points" / studyPointFolderName(named);
     try {
       TaskFile neighbour = request_.file;
       for (std::size_t p = 0; p < request_.points.names.size(); ++p)

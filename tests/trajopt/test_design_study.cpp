@@ -91,6 +91,20 @@ TEST(DesignStudyRun, ThreeByThreeGridVerifiedAndWarmStarted) {
             std::string::npos);
 }
 
+TEST(DesignStudyRun, WorkerProcessesWarmStartEachBlockFromItsOwnPoints) {
+  const fs::path out = test::freshDir("design_study_workers");
+  study::StudyRunOptions options = runOptions(out);
+  options.processes = 2;
+  const study::StudyRun run = study::runStudy(gridRequest(), options);
+  ASSERT_EQ(run.plan.workers, 2);
+  ASSERT_EQ(run.table.rows.size(), 9u);
+  // Blocks of the run order: points 0-4 and 5-8; each block's first point starts cold, the others
+  // from the point before them, which the same worker solved (the parent records the rows).
+  for (const StudyRow& r : run.table.rows)
+    EXPECT_EQ(r.point.start, r.point.index == 0 || r.point.index == 5 ? "cold" : "warm")
+        << "point " << r.point.index;
+}
+
 TEST(DesignStudyRun, StoppedAndResumedEqualsUninterrupted) {
   const fs::path dir = test::freshDir("design_study_resume");
   const study::StudyRun whole = study::runStudy(gridRequest(), runOptions(dir / "whole"));
