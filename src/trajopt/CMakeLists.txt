@@ -54,5 +54,6 @@ target_include_directories(jumpopt_trajopt PUBLIC
 # stack-object check (they live on the stack of one term evaluation, 2-4 MB for the quadruped).
 target_compile_definitions(jumpopt_trajopt PRIVATE EIGEN_STACK_ALLOCATION_LIMIT=0)
 target_link_libraries(jumpopt_trajopt PUBLIC jumpopt::core jumpopt::ipopt
-  PRIVATE yaml-cpp fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> jumpopt_warnings)
+  PRIVATE yaml-cpp fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> jumpopt_warnings
+  Boost::headers)  # boost/random/sobol.hpp (study/design_points.cpp)
 install(TARGETS jumpopt_trajopt EXPORT jumpoptTargets)
