@@ -33,6 +33,7 @@ pybind11_add_module(jumpopt_python MODULE NO_EXTRAS
   src/task.cpp     # task files and their changes
   src/solve.cpp    # the verified solve and its result
   src/study.cpp    # simulate, search, sweep
+  src/design_study.cpp  # design studies over several parameters
   src/files.cpp    # result folders and the report
 )
 set_target_properties(jumpopt_python PROPERTIES OUTPUT_NAME _jumpopt

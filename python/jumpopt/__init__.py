@@ -18,7 +18,7 @@ solve is a Result with its status.
 from . import errors  # noqa: F401  (first: the extension raises its exceptions)
 from ._jumpopt import Result, Robot, SearchResult, Simulation
 from .errors import GnuplotMissing, InputError
-from .studies import read_sweep, report, search, simulate, solve, sweep
+from .studies import design_study, read_sweep, report, search, simulate, solve, sweep
 from .task import Task
 
 __version__ = "0.1.0"
@@ -31,6 +31,7 @@ __all__ = [
     "SearchResult",
     "Simulation",
     "Task",
+    "design_study",
     "read_sweep",
     "report",
     "search",

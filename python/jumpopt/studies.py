@@ -120,6 +120,44 @@ def sweep(task, parameter, values, *, progress=None, output=None, resume=False, 
     return run["rows"]
 
 
+def design_study(task, *, vary=(), sample=0, box=(), seed=1, method="lhs", points=None,
+                 pareto=None, output=None, resume=False, overwrite=False, processes=1,
+                 cold=False, verify=True, starts=None, shard=None):
+    """Solves a task file at every point of a design study, as ``jumpopt study`` does
+    (docs/studies.md): a grid of the ``vary`` axes ("NAME=START:STOP:STEP" or "NAME=V1,V2,..."),
+    or ``sample`` points of the ``box`` sides ("NAME=LO:HI", ``seed``, ``method`` "lhs" or
+    "sobol"), or the ``points`` CSV file. ``task``: a Task loaded from a file (its Task.set
+    changes are kept) or a path. ``pareto``: "COL:max|min,COL:max|min" marks the front.
+    ``output``: the study's folder (None: a temporary one, removed afterwards); ``resume``,
+    ``overwrite``, ``processes``, ``cold``, ``verify``, ``starts``, ``shard`` ("i/n"): as the
+    CLI's flags.
+
+    Returns the rows of study.csv, one dict per finished point in index order: index,
+    parameters (a dict by name), status, verification, objective, energy, eta, T,
+    predicted_apex, simulated_apex, iterations, time_s, starts, objective_min, objective_max,
+    pareto, start, message. Ctrl-C stops the study after its current point (the files written);
+    the same call with ``resume=True`` finishes it.
+    """
+    if resume and overwrite:
+        raise ValueError("design_study: resume and overwrite exclude each other")
+    if output is None and (resume or overwrite):
+        raise ValueError("design_study: resume and overwrite need an output folder")
+    args = _jumpopt._DesignStudyArgs()
+    args.vary, args.box, args.sample, args.seed = list(vary), list(box), int(sample), int(seed)
+    args.method, args.points = method, os.fspath(points) if points else ""
+    args.pareto, args.shard = pareto or "", shard or ""
+    args.existing = "resume" if resume else "overwrite" if overwrite else "refuse"
+    args.processes, args.cold, args.verify, args.starts = processes, cold, verify, starts
+    handle = as_task(task)._handle
+    temporary = tempfile.mkdtemp(prefix="jumpopt-study-") if output is None else None
+    try:
+        args.output = temporary or os.fspath(output)
+        return _jumpopt._design_study(handle, args)
+    finally:
+        if temporary:
+            shutil.rmtree(temporary, ignore_errors=True)
+
+
 def read_sweep(output):
     """The rows of a sweep's folder (its sweep.csv), as sweep() returns them."""
     return _jumpopt._read_sweep_csv(os.path.join(os.fspath(output), "sweep.csv"))[1]

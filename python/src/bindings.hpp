@@ -39,11 +39,12 @@ struct TaskHandle {
   std::vector<std::string> settings;  ///< NAME=VALUE, applied in order (study::applySettings)
 };
 
-void bindModel(py::module_& m);  // model.cpp
-void bindTask(py::module_& m);   // task.cpp
-void bindSolve(py::module_& m);  // solve.cpp
-void bindStudy(py::module_& m);  // study.cpp
-void bindFiles(py::module_& m);  // files.cpp
+void bindModel(py::module_& m);        // model.cpp
+void bindTask(py::module_& m);         // task.cpp
+void bindSolve(py::module_& m);        // solve.cpp
+void bindStudy(py::module_& m);        // study.cpp
+void bindDesignStudy(py::module_& m);  // design_study.cpp
+void bindFiles(py::module_& m);        // files.cpp
 
 /// What jumpopt.Simulation holds: a simulated run and the robot it ran (as simulated: friction
 /// and design applied), and the robot file to copy beside its files ('' : the model's text).

@@ -72,4 +72,5 @@ PYBIND11_MODULE(_jumpopt, m) {
   bindTask(m);
   bindSolve(m);
   bindStudy(m);
+  bindDesignStudy(m);
 }
