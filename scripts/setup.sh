@@ -17,6 +17,7 @@ packages=(
   chromium                       # the report tests render the HTML page headless
   libmujoco-dev libqhull-dev  # jumpopt::mujoco: MJCF export, `jumpopt validate`
   libmatio-dev python3-scipy  # jumpopt::mat: --mat (.mat results), and their scipy loadmat test
+  slurm-wlm munge             # tests/slurm: scripts/slurm/ on a single-node cluster
 )
 
 missing=()
