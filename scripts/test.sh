@@ -2,7 +2,8 @@
 # Sets up the machine and runs every test: first the formatting check (clang-format, the repo's
 # .clang-format, on every C++ file git tracks), then three stages:
 #   1. Release build in build/ (tests, benchmarks and the Python package built), ctest (with
-#      the pytest suite, python/tests/);
+#      the pytest suite, python/tests/), then the Slurm recipe on a single-node cluster
+#      (tests/slurm/run_slurm_test.sh; reported as SKIPPED where Slurm cannot start);
 #   2. AddressSanitizer + UBSan build in build-asan/ (benchmarks off), ctest without the tests
 #      labelled "long" (minutes-long NLP regressions; the Release stage runs them), the browser
 #      test and the packaging test (tests/CMakeLists.txt: they check nothing instrumented). Debug at -O1 -g1:
@@ -46,6 +47,17 @@ stage "stage 1/3: Release tests (ctest --test-dir build)"
 ctest --test-dir build --output-on-failure -j "${jobs}"
 stage_done "Release tests"
 
+stage "stage 1/3: Slurm recipe on a single-node cluster (tests/slurm/run_slurm_test.sh)"
+slurm_status=0
+bash tests/slurm/run_slurm_test.sh build/apps/jumpopt/jumpopt || slurm_status=$?
+if [[ ${slurm_status} -eq 77 ]]; then
+  slurm_note=" (the Slurm test was SKIPPED: its reason is above)"
+  echo "==== test.sh: Slurm test SKIPPED (reason above) ===="
+elif [[ ${slurm_status} -ne 0 ]]; then
+  exit "${slurm_status}"
+fi
+stage_done "Slurm test"
+
 stage "stage 2/3: sanitized build (ASan + UBSan, Debug -O1 -g1) in build-asan/"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
   -DJUMPOPT_BUILD_TESTS=ON -DJUMPOPT_BUILD_BENCHMARKS=OFF -DJUMPOPT_BUILD_EXAMPLES=OFF -DJUMPOPT_BUILD_IPOPT=ON \
@@ -70,4 +82,4 @@ bash fuzz/run_fuzzers.sh build-fuzz "${FUZZ_SECONDS:-3}"
 stage_done "fuzz"
 
 echo
-echo "==== test.sh: all stages passed in $((SECONDS - start)) s ===="
+echo "==== test.sh: all stages passed in $((SECONDS - start)) s${slurm_note:-} ===="
