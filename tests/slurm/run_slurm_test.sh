@@ -9,7 +9,7 @@
 #
 # Exit status: 0 passed, 1 failed, 77 skipped (Slurm cannot run here: not root, a package
 # missing, a daemon that does not start), with a line "SKIPPED: <reason>"; scripts/test.sh reports
-# a skip in its output and goes on. SLURM_TEST_TIMEOUT (seconds, default 600) bounds the wait for
+# a skip in its output and goes on. SLURM_TEST_TIMEOUT (seconds, default 600) bounds each wait for
 # the jobs, so that a stuck cluster fails the test instead of hanging CI.
 # Needs root: slurmd runs jobs as their submitter and must be able to. See docs/cluster.md.
 set -euo pipefail
@@ -203,13 +203,26 @@ start_slurm() {
 
 # The state of every job of ID (an array's tasks each on a line), from the controller's memory
 # (it keeps finished jobs MinJobAge = 300 s; there is no accounting database).
-job_states() { scontrol -o show job "$1" | grep -o 'JobState=[A-Z_]*' | cut -d= -f2; }
+job_states() {
+  local out
+  out=$(scontrol -o show job "$1") || return 1
+  grep -o 'JobState=[A-Z_]*' <<<"${out}" | cut -d= -f2
+}
 
-# Waits for array job $1 (with $3 tasks) and merge job $2 to leave the queue, all COMPLETED.
+# Every state is final (an empty answer, a controller too busy to reply, is not).
+all_ended() {
+  local states
+  states=$(job_states "$1" 2>/dev/null && job_states "$2" 2>/dev/null) || return 1
+  [[ -n ${states} ]] || return 1
+  ! grep -qvxE 'COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY|BOOT_FAIL|DEADLINE' \
+    <<<"${states}"
+}
+
+# Waits for array job $1 (with $3 tasks) and merge job $2 to end, and checks they all COMPLETED.
 wait_for_jobs() {
   local deadline=$((SECONDS + timeout))
-  while [[ -n $(squeue -h -j "$1,$2" -o %i 2>/dev/null) ]]; do
-    ((SECONDS < deadline)) || fail "jobs $1 and $2 still queued after ${timeout} s: $(squeue)"
+  until all_ended "$1" "$2"; do
+    ((SECONDS < deadline)) || fail "jobs $1 and $2 not ended after ${timeout} s: $(squeue)"
     sleep 1
   done
   local array_states merge_state
