@@ -9,8 +9,8 @@
 # it finished stay. scripts/slurm/submit_study.sh submits this array and the merge job after it.
 #
 # Environment (sbatch passes the submitter's environment to the job):
-#   JUMPOPT_OUTPUT   the study's folder (required); shards go to OUT/shards/, merge.sbatch joins them
-#                    into OUT/merged/. It must be on a file system every node sees.
+#   JUMPOPT_OUTPUT   the study's folder (required); shards go to OUT/shards/, merge.sbatch joins
+#                    them into OUT/merged/. It must be on a file system every node sees.
 #   JUMPOPT          the jumpopt executable (default: jumpopt on PATH)
 #   JUMPOPT_COMMAND  the subcommand that takes --shard, -o and --resume (default: sweep)
 #   JUMPOPT_SHARDS   the number of shards N (default: the array's task count). Set it when
@@ -42,8 +42,8 @@ processes=()
 [[ " $* " == *" --processes "* ]] || processes=(--processes "${SLURM_CPUS_PER_TASK:-1}")
 
 folder="${JUMPOPT_OUTPUT}/shards/shard-${shard}-of-${shards}"
-echo "study.sbatch: job ${SLURM_JOB_ID:-?} (array ${SLURM_ARRAY_JOB_ID:-?}), shard ${shard}/${shards}" \
-  "on $(hostname) into ${folder}"
+echo "study.sbatch: job ${SLURM_JOB_ID:-?} (array ${SLURM_ARRAY_JOB_ID:-?})," \
+  "shard ${shard}/${shards} on $(hostname) into ${folder}"
 # --resume on a folder without results starts the shard; on a killed or failed task's folder it
 # continues it. exec: Slurm's signals (scancel, the time limit's SIGTERM) reach jumpopt, which
 # stops after the point it is solving and keeps what it finished.

@@ -55,7 +55,8 @@ done
 [[ ${cpus} =~ ^[1-9][0-9]*$ ]] || die "-c: expected a positive number of CPUs, got '${cpus}'"
 for arg in "$@"; do
   case ${arg} in
-    -o | --output | --output=* | --shard | --shard=*) die "'${arg}': the array sets -o and --shard" ;;
+    -o | --output | --output=* | --shard | --shard=*)
+      die "'${arg}': the array sets -o and --shard" ;;
   esac
 done
 command -v sbatch >/dev/null || die "sbatch not found: is this a Slurm login node?"

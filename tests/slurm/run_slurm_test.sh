@@ -24,7 +24,7 @@ task=${repo}/examples/tasks/single_leg_max_height.yaml
 # shards start from neighbours two steps away and agree only to the solver's tolerance;
 # tests/trajopt/test_sweep.cpp checks that). N = 20: all five valid points solve and pass the
 # simulation check (N = 10 plans are contradicted by the simulator), in about 0.1 s each.
-sweep_args=(--vary guide_friction=0,1,-1,2,3,4 --knots 20 --cold --no-report)
+sweep_args=(--vary "guide_friction=0,1,-1,2,3,4" --knots 20 --cold --no-report)
 # The subcommand and its table: the recipe runs any subcommand with --shard, --resume and merge.
 command=sweep table=sweep.csv
 start=${SECONDS}
@@ -138,7 +138,7 @@ start_munge() {
   munged_pid=$!
   wait_for 20 bash -c "munge -n --socket='${work}/munge/socket' |
                        unmunge --socket='${work}/munge/socket'" ||
-    skip "munged did not start (${work}/log/munged.log: $(tail -n 1 "${work}/log/munged.log" 2>/dev/null))"
+    skip "munged did not start ($(tail -n 1 "${work}/log/munged.log" 2>/dev/null))"
 }
 
 write_slurm_conf() {
