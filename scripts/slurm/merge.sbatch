@@ -22,7 +22,7 @@ shards=${JUMPOPT_SHARDS:-}
 [[ ${shards} =~ ^[1-9][0-9]*$ ]] || die "JUMPOPT_SHARDS: expected a positive count, got '${shards}'"
 
 jumpopt=${JUMPOPT:-jumpopt}
-command=${JUMPOPT_COMMAND:-sweep}
+command=${JUMPOPT_COMMAND:-study}
 folders=()
 for ((i = 1; i <= shards; i++)); do
   folders+=("${JUMPOPT_OUTPUT}/shards/shard-${i}-of-${shards}")

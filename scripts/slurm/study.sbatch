@@ -12,7 +12,7 @@
 #   JUMPOPT_OUTPUT   the study's folder (required); shards go to OUT/shards/, merge.sbatch joins
 #                    them into OUT/merged/. It must be on a file system every node sees.
 #   JUMPOPT          the jumpopt executable (default: jumpopt on PATH)
-#   JUMPOPT_COMMAND  the subcommand that takes --shard, -o and --resume (default: sweep)
+#   JUMPOPT_COMMAND  the subcommand that takes --shard, -o and --resume (default: study)
 #   JUMPOPT_SHARDS   the number of shards N (default: the array's task count). Set it when
 #                    resubmitting some tasks only, so that --array=3 stays shard 3 of N, not 1 of 1.
 #SBATCH --job-name=jumpopt-shard
@@ -29,7 +29,7 @@ die() {
 [[ $# -ge 1 ]] || die "no task file: sbatch --array=1-N study.sbatch TASK [OPTIONS...]"
 
 jumpopt=${JUMPOPT:-jumpopt}
-command=${JUMPOPT_COMMAND:-sweep}
+command=${JUMPOPT_COMMAND:-study}
 shards=${JUMPOPT_SHARDS:-${SLURM_ARRAY_TASK_COUNT:-}}
 shard=${SLURM_ARRAY_TASK_ID}
 [[ ${shards} =~ ^[1-9][0-9]*$ ]] || die "JUMPOPT_SHARDS: expected a positive count, got '${shards}'"

@@ -3,14 +3,14 @@
 # (merge.sbatch) with --dependency=afterok on the array, so that it runs once every shard has
 # succeeded. Prints the two job ids and the folder of the merged result (docs/cluster.md).
 #
-#   scripts/slurm/submit_study.sh -o OUT [-n N] [-c C] [--command sweep|study] [--jumpopt PATH]
+#   scripts/slurm/submit_study.sh -o OUT [-n N] [-c C] [--command study|sweep] [--jumpopt PATH]
 #       [--tasks LIST] [--sbatch-arg ARG]... [--merge-arg ARG]... -- TASK [OPTIONS...]
 #
 #   -o OUT           the study's folder (shards in OUT/shards/, merged in OUT/merged/, Slurm's
 #                    logs in OUT/logs/); on a file system every node sees
 #   -n N             shards, one array task each (default 2)
 #   -c C             CPUs per shard: Slurm's --cpus-per-task, jumpopt's --processes (default 1)
-#   --command NAME   the jumpopt subcommand (default: $JUMPOPT_COMMAND, else sweep)
+#   --command NAME   the jumpopt subcommand (default: $JUMPOPT_COMMAND, else study)
 #   --jumpopt PATH   the executable (default: $JUMPOPT, else jumpopt on PATH, else this
 #                    checkout's build/apps/jumpopt/jumpopt)
 #   --tasks LIST     the array tasks to run (default 1-N): after a failed shard, the same command
@@ -32,7 +32,7 @@ die() {
 }
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-output="" tasks="" shards=2 cpus=1 command=${JUMPOPT_COMMAND:-sweep} jumpopt=${JUMPOPT:-}
+output="" tasks="" shards=2 cpus=1 command=${JUMPOPT_COMMAND:-study} jumpopt=${JUMPOPT:-}
 sbatch_args=() merge_args=()
 while [[ $# -gt 0 ]]; do
   case $1 in

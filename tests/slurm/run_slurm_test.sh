@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The Slurm recipe (scripts/slurm/) on a real single-node cluster: starts munged, slurmctld and
 # slurmd on localhost (2 CPUs) from a generated slurm.conf in a temporary folder, submits a small
-# sweep as a 2-task array plus its merge job through scripts/slurm/submit_study.sh, waits for the
-# three jobs, and checks that the merged sweep.csv has the rows of a one-process run of the same
-# sweep. The daemons are stopped and the folder removed whatever happens (trap).
+# design study as a 2-task array plus its merge job through scripts/slurm/submit_study.sh, waits
+# for the three jobs, and checks that the merged study.csv has the rows of a one-process run of
+# the same study. The daemons are stopped and the folder removed whatever happens (trap).
 #
 #   tests/slurm/run_slurm_test.sh [JUMPOPT]     (default: build/apps/jumpopt/jumpopt)
 #
@@ -18,15 +18,16 @@ repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 jumpopt=$(realpath -m "${1:-${repo}/build/apps/jumpopt/jumpopt}")
 timeout=${SLURM_TEST_TIMEOUT:-600}
 task=${repo}/examples/tasks/single_leg_max_height.yaml
-# Six points, one of them invalid (a negative friction: a failed row the merge must keep). --cold:
-# every point starts from the default guess, so a point's result does not depend on which shard
-# solved it and the merged rows must equal the one-process rows digit for digit (warm-started
-# shards start from neighbours two steps away and agree only to the solver's tolerance;
-# tests/trajopt/test_sweep.cpp checks that). N = 20: all five valid points solve and pass the
-# simulation check (N = 10 plans are contradicted by the simulator), in about 0.1 s each.
-sweep_args=(--vary "guide_friction=0,1,-1,2,3,4" --knots 20 --cold --no-report)
-# The subcommand and its table: the recipe runs any subcommand with --shard, --resume and merge.
-command=sweep table=sweep.csv
+# A 3 x 2 design study (issue 23): six points, two of them invalid (a negative friction: failed
+# rows the merge must keep). --cold: every point starts from the default guess, so a point's
+# result does not depend on which shard solved it and the merged rows must equal the one-process
+# rows digit for digit (warm-started shards start from other neighbours and agree only to the
+# solver's tolerance; tests/trajopt/test_design_study.cpp checks that). N = 20: the valid points
+# solve and pass the simulation check (N = 10 plans are contradicted by the simulator).
+study_args=(--vary "guide_friction=0,-1,2" --vary "gear_ratio=20,30" --knots 20 --cold --no-report)
+# The subcommand and its table: the recipe runs any subcommand with --shard, --resume and merge
+# (`sweep` and sweep.csv work the same way).
+command=study table=study.csv
 start=${SECONDS}
 
 log() { echo "run_slurm_test.sh: $*"; }
@@ -264,7 +265,7 @@ compare_tables() {
   for folder in "${work}"/study/shards/shard-{1,2}-of-2; do
     [[ $(grep -vc '^#' "${folder}/${table}") -eq 4 ]] || fail "${folder}: expected 3 rows"
   done
-  log "merged table equals the one-process table: 6 rows (5 solved, 1 invalid), time_s aside"
+  log "merged table equals the one-process table: 6 rows (4 solved, 2 invalid), time_s aside"
 }
 
 # Submits the study through submit_study.sh (tasks $2, all when empty) and waits for its $1
@@ -275,7 +276,7 @@ submit_and_wait() {
   [[ -z $2 ]] || tasks=(--tasks "$2")
   submitted=$(bash "${repo}/scripts/slurm/submit_study.sh" -o "${work}/study" -n 2 \
     --jumpopt "${jumpopt}" --command "${command}" --merge-arg --no-report "${tasks[@]}" \
-    -- "${task}" "${sweep_args[@]}") || fail "submit_study.sh failed: ${submitted}"
+    -- "${task}" "${study_args[@]}") || fail "submit_study.sh failed: ${submitted}"
   echo "${submitted}"
   array_job=$(awk '$1 == "array" { print $3 }' <<<"${submitted}")
   merge_job=$(awk '$1 == "merge" { print $3 }' <<<"${submitted}")
@@ -294,13 +295,13 @@ main() {
   write_slurm_conf
   start_slurm
 
-  "${jumpopt}" "${command}" "${task}" "${sweep_args[@]}" -o "${work}/one" \
+  "${jumpopt}" "${command}" "${task}" "${study_args[@]}" -o "${work}/one" \
     >"${work}/log/one-process.log" 2>&1 || fail "the one-process run failed"
 
   submit_and_wait 2 ""
   compare_tables "${work}/one/${table}" "${work}/study/merged/${table}"
 
-  # A shard killed after its second point (sweep.csv is rewritten after every point, so a killed
+  # A shard killed after its second point (study.csv is rewritten after every point, so a killed
   # shard's table is its first rows), run again with the same command and --tasks 2: shard 2 of 2
   # (not 1 of 1, in its one-task array) resumes its folder and solves the point left; a new merge
   # replaces the merged table, with the same rows.
