@@ -334,6 +334,12 @@ std::vector<SimulationPhase> readPhases(const Reader& r, const JsonValue& phases
       phase.stance_feet = r.names(phases[i]["stance_feet"], field + ".stance_feet");
     phase.body_apex_height = r.number(phases[i], "body_apex_height", field + ".body_apex_height");
     phase.body_apex_time = r.number(phases[i], "body_apex_time", field + ".body_apex_time");
+    if (phases[i].contains("motor_energy") && phases[i]["motor_energy"].is_object()) {
+      double sum = 0.0;
+      for (const auto& [name, value] : phases[i]["motor_energy"].items())
+        sum += value.is_number() ? value.get<double>() : SimulationPhase::kNaN;
+      phase.motor_energy = sum;
+    }
     out.push_back(phase);
   }
   return out;

@@ -108,8 +108,16 @@ SolutionData readSolutionJsonUnguarded(const std::filesystem::path& file) {
   s.T = r.number(summary, "T", "summary.T");
   s.energy = r.number(summary, "energy_J", "summary.energy_J");
   readSummaryExtras(r, doc, summary, s);
-  if (doc.contains("gait") && doc["gait"].is_object())
-    s.gait_flight_time = r.number(doc["gait"], "flight_time_s", "gait.flight_time_s");
+  if (doc.contains("gait") && doc["gait"].is_object()) {
+    const json& gait = doc["gait"];
+    s.gait_flight_time = r.number(gait, "flight_time_s", "gait.flight_time_s");
+    s.gait_step_length = r.number(gait, "step_length_m", "gait.step_length_m");
+    s.gait_desired_velocity = r.number(gait, "desired_velocity", "gait.desired_velocity");
+    s.gait_cost_of_transport = r.number(gait, "cost_of_transport", "gait.cost_of_transport");
+    s.gait_foot_clearance = r.number(gait, "foot_clearance_m", "gait.foot_clearance_m");
+    s.gait_touchdown_vertical_velocity =
+        r.number(gait, "touchdown_vertical_velocity", "gait.touchdown_vertical_velocity");
+  }
   s.coordinates = r.names(r.require(doc, "coordinates", "coordinates"), "coordinates");
   s.actuators = r.names(r.require(doc, "actuators", "actuators"), "actuators");
   if (doc.contains("constraint_rows"))

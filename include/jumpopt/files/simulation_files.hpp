@@ -71,6 +71,8 @@ struct SimulationPhase {
   std::vector<std::string> stance_feet;
   double body_apex_height = kNaN;
   double body_apex_time = kNaN;
+  /// ∫|τθ̇|dt over the phase, summed over the actuators [J]; NaN when the file has none.
+  double motor_energy = kNaN;
 };
 
 struct SimulationEvent {

@@ -3,6 +3,7 @@
 /// solution.json (format kSolutionJson) as plain data, and its reader. The writer is
 /// files/solution_files.hpp (it needs the optimizer's types); this reader does not, so the
 /// report and other core code read solutions without the optimizer.
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -43,6 +44,13 @@ struct SolutionData {
   std::map<std::string, std::vector<double>> tau_coefficients;
   double energy = kNoValue;            ///< summary.energy_J, ∫|τθ̇| on the knots [J]
   double gait_flight_time = kNoValue;  ///< gait.flight_time_s [s]; NaN for a single jump
+  /// The rest of the gait block (NaN for a single jump): gait.step_length_m [m] (|step|),
+  /// gait.desired_velocity [m/s] (v_d, signed), gait.cost_of_transport (eq. 38),
+  /// gait.foot_clearance_m [m], gait.touchdown_vertical_velocity [m/s].
+  double gait_step_length = kNoValue, gait_desired_velocity = kNoValue;
+  double gait_cost_of_transport = kNoValue, gait_foot_clearance = kNoValue;
+  double gait_touchdown_vertical_velocity = kNoValue;
+  bool isGait() const { return std::isfinite(gait_flight_time); }
 
   /// The rest of the summary, as solution.json names them (docs/formats.md); units in [].
   std::string task, solver_status, height_metric;
