@@ -61,6 +61,9 @@ add_library(jumpopt_report STATIC
   report/gnuplot.cpp
   report/html_page.cpp
   report/report.cpp
+  report/summary.cpp
+  report/summary_gait.cpp
+  report/summary_solution.cpp
 )
 add_library(jumpopt::report ALIAS jumpopt_report)
 set_target_properties(jumpopt_report PROPERTIES EXPORT_NAME report OUTPUT_NAME jumpopt_report)

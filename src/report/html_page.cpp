@@ -15,6 +15,8 @@ h1 { font-size: 24px; margin: 0 0 2px; }
 h2 { font-size: 19px; margin: 34px 0 10px; border-bottom: 1px solid var(--rule); padding-bottom: 4px; }
 h3 { font-size: 16px; margin: 0 0 6px; }
 .sub { color: var(--muted); font-size: 13px; margin: 0 0 18px; word-break: break-all; }
+.caption { font-weight: 600; margin: 14px 0 6px; }
+.legend { color: var(--muted); font-size: 13px; margin: 4px 0 14px; }
 table.summary { border-collapse: collapse; width: 100%; font-size: 14px; }
 table.summary th, table.summary td { border: 1px solid var(--rule); padding: 5px 8px; text-align: left; vertical-align: top; }
 table.summary thead th { background: #f3f6f9; }
@@ -204,9 +206,6 @@ std::string renderPage(const PageContent& page) {
                      page.title + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n";
   html += "<h1>" + page.title + "</h1>\n<p class=\"sub\">" + page.subtitle + "</p>\n";
   html += "<h2>Summary</h2>\n" + page.summary;
-  html += "<p class=\"sub\">h_max predicted: by the NLP, or the ballistic apex from the simulated "
-          "take-off state (eq. 11 for the body, eq. 10 for the centre of mass); simulated: the "
-          "highest point reached in the simulated flight. T: stance duration up to take-off.</p>\n";
   if (page.animation_json != "null") {
     html += "<h2>Animation</h2>\n<div class=\"player\">\n"
             "<canvas id=\"anim\" width=\"900\" height=\"560\"></canvas>\n<div class=\"controls\">"

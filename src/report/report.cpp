@@ -22,6 +22,7 @@
 #include "jumpopt/report/figures.hpp"
 #include "jumpopt/report/gnuplot.hpp"
 #include "jumpopt/report/results.hpp"
+#include "jumpopt/report/summary.hpp"
 
 namespace jumpopt::report {
 
@@ -121,11 +122,6 @@ json rounded(double v, double scale = 1e5) {
   return std::isfinite(v) ? json(std::round(v * scale) / scale) : json(nullptr);
 }
 
-std::string fmtOr(double v, const char* format_spec, const char* unit = "") {
-  if (!std::isfinite(v)) return "—";
-  return fmt::format(fmt::runtime(format_spec), v) + unit;
-}
-
 /// The animation: the robot's points at every sample (at most ~4000), its topology, the
 /// ground, the guides and the phases.
 json animationData(const Model& model, const std::vector<double>& t,
@@ -181,26 +177,6 @@ json animationData(const Model& model, const std::vector<double>& t,
   out["predicted_label"] = predicted_label;
   out["robot"] = model.name;
   return out;
-}
-
-/// One row of the summary table: source, status and objective are text (escaped when the table
-/// is built: a status or message may come from a result file); the others are HTML made of
-/// numbers and fixed words.
-struct SummaryRow {
-  std::string source, status, objective, h_pred, h_sim, T, p, z1, iterations, time;
-};
-
-std::string summaryTable(const std::vector<SummaryRow>& rows) {
-  std::string html =
-      "<table class=\"summary\"><thead><tr><th>result</th><th>status</th><th>objective</th>"
-      "<th>h_max predicted</th><th>h_max simulated</th><th>T (stance)</th><th>p</th><th>z[1]</th>"
-      "<th>iterations</th><th>time</th></tr></thead><tbody>\n";
-  for (const SummaryRow& r : rows)
-    html += "<tr><th>" + io::htmlText(r.source) + "</th><td>" + io::htmlText(r.status) +
-            "</td><td>" + io::htmlText(r.objective) + "</td><td>" + r.h_pred + "</td><td>" +
-            r.h_sim + "</td><td>" + r.T + "</td><td>" + r.p + "</td><td>" + r.z1 + "</td><td>" +
-            r.iterations + "</td><td>" + r.time + "</td></tr>\n";
-  return html + "</tbody></table>\n";
 }
 
 }  // namespace
@@ -269,74 +245,11 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
     }
   }
 
-  // Summary.
-  std::vector<SummaryRow> rows;
   std::string robot_name = model           ? model->name
                            : sim           ? sim->robot
                            : sol           ? sol->robot
                            : folder.search ? folder.search->robot
                                            : "";
-  if (sol) {
-    rows.push_back(
-        {"optimized jump (NLP)", sol->status + (sol->message.empty() ? "" : " — " + sol->message),
-         fmtOr(sol->objective, "{:.6g}") +
-             (sol->objective_name.empty() ? "" : " (" + sol->objective_name + ")"),
-         fmtOr(sol->h_max_predicted, "{:.4f}", " m"), fmtOr(sol->h_max_simulated, "{:.4f}", " m"),
-         fmtOr(1e3 * sol->T, "{:.1f}", " ms"), fmtOr(1e2 * sol->p, "{:.2f}", " cm"),
-         fmtOr(1e2 * sol->z1, "{:.2f}", " cm"),
-         sol->iterations >= 0 ? std::to_string(sol->iterations) : "—",
-         fmtOr(sol->solve_time_s, "{:.3g}", " s")});
-  }
-  double p0 = kNaN, z0 = kNaN;
-  if (sim && sim->samples()) {
-    if (const auto* z = sim->column("q.z")) z0 = z->front();
-    if (model && !model->feet.empty()) {
-      std::vector<double> q;
-      for (const std::string& c : sim->coordinates) q.push_back(sim->column("q." + c)->front());
-      p0 = robotPose(*model, q)[robotTopology(*model).feet[0]].x;
-    }
-  }
-  if (sim) {
-    const bool verification = sol != nullptr;
-    rows.push_back({verification ? "open-loop simulation of it" : "simulated jump",
-                    sim->status + (sim->message.empty() ? "" : " — " + sim->message), "—",
-                    fmtOr(sim->ballistic_body_apex, "{:.4f}", " m") + " body (eq. 11)<br>" +
-                        fmtOr(sim->ballistic_com_apex, "{:.4f}", " m") + " CoM (eq. 10)",
-                    fmtOr(sim->body_apex, "{:.4f}", " m") + " body<br>" +
-                        fmtOr(sim->com_apex, "{:.4f}", " m") + " CoM",
-                    fmtOr(1e3 * sim->take_off_time, "{:.1f}", " ms"),
-                    fmtOr(1e2 * p0, "{:.2f}", " cm"), fmtOr(1e2 * z0, "{:.2f}", " cm"), "—", "—"});
-  }
-  if (folder.search) {
-    const SearchData& s = *folder.search;
-    rows.push_back(
-        {"global search (grid + refinement)",
-         fmt::format("{} of {} points feasible", s.feasible, s.points.size()),
-         "h_max, " + std::string(s.metric == "body" ? "body (eq. 11)" : "CoM (eq. 10)"),
-         fmtOr(s.height(s.refined), "{:.4f}", " m"), "—",
-         fmtOr(1e3 * s.refined.take_off_time, "{:.1f}", " ms"),
-         fmtOr(1e2 * s.refined.p, "{:.2f}", " cm"), fmtOr(1e2 * s.refined.z1, "{:.2f}", " cm"),
-         std::to_string(s.points.size()) + " simulations",
-         fmtOr(s.grid_seconds + (std::isfinite(s.refine_seconds) ? s.refine_seconds : 0.0),
-               "{:.2f}", " s")});
-  }
-  if (folder.sweep) {
-    const SweepData& s = *folder.sweep;
-    int solved = 0;
-    const files::SweepRow* best = nullptr;
-    for (const auto& r : s.rows) {
-      solved += r.solved();
-      if (r.solved() && std::isfinite(r.eta) && (!best || r.eta < best->eta)) best = &r;
-    }
-    rows.push_back(
-        {"sweep of " + s.parameter, fmt::format("{} of {} solved", solved, s.rows.size()),
-         best ? fmt::format("min η = {:.4g} at {} = {:.4g}", best->eta, s.parameter, best->value)
-              : "—",
-         "—", best ? fmtOr(best->simulated_apex, "{:.4f}", " m") : "—",
-         best ? fmtOr(1e3 * best->T, "{:.1f}", " ms") : "—", "—", "—",
-         best && best->iterations >= 0 ? std::to_string(best->iterations) : "—",
-         best ? fmtOr(best->time_s, "{:.3g}", " s") : "—"});
-  }
 
   // Animation: the simulation's samples, else the NLP's knots.
   json animation = nullptr;
@@ -379,7 +292,7 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
   page.title =
       "jumpopt report: " + io::htmlText(robot_name.empty() ? dir.filename().string() : robot_name);
   page.subtitle = io::htmlText(std::filesystem::absolute(dir).lexically_normal().string());
-  page.summary = summaryTable(rows);
+  page.summary = summaryTablesHtml(summaryTables(folder, model ? &*model : nullptr));
   for (const Rendered& r : rendered) {
     PageFigure pf;
     pf.name = r.figure->name;

@@ -1,0 +1,154 @@
+// The summary tables: a solution's by its task kind (what it optimized, and how well, planned
+// against simulated), a simulation's alone, a grid search's and a sweep's.
+
+#include "jumpopt/report/summary.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "jumpopt/io/escape.hpp"
+#include "jumpopt/report/drawing.hpp"
+#include "summary_cells.hpp"
+
+namespace jumpopt::report {
+
+using namespace summary_detail;
+
+const char* toString(TaskKind kind) {
+  switch (kind) {
+    case TaskKind::MaxHeight:
+      return "maximum height";
+    case TaskKind::MinEnergy:
+      return "least energy";
+    case TaskKind::CostOfTransport:
+      return "least cost of transport";
+    case TaskKind::Gait:
+      return "gait";
+    case TaskKind::Design:
+      return "design";
+    case TaskKind::Feasibility:
+      return "feasibility";
+  }
+  return "";
+}
+
+TaskKind taskKind(const SolutionData& s) {
+  if (s.isGait()) return TaskKind::Gait;
+  for (const auto* design : {&s.gear_ratio, &s.link_lengths})
+    for (const auto& [name, value] : *design)
+      if (value.free) return TaskKind::Design;
+  const std::string& name = s.objective_name;
+  if (name.rfind("0 (feasibility", 0) == 0) return TaskKind::Feasibility;
+  // The leading term decides: the one named first (files::objectiveName()'s order).
+  const std::pair<const char*, TaskKind> terms[] = {{"apex", TaskKind::MaxHeight},
+                                                    {"cost of transport",
+                                                     TaskKind::CostOfTransport},
+                                                    {"energy", TaskKind::MinEnergy}};
+  std::size_t first = std::string::npos;
+  TaskKind kind = TaskKind::MaxHeight;  // a file that names no objective: the paper's jump
+  for (const auto& [word, term] : terms) {
+    const std::size_t at = name.find(word);
+    if (at < first) first = at, kind = term;
+  }
+  return kind;
+}
+
+std::string defaultObjectiveName(TaskKind kind) {
+  switch (kind) {
+    case TaskKind::MaxHeight:
+    case TaskKind::Design:
+      return "-(body apex), eq. (11)";
+    case TaskKind::MinEnergy:
+      return "mechanical energy [J], eq. (13)";
+    case TaskKind::CostOfTransport:
+      return "cost of transport, eq. (29)";
+    case TaskKind::Gait:
+      return "cost of transport, eq. (38)";
+    case TaskKind::Feasibility:
+      return "0 (feasibility only)";
+  }
+  return "";
+}
+
+namespace {
+
+SummaryTable searchTable(const SearchData& s) {
+  SummaryTable t;
+  t.caption = "Global search: the maximum-torque jump over a grid of (p, z[1]), refined.";
+  t.columns = {"result", "status", "objective", "h_max", "T (stance)",
+               "p",      "z[1]",   "evaluated", "time"};
+  t.rows.push_back(
+      {"global search (grid + refinement)",
+       fmt::format("{} of {} points feasible", s.feasible, s.points.size()),
+       "h_max, " + std::string(s.metric == "body" ? "body (eq. 11)" : "CoM (eq. 10)"),
+       fmtOr(s.height(s.refined), "{:.4f}", " m"), ms(s.refined.take_off_time), cm(s.refined.p),
+       cm(s.refined.z1), std::to_string(s.points.size()) + " simulations",
+       fmtOr(s.grid_seconds + (std::isfinite(s.refine_seconds) ? s.refine_seconds : 0.0), "{:.2f}",
+             " s")});
+  return t;
+}
+
+SummaryTable sweepTable(const SweepData& s) {
+  SummaryTable t;
+  t.caption = "Sweep of " + s.parameter + ": one solve per value; the row is the least η.";
+  t.columns = {"result",     "status",     "objective", "h_max simulated",
+               "T (stance)", "iterations", "time"};
+  int solved = 0;
+  const files::SweepRow* best = nullptr;
+  for (const auto& r : s.rows) {
+    solved += r.solved();
+    if (r.solved() && std::isfinite(r.eta) && (!best || r.eta < best->eta)) best = &r;
+  }
+  t.rows.push_back(
+      {"sweep of " + s.parameter, fmt::format("{} of {} solved", solved, s.rows.size()),
+       best ? fmt::format("min η = {:.4g} at {} = {:.4g}", best->eta, s.parameter, best->value)
+            : "—",
+       best ? fmtOr(best->simulated_apex, "{:.4f}", " m") : "—", best ? ms(best->T) : "—",
+       best && best->iterations >= 0 ? std::to_string(best->iterations) : "—",
+       best ? fmtOr(best->time_s, "{:.3g}", " s") : "—"});
+  return t;
+}
+
+}  // namespace
+
+std::vector<SummaryTable> summaryTables(const ResultFolder& folder, const Model* model) {
+  std::vector<SummaryTable> tables;
+  const SimulationData* sim = folder.simulation ? &*folder.simulation : nullptr;
+  if (folder.solution)
+    tables.push_back(solutionTable(*folder.solution, sim, model));
+  else if (sim)
+    tables.push_back(simulationTable(*sim, model));
+  if (folder.search) tables.push_back(searchTable(*folder.search));
+  if (folder.sweep) tables.push_back(sweepTable(*folder.sweep));
+  return tables;
+}
+
+std::string summaryTablesHtml(const std::vector<SummaryTable>& tables) {
+  // A cell's line breaks become <br> after escaping: the text may come from a result file.
+  const auto cell = [](const std::string& text) {
+    std::string html;
+    std::size_t start = 0;
+    for (std::size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1)
+      html += io::htmlText(text.substr(start, end - start)) + "<br>";
+    return html + io::htmlText(text.substr(start));
+  };
+  std::string html;
+  for (const SummaryTable& t : tables) {
+    html += "<p class=\"caption\">" + cell(t.caption) + "</p>\n";
+    html += "<table class=\"summary\"><thead><tr>";
+    for (const std::string& c : t.columns) html += "<th>" + cell(c) + "</th>";
+    html += "</tr></thead><tbody>\n";
+    for (const auto& row : t.rows) {
+      html += "<tr>";
+      for (std::size_t i = 0; i < row.size(); ++i)
+        html += (i == 0 ? "<th>" : "<td>") + cell(row[i]) + (i == 0 ? "</th>" : "</td>");
+      html += "</tr>\n";
+    }
+    html += "</tbody></table>\n";
+    if (!t.legend.empty()) html += "<p class=\"legend\">" + cell(t.legend) + "</p>\n";
+  }
+  return html;
+}
+
+}  // namespace jumpopt::report
