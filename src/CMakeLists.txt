@@ -64,6 +64,8 @@ add_library(jumpopt_report STATIC
   report/summary.cpp
   report/summary_gait.cpp
   report/summary_solution.cpp
+  report/terrain.cpp
+  report/timeline.cpp
 )
 add_library(jumpopt::report ALIAS jumpopt_report)
 set_target_properties(jumpopt_report PROPERTIES EXPORT_NAME report OUTPUT_NAME jumpopt_report)

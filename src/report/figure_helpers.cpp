@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <fmt/format.h>
 
@@ -73,26 +74,77 @@ std::pair<double, double> stanceWindow(const SimulationData* sim, const Solution
   return {start, end};
 }
 
-std::string takeOffMarks(const SimulationData* sim, double t0, double t1) {
-  if (!sim) return {};
+namespace {
+
+/// A band's colour by its kind: pale, so that the lines over it stay readable.
+const char* bandColour(const std::string& kind) {
+  if (kind == "stance") return "#dcefd3";
+  if (kind == "flight") return "#e3ecf7";
+  static const char* const others[] = {"#f6e3cf", "#eadcf0", "#f3f0c9", "#d6eeee"};
+  return others[std::hash<std::string>{}(kind) % 4];
+}
+
+bool overlaps(const PhaseInterval& p, double t0, double t1) { return p.end > t0 && p.start < t1; }
+
+}  // namespace
+
+std::string phaseBands(const std::vector<PhaseInterval>& phases, double t0, double t1,
+                       double label_at) {
   std::string out;
-  int i = 0;
-  for (const SimulationEvent& e : sim->events) {
-    if (e.kind != "take-off" && e.kind != "touch-down") continue;
-    const double ms = 1e3 * e.time;
-    if (!(e.time >= t0 && e.time <= t1)) continue;
-    out += fmt::format(
-        "set arrow {} from {}, graph 0 to {}, graph 1 nohead dt 2 lw 1.2 lc rgb '#777777' back\n",
-        100 + i, ms, ms);
-    out += fmt::format("set label {} {} at {}, graph 0.97 right rotate by 90 offset -0.7,0 tc rgb "
-                       "'#555555' font ',12' front\n",
-                       100 + i, io::gnuplotString(e.kind), ms);
-    ++i;
+  int id = 100;  // objects 1.. are the figures' own (the ground)
+  for (const PhaseInterval& p : phases) {
+    if (!overlaps(p, t0, t1)) continue;
+    const double a = 1e3 * std::max(p.start, t0), b = 1e3 * std::min(p.end, t1);
+    out += fmt::format("set object {} rect from first {}, graph 0 to first {}, graph 1 fc rgb '{}' "
+                       "fs solid 1.0 noborder behind\n",
+                       id, num(a), num(b), bandColour(p.kind));
+    // A label needs about 1/14 of the axis at this font size (6-8 characters).
+    if ((b - a) > 1e3 * (t1 - t0) * std::max<std::size_t>(p.label.size(), 6) / 90.0)
+      out += fmt::format("set label {} {} at first {}, graph {} center tc rgb '#556655' font "
+                         "',11' front\n",
+                         id, io::gnuplotString(p.label), num(0.5 * (a + b)), num(label_at));
+    ++id;
   }
   return out;
 }
 
-std::string clearMarks() { return "unset arrow\nunset label\n"; }
+std::string phaseBandKeys(const std::vector<PhaseInterval>& phases, double t0, double t1) {
+  std::vector<std::string> kinds;
+  std::string out;
+  for (const PhaseInterval& p : phases) {
+    if (!overlaps(p, t0, t1) || std::find(kinds.begin(), kinds.end(), p.kind) != kinds.end())
+      continue;
+    kinds.push_back(p.kind);
+    out += fmt::format(", \\\n     keyentry with boxes fc rgb '{}' fs solid 1.0 title {}",
+                       bandColour(p.kind), io::gnuplotString(p.kind));
+  }
+  return out;
+}
+
+std::string groundObjects(const GroundProfile& ground, double x0, double x1, double bottom) {
+  std::string out;
+  int id = 1;
+  for (const GroundSegment& g : ground.segments) {
+    const double a = std::max(g.x0, x0), b = std::min(g.x1, x1);
+    if (!(a < b) || id > 60) continue;
+    const double za = ground.heightAt(a), zb = ground.heightAt(b);
+    out +=
+        fmt::format("set object {} polygon from {},{} to {},{} to {},{} to {},{} to {},{} fc rgb "
+                    "'#d9d0c1' fs solid 1.0 border lc rgb '#8c7b5e' lw 1.5 behind\n",
+                    id++, num(a), num(za), num(b), num(zb), num(b), num(bottom), num(a),
+                    num(bottom), num(a), num(za));
+  }
+  for (const KeepOutBox& k : ground.keep_out) {
+    if (!(k.x1 > x0 && k.x0 < x1) || id > 99) continue;
+    out +=
+        fmt::format("set object {} rect from {},{} to {},{} fc rgb '#CC3311' fs pattern 4 "
+                    "border lc rgb '#CC3311' lw 1.5 behind\n",
+                    id++, num(std::max(k.x0, x0)), num(k.z0), num(std::min(k.x1, x1)), num(k.z1));
+  }
+  return out;
+}
+
+std::string clearMarks() { return "unset arrow\nunset label\nunset object\n"; }
 
 /// The joint-side motor of an actuator: the robot file's, else the solution's limits.
 std::optional<Motor> motorFor(const Model* model, const SolutionData* sol,

@@ -15,6 +15,8 @@
 
 #include "jumpopt/io/escape.hpp"
 #include "jumpopt/report/figures.hpp"
+#include "jumpopt/report/terrain.hpp"
+#include "jumpopt/report/timeline.hpp"
 
 namespace jumpopt::report::figure_detail {
 
@@ -59,9 +61,17 @@ const std::vector<double>* col(const SimulationData& sim, const std::string& nam
 std::vector<double> postureAt(const SimulationData& sim, double at);
 /// Time range of the stance-focused plots (see figure_helpers.cpp).
 std::pair<double, double> stanceWindow(const SimulationData* sim, const SolutionData* sol);
-/// Dashed vertical marks, labelled, at the take-offs and touch-downs within [t0, t1] [s].
-std::string takeOffMarks(const SimulationData* sim, double t0, double t1);
-/// Removes the marks of takeOffMarks (and every other arrow and label).
+/// The phases within [t0, t1] [s] as shaded bands behind the plot (x in ms), each band labelled
+/// at height `label_at` (graph coordinates) when it is wide enough for its label.
+std::string phaseBands(const std::vector<PhaseInterval>& phases, double t0, double t1,
+                       double label_at = 0.96);
+/// Key entries (a filled box each) for the kinds of band phaseBands() draws in [t0, t1], to
+/// append to a plot command ("" when none).
+std::string phaseBandKeys(const std::vector<PhaseInterval>& phases, double t0, double t1);
+/// The ground within [x0, x1] as filled polygons down to `bottom` and its keep-out boxes as
+/// hatched rectangles: gnuplot objects 1 to 99, behind the plot.
+std::string groundObjects(const GroundProfile& ground, double x0, double x1, double bottom);
+/// Removes phaseBands' bands, and every arrow and label.
 std::string clearMarks();
 /// The joint-side motor of an actuator: the robot file's, else the solution's limits.
 std::optional<Motor> motorFor(const Model* model, const SolutionData* sol, const std::string& name);
@@ -74,17 +84,22 @@ std::string multiplotLayout(int rows, int cols);
 // --- the figure builders (an empty name: nothing to draw) ---------------------------------
 
 // figures_motion.cpp
-Figure snapshots(const SimulationData& sim, const Model& model);
-Figure gaitPaths(const SimulationData& sim, const Model* model);
+// `ground` is drawn under the robot and its paths.
+Figure snapshots(const SimulationData& sim, const Model& model, const GroundProfile& ground);
+Figure gaitPaths(const SimulationData& sim, const Model* model, const GroundProfile& ground);
 
 // figures_jump.cpp
-Figure jointAngles(const SimulationData* sim, const SolutionData* sol);
+// `phases` shade the time plots; a run with more stances than kDetailCycles is drawn twice, its
+// first cycles and the whole run.
+inline constexpr int kDetailCycles = 3;
+Figure jointAngles(const SimulationData* sim, const SolutionData* sol,
+                   const std::vector<PhaseInterval>& phases);
 Figure bodyHeight(const SimulationData* sim, const SolutionData* sol, const Model* model,
-                  const MujocoTrajectory* mujoco);
+                  const MujocoTrajectory* mujoco, const std::vector<PhaseInterval>& phases);
 Figure torque(const SimulationData* sim, const SolutionData* sol, const Model* model,
-              std::vector<std::string>& notes);
+              const std::vector<PhaseInterval>& phases, std::vector<std::string>& notes);
 Figure groundForces(const SimulationData* sim, const SolutionData* sol,
-                    std::vector<std::string>& notes);
+                    const std::vector<PhaseInterval>& phases, std::vector<std::string>& notes);
 Figure speedTorque(const SimulationData* sim, const SolutionData* sol, const Model* model);
 
 // figures_studies.cpp

@@ -11,7 +11,34 @@
 
 namespace jumpopt::report::figure_detail {
 
-Figure jointAngles(const SimulationData* sim, const SolutionData* sol) {
+namespace {
+
+/// A time panel over [a, b] [s]: its own settings (marks, axes), the phase bands, the range, the
+/// key (with the bands' kinds) or none, and the plot.
+std::string timePanel(const std::vector<PhaseInterval>& phases, double a, double b,
+                      const std::string& plots, const std::string& key, const std::string& title,
+                      const std::string& settings = "", double label_at = 0.96) {
+  return clearMarks() + settings + phaseBands(phases, a, b, label_at) +
+         fmt::format("set xrange [{}:{}]\n", num(1e3 * a), num(1e3 * b)) + "set title " +
+         io::gnuplotString(title) + "\n" + (key.empty() ? "unset key\n" : key + "\n") + "plot " +
+         plots + (key.empty() ? "" : phaseBandKeys(phases, a, b)) + "\n";
+}
+
+/// Whether a run is drawn twice: its first kDetailCycles cycles and the whole run.
+bool detailAndWhole(const std::vector<PhaseInterval>& phases) {
+  return countKind(phases, "stance") > kDetailCycles;
+}
+
+std::string wholeRunTitle(const std::vector<PhaseInterval>& phases) {
+  return fmt::format("the whole run: {} stance phases", countKind(phases, "stance"));
+}
+
+std::string detailTitle() { return fmt::format("the first {} cycles", kDetailCycles); }
+
+}  // namespace
+
+Figure jointAngles(const SimulationData* sim, const SolutionData* sol,
+                   const std::vector<PhaseInterval>& phases) {
   Figure f;
   f.name = "joint_angles";
   f.title = "Joint angles";
@@ -41,26 +68,33 @@ Figure jointAngles(const SimulationData* sim, const SolutionData* sol) {
   }
   if (plots.empty()) return Figure{};  // no joint coordinate: buildFigures notes it
   const double t1 = sim ? col(*sim, "t")->back() : sol->t.back();
-  f.script =
-      clearMarks() + takeOffMarks(sim, 0, t1) + fmt::format("set xrange [0:{}]\n", 1e3 * t1) +
-      "set xlabel 't [ms]'\nset ylabel 'joint angle [deg]'\nset key tmargin center horizontal\n"
-      "plot " +
-      plots + "\nset xrange [*:*]\n";
+  const std::string key = "set key tmargin center horizontal";
+  f.script = clearMarks() + "set xlabel 't [ms]'\nset ylabel 'joint angle [deg]'\n";
+  if (detailAndWhole(phases)) {
+    const auto [d0, d1] = firstCyclesWindow(phases, kDetailCycles);
+    f.height = 820;
+    f.script += multiplotLayout(2, 1) + timePanel(phases, d0, d1, plots, key, detailTitle()) +
+                timePanel(phases, 0, t1, plots, "", wholeRunTitle(phases)) + "unset multiplot\n";
+  } else {
+    f.script += timePanel(phases, 0, t1, plots, key, "");
+  }
+  f.script += "unset title\nset xrange [*:*]\n";
   f.caption = std::string("Joint angles against time") +
               (sim && sol ? ": the open-loop simulation of the optimized torques (lines) and the "
                             "NLP's knots (markers)."
                           : ".") +
-              " Dashed lines mark take-off and touch-down.";
+              " The bands are the phases (green: stance, blue: flight).";
+  if (detailAndWhole(phases))
+    f.caption += fmt::format(" Top: the first {} cycles; bottom: the whole run.", kDetailCycles);
   f.axis_labels = {"t [ms]", "joint angle [deg]"};
   return f;
 }
 
 Figure bodyHeight(const SimulationData* sim, const SolutionData* sol, const Model* model,
-                  const MujocoTrajectory* mujoco) {
+                  const MujocoTrajectory* mujoco, const std::vector<PhaseInterval>& phases) {
   Figure f;
   f.name = "body_height";
   f.title = "Body height and velocity: predicted against simulated";
-  f.height = 640;
   std::string top, bottom, marks;
   double zmax = 0.0;
   if (sim) {
@@ -145,16 +179,28 @@ Figure bodyHeight(const SimulationData* sim, const SolutionData* sol, const Mode
               "$MJ using 1:3 with lines lw 1.6 dt 2 lc rgb '#CC79A7' title 'body ż (MuJoCo)'";
   }
   const double t1 = sim ? col(*sim, "t")->back() : sol->t.back();
-  f.script = clearMarks() + multiplotLayout(2, 1) + marks + takeOffMarks(sim, 0, t1) +
-             fmt::format("set xrange [0:{}]\n", 1e3 * t1) +
-             "set xlabel 't [ms]'\nset ylabel 'height [m]'\nset key bottom right\n" +
-             fmt::format("set yrange [0:{}]\n", 1.12 * zmax + 0.01) + "plot " + top + "\n" +
-             clearMarks() + takeOffMarks(sim, 0, t1) +
-             "set yrange [*:*]\nset ylabel 'vertical velocity [m/s]'\nset key top right\n"
-             "plot " +
-             bottom + "\nunset multiplot\nset xrange [*:*]\n";
+  const std::string heights =
+      "set ylabel 'height [m]'\n" + fmt::format("set yrange [0:{}]\n", num(1.12 * zmax + 0.01));
+  const std::string speeds = "set yrange [*:*]\nset ylabel 'vertical velocity [m/s]'\n";
+  const bool both = detailAndWhole(phases);
+  const auto [d0, d1] = both ? firstCyclesWindow(phases, kDetailCycles) : std::pair{0.0, t1};
+  const std::string title = both ? detailTitle() : "";
+  f.height = both ? 1040 : 700;
+  // The keys above the panels, the band labels at the bottom of the heights (empty down to 0):
+  // inside, they covered the curves and the predicted apex's label.
+  const std::string key = "set key tmargin center horizontal maxcols 3";
+  f.script = clearMarks() + "set xlabel 't [ms]'\n" + multiplotLayout(both ? 3 : 2, 1) +
+             timePanel(phases, d0, d1, top, key, title, heights + marks, 0.05) +
+             timePanel(phases, d0, d1, bottom, key, "", speeds);
+  if (both) f.script += timePanel(phases, 0, t1, top, "", wholeRunTitle(phases), heights, 0.05);
+  f.script += "unset multiplot\nunset title\nset xrange [*:*]\nset yrange [*:*]\n";
   f.caption = "Top: the body's (and centre of mass's) height, with the apex predicted at take-off "
-              "(dashed) and the simulated apex (diamond). Bottom: the body's vertical velocity.";
+              "(dashed) and the simulated apex (diamond). Below it: the body's vertical velocity. "
+              "The bands "
+              "are the phases (green: stance, blue: flight).";
+  if (both)
+    f.caption += fmt::format(" The first {} cycles, then the whole run's heights at the bottom.",
+                             kDetailCycles);
   if (mujoco) f.caption += " Dashed pink: the plan replayed in MuJoCo (`jumpopt validate`).";
   if (sim && !sol)
     f.caption += " Eq. (11) assumes the body flies ballistically on its own; the legs it carries "
@@ -164,7 +210,7 @@ Figure bodyHeight(const SimulationData* sim, const SolutionData* sol, const Mode
 }
 
 Figure torque(const SimulationData* sim, const SolutionData* sol, const Model* model,
-              std::vector<std::string>& notes) {
+              const std::vector<PhaseInterval>& phases, std::vector<std::string>& notes) {
   Figure f;
   f.name = "torque";
   f.title = "Joint torque inside the motor limit (eq. 17)";
@@ -196,11 +242,12 @@ Figure torque(const SimulationData* sim, const SolutionData* sol, const Model* m
         }
       }
       f.data += band.str();
-      plots += fmt::format("$BAND{} using 1:2:3 with filledcurves fc rgb '#cfe3f3' fs solid 1.0 "
-                           "title 'allowed by the motor', \\\n     "
-                           "$BAND{} using 1:3 with lines lw 1.2 lc rgb '#6baed6' notitle, $BAND{} "
-                           "using 1:2 with lines lw 1.2 lc rgb '#6baed6' notitle, \\\n     ",
-                           i, i, i);
+      plots += fmt::format(
+          "$BAND{} using 1:2:3 with filledcurves fc rgb '#cfe3f3' fs transparent solid 0.7 "
+          "title 'allowed by the motor', \\\n     "
+          "$BAND{} using 1:3 with lines lw 1.2 lc rgb '#6baed6' notitle, $BAND{} "
+          "using 1:2 with lines lw 1.2 lc rgb '#6baed6' notitle, \\\n     ",
+          i, i, i);
       plots += fmt::format("{} with lines dt 2 lw 1.2 lc rgb '#555555' title 'peak γτ_max = {:.3g} "
                            "N m', {} with lines dt 2 lw 1.2 lc rgb '#555555' notitle, \\\n     ",
                            motor->jointTorqueLimit(), motor->jointTorqueLimit(),
@@ -230,12 +277,12 @@ Figure torque(const SimulationData* sim, const SolutionData* sol, const Model* m
     }
     plots.resize(plots.size() - 9);  // the last ", \\\n     "
     double peak = motor ? motor->jointTorqueLimit() : 0.0;
-    f.script += takeOffMarks(sim, t0, t1) +
+    f.script += phaseBands(phases, t0, t1) +
                 fmt::format("set yrange [{}:{}]\n", peak > 0 ? -1.25 * peak : -1,
                             peak > 0 ? 1.6 * peak : 1) +
                 "set xlabel 't [ms]'\nset ylabel " + io::gnuplotString("torque " + a + " [N m]") +
-                "\nset key tmargin center horizontal maxcols 2\nplot " + plots + "\n" +
-                clearMarks();
+                "\nset key tmargin center horizontal maxcols 2\nplot " + plots +
+                phaseBandKeys(phases, t0, t1) + "\n" + clearMarks();
     f.axis_labels.push_back("torque " + a + " [N m]");
   }
   if (n > 1) f.script += "unset multiplot\n";
@@ -248,7 +295,7 @@ Figure torque(const SimulationData* sim, const SolutionData* sol, const Model* m
 }
 
 Figure groundForces(const SimulationData* sim, const SolutionData* sol,
-                    std::vector<std::string>& notes) {
+                    const std::vector<PhaseInterval>& phases, std::vector<std::string>& notes) {
   Figure f;
   f.name = "ground_forces";
   f.title = "Ground reaction forces and the friction cone";
@@ -295,12 +342,12 @@ Figure groundForces(const SimulationData* sim, const SolutionData* sol,
   }
   if (plots.empty()) return {};
   plots.resize(plots.size() - 9);
-  f.script = clearMarks() + takeOffMarks(sim, t0, t1) +
+  f.script = clearMarks() + phaseBands(phases, t0, t1) +
              fmt::format("set xrange [{}:{}]\n", 1e3 * t0, 1e3 * t1) +
              "set xlabel 't [ms]'\nset ylabel 'ground reaction force [N]'\nset key tmargin center "
              "horizontal maxcols 2\n"
              "plot " +
-             plots + "\nset xrange [*:*]\n";
+             plots + phaseBandKeys(phases, t0, t1) + "\nset xrange [*:*]\n";
   f.caption = "The ground's force on each stance foot, normal (f_z) and tangential (f_x).";
   if (mu) {
     f.caption += " The grey band is the friction cone |f_x| ≤ μ f_z.";

@@ -10,7 +10,22 @@
 
 namespace jumpopt::report::figure_detail {
 
-Figure snapshots(const SimulationData& sim, const Model& model) {
+namespace {
+
+/// The vertical range of an x-z figure: the robot's highest point and the ground's, with a
+/// margin; the ground's lowest point within [x0, x1] at the bottom.
+std::pair<double, double> heightRange(const GroundProfile& ground, double x0, double x1,
+                                      double zmax, double pad) {
+  const auto [lo, hi] = ground.heightRange(x0, x1);
+  double top = std::max(zmax, hi);
+  for (const KeepOutBox& k : ground.keep_out)
+    if (k.x1 > x0 && k.x0 < x1) top = std::max(top, k.z1);
+  return {std::min(lo, 0.0) - pad, top + pad};
+}
+
+}  // namespace
+
+Figure snapshots(const SimulationData& sim, const Model& model, const GroundProfile& ground) {
   Figure f;
   f.name = "snapshots";
   f.title = "Stance-phase snapshots";
@@ -65,33 +80,33 @@ Figure snapshots(const SimulationData& sim, const Model& model) {
                             "lc rgb '#aaaaaa' back\n",
                             g++, value, value);
   }
-  f.script = clearMarks() + guides +
-             fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", xmin - pad, xmax + pad, -pad,
-                         zmax + pad) +
-             "set size ratio -1\n"
-             "set xlabel 'x [m]'\nset ylabel 'z [m]'\n"
-             "set cblabel 't [ms]'\nset palette defined (0 '#9ecae1', 1 '#3182bd', 2 '#08306b')\n"
-             "set object 1 rect from graph 0, first " +
-             num(-pad) +
-             " to graph 1, first 0 fc rgb '#d9d0c1' fs solid 1.0 noborder back\n"
-             "set key tmargin center horizontal\n"
-             "plot $LEGS using 1:2:3 with lines lw 3 lc palette title 'leg (colour: time)', \\\n"
-             "     $JOINTS using 1:2:3 with points pt 7 ps 0.7 lc palette notitle, \\\n"
-             "     $BODY using 1:2:3 with points pt 5 ps 1.3 lc palette notitle, \\\n"
-             "     $PATH using 1:2 with lines lw 2 dt 2 lc rgb '#000000' title 'body path', \\\n"
-             "     $COM using 1:2 with lines lw 2 dt 3 lc rgb '#D55E00' title 'CoM path'\n"
-             "unset object 1\nunset size\n";
-  f.caption = fmt::format("The robot at {} instants from {:.1f} ms to the take-off at {:.1f} ms "
-                          "(colour: time), with the body and centre-of-mass paths; the grey dotted "
-                          "lines are the guides, the band is the ground.",
-                          instants, 1e3 * t0, 1e3 * t1);
+  const auto [zlo, zhi] = heightRange(ground, xmin - pad, xmax + pad, zmax, pad);
+  f.script =
+      clearMarks() + guides +
+      fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", xmin - pad, xmax + pad, zlo, zhi) +
+      "set size ratio -1\n"
+      "set xlabel 'x [m]'\nset ylabel 'z [m]'\n"
+      "set cblabel 't [ms]'\nset palette defined (0 '#9ecae1', 1 '#3182bd', 2 '#08306b')\n" +
+      groundObjects(ground, xmin - pad, xmax + pad, zlo) +
+      "set key tmargin center horizontal\n"
+      "plot $LEGS using 1:2:3 with lines lw 3 lc palette title 'leg (colour: time)', \\\n"
+      "     $JOINTS using 1:2:3 with points pt 7 ps 0.7 lc palette notitle, \\\n"
+      "     $BODY using 1:2:3 with points pt 5 ps 1.3 lc palette notitle, \\\n"
+      "     $PATH using 1:2 with lines lw 2 dt 2 lc rgb '#000000' title 'body path', \\\n"
+      "     $COM using 1:2 with lines lw 2 dt 3 lc rgb '#D55E00' title 'CoM path'\n"
+      "unset object\nunset size\n";
+  f.caption =
+      fmt::format("The robot at {} instants from {:.1f} ms to the take-off at {:.1f} ms "
+                  "(colour: time), with the body and centre-of-mass paths; the grey dotted "
+                  "lines are the guides, the brown area the ground (hatched red: keep-out boxes).",
+                  instants, 1e3 * t0, 1e3 * t1);
   f.axis_labels = {"x [m]", "z [m]", "t [ms]"};
   f.width = 720;
   f.height = 560;
   return f;
 }
 
-Figure gaitPaths(const SimulationData& sim, const Model* model) {
+Figure gaitPaths(const SimulationData& sim, const Model* model, const GroundProfile& ground) {
   Figure f;
   f.name = "gait_paths";
   f.title = "Multi-jump gait: body, CoM and foot paths (Fig. 11a)";
@@ -131,13 +146,13 @@ Figure gaitPaths(const SimulationData& sim, const Model* model) {
                                                  : "foot " + model->feet[i].name));
   }
   const double pad = 0.05 * std::max(xmax - xmin, zmax) + 0.02;
-  f.script = clearMarks() +
-             fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", xmin - pad, xmax + pad, -pad,
-                         zmax + pad) +
-             "set object 1 rect from graph 0, first " + num(-pad) +
-             " to graph 1, first 0 fc rgb '#d9d0c1' fs solid 1.0 noborder back\n"
-             "set xlabel 'x [m]'\nset ylabel 'z [m]'\nset key top right\nplot " +
-             plots + "\nunset object 1\nset xrange [*:*]\nset yrange [*:*]\n";
+  const auto [zlo, zhi] = heightRange(ground, xmin - pad, xmax + pad, zmax, pad);
+  f.script =
+      clearMarks() +
+      fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", xmin - pad, xmax + pad, zlo, zhi) +
+      groundObjects(ground, xmin - pad, xmax + pad, zlo) +
+      "set xlabel 'x [m]'\nset ylabel 'z [m]'\nset key top right\nplot " + plots +
+      "\nunset object\nset xrange [*:*]\nset yrange [*:*]\n";
   f.caption = fmt::format("The paths of the body point{} over the {} stance phases of the run.",
                           model ? ", the centre of mass and the feet"
                                 : " (no robot file: CoM and feet not drawn)",

@@ -64,6 +64,36 @@ const char* kScript = R"JS(
     return out;
   }
   let view = null;
+  // The ground profile: pieces [x0, z0, x1, z1] in order of x; beyond its ends, the ends' height.
+  function groundAt(x) {
+    const G = A.ground || [];
+    if (!G.length) return 0;
+    if (x <= G[0][0]) return G[0][1];
+    for (const g of G) if (x >= g[0] && x <= g[2]) return g[1] + (g[3] - g[1]) * (x - g[0]) / Math.max(g[2] - g[0], 1e-12);
+    if (x >= G[G.length - 1][2]) return G[G.length - 1][3];
+    let z = 0; for (let i = 0; i + 1 < G.length; ++i) if (x > G[i][2] && x < G[i + 1][0]) z = Math.min(G[i][3], G[i + 1][1]);
+    return z;
+  }
+  function drawGround(ctx) {
+    const G = (A.ground && A.ground.length) ? A.ground : [[-1e3, 0, 1e3, 0]];
+    const zb = view.zb, xa = Math.min(view.x0 - 10, G[0][0]), xb = Math.max(view.x1 + 10, G[G.length - 1][2]);
+    // The outline: flat beyond the ends, the pieces, a riser where neighbours differ.
+    const outline = [[xa, G[0][1]]];
+    for (const g of G) { outline.push([g[0], g[1]]); outline.push([g[2], g[3]]); }
+    outline.push([xb, G[G.length - 1][3]]);
+    ctx.fillStyle = '#e4dccd'; ctx.beginPath(); ctx.moveTo(view.X(xa), view.Z(zb));
+    for (const [x, z] of outline) ctx.lineTo(view.X(x), view.Z(z));
+    ctx.lineTo(view.X(xb), view.Z(zb)); ctx.closePath(); ctx.fill();
+    ctx.strokeStyle = '#8c7b5e'; ctx.lineWidth = 2; ctx.beginPath();
+    outline.forEach(([x, z], i) => { if (i) ctx.lineTo(view.X(x), view.Z(z)); else ctx.moveTo(view.X(x), view.Z(z)); });
+    ctx.stroke();
+    for (const k of (A.keep_out || [])) {
+      const X0 = view.X(k[0]), X1 = view.X(k[2]), Z0 = view.Z(k[1]), Z1 = view.Z(k[3]);
+      ctx.fillStyle = 'rgba(204,51,17,0.16)'; ctx.fillRect(X0, Z1, X1 - X0, Z0 - Z1);
+      ctx.strokeStyle = '#CC3311'; ctx.lineWidth = 1.5; ctx.strokeRect(X0, Z1, X1 - X0, Z0 - Z1);
+      if (k[4]) { ctx.fillStyle = '#992200'; ctx.font = '12px "DejaVu Sans", sans-serif'; ctx.fillText(k[4], X0 + 3, Z1 - 4); }
+    }
+  }
   // The camera: the whole jump, or following the robot (its size fixed by the first posture).
   function setupView() {
     let [x0, x1, z0, z1] = A.bounds;
@@ -72,14 +102,15 @@ const char* kScript = R"JS(
       for (let k = 0; k < P0.length; k += 2) { lo = Math.min(lo, P0[k]); hi = Math.max(hi, P0[k]); zl = Math.min(zl, P0[k + 1]); zh = Math.max(zh, P0[k + 1]); }
       const size = 1.8 * Math.max(hi - lo, zh - zl, 0.05);
       const P = pointsAt(state.t), bx = P[2 * A.body], bz = P[2 * A.body + 1];
-      x0 = bx - size; x1 = bx + size; z0 = Math.max(-0.1 * size, bz - 1.3 * size); z1 = z0 + 2 * size;
+      x0 = bx - size; x1 = bx + size; z0 = Math.max(groundAt(bx) - 0.15 * size, bz - 1.3 * size); z1 = z0 + 2 * size;
     }
     const pad = 0.06 * Math.max(x1 - x0, z1 - z0, 0.2);
     const wx = (x1 - x0) + 2 * pad, wz = (z1 - z0) + 2 * pad;
     const W = canvas.width, H = canvas.height, margin = 30;
     const s = Math.min((W - 2 * margin) / wx, (H - 2 * margin) / wz);
     const cx = (x0 + x1) / 2, cz = (z0 + z1) / 2;
-    view = { s: s, X: x => W / 2 + (x - cx) * s, Z: z => H / 2 - (z - cz) * s, x0: x0 - pad, x1: x1 + pad };
+    view = { s: s, X: x => W / 2 + (x - cx) * s, Z: z => H / 2 - (z - cz) * s,
+             x0: cx - W / 2 / s, x1: cx + W / 2 / s, zb: cz - H / 2 / s - 0.01 };
   }
   function line(ctx, x0, z0, x1, z1) { ctx.beginPath(); ctx.moveTo(view.X(x0), view.Z(z0)); ctx.lineTo(view.X(x1), view.Z(z1)); ctx.stroke(); }
   function draw() {
@@ -87,9 +118,7 @@ const char* kScript = R"JS(
     const ctx = canvas.getContext('2d');
     const W = canvas.width, H = canvas.height;
     ctx.fillStyle = '#ffffff'; ctx.fillRect(0, 0, W, H);
-    // ground
-    ctx.fillStyle = '#e4dccd'; ctx.fillRect(0, view.Z(0), W, H - view.Z(0));
-    ctx.strokeStyle = '#8c7b5e'; ctx.lineWidth = 2; line(ctx, view.x0 - 10, 0, view.x1 + 10, 0);
+    drawGround(ctx);
     // height scale every 0.1 m (labels every 0.5 m)
     ctx.font = '12px "DejaVu Sans", sans-serif'; ctx.fillStyle = '#777'; ctx.strokeStyle = '#eeeeee'; ctx.lineWidth = 1;
     const step = view.s > 1500 ? 0.05 : 0.1, every = view.s > 1500 ? 0.1 : 0.5;
@@ -134,7 +163,7 @@ const char* kScript = R"JS(
     ctx.fillText('\u25A0 body   + CoM (orange)   \u25CF foot: green in stance, orange in flight', 12, 20);
     const z = P[2 * A.body + 1];
     document.getElementById('readout').textContent =
-      't = ' + (1e3 * state.t).toFixed(1) + ' ms   ' + (phaseAt(state.t) || '') + '   body z = ' + z.toFixed(3) + ' m';
+      't = ' + (1e3 * state.t).toFixed(1) + ' ms   ' + (phaseAt(state.t) || '') + '   body x = ' + P[2 * A.body].toFixed(3) + ' m, z = ' + z.toFixed(3) + ' m';
     const slider = document.getElementById('slider');
     slider.value = Math.round(1000 * (state.t - A.t[0]) / Math.max(A.t[A.t.length - 1] - A.t[0], 1e-12));
   }
@@ -181,6 +210,7 @@ const char* kScript = R"JS(
   }
   window.addEventListener('load', function () {
     if (A) {
+      document.getElementById('camera').value = A.follow ? 'robot' : 'jump';
       state.t = A.t[0]; draw();
       document.getElementById('play').addEventListener('click', () => setPlaying(!state.playing));
       document.getElementById('slider').addEventListener('input', e => {

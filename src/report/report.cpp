@@ -23,6 +23,7 @@
 #include "jumpopt/report/gnuplot.hpp"
 #include "jumpopt/report/results.hpp"
 #include "jumpopt/report/summary.hpp"
+#include "jumpopt/report/terrain.hpp"
 
 namespace jumpopt::report {
 
@@ -126,7 +127,8 @@ json rounded(double v, double scale = 1e5) {
 /// ground, the guides and the phases.
 json animationData(const Model& model, const std::vector<double>& t,
                    const std::vector<std::vector<double>>& q, const SimulationData* sim,
-                   double predicted_apex, const std::string& predicted_label) {
+                   const GroundProfile& ground, double predicted_apex,
+                   const std::string& predicted_label) {
   const RobotTopology top = robotTopology(model);
   json out;
   json times = json::array(), points = json::array();
@@ -149,6 +151,26 @@ json animationData(const Model& model, const std::vector<double>& t,
     if (k + 1 == t.size()) break;
   }
   if (std::isfinite(predicted_apex)) zmax = std::max(zmax, predicted_apex);
+  // The camera follows the robot when the run travels further than a few robot sizes (a forward
+  // jump, a gait), else it shows the whole jump.
+  const std::vector<Point2> first = robotPose(model, q.front());
+  double x_lo = 1e9, x_hi = -1e9, z_lo = 1e9, z_hi = -1e9;
+  for (const Point2& p : first) {
+    x_lo = std::min(x_lo, p.x), x_hi = std::max(x_hi, p.x);
+    z_lo = std::min(z_lo, p.z), z_hi = std::max(z_hi, p.z);
+  }
+  const double size = std::max({0.05, x_hi - x_lo, z_hi - z_lo});
+  const bool follow = xmax - xmin > 3.0 * size;
+  json terrain = json::array(), keep_out = json::array();
+  for (const GroundSegment& g : ground.segments)
+    terrain.push_back({rounded(g.x0), rounded(g.z0), rounded(g.x1), rounded(g.z1)});
+  for (const KeepOutBox& k : ground.keep_out) {
+    keep_out.push_back({rounded(k.x0), rounded(k.z0), rounded(k.x1), rounded(k.z1), k.label});
+    if (!follow && k.x1 > xmin && k.x0 < xmax) zmax = std::max(zmax, k.z1);
+  }
+  const auto [ground_lo, ground_hi] = ground.heightRange(xmin, xmax);
+  zmin = std::min(zmin, ground_lo);
+  zmax = std::max(zmax, ground_hi);
   json segments = json::array();
   for (const auto& [a, b] : top.segments) segments.push_back({a, b});
   json guides = json::array();
@@ -173,6 +195,9 @@ json animationData(const Model& model, const std::vector<double>& t,
   out["phases"] = phases;
   out["events"] = events;
   out["bounds"] = {xmin, xmax, zmin, zmax};
+  out["ground"] = terrain;
+  out["keep_out"] = keep_out;
+  out["follow"] = follow;
   out["predicted_apex"] = rounded(predicted_apex);
   out["predicted_label"] = predicted_label;
   out["robot"] = model.name;
@@ -281,7 +306,8 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
         apex = sim->ballistic_body_apex;
         label = fmt::format("predicted body apex (eq. 11) {:.3f} m", apex);
       }
-      animation = animationData(*model, t, q, sim && sim->samples() ? sim : nullptr, apex, label);
+      animation = animationData(*model, t, q, sim && sim->samples() ? sim : nullptr,
+                                folderGround(folder), apex, label);
     }
   }
   if (animation.is_null())

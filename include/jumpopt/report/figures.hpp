@@ -17,6 +17,7 @@
 
 #include "jumpopt/model/model.hpp"
 #include "jumpopt/report/results.hpp"
+#include "jumpopt/report/terrain.hpp"
 
 namespace jumpopt::report {
 
@@ -34,6 +35,10 @@ struct Figure {
 /// the robot, the CoM and the motor limits (else the solution's `motors` are used).
 std::vector<Figure> buildFigures(const ResultFolder& folder, const Model* model,
                                  std::vector<std::string>& notes);
+
+/// The ground of a folder (groundProfile()) over its simulated body x range and 5 m either side:
+/// what the x-z figures and the animation draw.
+GroundProfile folderGround(const ResultFolder& folder);
 
 /// Eq. (17)'s joint-side limit polygon (θ̇ [rad/s], τ [N m]), closed (first vertex repeated).
 std::vector<std::pair<double, double>> motorPolygon(const Motor& motor);
