@@ -97,3 +97,32 @@ TEST_F(ReportInBrowser, ScreenshotIsNotBlank) {
   // figures to hundreds.
   EXPECT_GT(png.size(), 100000u) << "the screenshot looks blank (" << png.size() << " bytes)";
 }
+
+TEST(GaitReportInBrowser, FollowingCameraAndGroundAreDrawn) {
+  // The 50-cycle gait: the camera follows the robot over the ground profile (the page's script
+  // draws both; an error in it leaves no self-check, a blank view fails it).
+  ASSERT_FALSE(kChromium.empty()) << "chromium not found: install it (apt-get install chromium)";
+  const std::filesystem::path dir = jr::testing::scratch("report_browser_gait");
+  const std::string log = (dir / "solve.log").string();
+  ASSERT_EQ(run(std::string(JUMPOPT_CLI) + " solve " + JUMPOPT_SOURCE_DIR +
+                "/examples/tasks/two_dof_leg_gait.yaml -o " + dir.string() + " > " + log + " 2>&1"),
+            0)
+      << readFile(log);
+  ASSERT_NE(readFile(dir / "report.html").find("\"follow\":true"), std::string::npos);
+  const std::filesystem::path dom = dir / "dom.html";
+  ASSERT_EQ(chromium(dir / "report.html", "--dump-dom", dir / "profile", dom), 0)
+      << readFile(dom.string() + ".stderr");
+  const std::string html = readFile(dom);
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(html, match, std::regex("data-selfcheck=\"([^\"]*)\"")))
+      << "the page's script did not run (no self-check in the DOM)";
+  const std::string status = match[1];
+  EXPECT_EQ(status.rfind("ok", 0), 0u) << status;
+  std::smatch counts;
+  ASSERT_TRUE(
+      std::regex_search(status, counts, std::regex("figures (\\d+)/(\\d+) \\| canvas (\\d+) px")))
+      << status;
+  EXPECT_EQ(counts[1], counts[2]) << status;
+  EXPECT_GT(std::stoi(counts[3]), 1000) << status;
+  std::filesystem::remove_all(dir);
+}
