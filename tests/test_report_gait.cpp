@@ -94,10 +94,10 @@ TEST_F(GaitReport, SummarySaysWhatTheGaitOptimized) {
   ASSERT_EQ(t.rows.size(), 2u);  // the NLP's cycle and the 50-cycle simulation
   for (const auto& row : t.rows) EXPECT_EQ(row.size(), t.columns.size());
   const jr::SolutionData& s = *folder_.solution;
-  EXPECT_EQ(t.rows[0][3], printed("%.4f", s.gait_cost_of_transport));
-  EXPECT_EQ(t.rows[0][4], printed("%.2f cm", 100 * s.gait_step_length));
-  EXPECT_EQ(t.rows[0][6], printed("%.1f ms", 1e3 * s.gait_flight_time));
-  EXPECT_NE(t.rows[1][0].find("50 cycles"), std::string::npos) << t.rows[1][0];
+  EXPECT_EQ(t.rows[0][3].text(), printed("%.4f", s.gait_cost_of_transport));
+  EXPECT_EQ(t.rows[0][4].text(), printed("%.2f cm", 100 * s.gait_step_length));
+  EXPECT_EQ(t.rows[0][6].text(), printed("%.1f ms", 1e3 * s.gait_flight_time));
+  EXPECT_NE(t.rows[1][0].text().find("50 cycles"), std::string::npos) << t.rows[1][0].text();
   // The page carries the table, not the old one.
   const std::string html = readFile(files_.html);
   EXPECT_NE(html.find("landing error"), std::string::npos);
@@ -275,7 +275,7 @@ TEST(ReportSummary, TheTaskKindDecidesTheColumns) {
   const jr::SummaryTable e = columnsOf(energy);
   EXPECT_TRUE(hasColumn(e, "energy"));
   EXPECT_FALSE(hasColumn(e, "p"));
-  EXPECT_EQ(e.rows.at(0).at(3), "1.2500 J");
+  EXPECT_EQ(e.rows.at(0).at(3).text(), "1.2500 J");
   EXPECT_NE(e.caption.find("least energy, optimizing mechanical energy [J], eq. (13)"),
             std::string::npos)
       << e.caption;
@@ -287,8 +287,8 @@ TEST(ReportSummary, TheTaskKindDecidesTheColumns) {
   design.link_lengths["femur"] = {0.2, false};
   const jr::SummaryTable d = columnsOf(design);
   ASSERT_TRUE(hasColumn(d, "gear ratio γ"));
-  EXPECT_EQ(d.rows.at(0).at(3), "knee: 30.000 (optimized)");
-  EXPECT_EQ(d.rows.at(0).at(4), "femur: 20.00 cm (fixed)");
+  EXPECT_EQ(d.rows.at(0).at(3).text(), "knee: 30.000 (optimized)");
+  EXPECT_EQ(d.rows.at(0).at(4).text(), "femur: 20.00 cm (fixed)");
   jr::SolutionData height;
   const jr::SummaryTable h = columnsOf(height);
   EXPECT_TRUE(hasColumn(h, "p") && hasColumn(h, "z[1]") && hasColumn(h, "h_max predicted"));
@@ -299,10 +299,13 @@ TEST(ReportSummary, CellsAreEscaped) {
   jr::SummaryTable t;
   t.caption = "Task '<b>x</b>'";
   t.columns = {"result", "status"};
-  t.rows = {{"<script>alert(1)</script>", "a & b\nline two"}};
+  t.rows = {{"<script>alert(1)</script>", jr::SummaryCell{"a & b", "line two"}},
+            {"from a file", "status\nwith a newline"}};
   const std::string html = jr::summaryTablesHtml({t});
   EXPECT_EQ(html.find("<script>"), std::string::npos);
   EXPECT_EQ(html.find("<b>"), std::string::npos);
   EXPECT_NE(html.find("&lt;script&gt;"), std::string::npos);
   EXPECT_NE(html.find("a &amp; b<br>line two"), std::string::npos);
+  // A file's newline is text, shown like every control character (io::htmlText), not a break.
+  EXPECT_NE(html.find("status\\x0Awith a newline"), std::string::npos) << html;
 }

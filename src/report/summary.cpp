@@ -124,20 +124,24 @@ std::vector<SummaryTable> summaryTables(const ResultFolder& folder, const Model*
   return tables;
 }
 
+std::string SummaryCell::text() const {
+  std::string out;
+  for (const std::string& line : lines) out += (out.empty() ? "" : "\n") + line;
+  return out;
+}
+
 std::string summaryTablesHtml(const std::vector<SummaryTable>& tables) {
-  // A cell's line breaks become <br> after escaping: the text may come from a result file.
-  const auto cell = [](const std::string& text) {
+  const auto cell = [](const SummaryCell& c) {
     std::string html;
-    std::size_t start = 0;
-    for (std::size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1)
-      html += io::htmlText(text.substr(start, end - start)) + "<br>";
-    return html + io::htmlText(text.substr(start));
+    for (const std::string& line : c.lines)
+      html += (html.empty() ? "" : "<br>") + io::htmlText(line);
+    return html;
   };
   std::string html;
   for (const SummaryTable& t : tables) {
-    html += "<p class=\"caption\">" + cell(t.caption) + "</p>\n";
+    html += "<p class=\"caption\">" + io::htmlText(t.caption) + "</p>\n";
     html += "<table class=\"summary\"><thead><tr>";
-    for (const std::string& c : t.columns) html += "<th>" + cell(c) + "</th>";
+    for (const std::string& c : t.columns) html += "<th>" + io::htmlText(c) + "</th>";
     html += "</tr></thead><tbody>\n";
     for (const auto& row : t.rows) {
       html += "<tr>";
@@ -146,7 +150,7 @@ std::string summaryTablesHtml(const std::vector<SummaryTable>& tables) {
       html += "</tr>\n";
     }
     html += "</tbody></table>\n";
-    if (!t.legend.empty()) html += "<p class=\"legend\">" + cell(t.legend) + "</p>\n";
+    if (!t.legend.empty()) html += "<p class=\"legend\">" + io::htmlText(t.legend) + "</p>\n";
   }
   return html;
 }

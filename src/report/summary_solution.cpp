@@ -12,11 +12,11 @@ namespace jumpopt::report::summary_detail {
 
 namespace {
 
-using Row = std::vector<std::string>;
+using Row = std::vector<SummaryCell>;
 
 /// A jump's height, stance and start: planned (NLP) or simulated.
 struct JumpCells {
-  std::string h_pred, h_sim, T, p, z1;
+  SummaryCell h_pred = "", h_sim = "", T = "", p = "", z1 = "";
 };
 
 JumpCells nlpJump(const SolutionData& s) {
@@ -34,19 +34,19 @@ JumpCells simulatedJump(const SimulationData& sim, const Model* model) {
       p0 = robotPose(*model, q)[robotTopology(*model).feet[0]].x;
     }
   }
-  return {fmtOr(sim.ballistic_body_apex, "{:.4f}", " m") + " body (eq. 11)\n" +
-              fmtOr(sim.ballistic_com_apex, "{:.4f}", " m") + " CoM (eq. 10)",
-          fmtOr(sim.body_apex, "{:.4f}", " m") + " body\n" + fmtOr(sim.com_apex, "{:.4f}", " m") +
-              " CoM",
+  return {SummaryCell{fmtOr(sim.ballistic_body_apex, "{:.4f}", " m") + " body (eq. 11)",
+                      fmtOr(sim.ballistic_com_apex, "{:.4f}", " m") + " CoM (eq. 10)"},
+          SummaryCell{fmtOr(sim.body_apex, "{:.4f}", " m") + " body",
+                      fmtOr(sim.com_apex, "{:.4f}", " m") + " CoM"},
           ms(sim.take_off_time), cm(p0), cm(z0)};
 }
 
-std::string statusOf(const SolutionData& s) {
-  std::string text = s.status + (s.message.empty() ? "" : " — " + s.message);
+SummaryCell statusOf(const SolutionData& s) {
+  SummaryCell cell = s.status + (s.message.empty() ? "" : " — " + s.message);
   if (!s.verification_status.empty())
-    text += "\nsimulation: " + s.verification_status +
-            (s.verification_reason.empty() ? "" : " (" + s.verification_reason + ")");
-  return text;
+    cell.lines.push_back("simulation: " + s.verification_status +
+                         (s.verification_reason.empty() ? "" : " (" + s.verification_reason + ")"));
+  return cell;
 }
 
 std::string statusOf(const SimulationData& sim) {
@@ -78,14 +78,13 @@ double eta29(double energy, double apex, double z1, const Model* model) {
   return rise > 0 ? energy / (model->totalMass() * model->gravity * rise) : kNaN;
 }
 
-std::string designValues(const std::map<std::string, SolutionData::DesignValue>& values,
+SummaryCell designValues(const std::map<std::string, SolutionData::DesignValue>& values,
                          bool length) {
-  std::string text;
+  SummaryCell cell;
   for (const auto& [name, v] : values)
-    text += (text.empty() ? "" : "\n") + name + ": " +
-            (length ? cm(v.value) : fmtOr(v.value, "{:.3f}")) +
-            (v.free ? " (optimized)" : " (fixed)");
-  return text.empty() ? "—" : text;
+    cell.lines.push_back(name + ": " + (length ? cm(v.value) : fmtOr(v.value, "{:.3f}")) +
+                         (v.free ? " (optimized)" : " (fixed)"));
+  return cell.lines.empty() ? SummaryCell("—") : cell;
 }
 
 void gaitRows(const SolutionData& s, const SimulationData* sim, const Model* model,

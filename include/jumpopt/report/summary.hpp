@@ -9,7 +9,9 @@
 /// simulation.json, measured by measureGaitCycles()). A grid search and a sweep have tables of
 /// their own. Cells are plain text; summaryTablesHtml() escapes them.
 
+#include <initializer_list>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "jumpopt/model/model.hpp"
@@ -53,12 +55,24 @@ struct GaitCycleMeasures {
 GaitCycleMeasures measureGaitCycles(const SimulationData& sim, const Model& model,
                                     double planned_step);
 
-/// One table: a caption (what was optimized), column headers, rows of text cells (a cell's
-/// '\n' is a line break), and a legend below it.
+/// A table cell: its lines, each plain text (a line break inside a line is text, shown escaped
+/// like every control character of a result file's text).
+struct SummaryCell {
+  std::vector<std::string> lines;
+  SummaryCell() = default;
+  SummaryCell(std::string line) : lines{std::move(line)} {}  // NOLINT: a one-line cell
+  SummaryCell(const char* line) : lines{line} {}             // NOLINT
+  SummaryCell(std::initializer_list<std::string> many) : lines(many) {}
+  /// The lines joined by '\n' (for tests and logs).
+  std::string text() const;
+};
+
+/// One table: a caption (what was optimized), column headers, rows of cells, and a legend below
+/// it.
 struct SummaryTable {
   std::string caption;
   std::vector<std::string> columns;
-  std::vector<std::vector<std::string>> rows;
+  std::vector<std::vector<SummaryCell>> rows;
   std::string legend;
 };
 
