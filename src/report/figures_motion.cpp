@@ -153,10 +153,14 @@ Figure gaitPaths(const SimulationData& sim, const Model* model, const GroundProf
       groundObjects(ground, xmin - pad, xmax + pad, zlo) +
       "set xlabel 'x [m]'\nset ylabel 'z [m]'\nset key top right\nplot " + plots +
       "\nunset object\nset xrange [*:*]\nset yrange [*:*]\n";
+  // Not the empty stance a gait's run ends with at its last touch-down.
+  const auto stances = std::count_if(sim.phases.begin(), sim.phases.end(), [](const auto& p) {
+    return p.kind == "stance" && p.end_time > p.start_time;
+  });
   f.caption = fmt::format("The paths of the body point{} over the {} stance phases of the run.",
                           model ? ", the centre of mass and the feet"
                                 : " (no robot file: CoM and feet not drawn)",
-                          sim.stancePhaseCount());
+                          stances);
   f.axis_labels = {"x [m]", "z [m]"};
   return f;
 }
