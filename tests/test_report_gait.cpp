@@ -194,6 +194,35 @@ TEST_F(GaitReport, SlopedGroundIsDrawnUnderThePaths) {
   EXPECT_EQ(s.find("set object 2 "), std::string::npos);
 }
 
+TEST_F(GaitReport, StepsAndKeepOutBoxesAreDrawnFromAGivenProfile) {
+  // What a multi-phase task will pass: a step up and a box to clear over the gait's path.
+  jr::GroundProfile ground;
+  ground.segments = {{-12.0, 0.0, -5.0, 0.0}, {-5.0, 0.05, 2.0, 0.05}};
+  ground.keep_out = {{-3.0, 0.4, -2.5, 0.6, "<box>"}};
+  std::vector<std::string> notes;
+  const std::vector<jr::Figure> figures = jr::buildFigures(folder_, &model_, notes, &ground);
+  const jr::Figure* paths = findFigure(figures, "gait_paths");
+  ASSERT_NE(paths, nullptr);
+  EXPECT_EQ(occurrences(paths->script, " polygon from "), 2);  // the two pieces
+  EXPECT_NE(paths->script.find("rect from -3,0.4 to -2.5,0.6 fc rgb '#CC3311' fs pattern"),
+            std::string::npos)
+      << paths->script;
+  // The range reaches up to the box's top.
+  EXPECT_NE(paths->script.find("set yrange"), std::string::npos);
+  // The animation carries both, the box's label as JSON text inside the page's data script.
+  const std::filesystem::path copy = jr::testing::scratch("report_gait_ground");
+  for (const char* name : {"solution.json", "simulation.json", "robot.yaml"})
+    std::filesystem::copy_file(dir_ / name, copy / name);
+  jr::ReportOptions options;
+  options.png = false;
+  options.ground = ground;
+  const std::string html = readFile(jr::writeReport(copy, options).html);
+  EXPECT_NE(html.find("\"ground\":[[-12.0,0.0,-5.0,0.0],[-5.0,0.05,2.0,0.05]]"), std::string::npos);
+  EXPECT_NE(html.find("\"keep_out\":[[-3.0,0.4,-2.5,0.6,\"\\u003cbox\\u003e\"]]"),
+            std::string::npos);
+  std::filesystem::remove_all(copy);
+}
+
 TEST(ReportTerrain, ProfilesOfPlanesAndSteps) {
   const jr::GroundProfile plane = jr::planeGround(0.1, -1.0, 2.0);
   ASSERT_EQ(plane.segments.size(), 1u);

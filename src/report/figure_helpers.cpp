@@ -124,15 +124,26 @@ std::string phaseBandKeys(const std::vector<PhaseInterval>& phases, double t0, d
 std::string groundObjects(const GroundProfile& ground, double x0, double x1, double bottom) {
   std::string out;
   int id = 1;
+  int edge = 200;  // the outline's arrows: above the guides' (1, 2, ...)
+  const GroundSegment* previous = nullptr;
   for (const GroundSegment& g : ground.segments) {
     const double a = std::max(g.x0, x0), b = std::min(g.x1, x1);
     if (!(a < b) || id > 60) continue;
-    const double za = ground.heightAt(a), zb = ground.heightAt(b);
+    // The piece's own line (not heightAt(): at a step, the ends belong to both pieces).
+    const auto z = [&](double x) { return g.z0 + (g.z1 - g.z0) * (x - g.x0) / (g.x1 - g.x0); };
     out +=
         fmt::format("set object {} polygon from {},{} to {},{} to {},{} to {},{} to {},{} fc rgb "
-                    "'#d9d0c1' fs solid 1.0 border lc rgb '#8c7b5e' lw 1.5 behind\n",
-                    id++, num(a), num(za), num(b), num(zb), num(b), num(bottom), num(a),
-                    num(bottom), num(a), num(za));
+                    "'#d9d0c1' fs solid 1.0 noborder behind\n",
+                    id++, num(a), num(z(a)), num(b), num(z(b)), num(b), num(bottom), num(a),
+                    num(bottom), num(a), num(z(a)));
+    const auto line = [&](double xa, double za, double xb, double zb) {
+      out += fmt::format("set arrow {} from {},{} to {},{} nohead lc rgb '#8c7b5e' lw 1.5 back\n",
+                         edge++, num(xa), num(za), num(xb), num(zb));
+    };
+    if (previous && previous->x1 >= x0 && (previous->z1 != g.z0 || previous->x1 != g.x0))
+      line(previous->x1, previous->z1, g.x0, g.z0);  // a riser (or a gap's edge)
+    line(a, z(a), b, z(b));
+    previous = &g;
   }
   for (const KeepOutBox& k : ground.keep_out) {
     if (!(k.x1 > x0 && k.x0 < x1) || id > 99) continue;

@@ -20,7 +20,7 @@ GroundProfile folderGround(const ResultFolder& folder) {
 }
 
 std::vector<Figure> buildFigures(const ResultFolder& folder, const Model* model,
-                                 std::vector<std::string>& notes) {
+                                 std::vector<std::string>& notes, const GroundProfile* given) {
   std::vector<Figure> figures;
   const SimulationData* sim =
       folder.simulation && folder.simulation->samples() ? &*folder.simulation : nullptr;
@@ -31,7 +31,7 @@ std::vector<Figure> buildFigures(const ResultFolder& folder, const Model* model,
   auto add = [&](Figure f) {
     if (!f.name.empty()) figures.push_back(std::move(f));
   };
-  const GroundProfile ground = folderGround(folder);
+  const GroundProfile ground = given ? *given : folderGround(folder);
   if (sim && model)
     add(snapshots(*sim, *model, ground));
   else if (sim)

@@ -238,7 +238,9 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
   }
 
   // Figures: gnuplot renders into a temporary folder, each file then goes in whole.
-  std::vector<Figure> figures = buildFigures(folder, model ? &*model : nullptr, files.notes);
+  const GroundProfile ground = options.ground ? *options.ground : folderGround(folder);
+  std::vector<Figure> figures =
+      buildFigures(folder, model ? &*model : nullptr, files.notes, &ground);
   struct Rendered {
     const Figure* figure;
     std::string svg;
@@ -306,8 +308,8 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
         apex = sim->ballistic_body_apex;
         label = fmt::format("predicted body apex (eq. 11) {:.3f} m", apex);
       }
-      animation = animationData(*model, t, q, sim && sim->samples() ? sim : nullptr,
-                                folderGround(folder), apex, label);
+      animation =
+          animationData(*model, t, q, sim && sim->samples() ? sim : nullptr, ground, apex, label);
     }
   }
   if (animation.is_null())

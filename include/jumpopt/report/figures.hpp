@@ -33,8 +33,10 @@ struct Figure {
 
 /// The figures a folder's results allow. `model` (the robot, may be null) is needed to draw
 /// the robot, the CoM and the motor limits (else the solution's `motors` are used).
+/// `ground` (may be null: folderGround()) is the ground the x-z figures draw.
 std::vector<Figure> buildFigures(const ResultFolder& folder, const Model* model,
-                                 std::vector<std::string>& notes);
+                                 std::vector<std::string>& notes,
+                                 const GroundProfile* ground = nullptr);
 
 /// The ground of a folder (groundProfile()) over its simulated body x range and 5 m either side:
 /// what the x-z figures and the animation draw.

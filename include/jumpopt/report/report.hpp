@@ -18,8 +18,11 @@
 /// test reads it with --dump-dom).
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "jumpopt/report/terrain.hpp"
 
 namespace jumpopt::report {
 
@@ -29,6 +32,9 @@ struct ReportOptions {
   /// The gnuplot executable (see findGnuplot()); empty: $JUMPOPT_GNUPLOT or PATH.
   std::string gnuplot;
   bool png = true;  ///< also write PNG figures (2x the SVG's pixel size)
+  /// The ground to draw (steps, platforms, keep-out boxes from a task that has them); empty: the
+  /// one the result files describe (folderGround(): simulation.json's slope).
+  std::optional<GroundProfile> ground;
 };
 
 struct ReportFiles {
