@@ -17,6 +17,7 @@
 
 #include "jumpopt/model/model.hpp"
 #include "jumpopt/report/results.hpp"
+#include "jumpopt/report/terrain.hpp"
 
 namespace jumpopt::report {
 
@@ -32,8 +33,14 @@ struct Figure {
 
 /// The figures a folder's results allow. `model` (the robot, may be null) is needed to draw
 /// the robot, the CoM and the motor limits (else the solution's `motors` are used).
+/// `ground` (may be null: folderGround()) is the ground the x-z figures draw.
 std::vector<Figure> buildFigures(const ResultFolder& folder, const Model* model,
-                                 std::vector<std::string>& notes);
+                                 std::vector<std::string>& notes,
+                                 const GroundProfile* ground = nullptr);
+
+/// The ground of a folder (groundProfile()) over its simulated body x range and 5 m either side:
+/// what the x-z figures and the animation draw.
+GroundProfile folderGround(const ResultFolder& folder);
 
 /// Eq. (17)'s joint-side limit polygon (θ̇ [rad/s], τ [N m]), closed (first vertex repeated).
 std::vector<std::pair<double, double>> motorPolygon(const Motor& motor);
