@@ -18,4 +18,8 @@ if(TARGET jumpopt::trajopt)
   add_executable(warm_start_barrier warm_start_barrier.cpp)
   target_link_libraries(warm_start_barrier PRIVATE jumpopt::trajopt jumpopt_warnings)
   target_compile_definitions(warm_start_barrier PRIVATE JUMPOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Not a Google Benchmark either: iterations under IPOPT options (bench/README.md, "Solver settings").
+  add_executable(solver_settings solver_settings.cpp)
+  target_link_libraries(solver_settings PRIVATE jumpopt::trajopt jumpopt_warnings)
+  target_compile_definitions(solver_settings PRIVATE JUMPOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

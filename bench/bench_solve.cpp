@@ -60,6 +60,7 @@ BENCHMARK(BM_SolveSingleLegMaxHeightHermiteSimpson)
     ->Arg(15)
     ->Arg(30)
     ->Arg(60)
+    ->Arg(120)
     ->Unit(benchmark::kMillisecond);
 
 /// Building the problem: terms, sparsity probing, and the simulated max-torque guess.
@@ -87,6 +88,40 @@ void BM_DerivativesSingleLeg(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DerivativesSingleLeg)->Unit(benchmark::kMicrosecond);
+
+/// The example tasks of the robots with more joints, as shipped (Hermite–Simpson, N = 30): the
+/// growth of the solve with the robot, beside BM_SolveSingleLegMaxHeightHermiteSimpson/30.
+/// Argument: 0 the two-DOF leg (n = 4), 1 the biped (7), 2 the quadruped (11).
+const char* const kVerticalFlatTasks[] = {"two_dof_leg_vertical_flat.yaml",
+                                          "biped_vertical_flat.yaml",
+                                          "quadruped_vertical_flat.yaml"};
+
+TaskFile exampleTaskFile(const char* name) {
+  return loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/" + name);
+}
+
+void BM_SolveVerticalFlat(benchmark::State& state) {
+  solveRepeatedly(state, exampleTaskFile(kVerticalFlatTasks[state.range(0)]));
+}
+BENCHMARK(BM_SolveVerticalFlat)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+/// One Jacobian + Hessian evaluation round of the same three tasks at their default guess (what
+/// IPOPT asks for once an iteration).
+void BM_DerivativesVerticalFlat(benchmark::State& state) {
+  trajopt::JumpProblem problem(exampleTaskFile(kVerticalFlatTasks[state.range(0)]).task);
+  Eigen::VectorXd x(problem.numVariables());
+  problem.initialPoint(x);
+  Eigen::VectorXd jac(problem.jacobianSparsity().size()), hess(problem.hessianSparsity().size());
+  const Eigen::VectorXd lambda = Eigen::VectorXd::Ones(problem.numConstraints());
+  for (auto _ : state) {
+    x[0] += 1e-12;  // a new point each time: no cache hit
+    problem.jacobianValues(x, jac);
+    problem.hessianValues(x, 1.0, lambda, hess);
+    benchmark::DoNotOptimize(hess.data());
+  }
+  state.counters["variables"] = problem.numVariables();
+}
+BENCHMARK(BM_DerivativesVerticalFlat)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 /// The two-DOF leg's periodic gait (paper Sec. V, examples/tasks/two_dof_leg_gait.yaml, N = 15).
 void BM_SolveTwoDofGait(benchmark::State& state) {
