@@ -9,9 +9,13 @@
 /// of times per solve; the packed lower triangle here is about half the work, and a constant
 /// (a model parameter, a literal) carries no derivative at all and costs a plain double.
 ///
-/// A jet either is a constant (`size() == 0`) or has the same number of directions as every
-/// other non-constant jet it meets: mixing two different non-zero sizes is a programming error
-/// (checked by assert). Comparisons compare values only, as a taping-free forward mode must.
+/// A jet's size() is its span: the number of leading directions in which its gradient and
+/// Hessian may be non-zero (0 for a constant); the entries beyond the span are zero and neither
+/// stored nor computed. Direction d is seeded with span d + 1, and an operation's result spans
+/// the longer of its operands. The transcription seeds a knot's q before its q̇, so the mass
+/// matrix, the constraint Jacobian and the kinematic positions, which depend on q only, carry a
+/// Hessian of n(n+1)/2 entries instead of 2n(2n+1)/2: a quarter of the work (bench/README.md,
+/// "Derivatives"). Comparisons compare values only, as a taping-free forward mode must.
 #include <array>
 #include <cassert>
 #include <cmath>
@@ -29,14 +33,15 @@ class Jet {
   Jet() = default;
   Jet(double value) : value_(value) {}  // NOLINT: implicit, so that literals mix freely
 
-  /// The variable number `direction` of `size` seeds, with value `value`.
-  static Jet variable(double value, int direction, int size) {
+  /// The variable number `direction` of `size` seeds, with value `value` (its span is
+  /// direction + 1: the directions after it are zero).
+  static Jet variable(double value, int direction, [[maybe_unused]] int size) {
     assert(size >= 0 && size <= Capacity && direction >= 0 && direction < size);
     Jet jet(value);
-    jet.size_ = size;
-    jet.gradient_.fill(0.0);
-    jet.hessian_.fill(0.0);
+    jet.size_ = direction + 1;
+    for (int i = 0; i < direction; ++i) jet.gradient_[i] = 0.0;
     jet.gradient_[direction] = 1.0;
+    for (int i = 0; i < jet.packedSize(); ++i) jet.hessian_[i] = 0.0;
     return jet;
   }
 
@@ -48,23 +53,22 @@ class Jet {
 
   double value() const { return value_; }
   int size() const { return size_; }
-  double gradient(int i) const { return size_ == 0 ? 0.0 : gradient_[i]; }
+  double gradient(int i) const { return i < size_ ? gradient_[i] : 0.0; }
   /// ∂²/∂x_i∂x_j, any order of i and j.
   double hessian(int i, int j) const {
-    if (size_ == 0) return 0.0;
-    return i >= j ? hessian_[packed(i, j)] : hessian_[packed(j, i)];
+    if (i < j) return hessian(j, i);
+    return i < size_ ? hessian_[packed(i, j)] : 0.0;
   }
   static int packed(int i, int j) { return i * (i + 1) / 2 + j; }  // i >= j
 
   // --- arithmetic ---------------------------------------------------------------------------
   friend Jet operator+(const Jet& a, const Jet& b) {
+    if (a.size_ < b.size_) return b + a;
     if (b.size_ == 0) return a + b.value_;
-    if (a.size_ == 0) return b + a.value_;
-    assert(a.size_ == b.size_);
-    Jet r(a.value_ + b.value_);
-    r.size_ = a.size_;
-    for (int i = 0; i < r.size_; ++i) r.gradient_[i] = a.gradient_[i] + b.gradient_[i];
-    for (int i = 0; i < r.packedSize(); ++i) r.hessian_[i] = a.hessian_[i] + b.hessian_[i];
+    Jet r(a);  // the longer span; the shorter adds to its leading entries
+    r.value_ += b.value_;
+    for (int i = 0; i < b.size_; ++i) r.gradient_[i] += b.gradient_[i];
+    for (int i = 0; i < b.packedSize(); ++i) r.hessian_[i] += b.hessian_[i];
     return r;
   }
   friend Jet operator+(const Jet& a, double b) {
@@ -87,22 +91,30 @@ class Jet {
   }
   friend Jet operator*(double a, const Jet& b) { return b * a; }
   friend Jet operator*(const Jet& a, const Jet& b) {
+    if (a.size_ < b.size_) return b * a;
     if (b.size_ == 0) return a * b.value_;
-    if (a.size_ == 0) return b * a.value_;
-    assert(a.size_ == b.size_);
-    Jet r(a.value_ * b.value_);
+    // a spans n directions, b the first m <= n: b's entries beyond m are zero.
     const int n = a.size_;
+    const int m = b.size_;
+    Jet r(a.value_ * b.value_);
     r.size_ = n;
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < m; ++i)
       r.gradient_[i] = a.value_ * b.gradient_[i] + b.value_ * a.gradient_[i];
+    for (int i = m; i < n; ++i) r.gradient_[i] = b.value_ * a.gradient_[i];
     int k = 0;
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < m; ++i) {
       const double ai = a.gradient_[i];
       const double bi = b.gradient_[i];
       for (int j = 0; j <= i; ++j, ++k) {
         r.hessian_[k] = a.value_ * b.hessian_[k] + b.value_ * a.hessian_[k] + ai * b.gradient_[j] +
                         bi * a.gradient_[j];
       }
+    }
+    for (int i = m; i < n; ++i) {  // rows where b's gradient and Hessian are zero
+      const double ai = a.gradient_[i];
+      for (int j = 0; j < m; ++j, ++k)
+        r.hessian_[k] = b.value_ * a.hessian_[k] + ai * b.gradient_[j];
+      for (int j = m; j <= i; ++j, ++k) r.hessian_[k] = b.value_ * a.hessian_[k];
     }
     return r;
   }
