@@ -17,7 +17,23 @@ packages=(
   chromium                       # the report tests render the HTML page headless
   libmujoco-dev libqhull-dev  # jumpopt::mujoco: MJCF export, `jumpopt validate`
   libmatio-dev python3-scipy  # jumpopt::mat: --mat (.mat results), and their scipy loadmat test
+  libopenblas0-serial  # MUMPS's large products (src/solve/ipopt/blas_dispatch.cpp)
 )
+
+# libopenblas0-serial makes itself every program's libblas.so.3 and liblapack.so.3 (Debian's
+# alternatives, auto mode). jumpopt loads it for large products only, so the system's choice stays
+# on the reference BLAS, as before (bench/README.md, "BLAS"). Set before the install (manual mode
+# keeps it there, so running programs never see a switch) and after (a fresh machine).
+keep_reference_blas() {
+  local dir=/usr/lib/x86_64-linux-gnu name
+  for name in blas lapack; do
+    if [[ -e "${dir}/${name}/lib${name}.so.3" ]] &&
+       update-alternatives --query "lib${name}.so.3-x86_64-linux-gnu" >/dev/null 2>&1; then
+      "${as_root[@]}" update-alternatives --quiet --set "lib${name}.so.3-x86_64-linux-gnu" \
+        "${dir}/${name}/lib${name}.so.3"
+    fi
+  done
+}
 
 missing=()
 for package in "${packages[@]}"; do
@@ -41,6 +57,9 @@ else
 fi
 
 echo "setup.sh: installing ${missing[*]}"
+installs_openblas=false
+[[ " ${missing[*]} " == *" libopenblas0-serial "* ]] && installs_openblas=true
+${installs_openblas} && keep_reference_blas
 log=$(mktemp)
 trap 'rm -f "${log}"' EXIT
 export DEBIAN_FRONTEND=noninteractive
@@ -51,4 +70,5 @@ if ! { "${as_root[@]}" apt-get update -q &&
   echo "setup.sh: apt-get failed (output above)" >&2
   exit 1
 fi
+${installs_openblas} && keep_reference_blas
 echo "setup.sh: done"

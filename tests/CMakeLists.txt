@@ -112,10 +112,13 @@ if(JUMPOPT_BUILD_IPOPT)
   foreach(source ${ipopt_tests})
     jumpopt_add_test_file(${source} jumpopt::ipopt)
   endforeach()
-  # The adapter's process settings (src/solve/ipopt/ipopt_process.hpp) are internal to it.
-  if(TARGET test_ipopt_adapter)
-    target_include_directories(test_ipopt_adapter PRIVATE ${PROJECT_SOURCE_DIR}/src/solve/ipopt)
-  endif()
+  # The adapter's process settings (src/solve/ipopt/ipopt_process.hpp, blas_dispatch.hpp) are
+  # internal to it.
+  foreach(name test_ipopt_adapter test_blas_dispatch)
+    if(TARGET ${name})
+      target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/solve/ipopt)
+    endif()
+  endforeach()
   file(GLOB trajopt_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/trajopt/test_*.cpp)
   foreach(source ${trajopt_tests})
     jumpopt_add_test_file(${source} jumpopt::trajopt)

@@ -9,6 +9,7 @@ add_library(jumpopt_ipopt
   ipopt_status.cpp
   tnlp_adapter.cpp
   ipopt_process.cpp
+  blas_dispatch.cpp
   ../derivative_check.cpp
 )
 add_library(jumpopt::ipopt ALIAS jumpopt_ipopt)
@@ -18,5 +19,9 @@ target_include_directories(jumpopt_ipopt PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(jumpopt_ipopt
   PUBLIC Eigen3::Eigen
-  PRIVATE PkgConfig::IPOPT jumpopt_warnings)
+  PRIVATE PkgConfig::IPOPT jumpopt_warnings ${CMAKE_DL_LIBS})
+# blas_dispatch.cpp's dgemm_ serves MUMPS only if the program defines and exports it: nothing in
+# the program calls it, so the linker is told to take it from the archive and to export it.
+target_link_options(jumpopt_ipopt INTERFACE
+  "LINKER:--undefined=dgemm_" "LINKER:--export-dynamic-symbol=dgemm_")
 install(TARGETS jumpopt_ipopt EXPORT jumpoptTargets)
