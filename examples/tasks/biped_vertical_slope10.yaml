@@ -19,3 +19,6 @@ initial_body_height: {initial: 0.1, free: true, bounds: [0.05, 0.35]}
 seed_posture: {z: 0.1, left_hip: -1.0, left_knee: 2.7, right_hip: 1.0, right_knee: 1.5}
 feet: {left_foot: {x: 0.08}, right_foot: {x: -0.08}}
 ground: {slope: 10 deg, mu: 0.8}
+# IPOPT's adaptive barrier: 53 to 39 iterations, the same optimum; it pays on the biped and
+# the quadruped only (bench/README.md, "Solver settings").
+solver: {mu_strategy: adaptive}

@@ -21,3 +21,6 @@ initial_body_height: {initial: 0.1, free: true, bounds: [0.05, 0.35]}
 seed_posture: {z: 0.1, front_a_hip: -1.0, front_a_knee: 2.7, front_b_hip: 1.0, front_b_knee: 1.5, rear_a_hip: -1.0, rear_a_knee: 2.7, rear_b_hip: 1.0, rear_b_knee: 1.5}
 feet: {front_a_foot: {x: 0.28}, front_b_foot: {x: 0.12}, rear_a_foot: {x: -0.12}, rear_b_foot: {x: -0.28}}
 ground: {slope: 10 deg, mu: 0.8}
+# IPOPT's adaptive barrier: 74 to 47 iterations, the same optimum; it pays on the biped and
+# the quadruped only (bench/README.md, "Solver settings").
+solver: {mu_strategy: adaptive}
