@@ -19,3 +19,6 @@ link_lengths:
   femur: {initial: 0.2, free: true, bounds: [0.14, 0.26]}               # [m], ±30 %
   tibia: {initial: 0.2, free: true, bounds: [0.14, 0.26]}
 guide_friction: 0.0
+# IPOPT's adaptive barrier: 19 iterations instead of 46, the same optimum (bench/README.md,
+# "Solver settings").
+solver: {mu_strategy: adaptive}
