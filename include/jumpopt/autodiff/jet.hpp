@@ -16,6 +16,7 @@
 /// matrix, the constraint Jacobian and the kinematic positions, which depend on q only, carry a
 /// Hessian of n(n+1)/2 entries instead of 2n(2n+1)/2: a quarter of the work (bench/README.md,
 /// "Derivatives"). Comparisons compare values only, as a taping-free forward mode must.
+#include <algorithm>
 #include <array>
 #include <cassert>
 #include <cmath>
@@ -91,16 +92,20 @@ class Jet {
   }
   friend Jet operator*(double a, const Jet& b) { return b * a; }
   friend Jet operator*(const Jet& a, const Jet& b) {
-    if (a.size_ < b.size_) return b * a;
     if (b.size_ == 0) return a * b.value_;
-    // a spans n directions, b the first m <= n: b's entries beyond m are zero.
-    const int n = a.size_;
-    const int m = b.size_;
+    if (a.size_ == 0) return b * a.value_;
+    // Both span the first m directions, the longer one n: the other's entries beyond m are zero
+    // and their terms are left out. The remaining terms are summed in the same order whichever
+    // operand is longer, so the result is bit-identical to the sum with the zeros.
+    const int n = std::max(a.size_, b.size_);
+    const int m = std::min(a.size_, b.size_);
+    const Jet& longer = a.size_ >= b.size_ ? a : b;
+    const Jet& shorter = a.size_ >= b.size_ ? b : a;
     Jet r(a.value_ * b.value_);
     r.size_ = n;
     for (int i = 0; i < m; ++i)
       r.gradient_[i] = a.value_ * b.gradient_[i] + b.value_ * a.gradient_[i];
-    for (int i = m; i < n; ++i) r.gradient_[i] = b.value_ * a.gradient_[i];
+    for (int i = m; i < n; ++i) r.gradient_[i] = shorter.value_ * longer.gradient_[i];
     int k = 0;
     for (int i = 0; i < m; ++i) {
       const double ai = a.gradient_[i];
@@ -110,11 +115,11 @@ class Jet {
                         bi * a.gradient_[j];
       }
     }
-    for (int i = m; i < n; ++i) {  // rows where b's gradient and Hessian are zero
-      const double ai = a.gradient_[i];
+    for (int i = m; i < n; ++i) {  // rows where the shorter's gradient and Hessian are zero
+      const double li = longer.gradient_[i];
       for (int j = 0; j < m; ++j, ++k)
-        r.hessian_[k] = b.value_ * a.hessian_[k] + ai * b.gradient_[j];
-      for (int j = m; j <= i; ++j, ++k) r.hessian_[k] = b.value_ * a.hessian_[k];
+        r.hessian_[k] = shorter.value_ * longer.hessian_[k] + li * shorter.gradient_[j];
+      for (int j = m; j <= i; ++j, ++k) r.hessian_[k] = shorter.value_ * longer.hessian_[k];
     }
     return r;
   }
