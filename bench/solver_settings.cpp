@@ -9,7 +9,8 @@
 //   build/bench/solver_settings n:mu_init=0.01 --tasks biped,quadruped
 //
 // An option is s:NAME=VALUE (a string option), n:NAME=VALUE (a number) or i:NAME=VALUE (an
-// integer), in IPOPT's names. --tasks A,B solves only the tasks whose names contain A or B.
+// integer), in IPOPT's names. --tasks A,B solves only the tasks whose names contain A or B;
+// --no-baseline skips the solve with the task's own settings (its iterations do not change).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -90,13 +91,18 @@ void solveAndPrint(const char* label, trajopt::JumpProblem& problem, const TaskF
 int main(int argc, char** argv) {
   IpoptOptions extra;
   std::vector<std::string> filters;
+  bool baseline = true;
   for (int i = 1; i < argc; ++i) {
     const std::string argument = argv[i];
-    if (argument == "--tasks" && i + 1 < argc) {
+    if (argument == "--no-baseline") {
+      baseline = false;
+    } else if (argument == "--tasks" && i + 1 < argc) {
       filters = splitCommas(argv[++i]);
     } else if (!addOption(argument, extra)) {
-      std::fprintf(stderr, "expected s:NAME=VALUE, n:NAME=VALUE, i:NAME=VALUE or --tasks A,B: %s\n",
-                   argument.c_str());
+      std::fprintf(
+          stderr,
+          "expected s:NAME=VALUE, n:NAME=VALUE, i:NAME=VALUE, --tasks A,B or --no-baseline: %s\n",
+          argument.c_str());
       return 2;
     }
   }
@@ -109,7 +115,7 @@ int main(int argc, char** argv) {
     for (const auto& [key, value] : extra.numeric_options) changed.numeric_options[key] = value;
     for (const auto& [key, value] : extra.integer_options) changed.integer_options[key] = value;
     std::printf("%s (%d variables)\n", name.c_str(), problem.numVariables());
-    solveAndPrint("task's", problem, file, file.ipopt);
+    if (baseline) solveAndPrint("task's", problem, file, file.ipopt);
     solveAndPrint("changed", problem, file, changed);
     std::fflush(stdout);
   }
