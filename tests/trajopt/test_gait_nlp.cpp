@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include <iostream>
 #include "jumpopt/io/task_file.hpp"
@@ -13,6 +14,13 @@
 
 namespace jumpopt {
 namespace {
+
+// WithoutFlightBoundsTheOptimumDegeneratesAndIsReported takes the path to one of the unbounded
+// problem's local optima, which depends on MUMPS's pivots and so on the BLAS's rounding: with
+// MUMPS's scaling on, some of its products reach the size that goes to OpenBLAS
+// (src/solve/ipopt/blas_dispatch.cpp), and from there IPOPT finds the short hop instead. The
+// file's solves therefore keep the reference BLAS (read at the first large product).
+const bool kReferenceBlas = setenv("JUMPOPT_OPENBLAS", "", 1) == 0;
 
 TaskFile gaitTask() {
   return loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_gait.yaml");
@@ -116,6 +124,7 @@ TEST(GaitNlp, SimulatedCostOfTransportMatchesThePlanAtThirtyKnots) {
 TEST(GaitNlp, WithoutFlightBoundsTheOptimumDegeneratesAndIsReported) {
   // The paper's constraints alone: nothing forces a hop, and the cost of transport falls by
   // shuffling on a locked leg. The solution must say so.
+  ASSERT_TRUE(kReferenceBlas);
   TaskFile file = gaitTask();
   file.task.gait.min_flight_time = 0.0;
   file.task.gait.min_foot_clearance = 0.0;

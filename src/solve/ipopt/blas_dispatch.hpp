@@ -9,10 +9,12 @@
 namespace jumpopt::blas_dispatch {
 
 /// Products of at least this many multiply-adds (m n k) go to OpenBLAS when it is installed.
-/// The paper's N = 15 solve has none this large (its largest is 2.6e4), so it never pays for
-/// loading OpenBLAS and keeps the reference BLAS's rounding; every larger task has some, and its
-/// products from 3e4 up are where the reference BLAS's time goes (bench/README.md, "BLAS").
-inline constexpr double kLargeProduct = 3e4;
+/// No example task of the single leg or the two-DOF leg has one (their largest are 2.6e4 to
+/// 8.8e4), so they never load OpenBLAS and keep the reference BLAS's results bit for bit (the
+/// figures of docs/ and the tests were measured with it); at 1e4 the quadruped would gain 31 %
+/// instead of 14 %, but every task would load OpenBLAS. The biped and the quadruped send 45 % and
+/// 75 % of their dgemm work (bench/README.md, "BLAS").
+inline constexpr double kLargeProduct = 1e5;
 
 /// The file loaded when the environment does not name one: Debian's libopenblas0-serial
 /// (scripts/setup.sh installs it and keeps the system's alternative on the reference BLAS).
