@@ -13,6 +13,7 @@
 #include "jumpopt/io/text.hpp"
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/solve/ipopt_solver.hpp"
+#include "jumpopt/trajopt/contact_phases.hpp"
 #include "yaml_reader.hpp"
 
 namespace jumpopt {
@@ -182,6 +183,92 @@ int wholeNumber(const YamlValue& v, int lowest, int highest) {
   return static_cast<int>(n);
 }
 
+/// A phase's `duration:` [s]: as the top-level `duration` (a number: held; a design value's
+/// {initial, free, bounds}, free by default within JumpTask's default bounds), or {min, max} with
+/// an optional `initial` (free between them, from their mean by default).
+DesignValue parsePhaseDuration(const YamlValue& value) {
+  bool min_max = false;
+  if (value.node().IsMap())
+    for (auto it = value.node().begin(); it != value.node().end(); ++it)
+      min_max = min_max || (it->first.IsScalar() &&
+                            (it->first.Scalar() == "min" || it->first.Scalar() == "max"));
+  if (!min_max) {
+    const DesignValue out = parseDesignValue(value, trajopt::kDefaultDuration, "s");
+    if (!(out.initial > 0.0 && out.lower > 0.0))
+      value.fail("a phase's duration must be positive (its bounds too)");
+    return out;
+  }
+  const YamlMap map = value.map({"min", "max", "initial"});
+  DesignValue out;
+  out.lower = map.required("min").positive("s");
+  out.upper = map.required("max").positive("s");
+  if (!(out.lower <= out.upper)) value.fail("expected min <= max");
+  out.initial = map.numberOr("initial", 0.5 * (out.lower + out.upper), "s");
+  out.free = true;
+  if (!(out.initial >= out.lower && out.initial <= out.upper))
+    map.required("initial").fail("expected an initial duration between min and max");
+  return out;
+}
+
+/// One entry of `phases:`: {name, contacts, duration, knots}.
+trajopt::ContactPhase parsePhase(const YamlValue& value, const Model& model,
+                                 const std::string& robot_path) {
+  const YamlMap map = value.map({"name", "contacts", "duration", "knots"});
+  trajopt::ContactPhase phase;
+  phase.name = map.nameOr("name", "");
+  const YamlValue contacts = map.required("contacts");
+  if (!contacts.node().IsSequence())
+    contacts.fail("expected a list of foot names, [] for a flight, got " + contacts.describe());
+  for (const YamlValue& item : contacts.list()) {
+    const int foot = model.findFoot(item.text());
+    if (foot < 0) item.fail("no foot named '" + item.text() + "' in " + robot_path);
+    if (std::count(phase.contacts.begin(), phase.contacts.end(), foot) > 0)
+      item.fail("foot listed twice");
+    phase.contacts.push_back(foot);
+  }
+  phase.duration = parsePhaseDuration(map.required("duration"));
+  if (auto v = map.optional("knots")) phase.knots = wholeNumber(*v, 2, 2000);
+  return phase;
+}
+
+/// `phases:`, an ordered list. A sequence starts on the ground, and two flights in a row are one
+/// flight (their boundary would have no event and no knot of its own to give).
+std::vector<trajopt::ContactPhase> parsePhases(const YamlValue& value, const Model& model,
+                                               const std::string& robot_path) {
+  std::vector<trajopt::ContactPhase> out;
+  const std::vector<YamlValue> items = value.list();
+  if (items.empty()) value.fail("expected at least one phase");
+  for (const YamlValue& item : items) out.push_back(parsePhase(item, model, robot_path));
+  if (out.front().isFlight())
+    items.front().fail("a sequence starts on the ground: the first phase needs a foot in contact");
+  for (std::size_t p = 1; p < out.size(); ++p)
+    if (out[p].isFlight() && out[p - 1].isFlight())
+      items[p].fail("two flights in a row: make them one phase");
+  return out;
+}
+
+/// Reads `phases:` into the task. One phase is today's single stance: its contacts, knots and
+/// duration go to the task's stance_feet, knots and duration, and the task has no sequence, so it
+/// is the same NLP as the file without `phases:`. The keys a phase gives per phase are errors at
+/// the top level beside it, and a gait is its own sequence.
+void readPhases(const YamlValue& value, const YamlMap& root, trajopt::JumpTask& task,
+                const std::string& robot_path) {
+  for (const char* key : {"knots", "duration", "stance_feet"})
+    if (root.has(key))
+      root.required(key).fail(std::string("with phases: each phase gives its own (phases[i].") +
+                              (std::string_view(key) == "stance_feet" ? "contacts" : key) + ")");
+  if (root.has("gait"))
+    root.required("gait").fail("a gait is its own sequence (stance, flight, impact): it takes no "
+                               "phases");
+  std::vector<trajopt::ContactPhase> phases = parsePhases(value, task.model, robot_path);
+  task.stance_feet = phases.front().contacts;
+  if (phases.size() == 1) {
+    task.knots = phases.front().knots;
+    task.duration = phases.front().duration;
+    return;
+  }
+  task.phases = std::move(phases);
+}
 }  // namespace
 
 TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_label,
@@ -213,7 +300,8 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
                                 "gear_ratio",
                                 "link_lengths",
                                 "torque_regularization",
-                                "motor_envelope"});
+                                "motor_envelope",
+                                "phases"});
   TaskFile out;
   trajopt::JumpTask& task = out.task;
   const YamlValue robot = map.required("robot");
@@ -278,7 +366,9 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.energy_model = models[v->choice({"mechanical", "paper", "electrical"})];
   }
 
-  if (auto v = map.optional("stance_feet")) {
+  if (auto v = map.optional("phases")) {
+    readPhases(*v, map, task, out.robot_path);
+  } else if (auto v = map.optional("stance_feet")) {
     for (const YamlValue& item : v->list()) {
       const int foot = model.findFoot(item.text());
       if (foot < 0) item.fail("no foot named '" + item.text() + "' in " + out.robot_path);

@@ -21,6 +21,7 @@ set(jumpopt_term_sources
 add_library(jumpopt_trajopt
   ../autodiff/jet_dynamics_small.cpp
   ../autodiff/jet_dynamics_large.cpp
+  contact_phases.cpp
   layout.cpp
   design.cpp
   initial_guess.cpp

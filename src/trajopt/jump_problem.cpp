@@ -10,6 +10,7 @@
 
 #include "initial_guess.hpp"
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/trajopt/contact_phases.hpp"
 #include "layout.hpp"
 #include "terms/evaluator.hpp"
 #include "terms/families.hpp"
@@ -72,6 +73,12 @@ struct JumpProblem::Impl {
 };
 
 void JumpProblem::Impl::validate() const {
+  checkSequence(task);
+  if (task.isSequence())
+    throw InputError("", "phases",
+                     fmt::format("a sequence of {} phases is read and checked, but its "
+                                 "transcription is not built yet (issue 21): give one stance",
+                                 task.phases.size()));
   if (task.knots < 2)
     throw InputError("", "knots", "need at least 2 knots, got " + std::to_string(task.knots));
   if (task.order < 0) throw InputError("", "order", "the polynomial order must be >= 0");

@@ -42,6 +42,25 @@
 ///     gear_ratio: {hip: {initial: 24, free: true, bounds: [16.8, 31.2]}}   # γ per actuated joint
 ///     link_lengths: {femur: {initial: 0.2, free: true, bounds: [0.14, 0.26]}}  # [m]
 ///
+/// Contact sequences (issue 21; include/jumpopt/trajopt/contact_phases.hpp). Instead of
+/// `stance_feet`, `knots` and `duration` (errors beside it), a task may list its phases in order:
+///
+///     phases:
+///       - {name: push, contacts: [foot], duration: 0.1, knots: 15}   # held T_phase [s]
+///       - {name: flight, contacts: [], duration: {min: 0.1, max: 0.4}}  # free in [min, max],
+///                                                # from the mean unless `initial` is given
+///       - {name: land, contacts: [foot], duration: {initial: 0.2, free: true, bounds: [0.1, 0.3]},
+///          knots: 10}                            # a design value, as the top-level duration
+///
+/// - `contacts`: the feet on the ground in that phase, [] for a flight; `name` (optional) labels
+///   the phase in reports; `knots` its own N (default 15), Δt = T_phase / (N − 1).
+/// - The first phase is a stance (its feet are the ones `feet:` places); two flights in a row
+///   are one flight (an error). A foot lifts off where the next phase lacks it and touches down
+///   where the next phase adds it.
+/// - One phase is today's single stance ending at take-off, the same NLP as the file with that
+///   phase's contacts, knots and duration at the top level. Sequences of two or more phases are
+///   read and checked, and not yet transcribed (JumpProblem rejects them, naming `phases`).
+///
 /// Design variables (examples/tasks/single_leg_design.yaml). Like `duration` and `feet`, each
 /// value is a number (held there) or {initial, free, bounds}; a free one needs finite bounds
 /// with lower > 0.

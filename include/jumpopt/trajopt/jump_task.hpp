@@ -125,6 +125,22 @@ struct DesignValue {
   bool free = false;  ///< false: held at `initial`
 };
 
+/// A stance's duration T unless the task says otherwise: free in [0.02, 0.5] s from 0.09 s.
+inline constexpr DesignValue kDefaultDuration{0.09, 0.02, 0.5, true};
+
+/// One phase of a contact sequence (contact_phases.hpp says what its boundaries mean).
+struct ContactPhase {
+  /// A label for reports and messages ("push", "flight", ...); empty: phaseLabel's "phase i".
+  std::string name;
+  std::vector<int> contacts;  ///< feet in contact (indices into model.feet); empty: flight
+  /// T_phase [s]: held at `initial`, or free within its bounds. Each phase has its own
+  /// Δt = T_phase / (knots − 1).
+  DesignValue duration = kDefaultDuration;
+  int knots = 15;  ///< N of this phase; its first and last knot lie on its boundaries
+
+  bool isFlight() const { return contacts.empty(); }
+};
+
 /// Weights of the objective terms (to be minimized: heights enter with a minus sign).
 struct ObjectiveWeights {
   double body_height = 0.0;  ///< −(z + ż² / 2 g_eff) at take-off, eq. (11) with friction
@@ -201,6 +217,13 @@ struct JumpTask {
   Model model;
   std::vector<int> stance_feet;  ///< feet on the ground during stance (indices into model.feet)
 
+  /// A contact sequence of two or more phases (issue 21), in order; the first is a stance.
+  /// Empty: today's single stance, of stance_feet for `duration` on `knots` knots, ending at
+  /// take-off (a task file's one-phase `phases:` list is read into those fields). With a
+  /// sequence, stance_feet is its first phase's contacts (the feet whose x foot_x gives) and
+  /// `knots` and `duration` are unused.
+  std::vector<ContactPhase> phases;
+
   int knots = 15;  ///< N
   int order = 5;   ///< S: τ (and, for Paper, d) are polynomials of order S in t / T;
                    ///< S = N − 1 gives one free value per knot instead
@@ -225,7 +248,7 @@ struct JumpTask {
   /// h_max = goal (for minimum-energy tasks); none by default.
   std::optional<double> goal_height;
 
-  DesignValue duration{0.09, 0.02, 0.5, true};  ///< T [s]
+  DesignValue duration = kDefaultDuration;  ///< T [s]
   /// Foot positions along x on the ground, one per stance foot [m]. Feet stand on the ground
   /// plane z = x tan β.
   std::vector<DesignValue> foot_x;
@@ -262,6 +285,8 @@ struct JumpTask {
   bool hasFreeGearRatio() const;
   bool hasFreeLinkLength() const;
   bool torquePerKnot() const { return order >= knots - 1; }
+  /// A sequence of two or more phases (else today's single stance).
+  bool isSequence() const { return phases.size() > 1; }
 };
 
 /// The model with a design applied: actuator a's gear ratio set to gear_ratio[a] and each listed

@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// Contact sequences (issue 21): a jump as an ordered list of phases, each with the feet in
+/// contact (none: flight), its duration and its knots. Today's single stance is the one-phase
+/// special case. The task file's `phases:` (io/task_file.hpp) fills JumpTask::phases; this
+/// header holds what follows from a sequence.
+///
+/// What a boundary between two phases means follows from the two contact sets alone
+/// (phaseBoundaries): a foot in contact before and not after lifts off at the end of the earlier
+/// phase (its normal force goes to zero there, as at today's take-off); a foot in contact after
+/// and not before touches down at the start of the later one (it is on the terrain, and q̇ jumps
+/// by the plastic impact of eq. 35 with the impulse as variables, as in the gait); q is continuous
+/// across every boundary, q̇ across every boundary without a touch-down.
+#include <string>
+#include <vector>
+
+#include "jumpopt/model/model.hpp"
+#include "jumpopt/trajopt/jump_task.hpp"
+
+namespace jumpopt::trajopt {
+
+/// What happens at the boundary between phases `before` and `before + 1`.
+struct PhaseBoundary {
+  int before = 0;
+  std::vector<int> lift_off;    ///< feet in contact before and not after, in model.feet order
+  std::vector<int> touch_down;  ///< feet in contact after and not before, in model.feet order
+  /// q̇ is continuous across the boundary (no foot touches down, so no impact).
+  bool velocityContinuous() const { return touch_down.empty(); }
+};
+
+/// Checks a task's sequence as JumpProblem needs it (tasks filled in code meet the task file's
+/// rules too): at least two phases or none, each with 2 or more knots, a positive duration and
+/// distinct feet of the model; the first a stance; no two flights in a row; stance_feet the first
+/// phase's contacts. Throws InputError naming the field ("phases[2].knots").
+void checkSequence(const JumpTask& task);
+
+/// The boundaries of a sequence, one per pair of consecutive phases.
+std::vector<PhaseBoundary> phaseBoundaries(const std::vector<ContactPhase>& phases);
+
+/// The knots of a sequence in one numbering: phase p's knots are firstKnot(p) ..
+/// firstKnot(p) + phases[p].knots − 1. A boundary has two knots, the last of the earlier phase
+/// and the first of the later one (the state before and after an impact).
+class PhaseKnots {
+ public:
+  explicit PhaseKnots(const std::vector<ContactPhase>& phases);
+
+  int phaseCount() const { return static_cast<int>(first_.size()) - 1; }
+  int totalKnots() const { return first_.back(); }
+  int firstKnot(int phase) const { return first_[phase]; }
+  int lastKnot(int phase) const { return first_[phase + 1] - 1; }
+  /// The phase a knot of the sequence belongs to.
+  int phaseOf(int knot) const;
+  /// The time of every knot [s] for the given phase durations (one per phase): phase p's knots
+  /// evenly spaced by its Δt = T_p / (N_p − 1) from its start, so a boundary's two knots share
+  /// one time.
+  std::vector<double> knotTimes(const std::vector<double>& durations) const;
+
+ private:
+  std::vector<int> first_;  ///< first knot of each phase, then the total
+};
+
+/// The start time of each phase and, last, the sequence's end time, for the given phase
+/// durations (one per phase) [s].
+std::vector<double> phaseStartTimes(const std::vector<double>& durations);
+
+/// "phase 2" for an unnamed third phase (numbered from 1, as a reader counts), else its name.
+std::string phaseLabel(const std::vector<ContactPhase>& phases, int phase);
+
+/// The feet of a contact set by name, "[]" for a flight: "[left_foot, right_foot]".
+std::string contactNames(const Model& model, const std::vector<int>& contacts);
+
+}  // namespace jumpopt::trajopt
