@@ -334,14 +334,18 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     }
   }
   if (auto v = map.optional("objective")) {
-    const YamlMap objective = v->map({"body_height", "com_height", "energy", "cost_of_transport"});
+    const YamlMap objective =
+        v->map({"body_height", "com_height", "energy", "cost_of_transport", "distance"});
     task.objective.body_height = objective.numberOr("body_height", 0.0);
     task.objective.com_height = objective.numberOr("com_height", 0.0);
     task.objective.energy = objective.numberOr("energy", 0.0);
     task.objective.cost_of_transport = objective.numberOr("cost_of_transport", 0.0);
+    task.objective.distance = objective.numberOr("distance", 0.0);
+    if (task.objective.distance != 0.0 && !map.has("phases"))
+      objective.required("distance").fail("the distance is a sequence's objective (phases:)");
     if (task.objective.body_height == 0.0 && task.objective.com_height == 0.0 &&
         task.objective.energy == 0.0 && task.objective.cost_of_transport == 0.0 &&
-        !map.has("goal_height"))
+        task.objective.distance == 0.0 && !map.has("goal_height"))
       v->fail("every weight is zero and there is no goal_height: nothing to optimize");
   }
   if (auto v = map.optional("height_metric"))

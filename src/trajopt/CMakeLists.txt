@@ -22,6 +22,10 @@ add_library(jumpopt_trajopt
   ../autodiff/jet_dynamics_small.cpp
   ../autodiff/jet_dynamics_large.cpp
   contact_phases.cpp
+  sequence/sequence_layout.cpp
+  sequence/sequence_terms.cpp
+  sequence/sequence_rows.cpp
+  sequence/sequence_problem.cpp
   layout.cpp
   design.cpp
   initial_guess.cpp

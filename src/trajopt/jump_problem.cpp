@@ -76,9 +76,12 @@ void JumpProblem::Impl::validate() const {
   checkSequence(task);
   if (task.isSequence())
     throw InputError("", "phases",
-                     fmt::format("a sequence of {} phases is read and checked, but its "
-                                 "transcription is not built yet (issue 21): give one stance",
+                     fmt::format("a sequence of {} phases is solved by SequenceProblem, "
+                                 "not JumpProblem (issue 21): give one stance",
                                  task.phases.size()));
+  if (task.objective.distance != 0.0)
+    throw InputError("", "objective.distance",
+                     "the distance is a sequence's objective (two or more phases)");
   if (task.knots < 2)
     throw InputError("", "knots", "need at least 2 knots, got " + std::to_string(task.knots));
   if (task.order < 0) throw InputError("", "order", "the polynomial order must be >= 0");

@@ -124,6 +124,8 @@ TEST(PhasesFile, ErrorsNameTheFieldAndWhatWasExpected) {
        "task.yaml: stance_feet: with phases: each phase gives its own (phases[i].contacts)"},
       {kLeg + "gait: {desired_velocity: -1}\nphases: [{contacts: [foot], duration: 0.1}]\n",
        "task.yaml: gait: a gait is its own sequence"},
+      {kLeg + "objective: {distance: 1}\n",
+       "task.yaml: objective.distance: the distance is a sequence's objective (phases:)"},
   };
   for (const auto& [text, expected] : cases) expectContains(taskError(text), expected);
   // The line is given, so the user finds the phase.
@@ -188,11 +190,10 @@ TEST(PhasesKnots, NumberEveryPhasesKnotsInOneSequence) {
   EXPECT_NEAR(starts[3], 0.55, kRounding);
 }
 
-TEST(PhasesProblem, ASequenceIsCheckedAndNotYetTranscribed) {
+TEST(PhasesProblem, ASequenceIsCheckedAndNotAJumpProblem) {
   JumpTask task = parse(kForwardJump).task;
   expectContains(test::errorOf([&] { JumpProblem problem(task); }),
-                 "phases: a sequence of 3 phases is read and checked, but its transcription is "
-                 "not built yet");
+                 "phases: a sequence of 3 phases is solved by SequenceProblem, not JumpProblem");
   // A task filled in code meets the file's rules too, named by field.
   JumpTask few = task;
   few.phases[1].knots = 1;

@@ -59,7 +59,10 @@
 ///   where the next phase adds it.
 /// - One phase is today's single stance ending at take-off, the same NLP as the file with that
 ///   phase's contacts, knots and duration at the top level. Sequences of two or more phases are
-///   read and checked, and not yet transcribed (JumpProblem rejects them, naming `phases`).
+///   solved by trajopt::SequenceProblem (sequence_problem.hpp says what it covers); JumpProblem,
+///   and so `jumpopt solve`, rejects them naming `phases`.
+/// - `objective: {distance: w}`: a sequence's objective, w times the body's x at the last knot,
+///   maximized (an error without phases).
 ///
 /// Design variables (examples/tasks/single_leg_design.yaml). Like `duration` and `feet`, each
 /// value is a number (held there) or {initial, free, bounds}; a free one needs finite bounds

@@ -150,6 +150,8 @@ struct ObjectiveWeights {
   /// η = Ẽ / ((M + 2m) g (h_max − z[1])), eq. (29), with h_max by the height metric and z[1] the
   /// body's height at the first knot (needs the body's z as a coordinate)
   double cost_of_transport = 0.0;
+  /// − the body's x at the last knot [m]: a sequence's (phases) forward distance, to be maximized
+  double distance = 0.0;
 };
 
 /// What the energy objective measures.

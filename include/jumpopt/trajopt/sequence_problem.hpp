@@ -1,0 +1,76 @@
+#pragma once
+/// @file
+/// A contact sequence (JumpTask::phases, issue 21) transcribed into one sparse NLP with exact
+/// derivatives, as JumpProblem does for one stance, from the same kind of terms (docs/method.md,
+/// "Contact sequences"). Per knot q, q̇, q̈, τ and its phase's contact forces d, with that phase's
+/// dynamics (a flight: no contact forces, the full floating-base dynamics under the motors'
+/// torques, so the legs move in the air); per phase the trapezoidal defects with its own
+/// Δt = T_p / (N_p − 1); across each boundary q continuous, q̇ too unless a foot touches down;
+/// a lift-off foot's force zero at its phase's last knot; a touch-down foot on the ground at the
+/// next phase's first knot with the plastic impact of eq. (35), its impulse ξ as variables.
+///
+/// What it covers so far: flat ground (slope 0), the trapezoidal scheme, per phase a torque
+/// polynomial of order S = min(task `order`, N_p − 1) in t / T_p (S = N_p − 1: one value per
+/// knot; a polynomial keeps the optimizer from exciting the flight's joints knot by knot, where
+/// the trapezoid rule's error pays for distance), the motor polyhedron with the motors' own γ, the joint limits and the least body height at
+/// every knot, the feet in the air above the ground at every knot, a static start and (when the
+/// last phase is a stance) a final stance at rest, q̇ = 0 at the last knot. Objective: the
+/// distance (the body's x at the last knot) and the torque tie-break. The rest of issue 21
+/// (landing targets, rotations, terrain, the other objectives, verification) is not built.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "jumpopt/solve/nlp.hpp"
+#include "jumpopt/trajopt/jump_task.hpp"
+
+namespace jumpopt::trajopt {
+
+/// The knots of a solved (or guessed) sequence, in PhaseKnots' numbering.
+struct SequencePlan {
+  std::vector<int> phase;         ///< phase of each knot
+  std::vector<double> t;          ///< time of each knot [s]
+  Eigen::MatrixXd q, qd;          ///< knots x dof
+  Eigen::MatrixXd tau;            ///< knots x actuators [N m]
+  std::vector<double> durations;  ///< T_p per phase [s]
+};
+
+class SequenceProblem final : public NlpProblem {
+ public:
+  /// Throws InputError for a task it cannot transcribe, naming the field.
+  explicit SequenceProblem(JumpTask task);
+  ~SequenceProblem() override;
+  SequenceProblem(SequenceProblem&&) noexcept;
+
+  const JumpTask& task() const;
+  /// A guess from the phases: the seed posture held, the body moving as a projectile over each
+  /// flight (forward by `flight_speed` [m/s] and up to its apex), at rest on the ground else.
+  Eigen::VectorXd guess(double flight_speed = 0.5) const;
+  void setInitialPoint(Eigen::VectorXd x);
+  SequencePlan plan(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  std::string constraintName(int r) const;
+
+ protected:
+  int DoNumVariables() const override;
+  int DoNumConstraints() const override;
+  void DoVariableBounds(Ref lower, Ref upper) const override;
+  void DoConstraintBounds(Ref lower, Ref upper) const override;
+  void DoInitialPoint(Ref x) const override;
+  double DoObjective(const ConstRef& x) override;
+  void DoObjectiveGradient(const ConstRef& x, Ref gradient) override;
+  void DoConstraints(const ConstRef& x, Ref g) override;
+  SparsityPattern DoJacobianSparsity() const override;
+  void DoJacobianValues(const ConstRef& x, Ref values) override;
+  bool DoHasExactHessian() const override { return true; }
+  SparsityPattern DoHessianSparsity() const override;
+  void DoHessianValues(const ConstRef& x, double sigma_f, const ConstRef& lambda,
+                       Ref values) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace jumpopt::trajopt

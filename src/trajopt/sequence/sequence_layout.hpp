@@ -1,0 +1,60 @@
+#pragma once
+// Where the variables of a contact sequence's NLP live (internal; issue 21, step 2).
+//
+// Per knot of the sequence (PhaseKnots' numbering) q, q̇, q̈ and the contact forces d of its
+// phase's ConstraintSet (none in a flight without guides); then per phase its torque, a
+// polynomial of order S = min(task.order, N_p − 1) in t / T_p (S = N_p − 1: one value per knot);
+// then each phase's T when free; then per touch-down boundary the impulse ξ of the later phase's
+// ConstraintSet; then the first phase's free foot positions.
+#include <vector>
+
+#include "../layout.hpp"
+#include "jumpopt/model/dynamics.hpp"
+#include "jumpopt/trajopt/contact_phases.hpp"
+#include "jumpopt/trajopt/jump_task.hpp"
+
+namespace jumpopt::trajopt::detail {
+
+class SequenceLayout {
+ public:
+  /// `contacts[p]` is phase p's ConstraintSet; all three are referenced, not copied.
+  SequenceLayout(const JumpTask& task, const std::vector<ConstraintSet>& contacts);
+
+  int variables() const { return size_; }
+  int dof() const { return n_; }
+  int actuators() const { return actuators_; }
+  const PhaseKnots& knots() const { return knots_; }
+  const std::vector<PhaseBoundary>& boundaries() const { return boundaries_; }
+  /// Phase p's contact constraints.
+  const ConstraintSet& contacts(int phase) const { return (*contacts_)[phase]; }
+  /// The ConstraintSet of knot k's phase.
+  const ConstraintSet& contactsAt(int k) const { return contacts(knots_.phaseOf(k)); }
+
+  int q(int k, int i) const { return knot_[k] + i; }
+  int qd(int k, int i) const { return knot_[k] + n_ + i; }
+  int qdd(int k, int i) const { return knot_[k] + 2 * n_ + i; }
+  /// d_r at knot k, r a row of contactsAt(k).
+  int force(int k, int r) const { return knot_[k] + 3 * n_ + r; }
+  /// τ_a at knot k as a combination of variables: Σ c_i (t / T_p)^i, or the knot's own value.
+  Combination torqueAt(int k, int a) const;
+  /// Every torque variable (coefficient or per-knot value), for the tie-break ε Σ c².
+  const std::vector<int>& torqueVariables() const { return torque_variables_; }
+  /// T of phase p, -1 when held.
+  int duration(int p) const { return duration_[p]; }
+  /// ξ_r of boundary b (a touch-down), r a row of the later phase's set; -1 without a touch-down.
+  int impulse(int b, int r) const { return impulse_[b] < 0 ? -1 : impulse_[b] + r; }
+  /// x of the first phase's stance foot s (task.foot_x[s]), -1 when held.
+  int footX(int s) const { return foot_x_[s]; }
+
+ private:
+  int n_ = 0, actuators_ = 0;
+  PhaseKnots knots_;
+  std::vector<PhaseBoundary> boundaries_;
+  const std::vector<ConstraintSet>* contacts_;
+  std::vector<int> knot_, duration_, impulse_, foot_x_;
+  std::vector<int> torque_, order_;  ///< per phase: first torque variable, S_p
+  std::vector<int> torque_variables_;
+  int size_ = 0;
+};
+
+}  // namespace jumpopt::trajopt::detail

@@ -1,0 +1,372 @@
+// The nonlinear terms of a contact sequence: each knot's dynamics with its phase's contacts, the
+// trapezoidal defects inside each phase (its own Δt), the contacts' start (position, the
+// touch-down impact), the feet's clearance in the air, and the torque tie-break.
+#include "sequence_terms.hpp"
+
+#include <algorithm>
+#include <string>
+
+namespace jumpopt::trajopt::detail {
+
+namespace {
+
+/// M q̈ + C − B τ − Jᵀ d = 0 and J q̈ + J̇ q̇ = 0 with the phase's contacts (none in a flight:
+/// the free floating-base dynamics). u = (q, q̇); w = (q̈, τ's variables, d): each torque column
+/// is `weight` times a variable of actuator `actuator` (a coefficient of its polynomial).
+class KnotDynamics final : public TermOf<KnotDynamics> {
+ public:
+  struct TorqueColumn {
+    int coordinate = 0;  ///< q index of the actuator's joint
+    double weight = 1.0;
+  };
+  KnotDynamics(TermShape shape, const ConstraintSet& contacts, std::vector<TorqueColumn> torque)
+      : TermOf(std::move(shape)), contacts_(&contacts), torque_(std::move(torque)) {}
+
+  template <class S>
+  void compute(Evaluation<S>& e, const S* u, S* f, S* G) const {
+    const ModelTpl<S>& model = e.model();
+    const int n = model.dof();
+    const int m = contacts_->size();
+    const int columns = static_cast<int>(torque_.size());
+    const int lin = linearCount();
+    const auto g = [&](int row, int j) -> S& { return G[row * lin + j]; };
+    const DofVector<S> q = segment(u, 0, n);
+    const DofVector<S> v = segment(u, n, n);
+    const auto kin = forwardKinematics(model, q, v);
+    DofMatrix<S> mass;
+    DofVector<S> nonlinear;
+    massMatrixAndNonlinearEffects(model, kin, mass, nonlinear);
+    for (int i = 0; i < n; ++i) {
+      f[i] = nonlinear[i];
+      for (int j = 0; j < n; ++j) g(i, j) = mass(i, j);
+    }
+    for (int c = 0; c < columns; ++c) g(torque_[c].coordinate, n + c) = S(-torque_[c].weight);
+    if (m == 0) return;
+    const ConstraintMatrix<S> jac = constraintJacobian(model, kin, *contacts_);
+    const ConstraintVector<S> bias = constraintBiasAcceleration(model, kin, *contacts_);
+    for (int r = 0; r < m; ++r) {
+      for (int i = 0; i < n; ++i) g(i, n + columns + r) = -jac(r, i);
+      f[n + r] = bias[r];
+      for (int j = 0; j < n; ++j) g(n + r, j) = jac(r, j);
+    }
+  }
+
+ private:
+  const ConstraintSet* contacts_;
+  std::vector<TorqueColumn> torque_;
+};
+
+/// The trapezoid rule (eq. 14) inside a phase, h = T_p / (N_p − 1): q_{k+1} − q_k − h/2 (q̇_k +
+/// q̇_{k+1}) = 0, the same for q̇ with q̈. u = (T_p) when free; w = (q_k, q_{k+1}, q̇_k, q̇_{k+1},
+/// q̈_k, q̈_{k+1}).
+class PhaseDefect final : public TermOf<PhaseDefect> {
+ public:
+  PhaseDefect(TermShape shape, DurationInput duration, int knots, int dof)
+      : TermOf(std::move(shape)), duration_(duration), knots_(knots), n_(dof) {}
+
+  template <class S>
+  void compute(Evaluation<S>& /*e*/, const S* u, S* /*f*/, S* G) const {
+    const int n = n_;
+    const int lin = linearCount();
+    const S half_step = duration_.at(u) * (0.5 / (knots_ - 1));
+    const auto g = [&](int row, int j) -> S& { return G[row * lin + j]; };
+    for (int i = 0; i < n; ++i) {
+      g(i, i) = S(-1.0);
+      g(i, n + i) = S(1.0);
+      g(i, 2 * n + i) = -half_step;
+      g(i, 3 * n + i) = -half_step;
+      g(n + i, 2 * n + i) = S(-1.0);
+      g(n + i, 3 * n + i) = S(1.0);
+      g(n + i, 4 * n + i) = -half_step;
+      g(n + i, 5 * n + i) = -half_step;
+    }
+  }
+
+ private:
+  DurationInput duration_;
+  int knots_ = 2, n_ = 0;
+};
+
+/// Where a contact starts: h_r(q) = target_r (+ the foot's x variable where `column` ≥ 0) for
+/// the rows `rows` of `contacts`, and with `velocity` J q̇ = 0 for all its rows. u = (q[, q̇]);
+/// w = the free feet's x.
+class ContactStart final : public TermOf<ContactStart> {
+ public:
+  struct Row {
+    int row = 0;          ///< of the ConstraintSet
+    double target = 0.0;  ///< [m] or [rad]
+    int column = -1;      ///< linear input of the row's free target, -1 none
+  };
+  ContactStart(TermShape shape, const ConstraintSet& contacts, std::vector<Row> rows, bool velocity)
+      : TermOf(std::move(shape)),
+        contacts_(&contacts),
+        rows_(std::move(rows)),
+        velocity_(velocity) {}
+
+  template <class S>
+  void compute(Evaluation<S>& e, const S* u, S* f, S* G) const {
+    const ModelTpl<S>& model = e.model();
+    const int n = model.dof();
+    const int lin = linearCount();
+    const DofVector<S> q = segment(u, 0, n);
+    const DofVector<S> v = velocity_ ? segment(u, n, n) : DofVector<S>(DofVector<S>::Zero(n));
+    const auto kin = forwardKinematics(model, q, v);
+    const ConstraintVector<S> h = constraintValues(model, kin, *contacts_);
+    const int count = static_cast<int>(rows_.size());
+    for (int p = 0; p < count; ++p) {
+      f[p] = h[rows_[p].row] - rows_[p].target;
+      if (rows_[p].column >= 0) G[p * lin + rows_[p].column] = S(-1.0);
+    }
+    if (!velocity_) return;
+    const ConstraintVector<S> hd = constraintJacobian(model, kin, *contacts_) * v;
+    for (int r = 0; r < contacts_->size(); ++r) f[count + r] = hd[r];
+  }
+
+ private:
+  const ConstraintSet* contacts_;
+  std::vector<Row> rows_;
+  bool velocity_ = false;
+};
+
+/// The plastic touch-down impact (eq. 35) into the later phase's contacts: M(q⁺) (q̇⁺ − q̇⁻) −
+/// J(q⁺)ᵀ ξ = 0 and J(q⁺) q̇⁺ = 0. u = (q⁺); w = (q̇⁺, q̇⁻, ξ).
+class TouchDownImpact final : public TermOf<TouchDownImpact> {
+ public:
+  TouchDownImpact(TermShape shape, const ConstraintSet& contacts)
+      : TermOf(std::move(shape)), contacts_(&contacts) {}
+
+  template <class S>
+  void compute(Evaluation<S>& e, const S* u, S* /*f*/, S* G) const {
+    const ModelTpl<S>& model = e.model();
+    const int n = model.dof();
+    const int m = contacts_->size();
+    const int lin = linearCount();
+    const auto g = [&](int row, int j) -> S& { return G[row * lin + j]; };
+    const DofVector<S> q = segment(u, 0, n);
+    const auto kin = forwardKinematics(model, q, DofVector<S>(DofVector<S>::Zero(n)));
+    const DofMatrix<S> mass = massMatrix(model, kin);
+    const ConstraintMatrix<S> jac = constraintJacobian(model, kin, *contacts_);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        g(i, j) = mass(i, j);
+        g(i, n + j) = -mass(i, j);
+      }
+      for (int r = 0; r < m; ++r) g(i, 2 * n + r) = -jac(r, i);
+    }
+    for (int r = 0; r < m; ++r)
+      for (int j = 0; j < n; ++j) g(n + r, j) = jac(r, j);
+  }
+
+ private:
+  const ConstraintSet* contacts_;
+};
+
+/// The heights of feet in the air above the flat ground, z_foot(q) ≥ 0. u = (q).
+class FootClearance final : public TermOf<FootClearance> {
+ public:
+  FootClearance(TermShape shape, std::vector<int> feet)
+      : TermOf(std::move(shape)), feet_(std::move(feet)) {}
+
+  template <class S>
+  void compute(Evaluation<S>& e, const S* u, S* f, S* /*G*/) const {
+    const ModelTpl<S>& model = e.model();
+    const int n = model.dof();
+    const auto kin =
+        forwardKinematics(model, segment(u, 0, n), DofVector<S>(DofVector<S>::Zero(n)));
+    for (std::size_t i = 0; i < feet_.size(); ++i)
+      f[i] = pointPosition(kin, footPoint(model, feet_[i])).y();
+  }
+
+ private:
+  std::vector<int> feet_;
+};
+
+/// ε c², one torque variable (a coefficient, or a knot's value), into the objective. u = (c).
+class TorqueSquare final : public TermOf<TorqueSquare> {
+ public:
+  TorqueSquare(TermShape shape, double weight) : TermOf(std::move(shape)), weight_(weight) {}
+
+  template <class S>
+  void compute(Evaluation<S>& /*e*/, const S* u, S* f, S* /*G*/) const {
+    f[0] = weight_ * u[0] * u[0];
+  }
+
+ private:
+  double weight_ = 0.0;
+};
+
+std::string at(const char* what, int k) {
+  return std::string(what) + "[" + std::to_string(k) + "].";
+}
+
+void appendState(const SequenceLayout& layout, int k, int (SequenceLayout::*part)(int, int) const,
+                 std::vector<int>& out) {
+  for (int i = 0; i < layout.dof(); ++i) out.push_back((layout.*part)(k, i));
+}
+
+}  // namespace
+
+void addSequenceDynamics(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
+  const Model& model = task.model;
+  const std::vector<std::string> coordinates = model.coordinateNames();
+  for (int k = 0; k < layout.knots().totalKnots(); ++k) {
+    const ConstraintSet& contacts = layout.contactsAt(k);
+    TermShape shape;
+    for (const std::string& c : coordinates)
+      shape.rows.push_back(out.rows.add(at("dynamics", k) + c, 0, 0));
+    for (const ConstraintRow& row : contacts.rows())
+      shape.rows.push_back(out.rows.add(at("acceleration", k) + row.label(model), 0, 0));
+    appendState(layout, k, &SequenceLayout::q, shape.nonlinear);
+    appendState(layout, k, &SequenceLayout::qd, shape.nonlinear);
+    appendState(layout, k, &SequenceLayout::qdd, shape.linear);
+    std::vector<KnotDynamics::TorqueColumn> torque;
+    for (int a = 0; a < layout.actuators(); ++a)
+      for (const auto& [variable, weight] : layout.torqueAt(k, a)) {
+        shape.linear.push_back(variable);
+        torque.push_back({model.joints[model.actuatedJoints()[a]].index, weight});
+      }
+    for (int r = 0; r < contacts.size(); ++r) shape.linear.push_back(layout.force(k, r));
+    out.terms.push_back(std::make_unique<KnotDynamics>(std::move(shape), contacts, torque));
+  }
+}
+
+void addSequenceDefects(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
+  const std::vector<std::string> coordinates = task.model.coordinateNames();
+  const PhaseKnots& knots = layout.knots();
+  for (int p = 0; p < knots.phaseCount(); ++p) {
+    const ContactPhase& phase = task.phases[p];
+    for (int k = knots.firstKnot(p); k < knots.lastKnot(p); ++k) {
+      TermShape shape;
+      for (const std::string& c : coordinates)
+        shape.rows.push_back(out.rows.add(at("defect_q", k) + c, 0, 0));
+      for (const std::string& c : coordinates)
+        shape.rows.push_back(out.rows.add(at("defect_qd", k) + c, 0, 0));
+      DurationInput duration;
+      duration.held = phase.duration.initial;
+      if (layout.duration(p) >= 0) {
+        duration.input = 0;
+        shape.nonlinear.push_back(layout.duration(p));
+      }
+      appendState(layout, k, &SequenceLayout::q, shape.linear);
+      appendState(layout, k + 1, &SequenceLayout::q, shape.linear);
+      appendState(layout, k, &SequenceLayout::qd, shape.linear);
+      appendState(layout, k + 1, &SequenceLayout::qd, shape.linear);
+      appendState(layout, k, &SequenceLayout::qdd, shape.linear);
+      appendState(layout, k + 1, &SequenceLayout::qdd, shape.linear);
+      out.terms.push_back(
+          std::make_unique<PhaseDefect>(std::move(shape), duration, phase.knots, layout.dof()));
+    }
+  }
+}
+
+namespace {
+
+/// The first knot's contacts: every row at its place (the feet at task.foot_x on the ground, the
+/// guides at their values) and at rest along them, J q̇ = 0.
+void addFirstContacts(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
+  const Model& model = task.model;
+  const ConstraintSet& contacts = layout.contacts(0);
+  TermShape shape;
+  std::vector<ContactStart::Row> rows;
+  for (int r = 0; r < contacts.size(); ++r) {
+    const ConstraintRow& row = contacts.rows()[r];
+    ContactStart::Row entry{r, 0.0, -1};
+    if (row.kind == ConstraintRow::Kind::BodyGuide) {
+      entry.target = model.body.coordinates[static_cast<int>(row.axis)].value;
+    } else if (row.axis == BodyAxis::X) {
+      const auto s = std::find(task.stance_feet.begin(), task.stance_feet.end(), row.foot) -
+                     task.stance_feet.begin();
+      entry.target = task.foot_x[s].initial;
+      if (layout.footX(static_cast<int>(s)) >= 0) {
+        entry.target = 0.0;
+        entry.column = static_cast<int>(shape.linear.size());
+        shape.linear.push_back(layout.footX(static_cast<int>(s)));
+      }
+    }
+    rows.push_back(entry);
+    shape.rows.push_back(out.rows.add("position[0]." + row.label(model), 0, 0));
+  }
+  for (int r = 0; r < contacts.size(); ++r)
+    shape.rows.push_back(out.rows.add("velocity[0]." + contacts.rows()[r].label(model), 0, 0));
+  appendState(layout, 0, &SequenceLayout::q, shape.nonlinear);
+  appendState(layout, 0, &SequenceLayout::qd, shape.nonlinear);
+  out.terms.push_back(std::make_unique<ContactStart>(std::move(shape), contacts, rows, true));
+}
+
+/// A touch-down: the arriving feet on the ground (z = 0; x where the plan lands them), and the
+/// impact into the later phase's contacts.
+void addTouchDown(const JumpTask& task, const SequenceLayout& layout, const PhaseBoundary& b,
+                  int index, SequenceTerms& out) {
+  const Model& model = task.model;
+  const int after = b.before + 1;
+  const ConstraintSet& contacts = layout.contacts(after);
+  const int k_minus = layout.knots().lastKnot(b.before);
+  const int k_plus = layout.knots().firstKnot(after);
+  TermShape height;
+  std::vector<ContactStart::Row> rows;
+  for (int r = 0; r < contacts.size(); ++r) {
+    const ConstraintRow& row = contacts.rows()[r];
+    const bool arriving =
+        std::find(b.touch_down.begin(), b.touch_down.end(), row.foot) != b.touch_down.end();
+    if (row.kind != ConstraintRow::Kind::FootContact || row.axis != BodyAxis::Z || !arriving)
+      continue;
+    rows.push_back({r, 0.0, -1});
+    height.rows.push_back(out.rows.add(at("touchdown", k_plus) + row.label(model), 0, 0));
+  }
+  appendState(layout, k_plus, &SequenceLayout::q, height.nonlinear);
+  out.terms.push_back(std::make_unique<ContactStart>(std::move(height), contacts, rows, false));
+  TermShape impact;
+  for (const std::string& c : model.coordinateNames())
+    impact.rows.push_back(out.rows.add(at("impact", k_plus) + c, 0, 0));
+  for (const ConstraintRow& row : contacts.rows())
+    impact.rows.push_back(out.rows.add(at("impact_velocity", k_plus) + row.label(model), 0, 0));
+  appendState(layout, k_plus, &SequenceLayout::q, impact.nonlinear);
+  appendState(layout, k_plus, &SequenceLayout::qd, impact.linear);
+  appendState(layout, k_minus, &SequenceLayout::qd, impact.linear);
+  for (int r = 0; r < contacts.size(); ++r) impact.linear.push_back(layout.impulse(index, r));
+  out.terms.push_back(std::make_unique<TouchDownImpact>(std::move(impact), contacts));
+}
+
+}  // namespace
+
+void addSequenceContactStarts(const JumpTask& task, const SequenceLayout& layout,
+                              SequenceTerms& out) {
+  addFirstContacts(task, layout, out);
+  const auto& boundaries = layout.boundaries();
+  for (std::size_t b = 0; b < boundaries.size(); ++b)
+    if (!boundaries[b].touch_down.empty())
+      addTouchDown(task, layout, boundaries[b], static_cast<int>(b), out);
+}
+
+void addSequenceClearance(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
+  const Model& model = task.model;
+  for (int k = 0; k < layout.knots().totalKnots(); ++k) {
+    const ContactPhase& phase = task.phases[layout.knots().phaseOf(k)];
+    std::vector<int> airborne;
+    TermShape shape;
+    for (int foot = 0; foot < static_cast<int>(model.feet.size()); ++foot) {
+      if (std::find(phase.contacts.begin(), phase.contacts.end(), foot) != phase.contacts.end())
+        continue;
+      airborne.push_back(foot);
+      shape.rows.push_back(
+          out.rows.add(at("clearance", k) + model.feet[foot].name, 0.0, kInfinity));
+    }
+    if (airborne.empty()) continue;
+    appendState(layout, k, &SequenceLayout::q, shape.nonlinear);
+    out.terms.push_back(std::make_unique<FootClearance>(std::move(shape), std::move(airborne)));
+  }
+}
+
+void addSequenceTorqueRegularization(const JumpTask& task, const SequenceLayout& layout,
+                                     SequenceTerms& out) {
+  if (task.torque_regularization == 0.0) return;
+  for (int variable : layout.torqueVariables()) {
+    TermShape shape;
+    shape.rows = {kObjectiveRow};
+    shape.nonlinear = {variable};
+    out.terms.push_back(
+        std::make_unique<TorqueSquare>(std::move(shape), task.torque_regularization));
+  }
+}
+
+}  // namespace jumpopt::trajopt::detail
