@@ -30,8 +30,9 @@ constexpr double kDerivativeTolerance = 1e-5;
 TEST(SequenceNlp, DerivativesAreExact) {
   TaskFile file = loadTaskFile(kExample);
   // Fewer knots: the check differences every variable, and the terms are the same per knot.
-  // With 8 knots the order-5 torque stays a polynomial (S < N − 1).
-  for (ContactPhase& phase : file.task.phases) phase.knots = 8;
+  // With 5 knots and S = 3 the torque stays a polynomial (S < N − 1).
+  file.task.order = 3;
+  for (ContactPhase& phase : file.task.phases) phase.knots = 5;
   SequenceProblem problem(file.task);
   Eigen::VectorXd x = problem.guess();
   EXPECT_TRUE(checkDerivatives(problem, x).passes(kDerivativeTolerance))
@@ -75,8 +76,9 @@ TEST(SequenceNlpLong, TwoDofLegJumpsForwardLandsAndComesToRest) {
   const PhaseKnots knots(file.task.phases);
   const int ix = model.bodyIndex(BodyAxis::X);
   const int last = knots.totalKnots() - 1;
-  // IPOPT's constraint tolerance (1e-8 by default here) bounds every row's error; the checks
-  // below allow 1e-6 in m, m/s and s, far below what a missing row would leave (cm, dm/s).
+  // IPOPT stops at the file's tolerance 1e-6 on its scaled optimality error, with the rows'
+  // violations below that at this optimum; the checks allow 1e-6 in m, m/s and s, far below
+  // what a missing row would leave (cm, dm/s).
   constexpr double kRow = 1e-6;
   // It jumps forward: a stance-only solution would end where it started.
   EXPECT_GT(plan.q(last, ix), 0.1) << "distance " << plan.q(last, ix) << " m";
@@ -85,17 +87,18 @@ TEST(SequenceNlpLong, TwoDofLegJumpsForwardLandsAndComesToRest) {
   for (int k = flight_first + 1; k < flight_last; ++k)
     EXPECT_GT(footHeight(model, plan.q.row(k).transpose()), -kRow) << "knot " << k;
   EXPECT_GT(plan.durations[1], 0.05 - kRow);
-  // Not yet checked: that the flight is ballistic. Whatever the legs do, the CoM's horizontal
-  // velocity stays in the air; the trapezoid rule holds the dynamics at the knots only, and the
-  // optimizer buys distance with its error where the joints swing fast (at N = 15 the CoM's
-  // speed varies by 25 % in the flight; at one torque per knot it rose from 3 to 15 m/s). The
-  // printout below gives the range; docs/method.md says what fixes it (not built).
+  // The flight is ballistic: whatever the legs do, the CoM's horizontal velocity stays in the
+  // air. The flight's intervals are written for the CoM, so it holds at the knots to the rows'
+  // error, summed over 14 intervals (≤ 1e-5 m/s); the trapezoid rule on the body's coordinates
+  // alone let it vary by 25 % here (and rise from 3 to 15 m/s with one torque per knot).
   std::vector<double> com_speed;
   for (int k = flight_first; k <= flight_last; ++k) {
     const DofVector<double> q = plan.q.row(k).transpose(), v = plan.qd.row(k).transpose();
     com_speed.push_back(comVelocity(model, forwardKinematics(model, q, v)).x());
   }
   const auto [slowest, fastest] = std::minmax_element(com_speed.begin(), com_speed.end());
+  EXPECT_LT(*fastest - *slowest, 1e-5)
+      << "CoM speed in flight from " << *slowest << " to " << *fastest << " m/s";
   // It lands: the foot on the ground at the landing's first knot, q continuous across it.
   const int land = knots.firstKnot(2);
   EXPECT_NEAR(footHeight(model, plan.q.row(land).transpose()), 0.0, kRow);

@@ -5,7 +5,8 @@
 /// "Contact sequences"). Per knot q, q̇, q̈, τ and its phase's contact forces d, with that phase's
 /// dynamics (a flight: no contact forces, the full floating-base dynamics under the motors'
 /// torques, so the legs move in the air); per phase the trapezoidal defects with its own
-/// Δt = T_p / (N_p − 1); across each boundary q continuous, q̇ too unless a foot touches down;
+/// Δt = T_p / (N_p − 1) (in a free flight the body's x and z rows written for the CoM, a
+/// projectile at the knots exactly); across each boundary q continuous, q̇ too unless a foot touches down;
 /// a lift-off foot's force zero at its phase's last knot; a touch-down foot on the ground at the
 /// next phase's first knot with the plastic impact of eq. (35), its impulse ξ as variables.
 ///

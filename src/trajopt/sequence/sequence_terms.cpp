@@ -56,35 +56,66 @@ class KnotDynamics final : public TermOf<KnotDynamics> {
   std::vector<TorqueColumn> torque_;
 };
 
-/// The trapezoid rule (eq. 14) inside a phase, h = T_p / (N_p − 1): q_{k+1} − q_k − h/2 (q̇_k +
-/// q̇_{k+1}) = 0, the same for q̇ with q̈. u = (T_p) when free; w = (q_k, q_{k+1}, q̇_k, q̇_{k+1},
-/// q̈_k, q̈_{k+1}).
+/// The trapezoid rule (eq. 14) inside a phase, h = T_p / (N_p − 1), for the coordinates
+/// `coordinates`: q_{k+1} − q_k − h/2 (q̇_k + q̇_{k+1}) = 0, the same for q̇ with q̈. u = (T_p)
+/// when free; w = (q_k, q_{k+1}, q̇_k, q̇_{k+1}, q̈_k, q̈_{k+1}) of those coordinates.
 class PhaseDefect final : public TermOf<PhaseDefect> {
  public:
-  PhaseDefect(TermShape shape, DurationInput duration, int knots, int dof)
-      : TermOf(std::move(shape)), duration_(duration), knots_(knots), n_(dof) {}
+  PhaseDefect(TermShape shape, DurationInput duration, int knots, int coordinates)
+      : TermOf(std::move(shape)), duration_(duration), knots_(knots), c_(coordinates) {}
 
   template <class S>
   void compute(Evaluation<S>& /*e*/, const S* u, S* /*f*/, S* G) const {
-    const int n = n_;
+    const int c = c_;
     const int lin = linearCount();
     const S half_step = duration_.at(u) * (0.5 / (knots_ - 1));
     const auto g = [&](int row, int j) -> S& { return G[row * lin + j]; };
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < c; ++i) {
       g(i, i) = S(-1.0);
-      g(i, n + i) = S(1.0);
-      g(i, 2 * n + i) = -half_step;
-      g(i, 3 * n + i) = -half_step;
-      g(n + i, 2 * n + i) = S(-1.0);
-      g(n + i, 3 * n + i) = S(1.0);
-      g(n + i, 4 * n + i) = -half_step;
-      g(n + i, 5 * n + i) = -half_step;
+      g(i, c + i) = S(1.0);
+      g(i, 2 * c + i) = -half_step;
+      g(i, 3 * c + i) = -half_step;
+      g(c + i, 2 * c + i) = S(-1.0);
+      g(c + i, 3 * c + i) = S(1.0);
+      g(c + i, 4 * c + i) = -half_step;
+      g(c + i, 5 * c + i) = -half_step;
     }
   }
 
  private:
   DurationInput duration_;
-  int knots_ = 2, n_ = 0;
+  int knots_ = 2, c_ = 0;
+};
+
+/// A free flight's interval written for the CoM instead of the body's x and z: the CoM is a
+/// projectile whatever the legs do, c_{k+1} − c_k − h/2 (ċ_k + ċ_{k+1}) = 0, ẋ_c,k+1 − ẋ_c,k = 0
+/// and ż_c,k+1 − ż_c,k + g h = 0, which the trapezoid rule on the body's coordinates holds only
+/// to O(h²) (and an optimizer buys distance with that error where the joints swing fast).
+/// u = (q_k, q̇_k, q_{k+1}, q̇_{k+1}[, T_p]).
+class FlightCentreOfMass final : public TermOf<FlightCentreOfMass> {
+ public:
+  FlightCentreOfMass(TermShape shape, DurationInput duration, int knots, double gravity)
+      : TermOf(std::move(shape)), duration_(duration), knots_(knots), gravity_(gravity) {}
+
+  template <class S>
+  void compute(Evaluation<S>& e, const S* u, S* f, S* /*G*/) const {
+    const ModelTpl<S>& model = e.model();
+    const int n = model.dof();
+    const auto kin0 = forwardKinematics(model, segment(u, 0, n), segment(u, n, n));
+    const auto kin1 = forwardKinematics(model, segment(u, 2 * n, n), segment(u, 3 * n, n));
+    const Vec2<S> c0 = comPosition(model, kin0), c1 = comPosition(model, kin1);
+    const Vec2<S> v0 = comVelocity(model, kin0), v1 = comVelocity(model, kin1);
+    const S step = duration_.at(u) * (1.0 / (knots_ - 1));
+    f[0] = c1.x() - c0.x() - (v0.x() + v1.x()) * step * 0.5;
+    f[1] = c1.y() - c0.y() - (v0.y() + v1.y()) * step * 0.5;
+    f[2] = v1.x() - v0.x();
+    f[3] = v1.y() - v0.y() + step * gravity_;
+  }
+
+ private:
+  DurationInput duration_;
+  int knots_ = 2;
+  double gravity_ = 9.81;
 };
 
 /// Where a contact starts: h_r(q) = target_r (+ the foot's x variable where `column` ≥ 0) for
@@ -230,33 +261,66 @@ void addSequenceDynamics(const JumpTask& task, const SequenceLayout& layout, Seq
   }
 }
 
-void addSequenceDefects(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
-  const std::vector<std::string> coordinates = task.model.coordinateNames();
-  const PhaseKnots& knots = layout.knots();
-  for (int p = 0; p < knots.phaseCount(); ++p) {
-    const ContactPhase& phase = task.phases[p];
-    for (int k = knots.firstKnot(p); k < knots.lastKnot(p); ++k) {
-      TermShape shape;
-      for (const std::string& c : coordinates)
-        shape.rows.push_back(out.rows.add(at("defect_q", k) + c, 0, 0));
-      for (const std::string& c : coordinates)
-        shape.rows.push_back(out.rows.add(at("defect_qd", k) + c, 0, 0));
-      DurationInput duration;
-      duration.held = phase.duration.initial;
-      if (layout.duration(p) >= 0) {
-        duration.input = 0;
-        shape.nonlinear.push_back(layout.duration(p));
-      }
-      appendState(layout, k, &SequenceLayout::q, shape.linear);
-      appendState(layout, k + 1, &SequenceLayout::q, shape.linear);
-      appendState(layout, k, &SequenceLayout::qd, shape.linear);
-      appendState(layout, k + 1, &SequenceLayout::qd, shape.linear);
-      appendState(layout, k, &SequenceLayout::qdd, shape.linear);
-      appendState(layout, k + 1, &SequenceLayout::qdd, shape.linear);
-      out.terms.push_back(
-          std::make_unique<PhaseDefect>(std::move(shape), duration, phase.knots, layout.dof()));
-    }
+namespace {
+
+/// Whether phase p's intervals are written for the CoM (FlightCentreOfMass): a flight with
+/// nothing holding the robot (no guide) and the body's x and z free.
+bool ballisticFlight(const JumpTask& task, const SequenceLayout& layout, int p) {
+  const Model& model = task.model;
+  return task.phases[p].isFlight() && layout.contacts(p).size() == 0 &&
+         model.bodyIndex(BodyAxis::X) >= 0 && model.bodyIndex(BodyAxis::Z) >= 0;
+}
+
+void addInterval(const JumpTask& task, const SequenceLayout& layout, int p, int k,
+                 SequenceTerms& out) {
+  const Model& model = task.model;
+  const std::vector<std::string> names = model.coordinateNames();
+  const ContactPhase& phase = task.phases[p];
+  const bool ballistic = ballisticFlight(task, layout, p);
+  DurationInput duration;
+  duration.held = phase.duration.initial;
+  std::vector<int> coordinates;
+  for (int i = 0; i < layout.dof(); ++i)
+    if (!ballistic || (i != model.bodyIndex(BodyAxis::X) && i != model.bodyIndex(BodyAxis::Z)))
+      coordinates.push_back(i);
+  TermShape shape;
+  for (int i : coordinates) shape.rows.push_back(out.rows.add(at("defect_q", k) + names[i], 0, 0));
+  for (int i : coordinates) shape.rows.push_back(out.rows.add(at("defect_qd", k) + names[i], 0, 0));
+  if (layout.duration(p) >= 0) {
+    duration.input = 0;
+    shape.nonlinear.push_back(layout.duration(p));
   }
+  for (int knot : {k, k + 1})
+    for (int i : coordinates) shape.linear.push_back(layout.q(knot, i));
+  for (int knot : {k, k + 1})
+    for (int i : coordinates) shape.linear.push_back(layout.qd(knot, i));
+  for (int knot : {k, k + 1})
+    for (int i : coordinates) shape.linear.push_back(layout.qdd(knot, i));
+  out.terms.push_back(std::make_unique<PhaseDefect>(std::move(shape), duration, phase.knots,
+                                                    static_cast<int>(coordinates.size())));
+  if (!ballistic) return;
+  TermShape com;
+  for (const char* row : {"flight_com.x", "flight_com.z", "flight_com.xd", "flight_com.zd"})
+    com.rows.push_back(out.rows.add(std::string(row) + "[" + std::to_string(k) + "]", 0, 0));
+  for (int knot : {k, k + 1}) {
+    appendState(layout, knot, &SequenceLayout::q, com.nonlinear);
+    appendState(layout, knot, &SequenceLayout::qd, com.nonlinear);
+  }
+  if (layout.duration(p) >= 0) {
+    duration.input = static_cast<int>(com.nonlinear.size());
+    com.nonlinear.push_back(layout.duration(p));
+  }
+  out.terms.push_back(
+      std::make_unique<FlightCentreOfMass>(std::move(com), duration, phase.knots, model.gravity));
+}
+
+}  // namespace
+
+void addSequenceDefects(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
+  const PhaseKnots& knots = layout.knots();
+  for (int p = 0; p < knots.phaseCount(); ++p)
+    for (int k = knots.firstKnot(p); k < knots.lastKnot(p); ++k)
+      addInterval(task, layout, p, k, out);
 }
 
 namespace {
