@@ -45,6 +45,7 @@ install(TARGETS jumpopt_core jumpopt_warnings EXPORT jumpoptTargets)
 add_subdirectory(urdf)
 
 if(JUMPOPT_BUILD_IPOPT)
+  add_subdirectory(solve/kkt)
   add_subdirectory(solve/ipopt)
   add_subdirectory(trajopt)
 endif()

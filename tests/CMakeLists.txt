@@ -42,8 +42,8 @@ endfunction()
 
 file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${core_tests})
-  if(source MATCHES "/test_(report|urdf|mujoco|mat_|hostile)[^/]*\\.cpp$")
-    continue()  # below: they link the report, the URDF, the MuJoCo or the .mat library
+  if(source MATCHES "/test_(report|urdf|mujoco|mat_|hostile|kkt_)[^/]*\\.cpp$")
+    continue()  # below: they link the report, the URDF, the MuJoCo, the .mat or the KKT library
   endif()
   jumpopt_add_test_file(${source})
 endforeach()
@@ -108,6 +108,11 @@ if(TARGET jumpopt::mat)
 endif()
 
 if(JUMPOPT_BUILD_IPOPT)
+  # The knot solver's tests (test_kkt_*.cpp): its MA27 entry points and the library behind them.
+  file(GLOB kkt_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_kkt_*.cpp)
+  foreach(source ${kkt_tests})
+    jumpopt_add_test_file(${source} jumpopt::kkt jumpopt::ipopt jumpopt::trajopt)
+  endforeach()
   file(GLOB ipopt_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ipopt/test_*.cpp)
   foreach(source ${ipopt_tests})
     jumpopt_add_test_file(${source} jumpopt::ipopt)

@@ -15,6 +15,16 @@ enum class MuStrategy {
   Adaptive   ///< choose mu in every iteration (often fewer iterations on hard problems)
 };
 
+/// The sparse symmetric indefinite solver of IPOPT's KKT systems.
+enum class LinearSolver {
+  Mumps,  ///< MUMPS, IPOPT's own (default)
+  /// The knot solver (src/solve/kkt/): a block LDLᵀ in chain order with the design variables as a
+  /// border, served through MA27's entry points. A solve that does not succeed with it is solved
+  /// again with MUMPS, so it is never less robust. The environment variable
+  /// JUMPOPT_LINEAR_SOLVER=knot (or =mumps) overrides this field in every solve of a process.
+  Knot
+};
+
 struct IpoptOptions {
   MuStrategy mu_strategy = MuStrategy::Monotone;
   /// Initial barrier parameter of a cold start (IPOPT mu_init). IPOPT's 0.1 suits a rough guess;
@@ -40,6 +50,7 @@ struct IpoptOptions {
   /// scaling and row/column scaling, IPOPT mumps_permuting_scaling / mumps_scaling). Off by
   /// default: see ipopt_solver.cpp, applyLinearSolverOptions().
   bool linear_solver_scaling = false;
+  LinearSolver linear_solver = LinearSolver::Mumps;
 
   /// Passthrough options by IPOPT name, for example {"linear_solver", "mumps"},
   /// {"max_cpu_time", 10.0}, {"acceptable_iter", 5}. Applied last, so they override the named

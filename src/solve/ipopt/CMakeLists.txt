@@ -9,6 +9,7 @@ add_library(jumpopt_ipopt
   ipopt_status.cpp
   tnlp_adapter.cpp
   ipopt_process.cpp
+  knot_linear_solver.cpp
   ../derivative_check.cpp
 )
 add_library(jumpopt::ipopt ALIAS jumpopt_ipopt)
@@ -18,5 +19,5 @@ target_include_directories(jumpopt_ipopt PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(jumpopt_ipopt
   PUBLIC Eigen3::Eigen
-  PRIVATE PkgConfig::IPOPT jumpopt_warnings)
+  PRIVATE PkgConfig::IPOPT jumpopt::kkt jumpopt_warnings)
 install(TARGETS jumpopt_ipopt EXPORT jumpoptTargets)

@@ -13,6 +13,7 @@
 
 #include <coin/IpTNLP.hpp>
 
+#include "jumpopt/solve/ipopt_options.hpp"
 #include "jumpopt/solve/nlp.hpp"
 #include "jumpopt/solve/result.hpp"
 
@@ -45,6 +46,14 @@ const char* solverReturnName(Ipopt::SolverReturn status);
 
 /// IPOPT's return code as a SolveStatus with a one-line explanation.
 std::pair<SolveStatus, const char*> mapStatus(Ipopt::ApplicationReturnStatus status);
+
+/// The linear solver a solve uses: `requested`, unless the environment variable
+/// JUMPOPT_LINEAR_SOLVER is "knot" or "mumps" (to run a whole test suite or benchmark on one).
+LinearSolver effectiveLinearSolver(LinearSolver requested);
+
+/// Hands the knot solver's MA27 entry points (src/solve/kkt/ma27_entry.hpp) to IPOPT's HSL
+/// loader, once a process, after which IPOPT's `linear_solver ma27` runs on it.
+void serveKnotSolverAsMa27();
 
 /// The bound data of a problem and what fixes IPOPT's internal structure: sizes, sparsity, which
 /// bounds are finite, which variables are fixed, which rows are equalities. ReOptimizeTNLP is

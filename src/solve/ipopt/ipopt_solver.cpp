@@ -80,6 +80,8 @@ struct IpoptSolver::Impl {
   /// Whether IPOPT ran its algorithm on `tnlp`, so that ReOptimizeTNLP may be used.
   bool can_reoptimize = false;
   SolveResult last;
+  /// The linear solver of the solve under way (ipopt.linear_solver, or MUMPS as the fallback).
+  LinearSolver linear_solver = LinearSolver::Mumps;
 
   Impl(SolverOptions opts, IpoptOptions ipopt_opts)
       : options(std::move(opts)), ipopt(std::move(ipopt_opts)) {}
@@ -146,6 +148,10 @@ struct IpoptSolver::Impl {
   /// the margin (4 or 5 of them at the first iteration from a margin of 5 %), so the margin is
   /// 200 %; ipopt_process::prepare() makes the larger block cost no page faults.
   void applyLinearSolverOptions(OptionSetter& set) const {
+    if (linear_solver == LinearSolver::Knot) {
+      ipopt_internal::serveKnotSolverAsMa27();
+      set.set("linear_solver", "ma27");
+    }
     set.set("mumps_mem_percent", 200);
     if (!ipopt.linear_solver_scaling) {
       set.set("mumps_permuting_scaling", 0);
@@ -153,10 +159,30 @@ struct IpoptSolver::Impl {
     }
   }
 
-  /// One solve. `start` is taken from the problem when empty; `warm` selects IPOPT's warm start;
-  /// `allow_reoptimize` lets IPOPT reuse its structures from the last solve if they still fit.
+  /// One solve on the requested linear solver, and if the knot solver's does not succeed, again
+  /// on MUMPS (a time limit is not retried: the second solve would take as long again).
   SolveResult run(NlpProblem& problem, std::optional<StartPoint> start, bool warm,
                   bool allow_reoptimize) {
+    linear_solver = ipopt_internal::effectiveLinearSolver(ipopt.linear_solver);
+    if (linear_solver == LinearSolver::Mumps)
+      return runOnce(problem, std::move(start), warm, allow_reoptimize);
+    SolveResult knot = runOnce(problem, start, warm, allow_reoptimize);
+    if (knot.success() || knot.status == SolveStatus::TimeLimit ||
+        knot.status == SolveStatus::InvalidOption || knot.status == SolveStatus::InvalidProblem ||
+        knot.status == SolveStatus::CallbackError)
+      return knot;
+    linear_solver = LinearSolver::Mumps;
+    SolveResult mumps = runOnce(problem, std::move(start), warm, false);
+    mumps.message += "; solved again with MUMPS after the knot solver's " +
+                     std::string(toString(knot.status)) + " in " + std::to_string(knot.iterations) +
+                     " iterations";
+    return mumps;
+  }
+
+  /// One solve. `start` is taken from the problem when empty; `warm` selects IPOPT's warm start;
+  /// `allow_reoptimize` lets IPOPT reuse its structures from the last solve if they still fit.
+  SolveResult runOnce(NlpProblem& problem, std::optional<StartPoint> start, bool warm,
+                      bool allow_reoptimize) {
     // MUMPS (Debian's sequential build) keeps state in Fortran module variables: two solves at
     // once in one process crash in dmumps_load. Solves in threads therefore run one at a time.
     const std::lock_guard<std::mutex> lock(mumpsMutex());
