@@ -151,7 +151,7 @@ double relativeResidual(const MatrixXd& a, const VectorXd& x, const VectorXd& b)
 
 TEST(KktFactor, InertiaAndSolveMatchDenseOnRandomKkt) {
   std::mt19937 rng(7);
-  int merged = 0;
+  int delayed = 0;
   for (int trial = 0; trial < 40; ++trial) {
     const int knots = 3 + trial % 9, nx = 2 + trial % 4, nc = 1 + trial % nx, design = trial % 3;
     const Kkt kkt = makeKkt(knots, nx, nc, design, trial % 2 == 0, rng);
@@ -160,13 +160,13 @@ TEST(KktFactor, InertiaAndSolveMatchDenseOnRandomKkt) {
     int negative = -1, rank = -1;
     ASSERT_EQ(session.factor(1e-8, negative, rank), 0) << "trial " << trial;
     EXPECT_EQ(negative, negativeEigenvalues(kkt.a)) << "trial " << trial;
-    merged += jumpopt::kkt::lastMa27Statistics().merged_blocks;
+    delayed += jumpopt::kkt::lastMa27Statistics().delayed_pivots;
     const VectorXd b = VectorXd::Random(t.n);
     EXPECT_LT(relativeResidual(kkt.a, session.solve(b), b), 1e-7) << "trial " << trial;
   }
-  // The saddle-point rows must have sent some blocks on to the next: else the merging went
+  // The saddle-point rows must have sent some pivots on to the next front: else delaying went
   // untested here.
-  EXPECT_GT(merged, 0);
+  EXPECT_GT(delayed, 0);
 }
 
 TEST(KktFactor, ZeroDiagonalChainNeedsTwoByTwoPivots) {

@@ -1,20 +1,21 @@
 #pragma once
 /// @file
-/// The numeric half of the knot solver: a block LDLᵀ of a symmetric indefinite matrix in the
-/// order and blocks of a BlockStructure (block_structure.hpp), with the inertia that an
-/// interior-point method reads off it.
+/// The numeric half of the knot solver: an LDLᵀ of a symmetric indefinite matrix in the order
+/// and blocks of a BlockStructure (block_structure.hpp), with the inertia that an interior-point
+/// method reads off it.
 ///
-/// The blocks are eliminated in chain order, each with the next block and the border as its
-/// front: the block's pivots are factored densely by LAPACK's Bunch–Kaufman (dsytrf, 1×1 and 2×2
-/// pivots), and the rest of the front receives the Schur complement. By Sylvester's law of inertia
-/// the matrix's inertia is the sum of the blocks'. A block is accepted only if its factor is
-/// nonsingular and its multipliers D⁻¹Fᵀ into the rest of the front stay within 1/u, u being the
-/// pivot tolerance (MA27's threshold test, for a block). A block that fails is not eliminated:
-/// it stays in the front and is eliminated together with the next block (a delayed pivot of the
-/// chain). What is still left when the chain ends is factored with the border as one dense
-/// matrix, so a matrix on which merging never helps ends in one dense Bunch–Kaufman of the whole:
-/// slow, but with the exact inertia, never a wrong one.
+/// A frontal elimination along the chain: the front holds the pivots still to be eliminated
+/// (block k and any delayed from before), the next block and the border, as one dense matrix. Its
+/// candidates are eliminated one 1×1 or 2×2 pivot at a time (Bunch–Kaufman's two kinds), each
+/// chosen for the smallest largest multiplier and accepted only if its multipliers stay within
+/// 1/u, u being the pivot tolerance (MA27's threshold test; 2×2 as in MA57). A candidate that no
+/// pivot can take yet (a constraint row whose variables are in the next block, say) is delayed:
+/// it stays in the front and becomes a candidate of the next block. What is left when the chain
+/// ends is eliminated with the border, where every pivot above rounding is taken. Each pivot is a
+/// congruence, so by Sylvester's law the inertia is exact; a matrix on which delaying never helps
+/// ends in one dense factorization of the whole: slow, but never a wrong inertia.
 
+#include <cstddef>
 #include <vector>
 
 #include "block_structure.hpp"
@@ -26,8 +27,8 @@ struct FactorResult {
   int negative_eigenvalues = 0;
   /// Pivots judged zero (|pivot| at most `zero_pivot` times the largest entry): a singular matrix.
   int zero_pivots = 0;
-  int merged_blocks = 0;  ///< blocks delayed into the next one by the threshold test
-  int largest_front = 0;  ///< order of the largest dense front factored
+  int delayed_pivots = 0;  ///< candidates passed on to the next front, summed over the fronts
+  int largest_front = 0;   ///< order of the largest dense front factored
   bool singular() const { return zero_pivots > 0; }
 };
 
@@ -54,31 +55,34 @@ class BlockLdlt {
   /// 1e-6 that are not noise.
   static constexpr double zero_pivot = 1e-20;
 
+  class Front;  ///< the dense front of the elimination (block_ldlt.cpp)
+
  private:
-  /// One eliminated block: positions [begin, end), its front's rest being chain positions
-  /// [end, rest_end) and then the border.
+  /// One front's eliminated pivots. Its variables (original rows) are front_vars_[vars, vars +
+  /// size), the pivots first; its panel (size × pivots, column-major) holds in column j the pivot
+  /// on the diagonal (a 2×2 block over two columns) and the multipliers below it; kinds_ marks each
+  /// pivot 1 (1×1), 2 (first of a 2×2) or 0 (its second).
   struct Eliminated {
-    int begin, end, rest_end;
-    std::size_t factor_offset, multiplier_offset, pivot_offset;
+    int size, pivots;
+    std::size_t vars, panel, kinds;
   };
-  class Front;
 
   void assemble(Front& front, int owner, const double* values) const;
-  bool eliminate(Front& front, int pivots, bool last, double multiplier_bound, double tiny,
+  void eliminate(Front& front, int candidates, bool last, double u, double tiny,
                  FactorResult& result);
+  void record(const Front& front, int pivots);
 
   BlockStructure structure_;
   int nz_ = 0;
   /// Entries grouped by the block in which they are assembled (the border's own last):
-  /// entry_begin_[k] .. entry_begin_[k + 1] index entry_value_, entry_row_, entry_col_.
+  /// entry_begin_[k] .. entry_begin_[k + 1] index entry_value_, entry_row_, entry_col_ (positions).
   std::vector<int> entry_begin_, entry_value_, entry_row_, entry_col_;
 
-  std::vector<Eliminated> blocks_;
-  std::vector<double> factors_;      ///< each block's dsytrf factor, p×p
-  std::vector<double> multipliers_;  ///< each block's D⁻¹Fᵀ, p × (rest)
-  std::vector<int> pivots_;          ///< each block's dsytrf pivot indices
-  std::vector<double> work_;
-  mutable std::vector<double> permuted_;
+  std::vector<Eliminated> fronts_;
+  std::vector<int> front_vars_;
+  std::vector<double> panels_;
+  std::vector<signed char> kinds_;
+  mutable std::vector<double> local_;
 };
 
 }  // namespace jumpopt::kkt

@@ -126,14 +126,14 @@ void jumpopt_kkt_ma27bd(int* n, int* nz, const int* /*irn*/, const int* /*icn*/,
   const std::lock_guard<std::mutex> lock(registry().mutex);
   auto& statistics = registry().statistics;
   ++statistics.factorizations;
-  statistics.merged_blocks = result.merged_blocks;
+  statistics.delayed_pivots = result.delayed_pivots;
   statistics.largest_front = result.largest_front;
   statistics.blocks = solver->structure().blockCount();
   statistics.border = solver->structure().borderSize();
   static const bool trace = std::getenv("JUMPOPT_KKT_TRACE") != nullptr;
   if (trace)
-    std::fprintf(stderr, "knot: n %d blocks %d border %d merged %d front %d neg %d zero %d u %g\n",
-                 *n, statistics.blocks, statistics.border, result.merged_blocks,
+    std::fprintf(stderr, "knot: n %d blocks %d border %d delayed %d front %d neg %d zero %d u %g\n",
+                 *n, statistics.blocks, statistics.border, result.delayed_pivots,
                  result.largest_front, result.negative_eigenvalues, result.zero_pivots, cntl[0]);
 }
 

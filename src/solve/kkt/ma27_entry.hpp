@@ -35,7 +35,7 @@ namespace jumpopt::kkt {
 /// Statistics of the last factorization through jumpopt_kkt_ma27bd (for tests and benchmarks).
 struct Ma27Statistics {
   int factorizations = 0;  ///< since the process started
-  int merged_blocks = 0;   ///< in the last one
+  int delayed_pivots = 0;  ///< in the last one
   int largest_front = 0;   ///< in the last one
   int blocks = 0;          ///< of the last one's analysis
   int border = 0;          ///< of the last one's analysis
