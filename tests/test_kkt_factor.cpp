@@ -152,6 +152,7 @@ double relativeResidual(const MatrixXd& a, const VectorXd& x, const VectorXd& b)
 TEST(KktFactor, InertiaAndSolveMatchDenseOnRandomKkt) {
   std::mt19937 rng(7);
   int delayed = 0;
+  double worst = 0;
   for (int trial = 0; trial < 40; ++trial) {
     const int knots = 3 + trial % 9, nx = 2 + trial % 4, nc = 1 + trial % nx, design = trial % 3;
     const Kkt kkt = makeKkt(knots, nx, nc, design, trial % 2 == 0, rng);
@@ -162,11 +163,14 @@ TEST(KktFactor, InertiaAndSolveMatchDenseOnRandomKkt) {
     EXPECT_EQ(negative, negativeEigenvalues(kkt.a)) << "trial " << trial;
     delayed += jumpopt::kkt::lastMa27Statistics().delayed_pivots;
     const VectorXd b = VectorXd::Random(t.n);
-    EXPECT_LT(relativeResidual(kkt.a, session.solve(b), b), 1e-7) << "trial " << trial;
+    const double res = relativeResidual(kkt.a, session.solve(b), b);
+    worst = std::max(worst, res);
+    EXPECT_LT(res, 1e-7) << "trial " << trial;
   }
   // The saddle-point rows must have sent some pivots on to the next front: else delaying went
   // untested here.
   EXPECT_GT(delayed, 0);
+  std::printf("worst relative residual %.3g, %d delayed pivots\n", worst, delayed);
 }
 
 TEST(KktFactor, ZeroDiagonalChainNeedsTwoByTwoPivots) {

@@ -234,9 +234,7 @@ FactorResult BlockLdlt::factor(const double* values, double pivot_tolerance) {
   FactorResult result;
   if (s.n == 0) return result;
 
-  double largest = 0;
-  for (int e : entry_value_) largest = std::max(largest, std::abs(values[e]));
-  const double tiny = zero_pivot * largest;
+  const double tiny = zero_pivot;
   const double u = std::max(pivot_tolerance, 0.0);
 
   const int blocks = s.blockCount();

@@ -16,6 +16,7 @@
 /// ends in one dense factorization of the whole: slow, but never a wrong inertia.
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "block_structure.hpp"
@@ -25,7 +26,7 @@ namespace jumpopt::kkt {
 /// The outcome of one factorization.
 struct FactorResult {
   int negative_eigenvalues = 0;
-  /// Pivots judged zero (|pivot| at most `zero_pivot` times the largest entry): a singular matrix.
+  /// Pivots judged zero (|pivot| at most `zero_pivot`): a singular matrix.
   int zero_pivots = 0;
   int delayed_pivots = 0;  ///< candidates passed on to the next front, summed over the fronts
   int largest_front = 0;   ///< order of the largest dense front factored
@@ -49,11 +50,13 @@ class BlockLdlt {
   const BlockStructure& structure() const { return structure_; }
   int entryCount() const { return nz_; }
 
-  /// A pivot is zero when its magnitude is at most this times the matrix's largest entry: far
-  /// below rounding (ε ≈ 2.2e-16), so that only a pivot that is noise counts, as MA27 counts only
-  /// pivots below its CNTL(3) = 0. IPOPT's barrier terms make entries of 1e10 beside entries of
-  /// 1e-6 that are not noise.
-  static constexpr double zero_pivot = 1e-20;
+  /// A pivot is zero when its magnitude is at most this (absolute), as MA27 counts only pivots at
+  /// most its CNTL(3) = 0. Not relative to the matrix's largest entry: IPOPT's matrices put a
+  /// barrier term of 1e10 (or a Hessian regularization of 1e20 and more) beside a constraint
+  /// regularization −δc of 1e-10 that must count, and a relative test (1e-20 of the largest
+  /// entry) made the paper's N = 60 solve fail in restoration. A pivot of rounding noise is left
+  /// to IPOPT's inertia check, as with MA27.
+  static constexpr double zero_pivot = std::numeric_limits<double>::min();
 
   class Front;  ///< the dense front of the elimination (block_ldlt.cpp)
 
