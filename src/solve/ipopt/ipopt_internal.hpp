@@ -51,6 +51,10 @@ std::pair<SolveStatus, const char*> mapStatus(Ipopt::ApplicationReturnStatus sta
 /// JUMPOPT_LINEAR_SOLVER is "knot" or "mumps" (to run a whole test suite or benchmark on one).
 LinearSolver effectiveLinearSolver(LinearSolver requested);
 
+/// Whether JUMPOPT_LINEAR_SOLVER is "knot-only": the knot solver without the fallback to MUMPS,
+/// so that a test suite run on it shows the knot solver's own outcomes.
+bool knotFallbackDisabled();
+
 /// Hands the knot solver's MA27 entry points (src/solve/kkt/ma27_entry.hpp) to IPOPT's HSL
 /// loader, once a process, after which IPOPT's `linear_solver ma27` runs on it.
 void serveKnotSolverAsMa27();

@@ -167,9 +167,9 @@ struct IpoptSolver::Impl {
     if (linear_solver == LinearSolver::Mumps)
       return runOnce(problem, std::move(start), warm, allow_reoptimize);
     SolveResult knot = runOnce(problem, start, warm, allow_reoptimize);
-    if (knot.success() || knot.status == SolveStatus::TimeLimit ||
-        knot.status == SolveStatus::InvalidOption || knot.status == SolveStatus::InvalidProblem ||
-        knot.status == SolveStatus::CallbackError)
+    if (knot.success() || ipopt_internal::knotFallbackDisabled() ||
+        knot.status == SolveStatus::TimeLimit || knot.status == SolveStatus::InvalidOption ||
+        knot.status == SolveStatus::InvalidProblem || knot.status == SolveStatus::CallbackError)
       return knot;
     linear_solver = LinearSolver::Mumps;
     SolveResult mumps = runOnce(problem, std::move(start), warm, false);

@@ -12,9 +12,15 @@ namespace jumpopt::ipopt_internal {
 
 LinearSolver effectiveLinearSolver(LinearSolver requested) {
   const char* forced = std::getenv("JUMPOPT_LINEAR_SOLVER");
-  if (forced && std::strcmp(forced, "knot") == 0) return LinearSolver::Knot;
+  if (forced && (std::strcmp(forced, "knot") == 0 || std::strcmp(forced, "knot-only") == 0))
+    return LinearSolver::Knot;
   if (forced && std::strcmp(forced, "mumps") == 0) return LinearSolver::Mumps;
   return requested;
+}
+
+bool knotFallbackDisabled() {
+  const char* forced = std::getenv("JUMPOPT_LINEAR_SOLVER");
+  return forced && std::strcmp(forced, "knot-only") == 0;
 }
 
 void serveKnotSolverAsMa27() {
