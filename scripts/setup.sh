@@ -11,13 +11,13 @@ packages=(
   libeigen3-dev libboost-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   coinor-libipopt-dev
-  liblapack-dev libblas-dev       # the knot KKT solver (src/solve/kkt/): dsytrf, dgemm
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib  # python/, its tests
   liburdfdom-dev libtinyxml2-dev  # URDF import (urdfdom) and export (tinyxml2)
   gnuplot-nox fonts-dejavu-core  # the report's figures (jumpopt report), and their font
   chromium                       # the report tests render the HTML page headless
   libmujoco-dev libqhull-dev  # jumpopt::mujoco: MJCF export, `jumpopt validate`
   libmatio-dev python3-scipy  # jumpopt::mat: --mat (.mat results), and their scipy loadmat test
+  slurm-wlm munge             # tests/slurm: scripts/slurm/ on a single-node cluster
 )
 
 missing=()
