@@ -15,6 +15,7 @@
 #include "jumpopt/io/folder_lock.hpp"
 #include "jumpopt/io/text.hpp"
 #include "jumpopt/study/task_settings.hpp"
+#include "point_chains.hpp"
 
 namespace jumpopt::study {
 
@@ -317,36 +318,6 @@ class StudyRunState {
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 
-/// The blocks solved side by side in worker processes, rows recorded as they come.
-std::string runBlocksInWorkers(StudyRunState& state, const io::StopToken& stop) {
-  std::vector<std::vector<int>> blocks(state.workers());
-  for (int k : state.todo()) blocks[state.blockOf(k)].push_back(k);
-  blocks.erase(std::remove_if(blocks.begin(), blocks.end(),
-                              [](const auto& b) { return b.empty(); }),
-               blocks.end());
-  const RowWire wire = state.wire();
-  io::ProcessPoolJobs jobs;
-  jobs.count = static_cast<int>(blocks.size());
-  jobs.max_parallel = jobs.count;
-  jobs.run = [&](int job, const io::SendMessage& send, const io::StopToken& worker_stop) {
-    for (int k : blocks[job]) {
-      if (worker_stop.requested()) break;
-      if (!send(wire.encode(state.solvePoint(k)))) return 4;
-    }
-    return 0;
-  };
-  jobs.receive = [&](int, std::string_view payload) { state.record(wire.decode(payload)); };
-  const std::vector<std::string> failures = io::runInWorkerProcesses(jobs, stop);
-  std::string failure;
-  for (std::size_t b = 0; b < failures.size(); ++b) {
-    if (failures[b].empty()) continue;
-    if (!failure.empty()) failure += "; ";
-    failure += fmt::format("the worker for points {} to {}: {}", blocks[b].front(),
-                           blocks[b].back(), failures[b]);
-  }
-  return failure;
-}
-
 StudyPoints makePoints(const StudySetup& setup) {
   const int ways = (setup.varies.empty() ? 0 : 1) + (setup.sample > 0 ? 1 : 0) +
                    (setup.points_file.empty() ? 0 : 1);
@@ -379,12 +350,7 @@ StudyRequest prepareStudy(const StudySetup& setup) {
   StudyRequest request;
   request.file = loadTaskFile(setup.task_path);
   TaskFile& file = request.file;
-  if (setup.knots) file.task.knots = checkedWholeNumber("--knots", *setup.knots, 2, 2000);
-  if (setup.starts) checkedWholeNumber("--starts", *setup.starts, 1, 10000);
-  if (setup.print_level) checkedWholeNumber("--print-level", *setup.print_level, 0, 12);
-  if (setup.friction) applyGuideFriction(file, *setup.friction, "--friction");
-  applySettings(file, setup.sets, "--set");
-  applyMotorEnvelope(file.task, setup.motor_envelope, "--motor-envelope");
+  detail::applyRunOverrides(file, setup);
   request.points = makePoints(setup);
   for (const std::string& name : request.points.names) trajopt::checkSweepParameter(file, name);
   if (!setup.shard.empty()) {
@@ -398,11 +364,7 @@ StudyRequest prepareStudy(const StudySetup& setup) {
   columns.parameters = request.points.names;
   request.pareto = files::parseParetoSpec(setup.pareto, columns).text();
   request.fingerprint = trajopt::fingerprint(studyIdentity(setup, request));
-  request.point.solver = file.solver;
-  if (setup.print_level) request.point.solver->print_level = *setup.print_level;
-  if (setup.starts) request.point.starts = *setup.starts;
-  request.point.verify = !setup.no_verify;
-  request.point.multipliers = !setup.primal_only;
+  request.point = detail::runPointOptions(file, setup);
   request.cold = setup.cold;
   return request;
 }
@@ -411,15 +373,7 @@ StudyRun runStudy(const StudyRequest& request, const StudyRunOptions& options) {
   const io::FolderLock claim = io::FolderLock::claim(options.output);
   StudyRunState state(request, options);
   if (options.on_plan) options.on_plan(state.plan());
-  std::string worker_failure;
-  if (state.workers() == 1) {
-    for (int k : state.todo()) {
-      if (options.stop.requested()) break;
-      state.record(state.solvePoint(k));
-    }
-  } else {
-    worker_failure = runBlocksInWorkers(state, options.stop);
-  }
+  std::string worker_failure = detail::solveShardPoints(state, options.stop);
   return state.finish(std::move(worker_failure), options.stop.requested());
 }
 

@@ -17,6 +17,7 @@
 #include "jumpopt/io/number_text.hpp"
 #include "jumpopt/io/text.hpp"
 #include "jumpopt/study/task_settings.hpp"
+#include "point_chains.hpp"
 
 namespace jumpopt::study {
 
@@ -280,36 +281,6 @@ class SweepRunState {
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 
-/// The points of each block, each block solved in a worker process; rows recorded as they come.
-std::string runBlocksInWorkers(SweepRunState& state, const io::StopToken& stop) {
-  std::vector<std::vector<int>> blocks(state.workers());
-  for (int k : state.todo()) blocks[state.blockOf(k)].push_back(k);
-  blocks.erase(std::remove_if(blocks.begin(), blocks.end(),
-                              [](const auto& b) { return b.empty(); }),
-               blocks.end());
-  const RowWire wire = state.wire();
-  io::ProcessPoolJobs jobs;
-  jobs.count = static_cast<int>(blocks.size());
-  jobs.max_parallel = jobs.count;
-  jobs.run = [&](int job, const io::SendMessage& send, const io::StopToken& worker_stop) {
-    for (int k : blocks[job]) {
-      if (worker_stop.requested()) break;
-      if (!send(wire.encode(state.solvePoint(k)))) return 4;  // the parent stopped reading
-    }
-    return 0;
-  };
-  jobs.receive = [&](int, std::string_view payload) { state.record(wire.decode(payload)); };
-  const std::vector<std::string> failures = io::runInWorkerProcesses(jobs, stop);
-  std::string failure;
-  for (std::size_t b = 0; b < failures.size(); ++b) {
-    if (failures[b].empty()) continue;
-    if (!failure.empty()) failure += "; ";
-    failure += fmt::format("the worker for points {} to {}: {}", blocks[b].front(),
-                           blocks[b].back(), failures[b]);
-  }
-  return failure;
-}
-
 }  // namespace
 
 bool SweepRun::anySolved() const {
@@ -398,23 +369,14 @@ SweepRequest prepareSweep(const SweepSetup& setup) {
   SweepRequest request;
   request.file = loadTaskFile(setup.task_path);
   TaskFile& file = request.file;
-  if (setup.knots) file.task.knots = checkedWholeNumber("--knots", *setup.knots, 2, 2000);
-  if (setup.starts) checkedWholeNumber("--starts", *setup.starts, 1, 10000);
-  if (setup.print_level) checkedWholeNumber("--print-level", *setup.print_level, 0, 12);
-  if (setup.friction) applyGuideFriction(file, *setup.friction, "--friction");
-  applySettings(file, setup.sets, "--set");
-  applyMotorEnvelope(file.task, setup.motor_envelope, "--motor-envelope");
+  detail::applyRunOverrides(file, setup);
   if (setup.vary.empty())
     throw InputError("--vary", "", "expected NAME=START:STOP:STEP (see --help)");
   request.spec = trajopt::parseSweepSpec(setup.vary);
   if (!setup.shard.empty()) trajopt::parseShard(setup.shard, request.spec);
   trajopt::checkSweepParameter(file, request.spec.parameter);
   request.fingerprint = trajopt::fingerprint(sweepIdentity(setup, request));
-  request.point.solver = file.solver;
-  if (setup.print_level) request.point.solver->print_level = *setup.print_level;
-  if (setup.starts) request.point.starts = *setup.starts;
-  request.point.verify = !setup.no_verify;
-  request.point.multipliers = !setup.primal_only;
+  request.point = detail::runPointOptions(file, setup);
   request.cold = setup.cold;
   return request;
 }
@@ -423,15 +385,7 @@ SweepRun runSweep(const SweepRequest& request, const SweepRunOptions& options) {
   const io::FolderLock claim = io::FolderLock::claim(options.output);
   SweepRunState state(request, options);
   if (options.on_plan) options.on_plan(state.plan());
-  std::string worker_failure;
-  if (state.workers() == 1) {
-    for (int k : state.todo()) {
-      if (options.stop.requested()) break;
-      state.record(state.solvePoint(k));
-    }
-  } else {
-    worker_failure = runBlocksInWorkers(state, options.stop);
-  }
+  std::string worker_failure = detail::solveShardPoints(state, options.stop);
   return state.finish(std::move(worker_failure), options.stop.requested());
 }
 
