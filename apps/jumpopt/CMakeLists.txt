@@ -4,7 +4,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_executable(jumpopt main.cpp model_commands.cpp
   simulate_command.cpp search_command.cpp report_command.cpp solve_command.cpp sweep_command.cpp study_command.cpp
   text_parsing.cpp option_conflicts.cpp validate_command.cpp model_export_command.cpp urdf_flags.cpp
-  export_command.cpp)
+  export_command.cpp stop_signals.cpp)
 target_link_libraries(jumpopt PRIVATE jumpopt::core jumpopt::trajopt jumpopt::report jumpopt::urdf CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json jumpopt_warnings)
 if(TARGET jumpopt::mujoco)  # `jumpopt validate` and `model export --mjcf` (src/CMakeLists.txt)

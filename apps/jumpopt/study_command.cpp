@@ -5,8 +5,6 @@
 // a name.
 #include <unistd.h>
 
-#include <atomic>
-#include <csignal>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -21,6 +19,7 @@
 #include "jumpopt/io/folder_lock.hpp"
 #include "jumpopt/study/design_study.hpp"
 #include "option_conflicts.hpp"
+#include "stop_signals.hpp"
 
 namespace jumpopt::cli {
 
@@ -47,29 +46,6 @@ struct StudyMergeArgs {
   bool overwrite = false, no_report = false;
 };
 
-// SIGINT / SIGTERM: the first stops the study after the current point, a second ends the
-// process (every file is written atomically, so neither loses a finished point).
-std::atomic<bool> g_stop{false};
-volatile std::sig_atomic_t g_stop_signal = 0;
-
-extern "C" void onStudyStopSignal(int signal) {
-  g_stop_signal = signal;
-  g_stop.store(true);
-  std::signal(signal, SIG_DFL);
-}
-
-struct StopSignals {
-  StopSignals() {
-    g_stop.store(false);
-    std::signal(SIGINT, onStudyStopSignal);
-    std::signal(SIGTERM, onStudyStopSignal);
-  }
-  ~StopSignals() {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-  }
-};
-
 void printSummary(const files::StudyTable& table) {
   for (const study::SummaryLine& line : study::studySummaryLines(table))
     std::cout << fmt::format("{:<12}{}\n", line.label, line.text);
@@ -90,9 +66,11 @@ int runStudy(StudyArgs args) {
   options.retry_failed = args.retry_failed;
   options.simulation_files = args.simulation_files;
   options.processes = args.processes;
-  options.stop = io::StopToken(&g_stop);
+  options.stop = StopSignals::token();
   const bool tty = ::isatty(STDERR_FILENO) == 1;
-  const files::StudyTable header{study::toString(request.points.kind), request.points.names};
+  files::StudyTable header;
+  header.kind = study::toString(request.points.kind);
+  header.parameters = request.points.names;
   options.on_plan = [&](const study::SweepPlan& plan) {
     if (args.resume && plan.finished > 0)
       std::cerr << fmt::format("resuming: {} of this shard's {} points already finished\n",
@@ -121,7 +99,7 @@ int runStudy(StudyArgs args) {
     std::cerr << fmt::format(
         "jumpopt: study interrupted by signal {}: {} of this shard's {} points left; run the "
         "same command with --resume to continue\n",
-        static_cast<int>(g_stop_signal), run.left, run.plan.shard_points);
+        StopSignals::signal(), run.left, run.plan.shard_points);
     return kExitInterrupted;
   }
   if (!args.no_report) writeReportFor(args.output, "");

@@ -3,8 +3,6 @@
 // options, a progress display on stderr and the stop signals.
 #include <unistd.h>
 
-#include <atomic>
-#include <csignal>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -20,6 +18,7 @@
 #include "jumpopt/study/solve_summary.hpp"
 #include "jumpopt/study/sweep_runner.hpp"
 #include "option_conflicts.hpp"
+#include "stop_signals.hpp"
 
 namespace jumpopt::cli {
 
@@ -48,31 +47,6 @@ struct MergeArgs {
   bool overwrite = false;
   bool no_report = false;
   bool mat = false;
-};
-
-// SIGINT / SIGTERM: the first asks the sweep to stop after the current point; the handler then
-// restores the default action, so a second signal ends the process at once (which loses nothing
-// either, since every file is written atomically).
-std::atomic<bool> g_stop{false};
-volatile std::sig_atomic_t g_stop_signal = 0;
-
-extern "C" void onStopSignal(int signal) {
-  g_stop_signal = signal;
-  g_stop.store(true);
-  std::signal(signal, SIG_DFL);
-}
-
-struct StopSignals {
-  StopSignals() {
-    g_stop.store(false);
-    g_stop_signal = 0;
-    std::signal(SIGINT, onStopSignal);
-    std::signal(SIGTERM, onStopSignal);
-  }
-  ~StopSignals() {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-  }
 };
 
 /// Progress on stderr: one redrawn bar on a terminal, one line per point otherwise.
@@ -113,7 +87,7 @@ int runSweep(SweepArgs args) {
   options.retry_failed = args.retry_failed;
   options.simulation_files = args.simulation_files;
   options.processes = args.processes;
-  options.stop = io::StopToken(&g_stop);
+  options.stop = StopSignals::token();
   const bool tty = ::isatty(STDERR_FILENO) == 1;
   options.on_plan = [&](const study::SweepPlan& plan) {
     if (args.resume && plan.finished > 0)
@@ -143,7 +117,7 @@ int runSweep(SweepArgs args) {
     std::cerr << fmt::format(
         "jumpopt: sweep interrupted by signal {}: {} of this shard's {} points left; run the "
         "same command with --resume to continue\n",
-        static_cast<int>(g_stop_signal), run.left, run.plan.shard_points);
+        StopSignals::signal(), run.left, run.plan.shard_points);
     return kExitInterrupted;
   }
   if (!args.no_report) writeReportFor(dir.string(), "");
