@@ -118,6 +118,21 @@ TEST(UrdfErrors, AJointOrLinkNameWithAControlCharacterIsAnError) {
   EXPECT_HAS(errorOf(raw_cr), "the joint's name contains a control character");
 }
 
+TEST(UrdfErrors, ALinkNameWithAnEntityIsAnError) {
+  // fuzz_urdf (findings 8 and 10): tinyxml2 reads the child link "s&hank" as it is, urdfdom's XML
+  // parser as "shank", so urdfdom linked the links into a cycle the loop check had not seen, and
+  // leaked it. A joint's parent or child link with '&' is refused before urdfdom reads the file.
+  const std::string child = urdfWithJoint(
+      R"(<joint name="j" type="continuous"><parent link="base"/><child link="a&rm"/><axis xyz="0 1 0"/></joint>)");
+  EXPECT_HAS(errorOf(child), "robot.urdf: line 5: the joint's child link contains '&'");
+  const std::string parent = urdfWithJoint(
+      R"(<joint name="j" type="continuous"><parent link="b&amp;ase"/><child link="arm"/><axis xyz="0 1 0"/></joint>)");
+  EXPECT_HAS(errorOf(parent), "the joint's parent link contains '&'");
+  const std::string link =
+      urdfWithJoint(joint("continuous", R"(<axis xyz="0 1 0"/>)"), R"(<link name="t&amp;ip2"/>)");
+  EXPECT_HAS(errorOf(link), "the link's name contains '&'");
+}
+
 TEST(UrdfErrors, WhatUrdfdomRejectsIsQuoted) {
   const std::string missing_link = R"(<robot name="r"><link name="base"/>
     <joint name="j" type="fixed"><parent link="base"/><child link="nowhere"/></joint></robot>)";

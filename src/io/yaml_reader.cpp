@@ -322,8 +322,11 @@ YamlValue parseYamlDocument(const std::string& text, const std::string& file) {
     }
     if (documents.starts.size() > 1) {
       const YAML::Mark& mark = documents.starts[1];
-      const bool explicit_start =
-          mark.pos >= 0 && text.compare(static_cast<std::size_t>(mark.pos), 3, "---") == 0;
+      // yaml-cpp's mark may lie past the end of the text (fuzz_task_file: a file with NUL
+      // bytes, finding 9), where std::string::compare throws std::out_of_range.
+      const bool explicit_start = mark.pos >= 0 &&
+                                  static_cast<std::size_t>(mark.pos) <= text.size() &&
+                                  text.compare(static_cast<std::size_t>(mark.pos), 3, "---") == 0;
       throw InputError(file, "",
                        explicit_start
                            ? fmt::format("expected one YAML document, found a second one at {}",

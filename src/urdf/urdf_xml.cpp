@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <tinyxml2.h>
 
+#include <cstring>
 #include <sstream>
 
 #include "jumpopt/input_error.hpp"
@@ -189,17 +190,39 @@ void checkSingleParents(const XMLElement& robot, const std::string& file_label) 
 }
 
 // Joint and link names become the model's names (io/names.hpp), and urdfdom reads them with
-// another XML parser: tinyxml2 turns a carriage return in an attribute into a newline, urdfdom's
-// keeps it, so a name with control characters is not even the same name in both (fuzz_urdf: the
-// file's joint order then had no entry for a joint urdfdom named).
+// another XML parser, which does not always read an attribute as tinyxml2 does:
+//   - tinyxml2 turns a carriage return into a newline, urdfdom's parser keeps it, so the file's
+//     joint order had no entry for a joint urdfdom named (fuzz_urdf, finding 7);
+//   - an entity: tinyxml2 keeps "s&hank" as it is, urdfdom's parser reads "shank". Then urdfdom
+//     sees a graph the checks above have not seen, a cycle of links whose shared_ptrs it never
+//     frees when it gives up (findings 8 and 10). So no name, nor a joint's parent or child link,
+//     may contain '&', written or as "&amp;".
+std::string linkNameProblem(const char* name) {
+  if (std::string problem = io::nameProblem(name); !problem.empty()) return problem;
+  if (std::strchr(name, '&') != nullptr)
+    return "contains '&' (an XML entity, which jumpopt's two XML parsers read differently)";
+  return {};
+}
+
+void checkNameAttribute(const XMLElement& e, const char* attribute, const std::string& what,
+                        const std::string& file_label) {
+  const char* name = e.Attribute(attribute);
+  if (name == nullptr) return;  // urdfdom names these, or says what is missing
+  if (const std::string problem = linkNameProblem(name); !problem.empty())
+    throw InputError(file_label, fmt::format("line {}", e.GetLineNum()),
+                     fmt::format("the {} {}", what, problem));
+}
+
 void checkElementNames(const XMLElement& robot, const std::string& file_label) {
   for (const char* kind : {"joint", "link"}) {
-    for (const XMLElement* e = robot.FirstChildElement(kind); e; e = e->NextSiblingElement(kind)) {
-      const char* name = e->Attribute("name");
-      if (name == nullptr) continue;  // urdfdom names these
-      if (const std::string problem = io::nameProblem(name); !problem.empty())
-        throw InputError(file_label, fmt::format("line {}", e->GetLineNum()),
-                         fmt::format("the {}'s name {}", kind, problem));
+    for (const XMLElement* e = robot.FirstChildElement(kind); e; e = e->NextSiblingElement(kind))
+      checkNameAttribute(*e, "name", fmt::format("{}'s name", kind), file_label);
+  }
+  for (const XMLElement* j = robot.FirstChildElement("joint"); j;
+       j = j->NextSiblingElement("joint")) {
+    for (const char* end : {"parent", "child"}) {
+      if (const XMLElement* e = j->FirstChildElement(end))
+        checkNameAttribute(*e, "link", fmt::format("joint's {} link", end), file_label);
     }
   }
 }
@@ -216,10 +239,11 @@ EmbeddedData checkXmlAndReadEmbedded(const std::string& text, const std::string&
   if (robot == nullptr || std::string(robot->Name()) != "robot") {
     throw InputError(file_label, "", "not a URDF: the root element is not <robot>");
   }
+  // The names first: the loop check reads them as tinyxml2 does, urdfdom may not.
+  checkElementNames(*robot, file_label);
   checkSingleParents(*robot, file_label);
   const XMLElement* embedded = robot->FirstChildElement("jumpopt");
   EmbeddedData data = embedded ? EmbeddedReader(file_label).read(*embedded) : EmbeddedData{};
-  checkElementNames(*robot, file_label);
   for (const XMLElement* j = robot->FirstChildElement("joint"); j;
        j = j->NextSiblingElement("joint")) {
     if (j->Attribute("name"))
