@@ -1,9 +1,8 @@
-// Inputs that escaped their readers as something other than an InputError naming the file and
-// the field, found by the fuzz harnesses (docs/fuzzing.md, "Findings"): in result files a raw
-// nlohmann::type_error, or a cast of a double outside int's range to int (undefined behaviour:
-// UBSan's report under the fuzzers, an arbitrary count in a Release build), each the smallest
-// change of a seed file (fuzz/corpus/) that shows it; in a task file a raw std::out_of_range
-// (the fuzzer's own input, kept in the corpus).
+// Result-file inputs that escaped their readers as something other than an InputError naming
+// the file and the field, found while writing the fuzz harnesses (docs/fuzzing.md, "Findings"):
+// a raw nlohmann::type_error, or a cast of a double outside int's range to int (undefined
+// behaviour: UBSan's report under the fuzzers, an arbitrary count in a Release build). Each is the
+// smallest change of a seed file (fuzz/corpus/) that shows it.
 #include <filesystem>
 #include <string>
 
@@ -12,7 +11,6 @@
 #include "jumpopt/files/search_files.hpp"
 #include "jumpopt/files/solution_data.hpp"
 #include "jumpopt/files/sweep_files.hpp"
-#include "jumpopt/io/task_file.hpp"
 #include "test_support.hpp"
 
 namespace jumpopt {
@@ -132,18 +130,6 @@ TEST(FuzzFindings, SweepSummaryOfTheWrongShapeIsAnInputError) {
       written(dir, "sweep_summary.json", edited(seed, "\"refined\": false", "\"refined\": \"no\""));
   EXPECT_HAS(errorOf([&] { files::readSweepSummary(refined); }),
              "min_eta.refined.refined: expected true or false");
-}
-
-TEST(FuzzFindings, AYamlMarkPastTheEndOfTheTextIsAnInputError) {
-  // Finding 9: a task file with NUL bytes, where yaml-cpp marks a second document past the end of
-  // the text; parseYamlDocument's look for "---" there threw std::out_of_range.
-  const std::string text = test::readFile(kCorpus / "task_file/regression_yaml_mark_past_end.yaml");
-  try {
-    (void)parseTaskFile(text, "task.yaml", std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks");
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "task.yaml") << e.what();
-  }
 }
 
 }  // namespace

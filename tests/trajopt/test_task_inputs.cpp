@@ -77,6 +77,20 @@ TEST(TaskFileKeys, UnknownKeysInsideADesignValueAreErrors) {
   EXPECT_EQ(each.task.gear_ratio[1].initial, 30.0);
 }
 
+TEST(TaskFileKeys, AYamlMarkPastTheEndOfTheTextIsAnInputError) {
+  // Finding 9: a task file with NUL bytes, where yaml-cpp marks a second document past the end of
+  // the text; parseYamlDocument's look for "---" there threw std::out_of_range.
+  const std::string text =
+      test::readFile(std::filesystem::path(JUMPOPT_SOURCE_DIR) /
+                     "fuzz/corpus/task_file/regression_yaml_mark_past_end.yaml");
+  try {
+    (void)parseTaskFile(text, "task.yaml", std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "task.yaml") << e.what();
+  }
+}
+
 TEST(ObjectiveName, NamesEveryTermWithItsWeight) {
   const auto name = [](const std::string& text) {
     return files::objectiveName(parseTaskFile(text, "task.yaml", kRobots).task);
