@@ -162,6 +162,20 @@ TEST(UrdfErrors, TheJumpoptElementNamesItsLineAndAttribute) {
       urdfWithJoint(joint("continuous", R"(<axis xyz="0 1 0"/>)"),
                     "<jumpopt><motor joint=\"j\" gear_ratio=\"x\"/></jumpopt>");
   EXPECT_HAS(errorOf(motor), "(line 7).gear_ratio: expected a finite number, got 'x'");
+  // A second element for the same joint, link or axis would replace the first without a word.
+  const std::string m =
+      R"(<motor joint="j" gear_ratio="24" tau_max="0.4" omega_c="1700" omega_max="1900"/>)";
+  EXPECT_HAS(errorOf(urdfWithJoint(joint("continuous", R"(<axis xyz="0 1 0"/>)"),
+                                   "<jumpopt>\n" + m + "\n" + m + "\n</jumpopt>\n")),
+             "(line 9).joint: a second <motor> for 'j' (the first is on line 8)");
+  EXPECT_HAS(errorOf(urdfWithJoint(joint("continuous", R"(<axis xyz="0 1 0"/>)"),
+                                   "<jumpopt><link name=\"arm\" length=\"0.2\"/>"
+                                   "<link name=\"arm\" length=\"0.3\"/></jumpopt>")),
+             ".name: a second <link> for 'arm'");
+  EXPECT_HAS(errorOf(urdfWithJoint(joint("continuous", R"(<axis xyz="0 1 0"/>)"),
+                                   "<jumpopt><coordinate axis=\"x\" mode=\"free\"/>"
+                                   "<coordinate axis=\"x\" mode=\"fixed\"/></jumpopt>")),
+             ".axis: a second <coordinate> for 'x'");
 }
 
 TEST(UrdfErrors, OptionsNamingWhatTheUrdfDoesNotHave) {

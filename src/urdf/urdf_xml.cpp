@@ -125,18 +125,33 @@ class EmbeddedReader {
                                 "along -z), got {}",
                                 *data.gravity));
     }
+    // A second element for the same axis, joint or link would silently replace the first.
+    std::map<std::string, int> first_line;
+    const auto once = [&](const XMLElement& e, const char* attribute, const std::string& key) {
+      const auto [it, inserted] =
+          first_line.emplace(std::string(e.Name()) + ":" + key, e.GetLineNum());
+      if (!inserted)
+        throw error(e, attribute,
+                    fmt::format("a second <{}> for '{}' (the first is on line {})", e.Name(), key,
+                                it->second));
+    };
     for (const XMLElement* e = root.FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string tag = e->Name();
       if (tag == "coordinate") {
         const std::string axis = text(*e, "axis");
         const int index = axis == "x" ? 0 : axis == "z" ? 1 : axis == "alpha" ? 2 : -1;
         if (index < 0) throw error(*e, "axis", "expected x | z | alpha");
+        once(*e, "axis", axis);
         if (!data.base) data.base.emplace();
         (*data.base)[index] = coordinate(*e);
       } else if (tag == "motor") {
-        data.motors[text(*e, "joint")] = motor(*e);
+        const std::string joint = text(*e, "joint");
+        once(*e, "joint", joint);
+        data.motors[joint] = motor(*e);
       } else if (tag == "link") {
-        data.link_lengths[text(*e, "name")] = number(*e, "length");
+        const std::string link = text(*e, "name");
+        once(*e, "name", link);
+        data.link_lengths[link] = number(*e, "length");
       } else if (tag == "foot") {
         data.feet.push_back(foot(*e));
       } else {
