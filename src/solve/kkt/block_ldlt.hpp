@@ -5,12 +5,12 @@
 /// method reads off it.
 ///
 /// A frontal elimination along the chain: the front holds the pivots still to be eliminated
-/// (block k and any delayed from before), the next block and the border, as one dense matrix. Its
-/// candidates are eliminated one 1×1 or 2×2 pivot at a time (Bunch–Kaufman's two kinds), each
-/// chosen for the smallest largest multiplier and accepted only if its multipliers stay within
-/// 1/u, u being the pivot tolerance (MA27's threshold test; 2×2 as in MA57). A candidate that no
-/// pivot can take yet (a constraint row whose variables are in the next block, say) is delayed:
-/// it stays in the front and becomes a candidate of the next block. What is left when the chain
+/// (block k and any delayed from before), what block k reaches of the next block, and the border,
+/// as one dense matrix (dense_front.hpp). Its candidates are eliminated by 1×1 or 2×2 pivots
+/// (Bunch–Kaufman's two kinds), each accepted only if its multipliers stay within 1/u, u being the
+/// pivot tolerance (MA27's threshold test; 2×2 as in MA57), their updates applied in panels. A
+/// candidate that no pivot can take yet (a constraint row whose variables are in the next block,
+/// say) is delayed: it stays in the front and becomes a candidate of the next block. What is left when the chain
 /// ends is eliminated with the border, where every pivot above rounding is taken. Each pivot is a
 /// congruence, so by Sylvester's law the inertia is exact; a matrix on which delaying never helps
 /// ends in one dense factorization of the whole: slow, but never a wrong inertia.
@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "block_structure.hpp"
+#include "dense_front.hpp"
 
 namespace jumpopt::kkt {
 
@@ -58,8 +59,6 @@ class BlockLdlt {
   /// to IPOPT's inertia check, as with MA27.
   static constexpr double zero_pivot = std::numeric_limits<double>::min();
 
-  class Front;  ///< the dense front of the elimination (block_ldlt.cpp)
-
  private:
   /// One front's eliminated pivots. Its variables (original rows) are front_vars_[vars, vars +
   /// size), the pivots first; its panel (size × pivots, column-major) holds in column j the pivot
@@ -70,16 +69,18 @@ class BlockLdlt {
     std::size_t vars, panel, kinds;
   };
 
-  void assemble(Front& front, int owner, const double* values) const;
-  void eliminate(Front& front, int candidates, bool last, double u, double tiny,
+  void findReach();
+  void assemble(DenseFront& front, int owner, const double* values) const;
+  void eliminate(DenseFront& front, int candidates, bool last, double u, double tiny,
                  FactorResult& result);
-  void record(const Front& front, int pivots);
 
   BlockStructure structure_;
   int nz_ = 0;
   /// Entries grouped by the block in which they are assembled (the border's own last):
   /// entry_begin_[k] .. entry_begin_[k + 1] index entry_value_, entry_row_, entry_col_ (positions).
   std::vector<int> entry_begin_, entry_value_, entry_row_, entry_col_;
+  /// Block k's front holds of block k + 1 the positions reach_[reach_begin_[k], reach_begin_[k + 1]).
+  std::vector<int> reach_begin_, reach_;
 
   std::vector<Eliminated> fronts_;
   std::vector<int> front_vars_;
