@@ -173,6 +173,83 @@ TEST(KktFactor, InertiaAndSolveMatchDenseOnRandomKkt) {
   std::printf("worst relative residual %.3g, %d delayed pivots\n", worst, delayed);
 }
 
+TEST(KktFactor, WideFrontsMatchDenseAtEveryPivotTolerance) {
+  // Fronts of up to about 150 variables with more candidates than one window of pivots (32), so
+  // that the window grows and the panel's product updates the other candidates, and the rest of
+  // each front (the next block and the border) is updated by one product at the end. The panels
+  // mix 1×1 and 2×2 pivots (the zero-diagonal constraint rows), and u = 0.1 and 0.5 make the
+  // threshold test reject enough pivots to delay some to the next front.
+  std::mt19937 rng(13);
+  int delayed = 0, largest = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const int knots = 4 + trial % 4, nx = 10 + 6 * (trial % 6), nc = 3 + trial % 8;
+    const int design = trial % 4;
+    const Kkt kkt = makeKkt(knots, nx, std::min(nc, nx), design, trial % 3 == 0, rng);
+    const Triplets t = toTriplets(kkt.a, kkt.pattern, rng);
+    const int expected = negativeEigenvalues(kkt.a);
+    for (double u : {1e-8, 0.1, 0.5}) {
+      Ma27Session session(t);
+      int negative = -1, rank = -1;
+      ASSERT_EQ(session.factor(u, negative, rank), 0) << "trial " << trial << " u " << u;
+      EXPECT_EQ(negative, expected) << "trial " << trial << " u " << u;
+      delayed += jumpopt::kkt::lastMa27Statistics().delayed_pivots;
+      largest = std::max(largest, jumpopt::kkt::lastMa27Statistics().largest_front);
+      const VectorXd b = VectorXd::Random(t.n);
+      EXPECT_LT(relativeResidual(kkt.a, session.solve(b), b), 1e-7)
+          << "trial " << trial << " u " << u;
+    }
+  }
+  EXPECT_GT(delayed, 0);
+  EXPECT_GE(largest, 80);  // else no front had candidates beyond the first window of 32
+}
+
+TEST(KktFactor, BorderTakesTheDesignRowsNotAKnotsDenseRows) {
+  // A chain of knots whose variables each meet a few others of their knot and of the next one
+  // (the sparse rows of a KKT matrix) with, at every knot, one dense constraint row over that
+  // knot's and the next knot's variables (like a wide robot's dynamics row), and two design
+  // variables that meet every knot. Both kinds have degrees far above the median (82 and n − 1
+  // against about 14); only the design variables reach along the whole chain, and only they
+  // belong in the border, which every front carries.
+  std::mt19937 rng(17);
+  std::normal_distribution<double> normal;
+  const int knots = 12, nx = 40, design = 2;
+  const int dense_rows = knots - 1, n = knots * nx + dense_rows + design;
+  MatrixXd a = MatrixXd::Zero(n, n), pattern = MatrixXd::Zero(n, n);
+  auto put = [&](int i, int j, double v) {
+    a(i, j) = a(j, i) = v;
+    pattern(i, j) = pattern(j, i) = 1;
+  };
+  std::uniform_int_distribution<int> pick(0, nx - 1);
+  for (int k = 0; k < knots; ++k)
+    for (int i = 0; i < nx; ++i) {
+      const int v = k * nx + i;
+      put(v, v, 4.0 + normal(rng));
+      for (int c = 0; c < 3; ++c) {
+        const int w = k * nx + pick(rng);
+        if (w != v) put(v, w, 0.3 * normal(rng));
+      }
+      if (k + 1 < knots)
+        for (int c = 0; c < 2; ++c) put(v, (k + 1) * nx + pick(rng), 0.3 * normal(rng));
+    }
+  for (int k = 0; k + 1 < knots; ++k) {
+    const int row = knots * nx + k;
+    for (int j = 0; j < 2 * nx; ++j) put(row, k * nx + j, normal(rng));
+    pattern(row, row) = 1;
+  }
+  for (int d = 0; d < design; ++d) {
+    const int col = n - design + d;
+    for (int i = 0; i < n; ++i) put(i, col, i == col ? 1.0 + normal(rng) : 0.1 * normal(rng));
+  }
+  const Triplets t = toTriplets(a, pattern, rng);
+  Ma27Session session(t);
+  int negative = -1, rank = -1;
+  ASSERT_EQ(session.factor(1e-8, negative, rank), 0);
+  EXPECT_EQ(jumpopt::kkt::lastMa27Statistics().border, design);
+  EXPECT_EQ(negative, negativeEigenvalues(a));
+  const VectorXd b = VectorXd::Random(n);
+  EXPECT_LT(relativeResidual(a, session.solve(b), b), 1e-7);
+}
+
 TEST(KktFactor, ZeroDiagonalChainNeedsTwoByTwoPivots) {
   // The path graph with a zero diagonal: every 1×1 pivot is zero; an even order is nonsingular
   // (eigenvalues 2 cos(kπ/(n+1)), half of them negative).

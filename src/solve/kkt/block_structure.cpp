@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <functional>
 #include <queue>
+#include <utility>
 
 namespace jumpopt::kkt {
 namespace {
@@ -24,27 +26,21 @@ std::vector<std::vector<int>> adjacency(int n, int nz, const int* rows, const in
   return adj;
 }
 
-/// The border: rows whose degree is far above the typical row's. A knot's variables meet a few
-/// dozen others; a design variable meets every knot, so its degree grows with the knot count. The
-/// factor 4 over the median and the floor of 24 keep a knot's own rows out of the border at every
-/// knot count; at most about √n rows are taken (the border is factored densely), highest first.
-std::vector<bool> findBorder(const std::vector<std::vector<int>>& adj) {
+/// The border's candidates: rows whose degree is far above the typical row's. A knot's variables
+/// meet a few dozen others; a design variable meets every knot, so its degree grows with the knot
+/// count. The factor 4 over the median and the floor of 24 keep most of a knot's own rows out;
+/// the rows of a wide robot's dynamics (a mass matrix's row meets every coordinate of two knots
+/// and their midpoint) can still pass, which keepFarReaching sorts out.
+std::vector<bool> highDegreeRows(const std::vector<std::vector<int>>& adj) {
   const int n = static_cast<int>(adj.size());
   std::vector<int> degree(n);
   for (int i = 0; i < n; ++i) degree[i] = static_cast<int>(adj[i].size());
   std::vector<int> sorted = degree;
   std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
   const int threshold = std::max(24, 4 * sorted[n / 2]);
-  std::vector<int> candidates;
-  for (int i = 0; i < n; ++i)
-    if (degree[i] > threshold) candidates.push_back(i);
-  std::sort(candidates.begin(), candidates.end(),
-            [&](int a, int b) { return degree[a] > degree[b]; });
-  const auto limit = static_cast<std::size_t>(2 * std::sqrt(static_cast<double>(n)) + 1);
-  if (candidates.size() > limit) candidates.resize(limit);
-  std::vector<bool> border(n, false);
-  for (int i : candidates) border[i] = true;
-  return border;
+  std::vector<bool> high(n, false);
+  for (int i = 0; i < n; ++i) high[i] = degree[i] > threshold;
+  return high;
 }
 
 /// Breadth-first levels from `root` over the non-border rows; returns the last row reached (a
@@ -92,6 +88,40 @@ std::vector<int> reverseCuthillMcKee(const std::vector<std::vector<int>>& adj,
   return order;
 }
 
+/// The border: of the high-degree rows, those whose neighbours in the chain (ordered without any
+/// of them) lie far apart. A design variable meets every knot, so its neighbours span the chain;
+/// a knot's own dense row meets its knot and the next, a span like an ordinary row's. A row kept
+/// in the chain widens the fronts over its span; one in the border widens every front by one. So
+/// a row goes to the border when its span exceeds four times the median row's (the band), and at
+/// most about 2√n rows do, widest first (the border's own factor is dense).
+std::vector<bool> keepFarReaching(const std::vector<std::vector<int>>& adj,
+                                  const std::vector<bool>& high, const std::vector<int>& order) {
+  const int n = static_cast<int>(adj.size());
+  std::vector<int> position(n, -1);
+  for (int p = 0; p < static_cast<int>(order.size()); ++p) position[order[p]] = p;
+  auto span = [&](int i) {
+    int first = n, last = -1;
+    for (int j : adj[i])
+      if (position[j] >= 0)
+        first = std::min(first, position[j]), last = std::max(last, position[j]);
+    return last >= first ? last - first : 0;
+  };
+  std::vector<int> spans;
+  for (int i : order) spans.push_back(span(i));
+  if (spans.empty()) return high;
+  std::nth_element(spans.begin(), spans.begin() + spans.size() / 2, spans.end());
+  const int band = std::max(1, spans[spans.size() / 2]);
+  std::vector<std::pair<int, int>> wide;  // (span, row)
+  for (int i = 0; i < n; ++i)
+    if (high[i] && span(i) > 4 * band) wide.emplace_back(span(i), i);
+  std::sort(wide.begin(), wide.end(), std::greater<>());
+  const auto limit = static_cast<std::size_t>(2 * std::sqrt(static_cast<double>(n)) + 1);
+  if (wide.size() > limit) wide.resize(limit);
+  std::vector<bool> border(n, false);
+  for (const auto& [width, i] : wide) border[i] = true;
+  return border;
+}
+
 /// Cuts the chain [0, chain_size) so that the entries of block k reach at most into block k + 1.
 /// reach[p]: the last chain position coupled to position p (p itself if none later). Blocks are
 /// at least `min_block` long: smaller ones would cost more in calls than they save in flops.
@@ -124,7 +154,10 @@ BlockStructure analyseStructure(int n, int nz, const int* rows, const int* cols)
     return s;
   }
   const auto adj = adjacency(n, nz, rows, cols);
-  const std::vector<bool> border = findBorder(adj);
+  // Ordered twice: once without the high-degree rows to measure their spans, once without the
+  // border found from them.
+  const std::vector<bool> high = highDegreeRows(adj);
+  const std::vector<bool> border = keepFarReaching(adj, high, reverseCuthillMcKee(adj, high));
   s.order = reverseCuthillMcKee(adj, border);
   s.chain_size = static_cast<int>(s.order.size());
   for (int i = 0; i < n; ++i)
