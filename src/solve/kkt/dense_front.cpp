@@ -49,25 +49,39 @@ struct Choice {
 /// looking for a better one: the search over every candidate costs as much as the update.
 constexpr double kGoodPivot = 0.6404;
 
-/// Largest |entry| of column j among rows [from, size), leaving out rows j and `skip`. Rows
-/// before j are read along row j of the lower triangle, the others down column j.
-double columnMax(const DenseFront& f, int j, int from, int skip) {
-  double largest = 0;
-  for (int i = from; i < j; ++i)
-    if (i != skip) largest = std::max(largest, std::abs(f.lower(j, i)));
+/// The two largest |entries| of a column (its diagonal left out) and the row of the largest:
+/// the largest without any one row, as MA57's 2×2 test needs it, without a second pass.
+struct ColumnPeak {
+  double first = 0, second = 0;
+  int row = -1;
+  double without(int r) const { return r == row ? second : first; }
+};
+
+/// The peak of column j among rows [from, size). Rows before j are read along row j of the lower
+/// triangle, the others down column j.
+ColumnPeak columnPeak(const DenseFront& f, int j, int from) {
+  ColumnPeak peak;
+  auto add = [&](int i, double v) {
+    if (v > peak.first) {
+      peak.second = peak.first, peak.first = v, peak.row = i;
+    } else if (v > peak.second) {
+      peak.second = v;
+    }
+  };
+  for (int i = from; i < j; ++i) add(i, std::abs(f.lower(j, i)));
   const double* column = f.column(j);
-  for (int i = std::max(from, j + 1); i < f.size(); ++i)
-    if (i != skip) largest = std::max(largest, std::abs(column[i]));
-  return largest;
+  for (int i = std::max(from, j + 1); i < f.size(); ++i) add(i, std::abs(column[i]));
+  return peak;
 }
 
 /// The quality of the 2×2 pivot (j, r), or -1 if its determinant is at most `tiny` relative to
 /// it. MA57's test: |D⁻¹| (max of column j, max of column r), both without the pair's own rows.
-double twoByTwoQuality(const DenseFront& f, int j, int r, int from, double tiny) {
+double twoByTwoQuality(const DenseFront& f, int j, int r, const ColumnPeak& pj,
+                       const ColumnPeak& pr, double tiny) {
   const double a = f.at(j, j), b = f.at(r, j), c = f.at(r, r), det = a * c - b * b;
   const double largest = std::abs(a + c) / 2 + std::hypot((a - c) / 2, b);
   if (largest <= 0 || std::abs(det) / largest <= tiny) return -1;
-  const double mj = columnMax(f, j, from, r), mr = columnMax(f, r, from, j);
+  const double mj = pj.without(r), mr = pr.without(j);
   const double m1 = (std::abs(c) * mj + std::abs(b) * mr) / std::abs(det);
   const double m2 = (std::abs(b) * mj + std::abs(a) * mr) / std::abs(det);
   const double worst = std::max(m1, m2);
@@ -76,13 +90,15 @@ double twoByTwoQuality(const DenseFront& f, int j, int r, int from, double tiny)
 
 /// A pivot among candidates [e, p): the first 1×1 at least kGoodPivot, else the best 1×1 or, where
 /// a diagonal is too small against its column, a 2×2 with the candidate it is most coupled to.
-/// Pivots whose magnitude (a 2×2's smaller eigenvalue) is at most `tiny` are never chosen.
-Choice choosePivot(const DenseFront& f, int e, int p, double tiny) {
+/// Pivots whose magnitude (a 2×2's smaller eigenvalue) is at most `tiny` are never chosen. Each
+/// candidate's column is read once (`peaks`, a scratch vector).
+Choice choosePivot(const DenseFront& f, int e, int p, double tiny, std::vector<ColumnPeak>& peaks) {
   Choice best;
+  peaks.resize(p - e);
   for (int j = e; j < p; ++j) {
-    const double d = std::abs(f.lower(j, j));
+    peaks[j - e] = columnPeak(f, j, e);
+    const double d = std::abs(f.lower(j, j)), cmax = peaks[j - e].first;
     if (d <= tiny) continue;
-    const double cmax = columnMax(f, j, e, -1);
     const double q = cmax > 0 ? d / cmax : std::numeric_limits<double>::infinity();
     if (q >= kGoodPivot) return {j, -1, q};
     if (q > best.quality) best = {j, -1, q};
@@ -93,7 +109,7 @@ Choice choosePivot(const DenseFront& f, int e, int p, double tiny) {
     for (int i = e; i < p; ++i)
       if (i != j && std::abs(f.at(i, j)) > coupling) coupling = std::abs(f.at(i, j)), r = i;
     if (r < 0) continue;
-    const double q = twoByTwoQuality(f, j, r, e, tiny);
+    const double q = twoByTwoQuality(f, j, r, peaks[j - e], peaks[r - e], tiny);
     if (q > best.quality) best = {std::min(j, r), std::max(j, r), q};
     if (q >= kGoodPivot) break;
   }
@@ -174,11 +190,12 @@ PivotCounts eliminatePivots(DenseFront& front, int candidates, bool take_all, do
   const int p = candidates;
   const std::size_t kinds_begin = kinds.size();
   std::vector<double> scratch_u, scratch_v;
+  std::vector<ColumnPeak> peaks;
   PivotCounts counts;
   int& e = counts.pivots;
   int window = std::min(p, kPanel), applied = 0;
   while (e < p) {
-    const Choice c = choosePivot(front, e, window, tiny);
+    const Choice c = choosePivot(front, e, window, tiny, peaks);
     if (c.first < 0 || (!take_all && c.quality < u)) {
       if (window == p) break;
       applyPivots(front, applied, e, window, p, kinds.data() + kinds_begin);
