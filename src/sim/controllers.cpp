@@ -98,9 +98,11 @@ SampledTorque::SampledTorque(std::vector<double> times, Eigen::MatrixXd values, 
     : times_(std::move(times)), values_(std::move(values)), zero_after_end_(zero_after_end) {
   if (times_.empty() || static_cast<Eigen::Index>(times_.size()) != values_.rows())
     throw std::invalid_argument("sampled torque: expected one row of values per sample time");
+  // A time given twice is a step (a contact sequence's boundary, whose two knots share a time):
+  // the interpolant takes the later row from that time on, and never divides by the zero gap.
   for (std::size_t i = 1; i < times_.size(); ++i)
-    if (!(times_[i] > times_[i - 1]))
-      throw std::invalid_argument("sampled torque: sample times must increase strictly");
+    if (!(times_[i] >= times_[i - 1]))
+      throw std::invalid_argument("sampled torque: sample times must not decrease");
 }
 
 ActuatorVector<double> SampledTorque::torque(double t, const State&) const {
@@ -188,9 +190,13 @@ PlanTracking::PlanTracking(const Model& model, std::unique_ptr<Controller> feedf
     throw std::invalid_argument("plan tracking: expected actuators x knots joint angles and rates");
   if (kp_.size() != na || kd_.size() != na)
     throw std::invalid_argument("plan tracking: expected one kp and one kd per actuator");
+  // As SampledTorque's: a repeated time is a step of the reference (a touch-down's velocity
+  // jump); the Hermite interval used at t always has t_{i-1} <= t < t_i, so a positive length.
   for (std::size_t i = 1; i < time_.size(); ++i)
-    if (!(time_[i] > time_[i - 1]))
-      throw std::invalid_argument("plan tracking: knot times must increase strictly");
+    if (!(time_[i] >= time_[i - 1]))
+      throw std::invalid_argument("plan tracking: knot times must not decrease");
+  if (!(time_.back() > time_.front()) || !(time_[time_.size() - 1] > time_[time_.size() - 2]))
+    throw std::invalid_argument("plan tracking: the last knot must come after the one before it");
 }
 
 void PlanTracking::reference(double t, ActuatorVector<double>& theta,

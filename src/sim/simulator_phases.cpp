@@ -85,7 +85,9 @@ void Run::startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, Ode
   // The controller's clock runs from the start of a stance (or a flight), not of each phase: a
   // foot that lifts off or lands while others stay down, or a rail that sticks, continues the
   // same stance; restarting the clock there replayed a multi-foot plan from its first torque.
-  if (!phase_started_ || kind != previous_kind) phase_start_ = t;
+  // Without restarts (a sequence's absolute time) the first phase's start, t = 0, stays.
+  if (!phase_started_ || (kind != previous_kind && options_.restart_controller_clock))
+    phase_start_ = t;
   phase_started_ = true;
 
   // Targets: stance feet stay where they are now, guides at their values, rails where they began.

@@ -85,7 +85,8 @@ std::vector<double> pushDirections(const Model& model, const State& stance_state
 /// held (or zero, as chosen), before the first the first value.
 class SampledTorque final : public Controller {
  public:
-  /// `values`: one row per sample time, one column per actuator. Times strictly increasing.
+  /// `values`: one row per sample time, one column per actuator. Times non-decreasing; a time
+  /// given twice is a step, the later row's value from that time on.
   SampledTorque(std::vector<double> times, Eigen::MatrixXd values, bool zero_after_end = false);
   ActuatorVector<double> torque(double phase_time, const State& state) const override;
   std::string describe() const override;
@@ -142,7 +143,9 @@ class JointPd final : public Controller {
 /// simulator clamps the sum to the motor envelope like every other request.
 class PlanTracking final : public Controller {
  public:
-  /// `feedforward`: the planned torque law (owned). `knot_time`: strictly increasing. `theta`,
+  /// `feedforward`: the planned torque law (owned). `knot_time`: non-decreasing (a time given
+  /// twice is a step of the reference, the later knot's from that time on), the last two
+  /// distinct. `theta`,
   /// `theta_dot`: actuators x knots (the actuated joints' rows of the plan). `kp`, `kd`: one gain
   /// per actuator.
   PlanTracking(const Model& model, std::unique_ptr<Controller> feedforward,

@@ -85,6 +85,12 @@ struct SimulationOptions {
   /// steps at the knots saves those retries (17 % of the evaluations of the 50-jump gait) and is
   /// more accurate, not less. false: steps cross the breaks (as before this option).
   bool step_to_breaks = true;
+  /// true: the stance controller's clock restarts at every touch-down and the flight
+  /// controller's at every take-off (a stance plan replayed from its first knot at each landing).
+  /// false: both see the time since the run's start, through every event: a contact sequence's
+  /// plan (trajopt::verifySequence) is indexed by the sequence's one clock, which events do not
+  /// restart.
+  bool restart_controller_clock = true;
 };
 
 enum class PhaseKind { Stance, Flight };
@@ -175,7 +181,8 @@ struct SimulationResult {
 /// jumps ≥ 1) and for controllers whose torque vector does not match the robot's actuators.
 /// Simulates from `initial` with the listed feet in stance (they are held where they are; use
 /// placeStance... helpers to put them on the ground first). The stance controller's clock
-/// restarts at every touch-down, the flight controller's at every take-off.
+/// restarts at every touch-down, the flight controller's at every take-off, unless
+/// options.restart_controller_clock is false.
 SimulationResult simulate(const Model& model, const State& initial,
                           const std::vector<int>& initial_stance, const Controller& stance,
                           const Controller& flight, const SimulationOptions& options = {});
