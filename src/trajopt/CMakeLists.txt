@@ -26,6 +26,7 @@ add_library(jumpopt_trajopt
   sequence/sequence_terms.cpp
   sequence/sequence_rows.cpp
   sequence/sequence_problem.cpp
+  sequence/sequence_solver.cpp
   layout.cpp
   design.cpp
   initial_guess.cpp

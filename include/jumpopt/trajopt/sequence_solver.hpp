@@ -1,0 +1,90 @@
+#pragma once
+/// @file
+/// Solving a contact sequence (JumpTask::phases, issue 21) as one library call, as solveJump
+/// does for a single stance: the SequenceProblem solved by an NLP solver (IPOPT with the task
+/// file's options by default) from one or several guesses, the best start kept, and the figures a
+/// user reads off a plan (distance, flight time, apex, energy, the phases' durations).
+///
+/// The simulator's check of the plan (open loop and with joint tracking) is built apart
+/// (issue 21, `verifySequence`); SequenceResult::verification is where its verdict goes, and the
+/// status and exit code already read it.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "jumpopt/solve/ipopt_solver.hpp"
+#include "jumpopt/solve/nlp_solver.hpp"
+#include "jumpopt/solve/result.hpp"
+#include "jumpopt/solve/solver_options.hpp"
+#include "jumpopt/trajopt/jump_solver.hpp"
+#include "jumpopt/trajopt/sequence_problem.hpp"
+
+namespace jumpopt::trajopt {
+
+struct SequenceSolveOptions {
+  /// The solver-independent options of every start's solve.
+  SolverOptions solver;
+  /// The NLP solver of every start (IPOPT with default IpoptOptions unless set; a task file's
+  /// are sequenceSolveOptions()'s). Must not be null.
+  std::shared_ptr<const NlpSolver> nlp_solver = std::make_shared<const IpoptNlpSolver>();
+  /// One start per entry: SequenceProblem::guess(flight_speed) [m/s], solved one after the
+  /// other (IPOPT with Debian's MUMPS is one solve at a time per process). Must not be empty.
+  std::vector<double> flight_speeds{0.5};
+};
+
+/// The guesses' flight speeds of `starts` starts: 0.5, 1.0, 1.5, ... m/s (the first is
+/// SequenceProblem::guess's default, so one start is the plain guess). The two-DOF leg's longest
+/// forward jump flies at 1.8 m/s, so a few starts span slow to fast flights.
+std::vector<double> multistartFlightSpeeds(int starts);
+
+/// The figures of a plan, computed from its knots.
+struct SequenceFigures {
+  double distance = 0.0;     ///< the body's x at the last knot minus at the first [m]
+  double flight_time = 0.0;  ///< the flight phases' durations summed [s]
+  double apex = 0.0;         ///< the body's highest z at the knots [m]
+  /// ∫ |τ θ̇| dt by the trapezoid rule on each phase's knots, over the actuators [J]: the
+  /// mechanical energy of eq. (13) over the whole sequence.
+  double energy = 0.0;
+  std::vector<double> durations;  ///< T_p per phase [s] (SequencePlan::durations)
+};
+
+/// The figures of a plan of `task` (NaN distance or apex when the body's x or z is no
+/// coordinate).
+SequenceFigures sequenceFigures(const JumpTask& task, const SequencePlan& plan);
+
+/// One start of a multistart.
+struct SequenceStart {
+  double flight_speed = 0.0;  ///< its guess's [m/s]
+  SolveStatus status = SolveStatus::NotSolved;
+  int iterations = 0;
+  double wall_time = 0.0;  ///< [s]
+  double objective = 0.0;
+  double constraint_violation = 0.0;
+};
+
+struct SequenceResult {
+  SolveResult result;  ///< of the best start (its last iterate in `plan` if every start failed)
+  SequencePlan plan;
+  SequenceFigures figures;
+  int best_start = 0;
+  int converged_starts = 0;  ///< starts whose solve succeeded
+  std::vector<SequenceStart> starts;
+  int variables = 0, constraints = 0;  ///< the NLP's size
+  /// The simulator's verdict on the plan: NotRun until verifySequence (issue 21, built apart) is
+  /// wired in; a Contradicted verdict makes the status "contradicted" and the CLI exit 3.
+  VerificationStatus verification = VerificationStatus::NotRun;
+  std::string verification_reason;  ///< why the simulation contradicts the plan; "" otherwise
+  bool success() const { return result.success(); }
+  bool contradicted() const {
+    return success() && verification == VerificationStatus::Contradicted;
+  }
+  /// "solved", "contradicted", or the solver status's name (SolveStatus).
+  std::string statusText() const;
+};
+
+/// Solves a task of two or more phases. Throws InputError for a task SequenceProblem cannot
+/// transcribe (naming the field), std::invalid_argument for options without a solver or a start;
+/// a failed solve is a value (result.status), with the best start's last iterate as the plan.
+SequenceResult solveSequence(const JumpTask& task, const SequenceSolveOptions& options = {});
+
+}  // namespace jumpopt::trajopt
