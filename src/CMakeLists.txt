@@ -24,6 +24,7 @@ add_library(jumpopt_core
   files/study_files.cpp
   files/csv_table.cpp
   files/solution_reader.cpp
+  files/sequence_reader.cpp
   io/csv.cpp
   io/text.cpp
   io/names.cpp

@@ -38,6 +38,7 @@ add_library(jumpopt_trajopt
   start_processes.cpp
   sweep.cpp
   ../files/solution_files.cpp
+  ../files/sequence_files.cpp
   ../study/verified_solve.cpp
   ../study/sweep_runner.cpp
   ../study/design_points.cpp
