@@ -68,6 +68,7 @@ add_library(jumpopt_report STATIC
   report/summary.cpp
   report/summary_gait.cpp
   report/summary_solution.cpp
+  report/sequence.cpp
   report/terrain.cpp
   report/timeline.cpp
 )

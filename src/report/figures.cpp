@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "figure_helpers.hpp"
+#include "jumpopt/report/sequence.hpp"
 
 namespace jumpopt::report {
 
@@ -26,8 +27,10 @@ std::vector<Figure> buildFigures(const ResultFolder& folder, const Model* model,
       folder.simulation && folder.simulation->samples() ? &*folder.simulation : nullptr;
   if (folder.simulation && !sim)
     notes.push_back("simulation.json has no history samples: no time histories");
-  const SolutionData* sol =
-      folder.solution && !folder.solution->t.empty() ? &*folder.solution : nullptr;
+  const std::optional<SolutionData> plan = sequencePlanOf(folder);  // a sequence's knots
+  const SolutionData* sol = folder.solution && !folder.solution->t.empty() ? &*folder.solution
+                            : plan && !plan->t.empty()                     ? &*plan
+                                                                           : nullptr;
   auto add = [&](Figure f) {
     if (!f.name.empty()) figures.push_back(std::move(f));
   };

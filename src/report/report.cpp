@@ -22,6 +22,7 @@
 #include "jumpopt/report/figures.hpp"
 #include "jumpopt/report/gnuplot.hpp"
 #include "jumpopt/report/results.hpp"
+#include "jumpopt/report/sequence.hpp"
 #include "jumpopt/report/summary.hpp"
 #include "jumpopt/report/terrain.hpp"
 
@@ -224,7 +225,8 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
   else
     files.notes.push_back("no robot file (DIR/robot.yaml or --robot): the robot is not drawn");
   const SimulationData* sim = folder.simulation ? &*folder.simulation : nullptr;
-  const SolutionData* sol = folder.solution ? &*folder.solution : nullptr;
+  const std::optional<SolutionData> plan = sequencePlanOf(folder);  // a sequence's knots
+  const SolutionData* sol = folder.solution ? &*folder.solution : plan ? &*plan : nullptr;
   if (model) {
     for (const std::string& robot :
          {sim ? sim->robot : std::string(), sol ? sol->robot : std::string()})
@@ -310,6 +312,12 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
       }
       animation =
           animationData(*model, t, q, sim && sim->samples() ? sim : nullptr, ground, apex, label);
+      // A planned sequence plays with its own phases, named as the task names them.
+      if (!(sim && sim->samples()) && folder.sequence) {
+        animation["phases"] = json::array();
+        for (const PhaseInterval& p : sequencePhaseIntervals(*folder.sequence))
+          animation["phases"].push_back({p.start, p.end, p.label});
+      }
     }
   }
   if (animation.is_null())

@@ -60,6 +60,7 @@ ResultFolder loadResultFolder(const std::filesystem::path& dir) {
   if (has("search.json")) folder.search = files::readSearchJson(dir / "search.json");
   if (has("solution.json")) folder.solution = files::readSolutionJson(dir / "solution.json");
   if (has("sweep.csv")) folder.sweep = files::readSweepCsv(dir / "sweep.csv");
+  if (has("sequence.json")) folder.sequence = files::readSequenceJson(dir / "sequence.json");
   if (has("study.csv")) folder.study = files::readStudyCsv(dir / "study.csv");
   if (has("mujoco.csv")) folder.mujoco = loadMujocoTrajectory(dir / "mujoco.csv");
   return folder;

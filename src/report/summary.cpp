@@ -9,6 +9,7 @@
 
 #include "jumpopt/io/escape.hpp"
 #include "jumpopt/report/drawing.hpp"
+#include "jumpopt/report/sequence.hpp"
 #include "summary_cells.hpp"
 
 namespace jumpopt::report {
@@ -139,9 +140,10 @@ SummaryTable studyTable(const files::StudyTable& s) {
 std::vector<SummaryTable> summaryTables(const ResultFolder& folder, const Model* model) {
   std::vector<SummaryTable> tables;
   const SimulationData* sim = folder.simulation ? &*folder.simulation : nullptr;
+  if (folder.sequence) tables.push_back(sequenceTable(*folder.sequence));
   if (folder.solution)
     tables.push_back(solutionTable(*folder.solution, sim, model));
-  else if (sim)
+  else if (sim && !folder.sequence)
     tables.push_back(simulationTable(*sim, model));
   if (folder.search) tables.push_back(searchTable(*folder.search));
   if (folder.sweep) tables.push_back(sweepTable(*folder.sweep));

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "jumpopt/report/sequence.hpp"
+
 namespace jumpopt::report {
 
 std::vector<PhaseInterval> phaseIntervals(const ResultFolder& folder) {
@@ -13,6 +15,7 @@ std::vector<PhaseInterval> phaseIntervals(const ResultFolder& folder) {
     }
     return out;
   }
+  if (folder.sequence) return sequencePhaseIntervals(*folder.sequence);  // a planned sequence
   if (folder.solution && folder.solution->t.size() >= 2)
     out.push_back({folder.solution->t.front(), folder.solution->t.back(), "stance", "stance"});
   return out;

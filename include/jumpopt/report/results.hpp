@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "jumpopt/files/search_files.hpp"
+#include "jumpopt/files/sequence_data.hpp"
 #include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/files/solution_data.hpp"
 #include "jumpopt/files/study_files.hpp"
@@ -51,9 +52,12 @@ struct ResultFolder {
   std::optional<SearchData> search;
   std::optional<SolutionData> solution;
   std::optional<SweepData> sweep;
-  std::optional<files::StudyTable> study;  ///< study.csv (files::readStudyCsv)
-  std::optional<MujocoTrajectory> mujoco;  ///< drawn with the others, not reported alone
-  bool empty() const { return !simulation && !search && !solution && !sweep && !study; }
+  std::optional<files::StudyTable> study;       ///< study.csv (files::readStudyCsv)
+  std::optional<files::SequenceData> sequence;  ///< sequence.json (files::readSequenceJson)
+  std::optional<MujocoTrajectory> mujoco;       ///< drawn with the others, not reported alone
+  bool empty() const {
+    return !simulation && !search && !solution && !sweep && !study && !sequence;
+  }
 };
 
 /// Loads every known result file in `dir`; throws InputError if `dir` is not a directory.
