@@ -2,7 +2,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 # main.cpp parses the command line; each *_commands.cpp holds one family of subcommands.
 add_executable(jumpopt main.cpp model_commands.cpp
-  simulate_command.cpp search_command.cpp report_command.cpp solve_command.cpp sweep_command.cpp study_command.cpp
+  simulate_command.cpp search_command.cpp report_command.cpp solve_command.cpp solve_sequence.cpp sweep_command.cpp study_command.cpp
   text_parsing.cpp option_conflicts.cpp validate_command.cpp model_export_command.cpp urdf_flags.cpp
   export_command.cpp stop_signals.cpp)
 target_link_libraries(jumpopt PRIVATE jumpopt::core jumpopt::trajopt jumpopt::report jumpopt::urdf CLI11::CLI11 fmt::fmt

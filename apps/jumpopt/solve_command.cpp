@@ -27,6 +27,7 @@
 #include "jumpopt/study/verified_solve.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
 #include "option_conflicts.hpp"
+#include "solve_sequence.hpp"
 
 namespace jumpopt::cli {
 
@@ -84,6 +85,9 @@ int runSolve(const SolveArgs& args) {
   trajopt::JumpTask& task = file.task;
   if (args.knots != cli::kNotGiven)
     task.knots = study::checkedWholeNumber("--knots", args.knots, 2, 2000);
+  // A sequence (issue 21): --knots is every phase's N.
+  if (args.knots != cli::kNotGiven)
+    for (trajopt::ContactPhase& phase : task.phases) phase.knots = task.knots;
   if (args.order != cli::kNotGiven)
     task.order = study::checkedWholeNumber("--order", args.order, 0, 2000);
   if (!args.transcription.empty()) {
@@ -102,6 +106,10 @@ int runSolve(const SolveArgs& args) {
   study::applyMotorEnvelope(task, args.motor_envelope, "--motor-envelope");
   if (args.friction) study::applyGuideFriction(file, *args.friction, "--friction");
   study::applySettings(file, args.sets, "--set");
+  if (task.isSequence())
+    return runSequenceSolve(file,
+                            {args.output, args.starts, args.print_level, !args.warm_start.empty(),
+                             args.mat, args.no_report, args.accept_unverified});
   study::VerifiedSolveOptions verified = study::optionsFor(file);
   trajopt::JumpSolveOptions& options = verified.solve;
   if (args.print_level != cli::kNotGiven)

@@ -3,8 +3,8 @@
 # hold), and the landing stance, which starts with the plastic touch-down impact (eq. 35) and
 # ends at rest (q' = 0). The objective is the body's x at the end; the tie-break keeps the
 # flight's torques, which the distance hardly sees, from wandering.
-# Solved by jumpopt::trajopt::SequenceProblem (tests/trajopt/test_sequence_nlp.cpp); the CLI's
-# solve, the verification and the report of sequences are not built yet.
+# `jumpopt solve` solves it (trajopt::solveSequence; --knots 7 for a run of seconds) and writes
+# sequence.json and the report; the simulator's check of sequences is not built yet.
 robot: ../../robots/two_dof_leg.yaml
 phases:
   - {name: push, contacts: [foot], duration: {min: 0.05, max: 0.3, initial: 0.12}, knots: 15}

@@ -45,6 +45,7 @@ add_library(jumpopt_trajopt
   ../study/design_study.cpp
   ../study/task_settings.cpp
   ../study/solve_summary.cpp
+  ../study/sequence_solve.cpp
   ../io/task_file.cpp
 )
 add_library(jumpopt::trajopt ALIAS jumpopt_trajopt)

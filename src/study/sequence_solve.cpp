@@ -1,0 +1,87 @@
+// `jumpopt solve` on a sequence task: its options, result folder, summary and exit code.
+#include "jumpopt/study/sequence_solve.hpp"
+
+#include <fmt/format.h>
+
+#include "jumpopt/files/result_folder.hpp"
+#include "jumpopt/files/sequence_files.hpp"
+#include "jumpopt/io/folder_lock.hpp"
+#include "jumpopt/trajopt/contact_phases.hpp"
+
+namespace jumpopt::study {
+
+trajopt::SequenceSolveOptions sequenceSolveOptions(const TaskFile& file) {
+  trajopt::SequenceSolveOptions options;
+  options.solver = file.solver;
+  options.nlp_solver = std::make_shared<const IpoptNlpSolver>(file.ipopt);
+  options.flight_speeds = trajopt::multistartFlightSpeeds(file.starts);
+  return options;
+}
+
+void writeSequenceFolder(const std::filesystem::path& dir, const TaskFile& file,
+                         const trajopt::SequenceResult& result) {
+  const io::FolderLock claim = io::FolderLock::claim(dir);
+  files::writeSequenceFiles(dir, file.task, result);
+  files::copyRobotFile(file.robot_path, dir);
+}
+
+std::vector<SummaryLine> sequenceSummaryLines(const TaskFile& file,
+                                              const trajopt::SequenceResult& s) {
+  const trajopt::JumpTask& task = file.task;
+  const trajopt::SequenceFigures& f = s.figures;
+  std::vector<SummaryLine> out;
+  out.push_back(
+      {"task", fmt::format("{} ({} phases, {} knots, {} variables, {} constraints)", task.name,
+                           task.phases.size(), s.plan.t.size(), s.variables, s.constraints)});
+  out.push_back(
+      {"status", fmt::format("{} ({}), {} iterations, {:.1f} s", s.statusText(),
+                             s.result.solver_status, s.result.iterations, s.result.wall_time)});
+  if (!s.result.message.empty() && !s.success()) out.push_back({"message", s.result.message});
+  out.push_back({"objective", fmt::format("{:.6f} = {}", s.result.objective,
+                                          files::sequenceObjectiveName(task))});
+  out.push_back(
+      {"distance", fmt::format("{:.4f} m (the body's x, last knot - first)", f.distance)});
+  out.push_back({"flight", fmt::format("{:.1f} ms", 1e3 * f.flight_time)});
+  out.push_back({"apex", fmt::format("{:.4f} m (the body's highest z at the knots)", f.apex)});
+  out.push_back(
+      {"energy", fmt::format("{:.4f} J (eq. 13, |tau thetadot| on the knots)", f.energy)});
+  for (std::size_t p = 0; p < f.durations.size() && p < task.phases.size(); ++p)
+    out.push_back(
+        {"phase",
+         fmt::format("{}: {:.1f} ms, {} {}", trajopt::phaseLabel(task.phases, static_cast<int>(p)),
+                     1e3 * f.durations[p], task.phases[p].isFlight() ? "flight" : "on",
+                     task.phases[p].isFlight()
+                         ? std::string()
+                         : trajopt::contactNames(task.model, task.phases[p].contacts))});
+  out.push_back(
+      {"starts", fmt::format("{} of {} converged, best start {} (flight speed {:g} m/s)",
+                             s.converged_starts, s.starts.size(), s.best_start,
+                             s.starts.empty() ? 0.0 : s.starts[s.best_start].flight_speed)});
+  out.push_back(
+      {"verdict", s.verification == trajopt::VerificationStatus::NotRun
+                      ? std::string("not run (the sequence's simulation is not built)")
+                      : std::string(trajopt::toString(s.verification)) +
+                            (s.verification_reason.empty() ? "" : ": " + s.verification_reason)});
+  return out;
+}
+
+int sequenceExitCode(const trajopt::SequenceResult& s, bool accept_unverified,
+                     std::string& message) {
+  message.clear();
+  if (!s.success()) {
+    message = fmt::format("the solve failed: {} ({}){}", s.statusText(), s.result.solver_status,
+                          s.result.message.empty() ? "" : ": " + s.result.message);
+    return 1;
+  }
+  if (!s.contradicted()) return 0;
+  if (accept_unverified) {
+    message = "the simulation contradicts the plan (" + s.verification_reason +
+              "); accepted (--accept-unverified)";
+    return 0;
+  }
+  message = "the simulation contradicts the plan: " + s.verification_reason +
+            " (pass --accept-unverified to accept it)";
+  return 3;
+}
+
+}  // namespace jumpopt::study
