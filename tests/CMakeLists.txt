@@ -4,7 +4,8 @@ find_package(Boost 1.74 REQUIRED)
 include(GoogleTest)
 
 set(JUMPOPT_LONG_TESTS test_gait_nlp test_jump_energy)
-set(JUMPOPT_MIXED_TESTS test_jump_solve test_jump_problem test_sweep test_sequence_nlp)
+set(JUMPOPT_MIXED_TESTS test_jump_solve test_jump_problem test_sweep test_sequence_nlp
+    test_sequence_solve)
 # Executables the sanitized stage does not build: those of long tests only (it runs no long
 # test), and the browser test, whose time (19 s there) is Chromium's, which is not instrumented,
 # rendering a page that the other report tests write under the sanitizers.
@@ -128,6 +129,9 @@ if(JUMPOPT_BUILD_IPOPT)
   foreach(source ${trajopt_tests})
     jumpopt_add_test_file(${source} jumpopt::trajopt)
   endforeach()
+  if(TARGET test_sequence_solve)  # it writes a sequence's report too
+    target_link_libraries(test_sequence_solve PRIVATE jumpopt::report)
+  endif()
 endif()
 
 # Packaging: install this build tree into a fresh prefix and build tests/consumer against it with

@@ -1,0 +1,316 @@
+// The product surface of a contact sequence (issue 21): solveSequence's status, multistart and
+// figures, the result files' round trip and their reader on hostile input, the CLI's exit codes
+// (study/sequence_solve.hpp) and report, and a one-phase `phases:` task on today's path.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "../test_support.hpp"
+#include "jumpopt/files/sequence_data.hpp"
+#include "jumpopt/files/sequence_files.hpp"
+#include "jumpopt/io/task_file.hpp"
+#include "jumpopt/report/gnuplot.hpp"
+#include "jumpopt/report/report.hpp"
+#include "jumpopt/study/sequence_solve.hpp"
+#include "jumpopt/trajopt/contact_phases.hpp"
+#include "jumpopt/trajopt/jump_solver.hpp"
+#include "jumpopt/trajopt/sequence_solver.hpp"
+
+namespace jumpopt::trajopt {
+namespace {
+
+const std::string kExamples = std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/";
+
+/// The forward jump with 7 knots a phase (S = 5 < N − 1 still): the same sequence, small
+/// enough to solve in seconds.
+TaskFile shortForwardJump() {
+  TaskFile file = loadTaskFile(kExamples + "two_dof_leg_forward_jump.yaml");
+  for (ContactPhase& phase : file.task.phases) phase.knots = 7;
+  return file;
+}
+
+/// One solve of the short forward jump, from two starts, shared by the tests below.
+class SequenceSolve : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    file_ = new TaskFile(shortForwardJump());
+    SequenceSolveOptions options = study::sequenceSolveOptions(*file_);
+    options.flight_speeds = multistartFlightSpeeds(2);
+    result_ = new SequenceResult(solveSequence(file_->task, options));
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete file_;
+  }
+  static TaskFile* file_;
+  static SequenceResult* result_;
+};
+TaskFile* SequenceSolve::file_ = nullptr;
+SequenceResult* SequenceSolve::result_ = nullptr;
+
+TEST_F(SequenceSolve, ConvergesAndReportsItsFigures) {
+  const SequenceResult& r = *result_;
+  ASSERT_TRUE(r.success()) << r.statusText() << ": " << r.result.message;
+  EXPECT_EQ(r.statusText(), "solved");
+  ASSERT_EQ(r.starts.size(), 2u);
+  EXPECT_EQ(r.starts[0].flight_speed, 0.5);
+  EXPECT_EQ(r.starts[1].flight_speed, 1.0);
+  EXPECT_GE(r.converged_starts, 1);
+  EXPECT_EQ(r.starts[r.best_start].status, SolveStatus::Success);
+  EXPECT_EQ(r.result.iterations, r.starts[r.best_start].iterations);
+  // The best start is the one of least objective among the converged ones.
+  for (const SequenceStart& s : r.starts) {
+    if (s.status == SolveStatus::Success) {
+      EXPECT_GE(s.objective, r.result.objective);
+    }
+  }
+  const PhaseKnots knots(file_->task.phases);
+  ASSERT_EQ(static_cast<int>(r.plan.t.size()), knots.totalKnots());
+  // It jumps forward (a stance-only plan ends where it starts); the flight time is the flight
+  // phase's duration, the apex above the start's height, the energy positive.
+  const int ix = file_->task.model.bodyIndex(BodyAxis::X);
+  const int iz = file_->task.model.bodyIndex(BodyAxis::Z);
+  EXPECT_GT(r.figures.distance, 0.1);
+  EXPECT_EQ(r.figures.distance, r.plan.q(knots.totalKnots() - 1, ix) - r.plan.q(0, ix));
+  EXPECT_EQ(r.figures.flight_time, r.plan.durations[1]);
+  EXPECT_GE(r.figures.apex, r.plan.q(0, iz));
+  EXPECT_GT(r.figures.energy, 0.0);
+  EXPECT_EQ(r.figures.durations, r.plan.durations);
+  EXPECT_EQ(r.verification, VerificationStatus::NotRun);
+  std::printf(
+      "short forward jump: %.4f m, flight %.1f ms, %d of %zu starts, %d iterations, %.2f s\n",
+      r.figures.distance, 1e3 * r.figures.flight_time, r.converged_starts, r.starts.size(),
+      r.result.iterations, r.result.wall_time);
+}
+
+TEST(SequencePlanFigures, EnergyIsTheTrapezoidRulePhaseByPhase) {
+  // A plan with known values: one actuator at τ = 2 N m, its joint at θ̇ = 3 rad/s in the first
+  // phase and 0 in the second: |τ θ̇| = 6 W for the first phase's T = 0.1 s, so 0.6 J exactly
+  // (up to rounding of the sum), and nothing from the second phase or across the boundary.
+  TaskFile file = shortForwardJump();
+  const JumpTask& task = file.task;
+  const PhaseKnots knots(task.phases);
+  SequencePlan plan;
+  plan.durations = {0.1, 0.2, 0.3};
+  plan.t = knots.knotTimes(plan.durations);
+  const int n = task.model.dof(), count = knots.totalKnots();
+  plan.q = Eigen::MatrixXd::Zero(count, n);
+  plan.qd = Eigen::MatrixXd::Zero(count, n);
+  plan.tau = Eigen::MatrixXd::Zero(count, task.actuatorCount());
+  const int joint = task.model.joints[task.model.actuatedJoints()[0]].index;
+  for (int k = 0; k < count; ++k) {
+    plan.phase.push_back(knots.phaseOf(k));
+    plan.tau(k, 0) = 2.0;
+    if (knots.phaseOf(k) == 0) plan.qd(k, joint) = 3.0;
+  }
+  const SequenceFigures f = sequenceFigures(task, plan);
+  EXPECT_NEAR(f.energy, 0.6, 1e-12);
+  EXPECT_EQ(f.flight_time, 0.2);
+}
+
+TEST_F(SequenceSolve, ResultFilesReadBackExactly) {
+  const std::filesystem::path dir = test::freshDir("sequence_round_trip");
+  study::writeSequenceFolder(dir, *file_, *result_);
+  const SequenceResult& r = *result_;
+  const Model& model = file_->task.model;
+  const files::SequenceData d = files::readSequenceJson(dir / "sequence.json");
+  EXPECT_EQ(d.robot, model.name);
+  EXPECT_EQ(d.status, "solved");
+  EXPECT_EQ(d.verification_status, "not run");
+  EXPECT_EQ(d.iterations, r.result.iterations);
+  EXPECT_EQ(d.objective, r.result.objective);
+  EXPECT_EQ(d.solve_time_s, r.result.wall_time);
+  EXPECT_EQ(d.distance_m, r.figures.distance);
+  EXPECT_EQ(d.flight_time_s, r.figures.flight_time);
+  EXPECT_EQ(d.apex_m, r.figures.apex);
+  EXPECT_EQ(d.energy_J, r.figures.energy);
+  EXPECT_EQ(d.best_start, r.best_start);
+  EXPECT_EQ(d.converged_starts, r.converged_starts);
+  EXPECT_EQ(d.variables, r.variables);
+  EXPECT_EQ(d.constraints, r.constraints);
+  ASSERT_EQ(d.phases.size(), 3u);
+  EXPECT_EQ(d.phases[0].name, "push");
+  EXPECT_EQ(d.phases[0].contacts, std::vector<std::string>{"foot"});
+  EXPECT_TRUE(d.phases[1].isFlight());
+  for (std::size_t p = 0; p < 3; ++p) EXPECT_EQ(d.phases[p].duration_s, r.plan.durations[p]);
+  ASSERT_EQ(d.starts.size(), r.starts.size());
+  EXPECT_EQ(d.starts[1].flight_speed, r.starts[1].flight_speed);
+  EXPECT_EQ(d.starts[1].objective, r.starts[1].objective);
+  EXPECT_EQ(d.t, r.plan.t);
+  EXPECT_EQ(d.phase, r.plan.phase);
+  const files::CsvTable csv = files::readSequenceKnotsCsv(dir / "sequence_knots.csv");
+  ASSERT_EQ(csv.rows, r.plan.t.size());
+  EXPECT_EQ(csv.column("t", ""), r.plan.t);
+  const std::vector<std::string> coordinates = model.coordinateNames();
+  for (int k = 0; k < static_cast<int>(r.plan.t.size()); ++k) {
+    EXPECT_EQ(csv.column("phase", "")[k], r.plan.phase[k]);
+    for (int i = 0; i < model.dof(); ++i) {
+      EXPECT_EQ(d.q.at(coordinates[i])[k], r.plan.q(k, i));
+      EXPECT_EQ(d.qd.at(coordinates[i])[k], r.plan.qd(k, i));
+      EXPECT_EQ(csv.column("q." + coordinates[i], "")[k], r.plan.q(k, i));
+      EXPECT_EQ(csv.column("qd." + coordinates[i], "")[k], r.plan.qd(k, i));
+    }
+    for (int a = 0; a < model.actuatorCount(); ++a) {
+      const std::string name = model.joints[model.actuatedJoints()[a]].name;
+      EXPECT_EQ(d.tau.at(name)[k], r.plan.tau(k, a));
+      EXPECT_EQ(csv.column("tau." + name, "")[k], r.plan.tau(k, a));
+    }
+  }
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "robot.yaml"));
+}
+
+/// sequence.json with `edit` applied to its text, read: the reader's error.
+std::string errorOfEdited(const std::filesystem::path& good, const std::string& from,
+                          const std::string& to) {
+  std::string text = test::readFile(good);
+  const auto at = text.find(from);
+  if (at == std::string::npos) return "the test's text '" + from + "' is not in the file";
+  text.replace(at, from.size(), to);
+  const std::filesystem::path bad = good.parent_path() / "edited.json";
+  std::ofstream(bad, std::ios::binary) << text;
+  return test::errorOf([&] { files::readSequenceJson(bad); });
+}
+
+TEST_F(SequenceSolve, ReaderNamesTheFileAndFieldOfHostileInput) {
+  const std::filesystem::path dir = test::freshDir("sequence_hostile");
+  study::writeSequenceFolder(dir, *file_, *result_);
+  const std::filesystem::path good = dir / "sequence.json";
+  struct Case {
+    std::string from, to, field;
+  };
+  const Case cases[] = {
+      {"\"jumpopt-sequence\"", "\"jumpopt-solution\"", "format"},
+      {"\"version\": 1", "\"version\": 2", "version"},
+      {"\"name\": \"push\"", "\"name\": \"pu\\u0007sh\"", "phases[0].name"},
+      {"\"name\": \"push\"", "\"name\": 5", "phases[0].name"},
+      {"\"knots\": 7", "\"knots\": 8", "phases[0].knots"},
+      {"\"knots\": 7", "\"knots\": 1", "phases[0].knots"},
+      {"\"contacts\": [\n        \"foot\"", "\"contacts\": [\n        7", "phases[0].contacts"},
+      {"\"phase\": [\n      0", "\"phase\": [\n      3", "knots.phase[0]"},
+      {"\"phase\": [\n      0", "\"phase\": [\n      0.5", "knots.phase[0]"},
+      {"\"phase\": [\n      0,\n      0", "\"phase\": [\n      1,\n      0", "knots.phase[1]"},
+      {"\"t\": [", "\"t\": \"x\", \"t0\": [", "knots.t"},
+      {"\"status\": \"not run\"", "\"status\": \"fine\"", "summary.verification.status"},
+      {"\"converged_starts\": ", "\"converged_starts\": 0.5, \"x\": ", "summary.converged_starts"},
+  };
+  for (const Case& c : cases) {
+    const std::string error = errorOfEdited(good, c.from, c.to);
+    EXPECT_NE(error.find("edited.json"), std::string::npos) << c.to << ": " << error;
+    EXPECT_NE(error.find(c.field), std::string::npos) << c.to << ": " << error;
+  }
+  // Not JSON, and a truncated file: errors naming the file, never a crash.
+  const std::filesystem::path bad = dir / "bad.json";
+  std::ofstream(bad, std::ios::binary) << test::readFile(good).substr(0, 300);
+  EXPECT_NE(test::errorOf([&] { files::readSequenceJson(bad); }).find("bad.json"),
+            std::string::npos);
+  // A knots table of another format.
+  std::ofstream(dir / "k.csv", std::ios::binary) << "# format: jumpopt-knots, version 1\nt\n0\n";
+  EXPECT_NE(test::errorOf([&] { files::readSequenceKnotsCsv(dir / "k.csv"); }).find("line 1"),
+            std::string::npos);
+}
+
+TEST_F(SequenceSolve, ReportPlaysTheSequenceWithItsPhases) {
+  const std::filesystem::path dir = test::freshDir("sequence_report");
+  study::writeSequenceFolder(dir, *file_, *result_);
+  report::ReportFiles written;
+  try {
+    written = report::writeReport(dir);
+  } catch (const report::GnuplotMissing& e) {
+    GTEST_SKIP() << e.what();
+  }
+  const std::string html = test::readFile(written.html);
+  // The summary table of a sequence, the animation with the phases by name, the time plots.
+  EXPECT_NE(html.find("sequence of 3 phases"), std::string::npos);
+  EXPECT_NE(html.find("push (foot)"), std::string::npos);
+  EXPECT_NE(html.find("land (foot)"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "figures" / "joint_angles.svg"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "figures" / "torque.svg"));
+}
+
+TEST(SequenceExitCode, FollowsTheStatusAndTheVerdict) {
+  SequenceResult r;
+  std::string message;
+  r.result.status = SolveStatus::IterationLimit;
+  r.result.solver_status = "Maximum_Iterations_Exceeded";
+  EXPECT_EQ(study::sequenceExitCode(r, false, message), 1);
+  EXPECT_NE(message.find("IterationLimit"), std::string::npos) << message;
+  EXPECT_EQ(study::sequenceExitCode(r, true, message), 1);  // accepting a verdict is no pass
+  r.result.status = SolveStatus::Success;
+  EXPECT_EQ(study::sequenceExitCode(r, false, message), 0);
+  EXPECT_EQ(message, "");
+  r.verification = VerificationStatus::Contradicted;
+  r.verification_reason = "landing: 5 cm from the plan";
+  EXPECT_EQ(r.statusText(), "contradicted");
+  EXPECT_EQ(study::sequenceExitCode(r, false, message), 3);
+  EXPECT_NE(message.find("landing: 5 cm"), std::string::npos) << message;
+  EXPECT_EQ(study::sequenceExitCode(r, true, message), 0);
+  EXPECT_NE(message.find("accepted"), std::string::npos) << message;
+  r.verification = VerificationStatus::Verified;
+  EXPECT_EQ(study::sequenceExitCode(r, false, message), 0);
+}
+
+TEST(SequenceOptions, FromTheTaskFile) {
+  TaskFile file = shortForwardJump();
+  file.starts = 3;
+  const SequenceSolveOptions options = study::sequenceSolveOptions(file);
+  EXPECT_EQ(options.flight_speeds, (std::vector<double>{0.5, 1.0, 1.5}));
+  EXPECT_EQ(options.solver.tolerance, file.solver.tolerance);
+  EXPECT_EQ(options.solver.max_iterations, file.solver.max_iterations);
+  SequenceSolveOptions none = options;
+  none.flight_speeds.clear();
+  EXPECT_THROW(solveSequence(file.task, none), std::invalid_argument);
+  // A task SequenceProblem cannot transcribe: the InputError names the field.
+  JumpTask sloped = file.task;
+  sloped.slope = 0.1;
+  EXPECT_NE(test::errorOf([&] { solveSequence(sloped, options); }).find("ground.slope"),
+            std::string::npos);
+}
+
+TEST(SequenceOnePhase, GoesThroughTodaysPathWithTheSameNumbers) {
+  // The vertical jump written as one phase is the task without phases: not a sequence, so
+  // `jumpopt solve` takes solveJump, and the NLP is the same one, to the last bit.
+  const std::string dir = kExamples;
+  const std::string plain =
+      "robot: ../../robots/two_dof_leg.yaml\nknots: 12\norder: 5\n"
+      "objective: {com_height: 1.0}\nheight_metric: com\n"
+      "duration: {initial: 0.09, free: true, bounds: [0.03, 0.2]}\n"
+      "initial_body_height: {initial: 0.1, free: true, bounds: [0.05, 0.35]}\n"
+      "seed_posture: {z: 0.1, hip: -1.0, knee: 2.7}\nground: {slope: 0 deg, mu: 0.8}\n";
+  const std::string phased =
+      "robot: ../../robots/two_dof_leg.yaml\norder: 5\n"
+      "phases:\n  - {contacts: [foot], duration: {min: 0.03, max: 0.2, initial: 0.09}, knots: 12}\n"
+      "objective: {com_height: 1.0}\nheight_metric: com\n"
+      "initial_body_height: {initial: 0.1, free: true, bounds: [0.05, 0.35]}\n"
+      "seed_posture: {z: 0.1, hip: -1.0, knee: 2.7}\nground: {slope: 0 deg, mu: 0.8}\n";
+  const TaskFile a = parseTaskFile(plain, "plain.yaml", dir);
+  const TaskFile b = parseTaskFile(phased, "phased.yaml", dir);
+  EXPECT_FALSE(b.task.isSequence());
+  EXPECT_EQ(b.task.knots, a.task.knots);
+  EXPECT_EQ(b.task.stance_feet, a.task.stance_feet);
+  JumpSolveOptions options = solveOptions(a);
+  options.verify = false;
+  const JumpSolution sa = solveJump(a.task, options);
+  const JumpSolution sb = solveJump(b.task, options);
+  ASSERT_TRUE(sa.success()) << sa.result.message;
+  EXPECT_EQ(sb.result.iterations, sa.result.iterations);
+  EXPECT_EQ(sb.result.objective, sa.result.objective);
+  EXPECT_EQ(sb.predicted_apex, sa.predicted_apex);
+  EXPECT_EQ(sb.trajectory.duration, sa.trajectory.duration);
+}
+
+TEST(SequenceSolveLong, FullForwardJumpExample) {
+  // The shipped example at 15 knots a phase, one start (about 200 s here, docs/method.md).
+  const TaskFile file = loadTaskFile(kExamples + "two_dof_leg_forward_jump.yaml");
+  const SequenceResult r = solveSequence(file.task, study::sequenceSolveOptions(file));
+  ASSERT_TRUE(r.success()) << r.statusText() << ": " << r.result.message;
+  EXPECT_GT(r.figures.distance, 1.0);
+  std::printf("forward jump: %.4f m, flight %.1f ms, %d iterations, %.1f s\n", r.figures.distance,
+              1e3 * r.figures.flight_time, r.result.iterations, r.result.wall_time);
+}
+
+}  // namespace
+}  // namespace jumpopt::trajopt
