@@ -32,6 +32,7 @@ pybind11_add_module(jumpopt_python MODULE NO_EXTRAS
   src/model.cpp    # Robot: the model and its dynamics
   src/task.cpp     # task files and their changes
   src/solve.cpp    # the verified solve and its result
+  src/sequence.cpp # the solve of a contact sequence and its plan
   src/study.cpp    # simulate, search, sweep
   src/design_study.cpp  # design studies over several parameters
   src/files.cpp    # result folders and the report

@@ -16,9 +16,10 @@ solve is a Result with its status.
 """
 
 from . import errors  # noqa: F401  (first: the extension raises its exceptions)
-from ._jumpopt import Result, Robot, SearchResult, Simulation
+from ._jumpopt import Result, Robot, SearchResult, SequenceResult, Simulation
 from .errors import GnuplotMissing, InputError
-from .studies import design_study, read_sweep, report, search, simulate, solve, sweep
+from .studies import (design_study, read_sweep, report, search, simulate, solve, solve_sequence,
+                      sweep)
 from .task import Task
 
 __version__ = "0.1.0"
@@ -29,6 +30,7 @@ __all__ = [
     "Result",
     "Robot",
     "SearchResult",
+    "SequenceResult",
     "Simulation",
     "Task",
     "design_study",
@@ -37,5 +39,6 @@ __all__ = [
     "search",
     "simulate",
     "solve",
+    "solve_sequence",
     "sweep",
 ]

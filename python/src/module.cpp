@@ -37,6 +37,9 @@ py::object fromJson(const std::string& text) {
   return py::module_::import("json").attr("loads")(py::str(text));
 }
 
+// sequence.cpp; declared here, not in bindings.hpp, so the other binding files need not rebuild.
+void bindSequence(py::module_& m);
+
 namespace {
 
 // InputError becomes jumpopt.InputError (a ValueError, python/jumpopt/errors.py) carrying the
@@ -71,6 +74,7 @@ PYBIND11_MODULE(_jumpopt, m) {
   bindFiles(m);  // before the functions that return its types, for their signatures
   bindTask(m);
   bindSolve(m);
+  bindSequence(m);
   bindStudy(m);
   bindDesignStudy(m);
 }
