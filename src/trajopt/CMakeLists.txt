@@ -28,6 +28,7 @@ add_library(jumpopt_trajopt
   sequence/sequence_problem.cpp
   sequence/sequence_verification.cpp
   sequence/sequence_verification_checks.cpp
+  sequence/sequence_solver.cpp
   layout.cpp
   design.cpp
   initial_guess.cpp
@@ -39,12 +40,14 @@ add_library(jumpopt_trajopt
   start_processes.cpp
   sweep.cpp
   ../files/solution_files.cpp
+  ../files/sequence_files.cpp
   ../study/verified_solve.cpp
   ../study/sweep_runner.cpp
   ../study/design_points.cpp
   ../study/design_study.cpp
   ../study/task_settings.cpp
   ../study/solve_summary.cpp
+  ../study/sequence_solve.cpp
   ../io/task_file.cpp
 )
 add_library(jumpopt::trajopt ALIAS jumpopt_trajopt)
