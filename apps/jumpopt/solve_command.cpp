@@ -109,7 +109,7 @@ int runSolve(const SolveArgs& args) {
   if (task.isSequence())
     return runSequenceSolve(file,
                             {args.output, args.starts, args.print_level, !args.warm_start.empty(),
-                             args.mat, args.no_report, args.accept_unverified});
+                             args.mat, args.no_report, args.no_verify, args.accept_unverified});
   study::VerifiedSolveOptions verified = study::optionsFor(file);
   trajopt::JumpSolveOptions& options = verified.solve;
   if (args.print_level != cli::kNotGiven)

@@ -27,11 +27,10 @@ int runSequenceSolve(const TaskFile& file, const SequenceSolveArgs& args) {
   if (args.starts != kNotGiven)
     options.flight_speeds =
         trajopt::multistartFlightSpeeds(study::checkedWholeNumber("--starts", args.starts, 1, 100));
+  options.verify = !args.no_verify;
   const std::filesystem::path dir(args.output);
   const io::FolderLock claim = io::FolderLock::claim(dir);  // before minutes of solving
   const trajopt::SequenceResult result = trajopt::solveSequence(file.task, options);
-  // The lead wires the sequence's verification (verifySequence) in here, into
-  // result.verification, before the folder is written.
   study::writeSequenceFolder(dir, file, result);
   for (const study::SummaryLine& line : study::sequenceSummaryLines(file, result))
     std::cout << fmt::format("{:<12}{}\n", line.label, line.text);

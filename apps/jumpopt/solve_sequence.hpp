@@ -14,6 +14,7 @@ struct SequenceSolveArgs {
   bool warm_start = false;  ///< --warm-start given
   bool mat = false;
   bool no_report = false;
+  bool no_verify = false;
   bool accept_unverified = false;
 };
 

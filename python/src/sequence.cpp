@@ -42,8 +42,17 @@ std::vector<std::string> actuatorNames(const Model& model) {
 void bindOutcome(py::class_<SequenceHandle>& c) {
   c.def_property_readonly(
        "status", [](const SequenceHandle& s) { return s.result.statusText(); },
-       "\"solved\", \"contradicted\" (once the sequence's simulation is wired in), or the "
-       "solver status's name (\"Infeasible\", \"IterationLimit\", ...).")
+       "\"solved\", \"contradicted\" (solved, but the simulation with joint tracking "
+       "contradicts the plan), or the solver status's name (\"Infeasible\", ...).")
+      .def_property_readonly(
+          "verification",
+          [](const SequenceHandle& s) {
+            return std::string(trajopt::toString(s.result.verification)) +
+                   (s.result.verification_reason.empty() ? ""
+                                                         : ": " + s.result.verification_reason);
+          },
+          "The simulator's verdict on the plan (verifySequence): \"verified\", "
+          "\"contradicted: REASON\" or \"not run\" (a failed solve).")
       .def_property_readonly(
           "success", [](const SequenceHandle& s) { return s.result.success(); },
           "Whether the solver converged (the best start).")

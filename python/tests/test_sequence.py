@@ -29,7 +29,10 @@ def result():
 
 def test_solve_takes_a_sequence_and_returns_its_plan(result):
     assert isinstance(result, jumpopt.SequenceResult)
-    assert result.status == "solved" and result.success
+    assert result.success and result.status in ("solved", "contradicted")
+    # The solved plan was simulated: the status follows the verdict.
+    assert result.verification.startswith("contradicted" if result.status == "contradicted"
+                                          else "verified")
     assert result.converged_starts == 1
     assert result.coordinates == ["x", "z", "hip", "knee"]
     assert result.t.shape == (21,) and result.phase.shape == (21,)

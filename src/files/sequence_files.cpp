@@ -51,7 +51,7 @@ json summaryJson(const trajopt::JumpTask& task, const trajopt::SequenceResult& s
           {"energy_J", f.energy},
           {"best_start", s.best_start},
           {"converged_starts", s.converged_starts},
-          // The simulator's verdict: "not run" until the sequence's verification is wired in.
+          // The simulator's verdict (verifySequence: the tracking run's), "not run" without it.
           {"verification",
            {{"status", trajopt::toString(s.verification)}, {"reason", s.verification_reason}}}};
 }

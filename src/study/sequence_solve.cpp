@@ -1,6 +1,8 @@
 // `jumpopt solve` on a sequence task: its options, result folder, summary and exit code.
 #include "jumpopt/study/sequence_solve.hpp"
 
+#include <sstream>
+
 #include <fmt/format.h>
 
 #include "jumpopt/files/result_folder.hpp"
@@ -57,9 +59,17 @@ std::vector<SummaryLine> sequenceSummaryLines(const TaskFile& file,
       {"starts", fmt::format("{} of {} converged, best start {} (flight speed {:g} m/s)",
                              s.converged_starts, s.starts.size(), s.best_start,
                              s.starts.empty() ? 0.0 : s.starts[s.best_start].flight_speed)});
+  if (s.simulation) {
+    for (const trajopt::SequenceRun* run : {&s.simulation->open_loop, &s.simulation->tracking}) {
+      std::istringstream lines(trajopt::describe(*run));
+      std::string label = run == &s.simulation->open_loop ? "open loop" : "tracking";
+      for (std::string line; std::getline(lines, line); label.clear())
+        out.push_back({label, line.substr(line.find_first_not_of(' '))});
+    }
+  }
   out.push_back(
       {"verdict", s.verification == trajopt::VerificationStatus::NotRun
-                      ? std::string("not run (the sequence's simulation is not built)")
+                      ? std::string("not run")
                       : std::string(trajopt::toString(s.verification)) +
                             (s.verification_reason.empty() ? "" : ": " + s.verification_reason)});
   return out;

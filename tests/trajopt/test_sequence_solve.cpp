@@ -55,7 +55,11 @@ SequenceResult* SequenceSolve::result_ = nullptr;
 TEST_F(SequenceSolve, ConvergesAndReportsItsFigures) {
   const SequenceResult& r = *result_;
   ASSERT_TRUE(r.success()) << r.statusText() << ": " << r.result.message;
-  EXPECT_EQ(r.statusText(), "solved");
+  // A solved plan is simulated (verifySequence), and the status says what the simulation found.
+  ASSERT_TRUE(r.simulation.has_value());
+  EXPECT_NE(r.verification, VerificationStatus::NotRun);
+  EXPECT_EQ(r.verification, r.simulation->status);
+  EXPECT_EQ(r.statusText(), r.contradicted() ? "contradicted" : "solved");
   ASSERT_EQ(r.starts.size(), 2u);
   EXPECT_EQ(r.starts[0].flight_speed, 0.5);
   EXPECT_EQ(r.starts[1].flight_speed, 1.0);
@@ -80,7 +84,6 @@ TEST_F(SequenceSolve, ConvergesAndReportsItsFigures) {
   EXPECT_GE(r.figures.apex, r.plan.q(0, iz));
   EXPECT_GT(r.figures.energy, 0.0);
   EXPECT_EQ(r.figures.durations, r.plan.durations);
-  EXPECT_EQ(r.verification, VerificationStatus::NotRun);
   std::printf(
       "short forward jump: %.4f m, flight %.1f ms, %d of %zu starts, %d iterations, %.2f s\n",
       r.figures.distance, 1e3 * r.figures.flight_time, r.converged_starts, r.starts.size(),
@@ -119,8 +122,9 @@ TEST_F(SequenceSolve, ResultFilesReadBackExactly) {
   const Model& model = file_->task.model;
   const files::SequenceData d = files::readSequenceJson(dir / "sequence.json");
   EXPECT_EQ(d.robot, model.name);
-  EXPECT_EQ(d.status, "solved");
-  EXPECT_EQ(d.verification_status, "not run");
+  EXPECT_EQ(d.status, r.statusText());
+  EXPECT_EQ(d.verification_status, toString(r.verification));
+  EXPECT_EQ(d.verification_reason, r.verification_reason);
   EXPECT_EQ(d.iterations, r.result.iterations);
   EXPECT_EQ(d.objective, r.result.objective);
   EXPECT_EQ(d.solve_time_s, r.result.wall_time);

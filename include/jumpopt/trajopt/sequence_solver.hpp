@@ -5,10 +5,10 @@
 /// file's options by default) from one or several guesses, the best start kept, and the figures a
 /// user reads off a plan (distance, flight time, apex, energy, the phases' durations).
 ///
-/// The simulator's check of the plan (open loop and with joint tracking) is built apart
-/// (issue 21, `verifySequence`); SequenceResult::verification is where its verdict goes, and the
-/// status and exit code already read it.
+/// A solved plan is then checked by the simulator (verifySequence: open loop and with joint
+/// tracking); its verdict is the result's `verification`, and a contradicted plan's status.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +18,7 @@
 #include "jumpopt/solve/solver_options.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
+#include "jumpopt/trajopt/sequence_verification.hpp"
 
 namespace jumpopt::trajopt {
 
@@ -30,6 +31,9 @@ struct SequenceSolveOptions {
   /// One start per entry: SequenceProblem::guess(flight_speed) [m/s], solved one after the
   /// other (IPOPT with Debian's MUMPS is one solve at a time per process). Must not be empty.
   std::vector<double> flight_speeds{0.5};
+  /// Check a solved plan in the simulator (verifySequence) with these options.
+  bool verify = true;
+  SequenceVerificationOptions verification;
 };
 
 /// The guesses' flight speeds of `starts` starts: 0.5, 1.0, 1.5, ... m/s (the first is
@@ -70,10 +74,13 @@ struct SequenceResult {
   int converged_starts = 0;  ///< starts whose solve succeeded
   std::vector<SequenceStart> starts;
   int variables = 0, constraints = 0;  ///< the NLP's size
-  /// The simulator's verdict on the plan: NotRun until verifySequence (issue 21, built apart) is
-  /// wired in; a Contradicted verdict makes the status "contradicted" and the CLI exit 3.
+  /// The simulator's verdict on the plan (verifySequence's, the tracking run's): NotRun for a
+  /// failed solve or without SequenceSolveOptions::verify; Contradicted makes the status
+  /// "contradicted" and the CLI exit 3.
   VerificationStatus verification = VerificationStatus::NotRun;
   std::string verification_reason;  ///< why the simulation contradicts the plan; "" otherwise
+  /// Both simulated runs (open loop and tracking) when the verification ran.
+  std::optional<SequenceVerification> simulation;
   bool success() const { return result.success(); }
   bool contradicted() const {
     return success() && verification == VerificationStatus::Contradicted;

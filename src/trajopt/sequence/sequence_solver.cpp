@@ -98,6 +98,11 @@ SequenceResult solveSequence(const JumpTask& task, const SequenceSolveOptions& o
   out.plan = problem.plan(best.x);
   out.result = std::move(best);
   out.figures = sequenceFigures(task, out.plan);
+  if (options.verify && out.success()) {
+    out.simulation = verifySequence(task, out.plan, options.verification);
+    out.verification = out.simulation->status;
+    out.verification_reason = out.simulation->reason;
+  }
   return out;
 }
 
