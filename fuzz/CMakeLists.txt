@@ -18,8 +18,8 @@ endif()
 # A source missing here is a link error, not a silent gap.
 set(jumpopt_fuzzed_sources
   io/robot_file.cpp io/yaml_reader.cpp io/number_text.cpp io/names.cpp io/text.cpp io/csv.cpp
-  io/atomic_file.cpp io/task_file.cpp io/escape.cpp
-  model/dynamics.cpp
+  io/atomic_file.cpp io/task_file.cpp io/task_terrain.cpp io/escape.cpp
+  model/dynamics.cpp model/terrain.cpp
   files/format.cpp files/csv_table.cpp files/solution_reader.cpp files/simulation_files.cpp
   files/search_files.cpp files/sweep_files.cpp files/torque_samples.cpp
   report/results.cpp

@@ -1,6 +1,7 @@
 # jumpopt::core — robot model, kinematics, dynamics, simulation, file input. No solver headers here.
 add_library(jumpopt_core
   model/dynamics.cpp
+  model/terrain.cpp
   sim/controllers.cpp
   sim/simulator.cpp
   sim/simulator_events.cpp

@@ -14,6 +14,7 @@
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/solve/ipopt_solver.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
+#include "task_terrain.hpp"
 #include "yaml_reader.hpp"
 
 namespace jumpopt {
@@ -213,7 +214,7 @@ DesignValue parsePhaseDuration(const YamlValue& value) {
 /// One entry of `phases:`: {name, contacts, duration, knots}.
 trajopt::ContactPhase parsePhase(const YamlValue& value, const Model& model,
                                  const std::string& robot_path) {
-  const YamlMap map = value.map({"name", "contacts", "duration", "knots"});
+  const YamlMap map = value.map({"name", "contacts", "duration", "knots", "surface"});
   trajopt::ContactPhase phase;
   phase.name = map.nameOr("name", "");
   const YamlValue contacts = map.required("contacts");
@@ -301,7 +302,9 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
                                 "link_lengths",
                                 "torque_regularization",
                                 "motor_envelope",
-                                "phases"});
+                                "phases",
+                                "terrain",
+                                "landing_targets"});
   TaskFile out;
   trajopt::JumpTask& task = out.task;
   const YamlValue robot = map.required("robot");
@@ -490,6 +493,10 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
       }
     }
   }
+  // Terrain, surfaces and landing targets (issue 21; task_terrain.cpp).
+  if (auto v = map.optional("terrain")) io::readTerrain(*v, task);
+  if (auto v = map.optional("phases")) io::readPhaseSurfaces(*v, task);
+  if (auto v = map.optional("landing_targets")) io::readLandingTargets(*v, task);
   if (auto v = map.optional("solver")) parseSolver(*v, out.solver, out.ipopt);
   if (auto v = map.optional("starts")) out.starts = wholeNumber(*v, 1, 10000);
   return out;

@@ -35,6 +35,29 @@ GroundProfile planeGround(double slope, double x0, double x1) {
   return profile;
 }
 
+GroundProfile terrainGround(const Terrain& terrain, double slope, double x0, double x1) {
+  assert(x0 < x1);
+  if (!terrain.steps.empty()) {
+    x0 = std::min(x0, terrain.steps.front().x0);
+    x1 = std::max(x1, terrain.steps.back().x1);
+  }
+  const double rise = std::tan(slope);
+  GroundProfile profile;
+  const auto plane = [&](double from, double to) {
+    if (from < to) profile.segments.push_back({from, rise * from, to, rise * to});
+  };
+  double x = x0;
+  for (const TerrainStep& step : terrain.steps) {
+    plane(x, step.x0);
+    profile.segments.push_back({step.x0, step.height, step.x1, step.height});
+    x = step.x1;
+  }
+  plane(x, x1);
+  for (const TerrainBox& box : terrain.keep_out)
+    profile.keep_out.push_back({box.x0, box.z0, box.x1, box.z1, box.name});
+  return profile;
+}
+
 GroundProfile groundProfile(const ResultFolder& folder, double x0, double x1) {
   const double slope = folder.simulation && std::isfinite(folder.simulation->ground_slope)
                            ? folder.simulation->ground_slope

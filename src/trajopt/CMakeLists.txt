@@ -44,6 +44,7 @@ add_library(jumpopt_trajopt
   ../study/task_settings.cpp
   ../study/solve_summary.cpp
   ../io/task_file.cpp
+  ../io/task_terrain.cpp
 )
 add_library(jumpopt::trajopt ALIAS jumpopt_trajopt)
 # The term families compile as one translation unit: apart, each compiles Eigen and the jets'

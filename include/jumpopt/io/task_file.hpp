@@ -64,6 +64,32 @@
 /// - `objective: {distance: w}`: a sequence's objective, w times the body's x at the last knot,
 ///   maximized (an error without phases).
 ///
+/// Terrain, keep-out boxes and landing targets of a sequence (issue 21; model/terrain.hpp,
+/// examples/tasks/quadruped_onto_box.yaml, biped_over_keep_out.yaml):
+///
+///     terrain:
+///       steps:                                   # flat tops on the base ground, in order of x
+///         - {name: box, x: [0.3, 0.8], height: 0.3, mu: 0.8}   # [x0, x1], top [m]; μ optional
+///       keep_out:                                # boxes no point of the robot may enter
+///         - {name: hurdle, x: [0.2, 0.3], z: [0.0, 0.25]}      # [x0, x1], [z0, z1] [m]
+///       smoothing: 0.005                         # the NLP's smooth riser width [m]
+///     phases:
+///       - {name: land, contacts: [front_left, front_right], surface: box, ...}
+///     landing_targets:
+///       - {point: body, at: end, x: 0.6, z: 0.5, tolerance: 0.02}   # a foot's name or body
+///       - {point: front_left, at: land, x: 0.5}                     # at: a phase's name | end
+///
+/// - A step's μ defaults to none (no cone), as `ground.mu`; the base ground keeps `ground`'s
+///   slope and μ. Steps must not overlap (they may touch); every x0 < x1 and z0 < z1; names are
+///   unique and not `ground`, the base ground's name.
+/// - `phases[i].surface`: where the feet that touch down at phase i's start land (the first
+///   phase: where its feet stand), a step's name or `ground` (the default). Those feet are then
+///   on its top within its [x0, x1], and their friction cone is its μ for as long as they stay.
+///   An error on a phase that starts without a touch-down.
+/// - `landing_targets`: the body's origin or a foot at the first knot of the phase `at` names
+///   (its touch-down) or at the last knot (`end`), each of x and z given within `tolerance`
+///   (default 0.01 m) of its value.
+///
 /// Design variables (examples/tasks/single_leg_design.yaml). Like `duration` and `feet`, each
 /// value is a number (held there) or {initial, free, bounds}; a free one needs finite bounds
 /// with lower > 0.

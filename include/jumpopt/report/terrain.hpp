@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "jumpopt/model/terrain.hpp"
 #include "jumpopt/report/results.hpp"
 
 namespace jumpopt::report {
@@ -36,6 +37,11 @@ struct GroundProfile {
 /// Today's ground (sim::Ground): the plane through the origin rising by `slope` [rad] toward +x,
 /// as one piece over [x0, x1].
 GroundProfile planeGround(double slope, double x0, double x1);
+
+/// A task's terrain (issue 21) over [x0, x1], widened to hold every step: the plane rising by
+/// `slope` between the steps, each step's top as a flat piece (the drawing's risers join them),
+/// and the terrain's keep-out boxes labelled by name.
+GroundProfile terrainGround(const Terrain& terrain, double slope, double x0, double x1);
 
 /// The ground of a folder's results over [x0, x1]: simulation.json's ground.slope, else flat.
 GroundProfile groundProfile(const ResultFolder& folder, double x0, double x1);

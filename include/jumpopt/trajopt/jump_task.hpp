@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "jumpopt/model/model.hpp"
+#include "jumpopt/model/terrain.hpp"
 #include "jumpopt/sim/height_metric.hpp"
 
 namespace jumpopt::trajopt {
@@ -137,6 +138,9 @@ struct ContactPhase {
   /// Δt = T_phase / (knots − 1).
   DesignValue duration = kDefaultDuration;
   int knots = 15;  ///< N of this phase; its first and last knot lie on its boundaries
+  /// The terrain surface (JumpTask::terrain) the feet that touch down at this phase's start
+  /// land on, and that the first phase's feet stand on: kBaseGround or a step's index.
+  int surface = kBaseGround;
 
   bool isFlight() const { return contacts.empty(); }
 };
@@ -211,6 +215,16 @@ struct LinkLengthDesign {
   DesignValue length;  ///< [m]
 };
 
+/// A point of the robot held at a position at one knot of a sequence (issue 21): a landing
+/// target. Each of x and z is held to within `tolerance` of its value; NaN leaves it free.
+struct LandingTarget {
+  int foot = -1;   ///< a foot (index into model.feet), or -1 for the body's origin
+  int phase = -1;  ///< at the first knot of this phase (its touch-down), or -1: the last knot
+  double x = std::numeric_limits<double>::quiet_NaN();  ///< [m]
+  double z = std::numeric_limits<double>::quiet_NaN();  ///< [m]
+  double tolerance = 0.01;                              ///< [m]
+};
+
 /// What the goal-height constraint (and the reported h_max) measures.
 using sim::HeightMetric;
 
@@ -282,6 +296,11 @@ struct JumpTask {
   double min_takeoff_velocity = 0.0;
   /// Width of the tanh that smooths the guides' Coulomb friction in stance [m/s].
   double friction_smoothing = 1e-3;
+
+  // Terrain, keep-out boxes and landing targets of a sequence (issue 21).
+  /// Steps, platforms and keep-out boxes on the base ground (slope, friction_mu).
+  Terrain terrain;
+  std::vector<LandingTarget> landing_targets;
 
   int actuatorCount() const { return model.actuatorCount(); }
   bool hasFreeGearRatio() const;
