@@ -25,6 +25,8 @@ add_library(jumpopt_trajopt
   sequence/sequence_layout.cpp
   sequence/sequence_terms.cpp
   sequence/sequence_rows.cpp
+  sequence/sequence_terrain.cpp
+  sequence/sequence_flight_com.cpp
   sequence/sequence_problem.cpp
   layout.cpp
   design.cpp

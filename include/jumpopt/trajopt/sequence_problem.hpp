@@ -16,8 +16,11 @@
 /// the trapezoid rule's error pays for distance), the motor polyhedron with the motors' own γ, the joint limits and the least body height at
 /// every knot, the feet in the air above the ground at every knot, a static start and (when the
 /// last phase is a stance) a final stance at rest, q̇ = 0 at the last knot. Objective: the
-/// distance (the body's x at the last knot) and the torque tie-break. The rest of issue 21
-/// (landing targets, rotations, terrain, the other objectives, verification) is not built.
+/// distance (the body's x at the last knot) and the torque tie-break. On terrain
+/// (JumpTask::terrain, sequence_terrain.cpp): touch-downs on a step's top within its interval,
+/// each surface's friction cone, the robot above the steps and keep-out boxes at every knot, and
+/// landing targets. The rest of issue 21 (rotations, the other objectives, verification) is not
+/// built.
 #include <memory>
 #include <string>
 #include <vector>

@@ -25,6 +25,7 @@ void checkSupported(const JumpTask& task) {
   if (!task.isSequence())
     throw InputError("", "phases", "expected a sequence of two or more phases");
   checkSequence(task);
+  detail::checkSequenceTerrain(task);
   const auto reject = [](bool unsupported, const char* field, const char* message) {
     if (unsupported) throw InputError("", field, message);
   };
@@ -201,6 +202,7 @@ Eigen::VectorXd SequenceProblem::guess(double flight_speed) const {
       const double t = T * (k - knots.firstKnot(phase)) / (spec.knots - 1);
       for (int i = 0; i < layout.dof(); ++i) x[layout.q(k, i)] = posture[i];
       if (ix >= 0) x[layout.q(k, ix)] += forward;
+      if (iz >= 0) x[layout.q(k, iz)] += detail::guessLift(p.task, phase, t / T);  // terrain
       if (spec.isFlight()) {
         // A projectile that leaves and lands at the stance height: up at g T / 2.
         if (ix >= 0) {

@@ -42,11 +42,13 @@ bool liftsOffAt(const SequenceLayout& layout, int k, int foot) {
 void addContactForces(const JumpTask& task, const SequenceLayout& layout, LinearRowsBuilder& rows,
                       RowTable& table) {
   const Model& model = task.model;
-  const double mu = task.friction_mu * (1.0 - task.friction_margin);
   for (int k = 0; k < layout.knots().totalKnots(); ++k) {
     const ConstraintSet& contacts = layout.contactsAt(k);
     for (int foot : contacts.stanceFeet()) {
       if (liftsOffAt(layout, k, foot)) continue;
+      // The cone of the surface the foot stands on (sequence_terrain.cpp).
+      const double surface_mu = footFriction(task, layout.knots().phaseOf(k), foot);
+      const double mu = surface_mu * (1.0 - task.friction_margin);
       int rx = -1, rz = -1;
       for (int r = 0; r < contacts.size(); ++r)
         if (contacts.rows()[r].kind == ConstraintRow::Kind::FootContact &&
@@ -55,7 +57,7 @@ void addContactForces(const JumpTask& task, const SequenceLayout& layout, Linear
       const std::string at = "[" + std::to_string(k) + "]." + model.feet[foot].name;
       const int dx = layout.force(k, rx), dz = layout.force(k, rz);
       rows.add(table.add("normal_force" + at, 0.0, kInfinity), {{dz, 1.0}});
-      if (!std::isfinite(task.friction_mu)) continue;
+      if (!std::isfinite(surface_mu)) continue;
       rows.add(table.add("friction+" + at, -kInfinity, 0.0), {{dx, 1.0}, {dz, -mu}});
       rows.add(table.add("friction-" + at, -kInfinity, 0.0), {{dx, -1.0}, {dz, -mu}});
     }
@@ -110,6 +112,7 @@ SequenceTerms sequenceTerms(const JumpTask& task, const SequenceLayout& layout) 
   addSequenceClearance(task, layout, out);
   addSequenceLinearRows(task, layout, out);
   addSequenceTorqueRegularization(task, layout, out);
+  addSequenceTerrain(task, layout, out);
   return out;
 }
 

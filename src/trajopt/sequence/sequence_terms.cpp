@@ -302,6 +302,10 @@ void addInterval(const JumpTask& task, const SequenceLayout& layout, int p, int 
   TermShape com;
   for (const char* row : {"flight_com.x", "flight_com.z", "flight_com.xd", "flight_com.zd"})
     com.rows.push_back(out.rows.add(std::string(row) + "[" + std::to_string(k) + "]", 0, 0));
+  if (flightComPerKnot(layout)) {  // a robot too large for one jet over two knots
+    addFlightComPerKnot(task, layout, p, k, com.rows, out);
+    return;
+  }
   for (int knot : {k, k + 1}) {
     appendState(layout, knot, &SequenceLayout::q, com.nonlinear);
     appendState(layout, knot, &SequenceLayout::qd, com.nonlinear);
@@ -337,6 +341,8 @@ void addFirstContacts(const JumpTask& task, const SequenceLayout& layout, Sequen
     ContactStart::Row entry{r, 0.0, -1};
     if (row.kind == ConstraintRow::Kind::BodyGuide) {
       entry.target = model.body.coordinates[static_cast<int>(row.axis)].value;
+    } else if (row.kind == ConstraintRow::Kind::FootContact && row.axis == BodyAxis::Z) {
+      entry.target = footSurfaceHeight(task, 0, row.foot);  // on its surface (terrain)
     } else if (row.axis == BodyAxis::X) {
       const auto s = std::find(task.stance_feet.begin(), task.stance_feet.end(), row.foot) -
                      task.stance_feet.begin();
@@ -374,7 +380,7 @@ void addTouchDown(const JumpTask& task, const SequenceLayout& layout, const Phas
         std::find(b.touch_down.begin(), b.touch_down.end(), row.foot) != b.touch_down.end();
     if (row.kind != ConstraintRow::Kind::FootContact || row.axis != BodyAxis::Z || !arriving)
       continue;
-    rows.push_back({r, 0.0, -1});
+    rows.push_back({r, footSurfaceHeight(task, after, row.foot), -1});  // on its surface
     height.rows.push_back(out.rows.add(at("touchdown", k_plus) + row.label(model), 0, 0));
   }
   appendState(layout, k_plus, &SequenceLayout::q, height.nonlinear);

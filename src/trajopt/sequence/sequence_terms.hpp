@@ -31,4 +31,27 @@ void addSequenceTorqueRegularization(const JumpTask& task, const SequenceLayout&
 /// The linear rows (sequence_rows.cpp): continuity, contact forces, motors, the objective.
 void addSequenceLinearRows(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
 
+/// Whether a free flight's CoM rows are written as one term per knot (sequence_flight_com.cpp):
+/// when an interval's two knots have more directions than the largest jet.
+bool flightComPerKnot(const SequenceLayout& layout);
+/// The CoM rows `rows` of interval (k, k + 1) of flight phase p, one term per knot.
+void addFlightComPerKnot(const JumpTask& task, const SequenceLayout& layout, int p, int k,
+                         const std::vector<int>& rows, SequenceTerms& out);
+
+// Terrain, keep-out boxes and landing targets (sequence_terrain.cpp, issue 21).
+/// Throws InputError for a surface index or a landing target out of range, or a bad terrain.
+void checkSequenceTerrain(const JumpTask& task);
+/// The clearance over the steps and keep-out boxes, the touch-downs' x-intervals on their step,
+/// and the landing targets.
+void addSequenceTerrain(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
+/// The surface a stance foot of `phase` stands on: that of the phase it touched down in (the
+/// first phase's for a foot down from the start).
+int footSurface(const JumpTask& task, int phase, int foot);
+/// Its height (flat ground: 0) [m] and its friction coefficient μ.
+double footSurfaceHeight(const JumpTask& task, int phase, int foot);
+double footFriction(const JumpTask& task, int phase, int foot);
+/// How far the guess raises the robot's posture in `phase` at s = t / T ∈ [0, 1]: the highest
+/// surface its feet stand on, in a flight from the one before to the one after [m].
+double guessLift(const JumpTask& task, int phase, double s);
+
 }  // namespace jumpopt::trajopt::detail

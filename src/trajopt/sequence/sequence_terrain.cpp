@@ -1,0 +1,244 @@
+// A contact sequence on terrain (issue 21): where touch-downs land, the friction of the surface
+// a stance foot stands on, the robot clear of the steps and keep-out boxes at every knot, and
+// landing targets. docs/method.md, "Terrain and keep-out boxes", argues the smooth clearance.
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <tuple>
+
+#include "jumpopt/input_error.hpp"
+#include "sequence_terms.hpp"
+
+namespace jumpopt::trajopt::detail {
+
+namespace {
+
+/// An obstacle as the clearance rows see it: over [x0, x1] a point must be at least `top` high.
+struct Obstacle {
+  double x0 = 0.0, x1 = 0.0, top = 0.0;
+  std::string name;
+};
+
+/// A point of the robot: a foot (its contact point) or a frame's origin (body, joints).
+struct RobotPoint {
+  int foot = -1;   ///< ≥ 0: this foot
+  int frame = -1;  ///< else this frame
+};
+
+template <class S>
+Vec2<S> positionOf(const ModelTpl<S>& model, const FrameKinematics<S>& kin, RobotPoint p) {
+  if (p.foot >= 0) return pointPosition(kin, footPoint(model, p.foot));
+  return Vec2<S>(kin.origin.col(p.frame));
+}
+
+/// For each (point, obstacle) pair a row z_p − top · b(x_p) ≥ 0, b the smooth indicator of the
+/// obstacle's interval: b(x) = σ((x − x0 + δ) / w) σ((x1 + δ − x) / w) with σ(s) = (1 + tanh(s/2))
+/// / 2, w the terrain's smoothing and δ = 4 w. b ≤ 1 everywhere, so a point on the top
+/// (z = top) meets its row anywhere over [x0, x1]; b ≥ σ(4)² = 0.965 over [x0, x1] and
+/// b(x0 − δ) = 1/2, so the smooth wall lies outside the true one by about δ. u = (q).
+class ObstacleClearance final : public TermOf<ObstacleClearance> {
+ public:
+  struct Pair {
+    RobotPoint point;
+    Obstacle obstacle;
+  };
+  ObstacleClearance(TermShape shape, std::vector<Pair> pairs, double width)
+      : TermOf(std::move(shape)), pairs_(std::move(pairs)), width_(width) {}
+
+  template <class S>
+  void compute(Evaluation<S>& e, const S* u, S* f, S* /*G*/) const {
+    using std::tanh;
+    const ModelTpl<S>& model = e.model();
+    const int n = model.dof();
+    const auto kin =
+        forwardKinematics(model, segment(u, 0, n), DofVector<S>(DofVector<S>::Zero(n)));
+    const double shift = 4.0 * width_;
+    const auto sigma = [&](const S& s) { return 0.5 * (1.0 + tanh(s * (0.5 / width_))); };
+    for (std::size_t i = 0; i < pairs_.size(); ++i) {
+      const Obstacle& o = pairs_[i].obstacle;
+      const Vec2<S> p = positionOf(model, kin, pairs_[i].point);
+      const S inside = sigma(p.x() - (o.x0 - shift)) * sigma((o.x1 + shift) - p.x());
+      f[i] = p.y() - o.top * inside;
+    }
+  }
+
+ private:
+  std::vector<Pair> pairs_;
+  double width_ = 0.005;
+};
+
+/// A point's x and z at a knot, for landing targets and a touch-down's interval. u = (q).
+class PointPosition final : public TermOf<PointPosition> {
+ public:
+  struct Output {
+    RobotPoint point;
+    int axis = 0;  ///< 0: x, 1: z
+  };
+  PointPosition(TermShape shape, std::vector<Output> outputs)
+      : TermOf(std::move(shape)), outputs_(std::move(outputs)) {}
+
+  template <class S>
+  void compute(Evaluation<S>& e, const S* u, S* f, S* /*G*/) const {
+    const ModelTpl<S>& model = e.model();
+    const int n = model.dof();
+    const auto kin =
+        forwardKinematics(model, segment(u, 0, n), DofVector<S>(DofVector<S>::Zero(n)));
+    for (std::size_t i = 0; i < outputs_.size(); ++i) {
+      const Vec2<S> p = positionOf(model, kin, outputs_[i].point);
+      f[i] = outputs_[i].axis == 0 ? p.x() : p.y();
+    }
+  }
+
+ private:
+  std::vector<Output> outputs_;
+};
+
+void appendQ(const SequenceLayout& layout, int k, std::vector<int>& out) {
+  for (int i = 0; i < layout.dof(); ++i) out.push_back(layout.q(k, i));
+}
+
+bool contains(const std::vector<int>& set, int value) {
+  return std::find(set.begin(), set.end(), value) != set.end();
+}
+
+std::string knotField(const char* what, int k) {
+  return std::string(what) + "[" + std::to_string(k) + "].";
+}
+
+/// Every knot's clearance rows: the feet in the air over each step, the body and the joints over
+/// each step, and every foot, the body and the joints over each keep-out box (a box's
+/// x-interval with its top: under a box nothing passes).
+void addObstacleRows(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
+  const Model& model = task.model;
+  std::vector<Obstacle> steps, boxes;
+  for (const TerrainStep& s : task.terrain.steps) steps.push_back({s.x0, s.x1, s.height, s.name});
+  for (const TerrainBox& b : task.terrain.keep_out) boxes.push_back({b.x0, b.x1, b.z1, b.name});
+  const int feet = static_cast<int>(model.feet.size());
+  for (int k = 0; k < layout.knots().totalKnots(); ++k) {
+    const std::vector<int>& contacts = task.phases[layout.knots().phaseOf(k)].contacts;
+    std::vector<ObstacleClearance::Pair> pairs;
+    TermShape shape;
+    const auto add = [&](RobotPoint point, const Obstacle& o, const std::string& label) {
+      pairs.push_back({point, o});
+      shape.rows.push_back(
+          out.rows.add(knotField("obstacle", k) + label + "." + o.name, 0.0, kInfinity));
+    };
+    for (int foot = 0; foot < feet; ++foot) {
+      if (!contains(contacts, foot))
+        for (const Obstacle& o : steps) add({foot, -1}, o, model.feet[foot].name);
+      for (const Obstacle& o : boxes) add({foot, -1}, o, model.feet[foot].name);
+    }
+    // The body and the joints over the steps too: a knee must not pass through a riser either.
+    for (int frame = 0; frame < model.frameCount(); ++frame) {
+      const std::string name = frame == 0 ? "body" : model.joints[frame - 1].name;
+      for (const Obstacle& o : steps) add({-1, frame}, o, name);
+      for (const Obstacle& o : boxes) add({-1, frame}, o, name);
+    }
+    if (pairs.empty()) continue;
+    appendQ(layout, k, shape.nonlinear);
+    out.terms.push_back(std::make_unique<ObstacleClearance>(std::move(shape), std::move(pairs),
+                                                            task.terrain.smoothing));
+  }
+}
+
+/// A foot touching down on a step lands within its x-interval.
+void addLandingIntervals(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
+  for (const PhaseBoundary& b : layout.boundaries()) {
+    const int after = b.before + 1;
+    const int surface = task.phases[after].surface;
+    if (b.touch_down.empty() || surface == kBaseGround) continue;
+    const TerrainStep& step = task.terrain.steps[surface];
+    const int k = layout.knots().firstKnot(after);
+    TermShape shape;
+    std::vector<PointPosition::Output> outputs;
+    for (int foot : b.touch_down) {
+      outputs.push_back({{foot, -1}, 0});
+      shape.rows.push_back(
+          out.rows.add(knotField("on_surface", k) + task.model.feet[foot].name + "." + step.name,
+                       step.x0, step.x1));
+    }
+    appendQ(layout, k, shape.nonlinear);
+    out.terms.push_back(std::make_unique<PointPosition>(std::move(shape), std::move(outputs)));
+  }
+}
+
+void addLandingTargets(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
+  for (const LandingTarget& target : task.landing_targets) {
+    const int k =
+        target.phase < 0 ? layout.knots().totalKnots() - 1 : layout.knots().firstKnot(target.phase);
+    const RobotPoint point{target.foot, target.foot < 0 ? 0 : -1};
+    const std::string label =
+        knotField("target", k) + (target.foot < 0 ? "body" : task.model.feet[target.foot].name);
+    TermShape shape;
+    std::vector<PointPosition::Output> outputs;
+    for (const auto& [axis, value, name] :
+         {std::tuple{0, target.x, ".x"}, std::tuple{1, target.z, ".z"}}) {
+      if (std::isnan(value)) continue;
+      outputs.push_back({point, axis});
+      shape.rows.push_back(
+          out.rows.add(label + name, value - target.tolerance, value + target.tolerance));
+    }
+    appendQ(layout, k, shape.nonlinear);
+    out.terms.push_back(std::make_unique<PointPosition>(std::move(shape), std::move(outputs)));
+  }
+}
+
+}  // namespace
+
+int footSurface(const JumpTask& task, int phase, int foot) {
+  // Back to the phase the foot came down in: its surface, or the first phase's.
+  int p = phase;
+  while (p > 0 && contains(task.phases[p - 1].contacts, foot)) --p;
+  return task.phases[p].surface;
+}
+
+double footSurfaceHeight(const JumpTask& task, int phase, int foot) {
+  const int surface = footSurface(task, phase, foot);
+  return surface == kBaseGround ? 0.0 : task.terrain.steps[surface].height;
+}
+
+double footFriction(const JumpTask& task, int phase, int foot) {
+  return task.terrain.surfaceFriction(footSurface(task, phase, foot), task.friction_mu);
+}
+
+void checkSequenceTerrain(const JumpTask& task) {
+  checkTerrain(task.terrain, "");
+  const int phases = static_cast<int>(task.phases.size());
+  const int steps = static_cast<int>(task.terrain.steps.size());
+  for (int p = 0; p < phases; ++p)
+    if (task.phases[p].surface < kBaseGround || task.phases[p].surface >= steps)
+      throw InputError("", "phases[" + std::to_string(p) + "].surface",
+                       "expected kBaseGround or the index of one of terrain.steps");
+  for (std::size_t i = 0; i < task.landing_targets.size(); ++i) {
+    const LandingTarget& t = task.landing_targets[i];
+    const std::string field = "landing_targets[" + std::to_string(i) + "]";
+    if (t.phase < -1 || t.phase >= phases)
+      throw InputError("", field + ".at", "expected -1 (the end) or a phase's index");
+    if (t.foot < -1 || t.foot >= static_cast<int>(task.model.feet.size()))
+      throw InputError("", field + ".point", "expected -1 (the body) or a foot's index");
+    if (!(t.tolerance >= 0.0))
+      throw InputError("", field + ".tolerance", "expected a tolerance >= 0 in m");
+  }
+}
+
+double guessLift(const JumpTask& task, int phase, double s) {
+  const auto stanceLift = [&](int p) {
+    double lift = 0.0;
+    for (int foot : task.phases[p].contacts)
+      lift = std::max(lift, footSurfaceHeight(task, p, foot));
+    return lift;
+  };
+  if (!task.phases[phase].isFlight()) return stanceLift(phase);
+  const double before = stanceLift(phase - 1);
+  const double after =
+      phase + 1 < static_cast<int>(task.phases.size()) ? stanceLift(phase + 1) : before;
+  return (1.0 - s) * before + s * after;
+}
+
+void addSequenceTerrain(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
+  if (!task.terrain.flat()) addObstacleRows(task, layout, out);
+  addLandingIntervals(task, layout, out);
+  addLandingTargets(task, layout, out);
+}
+
+}  // namespace jumpopt::trajopt::detail
