@@ -6,6 +6,7 @@ add_library(jumpopt_core
   sim/simulator.cpp
   sim/simulator_events.cpp
   sim/simulator_phases.cpp
+  sim/simulator_terrain.cpp
   sim/grid_search.cpp
   sim/gait.cpp
   io/robot_file.cpp

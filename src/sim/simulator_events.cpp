@@ -31,10 +31,11 @@ double Run::watchValue(const Watch& watch, const OdeState& x, const Evaluation& 
       const Vec2<double> force(e.acc.force[row], e.acc.force[row + 1]);
       const double normal = ground.normal().dot(force);
       if (watch.kind == EventKind::LiftOff) return normal;
-      return ground.mu * normal - std::abs(ground.tangent().dot(force));
+      const double mu = ground.muAt(pointPosition(e.kin, footPoint(model_, watch.foot)).x());
+      return mu * normal - std::abs(ground.tangent().dot(force));
     }
     case EventKind::TouchDown:
-      return ground.height(pointPosition(e.kin, footPoint(model_, watch.foot)));
+      return ground.heightAbove(pointPosition(e.kin, footPoint(model_, watch.foot)));
     case EventKind::Apex: {
       const int z = model_.bodyIndex(BodyAxis::Z);
       return z >= 0 ? x[n_ + z] : comVelocity(model_, e.kin).y();
@@ -52,7 +53,7 @@ double Run::watchValue(const Watch& watch, const OdeState& x, const Evaluation& 
       return friction - std::abs(e.acc.force[watch.row]);
     }
     case EventKind::GroundCollision:
-      return ground.height(Vec2<double>(e.kin.origin.col(watch.foot)));
+      return collisionClearance(watch, e);
     case EventKind::TakeOff:
     case EventKind::Pull:
     case EventKind::Stick:
@@ -193,12 +194,15 @@ bool Run::handleEvent(const Watch& watch, double t, OdeState& x) {
       return true;
     }
     case EventKind::GroundCollision: {
-      const std::string what =
-          watch.foot == 0 ? "the body point" : "joint '" + model_.joints[watch.foot - 1].name + "'";
-      result_.events.push_back(
-          {EventKind::GroundCollision, t, watch.foot, what + " reaches the ground"});
-      fail(SimulationStatus::Collided, what + " reaches the ground at t = " + std::to_string(t) +
-                                           " s (only feet may touch it)");
+      const std::string what = watch.foot_point ? "foot '" + model_.feet[watch.foot].name + "'"
+                               : watch.foot == 0
+                                   ? "the body point"
+                                   : "joint '" + model_.joints[watch.foot - 1].name + "'";
+      const std::string where = collisionDetail(watch, evaluate(x, t));
+      result_.events.push_back({EventKind::GroundCollision, t, watch.foot, what + " " + where});
+      fail(SimulationStatus::Collided,
+           what + " " + where + " at t = " + std::to_string(t) +
+               (watch.foot_point ? " s" : " s (only feet may touch it)"));
       return false;
     }
     case EventKind::TakeOff:

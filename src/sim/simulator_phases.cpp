@@ -128,7 +128,8 @@ void Run::startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, Ode
   for (int foot : stance_feet) {
     watches_.push_back({EventKind::LiftOff, foot});
     const auto& rail = model_.feet[foot].rail;
-    if (std::isfinite(options_.ground.mu) && !rail) watches_.push_back({EventKind::Slip, foot});
+    if (std::isfinite(options_.ground.muAt(footX(foot, x))) && !rail)
+      watches_.push_back({EventKind::Slip, foot});
   }
   // Rails with friction: a sliding one is watched for reversals, a stuck one for its release.
   auto watch_rail = [&](int foot, BodyAxis axis) {
@@ -158,7 +159,12 @@ void Run::startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, Ode
     const FrameKinematics<double> k = forwardKinematics(model_, unpack(x).q, unpack(x).qd);
     for (int f = 0; f < model_.frameCount(); ++f)
       watches_.push_back({EventKind::GroundCollision, f,
-                          options_.ground.height(Vec2<double>(k.origin.col(f))) > 1e-9});
+                          options_.ground.heightAbove(Vec2<double>(k.origin.col(f))) > 1e-9});
+    // Feet in the air and the keep-out boxes (simulator_terrain.cpp).
+    if (!options_.ground.terrain.keep_out.empty())
+      for (int foot = 0; foot < static_cast<int>(model_.feet.size()); ++foot)
+        if (!constraints_.inStance(foot))
+          watches_.push_back({EventKind::GroundCollision, foot, true, BodyAxis::Z, -1, true});
   }
   if (kind == PhaseKind::Flight) {
     watches_.push_back({EventKind::Apex});
@@ -235,6 +241,13 @@ bool Run::touchDown(int foot, double t, OdeState& x) {
   stance.push_back(foot);
   const DofVector<double> q = x.head(n_);
   const DofVector<double> qd_minus = x.segment(n_, n_);
+  if (const std::string riser = riserHit(foot, x); !riser.empty()) {
+    // The foot's height above the terrain jumped at a riser, not down to a top (terrain).
+    result_.events.push_back({EventKind::GroundCollision, t, foot, riser});
+    fail(SimulationStatus::Collided,
+         "foot '" + model_.feet[foot].name + "' " + riser + " at t = " + std::to_string(t) + " s");
+    return false;
+  }
   result_.events.push_back({EventKind::TouchDown, t, foot, ""});
   // Other feet on (or, within the event tolerance, below) the ground and approaching it land in
   // the same impact: a symmetric landing puts two feet down at once.
@@ -243,7 +256,7 @@ bool Run::touchDown(int foot, double t, OdeState& x) {
     for (int other = 0; other < static_cast<int>(model_.feet.size()); ++other) {
       if (other == foot || constraints_.inStance(other)) continue;
       const FramePoint<double> point = footPoint(model_, other);
-      const double height = options_.ground.height(pointPosition(kin, point));
+      const double height = options_.ground.heightAbove(pointPosition(kin, point));
       const double approach = options_.ground.normal().dot(pointVelocity(kin, point));
       if (height <= 1e-9 && approach < 0) {
         stance.push_back(other);
@@ -267,9 +280,9 @@ bool Run::touchDown(int foot, double t, OdeState& x) {
       const Vec2<double> xi(impact.impulse[2 * k], impact.impulse[2 * k + 1]);
       const double normal = options_.ground.normal().dot(xi);
       if (normal < 0) puller = stance[k];
-      const bool checks_cone = std::isfinite(options_.ground.mu) && !model_.feet[stance[k]].rail;
-      if (puller < 0 && checks_cone &&
-          std::abs(options_.ground.tangent().dot(xi)) > options_.ground.mu * normal) {
+      const double mu = options_.ground.muAt(footX(stance[k], x));
+      const bool checks_cone = std::isfinite(mu) && !model_.feet[stance[k]].rail;
+      if (puller < 0 && checks_cone && std::abs(options_.ground.tangent().dot(xi)) > mu * normal) {
         std::ostringstream detail;
         detail << "impulse outside the friction cone: normal " << normal << " N s, tangential "
                << options_.ground.tangent().dot(xi) << " N s";

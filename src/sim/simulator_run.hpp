@@ -28,6 +28,8 @@ struct Watch {
   bool armed = true;  ///< a function starting at (numerically) zero arms once clearly positive
   BodyAxis axis = BodyAxis::Z;  ///< the sliding direction (FrictionReversal, Release)
   int row = -1;                 ///< the stuck constraint row (Release)
+  /// GroundCollision of a foot (index `foot`) with a keep-out box, rather than of a frame.
+  bool foot_point = false;
 };
 
 /// The constraint row that holds a rail at rest: a BodyGuide row on the body coordinate, or a
@@ -100,6 +102,17 @@ class Run {
     result_.message = std::move(message);
   }
   std::string forceDetail(const Evaluation& e, int foot) const;
+  // The terrain's steps and keep-out boxes (simulator_terrain.cpp).
+  /// x of a foot's contact point in state x [m].
+  double footX(int foot, const OdeState& x) const;
+  /// A GroundCollision watch's value: the frame's height above the terrain, or (foot_point) a
+  /// foot's, and the least TerrainBox::outside of every keep-out box; < 0: a collision.
+  double collisionClearance(const Watch& watch, const Evaluation& e) const;
+  /// What a collision hit: "reaches the ground", "hits the riser of 'box'", "enters ...".
+  std::string collisionDetail(const Watch& watch, const Evaluation& e) const;
+  /// Non-empty (what it hit) when a touch-down watch fired at a riser: the foot's height above
+  /// the terrain jumped there (the event is located at the jump) rather than fell to zero.
+  std::string riserHit(int foot, const OdeState& x) const;
   /// Non-empty (the explanation) if the friction of the rail (a foot's, or the body's z for -1)
   /// can hold it at rest in the state reached at a friction reversal.
   std::string stickingDetail(int foot, BodyAxis axis, double t, const OdeState& x) const;

@@ -63,6 +63,7 @@ GaitCheck checkGait(const TaskFile& file, const trajopt::JumpSolution& solution,
   options.tracking_bandwidth = kGaitTrackingBandwidth;
   if (std::isfinite(file.task.friction_mu)) options.base.ground.mu = file.task.friction_mu;
   options.base.ground.slope = file.task.slope;
+  options.base.ground.terrain = file.task.terrain;
   GaitCheck check;
   check.jumps = jumps;
   check.planned_cost_of_transport = plan.cost_of_transport;

@@ -216,6 +216,7 @@ Verification verifyBySimulation(const JumpTask& task, const JumpTrajectory& t) {
   options.stop = sim::StopAt::Apex;
   options.ground.slope = task.slope;
   options.ground.mu = task.friction_mu;
+  options.ground.terrain = task.terrain;
   options.end_time = 5.0;
   const sim::State start{t.q.col(0), t.qd.col(0)};
   v.simulation = sim::simulate(model, start, task.stance_feet, *stance, flight, options);

@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "jumpopt/model/dynamics.hpp"
+#include "jumpopt/model/terrain.hpp"
 #include "jumpopt/sim/controllers.hpp"
 
 namespace jumpopt::sim {
@@ -52,10 +53,22 @@ struct Ground {
   /// infinity disables the check.
   double mu = std::numeric_limits<double>::infinity();
 
+  /// Steps, platforms and keep-out boxes on the plane (issue 21); without steps every answer
+  /// below is the plane's.
+  Terrain terrain;
+
   Vec2<double> normal() const;
   Vec2<double> tangent() const;
-  /// Signed distance of a point above the ground.
+  /// Signed distance of a point above the plane.
   double height(const Vec2<double>& point) const { return normal().dot(point); }
+  /// How far a point is above the terrain under it: the plane's signed distance without steps,
+  /// else z − Terrain::heightAt(x) (a jump at a riser: simulator_events.cpp tells a
+  /// landing on a top from a hit on the riser).
+  double heightAbove(const Vec2<double>& point) const {
+    return terrain.steps.empty() ? height(point) : point.y() - terrain.heightAt(point.x(), slope);
+  }
+  /// μ of the surface under x.
+  double muAt(double x) const { return terrain.steps.empty() ? mu : terrain.frictionAt(x, mu); }
 };
 
 enum class StopAt {
