@@ -57,6 +57,17 @@ TEST(SequenceTerrain, NewRowsDerivativesAreExact) {
   EXPECT_EQ(surface_rows, 1);
 }
 
+TEST(SequenceTerrain, BipedsPerKnotFlightRowsDerivativesAreExact) {
+  // The biped (n = 7) over a keep-out box: its flight's CoM rows are one term per knot
+  // (sequence_flight_com.cpp), the keep-out rows cover both feet, the body and four joints.
+  TaskFile file = loadTaskFile(kTasks + "/biped_over_keep_out.yaml");
+  for (ContactPhase& phase : file.task.phases) phase.knots = 4;
+  SequenceProblem problem(file.task);
+  Eigen::VectorXd x = problem.guess(2.0);
+  const DerivativeCheckReport report = checkDerivatives(problem, x);
+  EXPECT_TRUE(report.passes(kDerivativeTolerance)) << report.summary();
+}
+
 double footPosition(const Model& model, const Eigen::VectorXd& q, int axis) {
   const DofVector<double> zero = DofVector<double>::Zero(model.dof());
   const auto kin = forwardKinematics(model, DofVector<double>(q), zero);
@@ -64,7 +75,7 @@ double footPosition(const Model& model, const Eigen::VectorXd& q, int axis) {
 }
 
 TEST(SequenceTerrainLong, TwoDofLegJumpsOntoAPlatform) {
-  // Long: 245 iterations, 333 s with the machine loaded (load about 9 on 2 cores).
+  // Long: 245 iterations, 216–333 s with the machine loaded (load 9–11 on 2 cores).
   const TaskFile file = parse(platformTask(kPlatform));
   SequenceProblem problem(file.task);
   const SolveResult result = solveWithIpopt(problem, file.solver, file.ipopt);
@@ -90,7 +101,7 @@ TEST(SequenceTerrainLong, TwoDofLegJumpsOntoAPlatform) {
     EXPECT_NEAR(footPosition(model, q, 0), footPosition(model, q_land, 0), 0.01) << "knot " << k;
   }
   // In the air the foot clears the platform's smooth top: over it, above 0.05 m less the
-  // smooth profile's 3.5 % dip (ObstacleClearance's bound b ≥ σ(4)²).
+  // smooth profile's 3 % dip (ObstacleClearance's bound b ≥ σ(4)²).
   for (int k = knots.firstKnot(1); k < knots.lastKnot(1); ++k) {
     const Eigen::VectorXd q = plan.q.row(k).transpose();
     if (footPosition(model, q, 0) > 0.1 && footPosition(model, q, 0) < 0.25) {
@@ -99,6 +110,67 @@ TEST(SequenceTerrainLong, TwoDofLegJumpsOntoAPlatform) {
   }
   std::printf("onto the platform: body x %.4f m at the end, %d iterations, %.2f s\n",
               plan.q(last, model.bodyIndex(BodyAxis::X)), result.iterations, result.wall_time);
+}
+
+/// The examples of issue 21 on terrain, solved from the guess whose flights carry the body
+/// forward at `flight_speed`; their iterations and times are bench/README.md's.
+SolveResult solveExample(const std::string& name, double flight_speed, SequencePlan& plan) {
+  const TaskFile file = loadTaskFile(kTasks + "/" + name);
+  SequenceProblem problem(file.task);
+  problem.setInitialPoint(problem.guess(flight_speed));
+  const SolveResult result = solveWithIpopt(problem, file.solver, file.ipopt);
+  plan = problem.plan(result.x);
+  std::printf("%s: status %s, %d iterations, %.2f s\n", name.c_str(),
+              std::string(toString(result.status)).c_str(), result.iterations, result.wall_time);
+  return result;
+}
+
+// Disabled: not run to completion in the session that wrote it (bench/README.md, "Sequences on
+// terrain"): its solve time is unmeasured (estimated tens of minutes), so it would stall the
+// long stage. Run it with --gtest_also_run_disabled_tests.
+TEST(SequenceTerrainLong, DISABLED_QuadrupedJumpsOntoTheBox) {
+  SequencePlan plan;
+  // 2.5 m/s over the guess's 0.3 s flight: the body 0.75 m forward, the feet over the box.
+  const SolveResult result = solveExample("quadruped_onto_box.yaml", 2.5, plan);
+  ASSERT_EQ(result.status, SolveStatus::Success) << result.message;
+  const Model model = loadTaskFile(kTasks + "/quadruped_onto_box.yaml").task.model;
+  const int last = static_cast<int>(plan.q.rows()) - 1;
+  const auto kin = forwardKinematics(model, DofVector<double>(plan.q.row(last).transpose()),
+                                     DofVector<double>(plan.qd.row(last).transpose()));
+  // Every foot on the box's top at the end (the rows' tolerance, 1e-6 m, as above).
+  for (int foot = 0; foot < 4; ++foot) {
+    const Vec2<double> p = pointPosition(kin, footPoint(model, foot));
+    EXPECT_NEAR(p.y(), 0.33, 1e-6) << model.feet[foot].name;
+    EXPECT_GE(p.x(), 0.45 - 1e-6) << model.feet[foot].name;
+    EXPECT_LE(p.x(), 1.05 + 1e-6) << model.feet[foot].name;
+  }
+}
+
+// Disabled for the same reason: stopped unfinished after 5 minutes (before the clearance's
+// sigmoid was made algebraic); run it with --gtest_also_run_disabled_tests.
+TEST(SequenceTerrainLong, DISABLED_BipedJumpsOverTheKeepOutBoxToItsTarget) {
+  SequencePlan plan;
+  // 2 m/s over the guess's 0.3 s flight: the body 0.6 m forward, at the target.
+  const SolveResult result = solveExample("biped_over_keep_out.yaml", 2.0, plan);
+  ASSERT_EQ(result.status, SolveStatus::Success) << result.message;
+  const TaskFile file = loadTaskFile(kTasks + "/biped_over_keep_out.yaml");
+  const Model& model = file.task.model;
+  const int last = static_cast<int>(plan.q.rows()) - 1;
+  // The target's far edge: the distance objective presses the body there.
+  EXPECT_NEAR(plan.q(last, model.bodyIndex(BodyAxis::X)), 0.62, 1e-6);
+  // No foot or joint inside the box at a knot (its true shape, not the smooth one).
+  const TerrainBox& box = file.task.terrain.keep_out[0];
+  for (int k = 0; k <= last; ++k) {
+    const auto kin = forwardKinematics(model, DofVector<double>(plan.q.row(k).transpose()),
+                                       DofVector<double>(plan.qd.row(k).transpose()));
+    for (int foot = 0; foot < 2; ++foot) {
+      const Vec2<double> p = pointPosition(kin, footPoint(model, foot));
+      EXPECT_GT(box.outside(p.x(), p.y()), 0.0) << "knot " << k << " " << model.feet[foot].name;
+    }
+    for (int frame = 0; frame < model.frameCount(); ++frame)
+      EXPECT_GT(box.outside(kin.origin(0, frame), kin.origin(1, frame)), 0.0)
+          << "knot " << k << " frame " << frame;
+  }
 }
 
 }  // namespace

@@ -32,9 +32,9 @@ Vec2<S> positionOf(const ModelTpl<S>& model, const FrameKinematics<S>& kin, Robo
 }
 
 /// For each (point, obstacle) pair a row z_p − top · b(x_p) ≥ 0, b the smooth indicator of the
-/// obstacle's interval: b(x) = σ((x − x0 + δ) / w) σ((x1 + δ − x) / w) with σ(s) = (1 + tanh(s/2))
-/// / 2, w the terrain's smoothing and δ = 4 w. b ≤ 1 everywhere, so a point on the top
-/// (z = top) meets its row anywhere over [x0, x1]; b ≥ σ(4)² = 0.965 over [x0, x1] and
+/// obstacle's interval: b(x) = σ((x − x0 + δ) / w) σ((x1 + δ − x) / w) with σ(s) = (1 + s /
+/// √(1 + s²)) / 2, w the terrain's smoothing and δ = 4 w. b ≤ 1 everywhere, so a point on the top
+/// (z = top) meets its row anywhere over [x0, x1]; b ≥ σ(4)² = 0.97 over [x0, x1] and
 /// b(x0 − δ) = 1/2, so the smooth wall lies outside the true one by about δ. u = (q).
 class ObstacleClearance final : public TermOf<ObstacleClearance> {
  public:
@@ -47,13 +47,20 @@ class ObstacleClearance final : public TermOf<ObstacleClearance> {
 
   template <class S>
   void compute(Evaluation<S>& e, const S* u, S* f, S* /*G*/) const {
-    using std::tanh;
+    using std::sqrt;
     const ModelTpl<S>& model = e.model();
     const int n = model.dof();
     const auto kin =
         forwardKinematics(model, segment(u, 0, n), DofVector<S>(DofVector<S>::Zero(n)));
     const double shift = 4.0 * width_;
-    const auto sigma = [&](const S& s) { return 0.5 * (1.0 + tanh(s * (0.5 / width_))); };
+    // The algebraic sigmoid: its derivative, 1 / (2 (1 + s²)^{3/2}), never rounds to zero, so
+    // the evaluator's sparsity analysis (two generic points, exact zeros taken as structural)
+    // keeps the row's x-entries wherever the analysis points lie (tanh' is 0.0 in double
+    // beyond |s| ≈ 19: entries went missing).
+    const auto sigma = [&](const S& d) {
+      const S s = d * (1.0 / width_);
+      return 0.5 * (1.0 + s / sqrt(1.0 + s * s));
+    };
     for (std::size_t i = 0; i < pairs_.size(); ++i) {
       const Obstacle& o = pairs_[i].obstacle;
       const Vec2<S> p = positionOf(model, kin, pairs_[i].point);

@@ -1,0 +1,29 @@
+# Issue 21: the biped jumps over a keep-out box (a hurdle 12 cm high and 10 cm deep) and lands
+# with its body at a target, 0.6 m ahead, then comes to rest. Three phases: the push on both
+# feet, a planned flight, the landing stance. The body, both feet and all four joints stay out
+# of the box at every knot (the smooth clearance of docs/method.md, "Terrain, keep-out boxes and
+# landing targets"); the landing target holds the body's x at the end within 2 cm, and the
+# distance objective presses it to the target's far edge.
+# Solved by jumpopt::trajopt::SequenceProblem (bench/README.md, "Sequences on terrain").
+robot: ../../robots/biped.yaml
+terrain:
+  keep_out: [{name: hurdle, x: [0.25, 0.35], z: [0.0, 0.12]}]
+phases:
+  - {name: push, contacts: [left_foot, right_foot], duration: {min: 0.05, max: 0.4, initial: 0.15},
+     knots: 10}
+  - {name: flight, contacts: [], duration: {min: 0.1, max: 0.6, initial: 0.3}, knots: 12}
+  - {name: land, contacts: [left_foot, right_foot], duration: {min: 0.1, max: 0.5, initial: 0.2},
+     knots: 10}
+landing_targets:
+  - {point: body, at: end, x: 0.6, tolerance: 0.02}
+objective: {distance: 1.0}
+order: 3
+torque_regularization: 1e-4
+# The feet 10 cm apart, one in front of the hips and one behind (biped_vertical_flat.yaml says
+# why), the knees forward; the body starts level (initial_body_pitch's default).
+feet: {left_foot: {x: 0.05}, right_foot: {x: -0.05}}
+initial_body_height: {initial: 0.22, free: true, bounds: [0.1, 0.35]}
+seed_posture: {z: 0.22, left_hip: 0.3758, left_knee: 1.9431, right_hip: 0.8227,
+               right_knee: 1.9431}
+ground: {mu: 0.8}
+solver: {tolerance: 1e-6, max_iterations: 3000, mu_strategy: adaptive}
