@@ -1,10 +1,12 @@
 # jumpopt::core — robot model, kinematics, dynamics, simulation, file input. No solver headers here.
 add_library(jumpopt_core
   model/dynamics.cpp
+  model/terrain.cpp
   sim/controllers.cpp
   sim/simulator.cpp
   sim/simulator_events.cpp
   sim/simulator_phases.cpp
+  sim/simulator_terrain.cpp
   sim/grid_search.cpp
   sim/gait.cpp
   io/robot_file.cpp

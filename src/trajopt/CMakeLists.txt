@@ -25,6 +25,8 @@ add_library(jumpopt_trajopt
   sequence/sequence_layout.cpp
   sequence/sequence_terms.cpp
   sequence/sequence_rows.cpp
+  sequence/sequence_terrain.cpp
+  sequence/sequence_flight_com.cpp
   sequence/sequence_problem.cpp
   sequence/sequence_verification.cpp
   sequence/sequence_verification_checks.cpp
@@ -49,6 +51,7 @@ add_library(jumpopt_trajopt
   ../study/solve_summary.cpp
   ../study/sequence_solve.cpp
   ../io/task_file.cpp
+  ../io/task_terrain.cpp
 )
 add_library(jumpopt::trajopt ALIAS jumpopt_trajopt)
 # The term families compile as one translation unit: apart, each compiles Eigen and the jets'
