@@ -57,7 +57,8 @@ TEST(SequenceTerrain, NewRowsDerivativesAreExact) {
   EXPECT_EQ(surface_rows, 1);
 }
 
-TEST(SequenceTerrain, BipedsPerKnotFlightRowsDerivativesAreExact) {
+// About 2 minutes (the biped's dense derivative check): the sanitized stage skips it.
+TEST(SequenceTerrainLong, BipedsPerKnotFlightRowsDerivativesAreExact) {
   // The biped (n = 7) over a keep-out box: its flight's CoM rows are one term per knot
   // (sequence_flight_com.cpp), the keep-out rows cover both feet, the body and four joints.
   TaskFile file = loadTaskFile(kTasks + "/biped_over_keep_out.yaml");
