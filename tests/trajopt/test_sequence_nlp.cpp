@@ -16,6 +16,8 @@
 #include "jumpopt/solve/ipopt_solver.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
+#include "jumpopt/trajopt/sequence_verification.hpp"
+#include "jumpopt/trajopt/verification_verdict.hpp"
 
 namespace jumpopt::trajopt {
 namespace {
@@ -117,6 +119,18 @@ TEST(SequenceNlpLong, TwoDofLegJumpsForwardLandsAndComesToRest) {
       "%d iterations, %.2f s\n",
       plan.q(last, ix), *slowest, *fastest, plan.durations[0], plan.durations[1], plan.durations[2],
       result.iterations, result.wall_time);
+  // The simulator's check of the same plan (one solve of the example in the suite: it takes
+  // minutes). The verdict is printed, not asserted: docs/method.md, "Verifying a sequence",
+  // says why the tracking run contradicts this plan (the push ends on the friction cone's edge).
+  const SequenceVerification v = verifySequence(file.task, plan);
+  std::printf("%s%s", describe(v.open_loop).c_str(), describe(v.tracking).c_str());
+  ASSERT_FALSE(v.open_loop.events.events.empty());
+  // Measured 0.0827 s both (1 ms: a few integration steps of the push's end).
+  EXPECT_NEAR(v.open_loop.events.events[0].timeError(), 0.0, 1e-3);
+  // Measured 0.3581 m against 0.3550 m (0.9 %); 5 % as kApexTolerance for a single stance.
+  EXPECT_NEAR(v.open_loop.body_apex, v.open_loop.planned_body_apex,
+              kApexTolerance * v.open_loop.planned_body_apex);
+  EXPECT_NE(v.status, VerificationStatus::NotRun);
 }
 
 }  // namespace

@@ -306,15 +306,5 @@ TEST(SequenceOnePhase, GoesThroughTodaysPathWithTheSameNumbers) {
   EXPECT_EQ(sb.trajectory.duration, sa.trajectory.duration);
 }
 
-TEST(SequenceSolveLong, FullForwardJumpExample) {
-  // The shipped example at 15 knots a phase, one start (about 200 s here, docs/method.md).
-  const TaskFile file = loadTaskFile(kExamples + "two_dof_leg_forward_jump.yaml");
-  const SequenceResult r = solveSequence(file.task, study::sequenceSolveOptions(file));
-  ASSERT_TRUE(r.success()) << r.statusText() << ": " << r.result.message;
-  EXPECT_GT(r.figures.distance, 1.0);
-  std::printf("forward jump: %.4f m, flight %.1f ms, %d iterations, %.1f s\n", r.figures.distance,
-              1e3 * r.figures.flight_time, r.result.iterations, r.result.wall_time);
-}
-
 }  // namespace
 }  // namespace jumpopt::trajopt

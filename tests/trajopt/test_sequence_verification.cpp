@@ -370,27 +370,9 @@ TEST(SequenceVerification, MovedLandingPointIsContradicted) {
   EXPECT_EQ(v.reason.rfind("landing:", 0), 0u) << v.reason;
 }
 
-// The shipped example at its 15 knots per phase (200 s to 30 min of solve here, by the load):
-// the figures of docs/method.md, "Verifying a sequence". Its plan is contradicted today (measured:
-// tracking slips 0.1 ms before lift-off, the push ending on the friction cone's edge; open loop
-// the knee reaches the ground before the landing), so the verdict is printed, not asserted; what
-// is asserted is what held: the open-loop push lifts off when the plan does and flies as high.
-TEST(SequenceVerificationLong, ForwardJumpExampleIsSimulatedAndJudged) {
-  const TaskFile file = loadTaskFile(kSource + "/examples/tasks/two_dof_leg_forward_jump.yaml");
-  SequenceProblem problem(file.task);
-  const SolveResult result = solveWithIpopt(problem, file.solver, file.ipopt);
-  ASSERT_EQ(result.status, SolveStatus::Success) << result.message;
-  const SequenceVerification v = verifySequence(file.task, problem.plan(result.x));
-  std::printf("forward jump: %d iterations, %.1f s\n%s%s", result.iterations, result.wall_time,
-              describe(v.open_loop).c_str(), describe(v.tracking).c_str());
-  ASSERT_FALSE(v.open_loop.events.events.empty());
-  // Measured 0.0827 s both (1 ms: a few integration steps of the push's end).
-  EXPECT_NEAR(v.open_loop.events.events[0].timeError(), 0.0, 1e-3);
-  // Measured 0.3581 m against 0.3550 m (0.9 %); 5 % as kApexTolerance for a single stance.
-  EXPECT_NEAR(v.open_loop.body_apex, v.open_loop.planned_body_apex,
-              kApexTolerance * v.open_loop.planned_body_apex);
-  EXPECT_NE(v.status, VerificationStatus::NotRun);
-}
+// The shipped example's plan (15 knots per phase, minutes of solve) is checked by
+// SequenceNlpLong.TwoDofLegJumpsForwardLandsAndComesToRest (test_sequence_nlp.cpp), so the
+// suite solves it once.
 
 }  // namespace
 }  // namespace jumpopt::trajopt
