@@ -24,6 +24,7 @@ add_library(jumpopt_trajopt
   contact_phases.cpp
   sequence/sequence_layout.cpp
   sequence/sequence_terms.cpp
+  sequence/sequence_flight.cpp
   sequence/sequence_rows.cpp
   sequence/sequence_problem.cpp
   layout.cpp

@@ -87,37 +87,6 @@ class PhaseDefect final : public TermOf<PhaseDefect> {
   int knots_ = 2, c_ = 0;
 };
 
-/// A free flight's interval written for the CoM instead of the body's x and z: the CoM is a
-/// projectile whatever the legs do, c_{k+1} − c_k − h/2 (ċ_k + ċ_{k+1}) = 0, ẋ_c,k+1 − ẋ_c,k = 0
-/// and ż_c,k+1 − ż_c,k + g h = 0, which the trapezoid rule on the body's coordinates holds only
-/// to O(h²) (and an optimizer buys distance with that error where the joints swing fast).
-/// u = (q_k, q̇_k, q_{k+1}, q̇_{k+1}[, T_p]).
-class FlightCentreOfMass final : public TermOf<FlightCentreOfMass> {
- public:
-  FlightCentreOfMass(TermShape shape, DurationInput duration, int knots, double gravity)
-      : TermOf(std::move(shape)), duration_(duration), knots_(knots), gravity_(gravity) {}
-
-  template <class S>
-  void compute(Evaluation<S>& e, const S* u, S* f, S* /*G*/) const {
-    const ModelTpl<S>& model = e.model();
-    const int n = model.dof();
-    const auto kin0 = forwardKinematics(model, segment(u, 0, n), segment(u, n, n));
-    const auto kin1 = forwardKinematics(model, segment(u, 2 * n, n), segment(u, 3 * n, n));
-    const Vec2<S> c0 = comPosition(model, kin0), c1 = comPosition(model, kin1);
-    const Vec2<S> v0 = comVelocity(model, kin0), v1 = comVelocity(model, kin1);
-    const S step = duration_.at(u) * (1.0 / (knots_ - 1));
-    f[0] = c1.x() - c0.x() - (v0.x() + v1.x()) * step * 0.5;
-    f[1] = c1.y() - c0.y() - (v0.y() + v1.y()) * step * 0.5;
-    f[2] = v1.x() - v0.x();
-    f[3] = v1.y() - v0.y() + step * gravity_;
-  }
-
- private:
-  DurationInput duration_;
-  int knots_ = 2;
-  double gravity_ = 9.81;
-};
-
 /// Where a contact starts: h_r(q) = target_r (+ the foot's x variable where `column` ≥ 0) for
 /// the rows `rows` of `contacts`, and with `velocity` J q̇ = 0 for all its rows. u = (q[, q̇]);
 /// w = the free feet's x.
@@ -263,7 +232,7 @@ void addSequenceDynamics(const JumpTask& task, const SequenceLayout& layout, Seq
 
 namespace {
 
-/// Whether phase p's intervals are written for the CoM (FlightCentreOfMass): a flight with
+/// Whether phase p's intervals are written for the CoM (addFlightCentreOfMass): a flight with
 /// nothing holding the robot (no guide) and the body's x and z free.
 bool ballisticFlight(const JumpTask& task, const SequenceLayout& layout, int p) {
   const Model& model = task.model;
@@ -298,29 +267,18 @@ void addInterval(const JumpTask& task, const SequenceLayout& layout, int p, int 
     for (int i : coordinates) shape.linear.push_back(layout.qdd(knot, i));
   out.terms.push_back(std::make_unique<PhaseDefect>(std::move(shape), duration, phase.knots,
                                                     static_cast<int>(coordinates.size())));
-  if (!ballistic) return;
-  TermShape com;
-  for (const char* row : {"flight_com.x", "flight_com.z", "flight_com.xd", "flight_com.zd"})
-    com.rows.push_back(out.rows.add(std::string(row) + "[" + std::to_string(k) + "]", 0, 0));
-  for (int knot : {k, k + 1}) {
-    appendState(layout, knot, &SequenceLayout::q, com.nonlinear);
-    appendState(layout, knot, &SequenceLayout::qd, com.nonlinear);
-  }
-  if (layout.duration(p) >= 0) {
-    duration.input = static_cast<int>(com.nonlinear.size());
-    com.nonlinear.push_back(layout.duration(p));
-  }
-  out.terms.push_back(
-      std::make_unique<FlightCentreOfMass>(std::move(com), duration, phase.knots, model.gravity));
 }
 
 }  // namespace
 
 void addSequenceDefects(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
   const PhaseKnots& knots = layout.knots();
-  for (int p = 0; p < knots.phaseCount(); ++p)
+  for (int p = 0; p < knots.phaseCount(); ++p) {
     for (int k = knots.firstKnot(p); k < knots.lastKnot(p); ++k)
       addInterval(task, layout, p, k, out);
+    // The body's x and z defects replaced by the CoM's, per knot (sequence_flight.cpp).
+    if (ballisticFlight(task, layout, p)) addFlightCentreOfMass(task, layout, p, out);
+  }
 }
 
 namespace {

@@ -31,4 +31,9 @@ void addSequenceTorqueRegularization(const JumpTask& task, const SequenceLayout&
 /// The linear rows (sequence_rows.cpp): continuity, contact forces, motors, the objective.
 void addSequenceLinearRows(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
 
+// seqflip: the flight's CoM rows, the rotation goals and the other objectives.
+/// A free flight p's CoM rows in place of its body x and z defects (sequence_flight.cpp).
+void addFlightCentreOfMass(const JumpTask& task, const SequenceLayout& layout, int p,
+                           SequenceTerms& out);
+
 }  // namespace jumpopt::trajopt::detail
