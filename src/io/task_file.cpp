@@ -210,10 +210,10 @@ DesignValue parsePhaseDuration(const YamlValue& value) {
   return out;
 }
 
-/// One entry of `phases:`: {name, contacts, duration, knots}.
+/// One entry of `phases:`: {name, contacts, duration, knots, rotation}.
 trajopt::ContactPhase parsePhase(const YamlValue& value, const Model& model,
                                  const std::string& robot_path) {
-  const YamlMap map = value.map({"name", "contacts", "duration", "knots"});
+  const YamlMap map = value.map({"name", "contacts", "duration", "knots", "rotation"});
   trajopt::ContactPhase phase;
   phase.name = map.nameOr("name", "");
   const YamlValue contacts = map.required("contacts");
@@ -228,6 +228,11 @@ trajopt::ContactPhase parsePhase(const YamlValue& value, const Model& model,
   }
   phase.duration = parsePhaseDuration(map.required("duration"));
   if (auto v = map.optional("knots")) phase.knots = wholeNumber(*v, 2, 2000);
+  if (auto v = map.optional("rotation")) {  // seqflip: the body's pitch change over the phase
+    if (model.bodyIndex(BodyAxis::Alpha) < 0)
+      v->fail("a rotation needs the body's pitch alpha as a free coordinate in " + robot_path);
+    phase.rotation = v->angle();
+  }
   return phase;
 }
 
@@ -335,7 +340,7 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   }
   if (auto v = map.optional("objective")) {
     const YamlMap objective =
-        v->map({"body_height", "com_height", "energy", "cost_of_transport", "distance"});
+        v->map({"body_height", "com_height", "energy", "cost_of_transport", "distance", "time"});
     task.objective.body_height = objective.numberOr("body_height", 0.0);
     task.objective.com_height = objective.numberOr("com_height", 0.0);
     task.objective.energy = objective.numberOr("energy", 0.0);
@@ -343,9 +348,13 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.objective.distance = objective.numberOr("distance", 0.0);
     if (task.objective.distance != 0.0 && !map.has("phases"))
       objective.required("distance").fail("the distance is a sequence's objective (phases:)");
+    // seqflip: a sequence's time, Σ T_p.
+    task.objective.time = objective.numberOr("time", 0.0);
+    if (task.objective.time != 0.0 && !map.has("phases"))
+      objective.required("time").fail("the time is a sequence's objective (phases:)");
     if (task.objective.body_height == 0.0 && task.objective.com_height == 0.0 &&
         task.objective.energy == 0.0 && task.objective.cost_of_transport == 0.0 &&
-        task.objective.distance == 0.0 && !map.has("goal_height"))
+        task.objective.distance == 0.0 && task.objective.time == 0.0 && !map.has("goal_height"))
       v->fail("every weight is zero and there is no goal_height: nothing to optimize");
   }
   if (auto v = map.optional("height_metric"))

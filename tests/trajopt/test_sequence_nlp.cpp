@@ -51,9 +51,10 @@ TEST(SequenceNlp, RejectsWhatItDoesNotTranscribeByField) {
   sloped.slope = 0.1;
   EXPECT_NE(test::errorOf([&] { SequenceProblem p(sloped); }).find("ground.slope"),
             std::string::npos);
-  JumpTask height = task;
-  height.objective.body_height = 1.0;
-  EXPECT_NE(test::errorOf([&] { SequenceProblem p(height); }).find("objective"), std::string::npos);
+  JumpTask transport = task;  // the heights, energy and time are a sequence's (test_sequence_goals)
+  transport.objective.cost_of_transport = 1.0;
+  EXPECT_NE(test::errorOf([&] { SequenceProblem p(transport); }).find("objective"),
+            std::string::npos);
   JumpTask single = task;
   single.phases.clear();
   EXPECT_NE(test::errorOf([&] { SequenceProblem p(single); }).find("phases"), std::string::npos);

@@ -137,6 +137,9 @@ struct ContactPhase {
   /// Δt = T_phase / (knots − 1).
   DesignValue duration = kDefaultDuration;
   int knots = 15;  ///< N of this phase; its first and last knot lie on its boundaries
+  /// The body's pitch change over the phase, α at its last knot − α at its first [rad]: for a
+  /// flight, from lift-off to touch-down (a backflip is −2π). None: free. Needs α free.
+  std::optional<double> rotation;
 
   bool isFlight() const { return contacts.empty(); }
 };
@@ -152,6 +155,8 @@ struct ObjectiveWeights {
   double cost_of_transport = 0.0;
   /// − the body's x at the last knot [m]: a sequence's (phases) forward distance, to be maximized
   double distance = 0.0;
+  /// + a sequence's duration Σ T_p [s], to be minimized (phases only)
+  double time = 0.0;
 };
 
 /// What the energy objective measures.

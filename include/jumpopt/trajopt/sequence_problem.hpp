@@ -15,9 +15,11 @@
 /// knot; a polynomial keeps the optimizer from exciting the flight's joints knot by knot, where
 /// the trapezoid rule's error pays for distance), the motor polyhedron with the motors' own γ, the joint limits and the least body height at
 /// every knot, the feet in the air above the ground at every knot, a static start and (when the
-/// last phase is a stance) a final stance at rest, q̇ = 0 at the last knot. Objective: the
-/// distance (the body's x at the last knot) and the torque tie-break. The rest of issue 21
-/// (landing targets, rotations, terrain, the other objectives, verification) is not built.
+/// last phase is a stance) a final stance at rest, q̇ = 0 at the last knot; a phase's body
+/// rotation (ContactPhase::rotation). Objectives: the distance (the body's x at the last knot),
+/// the heights at each lift-off into a flight, the energy (eq. 13 over all phases), the time
+/// (Σ T_p), and the torque tie-break. The rest of issue 21 (landing targets, terrain,
+/// verification) is not built here.
 #include <memory>
 #include <string>
 #include <vector>

@@ -28,6 +28,10 @@ SequenceLayout::SequenceLayout(const JumpTask& task, const std::vector<Constrain
     if (!boundary.touch_down.empty()) next += contacts[boundary.before + 1].size();
   }
   for (const DesignValue& x : task.foot_x) foot_x_.push_back(x.free ? next++ : -1);
+  if (task.objective.energy != 0.0) {  // seqflip: the power split of eq. (13)
+    power_ = next;
+    next += 2 * actuators_ * knots_.totalKnots();
+  }
   size_ = next;
 }
 

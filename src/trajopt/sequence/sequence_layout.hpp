@@ -5,7 +5,8 @@
 // phase's ConstraintSet (none in a flight without guides); then per phase its torque, a
 // polynomial of order S = min(task.order, N_p − 1) in t / T_p (S = N_p − 1: one value per knot);
 // then each phase's T when free; then per touch-down boundary the impulse ξ of the later phase's
-// ConstraintSet; then the first phase's free foot positions.
+// ConstraintSet; then the first phase's free foot positions; then, with an energy objective, the
+// power split P⁺, P⁻ per knot and actuator.
 #include <vector>
 
 #include "../layout.hpp"
@@ -45,6 +46,11 @@ class SequenceLayout {
   int impulse(int b, int r) const { return impulse_[b] < 0 ? -1 : impulse_[b] + r; }
   /// x of the first phase's stance foot s (task.foot_x[s]), -1 when held.
   int footX(int s) const { return foot_x_[s]; }
+  /// With an energy objective, P⁺ (`minus` false) or P⁻ of actuator a at knot k, τ θ̇ = P⁺ − P⁻
+  /// (sequence_goals.cpp); -1 without.
+  int power(int k, int a, bool minus) const {
+    return power_ < 0 ? -1 : power_ + (k * actuators_ + a) * 2 + (minus ? 1 : 0);
+  }
 
  private:
   int n_ = 0, actuators_ = 0;
@@ -54,6 +60,7 @@ class SequenceLayout {
   std::vector<int> knot_, duration_, impulse_, foot_x_;
   std::vector<int> torque_, order_;  ///< per phase: first torque variable, S_p
   std::vector<int> torque_variables_;
+  int power_ = -1;  ///< first P⁺, -1 without an energy objective
   int size_ = 0;
 };
 

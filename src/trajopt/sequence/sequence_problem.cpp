@@ -3,6 +3,7 @@
 // from caches as JumpProblem does.
 #include "jumpopt/trajopt/sequence_problem.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -20,6 +21,31 @@ double boundOrInfinity(double value) {
   return std::abs(value) >= 1e8 ? std::copysign(kInfinity, value) : value;
 }
 
+/// seqflip: the objectives and rotations a sequence takes.
+void checkGoalsSupported(const JumpTask& task) {
+  const Model& model = task.model;
+  const ObjectiveWeights& w = task.objective;
+  if (w.cost_of_transport != 0.0)
+    throw InputError("", "objective.cost_of_transport", "a sequence has no cost of transport");
+  if (w.energy != 0.0 && task.energy_model != EnergyModel::Mechanical)
+    throw InputError("", "energy_model",
+                     "a sequence's energy is the mechanical one of eq. (13) so far");
+  const bool flies = std::any_of(task.phases.begin(), task.phases.end(),
+                                 [](const ContactPhase& p) { return p.isFlight(); });
+  if ((w.body_height != 0.0 || w.com_height != 0.0) && !flies)
+    throw InputError("", "objective",
+                     "a height is measured at a lift-off into a flight: no flight");
+  if (w.body_height != 0.0 && model.bodyIndex(BodyAxis::Z) < 0)
+    throw InputError("", "objective.body_height", "the body's z is not a coordinate");
+  const bool pitches =
+      model.bodyIndex(BodyAxis::Alpha) >= 0 &&
+      model.body.coordinates[static_cast<int>(BodyAxis::Alpha)].mode == CoordinateMode::Free;
+  for (std::size_t p = 0; p < task.phases.size(); ++p)
+    if (task.phases[p].rotation && !pitches)
+      throw InputError("", "phases[" + std::to_string(p) + "].rotation",
+                       "the body's pitch alpha is not a free coordinate");
+}
+
 /// What the transcription does not cover yet is an error naming the field, not a silent change.
 void checkSupported(const JumpTask& task) {
   if (!task.isSequence())
@@ -35,9 +61,7 @@ void checkSupported(const JumpTask& task) {
          "a sequence is transcribed at acceleration level (the default) only");
   reject(task.gait.enabled, "gait", "a gait is its own sequence: it takes no phases");
   reject(task.goal_height.has_value(), "goal_height", "a sequence has no goal height so far");
-  reject(task.objective.body_height != 0.0 || task.objective.com_height != 0.0 ||
-             task.objective.energy != 0.0 || task.objective.cost_of_transport != 0.0,
-         "objective", "a sequence optimizes its distance (and the torque tie-break) so far");
+  checkGoalsSupported(task);
   reject(task.hasFreeGearRatio() || task.hasFreeLinkLength(), "gear_ratio",
          "a sequence has no design variables so far");
   reject(task.objective.distance != 0.0 && task.model.bodyIndex(BodyAxis::X) < 0,
@@ -104,6 +128,7 @@ void SequenceProblem::Impl::bound() {
   upper = Eigen::VectorXd::Constant(layout.variables(), kInfinity);
   boundStates();
   boundForces();
+  detail::boundSequenceGoals(layout, lower);
   for (int p = 0; p < layout.knots().phaseCount(); ++p)
     if (const int v = layout.duration(p); v >= 0) {
       lower[v] = task.phases[p].duration.lower;

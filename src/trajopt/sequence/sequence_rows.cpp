@@ -109,6 +109,7 @@ SequenceTerms sequenceTerms(const JumpTask& task, const SequenceLayout& layout) 
   addSequenceContactStarts(task, layout, out);
   addSequenceClearance(task, layout, out);
   addSequenceLinearRows(task, layout, out);
+  addSequenceGoals(task, layout, out);
   addSequenceTorqueRegularization(task, layout, out);
   return out;
 }

@@ -35,5 +35,9 @@ void addSequenceLinearRows(const JumpTask& task, const SequenceLayout& layout, S
 /// A free flight p's CoM rows in place of its body x and z defects (sequence_flight.cpp).
 void addFlightCentreOfMass(const JumpTask& task, const SequenceLayout& layout, int p,
                            SequenceTerms& out);
+/// The phases' rotations, the time, height and energy objectives (sequence_goals.cpp).
+void addSequenceGoals(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
+/// The goals' variable bounds: P⁺, P⁻ ≥ 0.
+void boundSequenceGoals(const SequenceLayout& layout, Eigen::VectorXd& lower);
 
 }  // namespace jumpopt::trajopt::detail
