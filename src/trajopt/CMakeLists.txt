@@ -26,6 +26,7 @@ add_library(jumpopt_trajopt
   sequence/sequence_terms.cpp
   sequence/sequence_flight.cpp
   sequence/sequence_goals.cpp
+  sequence/sequence_guess.cpp
   sequence/sequence_rows.cpp
   sequence/sequence_problem.cpp
   layout.cpp

@@ -40,6 +40,19 @@ struct SequencePlan {
   std::vector<double> durations;  ///< T_p per phase [s]
 };
 
+/// How a guess from the phases is shaped (SequenceProblem::guess); multistart varies it.
+struct SequenceGuessOptions {
+  double flight_speed = 0.5;       ///< the body's forward speed over each flight [m/s]
+  double flight_time_scale = 1.0;  ///< each free flight's initial duration times this, in bounds
+  /// Amplitude of a smooth random curve added to every joint angle over time [rad]; 0: none.
+  double perturbation = 0.0;
+  unsigned seed = 0;  ///< of that curve
+};
+
+/// `count` multistart guesses from `seed`: the default first, then four other flight speeds and
+/// durations, then those five again with random perturbations.
+std::vector<SequenceGuessOptions> multistartGuesses(int count, unsigned seed = 1);
+
 class SequenceProblem final : public NlpProblem {
  public:
   /// Throws InputError for a task it cannot transcribe, naming the field.
@@ -48,8 +61,12 @@ class SequenceProblem final : public NlpProblem {
   SequenceProblem(SequenceProblem&&) noexcept;
 
   const JumpTask& task() const;
-  /// A guess from the phases: the seed posture held, the body moving as a projectile over each
-  /// flight (forward by `flight_speed` [m/s] and up to its apex), at rest on the ground else.
+  /// A guess from the phases (docs/method.md, "Contact sequences"): crouched at rest at the
+  /// start, extended at each lift-off, tucked in each flight with the CoM on its parabola and
+  /// the rotation spread linearly, the landing posture at touch-down, the weight on the stance
+  /// feet; within the variables' bounds.
+  Eigen::VectorXd guess(const SequenceGuessOptions& options) const;
+  /// The guess with the default options but the flight speed [m/s].
   Eigen::VectorXd guess(double flight_speed = 0.5) const;
   void setInitialPoint(Eigen::VectorXd x);
   SequencePlan plan(const Eigen::Ref<const Eigen::VectorXd>& x) const;
