@@ -57,8 +57,9 @@ TEST(SequenceGoals, EveryObjectiveHasExactDerivatives) {
   expectExactDerivatives(problem, problem.guess());
 }
 
-TEST(SequenceGoals, RotationAndTheBipedsFlightHaveExactDerivatives) {
+TEST(SequenceGoalsLong, RotationAndTheBipedsFlightHaveExactDerivatives) {
   // The biped's flight CoM rows (14 directions per knot) and the rotation row, held and free T.
+  // Long: it took over 300 s on the loaded machine (the biped's 24-direction jets).
   JumpTask task = smallTask(kBackflip, 4);
   SequenceProblem problem(task);
   expectExactDerivatives(problem, problem.guess());
