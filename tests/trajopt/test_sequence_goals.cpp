@@ -102,6 +102,7 @@ TEST(SequenceGuess, TheFlightsCoMIsAProjectileAndTheRotationLinear) {
   const JumpTask task = loadTaskFile(kBackflip).task;
   SequenceProblem problem(task);
   SequenceGuessOptions options;
+  options.key_postures = true;
   options.flight_speed = 0.3;
   const SequencePlan plan = problem.plan(problem.guess(options));
   const Model& model = task.model;
@@ -139,7 +140,9 @@ double footHeight(const Model& model, const SequencePlan& plan, int k, int f) {
 TEST(SequenceGuess, CrouchedAtRestExtendedAtLiftOffFeetOnTheGround) {
   const JumpTask task = loadTaskFile(kForward).task;
   SequenceProblem problem(task);
-  const SequencePlan plan = problem.plan(problem.guess());
+  SequenceGuessOptions options;
+  options.key_postures = true;
+  const SequencePlan plan = problem.plan(problem.guess(options));
   const PhaseKnots knots(task.phases);
   const int iz = task.model.bodyIndex(BodyAxis::Z);
   // Extended at lift-off: higher than the crouch by most of the leg's reach (≥ 5 cm here).

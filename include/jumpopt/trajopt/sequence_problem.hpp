@@ -42,6 +42,10 @@ struct SequencePlan {
 
 /// How a guess from the phases is shaped (SequenceProblem::guess); multistart varies it.
 struct SequenceGuessOptions {
+  /// The key postures from the phases (guess(options)'s doc); false: the seed posture held with
+  /// the body a projectile over each flight, the default while the key postures' guess does not
+  /// converge on the forward jump (docs/method.md, "Contact sequences").
+  bool key_postures = false;
   double flight_speed = 0.5;       ///< the body's forward speed over each flight [m/s]
   double flight_time_scale = 1.0;  ///< each free flight's initial duration times this, in bounds
   /// Amplitude of a smooth random curve added to every joint angle over time [rad]; 0: none.

@@ -323,6 +323,7 @@ std::vector<SequenceGuessOptions> multistartGuesses(int count, unsigned seed) {
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   for (int i = 0; i < count; ++i) {
     SequenceGuessOptions options;
+    options.key_postures = i > 0;  // the first: the default guess
     options.flight_speed = speeds[i % 5];
     options.flight_time_scale = scales[i % 5];
     if (i >= 5) {

@@ -105,6 +105,7 @@ struct SequenceProblem::Impl {
     return out;
   }
   void bound();
+  Eigen::VectorXd heldPostureGuess(double flight_speed) const;
   void boundStates();
   void boundForces();
   int rowCount() const { return terms.rows.size(); }
@@ -208,8 +209,56 @@ void SequenceProblem::setInitialPoint(Eigen::VectorXd x) {
   impl_->initial = std::move(x);
 }
 
+/// The seed posture held, the body a projectile over each flight (the first guess of issue 21).
+Eigen::VectorXd SequenceProblem::Impl::heldPostureGuess(double flight_speed) const {
+  const Impl& p = *this;
+  const Model& model = p.task.model;
+  const detail::SequenceLayout& layout = p.layout;
+  const PhaseKnots& knots = layout.knots();
+  const int ix = model.bodyIndex(BodyAxis::X), iz = model.bodyIndex(BodyAxis::Z);
+  DofVector<double> posture = p.task.seed_posture;
+  if (iz >= 0) posture[iz] = p.task.initial_body_height.initial;
+  const double g = model.gravity;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(layout.variables());
+  double forward = 0.0;  // how far the flights so far carried the body [m]
+  for (int phase = 0; phase < knots.phaseCount(); ++phase) {
+    const ContactPhase& spec = p.task.phases[phase];
+    const double T = spec.duration.initial;
+    const ConstraintSet& contacts = layout.contacts(phase);
+    for (int k = knots.firstKnot(phase); k <= knots.lastKnot(phase); ++k) {
+      const double t = T * (k - knots.firstKnot(phase)) / (spec.knots - 1);
+      for (int i = 0; i < layout.dof(); ++i) x[layout.q(k, i)] = posture[i];
+      if (ix >= 0) x[layout.q(k, ix)] += forward;
+      if (spec.isFlight()) {
+        // A projectile that leaves and lands at the stance height: up at g T / 2.
+        if (ix >= 0) {
+          x[layout.q(k, ix)] += flight_speed * t;
+          x[layout.qd(k, ix)] = flight_speed;
+        }
+        if (iz >= 0) {
+          x[layout.q(k, iz)] += 0.5 * g * t * (T - t);
+          x[layout.qd(k, iz)] = g * (0.5 * T - t);
+          x[layout.qdd(k, iz)] = -g;
+        }
+      }
+      // The weight shared by the feet on the ground.
+      const int feet = static_cast<int>(contacts.stanceFeet().size());
+      for (int r = 0; r < contacts.size(); ++r)
+        if (contacts.rows()[r].kind == ConstraintRow::Kind::FootContact &&
+            contacts.rows()[r].axis == BodyAxis::Z)
+          x[layout.force(k, r)] = model.totalMass() * g / feet;
+    }
+    if (spec.isFlight()) forward += flight_speed * T;
+    if (const int v = layout.duration(phase); v >= 0) x[v] = T;
+  }
+  for (std::size_t s = 0; s < p.task.foot_x.size(); ++s)
+    if (const int v = layout.footX(static_cast<int>(s)); v >= 0) x[v] = p.task.foot_x[s].initial;
+  return x.cwiseMax(p.lower).cwiseMin(p.upper);
+}
+
 Eigen::VectorXd SequenceProblem::guess(const SequenceGuessOptions& options) const {
   const Impl& p = *impl_;
+  if (!options.key_postures) return p.heldPostureGuess(options.flight_speed);
   return detail::sequenceGuess(p.task, p.layout, options).cwiseMax(p.lower).cwiseMin(p.upper);
 }
 
