@@ -24,9 +24,11 @@ add_library(jumpopt_trajopt
   contact_phases.cpp
   sequence/sequence_layout.cpp
   sequence/sequence_terms.cpp
+  sequence/sequence_flight.cpp
+  sequence/sequence_goals.cpp
+  sequence/sequence_guess.cpp
   sequence/sequence_rows.cpp
   sequence/sequence_terrain.cpp
-  sequence/sequence_flight_com.cpp
   sequence/sequence_problem.cpp
   sequence/sequence_verification.cpp
   sequence/sequence_verification_checks.cpp

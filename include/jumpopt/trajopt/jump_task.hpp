@@ -141,6 +141,9 @@ struct ContactPhase {
   /// The terrain surface (JumpTask::terrain) the feet that touch down at this phase's start
   /// land on, and that the first phase's feet stand on: kBaseGround or a step's index.
   int surface = kBaseGround;
+  /// The body's pitch change over the phase, α at its last knot − α at its first [rad]: for a
+  /// flight, from lift-off to touch-down (a backflip is −2π). None: free. Needs α free.
+  std::optional<double> rotation;
 
   bool isFlight() const { return contacts.empty(); }
 };
@@ -156,6 +159,8 @@ struct ObjectiveWeights {
   double cost_of_transport = 0.0;
   /// − the body's x at the last knot [m]: a sequence's (phases) forward distance, to be maximized
   double distance = 0.0;
+  /// + a sequence's duration Σ T_p [s], to be minimized (phases only)
+  double time = 0.0;
 };
 
 /// What the energy objective measures.

@@ -15,12 +15,13 @@
 /// knot; a polynomial keeps the optimizer from exciting the flight's joints knot by knot, where
 /// the trapezoid rule's error pays for distance), the motor polyhedron with the motors' own γ, the joint limits and the least body height at
 /// every knot, the feet in the air above the ground at every knot, a static start and (when the
-/// last phase is a stance) a final stance at rest, q̇ = 0 at the last knot. Objective: the
-/// distance (the body's x at the last knot) and the torque tie-break. On terrain
-/// (JumpTask::terrain, sequence_terrain.cpp): touch-downs on a step's top within its interval,
-/// each surface's friction cone, the robot above the steps and keep-out boxes at every knot, and
-/// landing targets. The rest of issue 21 (rotations, the other objectives, verification) is not
-/// built.
+/// last phase is a stance) a final stance at rest, q̇ = 0 at the last knot; a phase's body
+/// rotation (ContactPhase::rotation). Objectives: the distance (the body's x at the last knot),
+/// the heights at each lift-off into a flight, the energy (eq. 13 over all phases), the time
+/// (Σ T_p), and the torque tie-break. On terrain (JumpTask::terrain, sequence_terrain.cpp):
+/// touch-downs on a step's top within its interval, each surface's friction cone, the robot above
+/// the steps and keep-out boxes at every knot, and landing targets. The simulator's check of a
+/// plan: sequence_verification.hpp.
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +42,23 @@ struct SequencePlan {
   std::vector<double> durations;  ///< T_p per phase [s]
 };
 
+/// How a guess from the phases is shaped (SequenceProblem::guess); multistart varies it.
+struct SequenceGuessOptions {
+  /// The key postures from the phases (guess(options)'s doc); false: the seed posture held with
+  /// the body a projectile over each flight, the default while the key postures' guess does not
+  /// converge on the forward jump (docs/method.md, "Contact sequences").
+  bool key_postures = false;
+  double flight_speed = 0.5;       ///< the body's forward speed over each flight [m/s]
+  double flight_time_scale = 1.0;  ///< each free flight's initial duration times this, in bounds
+  /// Amplitude of a smooth random curve added to every joint angle over time [rad]; 0: none.
+  double perturbation = 0.0;
+  unsigned seed = 0;  ///< of that curve
+};
+
+/// `count` multistart guesses from `seed`: the default first, then four other flight speeds and
+/// durations, then those five again with random perturbations.
+std::vector<SequenceGuessOptions> multistartGuesses(int count, unsigned seed = 1);
+
 class SequenceProblem final : public NlpProblem {
  public:
   /// Throws InputError for a task it cannot transcribe, naming the field.
@@ -49,8 +67,12 @@ class SequenceProblem final : public NlpProblem {
   SequenceProblem(SequenceProblem&&) noexcept;
 
   const JumpTask& task() const;
-  /// A guess from the phases: the seed posture held, the body moving as a projectile over each
-  /// flight (forward by `flight_speed` [m/s] and up to its apex), at rest on the ground else.
+  /// A guess from the phases (docs/method.md, "Contact sequences"): crouched at rest at the
+  /// start, extended at each lift-off, tucked in each flight with the CoM on its parabola and
+  /// the rotation spread linearly, the landing posture at touch-down, the weight on the stance
+  /// feet; within the variables' bounds.
+  Eigen::VectorXd guess(const SequenceGuessOptions& options) const;
+  /// The guess with the default options but the flight speed [m/s].
   Eigen::VectorXd guess(double flight_speed = 0.5) const;
   void setInitialPoint(Eigen::VectorXd x);
   SequencePlan plan(const Eigen::Ref<const Eigen::VectorXd>& x) const;

@@ -31,13 +31,6 @@ void addSequenceTorqueRegularization(const JumpTask& task, const SequenceLayout&
 /// The linear rows (sequence_rows.cpp): continuity, contact forces, motors, the objective.
 void addSequenceLinearRows(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
 
-/// Whether a free flight's CoM rows are written as one term per knot (sequence_flight_com.cpp):
-/// when an interval's two knots have more directions than the largest jet.
-bool flightComPerKnot(const SequenceLayout& layout);
-/// The CoM rows `rows` of interval (k, k + 1) of flight phase p, one term per knot.
-void addFlightComPerKnot(const JumpTask& task, const SequenceLayout& layout, int p, int k,
-                         const std::vector<int>& rows, SequenceTerms& out);
-
 // Terrain, keep-out boxes and landing targets (sequence_terrain.cpp, issue 21).
 /// Throws InputError for a surface index or a landing target out of range, or a bad terrain.
 void checkSequenceTerrain(const JumpTask& task);
@@ -53,5 +46,14 @@ double footFriction(const JumpTask& task, int phase, int foot);
 /// How far the guess raises the robot's posture in `phase` at s = t / T ∈ [0, 1]: the highest
 /// surface its feet stand on, in a flight from the one before to the one after [m].
 double guessLift(const JumpTask& task, int phase, double s);
+
+// seqflip: the flight's CoM rows, the rotation goals and the other objectives.
+/// A free flight p's CoM rows in place of its body x and z defects (sequence_flight.cpp).
+void addFlightCentreOfMass(const JumpTask& task, const SequenceLayout& layout, int p,
+                           SequenceTerms& out);
+/// The phases' rotations, the time, height and energy objectives (sequence_goals.cpp).
+void addSequenceGoals(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
+/// The goals' variable bounds: P⁺, P⁻ ≥ 0.
+void boundSequenceGoals(const SequenceLayout& layout, Eigen::VectorXd& lower);
 
 }  // namespace jumpopt::trajopt::detail
