@@ -9,6 +9,7 @@
 #include "jumpopt/files/format.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
+#include "objective_text.hpp"
 
 namespace jumpopt::files {
 
@@ -107,20 +108,14 @@ json sequenceJson(const trajopt::JumpTask& task, const trajopt::SequenceResult& 
 
 std::string sequenceObjectiveName(const trajopt::JumpTask& task) {
   const trajopt::ObjectiveWeights& w = task.objective;
-  const std::pair<double, std::string> terms[] = {
+  return detail::objectiveText({
       {w.distance, "-(body x at the last knot) [m]"},
       {w.body_height, "-(body apex), eq. (11)"},
       {w.com_height, "-(CoM apex), eq. (10)"},
       {w.energy, "mechanical energy [J], eq. (13)"},
+      {w.time, "sum of the phases' durations [s]"},
       {task.torque_regularization, "sum of squared torque coefficients"},
-  };
-  std::string out;
-  for (const auto& [weight, name] : terms) {
-    if (weight == 0.0) continue;
-    out += out.empty() ? "" : " + ";
-    out += weight == 1.0 ? name : fmt::format("{:g} x ({})", weight, name);
-  }
-  return out.empty() ? std::string("0 (feasibility only)") : out;
+  });
 }
 
 std::string sequenceJsonText(const trajopt::JumpTask& task, const trajopt::SequenceResult& s) {

@@ -18,6 +18,7 @@
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/io/escape.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
+#include "objective_text.hpp"
 
 namespace jumpopt::files {
 
@@ -59,22 +60,14 @@ std::string objectiveName(const trajopt::JumpTask& task) {
                        : task.energy_model == trajopt::EnergyModel::MechanicalPaper
                            ? "mechanical energy [J], eq. (13) with |tau| |thetadot|"
                            : "mechanical energy [J], eq. (13)";
-  const std::pair<double, std::string> terms[] = {
+  return detail::objectiveText({
       {w.body_height, "-(body apex), eq. (11)"},
       {w.com_height, "-(CoM apex), eq. (10)"},
       {w.energy, energy},
       {w.cost_of_transport,
        task.gait.enabled ? "cost of transport, eq. (38)" : "cost of transport, eq. (29)"},
       {task.torque_regularization, "sum of squared torque coefficients"},
-  };
-  std::string out;
-  for (const auto& [weight, name] : terms) {
-    if (weight == 0.0) continue;
-    out += out.empty() ? "" : " + ";
-    out += weight == 1.0 ? name : fmt::format("{:g} x ({})", weight, name);
-  }
-  // A task with a goal height and no weight: any feasible jump to the goal.
-  return out.empty() ? std::string("0 (feasibility only)") : out;
+  });
 }
 
 std::string statusWord(const SolveResult& r) {
