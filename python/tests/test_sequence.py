@@ -64,8 +64,10 @@ def test_save_writes_the_clis_files(result, tmp_path):
 
 
 def test_the_cli_solves_the_same_sequence(result, tmp_path):
+    # --accept-unverified: the simulation contradicts this coarse plan (docs/method.md,
+    # "Verifying a sequence"); the exit code is 0 with a warning then.
     done = run_cli("solve", FORWARD_JUMP, "--knots", 7, "--starts", 1, "-o", tmp_path,
-                   "--no-report")
+                   "--no-report", "--accept-unverified")
     assert "distance" in done.stdout
     cli = json.loads((tmp_path / "sequence.json").read_text())
     # The same library call on the same task: deterministic, so the same iterate.

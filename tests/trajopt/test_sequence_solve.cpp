@@ -198,7 +198,9 @@ TEST_F(SequenceSolve, ReaderNamesTheFileAndFieldOfHostileInput) {
       {"\"phase\": [\n      0", "\"phase\": [\n      0.5", "knots.phase[0]"},
       {"\"phase\": [\n      0,\n      0", "\"phase\": [\n      1,\n      0", "knots.phase[1]"},
       {"\"t\": [", "\"t\": \"x\", \"t0\": [", "knots.t"},
-      {"\"status\": \"not run\"", "\"status\": \"fine\"", "summary.verification.status"},
+      // The verdict's status is the last key of its object (the writer's keys are sorted).
+      {"\"status\": \"" + std::string(toString(result_->verification)) + "\"\n    }",
+       "\"status\": \"fine\"\n    }", "summary.verification.status"},
       {"\"converged_starts\": ", "\"converged_starts\": 0.5, \"x\": ", "summary.converged_starts"},
   };
   for (const Case& c : cases) {
