@@ -21,7 +21,7 @@ set(jumpopt_fuzzed_sources
   io/atomic_file.cpp io/task_file.cpp io/task_terrain.cpp io/escape.cpp
   model/dynamics.cpp model/terrain.cpp
   files/format.cpp files/csv_table.cpp files/solution_reader.cpp files/simulation_files.cpp
-  files/search_files.cpp files/sweep_files.cpp files/torque_samples.cpp
+  files/search_files.cpp files/sequence_reader.cpp files/sweep_files.cpp files/torque_samples.cpp
   report/results.cpp
   trajopt/design.cpp
   urdf/urdf_import.cpp urdf/planar_tree.cpp urdf/urdf_xml.cpp urdf/import_report.cpp
@@ -68,7 +68,7 @@ target_link_libraries(fuzz_task_file PRIVATE jumpopt::ipopt)
 jumpopt_add_fuzzer(urdf fuzz_urdf.cpp)
 set(jumpopt_fuzzed_readers solution_json knots_csv midpoints_csv torque_csv simulation_json
     simulation_csv search_json search_csv sweep_csv sweep_summary_json torque_samples_csv
-    mujoco_csv)
+    mujoco_csv sequence_json sequence_knots_csv)
 # The reader table compiles once; each harness adds the line naming its reader.
 add_library(jumpopt_fuzz_result_file OBJECT fuzz_result_file.cpp)
 target_compile_options(jumpopt_fuzz_result_file PRIVATE -fsanitize=fuzzer ${jumpopt_fuzz_flags})

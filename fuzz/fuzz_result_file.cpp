@@ -19,6 +19,7 @@
 
 #include "fuzz_input.hpp"
 #include "jumpopt/files/search_files.hpp"
+#include "jumpopt/files/sequence_data.hpp"
 #include "jumpopt/files/simulation_files.hpp"
 #include "jumpopt/files/solution_data.hpp"
 #include "jumpopt/files/sweep_files.hpp"
@@ -63,6 +64,9 @@ const std::map<std::string_view, ReaderUnderTest>& readers() {
           }
           files::readTorqueSamplesCsv(p, 2);
         }}},
+      {"sequence_json", {"sequence.json", [](const Path& p) { files::readSequenceJson(p); }}},
+      {"sequence_knots_csv",
+       {"sequence_knots.csv", [](const Path& p) { files::readSequenceKnotsCsv(p); }}},
       {"mujoco_csv",
        {"mujoco.csv", [](const Path& p) { jumpopt::report::loadMujocoTrajectory(p); }}},
   };
