@@ -47,14 +47,14 @@ std::vector<SummaryLine> sequenceSummaryLines(const TaskFile& file,
   out.push_back({"apex", fmt::format("{:.4f} m (the body's highest z at the knots)", f.apex)});
   out.push_back(
       {"energy", fmt::format("{:.4f} J (eq. 13, |tau thetadot| on the knots)", f.energy)});
-  for (std::size_t p = 0; p < f.durations.size() && p < task.phases.size(); ++p)
-    out.push_back(
-        {"phase",
-         fmt::format("{}: {:.1f} ms, {} {}", trajopt::phaseLabel(task.phases, static_cast<int>(p)),
-                     1e3 * f.durations[p], task.phases[p].isFlight() ? "flight" : "on",
-                     task.phases[p].isFlight()
-                         ? std::string()
-                         : trajopt::contactNames(task.model, task.phases[p].contacts))});
+  for (std::size_t p = 0; p < f.durations.size() && p < task.phases.size(); ++p) {
+    const trajopt::ContactPhase& phase = task.phases[p];
+    const std::string where =
+        phase.isFlight() ? "flight" : "on " + trajopt::contactNames(task.model, phase.contacts);
+    out.push_back({"phase", fmt::format("{}: {:.1f} ms, {}",
+                                        trajopt::phaseLabel(task.phases, static_cast<int>(p)),
+                                        1e3 * f.durations[p], where)});
+  }
   out.push_back(
       {"starts", fmt::format("{} of {} converged, best start {} (flight speed {:g} m/s)",
                              s.converged_starts, s.starts.size(), s.best_start,
@@ -63,8 +63,12 @@ std::vector<SummaryLine> sequenceSummaryLines(const TaskFile& file,
     for (const trajopt::SequenceRun* run : {&s.simulation->open_loop, &s.simulation->tracking}) {
       std::istringstream lines(trajopt::describe(*run));
       std::string label = run == &s.simulation->open_loop ? "open loop" : "tracking";
-      for (std::string line; std::getline(lines, line); label.clear())
-        out.push_back({label, line.substr(line.find_first_not_of(' '))});
+      for (std::string line; std::getline(lines, line); label.clear()) {
+        line.erase(0, line.find_first_not_of(' '));
+        // describe()'s first line names the run, which the label already says.
+        if (!label.empty() && line.starts_with(label + ": ")) line.erase(0, label.size() + 2);
+        out.push_back({label, line});
+      }
     }
   }
   out.push_back(
