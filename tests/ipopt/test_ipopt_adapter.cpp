@@ -146,6 +146,9 @@ constexpr double kHs071Objective = 17.0140173;
 
 /// min x^2  s.t.  x^2 + 1 = 0: no real solution.
 class Infeasible : public NlpProblem {
+ public:
+  int finalize_calls = 0;
+
  protected:
   int DoNumVariables() const override { return 1; }
   int DoNumConstraints() const override { return 1; }
@@ -168,6 +171,7 @@ class Infeasible : public NlpProblem {
   void DoHessianValues(const ConstRef&, double s, const ConstRef& l, Ref h) override {
     h[0] = 2 * s + 2 * l[0];
   }
+  void DoFinalizeSolution(const SolveResult&) override { ++finalize_calls; }
 };
 
 void expectHs071Optimum(const SolveResult& result, double tolerance) {
@@ -296,6 +300,18 @@ TEST(IpoptAdapter, InvalidBoundsAreAnInvalidProblem) {
 }
 
 // --- failures -----------------------------------------------------------------------------------
+
+TEST(IpoptAdapter, AKnotSolveRetriedOnMumpsIsFinalizedOnce) {
+  // The knot solver's Infeasible is retried on MUMPS; the problem hears of the solve once, with
+  // the result returned (NlpProblem::finalizeSolution: "once at the end of every solve").
+  Infeasible problem;
+  IpoptOptions ipopt;
+  ipopt.linear_solver = LinearSolver::Knot;
+  const SolveResult result = solveWithIpopt(problem, {}, ipopt);
+  EXPECT_EQ(result.status, SolveStatus::Infeasible) << result.message;
+  EXPECT_NE(result.message.find("solved again with MUMPS"), std::string::npos) << result.message;
+  EXPECT_EQ(problem.finalize_calls, 1);
+}
 
 TEST(IpoptAdapter, InfeasibleProblemIsReportedNotSuccess) {
   Infeasible problem;

@@ -163,6 +163,15 @@ struct IpoptSolver::Impl {
   /// on MUMPS (a time limit is not retried: the second solve would take as long again).
   SolveResult run(NlpProblem& problem, std::optional<StartPoint> start, bool warm,
                   bool allow_reoptimize) {
+    SolveResult result = runWithFallback(problem, std::move(start), warm, allow_reoptimize);
+    finalize(problem, result);
+    return result;
+  }
+
+  /// The solve on the requested linear solver, then on MUMPS if the knot solver's fails; the
+  /// problem is finalized once, by run(), with the result that is returned.
+  SolveResult runWithFallback(NlpProblem& problem, std::optional<StartPoint> start, bool warm,
+                              bool allow_reoptimize) {
     linear_solver = ipopt_internal::effectiveLinearSolver(ipopt.linear_solver);
     if (linear_solver == LinearSolver::Mumps)
       return runOnce(problem, std::move(start), warm, allow_reoptimize);
@@ -177,6 +186,19 @@ struct IpoptSolver::Impl {
                      std::string(toString(knot.status)) + " in " + std::to_string(knot.iterations) +
                      " iterations";
     return mumps;
+  }
+
+  /// NlpProblem::finalizeSolution, whose exception is a CallbackError of the solve.
+  static void finalize(NlpProblem& problem, SolveResult& result) {
+    try {
+      problem.finalizeSolution(result);
+    } catch (const std::exception& e) {
+      result.status = SolveStatus::CallbackError;
+      result.message += "; finalizeSolution threw: " + std::string(e.what());
+    } catch (...) {
+      result.status = SolveStatus::CallbackError;
+      result.message += "; finalizeSolution threw an exception of unknown type";
+    }
   }
 
   /// One solve. `start` is taken from the problem when empty; `warm` selects IPOPT's warm start;
@@ -243,15 +265,6 @@ struct IpoptSolver::Impl {
     }
     if (ran_ipopt) evaluateFinalPoint(problem, result);
     result.wall_time = seconds(start_time);
-    try {
-      problem.finalizeSolution(result);
-    } catch (const std::exception& e) {
-      result.status = SolveStatus::CallbackError;
-      result.message += "; finalizeSolution threw: " + std::string(e.what());
-    } catch (...) {
-      result.status = SolveStatus::CallbackError;
-      result.message += "; finalizeSolution threw an exception of unknown type";
-    }
     return result;
   }
 
