@@ -244,7 +244,17 @@ std::vector<trajopt::ContactPhase> parsePhases(const YamlValue& value, const Mod
   std::vector<trajopt::ContactPhase> out;
   const std::vector<YamlValue> items = value.list();
   if (items.empty()) value.fail("expected at least one phase");
-  for (const YamlValue& item : items) out.push_back(parsePhase(item, model, robot_path));
+  if (items.size() > static_cast<std::size_t>(trajopt::kMaxSequencePhases))
+    value.fail("expected at most " + std::to_string(trajopt::kMaxSequencePhases) + " phases, got " +
+               std::to_string(items.size()));
+  int total_knots = 0;
+  for (const YamlValue& item : items) {
+    out.push_back(parsePhase(item, model, robot_path));
+    total_knots += out.back().knots;
+  }
+  if (total_knots > trajopt::kMaxSequenceKnots)
+    value.fail("expected at most " + std::to_string(trajopt::kMaxSequenceKnots) +
+               " knots over all phases, got " + std::to_string(total_knots));
   if (out.front().isFlight())
     items.front().fail("a sequence starts on the ground: the first phase needs a foot in contact");
   for (std::size_t p = 1; p < out.size(); ++p)

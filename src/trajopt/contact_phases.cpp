@@ -51,6 +51,16 @@ void checkSequence(const JumpTask& task) {
     throw InputError("", "phases",
                      "a one-phase sequence is the single stance: give it as stance_feet, knots and "
                      "duration");
+  if (phases.size() > static_cast<std::size_t>(kMaxSequencePhases))
+    throw InputError("", "phases",
+                     "at most " + std::to_string(kMaxSequencePhases) + " phases, got " +
+                         std::to_string(phases.size()));
+  long total_knots = 0;
+  for (const ContactPhase& phase : phases) total_knots += phase.knots;
+  if (total_knots > kMaxSequenceKnots)
+    throw InputError("", "phases",
+                     "at most " + std::to_string(kMaxSequenceKnots) +
+                         " knots over all phases, got " + std::to_string(total_knots));
   for (std::size_t p = 0; p < phases.size(); ++p) {
     const std::string field = "phases[" + std::to_string(p) + "]";
     checkPhase(task.model, phases[p], field);

@@ -128,6 +128,15 @@ TEST(PhasesFile, ErrorsNameTheFieldAndWhatWasExpected) {
        "task.yaml: objective.distance: the distance is a sequence's objective (phases:)"},
   };
   for (const auto& [text, expected] : cases) expectContains(taskError(text), expected);
+  // A hostile file cannot ask for a sequence no machine holds: 33 phases, or 2 x 1001 knots.
+  std::string many = phases;
+  for (int p = 0; p < 33; ++p)
+    many += p % 2 == 0 ? "  - {contacts: [foot], duration: 0.1}\n"
+                       : "  - {contacts: [], duration: 0.1}\n";
+  expectContains(taskError(many), "task.yaml: phases: expected at most 32 phases, got 33");
+  expectContains(taskError(phases + "  - {contacts: [foot], duration: 0.1, knots: 1001}\n"
+                                    "  - {contacts: [], duration: 0.1, knots: 1001}\n"),
+                 "task.yaml: phases: expected at most 2000 knots over all phases, got 2002");
   // The line is given, so the user finds the phase.
   expectContains(taskError(phases + "  - {contacts: [foot], duration: 0.1}\n"
                                     "  - {contacts: [toe], duration: 0.1}\n"),
@@ -207,6 +216,10 @@ TEST(PhasesProblem, ASequenceIsCheckedAndNotAJumpProblem) {
   unbounded.phases[1].duration.upper = kInfinity;
   expectContains(test::errorOf([&] { JumpProblem problem(unbounded); }),
                  "phases[1].duration: expected a positive duration");
+  JumpTask huge = task;
+  huge.phases[1].knots = kMaxSequenceKnots;
+  expectContains(test::errorOf([&] { JumpProblem problem(huge); }),
+                 "phases: at most 2000 knots over all phases, got");
   JumpTask stray = task;
   stray.phases[0].contacts = {3};
   expectContains(test::errorOf([&] { JumpProblem problem(stray); }),

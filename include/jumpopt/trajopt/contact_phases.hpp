@@ -28,8 +28,15 @@ struct PhaseBoundary {
   bool velocityContinuous() const { return touch_down.empty(); }
 };
 
+/// The largest sequence jumpopt transcribes: kMaxSequencePhases phases and kMaxSequenceKnots
+/// knots in all (a single stance's cap, 2000). An MIT Cheetah-style jump onto a platform has
+/// five phases; the caps keep a hostile task file from asking for an NLP no machine can hold.
+inline constexpr int kMaxSequencePhases = 32;
+inline constexpr int kMaxSequenceKnots = 2000;
+
 /// Checks a task's sequence as JumpProblem needs it (tasks filled in code meet the task file's
-/// rules too): at least two phases or none, each with 2 or more knots, a positive duration and
+/// rules too): at least two phases or none, at most kMaxSequencePhases phases and
+/// kMaxSequenceKnots knots in all, each with 2 or more knots, a positive duration and
 /// distinct feet of the model; the first a stance; no two flights in a row; stance_feet the first
 /// phase's contacts. Throws InputError naming the field ("phases[2].knots").
 void checkSequence(const JumpTask& task);
