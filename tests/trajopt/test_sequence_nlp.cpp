@@ -49,10 +49,6 @@ TEST(SequenceNlp, DerivativesAreExact) {
 
 TEST(SequenceNlp, RejectsWhatItDoesNotTranscribeByField) {
   const JumpTask task = loadTaskFile(kExample).task;
-  JumpTask sloped = task;
-  sloped.slope = 0.1;
-  EXPECT_NE(test::errorOf([&] { SequenceProblem p(sloped); }).find("ground.slope"),
-            std::string::npos);
   JumpTask transport = task;  // the heights, energy and time are a sequence's (test_sequence_goals)
   transport.objective.cost_of_transport = 1.0;
   EXPECT_NE(test::errorOf([&] { SequenceProblem p(transport); }).find("objective"),

@@ -270,9 +270,9 @@ TEST(SequenceOptions, FromTheTaskFile) {
   none.flight_speeds.clear();
   EXPECT_THROW(solveSequence(file.task, none), std::invalid_argument);
   // A task SequenceProblem cannot transcribe: the InputError names the field.
-  JumpTask sloped = file.task;
-  sloped.slope = 0.1;
-  EXPECT_NE(test::errorOf([&] { solveSequence(sloped, options); }).find("ground.slope"),
+  JumpTask transport = file.task;
+  transport.objective.cost_of_transport = 1.0;
+  EXPECT_NE(test::errorOf([&] { solveSequence(transport, options); }).find("objective"),
             std::string::npos);
 }
 

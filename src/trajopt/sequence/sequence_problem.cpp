@@ -56,7 +56,6 @@ void checkSupported(const JumpTask& task) {
   const auto reject = [](bool unsupported, const char* field, const char* message) {
     if (unsupported) throw InputError("", field, message);
   };
-  reject(task.slope != 0.0, "ground.slope", "a sequence is transcribed on flat ground so far");
   reject(task.scheme != Scheme::Trapezoidal, "scheme",
          "a sequence is transcribed with the trapezoidal scheme so far");
   reject(task.transcription != Transcription::AccelerationLevel, "transcription",
@@ -243,6 +242,9 @@ Eigen::VectorXd SequenceProblem::Impl::heldPostureGuess(double flight_speed) con
           x[layout.qdd(k, iz)] = -g;
         }
       }
+      // Off the steps, onto the slope's plane under the body (its feet are within reach).
+      if (iz >= 0 && ix >= 0 && detail::guessLift(p.task, phase, t / T) == 0.0)
+        x[layout.q(k, iz)] += x[layout.q(k, ix)] * std::tan(p.task.slope);
       // The weight shared by the feet on the ground.
       const int feet = static_cast<int>(contacts.stanceFeet().size());
       for (int r = 0; r < contacts.size(); ++r)

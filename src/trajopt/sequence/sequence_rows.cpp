@@ -1,5 +1,5 @@
 // The linear rows of a contact sequence: q (and without a touch-down q̇) continuous across each
-// boundary, each stance foot's unilateral force and friction cone (eq. 20, flat ground), the
+// boundary, each stance foot's unilateral force and friction cone (eq. 20, in its surface's frame), the
 // motor polyhedron (eq. 17), and the distance objective.
 #include <algorithm>
 #include <cmath>
@@ -56,10 +56,16 @@ void addContactForces(const JumpTask& task, const SequenceLayout& layout, Linear
           (contacts.rows()[r].axis == BodyAxis::X ? rx : rz) = r;
       const std::string at = "[" + std::to_string(k) + "]." + model.feet[foot].name;
       const int dx = layout.force(k, rx), dz = layout.force(k, rz);
-      rows.add(table.add("normal_force" + at, 0.0, kInfinity), {{dz, 1.0}});
+      // Normal and tangential force on the surface's plane (eq. 20 with β; a step's top is flat).
+      const double beta = footSurfaceSlope(task, layout.knots().phaseOf(k), foot);
+      const double sb = std::sin(beta), cb = std::cos(beta);
+      const Combination normal{{dx, -sb}, {dz, cb}};
+      const Combination tangent{{dx, cb}, {dz, sb}};
+      rows.add(table.add("normal_force" + at, 0.0, kInfinity), normal);
       if (!std::isfinite(surface_mu)) continue;
-      rows.add(table.add("friction+" + at, -kInfinity, 0.0), {{dx, 1.0}, {dz, -mu}});
-      rows.add(table.add("friction-" + at, -kInfinity, 0.0), {{dx, -1.0}, {dz, -mu}});
+      rows.add(table.add("friction+" + at, -kInfinity, 0.0), plus(tangent, scaled(normal, -mu)));
+      rows.add(table.add("friction-" + at, -kInfinity, 0.0),
+               plus(scaled(tangent, -1.0), scaled(normal, -mu)));
     }
   }
 }

@@ -4,6 +4,7 @@
 #include "sequence_terms.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace jumpopt::trajopt::detail {
@@ -96,6 +97,9 @@ class ContactStart final : public TermOf<ContactStart> {
     int row = 0;          ///< of the ConstraintSet
     double target = 0.0;  ///< [m] or [rad]
     int column = -1;      ///< linear input of the row's free target, -1 none
+    /// On a slope: the foot's z row is z − x tan β, with x its row `along` (-1: none).
+    int along = -1;
+    double tan_slope = 0.0;
   };
   ContactStart(TermShape shape, const ConstraintSet& contacts, std::vector<Row> rows, bool velocity)
       : TermOf(std::move(shape)),
@@ -115,6 +119,7 @@ class ContactStart final : public TermOf<ContactStart> {
     const int count = static_cast<int>(rows_.size());
     for (int p = 0; p < count; ++p) {
       f[p] = h[rows_[p].row] - rows_[p].target;
+      if (rows_[p].along >= 0) f[p] -= rows_[p].tan_slope * h[rows_[p].along];
       if (rows_[p].column >= 0) G[p * lin + rows_[p].column] = S(-1.0);
     }
     if (!velocity_) return;
@@ -164,8 +169,8 @@ class TouchDownImpact final : public TermOf<TouchDownImpact> {
 /// The heights of feet in the air above the flat ground, z_foot(q) ≥ 0. u = (q).
 class FootClearance final : public TermOf<FootClearance> {
  public:
-  FootClearance(TermShape shape, std::vector<int> feet)
-      : TermOf(std::move(shape)), feet_(std::move(feet)) {}
+  FootClearance(TermShape shape, std::vector<int> feet, double tan_slope)
+      : TermOf(std::move(shape)), feet_(std::move(feet)), tan_slope_(tan_slope) {}
 
   template <class S>
   void compute(Evaluation<S>& e, const S* u, S* f, S* /*G*/) const {
@@ -173,12 +178,15 @@ class FootClearance final : public TermOf<FootClearance> {
     const int n = model.dof();
     const auto kin =
         forwardKinematics(model, segment(u, 0, n), DofVector<S>(DofVector<S>::Zero(n)));
-    for (std::size_t i = 0; i < feet_.size(); ++i)
-      f[i] = pointPosition(kin, footPoint(model, feet_[i])).y();
+    for (std::size_t i = 0; i < feet_.size(); ++i) {
+      const Vec2<S> p = pointPosition(kin, footPoint(model, feet_[i]));
+      f[i] = p.y() - tan_slope_ * p.x();  // above the base ground's plane z = x tan β
+    }
   }
 
  private:
   std::vector<int> feet_;
+  double tan_slope_ = 0.0;
 };
 
 /// ε c², one torque variable (a coefficient, or a knot's value), into the objective. u = (c).
@@ -283,6 +291,19 @@ void addSequenceDefects(const JumpTask& task, const SequenceLayout& layout, Sequ
 
 namespace {
 
+/// A foot's z row on a sloped surface: z − x tan β = target, x the foot's own x row.
+void onSurfacePlane(const ConstraintSet& contacts, int z_row, double tan_slope,
+                    ContactStart::Row& entry) {
+  if (tan_slope == 0.0) return;
+  const int foot = contacts.rows()[z_row].foot;
+  for (int r = 0; r < contacts.size(); ++r)
+    if (contacts.rows()[r].kind == ConstraintRow::Kind::FootContact &&
+        contacts.rows()[r].foot == foot && contacts.rows()[r].axis == BodyAxis::X) {
+      entry.along = r;
+      entry.tan_slope = tan_slope;
+    }
+}
+
 /// The first knot's contacts: every row at its place (the feet at task.foot_x on the ground, the
 /// guides at their values) and at rest along them, J q̇ = 0.
 void addFirstContacts(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
@@ -297,6 +318,7 @@ void addFirstContacts(const JumpTask& task, const SequenceLayout& layout, Sequen
       entry.target = model.body.coordinates[static_cast<int>(row.axis)].value;
     } else if (row.kind == ConstraintRow::Kind::FootContact && row.axis == BodyAxis::Z) {
       entry.target = footSurfaceHeight(task, 0, row.foot);  // on its surface (terrain)
+      onSurfacePlane(contacts, r, std::tan(footSurfaceSlope(task, 0, row.foot)), entry);
     } else if (row.axis == BodyAxis::X) {
       const auto s = std::find(task.stance_feet.begin(), task.stance_feet.end(), row.foot) -
                      task.stance_feet.begin();
@@ -334,7 +356,9 @@ void addTouchDown(const JumpTask& task, const SequenceLayout& layout, const Phas
         std::find(b.touch_down.begin(), b.touch_down.end(), row.foot) != b.touch_down.end();
     if (row.kind != ConstraintRow::Kind::FootContact || row.axis != BodyAxis::Z || !arriving)
       continue;
-    rows.push_back({r, footSurfaceHeight(task, after, row.foot), -1});  // on its surface
+    ContactStart::Row entry{r, footSurfaceHeight(task, after, row.foot), -1};  // on its surface
+    onSurfacePlane(contacts, r, std::tan(footSurfaceSlope(task, after, row.foot)), entry);
+    rows.push_back(entry);
     height.rows.push_back(out.rows.add(at("touchdown", k_plus) + row.label(model), 0, 0));
   }
   appendState(layout, k_plus, &SequenceLayout::q, height.nonlinear);
@@ -377,7 +401,8 @@ void addSequenceClearance(const JumpTask& task, const SequenceLayout& layout, Se
     }
     if (airborne.empty()) continue;
     appendState(layout, k, &SequenceLayout::q, shape.nonlinear);
-    out.terms.push_back(std::make_unique<FootClearance>(std::move(shape), std::move(airborne)));
+    out.terms.push_back(std::make_unique<FootClearance>(std::move(shape), std::move(airborne),
+                                                        std::tan(task.slope)));
   }
 }
 

@@ -43,6 +43,9 @@ int footSurface(const JumpTask& task, int phase, int foot);
 /// Its height (flat ground: 0) [m] and its friction coefficient μ.
 double footSurfaceHeight(const JumpTask& task, int phase, int foot);
 double footFriction(const JumpTask& task, int phase, int foot);
+/// The inclination β of the surface the foot stands on: the task's slope on the base ground (the
+/// plane z = x tan β), 0 on a step's flat top [rad].
+double footSurfaceSlope(const JumpTask& task, int phase, int foot);
 /// How far the guess raises the robot's posture in `phase` at s = t / T ∈ [0, 1]: the highest
 /// surface its feet stand on, in a flight from the one before to the one after [m].
 double guessLift(const JumpTask& task, int phase, double s);

@@ -204,6 +204,10 @@ double footSurfaceHeight(const JumpTask& task, int phase, int foot) {
   return surface == kBaseGround ? 0.0 : task.terrain.steps[surface].height;
 }
 
+double footSurfaceSlope(const JumpTask& task, int phase, int foot) {
+  return footSurface(task, phase, foot) == kBaseGround ? task.slope : 0.0;
+}
+
 double footFriction(const JumpTask& task, int phase, int foot) {
   return task.terrain.surfaceFriction(footSurface(task, phase, foot), task.friction_mu);
 }
