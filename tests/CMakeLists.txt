@@ -133,6 +133,9 @@ if(JUMPOPT_BUILD_IPOPT)
   if(TARGET test_sequence_solve)  # it writes a sequence's report too
     target_link_libraries(test_sequence_solve PRIVATE jumpopt::report)
   endif()
+  if(TARGET test_sequence_ground)  # it draws a sequence's ground in its report
+    target_link_libraries(test_sequence_ground PRIVATE jumpopt::report)
+  endif()
 endif()
 
 # Packaging: install this build tree into a fresh prefix and build tests/consumer against it with

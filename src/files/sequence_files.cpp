@@ -72,6 +72,20 @@ json phasesJson(const trajopt::JumpTask& task, const trajopt::SequencePlan& plan
   return out;
 }
 
+/// The ground the plan stands on, for the report to draw it: the base plane, steps and boxes.
+json groundJson(const trajopt::JumpTask& task) {
+  json steps = json::array(), boxes = json::array();
+  for (const TerrainStep& s : task.terrain.steps)
+    steps.push_back(
+        {{"name", s.name}, {"x", {s.x0, s.x1}}, {"height", s.height}, {"mu", nullable(s.mu)}});
+  for (const TerrainBox& b : task.terrain.keep_out)
+    boxes.push_back({{"name", b.name}, {"x", {b.x0, b.x1}}, {"z", {b.z0, b.z1}}});
+  return {{"slope_rad", task.slope},
+          {"mu", nullable(task.friction_mu)},
+          {"steps", steps},
+          {"keep_out", boxes}};
+}
+
 json sequenceJson(const trajopt::JumpTask& task, const trajopt::SequenceResult& s) {
   const Model& model = task.model;
   const trajopt::SequencePlan& plan = s.plan;
@@ -82,6 +96,7 @@ json sequenceJson(const trajopt::JumpTask& task, const trajopt::SequenceResult& 
   j["task"] = task.name;
   j["summary"] = summaryJson(task, s);
   j["transcription"] = {{"variables", s.variables}, {"constraints", s.constraints}};
+  j["ground"] = groundJson(task);
   j["phases"] = phasesJson(task, plan);
   json starts = json::array();
   for (const trajopt::SequenceStart& st : s.starts)

@@ -2,6 +2,9 @@
 // field is checked for its type, every name for being a name, and the knots' phases against the
 // phase list, before the report draws or tabulates any of it.
 #include <cmath>
+#include <limits>
+#include <tuple>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -38,6 +41,56 @@ void readSummary(const Reader& r, const json& summary, SequenceData& s) {
   if (s.verification_status != "verified" && s.verification_status != "contradicted" &&
       s.verification_status != "not run")
     r.fail("summary.verification.status", "expected verified, contradicted or not run");
+}
+
+/// An interval [a, b] of two finite numbers in order.
+std::pair<double, double> readInterval(const Reader& r, const json& object, const std::string& key,
+                                       const std::string& field) {
+  const std::vector<double> v = r.numbers(r.require(object, key, field), field);
+  if (v.size() != 2 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !(v[0] < v[1]))
+    r.fail(field, "expected [low, high], two finite numbers with low < high");
+  return {v[0], v[1]};
+}
+
+/// The ground: optional (flat without it); checked as a task file's terrain is (checkTerrain).
+void readGround(const Reader& r, const json& doc, SequenceData& s) {
+  const json& ground = r.member(doc, "ground");
+  if (ground.is_null()) return;
+  if (!ground.is_object()) r.fail("ground", "expected an object");
+  s.slope_rad = r.number(ground, "slope_rad", "ground.slope_rad");
+  if (!(std::abs(s.slope_rad) < 1.5))
+    r.fail("ground.slope_rad", "expected a slope in radians of magnitude below 1.5 (86 deg)");
+  const double mu = r.number(ground, "mu", "ground.mu");
+  s.mu = std::isnan(mu) ? std::numeric_limits<double>::infinity() : mu;
+  if (!(s.mu > 0)) r.fail("ground.mu", "expected a friction coefficient > 0 or null");
+  for (const char* list : {"steps", "keep_out"}) {
+    const json& items = r.member(ground, list);
+    if (!items.is_null() && !items.is_array())
+      r.fail(std::string("ground.") + list, "expected an array");
+  }
+  const json& steps = r.member(ground, "steps");
+  for (std::size_t i = 0; !steps.is_null() && i < steps.size(); ++i) {
+    const std::string field = fmt::format("ground.steps[{}]", i);
+    TerrainStep step;
+    step.name = r.name(steps[i], "name", field + ".name");
+    std::tie(step.x0, step.x1) = readInterval(r, steps[i], "x", field + ".x");
+    step.height = r.number(steps[i], "height", field + ".height");
+    const double step_mu = r.number(steps[i], "mu", field + ".mu");
+    step.mu = std::isnan(step_mu) ? std::numeric_limits<double>::infinity() : step_mu;
+    s.terrain.steps.push_back(std::move(step));
+  }
+  const json& boxes = r.member(ground, "keep_out");
+  for (std::size_t i = 0; !boxes.is_null() && i < boxes.size(); ++i) {
+    const std::string field = fmt::format("ground.keep_out[{}]", i);
+    TerrainBox box;
+    box.name = r.name(boxes[i], "name", field + ".name");
+    std::tie(box.x0, box.x1) = readInterval(r, boxes[i], "x", field + ".x");
+    std::tie(box.z0, box.z1) = readInterval(r, boxes[i], "z", field + ".z");
+    s.terrain.keep_out.push_back(std::move(box));
+  }
+  // Order, overlap, finite heights, friction, unique names: the task file's rules, named
+  // "terrain.steps[1].x" and so on (the file's own fields are ground.steps[...]).
+  checkTerrain(s.terrain, s.file.string());
 }
 
 /// The phases: names, feet, times that run on from one phase to the next.
@@ -130,6 +183,7 @@ SequenceData readSequenceJsonUnguarded(const std::filesystem::path& file) {
   s.constraints = r.integer(transcription, "constraints", "transcription.constraints", -1);
   s.coordinates = r.names(r.require(doc, "coordinates", "coordinates"), "coordinates");
   s.actuators = r.names(r.require(doc, "actuators", "actuators"), "actuators");
+  readGround(r, doc, s);
   readPhases(r, doc, s);
   readStarts(r, doc, s);
   readKnots(r, doc, s);

@@ -59,6 +59,9 @@ GroundProfile terrainGround(const Terrain& terrain, double slope, double x0, dou
 }
 
 GroundProfile groundProfile(const ResultFolder& folder, double x0, double x1) {
+  // A sequence's own ground: its slope, steps and keep-out boxes (sequence.json's `ground`).
+  if (folder.sequence && !folder.solution)
+    return terrainGround(folder.sequence->terrain, folder.sequence->slope_rad, x0, x1);
   const double slope = folder.simulation && std::isfinite(folder.simulation->ground_slope)
                            ? folder.simulation->ground_slope
                            : 0.0;

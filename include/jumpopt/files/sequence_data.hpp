@@ -6,6 +6,7 @@
 /// The writer is files/sequence_files.hpp (it needs the optimizer's types); these readers do
 /// not, so the report reads sequences without the optimizer. docs/formats.md documents both.
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "jumpopt/files/csv_table.hpp"
 #include "jumpopt/files/format.hpp"
 #include "jumpopt/files/solution_data.hpp"
+#include "jumpopt/model/terrain.hpp"
 
 namespace jumpopt::files {
 
@@ -53,6 +55,11 @@ struct SequenceData {
   double solve_time_s = kNoValue, objective = kNoValue, constraint_violation = kNoValue;
   double distance_m = kNoValue, flight_time_s = kNoValue, apex_m = kNoValue;
   double energy_J = kNoValue;
+  /// ground: the base ground's slope β [rad] and μ (infinity: no cone), the steps and the
+  /// keep-out boxes the sequence ran on (a file without `ground` reads as flat ground).
+  double slope_rad = 0.0;
+  double mu = std::numeric_limits<double>::infinity();
+  Terrain terrain;
   std::vector<SequencePhaseData> phases;
   std::vector<SequenceStartData> starts;
   std::vector<std::string> coordinates, actuators;

@@ -43,7 +43,8 @@ GroundProfile planeGround(double slope, double x0, double x1);
 /// and the terrain's keep-out boxes labelled by name.
 GroundProfile terrainGround(const Terrain& terrain, double slope, double x0, double x1);
 
-/// The ground of a folder's results over [x0, x1]: simulation.json's ground.slope, else flat.
+/// The ground of a folder's results over [x0, x1]: a sequence's terrain (sequence.json's
+/// ground), else simulation.json's ground.slope, else flat.
 GroundProfile groundProfile(const ResultFolder& folder, double x0, double x1);
 
 }  // namespace jumpopt::report
