@@ -48,6 +48,12 @@ const char* kScript = R"JS(
     for (const p of A.phases) if (t >= p[0] - 1e-12 && t <= p[1] + 1e-12) return p[2];
     return '';
   }
+  // A sequence's phase lists its feet down (its 4th entry); a simulation's phase is all or none.
+  function feetDownAt(t) {
+    if (!A || !A.phases) return null;
+    for (const p of A.phases) if (t >= p[0] - 1e-12 && t <= p[1] + 1e-12) return p.length > 3 ? p[3] : null;
+    return null;
+  }
   function indexAt(t) {
     const ts = A.t; let lo = 0, hi = ts.length - 1;
     if (t <= ts[0]) return [0, 0];
@@ -146,14 +152,15 @@ const char* kScript = R"JS(
     // the robot
     const P = pointsAt(state.t);
     const stance = phaseAt(state.t) === 'stance';
+    const down = feetDownAt(state.t);
     ctx.strokeStyle = '#0b4f8a'; ctx.lineWidth = Math.max(3, 0.012 * view.s); ctx.lineCap = 'round';
     for (const [a, b] of A.segments) line(ctx, P[2 * a], P[2 * a + 1], P[2 * b], P[2 * b + 1]);
     ctx.fillStyle = '#ffffff'; ctx.strokeStyle = '#0b4f8a'; ctx.lineWidth = 2;
     for (const j of A.joints) { ctx.beginPath(); ctx.arc(view.X(P[2 * j]), view.Z(P[2 * j + 1]), 4, 0, 2 * Math.PI); ctx.fill(); ctx.stroke(); }
     const bs = Math.max(8, 0.03 * view.s);
     ctx.fillStyle = '#333333'; ctx.fillRect(view.X(P[2 * A.body]) - bs, view.Z(P[2 * A.body + 1]) - bs / 1.5, 2 * bs, 2 * bs / 1.5);
-    for (const f of A.feet) {
-      ctx.fillStyle = stance ? '#009E73' : '#D55E00';
+    for (const [i, f] of A.feet.entries()) {
+      ctx.fillStyle = (down ? down.includes(i) : stance) ? '#009E73' : '#D55E00';
       ctx.beginPath(); ctx.arc(view.X(P[2 * f]), view.Z(P[2 * f + 1]), 5, 0, 2 * Math.PI); ctx.fill();
     }
     const cx = view.X(P[2 * A.com]), cz = view.Z(P[2 * A.com + 1]);

@@ -313,10 +313,19 @@ ReportFiles writeReport(const std::filesystem::path& dir, const ReportOptions& o
       animation =
           animationData(*model, t, q, sim && sim->samples() ? sim : nullptr, ground, apex, label);
       // A planned sequence plays with its own phases, named as the task names them.
+      // Each phase also lists its feet down (indices into the model's feet, as "feet" is):
+      // in a rear-pair push the front feet are in the air.
       if (!(sim && sim->samples()) && folder.sequence) {
         animation["phases"] = json::array();
-        for (const PhaseInterval& p : sequencePhaseIntervals(*folder.sequence))
-          animation["phases"].push_back({p.start, p.end, p.label});
+        const std::vector<PhaseInterval> intervals = sequencePhaseIntervals(*folder.sequence);
+        for (std::size_t i = 0; i < intervals.size(); ++i) {
+          json down = json::array();
+          for (int f = 0; f < static_cast<int>(model->feet.size()); ++f)
+            for (const std::string& name : folder.sequence->phases[i].contacts)
+              if (name == model->feet[f].name) down.push_back(f);
+          animation["phases"].push_back(
+              {intervals[i].start, intervals[i].end, intervals[i].label, down});
+        }
       }
     }
   }

@@ -126,6 +126,9 @@ TEST(SequenceGround, TheReportDrawsTheStepAndTheKeepOutBox) {
     const std::string pieces = html.substr(ground, html.find("]]", ground) - ground);
     if (std::string(name) == "quadruped_onto_box.yaml") {
       EXPECT_NE(pieces.find("[0.45,0.33,1.05,0.33]"), std::string::npos) << pieces;
+      // Each phase's feet down, by their index in the robot's feet: the rear pair pushes alone.
+      EXPECT_NE(html.find("\"rear_push (rear_a_foot, rear_b_foot)\",[2,3]]"), std::string::npos);
+      EXPECT_NE(html.find("\"flight\",[]]"), std::string::npos);
     } else {
       EXPECT_NE(html.find("\"keep_out\":[[0.25,0.0,0.35,0.12,\"hurdle\"]]"), std::string::npos)
           << html.substr(html.find("\"keep_out\""), 80);
