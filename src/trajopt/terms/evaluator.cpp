@@ -111,7 +111,10 @@ class JetEngine final : public DerivativeEngine {
     jacobian.setZero();
     gradient.setZero();
     Evaluation<J> e(model_, constraints_, free_links_);
-    TermJets<J> jets;
+    // Kept between calls: a term's G holds rows x linear-inputs jets (megabytes for a
+    // quadruped's knot in LargeJet), and allocating it afresh each call spent most of an
+    // iteration in the kernel's page faults (bench/README.md, "Sequences on terrain").
+    thread_local TermJets<J> jets;
     for (std::size_t t = 0; t < terms.size(); ++t) {
       const Term& term = *terms[t];
       const TermEntries& out = entries[t];
