@@ -5,8 +5,11 @@
 // posture at initial_body_height, the feet at feet.x); at each lift-off into a flight extended
 // (85 % of the way from the crouch to the highest height the stance feet reach), moving forward at
 // the flight speed and up at g T_f / 2, pitching at Δα / T_f; at each touch-down the lift-off
-// posture carried forward by the flight, rotated by Δα, its landing feet put on the ground; at the
-// end of a final stance at rest halfway between crouch and extension. A run of stance phases
+// posture carried forward by the flight, rotated by Δα, raised by the rise of the surface, its
+// landing feet put on the surface they land on; at the end of a final stance at rest halfway
+// between crouch and extension (on its surface). A flight onto a step is carried far enough that
+// the feet standing on it next land on it (guessFlightAdvance), and its lift-off rises faster by
+// the step's height over T_f. A run of stance phases
 // between two key states is a cubic Hermite in time, the joints solved at every knot for the
 // feet in contact (the other legs keep their posture). In a flight the joints go from the
 // lift-off posture to the tucked crouch at mid-flight and on to the landing posture, α moves
@@ -18,11 +21,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/sim/simulator.hpp"
+#include "sequence_terms.hpp"
 
 namespace jumpopt::trajopt::detail {
 
@@ -69,6 +74,8 @@ class GuessBuilder {
                    DofVector<double>& posture);
   BodyState liftOffState(int last_stance, const BodyState& start, DofVector<double> posture);
   void planFlight(int p, const DofVector<double>& lift_off, DofVector<double>& posture);
+  double flightAdvance(int p) const;
+  double surfaceAfter(int p, int foot) const;
   void differentiate(Eigen::MatrixXd& qd, Eigen::MatrixXd& qdd) const;
   void perturb();
   Eigen::VectorXd pack(const Eigen::MatrixXd& qd, const Eigen::MatrixXd& qdd) const;
@@ -136,8 +143,10 @@ BodyState GuessBuilder::liftOffState(int last_stance, const BodyState& start,
   double T = 0.0;  // of the run of stances that ends here
   for (int p = last_stance; p >= 0 && !task_.phases[p].isFlight(); --p) T += durations_[p];
   BodyState out;
-  out.rate[0] = options_.flight_speed;
-  out.rate[1] = 0.5 * model_.gravity * T_f;
+  out.rate[0] = flightAdvance(flight) / T_f;
+  // Up at g T_f / 2, and faster by the rise to a higher surface.
+  out.rate[1] = 0.5 * model_.gravity * T_f +
+                (guessLift(task_, flight, 1.0) - guessLift(task_, flight, 0.0)) / T_f;
   out.rate[2] = task_.phases[flight].rotation.value_or(0.0) / T_f;
   out.pose[0] = start.pose[0] + 0.5 * (start.rate[0] + out.rate[0]) * T;
   out.pose[2] = start.pose[2];
@@ -158,18 +167,20 @@ void GuessBuilder::planFlight(int p, const DofVector<double>& lift_off,
   const auto com = [&](const DofVector<double>& q) {
     return comPosition(model_, forwardKinematics(model_, q, zero));
   };
+  const double advance = flightAdvance(p);
   DofVector<double> landing = lift_off;
-  set(landing, 0, get(lift_off, 0) + options_.flight_speed * T);
+  set(landing, 0, get(lift_off, 0) + advance);
+  set(landing, 1, get(lift_off, 1) + guessLift(task_, p, 1.0) - guessLift(task_, p, 0.0));
   set(landing, 2, get(lift_off, 2) + rotation);
   const bool lands = p + 1 < knots_.phaseCount();
   if (lands) {
+    // Every foot flies with the body; each is put on the surface it stands on next.
+    for (std::size_t foot = 0; foot < feet_.size(); ++foot)
+      feet_[foot] = Vec2<double>(feet_[foot].x() + advance, surfaceAfter(p, int(foot)));
     const std::vector<int>& arriving = task_.phases[p + 1].contacts;
-    for (int foot : arriving) feet_[foot].x() += options_.flight_speed * T;
     solveFeet(arriving, landing);
-    for (int foot : arriving)
-      feet_[foot] = Vec2<double>(
-          pointPosition(forwardKinematics(model_, landing, zero), footPoint(model_, foot)).x(),
-          0.0);
+    const auto kin = forwardKinematics(model_, landing, zero);
+    for (int foot : arriving) feet_[foot].x() = pointPosition(kin, footPoint(model_, foot)).x();
   }
   const Vec2<double> c0 = com(lift_off), c1 = com(landing);
   for (int k = knots_.firstKnot(p); k <= knots_.lastKnot(p); ++k) {
@@ -191,6 +202,22 @@ void GuessBuilder::planFlight(int p, const DofVector<double>& lift_off,
   posture = q_.row(knots_.lastKnot(p)).transpose();
 }
 
+/// How far flight p carries the body (guessFlightAdvance from where the feet stand).
+double GuessBuilder::flightAdvance(int p) const {
+  std::vector<double> foot_x;
+  for (const Vec2<double>& foot : feet_) foot_x.push_back(foot.x());
+  return guessFlightAdvance(task_, p, options_.flight_speed, durations_[p], foot_x);
+}
+
+/// The height of the surface `foot` stands on in the first phase after p that it is down in
+/// (flat ground if none) [m].
+double GuessBuilder::surfaceAfter(int p, int foot) const {
+  for (int q = p + 1; q < knots_.phaseCount(); ++q)
+    if (std::count(task_.phases[q].contacts.begin(), task_.phases[q].contacts.end(), foot) > 0)
+      return footSurfaceHeight(task_, q, foot);
+  return 0.0;
+}
+
 Eigen::VectorXd GuessBuilder::build() {
   const DofVector<double> zero = DofVector<double>::Zero(model_.dof());
   crouch_ = task_.seed_posture;
@@ -209,10 +236,11 @@ Eigen::VectorXd GuessBuilder::build() {
   for (int p = 0; p < knots_.phaseCount();) {
     if (task_.phases[p].isFlight()) {
       const DofVector<double> lift_off = posture;
+      const double advance = flightAdvance(p);  // before planFlight moves the feet
       planFlight(p, lift_off, posture);
       // After the impact: the body carried on forward, its fall stopped by the landing legs.
       for (int a = 0; a < 3; ++a) state.pose[a] = get(posture, a);
-      state.rate[0] = options_.flight_speed;
+      state.rate[0] = advance / durations_[p];
       state.rate[1] = state.rate[2] = 0.0;
       ++p;
       continue;
@@ -226,7 +254,7 @@ Eigen::VectorXd GuessBuilder::build() {
       double T = 0.0;
       for (int r = p; r <= last; ++r) T += durations_[r];
       end.pose[0] = state.pose[0] + 0.5 * state.rate[0] * T;
-      end.pose[1] = 0.5 * (crouched + state.pose[1]);
+      end.pose[1] = 0.5 * (crouched + guessLift(task_, last, 1.0) + state.pose[1]);
       end.pose[2] = state.pose[2];
     }
     planStances(p, last, state, end, posture);
@@ -308,6 +336,28 @@ Eigen::VectorXd GuessBuilder::pack(const Eigen::MatrixXd& qd, const Eigen::Matri
 Eigen::VectorXd sequenceGuess(const JumpTask& task, const SequenceLayout& layout,
                               const SequenceGuessOptions& options) {
   return GuessBuilder(task, layout, options).build();
+}
+
+double guessFlightAdvance(const JumpTask& task, int phase, double flight_speed, double duration,
+                          const std::vector<double>& foot_x) {
+  const double advance = flight_speed * duration;
+  double lowest = -std::numeric_limits<double>::infinity();
+  double highest = std::numeric_limits<double>::infinity();
+  bool short_of_step = false;  // whether flight_speed T lands such a foot before its step
+  const int phases = static_cast<int>(task.phases.size());
+  for (int q = phase + 1; q < phases && !task.phases[q].isFlight(); ++q)
+    for (int foot : task.phases[q].contacts) {
+      const int surface = footSurface(task, q, foot);
+      if (surface == kBaseGround || foot >= static_cast<int>(foot_x.size())) continue;
+      const TerrainStep& step = task.terrain.steps[surface];
+      short_of_step = short_of_step || foot_x[foot] + advance < step.x0;
+      const double inset = 0.1 * (step.x1 - step.x0);
+      lowest = std::max(lowest, step.x0 + inset - foot_x[foot]);
+      highest = std::min(highest, step.x1 - inset - foot_x[foot]);
+    }
+  if (!short_of_step) return advance;
+  if (lowest <= highest) return std::clamp(advance, lowest, highest);
+  return 0.5 * (lowest + highest);
 }
 
 }  // namespace jumpopt::trajopt::detail

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
 #include "sequence_guess.hpp"
 #include "sequence_terms.hpp"
@@ -107,6 +108,8 @@ struct SequenceProblem::Impl {
   }
   void bound();
   Eigen::VectorXd heldPostureGuess(double flight_speed) const;
+  double heldFlightAdvance(int phase, const DofVector<double>& posture, double forward,
+                           double flight_speed) const;
   void boundStates();
   void boundForces();
   int rowCount() const { return terms.rows.size(); }
@@ -226,6 +229,9 @@ Eigen::VectorXd SequenceProblem::Impl::heldPostureGuess(double flight_speed) con
     const ContactPhase& spec = p.task.phases[phase];
     const double T = spec.duration.initial;
     const ConstraintSet& contacts = layout.contacts(phase);
+    // A flight onto a step reaches it (sequence_guess.cpp, guessFlightAdvance).
+    const double speed =
+        spec.isFlight() ? heldFlightAdvance(phase, posture, forward, flight_speed) / T : 0.0;
     for (int k = knots.firstKnot(phase); k <= knots.lastKnot(phase); ++k) {
       const double t = T * (k - knots.firstKnot(phase)) / (spec.knots - 1);
       for (int i = 0; i < layout.dof(); ++i) x[layout.q(k, i)] = posture[i];
@@ -234,8 +240,8 @@ Eigen::VectorXd SequenceProblem::Impl::heldPostureGuess(double flight_speed) con
       if (spec.isFlight()) {
         // A projectile that leaves and lands at the stance height: up at g T / 2.
         if (ix >= 0) {
-          x[layout.q(k, ix)] += flight_speed * t;
-          x[layout.qd(k, ix)] = flight_speed;
+          x[layout.q(k, ix)] += speed * t;
+          x[layout.qd(k, ix)] = speed;
         }
         if (iz >= 0) {
           x[layout.q(k, iz)] += 0.5 * g * t * (T - t);
@@ -250,12 +256,25 @@ Eigen::VectorXd SequenceProblem::Impl::heldPostureGuess(double flight_speed) con
             contacts.rows()[r].axis == BodyAxis::Z)
           x[layout.force(k, r)] = model.totalMass() * g / feet;
     }
-    if (spec.isFlight()) forward += flight_speed * T;
+    if (spec.isFlight()) forward += speed * T;
     if (const int v = layout.duration(phase); v >= 0) x[v] = T;
   }
   for (std::size_t s = 0; s < p.task.foot_x.size(); ++s)
     if (const int v = layout.footX(static_cast<int>(s)); v >= 0) x[v] = p.task.foot_x[s].initial;
   return x.cwiseMax(p.lower).cwiseMin(p.upper);
+}
+
+/// How far flight `phase` carries the held posture, its feet where the posture puts them
+/// `forward` ahead (guessFlightAdvance).
+double SequenceProblem::Impl::heldFlightAdvance(int phase, const DofVector<double>& posture,
+                                                double forward, double flight_speed) const {
+  const Model& model = task.model;
+  const auto kin = forwardKinematics(model, posture, DofVector<double>::Zero(model.dof()));
+  std::vector<double> foot_x;
+  for (int f = 0; f < static_cast<int>(model.feet.size()); ++f)
+    foot_x.push_back(pointPosition(kin, footPoint(model, f)).x() + forward);
+  return detail::guessFlightAdvance(task, phase, flight_speed, task.phases[phase].duration.initial,
+                                    foot_x);
 }
 
 Eigen::VectorXd SequenceProblem::guess(const SequenceGuessOptions& options) const {
