@@ -12,8 +12,10 @@
 #include "jumpopt/model/terrain.hpp"
 #include "jumpopt/solve/derivative_check.hpp"
 #include "jumpopt/solve/ipopt_solver.hpp"
+#include "jumpopt/study/sequence_solve.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
+#include "jumpopt/trajopt/sequence_solver.hpp"
 #include "terrain_tasks.hpp"
 
 namespace jumpopt::trajopt {
@@ -126,15 +128,21 @@ SolveResult solveExample(const std::string& name, double flight_speed, SequenceP
   return result;
 }
 
-// Disabled: not run to completion in the session that wrote it (bench/README.md, "Sequences on
-// terrain"): its solve time is unmeasured (estimated tens of minutes), so it would stall the
-// long stage. Run it with --gtest_also_run_disabled_tests.
+// Disabled: it does not converge yet (bench/README.md, "Sequences on terrain": at 5 knots per
+// phase IPOPT's dual infeasibility stalls with its Hessian regularization at 1e9-1e14); run
+// it with --gtest_also_run_disabled_tests. Through the library as `jumpopt solve` does: the
+// task file's options, then the simulator's check with tracking; one start, the held guess
+// at 2.5 m/s (the 5th of `--starts 5`): its 0.3 s flight carries the feet over the box.
 TEST(SequenceTerrainLong, DISABLED_QuadrupedJumpsOntoTheBox) {
-  SequencePlan plan;
-  // 2.5 m/s over the guess's 0.3 s flight: the body 0.75 m forward, the feet over the box.
-  const SolveResult result = solveExample("quadruped_onto_box.yaml", 2.5, plan);
-  ASSERT_EQ(result.status, SolveStatus::Success) << result.message;
-  const Model model = loadTaskFile(kTasks + "/quadruped_onto_box.yaml").task.model;
+  const TaskFile file = loadTaskFile(kTasks + "/quadruped_onto_box.yaml");
+  SequenceSolveOptions options = study::sequenceSolveOptions(file);
+  options.flight_speeds = {2.5};
+  const SequenceResult result = solveSequence(file.task, options);
+  std::printf("quadruped_onto_box.yaml: %s, %d iterations, %.2f s\n", result.statusText().c_str(),
+              result.result.iterations, result.result.wall_time);
+  ASSERT_EQ(result.result.status, SolveStatus::Success) << result.result.message;
+  const Model& model = file.task.model;
+  const SequencePlan& plan = result.plan;
   const int last = static_cast<int>(plan.q.rows()) - 1;
   const auto kin = forwardKinematics(model, DofVector<double>(plan.q.row(last).transpose()),
                                      DofVector<double>(plan.qd.row(last).transpose()));
@@ -145,6 +153,21 @@ TEST(SequenceTerrainLong, DISABLED_QuadrupedJumpsOntoTheBox) {
     EXPECT_GE(p.x(), 0.45 - 1e-6) << model.feet[foot].name;
     EXPECT_LE(p.x(), 1.05 + 1e-6) << model.feet[foot].name;
   }
+  // The simulator's verdict with tracking and the issue's facts behind it: each touching-down
+  // foot within 2 cm of its planned point and the pitch within 5 deg there, no slip, the final
+  // stance at rest (the issue's acceptance, SequenceTolerances).
+  ASSERT_TRUE(result.simulation.has_value());
+  const SequenceRun& tracking = result.simulation->tracking;
+  EXPECT_EQ(result.verification, VerificationStatus::Verified) << describe(tracking);
+  EXPECT_TRUE(tracking.events.order_matches) << tracking.events.mismatch;
+  EXPECT_EQ(tracking.landings.size(), 4u);  // front pair on the box, then the rear pair
+  for (const LandingCheck& landing : tracking.landings) {
+    EXPECT_LT(landing.error, 0.02) << model.feet[landing.foot].name;
+    EXPECT_LT(landing.rotation_error_deg, 5.0) << model.feet[landing.foot].name;
+  }
+  EXPECT_TRUE(tracking.slips.empty()) << describe(tracking);
+  EXPECT_TRUE(tracking.final_stance.holds(0.05)) << describe(tracking);
+  std::printf("%s\n", describe(result.simulation->open_loop).c_str());
 }
 
 // Disabled for the same reason: stopped unfinished after 5 minutes (before the clearance's
