@@ -131,12 +131,11 @@ SolveResult solveExample(const std::string& name, double flight_speed, SequenceP
 // Disabled: it does not converge yet (bench/README.md, "Sequences on terrain": at 5 knots per
 // phase IPOPT's dual infeasibility stalls with its Hessian regularization at 1e9-1e14); run
 // it with --gtest_also_run_disabled_tests. Through the library as `jumpopt solve` does: the
-// task file's options, then the simulator's check with tracking; one start, the held guess
-// at 2.5 m/s (the 5th of `--starts 5`): its 0.3 s flight carries the feet over the box.
+// task file's options and its default start (the held guess, its flight carried onto the box
+// by guessFlightAdvance), then the simulator's check with tracking.
 TEST(SequenceTerrainLong, DISABLED_QuadrupedJumpsOntoTheBox) {
   const TaskFile file = loadTaskFile(kTasks + "/quadruped_onto_box.yaml");
-  SequenceSolveOptions options = study::sequenceSolveOptions(file);
-  options.flight_speeds = {2.5};
+  const SequenceSolveOptions options = study::sequenceSolveOptions(file);
   const SequenceResult result = solveSequence(file.task, options);
   std::printf("quadruped_onto_box.yaml: %s, %d iterations, %.2f s\n", result.statusText().c_str(),
               result.result.iterations, result.result.wall_time);
