@@ -370,6 +370,33 @@ TEST(SequenceVerification, MovedLandingPointIsContradicted) {
   EXPECT_EQ(v.reason.rfind("landing:", 0), 0u) << v.reason;
 }
 
+TEST(SequenceVerification, FootThroughAKeepOutBoxIsACollision) {
+  const MadeHop& hop = madeHop();
+  const Model& model = hop.task.model;
+  const PhaseKnots knots(hop.task.phases);
+  // A 2 cm box around the foot at the flight's middle knot, floating clear of the ground: the
+  // hop's foot passes through it, far from where it stands and lands. The NLP's clearance rows
+  // hold at the knots only, so this check of the whole simulated path is the simulator's.
+  const int k = (knots.firstKnot(1) + knots.lastKnot(1)) / 2;
+  const auto kin = forwardKinematics(model, DofVector<double>(hop.plan.q.row(k).transpose()),
+                                     DofVector<double>(hop.plan.qd.row(k).transpose()));
+  const Vec2<double> foot = pointPosition(kin, footPoint(model, 0));
+  ASSERT_GT(foot.y(), 0.03) << "the hop's foot is too low mid-flight for a floating box";
+  JumpTask boxed = hop.task;
+  boxed.terrain.keep_out.push_back(
+      {"wall", foot.x() - 0.01, foot.y() - 0.01, foot.x() + 0.01, foot.y() + 0.01});
+  const SequenceVerification v = verifySequence(boxed, hop.plan);
+  std::printf("%s%s", describe(v.open_loop).c_str(), describe(v.tracking).c_str());
+  EXPECT_EQ(v.status, VerificationStatus::Contradicted);
+  EXPECT_EQ(v.tracking.simulation.status, sim::SimulationStatus::Collided);
+  EXPECT_NE(v.reason.find("keep-out box 'wall'"), std::string::npos) << v.reason;
+  // The same box 20 cm behind the hop: nothing enters it, and the plan is confirmed as without.
+  boxed.terrain.keep_out[0].x0 -= 0.2;
+  boxed.terrain.keep_out[0].x1 -= 0.2;
+  const SequenceVerification clear = verifySequence(boxed, hop.plan);
+  EXPECT_EQ(clear.status, VerificationStatus::Verified) << clear.reason;
+}
+
 // The shipped example's plan (15 knots per phase, minutes of solve) is checked by
 // SequenceNlpLong.TwoDofLegJumpsForwardLandsAndComesToRest (test_sequence_nlp.cpp), so the
 // suite solves it once.

@@ -54,7 +54,7 @@ struct SequenceVerificationOptions {
   double hold_time = 0.2;
   SequenceTolerances tolerances;
   /// Integration tolerances and steps; stop, end_time, ground and the controller clock are set
-  /// by verifySequence (StopAt::Time, the task's slope and μ, one absolute clock).
+  /// by verifySequence (StopAt::Time, the task's slope, μ and terrain, one absolute clock).
   sim::SimulationOptions base;
 };
 

@@ -142,6 +142,9 @@ SequenceRun simulateRun(const JumpTask& task, const SequencePlan& plan,
   o.end_time = plan.t.back() - plan.t.front() + options.hold_time;
   o.ground.slope = task.slope;
   o.ground.mu = task.friction_mu;
+  // The task's steps and keep-out boxes: a foot, the body or a joint that enters a box ends the
+  // run as a collision (the NLP's clearance rows hold at the knots only).
+  o.ground.terrain = task.terrain;
   o.restart_controller_clock = false;
   const sim::State start{plan.q.row(0).transpose(), plan.qd.row(0).transpose()};
   SequenceRun run;
