@@ -26,7 +26,8 @@ int runSequenceSolve(const TaskFile& file, const SequenceSolveArgs& args) {
         study::checkedWholeNumber("--print-level", args.print_level, 0, 12);
   if (args.starts != kNotGiven)
     options.flight_speeds =
-        trajopt::multistartFlightSpeeds(study::checkedWholeNumber("--starts", args.starts, 1, 100));
+        trajopt::sequenceFlightSpeeds(file.task,
+                                      study::checkedWholeNumber("--starts", args.starts, 1, 100));
   options.verify = !args.no_verify;
   const std::filesystem::path dir(args.output);
   const io::FolderLock claim = io::FolderLock::claim(dir);  // before minutes of solving

@@ -16,7 +16,7 @@ trajopt::SequenceSolveOptions sequenceSolveOptions(const TaskFile& file) {
   trajopt::SequenceSolveOptions options;
   options.solver = file.solver;
   options.nlp_solver = std::make_shared<const IpoptNlpSolver>(file.ipopt);
-  options.flight_speeds = trajopt::multistartFlightSpeeds(file.starts);
+  options.flight_speeds = trajopt::sequenceFlightSpeeds(file.task, file.starts);
   return options;
 }
 

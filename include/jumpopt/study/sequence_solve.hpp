@@ -14,7 +14,7 @@
 namespace jumpopt::study {
 
 /// The task file's solver options (IPOPT with its `solver:` keys) and its `starts` as
-/// trajopt::multistartFlightSpeeds(starts).
+/// trajopt::sequenceFlightSpeeds(task, starts).
 trajopt::SequenceSolveOptions sequenceSolveOptions(const TaskFile& file);
 
 /// Writes a solved sequence's result folder `dir` (created if missing, claimed while written):

@@ -41,6 +41,13 @@ struct SequenceSolveOptions {
 /// forward jump flies at 1.8 m/s, so a few starts span slow to fast flights.
 std::vector<double> multistartFlightSpeeds(int starts);
 
+/// The guesses' flight speeds of `starts` starts for `task`. With a landing target on the body's
+/// x at the last knot (`landing_targets: [{point: body, at: end, x: ...}]`): first the speed v
+/// that carries the body from its seed x to the target over the flights' initial durations (the
+/// guess's flights carry it all the way), then v / 1.25, 1.25 v, v / 1.25², 1.25² v, ...; else
+/// multistartFlightSpeeds(starts). The CLI's and the task file's starts use it.
+std::vector<double> sequenceFlightSpeeds(const JumpTask& task, int starts);
+
 /// The figures of a plan, computed from its knots.
 struct SequenceFigures {
   double distance = 0.0;     ///< the body's x at the last knot minus at the first [m]

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "jumpopt/input_error.hpp"
+#include "jumpopt/trajopt/sequence_solver.hpp"
 #include "sequence_terms.hpp"
 
 namespace jumpopt::trajopt::detail {
@@ -249,3 +251,26 @@ void addSequenceTerrain(const JumpTask& task, const SequenceLayout& layout, Sequ
 }
 
 }  // namespace jumpopt::trajopt::detail
+
+namespace jumpopt::trajopt {
+
+std::vector<double> sequenceFlightSpeeds(const JumpTask& task, int starts) {
+  const int ix = task.model.bodyIndex(BodyAxis::X);
+  double flight_time = 0.0;
+  for (const ContactPhase& phase : task.phases)
+    if (phase.isFlight()) flight_time += phase.duration.initial;
+  const auto target = std::find_if(task.landing_targets.begin(), task.landing_targets.end(),
+                                   [](const LandingTarget& t) {
+                                     return t.foot < 0 && t.phase < 0 && !std::isnan(t.x);
+                                   });
+  if (ix < 0 || !(flight_time > 0.0) || target == task.landing_targets.end())
+    return multistartFlightSpeeds(starts);
+  // The held-posture guess moves the body's x in the flights only, from the seed posture's x.
+  const double speed = (target->x - task.seed_posture[ix]) / flight_time;
+  std::vector<double> speeds{speed};
+  for (int i = 1; i < starts; ++i)
+    speeds.push_back(speed * std::pow(1.25, i % 2 == 1 ? -(i + 1) / 2 : i / 2));
+  return speeds;
+}
+
+}  // namespace jumpopt::trajopt
