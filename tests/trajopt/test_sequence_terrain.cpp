@@ -6,14 +6,17 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/model/terrain.hpp"
 #include "jumpopt/solve/derivative_check.hpp"
 #include "jumpopt/solve/ipopt_solver.hpp"
+#include "jumpopt/study/sequence_solve.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
+#include "jumpopt/trajopt/sequence_solver.hpp"
 #include "terrain_tasks.hpp"
 
 namespace jumpopt::trajopt {
@@ -147,18 +150,40 @@ TEST(SequenceTerrainLong, DISABLED_QuadrupedJumpsOntoTheBox) {
   }
 }
 
-// Disabled for the same reason: stopped unfinished after 5 minutes (before the clearance's
-// sigmoid was made algebraic); run it with --gtest_also_run_disabled_tests.
-TEST(SequenceTerrainLong, DISABLED_BipedJumpsOverTheKeepOutBoxToItsTarget) {
-  SequencePlan plan;
-  // 2 m/s over the guess's 0.3 s flight: the body 0.6 m forward, at the target.
-  const SolveResult result = solveExample("biped_over_keep_out.yaml", 2.0, plan);
-  ASSERT_EQ(result.status, SolveStatus::Success) << result.message;
+TEST(SequenceTerrain, TargetSetsTheFirstGuessFlightSpeed) {
+  // The biped's target is the body at x = 0.6 m, the guess's flight lasts 0.3 s and the seed
+  // posture stands at x = 0: 2 m/s, then the multistart's spread around it.
   const TaskFile file = loadTaskFile(kTasks + "/biped_over_keep_out.yaml");
+  const std::vector<double> speeds = sequenceFlightSpeeds(file.task, 3);
+  ASSERT_EQ(speeds.size(), 3u);
+  EXPECT_NEAR(speeds[0], 0.6 / 0.3, 1e-12);
+  EXPECT_NEAR(speeds[1], 2.0 / 1.25, 1e-12);
+  EXPECT_NEAR(speeds[2], 2.0 * 1.25, 1e-12);
+  // Without a target on the body's x at the end: the plain multistart speeds.
+  JumpTask no_target = file.task;
+  no_target.landing_targets.clear();
+  EXPECT_EQ(sequenceFlightSpeeds(no_target, 3), multistartFlightSpeeds(3));
+}
+
+// Disabled: the solve does not converge yet (bench/README.md, "Sequences on terrain": local
+// infeasibility or hundreds of iterations without progress, the body stopping some mm short of
+// the target's 0.58 m). It asserts what the acceptance asks once it does; run it with
+// --gtest_also_run_disabled_tests.
+TEST(SequenceTerrainLong, DISABLED_BipedJumpsOverTheKeepOutBoxToItsTarget) {
+  // Solved as `jumpopt solve` solves it: the task file's options and starts, the first guess's
+  // flight carrying the body to the target (sequenceFlightSpeeds), then the simulator's check.
+  const TaskFile file = loadTaskFile(kTasks + "/biped_over_keep_out.yaml");
+  const SequenceResult result = solveSequence(file.task, study::sequenceSolveOptions(file));
+  std::printf("biped over the keep-out box: %s, %d iterations, %.2f s\n",
+              result.statusText().c_str(), result.result.iterations, result.result.wall_time);
+  ASSERT_TRUE(result.success()) << result.result.message;
+  const SequencePlan& plan = result.plan;
   const Model& model = file.task.model;
   const int last = static_cast<int>(plan.q.rows()) - 1;
-  // The target's far edge: the distance objective presses the body there.
-  EXPECT_NEAR(plan.q(last, model.bodyIndex(BodyAxis::X)), 0.62, 1e-6);
+  // The target row holds the body's x at the end to 0.6 ± 0.02 m (IPOPT's 1e-6 on the row).
+  const double end_x = plan.q(last, model.bodyIndex(BodyAxis::X));
+  EXPECT_GE(end_x, 0.58 - 1e-6);
+  EXPECT_LE(end_x, 0.62 + 1e-6);
   // No foot or joint inside the box at a knot (its true shape, not the smooth one).
   const TerrainBox& box = file.task.terrain.keep_out[0];
   for (int k = 0; k <= last; ++k) {
@@ -172,6 +197,22 @@ TEST(SequenceTerrainLong, DISABLED_BipedJumpsOverTheKeepOutBoxToItsTarget) {
       EXPECT_GT(box.outside(kin.origin(0, frame), kin.origin(1, frame)), 0.0)
           << "knot " << k << " frame " << frame;
   }
+  // The simulator with joint tracking confirms it: nothing enters the box between the knots
+  // either (a collision ends the run), both feet land within 2 cm of the plan's points with the
+  // body's pitch within 5°, no foot slips and the final stance comes to rest (the facts).
+  ASSERT_TRUE(result.simulation.has_value());
+  const SequenceRun& tracking = result.simulation->tracking;
+  std::printf("%s%s", describe(result.simulation->open_loop).c_str(), describe(tracking).c_str());
+  EXPECT_EQ(result.verification, VerificationStatus::Verified) << result.verification_reason;
+  EXPECT_EQ(tracking.simulation.status, sim::SimulationStatus::Completed)
+      << tracking.simulation.message;
+  ASSERT_EQ(tracking.landings.size(), 2u);
+  for (const LandingCheck& landing : tracking.landings) {
+    EXPECT_LT(landing.error, 0.02) << model.feet[landing.foot].name;
+    EXPECT_LT(landing.rotation_error_deg, 5.0) << model.feet[landing.foot].name;
+  }
+  EXPECT_TRUE(tracking.slips.empty());
+  EXPECT_TRUE(tracking.final_stance.holds(0.05)) << tracking.final_stance.max_speed;
 }
 
 }  // namespace
