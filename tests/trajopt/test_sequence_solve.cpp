@@ -3,10 +3,12 @@
 // (study/sequence_solve.hpp) and report, and a one-phase `phases:` task on today's path.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include "../test_support.hpp"
@@ -15,6 +17,7 @@
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/report/gnuplot.hpp"
 #include "jumpopt/report/report.hpp"
+#include "jumpopt/solve/ipopt_solver.hpp"
 #include "jumpopt/study/sequence_solve.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
@@ -88,6 +91,50 @@ TEST_F(SequenceSolve, ConvergesAndReportsItsFigures) {
       "short forward jump: %.4f m, flight %.1f ms, %d of %zu starts, %d iterations, %.2f s\n",
       r.figures.distance, 1e3 * r.figures.flight_time, r.converged_starts, r.starts.size(),
       r.result.iterations, r.result.wall_time);
+}
+
+/// Each stance knot's |f_t| / f_n of a solved x, read off the NLP's own rows: the normal-force
+/// row is f_n, and `exact`'s friction+ row is f_t − μ f_n with the ground's μ (no margin), so
+/// f_t is that row plus μ f_n whatever margin x was solved with.
+std::vector<double> frictionRatios(SequenceProblem& exact, const Eigen::VectorXd& x, double mu) {
+  Eigen::VectorXd g(exact.numConstraints());
+  exact.constraints(x, g);
+  std::map<std::string, double> rows;
+  for (int r = 0; r < exact.numConstraints(); ++r) rows[exact.constraintName(r)] = g[r];
+  std::vector<double> out;
+  for (const auto& [name, normal] : rows) {
+    if (name.rfind("normal_force", 0) != 0) continue;
+    const double tangential = rows.at("friction+" + name.substr(12)) + mu * normal;
+    if (normal > 1e-6) out.push_back(std::abs(tangential) / normal);
+  }
+  return out;
+}
+
+TEST(SequenceFrictionMargin, ThePlanStaysInsideTheNarrowedCone) {
+  // ground: {friction_margin: m}: the plan's cone is μ (1 − m) at every stance knot, the
+  // simulator keeps μ. The forward jump presses against its cone (the push is as flat as the
+  // friction allows), so the largest ratio is the plan's cone itself: μ (1 − m) with the
+  // margin, where without it the same jump reaches μ, and the check below could not pass.
+  TaskFile file = shortForwardJump();
+  file.task.friction_margin = 0.2;
+  const double mu = file.task.friction_mu;
+  ASSERT_TRUE(std::isfinite(mu));
+  SequenceProblem problem(file.task);
+  const SolveResult result = solveWithIpopt(problem, file.solver, file.ipopt);
+  ASSERT_EQ(result.status, SolveStatus::Success) << result.message;
+  JumpTask no_margin = file.task;
+  no_margin.friction_margin = 0.0;
+  SequenceProblem exact(no_margin);
+  const std::vector<double> ratios = frictionRatios(exact, result.x, mu);
+  ASSERT_FALSE(ratios.empty());
+  const double largest = *std::max_element(ratios.begin(), ratios.end());
+  // The rows hold to IPOPT's constraint tolerance (1e-8 N here; forces of ~10 N): 1e-6 in the
+  // ratio. Active: within 1e-3 of the narrowed cone (an inactive cone leaves tenths).
+  EXPECT_LE(largest, mu * (1.0 - 0.2) + 1e-6);
+  EXPECT_GT(largest, mu * (1.0 - 0.2) - 1e-3);
+  // And the simulator's ground is the task's μ, not the plan's.
+  const SequenceVerification v = verifySequence(file.task, problem.plan(result.x));
+  EXPECT_EQ(v.tracking.simulation.ground.mu, mu);
 }
 
 TEST(SequencePlanFigures, EnergyIsTheTrapezoidRulePhaseByPhase) {
