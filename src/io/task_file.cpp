@@ -306,6 +306,7 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
                                 "gear_ratio",
                                 "link_lengths",
                                 "torque_regularization",
+                                "continuous_torque",
                                 "motor_envelope",
                                 "phases",
                                 "terrain",
@@ -468,7 +469,7 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.model.body.coordinates[1].friction = v->nonNegative("N");
   }
   if (auto v = map.optional("ground")) {
-    const YamlMap ground = v->map({"slope", "mu", "friction_margin"});
+    const YamlMap ground = v->map({"slope", "mu", "friction_margin", "lift_off_friction_margin"});
     if (auto s = ground.optional("slope")) {
       task.slope = s->angle();
       if (std::abs(task.slope) >= M_PI / 2) s->fail("expected a slope between -90 and 90 degrees");
@@ -479,9 +480,20 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
       if (!(task.friction_margin < 1.0))
         m->fail("expected a fraction of mu in [0, 1): the plan uses mu (1 - margin)");
     }
+    if (auto m = ground.optional("lift_off_friction_margin")) {
+      if (!task.isSequence()) m->fail("a sequence's margin at lift-off: needs two or more phases");
+      task.lift_off_friction_margin = m->nonNegative();
+      if (!(task.lift_off_friction_margin < 1.0))
+        m->fail("expected a fraction of mu in [0, 1): the plan uses mu (1 - margin) at lift-off");
+    }
   }
   task.min_takeoff_velocity = map.numberOr("min_takeoff_velocity", 0.0, "m/s");
   if (auto v = map.optional("static_start")) task.static_start = v->choice({"false", "true"}) == 1;
+  if (auto v = map.optional("continuous_torque")) {
+    task.continuous_torque = v->choice({"false", "true"}) == 1;
+    if (task.continuous_torque && !task.isSequence())
+      v->fail("the torque across a sequence's lift-offs and touch-downs: needs two or more phases");
+  }
   if (auto v = map.optional("gait")) {
     const YamlMap gait =
         v->map({"desired_velocity", "min_flight_time", "min_foot_clearance", "touchdown_posture"});

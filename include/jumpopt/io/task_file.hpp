@@ -25,9 +25,14 @@
 ///     ground: {slope: 0 deg, mu: 0.8}            # β and the friction cone's μ (default: none)
 ///                                                # friction_margin: the plan's cone is
 ///                                                # μ (1 − margin), default 0.05; the
-///                                                # simulation uses μ
+///                                                # simulation uses μ;
+///                                                # lift_off_friction_margin (phases only):
+///                                                # the margin at the last loaded knot before
+///                                                # each lift-off, default 0 (the plain one)
 ///     torque_regularization: 0              # ε of a tie-break ε Σ c² on the torque
 ///                                                # coefficients (JumpTask; default 0: none)
+///     continuous_torque: false                   # phases only: τ continuous across each
+///                                                # lift-off and touch-down
 ///     motor_envelope: paper                      # paper (eq. 17, default) | robot: each
 ///                                                # motor's `braking`, as the simulator
 ///     min_takeoff_velocity: 0.0                  # eq. (22) [m/s]

@@ -297,6 +297,12 @@ struct JumpTask {
   /// The NLP uses μ (1 − margin): the cone is imposed at the knots only, and the optimum presses
   /// against it, so without a margin the force between knots leaves the cone.
   double friction_margin = 0.05;
+  /// A sequence's cone at the last loaded knot of a stance before each lift-off is
+  /// μ (1 − max(friction_margin, this)). Both forces vanish at lift-off, and their ratio as
+  /// they do is set by how they fall, which a tracking controller's correction tilts: a push
+  /// that leaves along the cone's edge slips in the simulator 0.1 ms before it lifts off
+  /// (docs/method.md, "Verifying a sequence"). 0: the plain margin.
+  double lift_off_friction_margin = 0.0;
   /// Least normal velocity of the CoM at take-off (eq. 22 asks > 0) [m/s].
   double min_takeoff_velocity = 0.0;
   /// Width of the tanh that smooths the guides' Coulomb friction in stance [m/s].
@@ -306,6 +312,11 @@ struct JumpTask {
   /// Steps, platforms and keep-out boxes on the base ground (slope, friction_mu).
   Terrain terrain;
   std::vector<LandingTarget> landing_targets;
+  /// A sequence's torque continuous across each lift-off and touch-down (the two knots of a
+  /// boundary share their τ): the simulator's events fall a fraction of a millisecond before or
+  /// after the plan's, and a torque that steps at the planned time acts on the wrong contacts
+  /// then (a push's last torque in the air, a flight's in stance: a slip at touch-down).
+  bool continuous_torque = false;
 
   int actuatorCount() const { return model.actuatorCount(); }
   bool hasFreeGearRatio() const;

@@ -39,6 +39,16 @@ bool liftsOffAt(const SequenceLayout& layout, int k, int foot) {
   return std::find(leaving.begin(), leaving.end(), foot) != leaving.end();
 }
 
+/// The friction margin of foot's cone at knot k: the lift-off margin at the last loaded knot
+/// before the foot lifts off (JumpTask::lift_off_friction_margin), else the plain one.
+double coneMargin(const JumpTask& task, const SequenceLayout& layout, int k, int foot) {
+  const bool before_lift_off = k + 1 < layout.knots().totalKnots() &&
+                               layout.knots().phaseOf(k + 1) == layout.knots().phaseOf(k) &&
+                               liftsOffAt(layout, k + 1, foot);
+  return before_lift_off ? std::max(task.friction_margin, task.lift_off_friction_margin)
+                         : task.friction_margin;
+}
+
 void addContactForces(const JumpTask& task, const SequenceLayout& layout, LinearRowsBuilder& rows,
                       RowTable& table) {
   const Model& model = task.model;
@@ -48,7 +58,7 @@ void addContactForces(const JumpTask& task, const SequenceLayout& layout, Linear
       if (liftsOffAt(layout, k, foot)) continue;
       // The cone of the surface the foot stands on (sequence_terrain.cpp).
       const double surface_mu = footFriction(task, layout.knots().phaseOf(k), foot);
-      const double mu = surface_mu * (1.0 - task.friction_margin);
+      const double mu = surface_mu * (1.0 - coneMargin(task, layout, k, foot));
       int rx = -1, rz = -1;
       for (int r = 0; r < contacts.size(); ++r)
         if (contacts.rows()[r].kind == ConstraintRow::Kind::FootContact &&
@@ -88,6 +98,50 @@ void addMotors(const JumpTask& task, const SequenceLayout& layout, LinearRowsBui
     }
 }
 
+/// The touch-down's impulse ξ in the cone of each foot in contact after it, |ξ_t| ≤ μ (1 − m) ξ_n,
+/// as the simulator checks it (an impact that needs more friction slips at touch-down).
+void addImpactCones(const JumpTask& task, const SequenceLayout& layout, LinearRowsBuilder& rows,
+                    RowTable& table) {
+  const Model& model = task.model;
+  const auto& boundaries = layout.boundaries();
+  for (std::size_t b = 0; b < boundaries.size(); ++b) {
+    if (boundaries[b].touch_down.empty()) continue;
+    const int after = boundaries[b].before + 1;
+    const auto& contact_rows = layout.contacts(after).rows();
+    for (int foot : layout.contacts(after).stanceFeet()) {
+      const double surface_mu = footFriction(task, after, foot);
+      if (!std::isfinite(surface_mu)) continue;
+      const double mu = surface_mu * (1.0 - task.friction_margin);
+      int rx = -1, rz = -1;
+      for (int r = 0; r < static_cast<int>(contact_rows.size()); ++r)
+        if (contact_rows[r].kind == ConstraintRow::Kind::FootContact &&
+            contact_rows[r].foot == foot)
+          (contact_rows[r].axis == BodyAxis::X ? rx : rz) = r;
+      const int ix = layout.impulse(static_cast<int>(b), rx);
+      const int iz = layout.impulse(static_cast<int>(b), rz);
+      const std::string at = "[" + std::to_string(b) + "]." + model.feet[foot].name;
+      rows.add(table.add("impact_friction+" + at, -kInfinity, 0.0), {{ix, 1.0}, {iz, -mu}});
+      rows.add(table.add("impact_friction-" + at, -kInfinity, 0.0), {{ix, -1.0}, {iz, -mu}});
+    }
+  }
+}
+
+/// τ after each lift-off and touch-down = τ before it (JumpTask::continuous_torque).
+void addTorqueContinuity(const JumpTask& task, const SequenceLayout& layout,
+                         LinearRowsBuilder& rows, RowTable& table) {
+  const Model& model = task.model;
+  const auto& boundaries = layout.boundaries();
+  for (std::size_t b = 0; b < boundaries.size(); ++b) {
+    const int before = layout.knots().lastKnot(boundaries[b].before);
+    const int after = layout.knots().firstKnot(boundaries[b].before + 1);
+    for (int a = 0; a < layout.actuators(); ++a)
+      rows.add(table.add("torque_continuity[" + std::to_string(b) + "]." +
+                             model.joints[model.actuatedJoints()[a]].name,
+                         0, 0),
+               plus(layout.torqueAt(after, a), scaled(layout.torqueAt(before, a), -1.0)));
+  }
+}
+
 }  // namespace
 
 void addSequenceLinearRows(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
@@ -95,6 +149,8 @@ void addSequenceLinearRows(const JumpTask& task, const SequenceLayout& layout, S
   addContinuity(task, layout, rows, out.rows);
   addContactForces(task, layout, rows, out.rows);
   addMotors(task, layout, rows, out.rows);
+  addImpactCones(task, layout, rows, out.rows);
+  if (task.continuous_torque) addTorqueContinuity(task, layout, rows, out.rows);
   // The distance: the body's x at the last knot, to be maximized.
   if (task.objective.distance != 0.0) {
     const int last = layout.knots().totalKnots() - 1;
