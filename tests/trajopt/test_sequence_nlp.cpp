@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <random>
 #include <string>
 
@@ -14,8 +15,10 @@
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/solve/derivative_check.hpp"
 #include "jumpopt/solve/ipopt_solver.hpp"
+#include "jumpopt/study/sequence_solve.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
+#include "jumpopt/trajopt/sequence_solver.hpp"
 #include "jumpopt/trajopt/sequence_verification.hpp"
 #include "jumpopt/trajopt/verification_verdict.hpp"
 
@@ -62,6 +65,94 @@ TEST(SequenceNlp, RejectsWhatItDoesNotTranscribeByField) {
   EXPECT_NE(test::errorOf([&] { SequenceProblem p(single); }).find("phases"), std::string::npos);
 }
 
+/// Every row's value at x, by name.
+std::map<std::string, double> rowsByName(SequenceProblem& problem, const Eigen::VectorXd& x) {
+  Eigen::VectorXd g(problem.numConstraints());
+  problem.constraints(x, g);
+  std::map<std::string, double> out;
+  for (int r = 0; r < problem.numConstraints(); ++r) out[problem.constraintName(r)] = g[r];
+  return out;
+}
+
+// The cone rows are f_t − μ (1 − m) f_n ≤ 0 (and −f_t): at one x, the lift-off margin raises
+// both rows of the last loaded knot before the lift-off by μ (m_lo − m) f_n and leaves every
+// other row as it was. Exact up to rounding (1e-9 on rows of ~10 N).
+TEST(SequenceNlp, LiftOffMarginNarrowsTheConeOfTheLastLoadedKnotOnly) {
+  JumpTask task = loadTaskFile(kExample).task;
+  for (ContactPhase& phase : task.phases) phase.knots = 5;
+  task.friction_margin = 0.05;
+  task.lift_off_friction_margin = 0.0;
+  SequenceProblem plain(task);
+  task.lift_off_friction_margin = 0.8;
+  SequenceProblem narrowed(task);
+  ASSERT_EQ(plain.numConstraints(), narrowed.numConstraints());
+  const Eigen::VectorXd x = plain.guess();
+  const std::map<std::string, double> a = rowsByName(plain, x), b = rowsByName(narrowed, x);
+  const int last_loaded = PhaseKnots(task.phases).lastKnot(0) - 1;
+  const std::string at = "[" + std::to_string(last_loaded) + "].foot";
+  const double normal = a.at("normal_force" + at), mu = task.friction_mu;
+  ASSERT_GT(normal, 1.0);  // the guess stands on its foot
+  for (const auto& [name, value] : a) {
+    const bool cone = name == "friction+" + at || name == "friction-" + at;
+    const double expected = cone ? value + mu * (0.8 - 0.05) * normal : value;
+    EXPECT_NEAR(b.at(name), expected, 1e-9) << name;
+  }
+}
+
+TEST(SequenceNlp, ContinuousTorqueHoldsTheTorqueAcrossEachBoundary) {
+  JumpTask task = loadTaskFile(kExample).task;
+  for (ContactPhase& phase : task.phases) phase.knots = 5;
+  task.continuous_torque = false;
+  SequenceProblem free_torque(task);
+  task.continuous_torque = true;
+  SequenceProblem continuous(task);
+  // One row per boundary and actuator: 2 boundaries (lift-off, touch-down) x 2 motors.
+  EXPECT_EQ(continuous.numConstraints(), free_torque.numConstraints() + 4);
+  const Eigen::VectorXd x = continuous.guess();
+  const SequencePlan plan = continuous.plan(x);
+  const std::map<std::string, double> rows = rowsByName(continuous, x);
+  const PhaseKnots knots(task.phases);
+  const Model& model = task.model;
+  for (int b = 0; b < 2; ++b)
+    for (int a = 0; a < model.actuatorCount(); ++a) {
+      const std::string name = "torque_continuity[" + std::to_string(b) + "]." +
+                               model.joints[model.actuatedJoints()[a]].name;
+      ASSERT_TRUE(rows.count(name)) << name;
+      // The row is τ after − τ before, the plan's knot torques (to rounding).
+      EXPECT_NEAR(rows.at(name),
+                  plan.tau(knots.firstKnot(b + 1), a) - plan.tau(knots.lastKnot(b), a), 1e-9);
+    }
+  // The touch-down's impulse has its cone rows (with or without the key), ξ_t − μ' ξ_n ≤ 0 and
+  // −ξ_t − μ' ξ_n ≤ 0: their sum is −2 μ' ξ_n, at most 0 for the guess's pushing impulse.
+  ASSERT_TRUE(rows.count("impact_friction+[1].foot") && rows.count("impact_friction-[1].foot"));
+  EXPECT_LE(rows.at("impact_friction+[1].foot") + rows.at("impact_friction-[1].foot"), 1e-12);
+  EXPECT_EQ(rowsByName(free_torque, x).count("impact_friction+[1].foot"), 1u);
+  // The keys, and their errors naming the field (a single stance has no boundary).
+  const std::string robot =
+      "robot: " + std::string(JUMPOPT_SOURCE_DIR) + "/robots/two_dof_leg.yaml\n";
+  const std::string phases = "phases:\n  - {contacts: [foot], duration: 0.1, knots: 5}\n"
+                             "  - {contacts: [], duration: 0.2, knots: 5}\n"
+                             "objective: {distance: 1}\n";
+  const TaskFile file =
+      parseTaskFile(robot + phases +
+                        "continuous_torque: true\nground: {mu: 1, lift_off_friction_margin: 0.8}\n",
+                    "task.yaml", ".");
+  EXPECT_TRUE(file.task.continuous_torque);
+  EXPECT_EQ(file.task.lift_off_friction_margin, 0.8);
+  const auto error = [&](const std::string& text) {
+    return test::errorOf([&] { parseTaskFile(text, "task.yaml", "."); });
+  };
+  const std::string range =
+      error(robot + phases + "ground: {mu: 1, lift_off_friction_margin: 1}\n");
+  EXPECT_NE(range.find("task.yaml: ground.lift_off_friction_margin"), std::string::npos) << range;
+  EXPECT_NE(range.find("[0, 1)"), std::string::npos) << range;
+  const std::string single = error(robot + "ground: {mu: 1, lift_off_friction_margin: 0.5}\n");
+  EXPECT_NE(single.find("lift_off_friction_margin"), std::string::npos) << single;
+  EXPECT_NE(single.find("two or more phases"), std::string::npos) << single;
+  const std::string stance = error(robot + "continuous_torque: true\n");
+  EXPECT_NE(stance.find("task.yaml: continuous_torque"), std::string::npos) << stance;
+}
+
 /// The foot's height at a posture.
 double footHeight(const Model& model, const Eigen::VectorXd& q) {
   const DofVector<double> zero = DofVector<double>::Zero(model.dof());
@@ -70,11 +161,12 @@ double footHeight(const Model& model, const Eigen::VectorXd& q) {
 }
 
 TEST(SequenceNlpLong, TwoDofLegJumpsForwardLandsAndComesToRest) {
+  // The shipped example as `jumpopt solve` solves it: solveSequence with the file's options,
+  // then the simulator's check, whose verdict is the tracking run's.
   const TaskFile file = loadTaskFile(kExample);
-  SequenceProblem problem(file.task);
-  const SolveResult result = solveWithIpopt(problem, file.solver, file.ipopt);
-  ASSERT_EQ(result.status, SolveStatus::Success) << result.message;
-  const SequencePlan plan = problem.plan(result.x);
+  const SequenceResult r = solveSequence(file.task, study::sequenceSolveOptions(file));
+  ASSERT_TRUE(r.success()) << r.statusText() << ": " << r.result.message;
+  const SequencePlan& plan = r.plan;
   const Model& model = file.task.model;
   const PhaseKnots knots(file.task.phases);
   const int ix = model.bodyIndex(BodyAxis::X);
@@ -92,8 +184,7 @@ TEST(SequenceNlpLong, TwoDofLegJumpsForwardLandsAndComesToRest) {
   EXPECT_GT(plan.durations[1], 0.05 - kRow);
   // The flight is ballistic: whatever the legs do, the CoM's horizontal velocity stays in the
   // air. The flight's intervals are written for the CoM, so it holds at the knots to the rows'
-  // error, summed over 14 intervals (≤ 1e-5 m/s); the trapezoid rule on the body's coordinates
-  // alone let it vary by 25 % here (and rise from 3 to 15 m/s with one torque per knot).
+  // error summed over the intervals (≤ 1e-5 m/s).
   std::vector<double> com_speed;
   for (int k = flight_first; k <= flight_last; ++k) {
     const DofVector<double> q = plan.q.row(k).transpose(), v = plan.qd.row(k).transpose();
@@ -102,36 +193,42 @@ TEST(SequenceNlpLong, TwoDofLegJumpsForwardLandsAndComesToRest) {
   const auto [slowest, fastest] = std::minmax_element(com_speed.begin(), com_speed.end());
   EXPECT_LT(*fastest - *slowest, 1e-5)
       << "CoM speed in flight from " << *slowest << " to " << *fastest << " m/s";
-  // It lands: the foot on the ground at the landing's first knot, q continuous across it.
+  // It lands: the foot on the ground at the landing's first knot, q continuous across it, the
+  // impact stops the foot, and the final stance is at rest.
   const int land = knots.firstKnot(2);
   EXPECT_NEAR(footHeight(model, plan.q.row(land).transpose()), 0.0, kRow);
   EXPECT_LT((plan.q.row(land) - plan.q.row(flight_last)).norm(), kRow);
-  // The impact stops the foot: the body's velocity changes across touch-down.
   EXPECT_GT((plan.qd.row(land) - plan.qd.row(flight_last)).norm(), 1e-3);
-  // And comes to rest in the final stance.
   EXPECT_LT(plan.qd.row(last).norm(), kRow);
-  // The torques within the motors' limits everywhere.
   for (int a = 0; a < model.actuatorCount(); ++a) {
     const Motor& motor = *model.joints[model.actuatedJoints()[a]].motor;
     EXPECT_LE(plan.tau.col(a).cwiseAbs().maxCoeff(), motor.gear_ratio * motor.tau_max + kRow);
   }
+  // The simulator's check with tracking. What holds (the lift-off margin and the continuous
+  // torque made it so): the contact order is the plan's, lift-off and touch-down within 1 ms of
+  // the plan's times (measured 0.1 ms), the landing within the 2 cm of the plan's point
+  // (measured 1.7 mm). What does not yet: the verdict. The foot slips as it lands (the stance
+  // force just after the impact leaves the cone, docs/method.md "Verifying a sequence"), so the
+  // verdict is printed, not asserted; when it is fixed, assert
+  // r.verification == VerificationStatus::Verified, no slip and the final stance at rest.
+  ASSERT_TRUE(r.simulation.has_value());
+  const SequenceVerification& v = *r.simulation;
+  std::printf("%s%s", describe(v.open_loop).c_str(), describe(v.tracking).c_str());
+  EXPECT_NE(r.verification, VerificationStatus::NotRun);
+  EXPECT_TRUE(v.tracking.events.order_matches) << v.tracking.events.mismatch;
+  ASSERT_GE(v.tracking.events.events.size(), 2u);
+  for (const MatchedEvent& e : v.tracking.events.events) {
+    EXPECT_LT(std::abs(e.timeError()), 1e-3) << "boundary " << e.boundary;
+  }
+  ASSERT_EQ(v.tracking.landings.size(), 1u);
+  EXPECT_LT(v.tracking.landings[0].error, 0.02);
+  // The open loop is reported alongside (its verdict is not the plan's).
+  EXPECT_NE(v.open_loop.verdict.status, VerificationStatus::NotRun);
   std::printf(
       "forward jump: %.4f m, CoM speed in flight %.4f to %.4f m/s, T = [%.4f, %.4f, %.4f] s, "
-      "%d iterations, %.2f s\n",
-      plan.q(last, ix), *slowest, *fastest, plan.durations[0], plan.durations[1], plan.durations[2],
-      result.iterations, result.wall_time);
-  // The simulator's check of the same plan (one solve of the example in the suite: it takes
-  // minutes). The verdict is printed, not asserted: docs/method.md, "Verifying a sequence",
-  // says why the tracking run contradicts this plan (the push ends on the friction cone's edge).
-  const SequenceVerification v = verifySequence(file.task, plan);
-  std::printf("%s%s", describe(v.open_loop).c_str(), describe(v.tracking).c_str());
-  ASSERT_FALSE(v.open_loop.events.events.empty());
-  // Measured 0.0827 s both (1 ms: a few integration steps of the push's end).
-  EXPECT_NEAR(v.open_loop.events.events[0].timeError(), 0.0, 1e-3);
-  // Measured 0.3581 m against 0.3550 m (0.9 %); 5 % as kApexTolerance for a single stance.
-  EXPECT_NEAR(v.open_loop.body_apex, v.open_loop.planned_body_apex,
-              kApexTolerance * v.open_loop.planned_body_apex);
-  EXPECT_NE(v.status, VerificationStatus::NotRun);
+      "%d iterations, %.2f s, landing %.4f m from the plan (tracking)\n",
+      r.figures.distance, *slowest, *fastest, plan.durations[0], plan.durations[1],
+      plan.durations[2], r.result.iterations, r.result.wall_time, v.tracking.landings[0].error);
 }
 
 }  // namespace
