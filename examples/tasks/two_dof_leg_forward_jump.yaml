@@ -1,21 +1,29 @@
 # Issue 21: the two-DOF leg's longest forward jump that lands and comes to rest. Three phases: the
 # push on the foot, a planned flight (the legs move under the motors' torques, their limits
-# hold), and the landing stance, which starts with the plastic touch-down impact (eq. 35) and
-# ends at rest (q' = 0). The objective is the body's x at the end; the tie-break keeps the
-# flight's torques, which the distance hardly sees, from wandering.
-# `jumpopt solve` solves it (trajopt::solveSequence; --knots 7 for a run of seconds) and writes
-# sequence.json and the report; the simulator's check of sequences is not built yet.
+# hold), and the landing stance, which starts with the plastic touch-down impact (eq. 35, its
+# impulse inside the friction cone) and ends at rest (q' = 0). The objective is the body's x at
+# the end; the tie-break keeps the flight's torques, which the distance hardly sees, from
+# wandering.
+# `jumpopt solve` solves it (trajopt::solveSequence) and checks the plan in the simulator, open
+# loop and with joint tracking (trajopt::verifySequence). Not confirmed yet: it exits 3, the
+# tracked foot landing 1.7 mm from the plan's point and then slipping as it lands
+# (docs/method.md, "Contact sequences": "The forward jump, tracked"). What the keys below fixed
+# on the way: 20 knots on the 80-90 ms push, whose force the tracking's correction tilts; the
+# push leaving the ground nearly vertically (lift_off_friction_margin: the last loaded knot's
+# cone is mu (1 - 0.8)), so the lift-off is on time; the torque continuous across lift-off and
+# touch-down, so a simulated event 0.1 ms off the plan's does not meet the other phase's torque.
 robot: ../../robots/two_dof_leg.yaml
 phases:
-  - {name: push, contacts: [foot], duration: {min: 0.05, max: 0.3, initial: 0.12}, knots: 15}
-  - {name: flight, contacts: [], duration: {min: 0.05, max: 0.5, initial: 0.2}, knots: 15}
-  - {name: land, contacts: [foot], duration: {min: 0.1, max: 0.4, initial: 0.2}, knots: 15}
+  - {name: push, contacts: [foot], duration: {min: 0.05, max: 0.3, initial: 0.12}, knots: 20}
+  - {name: flight, contacts: [], duration: {min: 0.05, max: 0.5, initial: 0.2}, knots: 10}
+  - {name: land, contacts: [foot], duration: {min: 0.1, max: 0.4, initial: 0.2}, knots: 10}
 objective: {distance: 1.0}
 order: 5                        # S of each phase's torque polynomial
 torque_regularization: 1e-4
+continuous_torque: true
 feet:
   foot: {x: 0.0}
 initial_body_height: {initial: 0.2, free: true, bounds: [0.05, 0.4]}
 seed_posture: {z: 0.2, hip: -0.8, knee: 1.8}
-ground: {slope: 0 deg, mu: 1.0}
+ground: {slope: 0 deg, mu: 1.0, friction_margin: 0.05, lift_off_friction_margin: 0.8}
 solver: {tolerance: 1e-6, max_iterations: 3000}

@@ -57,12 +57,11 @@ TEST(SequenceGoals, EveryObjectiveHasExactDerivatives) {
   expectExactDerivatives(problem, problem.guess());
 }
 
-// Disabled: never run to its end yet (over 300 s at the load it was written under); run it with
-// --gtest_also_run_disabled_tests.
-TEST(SequenceGoalsLong, DISABLED_RotationAndTheBipedsFlightHaveExactDerivatives) {
+TEST(SequenceGoalsLong, RotationAndTheBipedsFlightHaveExactDerivatives) {
   // The biped's flight CoM rows (14 directions per knot) and the rotation row, held and free T.
-  // Long: it took over 300 s on the loaded machine (the biped's 24-direction jets).
-  JumpTask task = smallTask(kBackflip, 4);
+  // Two knots a phase (S = 1): the rows are the same per knot and interval, and the check
+  // differences every variable; 4 knots took over 300 s on the loaded machine, 3 over 15 min.
+  JumpTask task = smallTask(kBackflip, 2);
   SequenceProblem problem(task);
   expectExactDerivatives(problem, problem.guess());
   task.phases[1].duration.free = false;
@@ -191,8 +190,11 @@ JumpTask withObjective(ObjectiveWeights weights) {
   return task;
 }
 
-// Disabled: never run to its end yet (over 300 s at the load it was written under); run it with
-// --gtest_also_run_disabled_tests.
+// Disabled: it does not pass yet; run it with --gtest_also_run_disabled_tests. Measured (load
+// about 10, 2026-12-21 05:49): the distance solves (291 iterations, 13.3 s), the body height
+// stops at the 1500-iteration limit (IterationLimit, 57 s); the others were not reached. The
+// body height on a sequence whose landing must come to rest is untried with
+// `mu_strategy: adaptive` or a warm start from the distance's optimum.
 TEST(SequenceGoalsLong, DISABLED_EachObjectiveSolvesTheSmallForwardJump) {
   ObjectiveWeights distance, height, com, energy, time;  // every weight 0 by default
   distance.distance = 1.0;

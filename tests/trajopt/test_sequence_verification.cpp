@@ -370,9 +370,8 @@ TEST(SequenceVerification, MovedLandingPointIsContradicted) {
   EXPECT_EQ(v.reason.rfind("landing:", 0), 0u) << v.reason;
 }
 
-// The shipped example's plan (15 knots per phase, minutes of solve) is checked by
-// SequenceNlpLong.TwoDofLegJumpsForwardLandsAndComesToRest (test_sequence_nlp.cpp), so the
-// suite solves it once.
+// The shipped example's plan is checked by SequenceNlpLong.TwoDofLegJumpsForwardLandsAndComesToRest
+// (test_sequence_nlp.cpp), so the suite solves it once.
 
 }  // namespace
 }  // namespace jumpopt::trajopt
