@@ -99,7 +99,8 @@ void addMotors(const JumpTask& task, const SequenceLayout& layout, LinearRowsBui
 }
 
 /// The touch-down's impulse ξ in the cone of each foot in contact after it, |ξ_t| ≤ μ (1 − m) ξ_n,
-/// as the simulator checks it (an impact that needs more friction slips at touch-down).
+/// as the simulator checks it (an impact that needs more friction slips at touch-down); t and n
+/// on the foot's surface (the task's slope β on the base ground, a step's top flat).
 void addImpactCones(const JumpTask& task, const SequenceLayout& layout, LinearRowsBuilder& rows,
                     RowTable& table) {
   const Model& model = task.model;
@@ -119,9 +120,15 @@ void addImpactCones(const JumpTask& task, const SequenceLayout& layout, LinearRo
           (contact_rows[r].axis == BodyAxis::X ? rx : rz) = r;
       const int ix = layout.impulse(static_cast<int>(b), rx);
       const int iz = layout.impulse(static_cast<int>(b), rz);
+      const double beta = footSurface(task, after, foot) == kBaseGround ? task.slope : 0.0;
+      const double sb = std::sin(beta), cb = std::cos(beta);
+      const Combination normal{{ix, -sb}, {iz, cb}};
+      const Combination tangent{{ix, cb}, {iz, sb}};
       const std::string at = "[" + std::to_string(b) + "]." + model.feet[foot].name;
-      rows.add(table.add("impact_friction+" + at, -kInfinity, 0.0), {{ix, 1.0}, {iz, -mu}});
-      rows.add(table.add("impact_friction-" + at, -kInfinity, 0.0), {{ix, -1.0}, {iz, -mu}});
+      rows.add(table.add("impact_friction+" + at, -kInfinity, 0.0),
+               plus(tangent, scaled(normal, -mu)));
+      rows.add(table.add("impact_friction-" + at, -kInfinity, 0.0),
+               plus(scaled(tangent, -1.0), scaled(normal, -mu)));
     }
   }
 }
