@@ -397,9 +397,8 @@ TEST(SequenceVerification, FootThroughAKeepOutBoxIsACollision) {
   EXPECT_EQ(clear.status, VerificationStatus::Verified) << clear.reason;
 }
 
-// The shipped example's plan (15 knots per phase, minutes of solve) is checked by
-// SequenceNlpLong.TwoDofLegJumpsForwardLandsAndComesToRest (test_sequence_nlp.cpp), so the
-// suite solves it once.
+// The shipped example's plan is checked by SequenceNlpLong.TwoDofLegJumpsForwardLandsAndComesToRest
+// (test_sequence_nlp.cpp), so the suite solves it once.
 
 }  // namespace
 }  // namespace jumpopt::trajopt
