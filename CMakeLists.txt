@@ -17,6 +17,7 @@ option(JUMPOPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(JUMPOPT_BUILD_PYTHON
        "Build the Python package (python/) when pybind11 and NumPy are found (needs IPOPT)" ON)
 option(JUMPOPT_BUILD_FUZZERS "Build the libFuzzer harnesses (fuzz/; clang, own build dir)" OFF)
+option(JUMPOPT_UNITY_CLI "Compile the CLI's command files as two unity sources (CLI11 twice)" ON)
 
 # Warnings for our own targets only (not for consumers of the installed package).
 add_library(jumpopt_warnings INTERFACE)
@@ -52,6 +53,7 @@ find_package(Boost 1.74 REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(apps/jumpopt)
+include(cmake/unity_cli.cmake)
 
 if(JUMPOPT_BUILD_TESTS)
   enable_testing()
