@@ -189,7 +189,9 @@ TEST_F(EveryRobot, EquationsOfMotionMatchLagrangian) {
       const Vector lhs = massMatrix(model, kin) * qdd + nonlinearEffects(model, kin);
 
       const double dt = 1e-4;
-      auto momentum_at = [&](double t) {
+      // `&model = model` here and below: clang 14 cannot capture a structured binding (C++20
+      // allows it; clang 16 does), and the sanitized stage of scripts/test.sh builds with clang.
+      auto momentum_at = [&, &model = model](double t) {
         return momentum(model, Vector(q + qd * t + 0.5 * qdd * t * t), Vector(qd + qdd * t));
       };
       const Vector dp_dt = (momentum_at(dt) - momentum_at(-dt)) / (2 * dt);
@@ -263,7 +265,7 @@ TEST_F(EveryRobot, JdotQdotMatchesDirectionalDerivativeOfJQdot) {
       const ConstraintVector<double> bias =
           constraintBiasAcceleration(model, kinematics(model, q, qd), stance);
       const double step = 1e-6;
-      auto jq = [&](double eps) -> ConstraintVector<double> {
+      auto jq = [&, &model = model](double eps) -> ConstraintVector<double> {
         const Vector shifted = q + eps * qd;
         return constraintJacobian(model, kinematics(model, shifted, qd), stance) * qd;
       };
@@ -347,14 +349,14 @@ TEST_F(EveryRobot, UnactuatedFlightConservesEnergy) {
     const Vector q0 = sampler.configuration(model), qd0 = sampler.velocity(model);
     State x(2 * n);
     for (int i = 0; i < n; ++i) x[i] = q0[i], x[n + i] = qd0[i];
-    auto energy = [&](const State& s) {
+    auto energy = [&, &model = model](const State& s) {
       const Vector q = Eigen::Map<const Eigen::VectorXd>(s.data(), n);
       const Vector qd = Eigen::Map<const Eigen::VectorXd>(s.data() + n, n);
       const auto kin = kinematics(model, q, qd);
       return std::pair{kineticEnergy(model, kin) + potentialEnergy(model, kin),
                        kineticEnergy(model, kin)};
     };
-    auto rhs = [&](const State& s, State& ds, double) {
+    auto rhs = [&, &model = model](const State& s, State& ds, double) {
       const Vector q = Eigen::Map<const Eigen::VectorXd>(s.data(), n);
       const Vector qd = Eigen::Map<const Eigen::VectorXd>(s.data() + n, n);
       const auto acc =
