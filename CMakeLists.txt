@@ -18,6 +18,8 @@ option(JUMPOPT_BUILD_PYTHON
        "Build the Python package (python/) when pybind11 and NumPy are found (needs IPOPT)" ON)
 option(JUMPOPT_BUILD_FUZZERS "Build the libFuzzer harnesses (fuzz/; clang, own build dir)" OFF)
 option(JUMPOPT_UNITY_CLI "Compile the CLI's command files as two unity sources (CLI11 twice)" ON)
+option(JUMPOPT_TESTS_O1 "Compile the test files at -O1 in Release builds (the library keeps -O3)"
+       ON)
 
 # Warnings for our own targets only (not for consumers of the installed package).
 add_library(jumpopt_warnings INTERFACE)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up the machine and runs every test: first the formatting check (clang-format, the repo's
 # .clang-format, on every C++ file git tracks), then three stages:
-#   1. Release build in build/ (tests, benchmarks and the Python package built), ctest (with
+#   1. Release build in build/ (g++; tests at -O1, benchmarks and the Python package), ctest (with
 #      the pytest suite, python/tests/), then the Slurm recipe on a single-node cluster
 #      (tests/slurm/run_slurm_test.sh; reported as SKIPPED where Slurm cannot start);
 #   2. AddressSanitizer + UBSan build in build-asan/ (benchmarks off), ctest without the tests

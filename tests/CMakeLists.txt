@@ -26,6 +26,13 @@ function(jumpopt_add_test_file source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE jumpopt::core GTest::gtest_main Boost::headers jumpopt_warnings ${ARGN})
   jumpopt_sanitized_driver(${name})
+  # Release: the test files at -O1 (JUMPOPT_TESTS_O1). Their run time is in the library, which
+  # keeps -O3, and -O1 compiled three of the heaviest in 0.64 of -O3's CPU (bench/README.md,
+  # "Build time (CI)"). Without -ffast-math, and with no FMA in the x86-64 baseline to contract
+  # into, both levels compute the same floating-point results.
+  if(JUMPOPT_TESTS_O1 AND NOT JUMPOPT_SANITIZE)
+    target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  endif()
   target_compile_definitions(${name} PRIVATE
     JUMPOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" JUMPOPT_CLI="$<TARGET_FILE:jumpopt>")
   # Tests that solve NLPs for tens of seconds carry the label "long": the sanitized stage of
