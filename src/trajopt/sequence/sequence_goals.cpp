@@ -187,6 +187,12 @@ void addSequenceGoals(const JumpTask& task, const SequenceLayout& layout, Sequen
   if (!rows.empty()) out.terms.push_back(rows.finish());
 }
 
+double guessPitch(const JumpTask& task, int phase, double s) {
+  double pitch = 0.0;
+  for (int p = 0; p < phase; ++p) pitch += task.phases[p].rotation.value_or(0.0);
+  return pitch + s * task.phases[phase].rotation.value_or(0.0);
+}
+
 void boundSequenceGoals(const SequenceLayout& layout, Eigen::VectorXd& lower) {
   for (int k = 0; k < layout.knots().totalKnots(); ++k)
     for (int a = 0; a < layout.actuators(); ++a)

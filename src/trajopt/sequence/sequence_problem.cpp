@@ -217,6 +217,7 @@ Eigen::VectorXd SequenceProblem::Impl::heldPostureGuess(double flight_speed) con
   const detail::SequenceLayout& layout = p.layout;
   const PhaseKnots& knots = layout.knots();
   const int ix = model.bodyIndex(BodyAxis::X), iz = model.bodyIndex(BodyAxis::Z);
+  const int ia = model.bodyIndex(BodyAxis::Alpha);
   DofVector<double> posture = p.task.seed_posture;
   if (iz >= 0) posture[iz] = p.task.initial_body_height.initial;
   const double g = model.gravity;
@@ -231,6 +232,10 @@ Eigen::VectorXd SequenceProblem::Impl::heldPostureGuess(double flight_speed) con
       for (int i = 0; i < layout.dof(); ++i) x[layout.q(k, i)] = posture[i];
       if (ix >= 0) x[layout.q(k, ix)] += forward;
       if (iz >= 0) x[layout.q(k, iz)] += detail::guessLift(p.task, phase, t / T);  // terrain
+      if (ia >= 0) {  // a phase's rotation spread over it, held after it (a flip lands turned)
+        x[layout.q(k, ia)] += detail::guessPitch(p.task, phase, t / T);
+        x[layout.qd(k, ia)] = spec.rotation.value_or(0.0) / T;
+      }
       if (spec.isFlight()) {
         // A projectile that leaves and lands at the stance height: up at g T / 2.
         if (ix >= 0) {

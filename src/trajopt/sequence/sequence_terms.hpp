@@ -55,5 +55,8 @@ void addFlightCentreOfMass(const JumpTask& task, const SequenceLayout& layout, i
 void addSequenceGoals(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
 /// The goals' variable bounds: P⁺, P⁻ ≥ 0.
 void boundSequenceGoals(const SequenceLayout& layout, Eigen::VectorXd& lower);
+/// How far the guess turns the body's pitch in `phase` at s = t / T ∈ [0, 1]: the rotations of
+/// the phases before it, and its own spread linearly over it [rad] (sequence_goals.cpp).
+double guessPitch(const JumpTask& task, int phase, double s);
 
 }  // namespace jumpopt::trajopt::detail
