@@ -3,20 +3,27 @@
 # touch-down (the phase's rotation, a row of the NLP), and the landing stance, which starts with
 # the plastic touch-down impact (eq. 35) and ends at rest. The objective is the energy (eq. 13
 # over all phases): the rotation goal is what makes it jump. docs/method.md, "Contact
-# sequences", says how it solves.
+# sequences", says how it solves and what the simulator finds.
+#
+# The push and the landing stance each turn the body by 0 deg: without them the least-energy plan
+# pitches the body on the ground too (-42 deg in the push, -49 deg in the landing: -451 deg in
+# all) and ends standing on its feet with the body vertical. With them it starts level and ends
+# level, a whole turn later. 8 knots per phase and push and landing stances of at least 0.12 s
+# and 0.3 s (at 0.05 s and 0.1 s the optimum sat on both bounds, 528 iterations); the plan's cone
+# is mu (1 - 0.25) = 0.6 on the simulator's 0.8 (ground.friction_margin).
 robot: ../../robots/biped.yaml
 phases:
-  - {name: push, contacts: [left_foot, right_foot], duration: {min: 0.05, max: 0.4, initial: 0.15},
-     knots: 15}
-  - {name: flight, contacts: [], duration: {min: 0.2, max: 0.8, initial: 0.45}, knots: 15,
+  - {name: push, contacts: [left_foot, right_foot], duration: {min: 0.12, max: 0.4, initial: 0.2},
+     knots: 8, rotation: 0 deg}
+  - {name: flight, contacts: [], duration: {min: 0.2, max: 0.8, initial: 0.45}, knots: 8,
      rotation: -360 deg}
-  - {name: land, contacts: [left_foot, right_foot], duration: {min: 0.1, max: 0.5, initial: 0.25},
-     knots: 15}
+  - {name: land, contacts: [left_foot, right_foot], duration: {min: 0.3, max: 0.6, initial: 0.4},
+     knots: 8, rotation: 0 deg}
 objective: {energy: 1.0}
 order: 5
 torque_regularization: 1e-4
 feet: {left_foot: {x: 0.08}, right_foot: {x: -0.08}}
 initial_body_height: {initial: 0.1, free: true, bounds: [0.05, 0.35]}
 seed_posture: {z: 0.1, left_hip: -1.0, left_knee: 2.7, right_hip: 1.0, right_knee: 1.5}
-ground: {slope: 0 deg, mu: 0.8}
+ground: {slope: 0 deg, mu: 0.8, friction_margin: 0.25}
 solver: {mu_strategy: adaptive, tolerance: 1e-6, max_iterations: 3000}
