@@ -6,15 +6,14 @@
 
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <string>
 
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/model/dynamics.hpp"
-#include "jumpopt/solve/derivative_check.hpp"
 #include "jumpopt/solve/ipopt_solver.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
+#include "sequence_test_support.hpp"
 
 namespace jumpopt::trajopt {
 namespace {
@@ -37,19 +36,9 @@ Vec2<double> footAt(const Model& model, const Eigen::VectorXd& q) {
   return pointPosition(forwardKinematics(model, DofVector<double>(q), zero), footPoint(model, 0));
 }
 
-/// As test_sequence_nlp's: central differences leave ≤ 1e-7 on these rows, a wrong term ≥ 1e-3.
-constexpr double kDerivativeTolerance = 1e-5;
-
 TEST(SequenceSlope, DerivativesAreExact) {
   SequenceProblem problem(slopedForwardJump());
-  Eigen::VectorXd x = problem.guess();
-  EXPECT_TRUE(checkDerivatives(problem, x).passes(kDerivativeTolerance))
-      << checkDerivatives(problem, x).summary();
-  std::mt19937 random(7);
-  std::uniform_real_distribution<double> noise(-0.05, 0.05);
-  for (int i = 0; i < x.size(); ++i) x[i] += noise(random) * std::max(1.0, std::abs(x[i]));
-  const DerivativeCheckReport report = checkDerivatives(problem, x);
-  EXPECT_TRUE(report.passes(kDerivativeTolerance)) << report.summary();
+  test::expectExactDerivatives(problem, problem.guess());
 }
 
 TEST(SequenceSlope, TheGuessIsRaisedOntoThePlane) {
