@@ -1,11 +1,17 @@
 #pragma once
-// What the sequence NLP's tests share: the derivative check at a point and away from it.
+// What the sequence tests share: the NLP's derivative check at a point and away from it, and
+// sequence.json's reader on an edited file.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <string>
 
+#include "../test_support.hpp"
+#include "jumpopt/files/sequence_data.hpp"
 #include "jumpopt/solve/derivative_check.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
 
@@ -27,6 +33,20 @@ inline void expectExactDerivatives(trajopt::SequenceProblem& problem, Eigen::Vec
   for (int i = 0; i < x.size(); ++i) x[i] += noise(random) * std::max(1.0, std::abs(x[i]));
   const DerivativeCheckReport away = checkDerivatives(problem, x);
   EXPECT_TRUE(away.passes(kSequenceDerivativeTolerance)) << away.summary();
+}
+
+/// A sequence.json with one piece of its text replaced, read back: the reader's error (or a note
+/// that the piece is not in the file, so that a test of a changed format fails rather than
+/// passing on an unedited file).
+inline std::string sequenceJsonErrorOfEdited(const std::filesystem::path& good,
+                                             const std::string& from, const std::string& to) {
+  std::string text = readFile(good);
+  const auto at = text.find(from);
+  if (at == std::string::npos) return "the test's text '" + from + "' is not in the file";
+  text.replace(at, from.size(), to);
+  const std::filesystem::path bad = good.parent_path() / "edited.json";
+  std::ofstream(bad, std::ios::binary) << text;
+  return errorOf([&] { files::readSequenceJson(bad); });
 }
 
 }  // namespace jumpopt::test

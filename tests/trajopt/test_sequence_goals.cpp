@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
-#include <random>
 #include <string>
 
 #include "../test_support.hpp"
@@ -16,6 +15,7 @@
 #include "jumpopt/solve/ipopt_solver.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
+#include "sequence_test_support.hpp"
 
 namespace jumpopt::trajopt {
 namespace {
@@ -25,26 +25,12 @@ const std::string kForward =
 const std::string kBackflip =
     std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/biped_backflip.yaml";
 
-/// As test_sequence_nlp's: central differences with a relative step of 1e-6 leave ≤ 1e-7 on rows
-/// of forces ~10 N and accelerations ~100 m/s²; a wrong term gives ≥ 1e-3.
-constexpr double kDerivativeTolerance = 1e-5;
-
 /// A task with few knots per phase: the derivative checks difference every variable.
 JumpTask smallTask(const std::string& path, int knots) {
   JumpTask task = loadTaskFile(path).task;
   task.order = 3;
   for (ContactPhase& phase : task.phases) phase.knots = knots;
   return task;
-}
-
-void expectExactDerivatives(SequenceProblem& problem, Eigen::VectorXd x) {
-  const DerivativeCheckReport at_guess = checkDerivatives(problem, x);
-  EXPECT_TRUE(at_guess.passes(kDerivativeTolerance)) << at_guess.summary();
-  std::mt19937 random(7);
-  std::uniform_real_distribution<double> noise(-0.05, 0.05);
-  for (int i = 0; i < x.size(); ++i) x[i] += noise(random) * std::max(1.0, std::abs(x[i]));
-  const DerivativeCheckReport away = checkDerivatives(problem, x);
-  EXPECT_TRUE(away.passes(kDerivativeTolerance)) << away.summary();
 }
 
 TEST(SequenceGoals, EveryObjectiveHasExactDerivatives) {
@@ -54,7 +40,7 @@ TEST(SequenceGoals, EveryObjectiveHasExactDerivatives) {
   task.objective.energy = 0.2;
   task.objective.time = 0.5;
   SequenceProblem problem(task);
-  expectExactDerivatives(problem, problem.guess());
+  test::expectExactDerivatives(problem, problem.guess());
 }
 
 TEST(SequenceGoalsLong, RotationAndTheBipedsFlightHaveExactDerivatives) {
@@ -63,10 +49,10 @@ TEST(SequenceGoalsLong, RotationAndTheBipedsFlightHaveExactDerivatives) {
   // differences every variable; 4 knots took over 300 s on the loaded machine, 3 over 15 min.
   JumpTask task = smallTask(kBackflip, 2);
   SequenceProblem problem(task);
-  expectExactDerivatives(problem, problem.guess());
+  test::expectExactDerivatives(problem, problem.guess());
   task.phases[1].duration.free = false;
   SequenceProblem held(task);
-  expectExactDerivatives(held, held.guess());
+  test::expectExactDerivatives(held, held.guess());
 }
 
 /// The row named `name`'s value at x.

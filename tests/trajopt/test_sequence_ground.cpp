@@ -17,6 +17,7 @@
 #include "jumpopt/study/sequence_solve.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
 #include "jumpopt/trajopt/sequence_solver.hpp"
+#include "sequence_test_support.hpp"
 
 namespace jumpopt {
 namespace {
@@ -62,18 +63,6 @@ TEST(SequenceGround, TheResultFileCarriesTheTerrainAndTheSlope) {
   EXPECT_DOUBLE_EQ(k.z1, 0.12);
 }
 
-/// sequence.json with one piece of its text replaced, read: the reader's error.
-std::string errorOfEdited(const std::filesystem::path& good, const std::string& from,
-                          const std::string& to) {
-  std::string text = test::readFile(good);
-  const auto at = text.find(from);
-  if (at == std::string::npos) return "the test's text '" + from + "' is not in the file";
-  text.replace(at, from.size(), to);
-  const std::filesystem::path bad = good.parent_path() / "edited.json";
-  std::ofstream(bad, std::ios::binary) << text;
-  return test::errorOf([&] { files::readSequenceJson(bad); });
-}
-
 TEST(SequenceGround, TheReaderChecksTheGroundAsATaskFilesTerrain) {
   const TaskFile box = loadTaskFile(kTasks + "quadruped_onto_box.yaml");
   const std::filesystem::path good = writeGuessFolder("ground_hostile", box) / "sequence.json";
@@ -94,7 +83,7 @@ TEST(SequenceGround, TheReaderChecksTheGroundAsATaskFilesTerrain) {
       {"\"mu\": 0.8", "\"mu\": -1", "ground.mu"},  // the base ground's, written first
   };
   for (const Case& c : cases) {
-    const std::string error = errorOfEdited(good, c.from, c.to);
+    const std::string error = test::sequenceJsonErrorOfEdited(good, c.from, c.to);
     EXPECT_NE(error.find("edited.json"), std::string::npos) << c.to << ": " << error;
     EXPECT_NE(error.find(c.field), std::string::npos) << c.to << ": " << error;
   }

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <random>
 #include <string>
 
 #include "../test_support.hpp"
@@ -21,16 +20,13 @@
 #include "jumpopt/trajopt/sequence_solver.hpp"
 #include "jumpopt/trajopt/sequence_verification.hpp"
 #include "jumpopt/trajopt/verification_verdict.hpp"
+#include "sequence_test_support.hpp"
 
 namespace jumpopt::trajopt {
 namespace {
 
 const std::string kExample =
     std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_forward_jump.yaml";
-
-/// As test_jump_problem's: central differences with a relative step of 1e-6 leave ≤ 1e-7 on rows
-/// of forces ~10 N and accelerations ~100 m/s²; a wrong term gives ≥ 1e-3.
-constexpr double kDerivativeTolerance = 1e-5;
 
 TEST(SequenceNlp, DerivativesAreExact) {
   TaskFile file = loadTaskFile(kExample);
@@ -39,15 +35,8 @@ TEST(SequenceNlp, DerivativesAreExact) {
   file.task.order = 3;
   for (ContactPhase& phase : file.task.phases) phase.knots = 5;
   SequenceProblem problem(file.task);
-  Eigen::VectorXd x = problem.guess();
-  EXPECT_TRUE(checkDerivatives(problem, x).passes(kDerivativeTolerance))
-      << checkDerivatives(problem, x).summary();
-  // Away from the guess, whose flight is a parabola and stances at rest.
-  std::mt19937 random(5);
-  std::uniform_real_distribution<double> noise(-0.05, 0.05);
-  for (int i = 0; i < x.size(); ++i) x[i] += noise(random) * std::max(1.0, std::abs(x[i]));
-  const DerivativeCheckReport report = checkDerivatives(problem, x);
-  EXPECT_TRUE(report.passes(kDerivativeTolerance)) << report.summary();
+  // At the guess and away from it (its flight is a parabola, its stances at rest).
+  test::expectExactDerivatives(problem, problem.guess(), 5);
 }
 
 TEST(SequenceNlp, RejectsWhatItDoesNotTranscribeByField) {

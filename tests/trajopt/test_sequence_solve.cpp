@@ -22,6 +22,7 @@
 #include "jumpopt/trajopt/contact_phases.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
 #include "jumpopt/trajopt/sequence_solver.hpp"
+#include "sequence_test_support.hpp"
 
 namespace jumpopt::trajopt {
 namespace {
@@ -214,18 +215,6 @@ TEST_F(SequenceSolve, ResultFilesReadBackExactly) {
   EXPECT_TRUE(std::filesystem::is_regular_file(dir / "robot.yaml"));
 }
 
-/// sequence.json with `edit` applied to its text, read: the reader's error.
-std::string errorOfEdited(const std::filesystem::path& good, const std::string& from,
-                          const std::string& to) {
-  std::string text = test::readFile(good);
-  const auto at = text.find(from);
-  if (at == std::string::npos) return "the test's text '" + from + "' is not in the file";
-  text.replace(at, from.size(), to);
-  const std::filesystem::path bad = good.parent_path() / "edited.json";
-  std::ofstream(bad, std::ios::binary) << text;
-  return test::errorOf([&] { files::readSequenceJson(bad); });
-}
-
 TEST_F(SequenceSolve, ReaderNamesTheFileAndFieldOfHostileInput) {
   const std::filesystem::path dir = test::freshDir("sequence_hostile");
   study::writeSequenceFolder(dir, *file_, *result_);
@@ -251,7 +240,7 @@ TEST_F(SequenceSolve, ReaderNamesTheFileAndFieldOfHostileInput) {
       {"\"converged_starts\": ", "\"converged_starts\": 0.5, \"x\": ", "summary.converged_starts"},
   };
   for (const Case& c : cases) {
-    const std::string error = errorOfEdited(good, c.from, c.to);
+    const std::string error = test::sequenceJsonErrorOfEdited(good, c.from, c.to);
     EXPECT_NE(error.find("edited.json"), std::string::npos) << c.to << ": " << error;
     EXPECT_NE(error.find(c.field), std::string::npos) << c.to << ": " << error;
   }
