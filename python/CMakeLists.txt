@@ -72,8 +72,12 @@ if(JUMPOPT_BUILD_TESTS)
   file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(test ${python_tests})
     get_filename_component(name ${test} NAME_WE)
+    # Each file its own --basetemp: pytest's default, /tmp/pytest-of-USER/, is shared by the
+    # sessions ctest -j runs at once, and one session's clean-up of the numbered folders there
+    # races another's creation of them (a test failed in its fixtures' set-up in 0.8 s).
     add_test(NAME python_${name}
-      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+        --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest_tmp_${name} ${test}
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     set_tests_properties(python_${name} PROPERTIES ENVIRONMENT "${python_test_environment}")
   endforeach()
