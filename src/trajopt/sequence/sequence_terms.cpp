@@ -166,7 +166,8 @@ class TouchDownImpact final : public TermOf<TouchDownImpact> {
   const ConstraintSet* contacts_;
 };
 
-/// The heights of feet in the air above the flat ground, z_foot(q) ≥ 0. u = (q).
+/// The heights of feet in the air above the base ground's plane, z_foot − x_foot tan β ≥ 0 (steps:
+/// ObstacleClearance). u = (q).
 class FootClearance final : public TermOf<FootClearance> {
  public:
   FootClearance(TermShape shape, std::vector<int> feet, double tan_slope)
