@@ -479,7 +479,8 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.model.body.coordinates[1].friction = v->nonNegative("N");
   }
   if (auto v = map.optional("ground")) {
-    const YamlMap ground = v->map({"slope", "mu", "friction_margin", "lift_off_friction_margin"});
+    const YamlMap ground = v->map({"slope", "mu", "friction_margin", "lift_off_friction_margin",
+                                   "touch_down_speed", "touch_down_tangential_speed"});
     if (auto s = ground.optional("slope")) {
       task.slope = s->angle();
       if (std::abs(task.slope) >= M_PI / 2) s->fail("expected a slope between -90 and 90 degrees");
@@ -495,6 +496,14 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
       task.lift_off_friction_margin = m->nonNegative();
       if (!(task.lift_off_friction_margin < 1.0))
         m->fail("expected a fraction of mu in [0, 1): the plan uses mu (1 - margin) at lift-off");
+    }
+    if (auto speed = ground.optional("touch_down_speed")) {
+      if (!task.isSequence()) speed->fail("a sequence's landing feet: needs two or more phases");
+      task.touch_down_speed = speed->nonNegative("m/s");
+    }
+    if (auto speed = ground.optional("touch_down_tangential_speed")) {
+      if (!task.isSequence()) speed->fail("a sequence's landing feet: needs two or more phases");
+      task.touch_down_tangential_speed = speed->nonNegative("m/s");
     }
   }
   task.min_takeoff_velocity = map.numberOr("min_takeoff_velocity", 0.0, "m/s");

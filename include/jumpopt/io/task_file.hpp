@@ -28,7 +28,10 @@
 ///                                                # simulation uses μ;
 ///                                                # lift_off_friction_margin (phases only):
 ///                                                # the margin at the last loaded knot before
-///                                                # each lift-off, default 0 (the plain one)
+///                                                # each lift-off, default 0 (the plain one);
+///                                                # touch_down_speed, _tangential_speed
+///                                                # (phases only): each landing foot's least
+///                                                # approach and largest slide [m/s]
 ///     torque_regularization: 0              # ε of a tie-break ε Σ c² on the torque
 ///                                                # coefficients (JumpTask; default 0: none)
 ///     continuous_torque: false                   # phases only: τ continuous across each

@@ -303,6 +303,15 @@ struct JumpTask {
   /// that leaves along the cone's edge slips in the simulator 0.1 ms before it lifts off
   /// (docs/method.md, "Verifying a sequence"). 0: the plain margin.
   double lift_off_friction_margin = 0.0;
+  /// A sequence's landing feet arrive moving into their surface at least this fast [m/s]: a foot
+  /// that lands tangent to the ground has an impulse of two near-zeros, which the simulator's
+  /// slightest deviation tips out of the cone or off the ground again. 0: no bound.
+  double touch_down_speed = 0.0;
+  /// ... and slide along it at most this fast [m/s] (ground speed matching): the distance's
+  /// optimum otherwise swings the leg into the landing and lets the plastic impact stop it for
+  /// free, which a touch-down a fraction of a millisecond off the plan's turns into a slip.
+  /// Infinity: no bound.
+  double touch_down_tangential_speed = kInfinity;
   /// Least normal velocity of the CoM at take-off (eq. 22 asks > 0) [m/s].
   double min_takeoff_velocity = 0.0;
   /// Width of the tanh that smooths the guides' Coulomb friction in stance [m/s].

@@ -178,6 +178,7 @@ SequenceTerms sequenceTerms(const JumpTask& task, const SequenceLayout& layout) 
   addSequenceDynamics(task, layout, out);
   addSequenceDefects(task, layout, out);
   addSequenceContactStarts(task, layout, out);
+  addTouchDownSpeeds(task, layout, out);
   addSequenceClearance(task, layout, out);
   addSequenceLinearRows(task, layout, out);
   addSequenceGoals(task, layout, out);

@@ -28,6 +28,9 @@ void addSequenceContactStarts(const JumpTask& task, const SequenceLayout& layout
 void addSequenceClearance(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
 void addSequenceTorqueRegularization(const JumpTask& task, const SequenceLayout& layout,
                                      SequenceTerms& out);
+/// Each landing foot's approach speed along its surface's normal, at least
+/// JumpTask::touch_down_speed (sequence_touch_down.cpp; none when it is 0).
+void addTouchDownSpeeds(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
 /// The linear rows (sequence_rows.cpp): continuity, contact forces, motors, the objective.
 void addSequenceLinearRows(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
 
