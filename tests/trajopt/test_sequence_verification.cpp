@@ -16,6 +16,8 @@
 #include "jumpopt/solve/ipopt_solver.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
 #include "jumpopt/trajopt/sequence_verification.hpp"
+// The tracking run's view by contact is internal (src/trajopt/sequence/sequence_tracking.hpp).
+#include "../../src/trajopt/sequence/sequence_tracking.hpp"
 
 namespace jumpopt::trajopt {
 namespace {
@@ -399,6 +401,51 @@ TEST(SequenceVerification, FootThroughAKeepOutBoxIsACollision) {
 
 // The shipped example's plan is checked by SequenceNlpLong.TwoDofLegJumpsForwardLandsAndComesToRest
 // (test_sequence_nlp.cpp), so the suite solves it once.
+
+/// A law whose torque is the time it is asked at: what a view passes on.
+class ClockLaw final : public sim::Controller {
+ public:
+  ActuatorVector<double> torque(double time, const sim::State&) const override {
+    return ActuatorVector<double>::Constant(1, time);
+  }
+  std::string describe() const override { return "clock"; }
+  double nextBreak(double time) const override { return time + 1.0; }
+};
+
+// Push [0, 0.1], flight [0.1, 0.3], landing [0.3, 0.5]: each view applies the plan's law where
+// the plan's phase is of its kind, and where it is not, the law of the nearer boundary's side of
+// its kind (a touch-down before the plan's meets the landing's first knot, a late lift-off the
+// push's last: just before the boundary, whose two knots share its time).
+TEST(SequenceContactView, EachKindOfPhaseMeetsItsOwnSideOfABoundary) {
+  JumpTask task;
+  task.phases.resize(3);
+  task.phases[0].contacts = {0};
+  task.phases[2].contacts = {0};
+  SequencePlan plan;
+  plan.durations = {0.1, 0.2, 0.2};
+  const ClockLaw law;
+  const detail::ContactView stance(law, task, plan, true), flight(law, task, plan, false);
+  const sim::State any;
+  const auto at = [&](const detail::ContactView& view, double t) { return view.torque(t, any)[0]; };
+  EXPECT_EQ(at(stance, 0.05), 0.05);
+  EXPECT_EQ(at(stance, 0.4), 0.4);
+  EXPECT_EQ(at(stance, 0.6), 0.6);  // held after the plan's end, as the law is
+  // Still in stance after the planned lift-off: the push's last knot, not the flight's first.
+  EXPECT_LT(at(stance, 0.1), 0.1);
+  EXPECT_NEAR(at(stance, 0.15), 0.1, 1e-8);
+  // Down before the planned touch-down: the landing's first knot.
+  EXPECT_DOUBLE_EQ(at(stance, 0.25), 0.3);  // the spans are sums of durations
+  EXPECT_DOUBLE_EQ(at(stance, 0.3), 0.3);
+  EXPECT_EQ(at(flight, 0.2), 0.2);
+  EXPECT_EQ(at(flight, 0.05), 0.1);          // off before the planned lift-off: the flight's first
+  EXPECT_NEAR(at(flight, 0.33), 0.3, 1e-8);  // still in the air: the flight's last knot
+  EXPECT_LT(at(flight, 0.33), 0.3);
+  // Integration steps end where the view's law is not smooth: the mid-phase switch and the
+  // boundaries, and the law's own breaks in its phases.
+  EXPECT_EQ(stance.nextBreak(0.12), 0.2);
+  EXPECT_DOUBLE_EQ(stance.nextBreak(0.2), 0.3);
+  EXPECT_EQ(stance.nextBreak(0.05), 0.1);
+}
 
 }  // namespace
 }  // namespace jumpopt::trajopt

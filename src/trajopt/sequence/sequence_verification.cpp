@@ -9,6 +9,7 @@
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/sim/gait.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
+#include "sequence_tracking.hpp"
 
 namespace jumpopt::trajopt {
 
@@ -135,8 +136,8 @@ double plannedBodyApex(const JumpTask& task, const SequencePlan& plan) {
 }
 
 SequenceRun simulateRun(const JumpTask& task, const SequencePlan& plan,
-                        const SequenceVerificationOptions& options,
-                        const sim::Controller& controller, std::string name) {
+                        const SequenceVerificationOptions& options, const sim::Controller& stance,
+                        const sim::Controller& flight, std::string name) {
   sim::SimulationOptions o = options.base;
   o.stop = sim::StopAt::Time;
   o.end_time = plan.t.back() - plan.t.front() + options.hold_time;
@@ -149,13 +150,12 @@ SequenceRun simulateRun(const JumpTask& task, const SequencePlan& plan,
   const sim::State start{plan.q.row(0).transpose(), plan.qd.row(0).transpose()};
   SequenceRun run;
   run.name = std::move(name);
-  // One controller for both kinds of phase: the plan knows its phases by time, not by contact.
   run.simulation =
-      sim::simulate(task.model, start, task.phases.front().contacts, controller, controller, o);
+      sim::simulate(task.model, start, task.phases.front().contacts, stance, flight, o);
   run.events = matchSequenceEvents(task.model, task.phases, plan.durations, run.simulation.events);
   run.landings = landings(task, plan, run);
   run.slips = slips(run.simulation);
-  run.final_stance = finalStance(task, run.simulation, controller);
+  run.final_stance = finalStance(task, run.simulation, stance);
   run.body_apex = run.simulation.bodyApex();
   run.planned_body_apex = plannedBodyApex(task, plan);
   run.verdict = judgeSequenceRun(run, options.tolerances);
@@ -192,12 +192,17 @@ SequenceVerification verifySequence(const JumpTask& task, const SequencePlan& pl
     out.kp[a] = std::isnan(options.kp) ? i * w * w : options.kp;
     out.kd[a] = std::isnan(options.kd) ? 2.0 * options.tracking_damping * i * w : options.kd;
   }
+  // Open loop: the plan's torque by the clock, in flight and in stance alike.
   const std::unique_ptr<sim::Controller> open_loop = sequenceTorque(plan);
-  out.open_loop = simulateRun(task, plan, options, *open_loop, "open loop");
+  out.open_loop = simulateRun(task, plan, options, *open_loop, *open_loop, "open loop");
+  // Tracking: the plan's torque and joint reference, each kind of phase seen by contact, as a
+  // robot's controller switches on contact detection (sequence_tracking.hpp says why).
   const sim::PlanTracking tracking(model, sequenceTorque(plan), runTimes(plan),
                                    jointRows(model, plan.q), jointRows(model, plan.qd), out.kp,
                                    out.kd);
-  out.tracking = simulateRun(task, plan, options, tracking, "tracking");
+  const detail::ContactView in_stance(tracking, task, plan, true);
+  const detail::ContactView in_flight(tracking, task, plan, false);
+  out.tracking = simulateRun(task, plan, options, in_stance, in_flight, "tracking");
   out.status = out.tracking.verdict.status;
   out.reason = out.tracking.verdict.reason;
   return out;
