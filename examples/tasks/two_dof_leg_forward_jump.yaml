@@ -5,18 +5,22 @@
 # the end; the tie-break keeps the flight's torques, which the distance hardly sees, from
 # wandering.
 # `jumpopt solve` solves it (trajopt::solveSequence) and checks the plan in the simulator, open
-# loop and with joint tracking (trajopt::verifySequence). Not confirmed yet: it exits 3, the
-# tracked foot landing 1.7 mm from the plan's point and then slipping as it lands
-# (docs/method.md, "Contact sequences": "The forward jump, tracked"). What the keys below fixed
-# on the way: 20 knots on the 80-90 ms push, whose force the tracking's correction tilts; the
-# push leaving the ground nearly vertically (lift_off_friction_margin: the last loaded knot's
-# cone is mu (1 - 0.8)), so the lift-off is on time; the torque continuous across lift-off and
-# touch-down, so a simulated event 0.1 ms off the plan's does not meet the other phase's torque.
+# loop and with joint tracking (trajopt::verifySequence): the tracking run confirms it (exit 0;
+# docs/method.md, "Contact sequences": "The forward jump, tracked"). What the keys below do:
+# 20 knots on the 70-90 ms push, whose force the tracking's correction tilts; the push leaving
+# the ground nearly vertically (lift_off_friction_margin: the last loaded knot's cone is
+# mu (1 - 0.8)), so the lift-off is on time; the torque continuous across lift-off and
+# touch-down, so a simulated event 0.1 ms off the plan's does not meet the other phase's torque;
+# the landing foot arriving at least 5 cm/s down and sliding at most 10 cm/s (touch_down_speed,
+# touch_down_tangential_speed: without them the optimum swings the leg into the ground at
+# 40 rad/s and lets the impact stop it); 20 knots in the flight, where the leg swings through
+# 3 rad; and a landing stance of 0.1-0.15 s, in which the distance cannot vault the body over the
+# planted foot.
 robot: ../../robots/two_dof_leg.yaml
 phases:
   - {name: push, contacts: [foot], duration: {min: 0.05, max: 0.3, initial: 0.12}, knots: 20}
-  - {name: flight, contacts: [], duration: {min: 0.05, max: 0.5, initial: 0.2}, knots: 10}
-  - {name: land, contacts: [foot], duration: {min: 0.1, max: 0.4, initial: 0.2}, knots: 10}
+  - {name: flight, contacts: [], duration: {min: 0.05, max: 0.5, initial: 0.2}, knots: 20}
+  - {name: land, contacts: [foot], duration: {min: 0.1, max: 0.15, initial: 0.12}, knots: 10}
 objective: {distance: 1.0}
 order: 5                        # S of each phase's torque polynomial
 torque_regularization: 1e-4
@@ -25,5 +29,6 @@ feet:
   foot: {x: 0.0}
 initial_body_height: {initial: 0.2, free: true, bounds: [0.05, 0.4]}
 seed_posture: {z: 0.2, hip: -0.8, knee: 1.8}
-ground: {slope: 0 deg, mu: 1.0, friction_margin: 0.05, lift_off_friction_margin: 0.8}
+ground: {slope: 0 deg, mu: 1.0, friction_margin: 0.05, lift_off_friction_margin: 0.8,
+         touch_down_speed: 0.05, touch_down_tangential_speed: 0.1}
 solver: {tolerance: 1e-6, max_iterations: 3000}

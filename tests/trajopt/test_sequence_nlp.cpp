@@ -189,17 +189,15 @@ TEST(SequenceNlpLong, TwoDofLegJumpsForwardLandsAndComesToRest) {
     const Motor& motor = *model.joints[model.actuatedJoints()[a]].motor;
     EXPECT_LE(plan.tau.col(a).cwiseAbs().maxCoeff(), motor.gear_ratio * motor.tau_max + kRow);
   }
-  // The simulator's check with tracking. What holds (the lift-off margin and the continuous
-  // torque made it so): the contact order is the plan's, lift-off and touch-down within 1 ms of
-  // the plan's times (measured 0.1 ms), the landing within the 2 cm of the plan's point
-  // (measured 1.7 mm). What does not yet: the verdict. The foot slips as it lands (the stance
-  // force just after the impact leaves the cone, docs/method.md "Verifying a sequence"), so the
-  // verdict is printed, not asserted; when it is fixed, assert
-  // r.verification == VerificationStatus::Verified, no slip and the final stance at rest.
+  // The simulator's check with tracking, the acceptance: the contact order is the
+  // plan's, lift-off and touch-down within 1 ms of the plan's times (measured 0.2 ms and
+  // 0.0 ms), the landing within 2 cm of the plan's point (measured 1.2 mm), no slip, and the
+  // final stance at rest through the hold after the plan's end (max |q'| 1.4e-4, below the
+  // verification's rest speed).
   ASSERT_TRUE(r.simulation.has_value());
   const SequenceVerification& v = *r.simulation;
   std::printf("%s%s", describe(v.open_loop).c_str(), describe(v.tracking).c_str());
-  EXPECT_NE(r.verification, VerificationStatus::NotRun);
+  EXPECT_EQ(r.verification, VerificationStatus::Verified) << r.verification_reason;
   EXPECT_TRUE(v.tracking.events.order_matches) << v.tracking.events.mismatch;
   ASSERT_GE(v.tracking.events.events.size(), 2u);
   for (const MatchedEvent& e : v.tracking.events.events) {
@@ -207,6 +205,10 @@ TEST(SequenceNlpLong, TwoDofLegJumpsForwardLandsAndComesToRest) {
   }
   ASSERT_EQ(v.tracking.landings.size(), 1u);
   EXPECT_LT(v.tracking.landings[0].error, 0.02);
+  EXPECT_TRUE(v.tracking.slips.empty());
+  EXPECT_TRUE(v.tracking.final_stance.checked);
+  EXPECT_TRUE(v.tracking.final_stance.holds(SequenceTolerances{}.rest_speed))
+      << "max |q'| " << v.tracking.final_stance.max_speed;
   // The open loop is reported alongside (its verdict is not the plan's).
   EXPECT_NE(v.open_loop.verdict.status, VerificationStatus::NotRun);
   std::printf(
