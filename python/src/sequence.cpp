@@ -69,6 +69,9 @@ void bindOutcome(py::class_<SequenceHandle>& c) {
           "converged_starts", [](const SequenceHandle& s) { return s.result.converged_starts; },
           "How many of the starts converged.")
       .def_property_readonly(
+          "confirmed_starts", [](const SequenceHandle& s) { return s.result.confirmed_starts; },
+          "How many converged starts' plans the simulator confirms (with tracking).")
+      .def_property_readonly(
           "sequence_json",
           [](const SequenceHandle& s) {
             return files::sequenceJsonText(s.task.file.task, s.result);

@@ -56,9 +56,11 @@ std::vector<SummaryLine> sequenceSummaryLines(const TaskFile& file,
                                         1e3 * f.durations[p], where)});
   }
   out.push_back(
-      {"starts", fmt::format("{} of {} converged, best start {} (flight speed {:g} m/s)",
-                             s.converged_starts, s.starts.size(), s.best_start,
-                             s.starts.empty() ? 0.0 : s.starts[s.best_start].flight_speed)});
+      {"starts",
+       fmt::format("{} of {} converged{}, best start {} (flight speed {:g} m/s)",
+                   s.converged_starts, s.starts.size(),
+                   s.simulation ? fmt::format(", {} confirmed", s.confirmed_starts) : "",
+                   s.best_start, s.starts.empty() ? 0.0 : s.starts[s.best_start].flight_speed)});
   if (s.simulation) {
     for (const trajopt::SequenceRun* run : {&s.simulation->open_loop, &s.simulation->tracking}) {
       std::istringstream lines(trajopt::describe(*run));

@@ -70,9 +70,19 @@ TEST_F(SequenceSolve, ConvergesAndReportsItsFigures) {
   EXPECT_GE(r.converged_starts, 1);
   EXPECT_EQ(r.starts[r.best_start].status, SolveStatus::Success);
   EXPECT_EQ(r.result.iterations, r.starts[r.best_start].iterations);
-  // The best start is the one of least objective among the converged ones.
+  // Every converged start's plan is simulated; the best start is the one of least objective
+  // among the confirmed ones, or among the converged ones when none is confirmed.
+  int confirmed = 0;
   for (const SequenceStart& s : r.starts) {
-    if (s.status == SolveStatus::Success) {
+    EXPECT_EQ(s.status == SolveStatus::Success, s.verification != VerificationStatus::NotRun);
+    confirmed += s.verification == VerificationStatus::Verified;
+  }
+  EXPECT_EQ(r.confirmed_starts, confirmed);
+  EXPECT_EQ(r.verification, r.starts[r.best_start].verification);
+  for (const SequenceStart& s : r.starts) {
+    const bool rival = confirmed > 0 ? s.verification == VerificationStatus::Verified
+                                     : s.status == SolveStatus::Success;
+    if (rival) {
       EXPECT_GE(s.objective, r.result.objective);
     }
   }

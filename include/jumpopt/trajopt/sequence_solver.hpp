@@ -71,6 +71,8 @@ struct SequenceStart {
   double wall_time = 0.0;  ///< [s]
   double objective = 0.0;
   double constraint_violation = 0.0;
+  /// The simulator's verdict on this start's plan (NotRun: not converged, or not verified).
+  VerificationStatus verification = VerificationStatus::NotRun;
 };
 
 struct SequenceResult {
@@ -79,6 +81,7 @@ struct SequenceResult {
   SequenceFigures figures;
   int best_start = 0;
   int converged_starts = 0;  ///< starts whose solve succeeded
+  int confirmed_starts = 0;  ///< converged starts whose plan the simulator confirms
   std::vector<SequenceStart> starts;
   int variables = 0, constraints = 0;  ///< the NLP's size
   /// The simulator's verdict on the plan (verifySequence's, the tracking run's): NotRun for a
@@ -96,7 +99,9 @@ struct SequenceResult {
   std::string statusText() const;
 };
 
-/// Solves a task of two or more phases. Throws InputError for a task SequenceProblem cannot
+/// Solves a task of two or more phases. With SequenceSolveOptions::verify, every converged
+/// start's plan is simulated and the best confirmed one kept (the best converged one when none
+/// is): a multistart's lowest objective is often a plan the simulator contradicts. Throws InputError for a task SequenceProblem cannot
 /// transcribe (naming the field), std::invalid_argument for options without a solver or a start;
 /// a failed solve is a value (result.status), with the best start's last iterate as the plan.
 SequenceResult solveSequence(const JumpTask& task, const SequenceSolveOptions& options = {});

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "jumpopt/trajopt/contact_phases.hpp"
@@ -78,8 +79,7 @@ SequenceResult solveSequence(const JumpTask& task, const SequenceSolveOptions& o
   SequenceResult out;
   out.variables = problem.numVariables();
   out.constraints = problem.numConstraints();
-  SolveResult best;
-  int best_start = -1;
+  std::vector<SolveResult> results;
   for (std::size_t s = 0; s < options.flight_speeds.size(); ++s) {
     const double speed = options.flight_speeds[s];
     problem.setInitialPoint(problem.guess(speed));
@@ -89,19 +89,36 @@ SequenceResult solveSequence(const JumpTask& task, const SequenceSolveOptions& o
     out.starts.push_back({speed, result.status, result.iterations, result.wall_time,
                           result.objective, result.constraint_violation});
     if (result.success()) ++out.converged_starts;
-    if (best_start < 0 || better(result, best)) {
-      best = std::move(result);
-      best_start = static_cast<int>(s);
+    results.push_back(std::move(result));
+  }
+  // The best start, and with the simulator's check the best one it confirms.
+  std::vector<int> order(results.size());
+  for (std::size_t s = 0; s < order.size(); ++s) order[s] = static_cast<int>(s);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return better(results[a], results[b]); });
+  int best_start = order.front();
+  std::optional<SequenceVerification> best_check;
+  for (int s : order) {
+    if (!options.verify || !results[s].success()) break;
+    SequenceVerification check =
+        verifySequence(task, problem.plan(results[s].x), options.verification);
+    out.starts[s].verification = check.status;
+    const bool confirmed = check.status == VerificationStatus::Verified;
+    if (confirmed) ++out.confirmed_starts;
+    const bool first_confirmed = confirmed && out.confirmed_starts == 1;
+    if (!best_check || first_confirmed) {
+      best_start = s;
+      best_check = std::move(check);
     }
   }
   out.best_start = best_start;
-  out.plan = problem.plan(best.x);
-  out.result = std::move(best);
+  out.plan = problem.plan(results[best_start].x);
+  out.result = std::move(results[best_start]);
   out.figures = sequenceFigures(task, out.plan);
-  if (options.verify && out.success()) {
-    out.simulation = verifySequence(task, out.plan, options.verification);
-    out.verification = out.simulation->status;
-    out.verification_reason = out.simulation->reason;
+  if (best_check) {
+    out.verification = best_check->status;
+    out.verification_reason = best_check->reason;
+    out.simulation = std::move(best_check);
   }
   return out;
 }
