@@ -479,7 +479,8 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.model.body.coordinates[1].friction = v->nonNegative("N");
   }
   if (auto v = map.optional("ground")) {
-    const YamlMap ground = v->map({"slope", "mu", "friction_margin", "lift_off_friction_margin"});
+    const YamlMap ground =
+        v->map({"slope", "mu", "friction_margin", "lift_off_friction_margin", "min_normal_force"});
     if (auto s = ground.optional("slope")) {
       task.slope = s->angle();
       if (std::abs(task.slope) >= M_PI / 2) s->fail("expected a slope between -90 and 90 degrees");
@@ -495,6 +496,10 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
       task.lift_off_friction_margin = m->nonNegative();
       if (!(task.lift_off_friction_margin < 1.0))
         m->fail("expected a fraction of mu in [0, 1): the plan uses mu (1 - margin) at lift-off");
+    }
+    if (auto f = ground.optional("min_normal_force")) {
+      if (!task.isSequence()) f->fail("a sequence's least stance force: needs two or more phases");
+      task.min_normal_force = f->nonNegative("N");
     }
   }
   task.min_takeoff_velocity = map.numberOr("min_takeoff_velocity", 0.0, "m/s");

@@ -29,6 +29,10 @@
 ///                                                # lift_off_friction_margin (phases only):
 ///                                                # the margin at the last loaded knot before
 ///                                                # each lift-off, default 0 (the plain one)
+///                                                # min_normal_force (phases only): the
+///                                                # least normal force on each stance foot
+///                                                # [N], >= 0, at every stance knot but its
+///                                                # lift-off knot; default 0
 ///     torque_regularization: 0              # ε of a tie-break ε Σ c² on the torque
 ///                                                # coefficients (JumpTask; default 0: none)
 ///     continuous_torque: false                   # phases only: τ continuous across each

@@ -303,6 +303,11 @@ struct JumpTask {
   /// that leaves along the cone's edge slips in the simulator 0.1 ms before it lifts off
   /// (docs/method.md, "Verifying a sequence"). 0: the plain margin.
   double lift_off_friction_margin = 0.0;
+  /// A sequence's least normal force on each stance foot [N], at every stance knot but the knot
+  /// where that foot lifts off (its force is zero there). A plan whose foot carries a few newtons
+  /// at a knot leaves the simulator's cone there once a tracking controller's correction tilts
+  /// the force (docs/method.md, "Contact sequences"). 0: the unilateral force f_n >= 0 only.
+  double min_normal_force = 0.0;
   /// Least normal velocity of the CoM at take-off (eq. 22 asks > 0) [m/s].
   double min_takeoff_velocity = 0.0;
   /// Width of the tanh that smooths the guides' Coulomb friction in stance [m/s].

@@ -71,7 +71,7 @@ void addContactForces(const JumpTask& task, const SequenceLayout& layout, Linear
       const double sb = std::sin(beta), cb = std::cos(beta);
       const Combination normal{{dx, -sb}, {dz, cb}};
       const Combination tangent{{dx, cb}, {dz, sb}};
-      rows.add(table.add("normal_force" + at, 0.0, kInfinity), normal);
+      rows.add(table.add("normal_force" + at, task.min_normal_force, kInfinity), normal);
       if (!std::isfinite(surface_mu)) continue;
       rows.add(table.add("friction+" + at, -kInfinity, 0.0), plus(tangent, scaled(normal, -mu)));
       rows.add(table.add("friction-" + at, -kInfinity, 0.0),
