@@ -8,13 +8,23 @@
 # The push and the landing stance each turn the body by 0 deg: without them the least-energy plan
 # pitches the body on the ground too (-42 deg in the push, -49 deg in the landing: -451 deg in
 # all) and ends standing on its feet with the body vertical. With them it starts level and ends
-# level, a whole turn later. 8 knots per phase and push and landing stances of at least 0.12 s
-# and 0.3 s (at 0.05 s and 0.1 s the optimum sat on both bounds, 528 iterations); the plan's cone
-# is mu (1 - 0.25) = 0.6 on the simulator's 0.8 (ground.friction_margin).
+# level, a whole turn later. 8 knots per phase (12 on the push, below) and push and landing
+# stances of at least 0.12 s and 0.3 s (at 0.05 s and 0.1 s the optimum sat on both bounds, 528
+# iterations).
+#
+# For the simulator's tracking run (not yet confirmed: docs/method.md, "Contact sequences"): each
+# stance foot carries at least 6 N at every stance knot but its lift-off knot
+# (ground.min_normal_force; the tracking run slipped at t = 5 ms where the plan loaded a foot with
+# 3-8 N), the plan's cone is mu (1 - 0.4) = 0.48 (room for the tracking's corrections), the
+# push's last loaded knot within mu (1 - 0.95) (the feet unload nearly vertically: with 0.8 the
+# rear foot slipped there at 3 N), 12 push knots (with 8 the tracking slipped mid-push), and the
+# torque continuous across lift-off and touch-down (with a step, the front foot, still down when
+# the flight's torque began, was pressed into the ground and slipped). The neighbours of these
+# values (bench/README.md, "The backflip") slip in the push or at lift-off.
 robot: ../../robots/biped.yaml
 phases:
   - {name: push, contacts: [left_foot, right_foot], duration: {min: 0.12, max: 0.4, initial: 0.2},
-     knots: 8, rotation: 0 deg}
+     knots: 12, rotation: 0 deg}
   - {name: flight, contacts: [], duration: {min: 0.2, max: 0.8, initial: 0.45}, knots: 8,
      rotation: -360 deg}
   - {name: land, contacts: [left_foot, right_foot], duration: {min: 0.3, max: 0.6, initial: 0.4},
@@ -25,5 +35,7 @@ torque_regularization: 1e-4
 feet: {left_foot: {x: 0.08}, right_foot: {x: -0.08}}
 initial_body_height: {initial: 0.1, free: true, bounds: [0.05, 0.35]}
 seed_posture: {z: 0.1, left_hip: -1.0, left_knee: 2.7, right_hip: 1.0, right_knee: 1.5}
-ground: {slope: 0 deg, mu: 0.8, friction_margin: 0.25}
+ground: {slope: 0 deg, mu: 0.8, friction_margin: 0.4, lift_off_friction_margin: 0.95,
+         min_normal_force: 6}
+continuous_torque: true
 solver: {mu_strategy: adaptive, tolerance: 1e-6, max_iterations: 3000}

@@ -44,12 +44,13 @@ TEST(SequenceFlipGuess, TheHeldGuessTurnsThroughTheFlightAndLandsTurned) {
     EXPECT_NEAR(plan.q(k, ia) - plan.q(0, ia), rotation, 1e-12) << "knot " << k;
 }
 
-// Long: one solve of the biped's 3-phase NLP (198 iterations, 249 s at load 12; bench/README.md,
+// Long: one solve of the biped's 3-phase NLP (281 iterations, 20 s at load 6; bench/README.md,
 // "The backflip (issue 21, flip)"), then two simulations. Disabled: the plan solves but the
-// simulator does not confirm it yet (the tracking run slips at the start of the push;
-// docs/method.md, "Contact sequences"), and a failing long test would only stall the stage. Run
-// it with --gtest_also_run_disabled_tests: it fails at the verdict until the stance rows that
-// docs/method.md names exist.
+// simulator does not confirm it yet. With the least normal force, the wider cone, 12 push knots
+// and a continuous torque the tracking run holds the push and lifts off, but the right knee
+// reaches the ground 27 ms before the planned touch-down (docs/method.md, "Contact sequences");
+// a failing long test would only stall the stage. Run it with --gtest_also_run_disabled_tests:
+// it fails at the verdict.
 TEST(SequenceFlipLong, DISABLED_TheBackflipExampleIsConfirmedWithTracking) {
   const TaskFile file = loadTaskFile(kBackflip);
   // As `jumpopt solve` runs it (study::sequenceSolveOptions): the task file's IPOPT options
