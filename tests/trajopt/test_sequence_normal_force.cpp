@@ -44,7 +44,7 @@ double smallest(const std::map<std::string, double>& forces) {
   return out;
 }
 
-// Long: two solves of the short forward jump (668 and 815 iterations, 19 s at load 5).
+// Long: two solves of the short forward jump (357 and 233 iterations, 6 s at load 3).
 TEST(SequenceNormalForceLong, EveryStanceKnotButTheLiftOffCarriesTheLeastForce) {
   TaskFile file = shortForwardJump();
   // Without the key the plan unloads the foot to a few newtons near lift-off and at touch-down
