@@ -32,6 +32,10 @@
 ///                                                # touch_down_speed, _tangential_speed
 ///                                                # (phases only): each landing foot's least
 ///                                                # approach and largest slide [m/s]
+///                                                # min_normal_force (phases only): the
+///                                                # least normal force on each stance foot
+///                                                # [N], >= 0, at every stance knot but its
+///                                                # lift-off knot; default 0
 ///     torque_regularization: 0              # ε of a tie-break ε Σ c² on the torque
 ///                                                # coefficients (JumpTask; default 0: none)
 ///     continuous_torque: false                   # phases only: τ continuous across each
