@@ -125,6 +125,9 @@ TEST(SequenceFrictionMargin, ThePlanStaysInsideTheNarrowedCone) {
   ASSERT_EQ(result.status, SolveStatus::Success) << result.message;
   JumpTask no_margin = file.task;
   no_margin.friction_margin = 0.0;
+  // The example's lift-off margin too: else the row at the last loaded knot reads t + 0.8 n as
+  // the tangential force (its cone μ / 5, a ratio of 1 where the plan presses on it).
+  no_margin.lift_off_friction_margin = 0.0;
   SequenceProblem exact(no_margin);
   const std::vector<double> ratios = frictionRatios(exact, result.x, mu);
   ASSERT_FALSE(ratios.empty());
