@@ -33,11 +33,19 @@ Vec2<S> positionOf(const ModelTpl<S>& model, const FrameKinematics<S>& kin, Robo
   return Vec2<S>(kin.origin.col(p.frame));
 }
 
-/// For each (point, obstacle) pair a row z_p − top · b(x_p) ≥ 0, b the smooth indicator of the
-/// obstacle's interval: b(x) = σ((x − x0 + δ) / w) σ((x1 + δ − x) / w) with σ(s) = (1 + s /
-/// √(1 + s²)) / 2, w the terrain's smoothing and δ = 4 w. b ≤ 1 everywhere, so a point on the top
-/// (z = top) meets its row anywhere over [x0, x1]; b ≥ σ(4)² = 0.97 over [x0, x1] and
-/// b(x0 − δ) = 1/2, so the smooth wall lies outside the true one by about δ. u = (q).
+/// The algebraic sigmoid's tail falls as 1 / (4 s²), not exponentially: b is 2e-4 at 18 cm beyond
+/// the smooth wall, so without this floor a foot standing on the ground there (z = 0) violated
+/// its row by top · b = 2e-5 m, above IPOPT's tolerance 1e-6, and the biped over the keep-out
+/// box ended locally infeasible. With β = 0.01, b̃ < 0 (the row slack at z = 0) from 4.9 w
+/// beyond the smooth wall on, about 4.5 cm from the true one at w = 5 mm.
+constexpr double kTailFloor = 0.01;
+
+/// For each (point, obstacle) pair a row z_p − top · b̃(x_p) ≥ 0, b̃ the smooth indicator of the
+/// obstacle's interval: b̃ = (b − β) / (1 − β), b(x) = σ((x − x0 + δ) / w) σ((x1 + δ − x) / w)
+/// with σ(s) = (1 + s / √(1 + s²)) / 2, w the terrain's smoothing, δ = 4 w and β = kTailFloor.
+/// b̃ ≤ 1 everywhere, so a point on the top (z = top) meets its row anywhere over [x0, x1];
+/// b̃ ≥ 0.97 over [x0, x1] and b(x0 − δ) = 1/2, so the smooth wall lies outside the true one by
+/// about δ. u = (q).
 class ObstacleClearance final : public TermOf<ObstacleClearance> {
  public:
   struct Pair {
@@ -67,7 +75,7 @@ class ObstacleClearance final : public TermOf<ObstacleClearance> {
       const Obstacle& o = pairs_[i].obstacle;
       const Vec2<S> p = positionOf(model, kin, pairs_[i].point);
       const S inside = sigma(p.x() - (o.x0 - shift)) * sigma((o.x1 + shift) - p.x());
-      f[i] = p.y() - o.top * inside;
+      f[i] = p.y() - o.top * ((inside - kTailFloor) * (1.0 / (1.0 - kTailFloor)));
     }
   }
 
