@@ -4,15 +4,21 @@
 # of the box at every knot (the smooth clearance of docs/method.md, "Terrain, keep-out boxes and
 # landing targets"); the landing target holds the body's x at the end within 2 cm, and the
 # distance objective presses it to the target's far edge.
-# Solved by jumpopt::trajopt::SequenceProblem (bench/README.md, "Sequences on terrain").
+# Solved by jumpopt::trajopt::SequenceProblem (bench/README.md, "The biped over the keep-out box").
+#
+# Changed from the first version (push >= 0.05 s, landing >= 0.1 s, the default friction margin
+# 0.05), which now solves too but whose plan slips in the simulator's push (a foot at 3 N): the
+# push and landing stances last at least 0.12 s and 0.3 s, as the backflip's (both least
+# durations were active), and the plan's cone is mu (1 - 0.25) = 0.6 on the simulator's 0.8.
+# With these the tracking run lifts off and lands on time; bench/README.md says what is left.
 robot: ../../robots/biped.yaml
 terrain:
   keep_out: [{name: hurdle, x: [0.25, 0.35], z: [0.0, 0.12]}]
 phases:
-  - {name: push, contacts: [left_foot, right_foot], duration: {min: 0.05, max: 0.4, initial: 0.15},
+  - {name: push, contacts: [left_foot, right_foot], duration: {min: 0.12, max: 0.4, initial: 0.2},
      knots: 10}
   - {name: flight, contacts: [], duration: {min: 0.1, max: 0.6, initial: 0.3}, knots: 12}
-  - {name: land, contacts: [left_foot, right_foot], duration: {min: 0.1, max: 0.5, initial: 0.2},
+  - {name: land, contacts: [left_foot, right_foot], duration: {min: 0.3, max: 0.6, initial: 0.4},
      knots: 10}
 landing_targets:
   - {point: body, at: end, x: 0.6, tolerance: 0.02}
@@ -25,5 +31,5 @@ feet: {left_foot: {x: 0.05}, right_foot: {x: -0.05}}
 initial_body_height: {initial: 0.22, free: true, bounds: [0.1, 0.35]}
 seed_posture: {z: 0.22, left_hip: 0.3758, left_knee: 1.9431, right_hip: 0.8227,
                right_knee: 1.9431}
-ground: {mu: 0.8}
+ground: {mu: 0.8, friction_margin: 0.25}
 solver: {tolerance: 1e-6, max_iterations: 3000, mu_strategy: adaptive}
