@@ -1,6 +1,6 @@
 // Terrain, keep-out boxes and landing targets in the sequence NLP (issue 21): the new rows'
-// exact derivatives, a short jump of the two-DOF leg onto a platform, and the examples
-// (quadruped onto a box, biped over a keep-out box) solved.
+// exact derivatives, a short jump of the two-DOF leg onto a platform, and the quadruped onto a
+// box solved (the biped over its keep-out box: test_sequence_keep_out.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -188,56 +188,6 @@ TEST(SequenceTerrain, TargetSetsTheFirstGuessFlightSpeed) {
   JumpTask no_target = file.task;
   no_target.landing_targets.clear();
   EXPECT_EQ(sequenceFlightSpeeds(no_target, 3), multistartFlightSpeeds(3));
-}
-
-// Disabled: the solve does not converge yet (bench/README.md, "Sequences on terrain": local
-// infeasibility or hundreds of iterations without progress, the body stopping some mm short of
-// the target's 0.58 m). It asserts what the issue's acceptance asks once it does; run it with
-// --gtest_also_run_disabled_tests.
-TEST(SequenceTerrainLong, DISABLED_BipedJumpsOverTheKeepOutBoxToItsTarget) {
-  // Solved as `jumpopt solve` solves it: the task file's options and starts, the first guess's
-  // flight carrying the body to the target (sequenceFlightSpeeds), then the simulator's check.
-  const TaskFile file = loadTaskFile(kTasks + "/biped_over_keep_out.yaml");
-  const SequenceResult result = solveSequence(file.task, study::sequenceSolveOptions(file));
-  std::printf("biped over the keep-out box: %s, %d iterations, %.2f s\n",
-              result.statusText().c_str(), result.result.iterations, result.result.wall_time);
-  ASSERT_TRUE(result.success()) << result.result.message;
-  const SequencePlan& plan = result.plan;
-  const Model& model = file.task.model;
-  const int last = static_cast<int>(plan.q.rows()) - 1;
-  // The target row holds the body's x at the end to 0.6 ± 0.02 m (IPOPT's 1e-6 on the row).
-  const double end_x = plan.q(last, model.bodyIndex(BodyAxis::X));
-  EXPECT_GE(end_x, 0.58 - 1e-6);
-  EXPECT_LE(end_x, 0.62 + 1e-6);
-  // No foot or joint inside the box at a knot (its true shape, not the smooth one).
-  const TerrainBox& box = file.task.terrain.keep_out[0];
-  for (int k = 0; k <= last; ++k) {
-    const auto kin = forwardKinematics(model, DofVector<double>(plan.q.row(k).transpose()),
-                                       DofVector<double>(plan.qd.row(k).transpose()));
-    for (int foot = 0; foot < 2; ++foot) {
-      const Vec2<double> p = pointPosition(kin, footPoint(model, foot));
-      EXPECT_GT(box.outside(p.x(), p.y()), 0.0) << "knot " << k << " " << model.feet[foot].name;
-    }
-    for (int frame = 0; frame < model.frameCount(); ++frame)
-      EXPECT_GT(box.outside(kin.origin(0, frame), kin.origin(1, frame)), 0.0)
-          << "knot " << k << " frame " << frame;
-  }
-  // The simulator with joint tracking confirms it: nothing enters the box between the knots
-  // either (a collision ends the run), both feet land within 2 cm of the plan's points with the
-  // body's pitch within 5°, no foot slips and the final stance comes to rest (the issue's facts).
-  ASSERT_TRUE(result.simulation.has_value());
-  const SequenceRun& tracking = result.simulation->tracking;
-  std::printf("%s%s", describe(result.simulation->open_loop).c_str(), describe(tracking).c_str());
-  EXPECT_EQ(result.verification, VerificationStatus::Verified) << result.verification_reason;
-  EXPECT_EQ(tracking.simulation.status, sim::SimulationStatus::Completed)
-      << tracking.simulation.message;
-  ASSERT_EQ(tracking.landings.size(), 2u);
-  for (const LandingCheck& landing : tracking.landings) {
-    EXPECT_LT(landing.error, 0.02) << model.feet[landing.foot].name;
-    EXPECT_LT(landing.rotation_error_deg, 5.0) << model.feet[landing.foot].name;
-  }
-  EXPECT_TRUE(tracking.slips.empty());
-  EXPECT_TRUE(tracking.final_stance.holds(0.05)) << tracking.final_stance.max_speed;
 }
 
 }  // namespace
