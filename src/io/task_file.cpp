@@ -480,7 +480,8 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   }
   if (auto v = map.optional("ground")) {
     const YamlMap ground =
-        v->map({"slope", "mu", "friction_margin", "lift_off_friction_margin", "min_normal_force"});
+        v->map({"slope", "mu", "friction_margin", "lift_off_friction_margin", "min_normal_force",
+                "touch_down_speed", "touch_down_tangential_speed"});
     if (auto s = ground.optional("slope")) {
       task.slope = s->angle();
       if (std::abs(task.slope) >= M_PI / 2) s->fail("expected a slope between -90 and 90 degrees");
@@ -500,6 +501,14 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     if (auto f = ground.optional("min_normal_force")) {
       if (!task.isSequence()) f->fail("a sequence's least stance force: needs two or more phases");
       task.min_normal_force = f->nonNegative("N");
+    }
+    if (auto speed = ground.optional("touch_down_speed")) {
+      if (!task.isSequence()) speed->fail("a sequence's landing feet: needs two or more phases");
+      task.touch_down_speed = speed->nonNegative("m/s");
+    }
+    if (auto speed = ground.optional("touch_down_tangential_speed")) {
+      if (!task.isSequence()) speed->fail("a sequence's landing feet: needs two or more phases");
+      task.touch_down_tangential_speed = speed->nonNegative("m/s");
     }
   }
   task.min_takeoff_velocity = map.numberOr("min_takeoff_velocity", 0.0, "m/s");
