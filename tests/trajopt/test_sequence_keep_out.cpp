@@ -19,10 +19,10 @@ namespace {
 const std::string kTask =
     std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/biped_over_keep_out.yaml";
 
-// Disabled: it solves (491 iterations) and the tracking run lands 4.7 mm from the plan's points,
-// but the simulator contradicts it at the touch-down: the feet land 8 µs apart, the second
-// impact releases the first foot (a pulling impulse) and its touch-down again 9 µs later has an
-// impulse of 5e-4 N s outside the cone (bench/README.md, "The biped over the keep-out box").
+// Disabled: it solves (491 iterations) and the tracking run lands 4.5 mm from the plan's point,
+// but the simulator contradicts it at the touch-down: the feet land 8 µs apart, and the stance
+// law for two feet, switched on at the first contact, pushes that foot out of its cone (58 N
+// normal, 48 N tangential; bench/README.md, "The biped over the keep-out box").
 // Run it with --gtest_also_run_disabled_tests.
 TEST(SequenceKeepOutLong, DISABLED_BipedJumpsOverTheKeepOutBoxToItsTarget) {
   // Solved as `jumpopt solve` solves it: the task file's options and starts, the first guess's
