@@ -31,7 +31,7 @@
 ///                                                # each lift-off, default 0 (the plain one);
 ///                                                # touch_down_speed, _tangential_speed
 ///                                                # (phases only): each landing foot's least
-///                                                # approach and largest slide [m/s]
+///                                                # approach and largest slide [m/s];
 ///                                                # min_normal_force (phases only): the
 ///                                                # least normal force on each stance foot
 ///                                                # [N], >= 0, at every stance knot but its
