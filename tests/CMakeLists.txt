@@ -3,7 +3,7 @@ find_package(GTest REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 include(GoogleTest)
 
-set(JUMPOPT_LONG_TESTS test_gait_nlp test_jump_energy)
+set(JUMPOPT_LONG_TESTS test_gait_nlp test_jump_energy test_sequence_box)
 set(JUMPOPT_MIXED_TESTS test_jump_solve test_jump_problem test_sweep test_sequence_nlp
     test_sequence_verification test_sequence_solve test_sequence_terrain
     test_sequence_goals test_sequence_slope test_sequence_flip)

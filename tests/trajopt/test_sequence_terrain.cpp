@@ -1,6 +1,6 @@
 // Terrain, keep-out boxes and landing targets in the sequence NLP (issue 21): the new rows'
-// exact derivatives, a short jump of the two-DOF leg onto a platform, and the examples
-// (quadruped onto a box, biped over a keep-out box) solved.
+// exact derivatives, a short jump of the two-DOF leg onto a platform, and the biped over a
+// keep-out box solved (the quadruped onto a box: test_sequence_box.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -132,47 +132,6 @@ SolveResult solveExample(const std::string& name, double flight_speed, SequenceP
   std::printf("%s: status %s, %d iterations, %.2f s\n", name.c_str(),
               std::string(toString(result.status)).c_str(), result.iterations, result.wall_time);
   return result;
-}
-
-// Disabled: it does not converge yet (bench/README.md, "Sequences on terrain": at 5 knots per
-// phase IPOPT's dual infeasibility stalls with its Hessian regularization at 1e9-1e14); run
-// it with --gtest_also_run_disabled_tests. Through the library as `jumpopt solve` does: the
-// task file's options and its default start (the held guess, its flight carried onto the box
-// by guessFlightAdvance), then the simulator's check with tracking.
-TEST(SequenceTerrainLong, DISABLED_QuadrupedJumpsOntoTheBox) {
-  const TaskFile file = loadTaskFile(kTasks + "/quadruped_onto_box.yaml");
-  const SequenceSolveOptions options = study::sequenceSolveOptions(file);
-  const SequenceResult result = solveSequence(file.task, options);
-  std::printf("quadruped_onto_box.yaml: %s, %d iterations, %.2f s\n", result.statusText().c_str(),
-              result.result.iterations, result.result.wall_time);
-  ASSERT_EQ(result.result.status, SolveStatus::Success) << result.result.message;
-  const Model& model = file.task.model;
-  const SequencePlan& plan = result.plan;
-  const int last = static_cast<int>(plan.q.rows()) - 1;
-  const auto kin = forwardKinematics(model, DofVector<double>(plan.q.row(last).transpose()),
-                                     DofVector<double>(plan.qd.row(last).transpose()));
-  // Every foot on the box's top at the end (the rows' tolerance, 1e-6 m, as above).
-  for (int foot = 0; foot < 4; ++foot) {
-    const Vec2<double> p = pointPosition(kin, footPoint(model, foot));
-    EXPECT_NEAR(p.y(), 0.33, 1e-6) << model.feet[foot].name;
-    EXPECT_GE(p.x(), 0.45 - 1e-6) << model.feet[foot].name;
-    EXPECT_LE(p.x(), 1.05 + 1e-6) << model.feet[foot].name;
-  }
-  // The simulator's verdict with tracking and the issue's facts behind it: each touching-down
-  // foot within 2 cm of its planned point and the pitch within 5 deg there, no slip, the final
-  // stance at rest (the issue's acceptance, SequenceTolerances).
-  ASSERT_TRUE(result.simulation.has_value());
-  const SequenceRun& tracking = result.simulation->tracking;
-  EXPECT_EQ(result.verification, VerificationStatus::Verified) << describe(tracking);
-  EXPECT_TRUE(tracking.events.order_matches) << tracking.events.mismatch;
-  EXPECT_EQ(tracking.landings.size(), 4u);  // front pair on the box, then the rear pair
-  for (const LandingCheck& landing : tracking.landings) {
-    EXPECT_LT(landing.error, 0.02) << model.feet[landing.foot].name;
-    EXPECT_LT(landing.rotation_error_deg, 5.0) << model.feet[landing.foot].name;
-  }
-  EXPECT_TRUE(tracking.slips.empty()) << describe(tracking);
-  EXPECT_TRUE(tracking.final_stance.holds(0.05)) << describe(tracking);
-  std::printf("%s\n", describe(result.simulation->open_loop).c_str());
 }
 
 TEST(SequenceTerrain, TargetSetsTheFirstGuessFlightSpeed) {
