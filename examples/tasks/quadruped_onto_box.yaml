@@ -1,42 +1,54 @@
 # Issue 21: the quadruped jumps onto a box 0.33 m high, 1.5 times its standing hip height
 # (0.22 m), landing front feet first. Five phases: all four feet push, the rear pair pushes
 # alone (the front pair lifts off), a planned flight, the front pair lands on the box, then the
-# rear pair lands on it too and the robot comes to rest there. The objective is the body's x at
-# the end, bounded by the box: every foot ends on its top within [0.45, 1.05].
+# rear pair lands on it too and the robot comes to rest there. "Onto the box" is a landing
+# target, not a distance: the body ends over the box's middle (x 0.75 m within 5 cm) and the
+# objective is the least mechanical energy, so no objective presses against a bound (with
+# `distance` the body crept past the box's far edge and IPOPT's dual infeasibility stalled,
+# bench/README.md). The body starts centred between its feet (the crouch's target): free, the
+# least-energy plan leaned back onto the rear feet and left the front pair with 2 N.
 # The feet, the body and the joints clear the box's smooth profile at every knot
 # (docs/method.md, "Terrain, keep-out boxes and landing targets").
 # Solved by jumpopt::trajopt::SequenceProblem (bench/README.md, "Sequences on terrain").
 robot: ../../robots/quadruped.yaml
 terrain:
   steps: [{name: box, x: [0.45, 1.05], height: 0.33, mu: 0.8}]
+# Stance bounds of a jump, not of a climb: with 0.4 s crouches and 0.3 s pushes the least-energy
+# plan walked the body up slowly (0.1 s of flight) between knots 0.1 s apart. The crouch ends
+# level (rotation 0): free, it pitched the body 53 deg nose-up on all four feet.
 phases:
   - {name: crouch, contacts: [front_a_foot, front_b_foot, rear_a_foot, rear_b_foot],
-     duration: {min: 0.05, max: 0.4, initial: 0.15}, knots: 5}
+     duration: {min: 0.1, max: 0.25, initial: 0.15}, knots: 5, rotation: 0 deg}
   - {name: rear_push, contacts: [rear_a_foot, rear_b_foot],
-     duration: {min: 0.03, max: 0.3, initial: 0.1}, knots: 5}
-  - {name: flight, contacts: [], duration: {min: 0.1, max: 0.6, initial: 0.3}, knots: 5}
+     duration: {min: 0.05, max: 0.2, initial: 0.1}, knots: 5}
+  - {name: flight, contacts: [], duration: {min: 0.15, max: 0.5, initial: 0.3}, knots: 5}
   - {name: front_land, contacts: [front_a_foot, front_b_foot], surface: box,
-     duration: {min: 0.03, max: 0.3, initial: 0.1}, knots: 5}
+     duration: {min: 0.05, max: 0.2, initial: 0.1}, knots: 5}
   - {name: settle, contacts: [front_a_foot, front_b_foot, rear_a_foot, rear_b_foot], surface: box,
-     duration: {min: 0.1, max: 0.5, initial: 0.2}, knots: 5}
-objective: {distance: 1.0}
+     duration: {min: 0.2, max: 0.5, initial: 0.3}, knots: 5}
+landing_targets:
+  - {point: body, at: crouch, x: 0.0, tolerance: 0.02}
+  - {point: body, at: end, x: 0.75, tolerance: 0.05}
+objective: {energy: 1.0}
 # S = 3: eight motors on a body of three degrees of freedom leave the torque's distribution
 # indeterminate, and higher orders let IPOPT creep along the flat directions
 # (quadruped_vertical_flat.yaml).
 order: 3
 torque_regularization: 1e-4
-# Each pair's feet 10 cm apart, one in front of its hip and one behind: with both at one point
-# the pair's internal force is free.
-feet: {front_a_foot: {x: 0.25}, front_b_foot: {x: 0.15}, rear_a_foot: {x: -0.15},
-       rear_b_foot: {x: -0.25}}
-initial_body_height: {initial: 0.22, free: true, bounds: [0.1, 0.35]}
-# The legs under the hips at 0.22 m, the knees forward (inverse kinematics of a 0.2 + 0.2 m leg).
-seed_posture: {z: 0.22, front_a_hip: 0.3758, front_a_knee: 1.9431, front_b_hip: 0.8227,
-               front_b_knee: 1.9431, rear_a_hip: 0.3758, rear_a_knee: 1.9431, rear_b_hip: 0.8227,
-               rear_b_knee: 1.9431}
-ground: {mu: 0.8}
-# Five knots a phase: about 1 s an iteration at load 10 on 2 cores. The monotone barrier: with
-# mu_strategy adaptive IPOPT's barrier fell to 1e-11 within 40 iterations, with the dual
-# infeasibility at 1e12 and its Hessian regularization at 1e14 (bench/README.md, "Sequences on
-# terrain"); monotone reaches a primal infeasibility of 1e-8 in about 1600 iterations.
+# Each pair's feet 10 cm apart (with both at one point the pair's internal force is free): the
+# a foot 10 cm in front of its hip, the b foot under it. With the b foot 5 cm behind the hip the
+# b knee swung forward and down to the ground in the crouch (the simulator's collision).
+feet: {front_a_foot: {x: 0.30}, front_b_foot: {x: 0.20}, rear_a_foot: {x: -0.10},
+       rear_b_foot: {x: -0.20}}
+# The least body height 0.14 m (at every knot) keeps the folded knees off the ground too.
+initial_body_height: {initial: 0.22, free: true, bounds: [0.14, 0.35]}
+# Those feet at 0.22 m, the knees forward (inverse kinematics of a 0.2 + 0.2 m leg).
+seed_posture: {z: 0.22, front_a_hip: 0.2218, front_a_knee: 1.8443, front_b_hip: 0.5825,
+               front_b_knee: 1.9766, rear_a_hip: 0.2218, rear_a_knee: 1.8443, rear_b_hip: 0.5825,
+               rear_b_knee: 1.9766}
+# The plan's cone μ (1 − 0.2) and every stance foot carrying 3 N except at its lift-off knot
+# (`min_normal_force`, branch flip): room for the tracking controller's corrections.
+ground: {mu: 0.8, friction_margin: 0.2, min_normal_force: 3.0}
+# The monotone barrier: with mu_strategy adaptive IPOPT's barrier fell to 1e-11 within 40
+# iterations, the dual infeasibility at 1e12 (bench/README.md, "Sequences on terrain").
 solver: {tolerance: 1e-6, max_iterations: 3000, mu_strategy: monotone}
