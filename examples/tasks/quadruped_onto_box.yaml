@@ -46,9 +46,10 @@ initial_body_height: {initial: 0.22, free: true, bounds: [0.14, 0.35]}
 seed_posture: {z: 0.22, front_a_hip: 0.2218, front_a_knee: 1.8443, front_b_hip: 0.5825,
                front_b_knee: 1.9766, rear_a_hip: 0.2218, rear_a_knee: 1.8443, rear_b_hip: 0.5825,
                rear_b_knee: 1.9766}
-# The plan's cone μ (1 − 0.2) and every stance foot carrying 3 N except at its lift-off knot
-# (`min_normal_force`, branch flip): room for the tracking controller's corrections.
-ground: {mu: 0.8, friction_margin: 0.2, min_normal_force: 3.0}
+# The plan's cone μ (1 − 0.35) and every stance foot carrying 3 N except at its lift-off knot
+# (`min_normal_force`, branch flip): room for the tracking controller's corrections. With the
+# margin 0.2 a front foot slipped 61 ms into the tracked crouch at 3.7 N.
+ground: {mu: 0.8, friction_margin: 0.35, min_normal_force: 3.0}
 # The monotone barrier: with mu_strategy adaptive IPOPT's barrier fell to 1e-11 within 40
 # iterations, the dual infeasibility at 1e12 (bench/README.md, "Sequences on terrain").
 solver: {tolerance: 1e-6, max_iterations: 3000, mu_strategy: monotone}
