@@ -15,12 +15,13 @@ terrain:
   steps: [{name: box, x: [0.45, 1.05], height: 0.33, mu: 0.8}]
 # Stance bounds of a jump, not of a climb: with 0.4 s crouches and 0.3 s pushes the least-energy
 # plan walked the body up slowly (0.1 s of flight) between knots 0.1 s apart. The crouch ends
-# level (rotation 0): free, it pitched the body 53 deg nose-up on all four feet.
+# level (rotation 0): free, it pitched the body 53 deg nose-up on all four feet. Eight knots on
+# the rear push: with five (44 ms apart) a rear foot slipped in the tracked push at 48 N.
 phases:
   - {name: crouch, contacts: [front_a_foot, front_b_foot, rear_a_foot, rear_b_foot],
      duration: {min: 0.1, max: 0.25, initial: 0.15}, knots: 5, rotation: 0 deg}
   - {name: rear_push, contacts: [rear_a_foot, rear_b_foot],
-     duration: {min: 0.05, max: 0.2, initial: 0.1}, knots: 5}
+     duration: {min: 0.05, max: 0.2, initial: 0.1}, knots: 8}
   - {name: flight, contacts: [], duration: {min: 0.15, max: 0.5, initial: 0.3}, knots: 5}
   - {name: front_land, contacts: [front_a_foot, front_b_foot], surface: box,
      duration: {min: 0.05, max: 0.2, initial: 0.1}, knots: 5}

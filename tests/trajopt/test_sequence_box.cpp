@@ -18,11 +18,11 @@ namespace {
 
 const std::string kTasks = std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks";
 
-// Disabled until the example is confirmed: it solves (549 IPOPT iterations), and the tracking
-// run slips a rear foot 91 ms into the rear push (bench/README.md, "The quadruped onto the box,
-// solved"); run it with --gtest_also_run_disabled_tests. Through the library as `jumpopt solve`
-// does: the task file's options and its default start (the held guess, its flight carried onto
-// the box by guessFlightAdvance), then the simulator's check with tracking.
+// Disabled until the example is confirmed: it solves (716 IPOPT iterations), and in the tracking
+// run the front a foot hits the box's riser at 0.444 s (bench/README.md, "The quadruped onto the
+// box, solved"); run it with --gtest_also_run_disabled_tests. Through the library as `jumpopt
+// solve` does: the task file's options and its default start (the held guess, its flight
+// carried onto the box by guessFlightAdvance), then the simulator's check with tracking.
 TEST(SequenceBoxLong, DISABLED_QuadrupedJumpsOntoTheBox) {
   const TaskFile file = loadTaskFile(kTasks + "/quadruped_onto_box.yaml");
   const SequenceSolveOptions options = study::sequenceSolveOptions(file);
