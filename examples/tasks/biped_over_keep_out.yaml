@@ -4,13 +4,16 @@
 # of the box at every knot (the smooth clearance of docs/method.md, "Terrain, keep-out boxes and
 # landing targets"); the landing target holds the body's x at the end within 2 cm, and the
 # distance objective presses it to the target's far edge.
-# Solved by jumpopt::trajopt::SequenceProblem (bench/README.md, "The biped over the keep-out box").
+# Not solved on main yet: 3000 iterations without converging. It solved (491 iterations) with
+# the flight's boundary knots' foot clearance rows dropped, which main does not merge because it
+# moves the forward jump to a plan the simulator contradicts (bench/README.md, "The biped over
+# the keep-out box").
 #
 # Changed from the first version (push >= 0.05 s, landing >= 0.1 s, the default friction margin
-# 0.05), which now solves too but whose plan slips in the simulator's push (a foot at 3 N): the
+# 0.05), which solved too with that change but whose plan slipped in the simulator's push (a foot at 3 N): the
 # push and landing stances last at least 0.12 s and 0.3 s, as the backflip's (both least
 # durations were active), and the plan's cone is mu (1 - 0.25) = 0.6 on the simulator's 0.8.
-# With these the tracking run lifts off and lands on time; bench/README.md says what is left.
+# With these, on that branch, the tracking run lifted off and landed on time.
 robot: ../../robots/biped.yaml
 terrain:
   keep_out: [{name: hurdle, x: [0.25, 0.35], z: [0.0, 0.12]}]

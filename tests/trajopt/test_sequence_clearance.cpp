@@ -1,7 +1,7 @@
-// Which clearance rows a sequence has and what they ask of a foot on the ground (issue 21): no
-// foot clearance row where other rows hold the foot down, and keep-out rows that a foot standing
-// on the ground away from the box meets (docs/method.md, "Terrain, keep-out boxes and landing
-// targets"). Both made the biped over the keep-out box stall or end locally infeasible.
+// What the clearance rows ask of a foot on the ground (issue 21): keep-out rows that a foot
+// standing on the ground away from the box meets (docs/method.md, "Terrain, keep-out boxes and
+// landing targets"); without the floor under the indicator's tail the biped over the keep-out
+// box ended locally infeasible.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -21,24 +21,6 @@ int rowIndex(const SequenceProblem& problem, const std::string& name) {
   for (int r = 0; r < problem.numConstraints(); ++r)
     if (problem.constraintName(r) == name) return r;
   return -1;
-}
-
-TEST(SequenceClearance, NoFootClearanceAtTheFlightsBoundaryKnots) {
-  // Push, flight, landing on both feet: the flight's first knot is the push's last posture (its
-  // feet on the ground by the stance rows) and its last knot the touch-down's (on the ground by
-  // the touch-down row). A clearance row there would be active and dependent on those rows.
-  TaskFile file = loadTaskFile(kTask);
-  for (ContactPhase& phase : file.task.phases) phase.knots = 4;
-  const SequenceProblem problem(file.task);
-  const PhaseKnots knots(file.task.phases);
-  const int first = knots.firstKnot(1), last = knots.lastKnot(1);
-  for (const std::string foot : {"left_foot", "right_foot"}) {
-    EXPECT_LT(rowIndex(problem, "clearance[" + std::to_string(first) + "]." + foot), 0) << foot;
-    EXPECT_LT(rowIndex(problem, "clearance[" + std::to_string(last) + "]." + foot), 0) << foot;
-    for (int k = first + 1; k < last; ++k)  // the knots in between keep their rows
-      EXPECT_GE(rowIndex(problem, "clearance[" + std::to_string(k) + "]." + foot), 0)
-          << foot << " knot " << k;
-  }
 }
 
 TEST(SequenceClearance, AFootOnTheGroundAwayFromTheBoxMeetsItsKeepOutRow) {

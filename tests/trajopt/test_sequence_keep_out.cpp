@@ -19,8 +19,10 @@ namespace {
 const std::string kTask =
     std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/biped_over_keep_out.yaml";
 
-// Disabled: it solves (491 iterations) and the tracking run lands 4.5 mm from the plan's point,
-// but the simulator contradicts it at the touch-down: the feet land 8 µs apart, and the stance
+// Disabled: main's NLP does not converge on it (3000 iterations); with the flight's boundary
+// clearance rows dropped (not merged: bench/README.md) it solves (491 iterations) and the
+// tracking run lands 4.5 mm from the plan's point, but the simulator contradicts it at the
+// touch-down: the feet land 8 µs apart, and the stance
 // law for two feet, switched on at the first contact, pushes that foot out of its cone (58 N
 // normal, 48 N tangential; bench/README.md, "The biped over the keep-out box").
 // Run it with --gtest_also_run_disabled_tests.
