@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <string>
 
@@ -14,6 +16,8 @@
 #include "jumpopt/files/sequence_data.hpp"
 #include "jumpopt/solve/derivative_check.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
+#include "jumpopt/trajopt/sequence_solver.hpp"
+#include "jumpopt/trajopt/sequence_verification.hpp"
 
 namespace jumpopt::test {
 
@@ -47,6 +51,39 @@ inline std::string sequenceJsonErrorOfEdited(const std::filesystem::path& good,
   const std::filesystem::path bad = good.parent_path() / "edited.json";
   std::ofstream(bad, std::ios::binary) << text;
   return errorOf([&] { files::readSequenceJson(bad); });
+}
+
+/// Every row's value at x, by name.
+inline std::map<std::string, double> rowsByName(trajopt::SequenceProblem& problem,
+                                                const Eigen::VectorXd& x) {
+  Eigen::VectorXd g(problem.numConstraints());
+  problem.constraints(x, g);
+  std::map<std::string, double> out;
+  for (int r = 0; r < problem.numConstraints(); ++r) out[problem.constraintName(r)] = g[r];
+  return out;
+}
+
+/// The acceptance on a solved sequence's tracking run: the simulator's verdict, the
+/// plan's contact order, `landings` touch-downs each within 2 cm of its planned point with the
+/// pitch within 5°, no slip, the final stance at rest (SequenceTolerances' rest speed). Both
+/// runs are printed.
+inline void expectConfirmedByTracking(const trajopt::SequenceResult& result, const Model& model,
+                                      std::size_t landings) {
+  ASSERT_TRUE(result.simulation.has_value());
+  const trajopt::SequenceRun& tracking = result.simulation->tracking;
+  std::printf("open loop:\n%stracking:\n%s", describe(result.simulation->open_loop).c_str(),
+              describe(tracking).c_str());
+  EXPECT_EQ(result.verification, trajopt::VerificationStatus::Verified)
+      << result.verification_reason;
+  EXPECT_TRUE(tracking.events.order_matches) << tracking.events.mismatch;
+  ASSERT_EQ(tracking.landings.size(), landings);
+  for (const trajopt::LandingCheck& landing : tracking.landings) {
+    EXPECT_LT(landing.error, 0.02) << model.feet[landing.foot].name;
+    EXPECT_LT(landing.rotation_error_deg, 5.0) << model.feet[landing.foot].name;
+  }
+  EXPECT_TRUE(tracking.slips.empty()) << describe(tracking);
+  EXPECT_TRUE(tracking.final_stance.holds(trajopt::SequenceTolerances{}.rest_speed))
+      << tracking.final_stance.max_speed;
 }
 
 }  // namespace jumpopt::test

@@ -12,6 +12,7 @@
 #include "jumpopt/study/sequence_solve.hpp"
 #include "jumpopt/trajopt/sequence_solver.hpp"
 #include "jumpopt/trajopt/sequence_verification.hpp"
+#include "sequence_test_support.hpp"
 
 namespace jumpopt::trajopt {
 namespace {
@@ -46,19 +47,7 @@ TEST(SequenceBoxLong, DISABLED_QuadrupedJumpsOntoTheBox) {
   // The simulator's verdict with tracking and the facts behind it: each touching-down
   // foot within 2 cm of its planned point and the pitch within 5 deg there, no slip, the final
   // stance at rest (the acceptance, SequenceTolerances).
-  ASSERT_TRUE(result.simulation.has_value());
-  const SequenceRun& tracking = result.simulation->tracking;
-  std::printf("open loop:\n%stracking:\n%s", describe(result.simulation->open_loop).c_str(),
-              describe(tracking).c_str());
-  EXPECT_EQ(result.verification, VerificationStatus::Verified) << result.verification_reason;
-  EXPECT_TRUE(tracking.events.order_matches) << tracking.events.mismatch;
-  ASSERT_EQ(tracking.landings.size(), 4u);  // the front pair on the box, then the rear pair
-  for (const LandingCheck& landing : tracking.landings) {
-    EXPECT_LT(landing.error, 0.02) << model.feet[landing.foot].name;
-    EXPECT_LT(landing.rotation_error_deg, 5.0) << model.feet[landing.foot].name;
-  }
-  EXPECT_TRUE(tracking.slips.empty()) << describe(tracking);
-  EXPECT_TRUE(tracking.final_stance.holds(0.05)) << tracking.final_stance.max_speed;
+  test::expectConfirmedByTracking(result, model, 4);  // the front pair, then the rear pair
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "jumpopt/study/sequence_solve.hpp"
 #include "jumpopt/trajopt/sequence_solver.hpp"
 #include "jumpopt/trajopt/sequence_verification.hpp"
+#include "sequence_test_support.hpp"
 
 namespace jumpopt::trajopt {
 namespace {
@@ -57,20 +58,9 @@ TEST(SequenceKeepOutLong, DISABLED_BipedJumpsOverTheKeepOutBoxToItsTarget) {
   // The simulator with joint tracking confirms it: nothing enters the box between the knots
   // either (a collision ends the run), both feet land within 2 cm of the plan's points with the
   // body's pitch within 5°, no foot slips and the final stance comes to rest (the facts).
-  ASSERT_TRUE(result.simulation.has_value());
-  const SequenceRun& tracking = result.simulation->tracking;
-  std::printf("%s%s", describe(result.simulation->open_loop).c_str(), describe(tracking).c_str());
-  EXPECT_EQ(result.verification, VerificationStatus::Verified) << result.verification_reason;
-  EXPECT_EQ(tracking.simulation.status, sim::SimulationStatus::Completed)
-      << tracking.simulation.message;
-  EXPECT_TRUE(tracking.events.order_matches) << tracking.events.mismatch;
-  ASSERT_EQ(tracking.landings.size(), 2u);
-  for (const LandingCheck& landing : tracking.landings) {
-    EXPECT_LT(landing.error, 0.02) << model.feet[landing.foot].name;
-    EXPECT_LT(landing.rotation_error_deg, 5.0) << model.feet[landing.foot].name;
-  }
-  EXPECT_TRUE(tracking.slips.empty()) << describe(tracking);
-  EXPECT_TRUE(tracking.final_stance.holds(0.05)) << tracking.final_stance.max_speed;
+  test::expectConfirmedByTracking(result, model, 2);
+  EXPECT_EQ(result.simulation->tracking.simulation.status, sim::SimulationStatus::Completed)
+      << result.simulation->tracking.simulation.message;
 }
 
 }  // namespace

@@ -50,15 +50,6 @@ TEST(SequenceNlp, RejectsWhatItDoesNotTranscribeByField) {
   EXPECT_NE(test::errorOf([&] { SequenceProblem p(single); }).find("phases"), std::string::npos);
 }
 
-/// Every row's value at x, by name.
-std::map<std::string, double> rowsByName(SequenceProblem& problem, const Eigen::VectorXd& x) {
-  Eigen::VectorXd g(problem.numConstraints());
-  problem.constraints(x, g);
-  std::map<std::string, double> out;
-  for (int r = 0; r < problem.numConstraints(); ++r) out[problem.constraintName(r)] = g[r];
-  return out;
-}
-
 // The cone rows are f_t − μ (1 − m) f_n ≤ 0 (and −f_t): at one x, the lift-off margin raises
 // both rows of the last loaded knot before the lift-off by μ (m_lo − m) f_n and leaves every
 // other row as it was. Exact up to rounding (1e-9 on rows of ~10 N).
@@ -72,7 +63,8 @@ TEST(SequenceNlp, LiftOffMarginNarrowsTheConeOfTheLastLoadedKnotOnly) {
   SequenceProblem narrowed(task);
   ASSERT_EQ(plain.numConstraints(), narrowed.numConstraints());
   const Eigen::VectorXd x = plain.guess();
-  const std::map<std::string, double> a = rowsByName(plain, x), b = rowsByName(narrowed, x);
+  const std::map<std::string, double> a = test::rowsByName(plain, x),
+                                      b = test::rowsByName(narrowed, x);
   const int last_loaded = PhaseKnots(task.phases).lastKnot(0) - 1;
   const std::string at = "[" + std::to_string(last_loaded) + "].foot";
   const double normal = a.at("normal_force" + at), mu = task.friction_mu;
@@ -95,7 +87,7 @@ TEST(SequenceNlp, ContinuousTorqueHoldsTheTorqueAcrossEachBoundary) {
   EXPECT_EQ(continuous.numConstraints(), free_torque.numConstraints() + 4);
   const Eigen::VectorXd x = continuous.guess();
   const SequencePlan plan = continuous.plan(x);
-  const std::map<std::string, double> rows = rowsByName(continuous, x);
+  const std::map<std::string, double> rows = test::rowsByName(continuous, x);
   const PhaseKnots knots(task.phases);
   const Model& model = task.model;
   for (int b = 0; b < 2; ++b)
@@ -111,7 +103,7 @@ TEST(SequenceNlp, ContinuousTorqueHoldsTheTorqueAcrossEachBoundary) {
   // −ξ_t − μ' ξ_n ≤ 0: their sum is −2 μ' ξ_n, at most 0 for the guess's pushing impulse.
   ASSERT_TRUE(rows.count("impact_friction+[1].foot") && rows.count("impact_friction-[1].foot"));
   EXPECT_LE(rows.at("impact_friction+[1].foot") + rows.at("impact_friction-[1].foot"), 1e-12);
-  EXPECT_EQ(rowsByName(free_torque, x).count("impact_friction+[1].foot"), 1u);
+  EXPECT_EQ(test::rowsByName(free_torque, x).count("impact_friction+[1].foot"), 1u);
   // The keys, and their errors naming the field (a single stance has no boundary).
   const std::string robot =
       "robot: " + std::string(JUMPOPT_SOURCE_DIR) + "/robots/two_dof_leg.yaml\n";

@@ -53,14 +53,6 @@ Vec2<double> rowBounds(SequenceProblem& problem, const std::string& name) {
   return {lower[r], upper[r]};
 }
 
-std::map<std::string, double> rowsByName(SequenceProblem& problem, const Eigen::VectorXd& x) {
-  Eigen::VectorXd g(problem.numConstraints());
-  problem.constraints(x, g);
-  std::map<std::string, double> out;
-  for (int r = 0; r < problem.numConstraints(); ++r) out[problem.constraintName(r)] = g[r];
-  return out;
-}
-
 // The rows are the landing foot's velocity before the impact, on flat ground and on the slope's
 // plane (its frame tilted by β), bounded by (−∞, −v_n] and [−v_t, v_t]; absent without the keys.
 // Rounding only: 1e-12 on speeds of ~1 m/s.
@@ -70,7 +62,7 @@ TEST(SequenceTouchDownSpeed, RowsAreTheLandingFootsVelocity) {
     task.slope = beta;
     SequenceProblem problem(task);
     const Eigen::VectorXd x = problem.guess();
-    const std::map<std::string, double> rows = rowsByName(problem, x);
+    const std::map<std::string, double> rows = test::rowsByName(problem, x);
     ASSERT_EQ(rows.count(kNormalRow), 1u);
     ASSERT_EQ(rows.count(kTangentRow), 1u);
     const int before = PhaseKnots(task.phases).lastKnot(1);
@@ -82,7 +74,7 @@ TEST(SequenceTouchDownSpeed, RowsAreTheLandingFootsVelocity) {
     EXPECT_EQ(rowBounds(problem, kTangentRow), Vec2<double>(-0.1, 0.1));
   }
   SequenceProblem without(smallForwardJump(0.0, kInfinity));
-  const std::map<std::string, double> rows = rowsByName(without, without.guess());
+  const std::map<std::string, double> rows = test::rowsByName(without, without.guess());
   EXPECT_EQ(rows.count(kNormalRow) + rows.count(kTangentRow), 0u);
 }
 
