@@ -481,7 +481,7 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   if (auto v = map.optional("ground")) {
     const YamlMap ground =
         v->map({"slope", "mu", "friction_margin", "lift_off_friction_margin", "touch_down_speed",
-                "touch_down_tangential_speed", "min_normal_force"});
+                "touch_down_tangential_speed", "min_normal_force", "joint_clearance"});
     if (auto s = ground.optional("slope")) {
       task.slope = s->angle();
       if (std::abs(task.slope) >= M_PI / 2) s->fail("expected a slope between -90 and 90 degrees");
@@ -509,6 +509,11 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     if (auto f = ground.optional("min_normal_force")) {
       if (!task.isSequence()) f->fail("a sequence's least stance force: needs two or more phases");
       task.min_normal_force = f->nonNegative("N");
+    }
+    if (auto c = ground.optional("joint_clearance")) {
+      if (!task.isSequence())
+        c->fail("a sequence's joints over the ground: needs two or more phases");
+      task.joint_clearance = c->nonNegative("m");
     }
   }
   task.min_takeoff_velocity = map.numberOr("min_takeoff_velocity", 0.0, "m/s");

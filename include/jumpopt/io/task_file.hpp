@@ -35,7 +35,11 @@
 ///                                                # min_normal_force (phases only): the
 ///                                                # least normal force on each stance foot
 ///                                                # [N], >= 0, at every stance knot but its
-///                                                # lift-off knot; default 0
+///                                                # lift-off knot; default 0;
+///                                                # joint_clearance (phases only): the body
+///                                                # point and joints at least this high over
+///                                                # the base plane at every knot [m], >= 0;
+///                                                # default: no rows
 ///     torque_regularization: 0              # ε of a tie-break ε Σ c² on the torque
 ///                                                # coefficients (JumpTask; default 0: none)
 ///     continuous_torque: false                   # phases only: τ continuous across each

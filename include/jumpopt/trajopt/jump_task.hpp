@@ -317,6 +317,11 @@ struct JumpTask {
   /// free, which a touch-down a fraction of a millisecond off the plan's turns into a slip.
   /// Infinity: no bound.
   double touch_down_tangential_speed = kInfinity;
+  /// A sequence's body point and joints at least this high above the base ground's plane at
+  /// every knot [m] (sequence_joint_clearance.cpp): only feet may touch the ground, and a knee
+  /// the plan puts below it (a leg folded through the ground in a stance) or a few millimetres
+  /// above it at touch-down is a collision for the simulator. Empty: no rows.
+  std::optional<double> joint_clearance;
   /// Least normal velocity of the CoM at take-off (eq. 22 asks > 0) [m/s].
   double min_takeoff_velocity = 0.0;
   /// Width of the tanh that smooths the guides' Coulomb friction in stance [m/s].

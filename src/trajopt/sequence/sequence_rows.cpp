@@ -184,6 +184,7 @@ SequenceTerms sequenceTerms(const JumpTask& task, const SequenceLayout& layout) 
   addSequenceGoals(task, layout, out);
   addSequenceTorqueRegularization(task, layout, out);
   addSequenceTerrain(task, layout, out);
+  addJointClearance(task, layout, out);
   return out;
 }
 

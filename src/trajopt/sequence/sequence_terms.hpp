@@ -31,6 +31,9 @@ void addSequenceTorqueRegularization(const JumpTask& task, const SequenceLayout&
 /// Each landing foot's approach speed along its surface's normal, at least
 /// JumpTask::touch_down_speed (sequence_touch_down.cpp; none when it is 0).
 void addTouchDownSpeeds(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
+/// The body point and the joints at least JumpTask::joint_clearance above the base ground's
+/// plane at every knot (sequence_joint_clearance.cpp; none when it is empty).
+void addJointClearance(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
 /// The linear rows (sequence_rows.cpp): continuity, contact forces, motors, the objective.
 void addSequenceLinearRows(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
 

@@ -1,0 +1,74 @@
+// The joints' clearance over the ground (JumpTask::joint_clearance, issue 21): only feet may touch
+// the ground, so the body point and every joint stay at least a margin above the base ground's
+// plane at every knot. Without it the backflip's least-energy plan stood its right leg with the
+// knee 13 cm below the ground (the foot coming back up to it) through both stances; the
+// simulator arms its watch of a point that starts below the ground only once it is above, so the
+// push ran, and the knee, swinging back down for the landing, hit the ground 27 ms before the
+// planned touch-down (docs/method.md, "Contact sequences"). The margin is room for the tracking
+// run's deviation from the plan between knots.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "sequence_terms.hpp"
+
+namespace jumpopt::trajopt::detail {
+
+namespace {
+
+/// The signed distance of frame origins above the plane z = x tan β, n · p with
+/// n = (−sin β, cos β). u = (q).
+class JointClearance final : public TermOf<JointClearance> {
+ public:
+  JointClearance(TermShape shape, std::vector<int> frames, double slope)
+      : TermOf(std::move(shape)), frames_(std::move(frames)), slope_(slope) {}
+
+  template <class S>
+  void compute(Evaluation<S>& e, const S* u, S* f, S* /*G*/) const {
+    const ModelTpl<S>& model = e.model();
+    const int n = model.dof();
+    const auto kin =
+        forwardKinematics(model, segment(u, 0, n), DofVector<S>(DofVector<S>::Zero(n)));
+    const double sb = std::sin(slope_), cb = std::cos(slope_);
+    for (std::size_t i = 0; i < frames_.size(); ++i)
+      f[i] = -sb * kin.origin(0, frames_[i]) + cb * kin.origin(1, frames_[i]);
+  }
+
+ private:
+  std::vector<int> frames_;
+  double slope_ = 0.0;
+};
+
+/// The body (frame 0) and each joint's frame, but a joint at the body point (a hip on the body's
+/// origin): its row would repeat the body's, and two identical active rows have no unique
+/// multipliers.
+std::vector<int> clearanceFrames(const Model& model) {
+  std::vector<int> frames{0};
+  for (int frame = 1; frame < model.frameCount(); ++frame) {
+    const Joint<double>& joint = model.joints[frame - 1];
+    if (joint.parent_frame != 0 || !joint.position.isZero()) frames.push_back(frame);
+  }
+  return frames;
+}
+
+std::string frameName(const Model& model, int frame) {
+  return frame == 0 ? std::string("body") : model.joints[frame - 1].name;
+}
+
+}  // namespace
+
+void addJointClearance(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
+  if (!task.joint_clearance) return;
+  const std::vector<int> frames = clearanceFrames(task.model);
+  for (int k = 0; k < layout.knots().totalKnots(); ++k) {
+    TermShape shape;
+    for (int frame : frames)
+      shape.rows.push_back(
+          out.rows.add("joint_clearance[" + std::to_string(k) + "]." + frameName(task.model, frame),
+                       *task.joint_clearance, kInfinity));
+    for (int i = 0; i < layout.dof(); ++i) shape.nonlinear.push_back(layout.q(k, i));
+    out.terms.push_back(std::make_unique<JointClearance>(std::move(shape), frames, task.slope));
+  }
+}
+
+}  // namespace jumpopt::trajopt::detail
