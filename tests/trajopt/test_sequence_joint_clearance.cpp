@@ -41,7 +41,8 @@ std::map<std::string, double> rowsStartingWith(const std::map<std::string, doubl
 
 // The rows are the body point's and the knees' signed distance to the plane z = x tan β at
 // every knot, on flat ground and on a 10° slope; the biped's hips sit on the body point, so
-// they share its row (three rows a knot, not five). Bounded below by the margin. Rounding only:
+// they share its row (three rows a knot, not five), and a phase's first knot after a boundary
+// shares the q of the knot before it (none there). Bounded below by the margin. Rounding only:
 // 1e-12 on heights of ~0.1 m.
 TEST(SequenceJointClearance, RowsAreTheJointsHeightsAboveTheGroundAtEveryKnot) {
   for (const double beta : {0.0, 10.0 * M_PI / 180.0}) {
@@ -51,12 +52,19 @@ TEST(SequenceJointClearance, RowsAreTheJointsHeightsAboveTheGroundAtEveryKnot) {
     const Eigen::VectorXd x = problem.guess();
     const std::map<std::string, double> rows =
         rowsStartingWith(test::rowsByName(problem, x), "joint_clearance[");
-    const int knots = PhaseKnots(task.phases).totalKnots();
-    ASSERT_EQ(rows.size(), 3u * knots);
+    const PhaseKnots phase_knots(task.phases);
+    const int knots = phase_knots.totalKnots();
+    const int boundaries = static_cast<int>(task.phases.size()) - 1;
+    ASSERT_EQ(rows.size(), 3u * (knots - boundaries));
     const SequencePlan plan = problem.plan(x);
     const Model& model = task.model;
     const Vec2<double> normal(-std::sin(beta), std::cos(beta));
     for (int k = 0; k < knots; ++k) {
+      const int phase = phase_knots.phaseOf(k);
+      if (phase > 0 && k == phase_knots.firstKnot(phase)) {
+        EXPECT_EQ(rows.count("joint_clearance[" + std::to_string(k) + "].body"), 0u) << k;
+        continue;
+      }
       const auto kin = forwardKinematics(model, DofVector<double>(plan.q.row(k).transpose()),
                                          DofVector<double>::Zero(model.dof()));
       const std::string at = "joint_clearance[" + std::to_string(k) + "].";

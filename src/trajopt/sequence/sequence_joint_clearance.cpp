@@ -61,6 +61,10 @@ void addJointClearance(const JumpTask& task, const SequenceLayout& layout, Seque
   if (!task.joint_clearance) return;
   const std::vector<int> frames = clearanceFrames(task.model);
   for (int k = 0; k < layout.knots().totalKnots(); ++k) {
+    // A phase's first knot after a boundary has the q of the one before it (continuity_q):
+    // its rows would repeat theirs.
+    const int phase = layout.knots().phaseOf(k);
+    if (phase > 0 && k == layout.knots().firstKnot(phase)) continue;
     TermShape shape;
     for (int frame : frames)
       shape.rows.push_back(
