@@ -21,6 +21,13 @@
 # torque continuous across lift-off and touch-down (with a step, the front foot, still down when
 # the flight's torque began, was pressed into the ground and slipped). The neighbours of these
 # values (bench/README.md, "The backflip") slip in the push or at lift-off.
+#
+# Not confirmed: this plan stands the right leg (its foot 8 cm behind the hips, its knee bending
+# one way) with the knee 13 cm below the ground through the push and lands with it 8.7 cm below;
+# the simulator stops the tracking run when the knee, swinging down for the landing, crosses the
+# ground at 0.492 s. ground.joint_clearance keeps every joint above the ground, but with it (and
+# a start that allows it) the NLP stalls on the flight's first-knot foot clearance rows
+# (docs/method.md, "The joints above the ground"), so the file does not use it yet.
 robot: ../../robots/biped.yaml
 phases:
   - {name: push, contacts: [left_foot, right_foot], duration: {min: 0.12, max: 0.4, initial: 0.2},

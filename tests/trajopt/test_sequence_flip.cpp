@@ -48,9 +48,10 @@ TEST(SequenceFlipGuess, TheHeldGuessTurnsThroughTheFlightAndLandsTurned) {
 // "The backflip (issue 21, flip)"), then two simulations. Disabled: the plan solves but the
 // simulator does not confirm it yet. With the least normal force, the wider cone, 12 push knots
 // and a continuous torque the tracking run holds the push and lifts off, but the right knee
-// reaches the ground 27 ms before the planned touch-down (docs/method.md, "Contact sequences");
-// a failing long test would only stall the stage. Run it with --gtest_also_run_disabled_tests:
-// it fails at the verdict.
+// reaches the ground 27 ms before the planned touch-down: the plan holds that knee below the
+// ground in both stances (docs/method.md, "The joints above the ground"); a failing long test
+// would only stall the stage. Run it with --gtest_also_run_disabled_tests: it fails at the
+// joints' heights and at the verdict.
 TEST(SequenceFlipLong, DISABLED_TheBackflipExampleIsConfirmedWithTracking) {
   const TaskFile file = loadTaskFile(kBackflip);
   // As `jumpopt solve` runs it (study::sequenceSolveOptions): the task file's IPOPT options
@@ -75,6 +76,15 @@ TEST(SequenceFlipLong, DISABLED_TheBackflipExampleIsConfirmedWithTracking) {
   const int last = knots.totalKnots() - 1;
   EXPECT_NEAR(r.plan.q(knots.lastKnot(1), ia) - r.plan.q(knots.firstKnot(1), ia), -kTurn, 1e-6);
   EXPECT_NEAR(r.plan.q(last, ia) - r.plan.q(0, ia), -kTurn, 5.0 * std::numbers::pi / 180.0);
+
+  // Only feet touch the ground: the body point and every joint above it at every knot (the
+  // plan on main holds the right knee 13 cm below it in the push). 1e-6: IPOPT's tolerance.
+  for (int k = 0; k <= last; ++k) {
+    const auto kin = forwardKinematics(task.model, DofVector<double>(r.plan.q.row(k).transpose()),
+                                       DofVector<double>::Zero(task.model.dof()));
+    for (int frame = 0; frame < task.model.frameCount(); ++frame)
+      EXPECT_GT(kin.origin(1, frame), -1e-6) << "knot " << k << ", frame " << frame;
+  }
 
   // The simulator's verdict with tracking, and the issue's facts behind it.
   EXPECT_EQ(r.verification, VerificationStatus::Verified) << r.verification_reason;
