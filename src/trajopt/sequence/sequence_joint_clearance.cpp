@@ -4,8 +4,9 @@
 // knee 13 cm below the ground (the foot coming back up to it) through both stances; the
 // simulator arms its watch of a point that starts below the ground only once it is above, so the
 // push ran, and the knee, swinging back down for the landing, hit the ground 27 ms before the
-// planned touch-down (docs/method.md, "Contact sequences"). The margin is room for the tracking
-// run's deviation from the plan between knots.
+// planned touch-down. The margin is room for the tracking run's deviation from the plan between
+// knots. docs/method.md, "The joints above the ground", says why the backflip does not use it
+// yet.
 #include <cmath>
 #include <string>
 #include <vector>
