@@ -8,6 +8,8 @@
 /// |τ| ≤ b (ω_max − γ |θ̇|), b = γ τ_max / (ω_max − ω_c). Controllers must not allocate: they are
 /// called at every stage of every integration step.
 
+#include <cassert>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -30,6 +32,38 @@ ActuatorVector<double> motorTorqueLimits(const Model& model, const DofVector<dou
 ActuatorVector<double> clampToMotors(const Model& model, const ActuatorVector<double>& tau,
                                      const DofVector<double>& qd);
 
+/// The feet in stance, as the simulator sees them: bit f for foot f (Model::feet's order). One
+/// word, so that the simulator can hand it to a controller at every evaluation without
+/// allocating.
+class FootSet {
+ public:
+  /// Feet a set can hold (indices 0 .. kCapacity - 1).
+  static constexpr int kCapacity = 32;
+  /// No foot down: a flight.
+  constexpr FootSet() = default;
+  /// The set of `feet` (indices into Model::feet, each below kCapacity).
+  template <class Feet>
+  static FootSet of(const Feet& feet) {
+    FootSet out;
+    for (const int foot : feet) out.insert(foot);
+    return out;
+  }
+  FootSet& insert(int foot) {
+    assert(foot >= 0 && foot < kCapacity);
+    bits_ |= std::uint32_t{1} << foot;
+    return *this;
+  }
+  constexpr bool contains(int foot) const {
+    return foot >= 0 && foot < kCapacity && ((bits_ >> foot) & 1U) != 0;
+  }
+  constexpr bool empty() const { return bits_ == 0; }
+  constexpr std::uint32_t bits() const { return bits_; }
+  friend constexpr bool operator==(FootSet, FootSet) = default;
+
+ private:
+  std::uint32_t bits_ = 0;
+};
+
 class Controller {
  public:
   virtual ~Controller() = default;
@@ -45,6 +79,19 @@ class Controller {
   /// depend on the state (the motor clamp) are not breaks.
   virtual double nextBreak(double /*phase_time*/) const {
     return std::numeric_limits<double>::infinity();
+  }
+  /// The torque request told which feet are down: the simulator calls this one, with the current
+  /// phase's stance feet (empty in flight), as a robot's controller knows its contact sensors.
+  /// A law that switches on contact detection rather than on the clock overrides it (and
+  /// contactNextBreak); the default ignores the feet and asks torque().
+  virtual ActuatorVector<double> contactTorque(double phase_time, const State& state,
+                                               FootSet /*feet_down*/) const {
+    return torque(phase_time, state);
+  }
+  /// nextBreak() of contactTorque() with these feet down (the simulator's step ends there); the
+  /// default is nextBreak().
+  virtual double contactNextBreak(double phase_time, FootSet /*feet_down*/) const {
+    return nextBreak(phase_time);
   }
 };
 
