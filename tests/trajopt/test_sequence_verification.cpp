@@ -412,10 +412,10 @@ class ClockLaw final : public sim::Controller {
   double nextBreak(double time) const override { return time + 1.0; }
 };
 
-// Push [0, 0.1], flight [0.1, 0.3], landing [0.3, 0.5]: each view applies the plan's law where
-// the plan's phase is of its kind, and where it is not, the law of the nearer boundary's side of
-// its kind (a touch-down before the plan's meets the landing's first knot, a late lift-off the
-// push's last: just before the boundary, whose two knots share its time).
+// Push [0, 0.1], flight [0.1, 0.3], landing [0.3, 0.5]: with the plan's feet down the view
+// applies the plan's law, and elsewhere the law of the nearer boundary's side with those feet
+// (a touch-down before the plan's meets the landing's first knot, a late lift-off the push's
+// last: just before the boundary, whose two knots share its time).
 TEST(SequenceContactView, EachKindOfPhaseMeetsItsOwnSideOfABoundary) {
   JumpTask task;
   task.phases.resize(3);
@@ -424,27 +424,79 @@ TEST(SequenceContactView, EachKindOfPhaseMeetsItsOwnSideOfABoundary) {
   SequencePlan plan;
   plan.durations = {0.1, 0.2, 0.2};
   const ClockLaw law;
-  const detail::ContactView stance(law, task, plan, true), flight(law, task, plan, false);
+  const detail::ContactView view(law, task, plan);
   const sim::State any;
-  const auto at = [&](const detail::ContactView& view, double t) { return view.torque(t, any)[0]; };
-  EXPECT_EQ(at(stance, 0.05), 0.05);
-  EXPECT_EQ(at(stance, 0.4), 0.4);
-  EXPECT_EQ(at(stance, 0.6), 0.6);  // held after the plan's end, as the law is
+  const sim::FootSet down = sim::FootSet().insert(0), up;
+  const auto at = [&](sim::FootSet feet, double t) { return view.contactTorque(t, any, feet)[0]; };
+  EXPECT_EQ(at(down, 0.05), 0.05);
+  EXPECT_EQ(at(down, 0.4), 0.4);
+  EXPECT_EQ(at(down, 0.6), 0.6);  // held after the plan's end, as the law is
   // Still in stance after the planned lift-off: the push's last knot, not the flight's first.
-  EXPECT_LT(at(stance, 0.1), 0.1);
-  EXPECT_NEAR(at(stance, 0.15), 0.1, 1e-8);
+  EXPECT_LT(at(down, 0.1), 0.1);
+  EXPECT_NEAR(at(down, 0.15), 0.1, 1e-8);
   // Down before the planned touch-down: the landing's first knot.
-  EXPECT_DOUBLE_EQ(at(stance, 0.25), 0.3);  // the spans are sums of durations
-  EXPECT_DOUBLE_EQ(at(stance, 0.3), 0.3);
-  EXPECT_EQ(at(flight, 0.2), 0.2);
-  EXPECT_EQ(at(flight, 0.05), 0.1);          // off before the planned lift-off: the flight's first
-  EXPECT_NEAR(at(flight, 0.33), 0.3, 1e-8);  // still in the air: the flight's last knot
-  EXPECT_LT(at(flight, 0.33), 0.3);
+  EXPECT_DOUBLE_EQ(at(down, 0.25), 0.3);  // the spans are sums of durations
+  EXPECT_DOUBLE_EQ(at(down, 0.3), 0.3);
+  EXPECT_EQ(at(up, 0.2), 0.2);
+  EXPECT_EQ(at(up, 0.05), 0.1);          // off before the planned lift-off: the flight's first
+  EXPECT_NEAR(at(up, 0.33), 0.3, 1e-8);  // still in the air: the flight's last knot
+  EXPECT_LT(at(up, 0.33), 0.3);
+  EXPECT_EQ(view.torque(0.33, any)[0], 0.33);  // told no feet: the plan's clock
   // Integration steps end where the view's law is not smooth: the mid-phase switch and the
   // boundaries, and the law's own breaks in its phases.
-  EXPECT_EQ(stance.nextBreak(0.12), 0.2);
-  EXPECT_DOUBLE_EQ(stance.nextBreak(0.2), 0.3);
-  EXPECT_EQ(stance.nextBreak(0.05), 0.1);
+  EXPECT_EQ(view.contactNextBreak(0.12, down), 0.2);
+  EXPECT_DOUBLE_EQ(view.contactNextBreak(0.2, down), 0.3);
+  EXPECT_EQ(view.contactNextBreak(0.05, down), 0.1);
+}
+
+// The quadruped's sequence: crouch on four feet [0, 0.2], rear push [0.2, 0.3], flight
+// [0.3, 0.5], front landing [0.5, 0.6], settle on four feet [0.6, 0.9]. The law for the feet
+// actually down is that of the nearest phase with exactly those feet, not of the plan's phase
+// of the same kind (the rear push's law, computed for the rear pair alone, would load a front
+// foot still down past the crouch's end outside its cone).
+TEST(SequenceContactView, TheFeetDownChooseThePhaseWithThoseFeet) {
+  JumpTask task;
+  task.phases.resize(5);
+  task.phases[0].contacts = {0, 1, 2, 3};
+  task.phases[1].contacts = {2, 3};
+  task.phases[3].contacts = {0, 1};
+  task.phases[4].contacts = {0, 1, 2, 3};
+  SequencePlan plan;
+  plan.durations = {0.2, 0.1, 0.2, 0.1, 0.3};
+  const ClockLaw law;
+  const detail::ContactView view(law, task, plan);
+  const sim::State any;
+  const auto feet = [](std::vector<int> f) { return sim::FootSet::of(f); };
+  const auto at = [&](sim::FootSet down, double t) { return view.contactTorque(t, any, down)[0]; };
+  const sim::FootSet all = feet({0, 1, 2, 3}), rear = feet({2, 3}), front = feet({0, 1});
+  // The front pair still down after the crouch's planned end: the crouch's last knot.
+  EXPECT_NEAR(at(all, 0.22), 0.2, 1e-8);
+  EXPECT_LT(at(all, 0.22), 0.2);
+  EXPECT_NEAR(at(all, 0.35), 0.2, 1e-8);    // nearer the crouch's end than the settle's start
+  EXPECT_DOUBLE_EQ(at(all, 0.45), 0.6);     // and from the middle on, the settle's first knot
+  EXPECT_DOUBLE_EQ(at(all, 0.55), 0.6);     // the rear pair down early
+  EXPECT_EQ(at(rear, 0.25), 0.25);          // the plan's own feet
+  EXPECT_NEAR(at(rear, 0.32), 0.3, 1e-8);   // the rear pair still down in the planned flight
+  EXPECT_DOUBLE_EQ(at(front, 0.45), 0.5);   // the front pair down early
+  EXPECT_NEAR(at(front, 0.62), 0.6, 1e-8);  // the rear pair late: the front landing's last knot
+  // A set no phase has (one front foot down): the nearest stance, the plan's own in a stance.
+  EXPECT_EQ(at(feet({0}), 0.55), 0.55);
+  EXPECT_DOUBLE_EQ(at(feet({0}), 0.45), 0.5);
+  EXPECT_NEAR(at(feet({0}), 0.32), 0.3, 1e-8);
+  EXPECT_EQ(at(sim::FootSet(), 0.4), 0.4);
+  // The breaks: the middle between the crouch's end and the settle's start (0.4), the ends of
+  // the spans the view passes through, the law's own breaks where it follows the plan.
+  EXPECT_DOUBLE_EQ(view.contactNextBreak(0.22, all), 0.3);
+  EXPECT_DOUBLE_EQ(view.contactNextBreak(0.35, all), 0.4);
+  EXPECT_DOUBLE_EQ(view.contactNextBreak(0.45, all), 0.5);
+  EXPECT_EQ(view.contactNextBreak(0.1, all), 0.2);
+  EXPECT_DOUBLE_EQ(view.contactNextBreak(0.7, all), 1.7);  // the law's: time + 1
+  // Between a time and its next break the view's plan time is one value.
+  for (double t : {0.21, 0.31, 0.36, 0.41, 0.52}) {
+    const double next = view.contactNextBreak(t, all);
+    EXPECT_EQ(at(all, t), at(all, 0.5 * (t + next))) << t;
+    EXPECT_EQ(at(all, t), at(all, next - 1e-6)) << t;
+  }
 }
 
 }  // namespace

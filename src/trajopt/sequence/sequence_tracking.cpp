@@ -13,47 +13,77 @@ constexpr double kBeforeBoundary = 1e-9;
 
 }  // namespace
 
-ContactView::ContactView(const sim::Controller& law, const JumpTask& task, const SequencePlan& plan,
-                         bool stance)
-    : law_(&law), stance_(stance) {
+ContactView::ContactView(const sim::Controller& law, const JumpTask& task, const SequencePlan& plan)
+    : law_(&law) {
   double start = 0.0;
   for (std::size_t p = 0; p < plan.durations.size(); ++p) {
-    const bool flight = task.phases[p].contacts.empty();
-    spans_.push_back({start, start + plan.durations[p], flight != stance});
+    spans_.push_back({start, start + plan.durations[p], sim::FootSet::of(task.phases[p].contacts)});
     start += plan.durations[p];
   }
+  if (!spans_.empty()) spans_.back().end = std::numeric_limits<double>::infinity();
 }
 
-double ContactView::planTime(double time) const {
-  for (std::size_t p = 0; p < spans_.size(); ++p) {
-    const Span& span = spans_[p];
-    if (span.own || time < span.start || time > span.end) continue;
-    const bool has_before = p > 0 && spans_[p - 1].own;
-    const bool has_after = p + 1 < spans_.size() && spans_[p + 1].own;
-    const bool nearer_start = time < 0.5 * (span.start + span.end);
-    if (has_before && (nearer_start || !has_after)) return span.start - kBeforeBoundary;
-    if (has_after) return span.end;
-    return time;  // no phase of this kind beside it: the plan's own law
-  }
-  return time;
+int ContactView::spanAt(double time) const {
+  const auto it = std::find_if(spans_.begin(), spans_.end(),
+                               [time](const Span& span) { return time < span.end; });
+  return static_cast<int>(it - spans_.begin());
+}
+
+ContactView::Neighbours ContactView::neighbours(int here, sim::FootSet feet_down) const {
+  const bool exact = std::any_of(spans_.begin(), spans_.end(),
+                                 [feet_down](const Span& span) { return span.feet == feet_down; });
+  const auto candidate = [&](const Span& span) {
+    return exact ? span.feet == feet_down : span.feet.empty() == feet_down.empty();
+  };
+  Neighbours out;
+  out.here = candidate(spans_[here]);
+  for (int p = here - 1; p >= 0 && out.before < 0; --p)
+    if (candidate(spans_[p])) out.before = p;
+  for (int p = here + 1; p < static_cast<int>(spans_.size()) && out.after < 0; ++p)
+    if (candidate(spans_[p])) out.after = p;
+  return out;
+}
+
+double ContactView::planTime(double time, sim::FootSet feet_down) const {
+  if (spans_.empty()) return time;
+  const int here = spanAt(time);
+  const Neighbours n = neighbours(here, feet_down);
+  if (n.here || (n.before < 0 && n.after < 0)) return time;
+  const double before = n.before < 0 ? 0.0 : spans_[n.before].end;
+  const double after = n.after < 0 ? 0.0 : spans_[n.after].start;
+  // Nearer the earlier phase's end: its last knot; from the middle on, the later one's first.
+  if (n.after < 0 || (n.before >= 0 && time < 0.5 * (before + after)))
+    return before - kBeforeBoundary;
+  return after;
 }
 
 ActuatorVector<double> ContactView::torque(double time, const sim::State& state) const {
-  return law_->torque(planTime(time), state);
+  return law_->torque(time, state);
 }
 
-std::string ContactView::describe() const {
-  return law_->describe() + (stance_ ? ", stance phases by contact" : ", flights by contact");
+ActuatorVector<double> ContactView::contactTorque(double time, const sim::State& state,
+                                                  sim::FootSet feet_down) const {
+  return law_->torque(planTime(time, feet_down), state);
 }
 
-double ContactView::nextBreak(double time) const {
-  for (const Span& span : spans_) {
-    if (time < span.start || time >= span.end) continue;
-    if (span.own) return std::min(law_->nextBreak(time), span.end);
-    const double middle = 0.5 * (span.start + span.end);
-    return time < middle ? middle : span.end;
+std::string ContactView::describe() const { return law_->describe() + ", phases by contact set"; }
+
+double ContactView::nextBreak(double time) const { return law_->nextBreak(time); }
+
+double ContactView::contactNextBreak(double time, sim::FootSet feet_down) const {
+  if (spans_.empty()) return law_->nextBreak(time);
+  const int here = spanAt(time);
+  const Neighbours n = neighbours(here, feet_down);
+  // In a span of its own law the view follows the plan's clock; elsewhere it holds one time,
+  // until the middle between the two phases it chooses from, or until the span ends (where
+  // the view's choice is made anew).
+  const double end = spans_[here].end;
+  if (n.here || (n.before < 0 && n.after < 0)) return std::min(law_->nextBreak(time), end);
+  if (n.before >= 0 && n.after >= 0) {
+    const double middle = 0.5 * (spans_[n.before].end + spans_[n.after].start);
+    if (time < middle) return std::min(middle, end);
   }
-  return law_->nextBreak(time);
+  return end;
 }
 
 }  // namespace jumpopt::trajopt::detail

@@ -1,8 +1,7 @@
 #pragma once
-// The tracking controller's view of a sequence plan by contact (internal; issue 21): what a
+// The tracking controller's view of a sequence plan by contact set (internal; issue 21): what a
 // robot's controller does when it switches its phase on contact detection rather than on the
 // clock.
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,32 +11,49 @@
 
 namespace jumpopt::trajopt::detail {
 
-/// `plan`'s control law seen from one kind of phase (stance or flight): at a time the plan
-/// spends in a phase of the other kind, the law of the nearest boundary's side of this kind.
-/// A simulated touch-down 20 µs before the plan's then meets the landing's reference, not the
-/// flight's last one (whose joint rates, a leg swung at 40 rad/s into the landing, the PD would
-/// drive into the stance for those 20 µs, tipping the foot's force out of its cone at the
-/// instant the stance starts), and a late one keeps the flight's.
+/// `plan`'s control law seen by the feet that are down. At a time the plan spends in a phase
+/// whose contacts are the feet down, the plan's law at that time. Otherwise the law of the
+/// nearest (in time) plan phase with exactly those feet, just inside its nearest boundary: a
+/// simulated touch-down 20 µs before the plan's meets the landing's first knot, not the flight's
+/// last one (whose joint rates, a leg swung at 40 rad/s into the landing, the PD would drive
+/// into the stance, tipping the foot's force out of its cone), and a front pair still down after
+/// the planned end of a four-foot crouch keeps the crouch's last knot rather than the rear push's
+/// law, computed for the rear pair alone. A set no phase has (two feet landing microseconds
+/// apart, one of them first) takes the nearest phase of its kind instead (stance or flight),
+/// the plan's own law if it is in one: of the laws the plan has, those were computed for feet
+/// on the ground (or none), and the plan's clock keeps the reference in step.
 class ContactView final : public sim::Controller {
  public:
   /// `law`: the plan's torque law in the sequence's time (not owned; outlives this view).
-  /// `stance`: the view of the stance phases (else of the flights).
-  ContactView(const sim::Controller& law, const JumpTask& task, const SequencePlan& plan,
-              bool stance);
+  ContactView(const sim::Controller& law, const JumpTask& task, const SequencePlan& plan);
+  /// The plan's law by the clock (no feet known).
   ActuatorVector<double> torque(double time, const sim::State& state) const override;
+  ActuatorVector<double> contactTorque(double time, const sim::State& state,
+                                       sim::FootSet feet_down) const override;
   std::string describe() const override;
   double nextBreak(double time) const override;
-  /// The time of the plan whose law this view applies at `time`.
-  double planTime(double time) const;
+  /// Where planTime(·, feet_down) jumps (a switch between two phases' boundaries, a phase's
+  /// end) or the law's next break in a phase it follows.
+  double contactNextBreak(double time, sim::FootSet feet_down) const override;
+  /// The time of the plan whose law this view applies at `time` with `feet_down`.
+  double planTime(double time, sim::FootSet feet_down) const;
 
  private:
   struct Span {
-    double start = 0.0, end = 0.0;
-    bool own = true;  ///< a phase of this view's kind
+    double start = 0.0, end = 0.0;  ///< the last span's end is +infinity (the hold after it)
+    sim::FootSet feet;              ///< the phase's contacts
   };
+  /// The phases whose law the view may take with `feet_down` (those with exactly these feet, or
+  /// if there is none, those of its kind) and the nearest of them before and after `here`.
+  struct Neighbours {
+    bool here = false;  ///< the span at the time is one of them
+    int before = -1, after = -1;
+  };
+  int spanAt(double time) const;
+  Neighbours neighbours(int here, sim::FootSet feet_down) const;
+
   const sim::Controller* law_;
   std::vector<Span> spans_;  ///< the plan's phases in time order, from t = 0
-  bool stance_ = true;
 };
 
 }  // namespace jumpopt::trajopt::detail

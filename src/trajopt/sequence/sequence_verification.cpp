@@ -118,7 +118,8 @@ FinalStance finalStance(const JumpTask& task, const sim::SimulationResult& s,
   out.max_speed = end.end.qd.cwiseAbs().maxCoeff();
   // The controller's clock is the run's (no restarts), so its request at the end is the one
   // the motors had to meet there.
-  const ActuatorVector<double> request = controller.torque(end.end_time, end.end);
+  const ActuatorVector<double> request =
+      controller.contactTorque(end.end_time, end.end, sim::FootSet::of(end.stance_feet));
   const ActuatorVector<double> given = sim::clampToMotors(task.model, request, end.end.qd);
   out.torque_within_motors =
       ((request - given).cwiseAbs().array() <= 1e-9 * (1.0 + request.cwiseAbs().array())).all();
@@ -195,14 +196,13 @@ SequenceVerification verifySequence(const JumpTask& task, const SequencePlan& pl
   // Open loop: the plan's torque by the clock, in flight and in stance alike.
   const std::unique_ptr<sim::Controller> open_loop = sequenceTorque(plan);
   out.open_loop = simulateRun(task, plan, options, *open_loop, *open_loop, "open loop");
-  // Tracking: the plan's torque and joint reference, each kind of phase seen by contact, as a
+  // Tracking: the plan's torque and joint reference, its phases seen by the feet down, as a
   // robot's controller switches on contact detection (sequence_tracking.hpp says why).
   const sim::PlanTracking tracking(model, sequenceTorque(plan), runTimes(plan),
                                    jointRows(model, plan.q), jointRows(model, plan.qd), out.kp,
                                    out.kd);
-  const detail::ContactView in_stance(tracking, task, plan, true);
-  const detail::ContactView in_flight(tracking, task, plan, false);
-  out.tracking = simulateRun(task, plan, options, in_stance, in_flight, "tracking");
+  const detail::ContactView by_contact(tracking, task, plan);
+  out.tracking = simulateRun(task, plan, options, by_contact, by_contact, "tracking");
   out.status = out.tracking.verdict.status;
   out.reason = out.tracking.verdict.reason;
   return out;
