@@ -17,12 +17,16 @@ terrain:
 # plan walked the body up slowly (0.1 s of flight) between knots 0.1 s apart. The crouch ends
 # level (rotation 0): free, it pitched the body 53 deg nose-up on all four feet. Eight knots on
 # the rear push: with five (44 ms apart) a rear foot slipped in the tracked push at 48 N.
+# Fourteen on the flight (18 ms apart): the clearance rows hold at the knots only, and with five
+# the tracked front a foot, swinging up, hit the box's riser 5 cm below its top between two
+# knots; with fourteen it still grazes the riser 7 mm below the top (bench/README.md, "The
+# quadruped with tracking by contact set").
 phases:
   - {name: crouch, contacts: [front_a_foot, front_b_foot, rear_a_foot, rear_b_foot],
      duration: {min: 0.1, max: 0.25, initial: 0.15}, knots: 5, rotation: 0 deg}
   - {name: rear_push, contacts: [rear_a_foot, rear_b_foot],
      duration: {min: 0.05, max: 0.2, initial: 0.1}, knots: 8}
-  - {name: flight, contacts: [], duration: {min: 0.15, max: 0.5, initial: 0.3}, knots: 5}
+  - {name: flight, contacts: [], duration: {min: 0.15, max: 0.5, initial: 0.3}, knots: 14}
   - {name: front_land, contacts: [front_a_foot, front_b_foot], surface: box,
      duration: {min: 0.05, max: 0.2, initial: 0.1}, knots: 5}
   - {name: settle, contacts: [front_a_foot, front_b_foot, rear_a_foot, rear_b_foot], surface: box,
@@ -51,6 +55,10 @@ seed_posture: {z: 0.22, front_a_hip: 0.2218, front_a_knee: 1.8443, front_b_hip: 
 # (`min_normal_force`, branch flip): room for the tracking controller's corrections. With the
 # margin 0.2 a front foot slipped 61 ms into the tracked crouch at 3.7 N.
 ground: {mu: 0.8, friction_margin: 0.35, min_normal_force: 3.0}
+# The torque continuous across each boundary: the crouch's last torque is the rear push's first.
+# With a step there (the rear b foot's force 59.7 N at the crouch's last knot, 3 N at the push's
+# first) the tracked rear b foot left its cone the instant the front pair lifted off, 1 ms late.
+continuous_torque: true
 # The monotone barrier: with mu_strategy adaptive IPOPT's barrier fell to 1e-11 within 40
 # iterations, the dual infeasibility at 1e12 (bench/README.md, "Sequences on terrain").
 solver: {tolerance: 1e-6, max_iterations: 3000, mu_strategy: monotone}

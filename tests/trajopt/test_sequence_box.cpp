@@ -19,9 +19,10 @@ namespace {
 
 const std::string kTasks = std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks";
 
-// Disabled until the example is confirmed: it solves (716 IPOPT iterations), and in the tracking
-// run the front a foot hits the box's riser at 0.444 s (bench/README.md, "The quadruped onto the
-// box, solved"); run it with --gtest_also_run_disabled_tests. Through the library as `jumpopt
+// Disabled until the example is confirmed: it solves (579 IPOPT iterations), every lift-off of
+// the tracking run is on time, and the front a foot then grazes the box's riser at 0.490 s,
+// 7 mm below its top (bench/README.md, "The quadruped with tracking by contact set"); run it
+// with --gtest_also_run_disabled_tests. Through the library as `jumpopt
 // solve` does: the task file's options and its default start (the held guess, its flight
 // carried onto the box by guessFlightAdvance), then the simulator's check with tracking.
 TEST(SequenceBoxLong, DISABLED_QuadrupedJumpsOntoTheBox) {
