@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 // Phase switching and contact: the plastic impact map, the projection onto a new phase's
 // constraints and its watches, touch-down with the feet that land together, and the history
@@ -67,6 +69,68 @@ bool solveStancePosture(const Model& model, const std::vector<int>& stance_feet,
 }  // namespace jumpopt::sim
 
 namespace jumpopt::sim::internal {
+
+namespace {
+
+/// Feet that reach the ground within this time of each other land in one impact [s]. A plan
+/// that lands two feet at one instant has them arrive microseconds apart in the simulator (8 µs
+/// for the biped over the keep-out box): no controller times its feet that finely, and a real
+/// foot's contact (tenths of a millimetre of compliance) lasts milliseconds, so the two
+/// arrivals are one impact. 0.1 ms moves a foot arriving at 3 m/s by 0.3 mm onto the ground, a
+/// sixtieth of the landing tolerance (docs/method.md, "The simulator").
+constexpr double kSameImpactWindow = 1e-4;
+
+/// Whether a foot `height` above the ground and moving `approach` along its normal (< 0: down)
+/// lands in the impact of a foot touching down now: on the ground (1e-9 m, the event location's
+/// reach) or reaching it within kSameImpactWindow at its approach speed.
+bool landsInSameImpact(double height, double approach) {
+  return approach < 0 && height <= std::max(1e-9, -approach * kSameImpactWindow);
+}
+
+/// The feet not in `stance` (the feet down and the one touching down) that land in its impact,
+/// each with its height above the ground.
+std::vector<std::pair<int, double>> feetLandingWith(const Model& model, const Ground& ground,
+                                                    const std::vector<int>& stance,
+                                                    const DofVector<double>& q,
+                                                    const DofVector<double>& qd) {
+  std::vector<std::pair<int, double>> joined;
+  const FrameKinematics<double> kin = forwardKinematics(model, q, qd);
+  for (int other = 0; other < static_cast<int>(model.feet.size()); ++other) {
+    if (std::count(stance.begin(), stance.end(), other)) continue;
+    const FramePoint<double> point = footPoint(model, other);
+    const double height = ground.heightAbove(pointPosition(kin, point));
+    if (landsInSameImpact(height, ground.normal().dot(pointVelocity(kin, point))))
+      joined.push_back({other, height});
+  }
+  return joined;
+}
+
+/// Moves the joints so that the `joined` feet above the ground are on it and the other feet of
+/// `stance` stay where they are; false (q unchanged) when none is above it or the posture's
+/// Newton does not converge: the foot is then held where it is, at most a window's travel up.
+bool placeOnGround(const Model& model, const Ground& ground, const std::vector<int>& stance,
+                   const std::vector<std::pair<int, double>>& joined, DofVector<double>& q) {
+  if (std::none_of(joined.begin(), joined.end(), [](const auto& j) { return j.second > 1e-9; }))
+    return false;
+  // heightAbove is the plane's signed distance without steps, the height over a top with them.
+  const Vec2<double> down =
+      ground.terrain.steps.empty() ? Vec2<double>(-ground.normal()) : Vec2<double>(0.0, -1.0);
+  const FrameKinematics<double> kin =
+      forwardKinematics(model, q, DofVector<double>::Zero(model.dof()));
+  std::vector<Vec2<double>> targets;
+  for (int foot : stance) {
+    Vec2<double> p = pointPosition(kin, footPoint(model, foot));
+    for (const auto& [other, height] : joined)
+      if (other == foot && height > 0) p += height * down;
+    targets.push_back(p);
+  }
+  DofVector<double> moved = q;
+  if (!solveStancePosture(model, stance, targets, moved)) return false;
+  q = moved;
+  return true;
+}
+
+}  // namespace
 
 void Run::startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, OdeState& x,
                      const std::vector<int>& just_lifted) {
@@ -241,7 +305,7 @@ bool Run::touchDown(int foot, double t, OdeState& x) {
   std::vector<int> stance = constraints_.stanceFeet();
   const bool from_flight = kind_ == PhaseKind::Flight;
   stance.push_back(foot);
-  const DofVector<double> q = x.head(n_);
+  DofVector<double> q = x.head(n_);
   const DofVector<double> qd_minus = x.segment(n_, n_);
   if (const std::string riser = riserHit(foot, x); !riser.empty()) {
     // The foot's height above the terrain jumped at a riser, not down to a top (terrain).
@@ -251,22 +315,19 @@ bool Run::touchDown(int foot, double t, OdeState& x) {
     return false;
   }
   result_.events.push_back({EventKind::TouchDown, t, foot, ""});
-  // Other feet on (or, within the event tolerance, below) the ground and approaching it land in
-  // the same impact: a symmetric landing puts two feet down at once.
-  {
-    const FrameKinematics<double> kin = forwardKinematics(model_, q, qd_minus);
-    for (int other = 0; other < static_cast<int>(model_.feet.size()); ++other) {
-      if (other == foot || constraints_.inStance(other)) continue;
-      const FramePoint<double> point = footPoint(model_, other);
-      const double height = options_.ground.heightAbove(pointPosition(kin, point));
-      const double approach = options_.ground.normal().dot(pointVelocity(kin, point));
-      if (height <= 1e-9 && approach < 0) {
-        stance.push_back(other);
-        result_.events.push_back({EventKind::TouchDown, t, other,
-                                  "together with foot '" + model_.feet[foot].name + "'"});
-      }
-    }
+  // Other feet approaching the ground and on it (or, within the event tolerance, below it) or
+  // reaching it within kSameImpactWindow land in the same impact: a symmetric landing puts two
+  // feet down at once. The ones still above it are moved onto it first.
+  const std::vector<std::pair<int, double>> joined =
+      feetLandingWith(model_, options_.ground, stance, q, qd_minus);
+  for (const auto& [other, height] : joined) {
+    stance.push_back(other);
+    std::ostringstream detail;
+    detail << "together with foot '" << model_.feet[foot].name << "'";
+    if (height > 1e-9) detail << ", moved " << height << " m onto the ground";
+    result_.events.push_back({EventKind::TouchDown, t, other, detail.str()});
   }
+  if (placeOnGround(model_, options_.ground, stance, joined, q)) x.head(n_) = q;
   // Plastic impact with every foot that stays down; a foot whose impulse or subsequent force
   // would have to pull on the ground is let go and the impact solved again without it.
   std::vector<int> released;
