@@ -317,6 +317,7 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
                                 "link_lengths",
                                 "torque_regularization",
                                 "continuous_torque",
+                                "flight_boundary_clearance",
                                 "motor_envelope",
                                 "phases",
                                 "terrain",
@@ -517,6 +518,10 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.continuous_torque = v->choice({"false", "true"}) == 1;
     if (task.continuous_torque && !task.isSequence())
       v->fail("the torque across a sequence's lift-offs and touch-downs: needs two or more phases");
+  }
+  if (auto v = map.optional("flight_boundary_clearance")) {
+    task.flight_boundary_clearance = v->choice({"false", "true"}) == 1;
+    if (!task.isSequence()) v->fail("a sequence's flight clearance rows: needs two or more phases");
   }
   if (auto v = map.optional("gait")) {
     const YamlMap gait =

@@ -40,6 +40,10 @@
 ///                                                # coefficients (JumpTask; default 0: none)
 ///     continuous_torque: false                   # phases only: τ continuous across each
 ///                                                # lift-off and touch-down
+///     flight_boundary_clearance: true            # phases only: false drops each foot's
+///                                                # clearance row at a flight's first knot
+///                                                # after its lift-off and last knot before
+///                                                # its touch-down (other rows hold it down)
 ///     motor_envelope: paper                      # paper (eq. 17, default) | robot: each
 ///                                                # motor's `braking`, as the simulator
 ///     min_takeoff_velocity: 0.0                  # eq. (22) [m/s]

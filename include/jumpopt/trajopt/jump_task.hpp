@@ -331,6 +331,13 @@ struct JumpTask {
   /// after the plan's, and a torque that steps at the planned time acts on the wrong contacts
   /// then (a push's last torque in the air, a flight's in stance: a slip at touch-down).
   bool continuous_torque = false;
+  /// A sequence's foot clearance row (foot above the ground) at a flight's first knot after the
+  /// foot lifts off and its last knot before it touches down, where the stance's and the
+  /// touch-down's rows already hold the foot on the ground. false drops them: active and
+  /// dependent on those rows, they left IPOPT's dual infeasibility stuck at 1e3-1e5 on the biped
+  /// over the keep-out box; the forward jump needs them (without them its optimum is one the
+  /// simulator contradicts), hence the default.
+  bool flight_boundary_clearance = true;
 
   int actuatorCount() const { return model.actuatorCount(); }
   bool hasFreeGearRatio() const;

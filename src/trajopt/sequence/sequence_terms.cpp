@@ -387,6 +387,29 @@ void addSequenceContactStarts(const JumpTask& task, const SequenceLayout& layout
       addTouchDown(task, layout, boundaries[b], static_cast<int>(b), out);
 }
 
+namespace {
+
+bool hasContact(const ContactPhase& phase, int foot) {
+  return std::find(phase.contacts.begin(), phase.contacts.end(), foot) != phase.contacts.end();
+}
+
+/// Whether knot k is a boundary knot at which `foot`, in the air in k's phase, is on the ground
+/// by other rows: the first knot after it lifts off (q is the stance's last knot, whose foot the
+/// stance rows hold down) or the last knot before it touches down (q is the touch-down knot's,
+/// whose row puts the foot on the ground). A clearance row there is active and linearly
+/// dependent on those rows, so neither multiplier is unique: on the biped over the keep-out box
+/// IPOPT's dual infeasibility stalled at 1e3-1e5 with pairs of nearly opposite multipliers of
+/// 1e5 (JumpTask::flight_boundary_clearance).
+bool footOnTheGroundByOtherRows(const JumpTask& task, const PhaseKnots& knots, int k, int foot) {
+  const int p = knots.phaseOf(k);
+  const bool lifted_off = p > 0 && k == knots.firstKnot(p) && hasContact(task.phases[p - 1], foot);
+  const bool touches_down =
+      p + 1 < knots.phaseCount() && k == knots.lastKnot(p) && hasContact(task.phases[p + 1], foot);
+  return lifted_off || touches_down;
+}
+
+}  // namespace
+
 void addSequenceClearance(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
   const Model& model = task.model;
   for (int k = 0; k < layout.knots().totalKnots(); ++k) {
@@ -394,7 +417,9 @@ void addSequenceClearance(const JumpTask& task, const SequenceLayout& layout, Se
     std::vector<int> airborne;
     TermShape shape;
     for (int foot = 0; foot < static_cast<int>(model.feet.size()); ++foot) {
-      if (std::find(phase.contacts.begin(), phase.contacts.end(), foot) != phase.contacts.end())
+      if (hasContact(phase, foot)) continue;
+      if (!task.flight_boundary_clearance &&
+          footOnTheGroundByOtherRows(task, layout.knots(), k, foot))
         continue;
       airborne.push_back(foot);
       shape.rows.push_back(
