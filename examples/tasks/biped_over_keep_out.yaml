@@ -4,16 +4,18 @@
 # of the box at every knot (the smooth clearance of docs/method.md, "Terrain, keep-out boxes and
 # landing targets"); the landing target holds the body's x at the end within 2 cm, and the
 # distance objective presses it to the target's far edge.
-# Not solved on main yet: 3000 iterations without converging. It solved (491 iterations) with
-# the flight's boundary knots' foot clearance rows dropped, which main does not merge because it
-# moves the forward jump to a plan the simulator contradicts (bench/README.md, "The biped over
-# the keep-out box").
+# flight_boundary_clearance: false drops each foot's clearance row at the flight's first and
+# last knots, where the push's and the touch-down's rows hold the foot on the ground: with them
+# (main's default, which the forward jump needs) IPOPT stalls here with opposite multipliers of
+# 1e5 (3000 iterations); without them it solves (491 iterations). The simulator with tracking
+# then lands both feet in one impact and contradicts the plan at that instant: the right foot's
+# force leaves the cone (bench/README.md, "The biped over the keep-out box").
 #
 # Changed from the first version (push >= 0.05 s, landing >= 0.1 s, the default friction margin
 # 0.05), which solved too with that change but whose plan slipped in the simulator's push (a foot at 3 N): the
 # push and landing stances last at least 0.12 s and 0.3 s, as the backflip's (both least
 # durations were active), and the plan's cone is mu (1 - 0.25) = 0.6 on the simulator's 0.8.
-# With these, on that branch, the tracking run lifted off and landed on time.
+# With these the tracking run lifts off and lands on time.
 robot: ../../robots/biped.yaml
 terrain:
   keep_out: [{name: hurdle, x: [0.25, 0.35], z: [0.0, 0.12]}]
@@ -36,3 +38,4 @@ seed_posture: {z: 0.22, left_hip: 0.3758, left_knee: 1.9431, right_hip: 0.8227,
                right_knee: 1.9431}
 ground: {mu: 0.8, friction_margin: 0.25}
 solver: {tolerance: 1e-6, max_iterations: 3000, mu_strategy: adaptive}
+flight_boundary_clearance: false
