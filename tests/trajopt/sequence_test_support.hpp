@@ -21,6 +21,18 @@
 
 namespace jumpopt::test {
 
+/// The two-DOF leg's `robot:` line, and the phases of a small forward jump of it (push, flight,
+/// landing, 5 knots each, the distance objective): the start of a task file for the readers'
+/// tests of the sequence-only keys.
+inline std::string legRobotLine() {
+  return "robot: " + std::string(JUMPOPT_SOURCE_DIR) + "/robots/two_dof_leg.yaml\n";
+}
+inline constexpr const char* kLegJumpPhases =
+    "phases:\n  - {contacts: [foot], duration: 0.1, knots: 5}\n"
+    "  - {contacts: [], duration: 0.2, knots: 5}\n"
+    "  - {contacts: [foot], duration: 0.1, knots: 5}\n"
+    "objective: {distance: 1}\n";
+
 /// As test_jump_problem's: central differences with a relative step of 1e-6 leave ≤ 1e-7 on rows
 /// of forces ~10 N and accelerations ~100 m/s²; a wrong term gives ≥ 1e-3.
 inline constexpr double kSequenceDerivativeTolerance = 1e-5;

@@ -100,12 +100,8 @@ TEST(SequenceJointClearance, DerivativesAreExact) {
 }
 
 TEST(SequenceJointClearance, FromTheTaskFileWithItsErrors) {
-  const std::string robot =
-      "robot: " + std::string(JUMPOPT_SOURCE_DIR) + "/robots/two_dof_leg.yaml\n";
-  const std::string phases = "phases:\n  - {contacts: [foot], duration: 0.1, knots: 5}\n"
-                             "  - {contacts: [], duration: 0.2, knots: 5}\n"
-                             "  - {contacts: [foot], duration: 0.1, knots: 5}\n"
-                             "objective: {distance: 1}\n";
+  const std::string robot = test::legRobotLine();
+  const std::string phases = test::kLegJumpPhases;
   const TaskFile file =
       parseTaskFile(robot + phases + "ground: {joint_clearance: 0.03}\n", "task.yaml", ".");
   ASSERT_TRUE(file.task.joint_clearance.has_value());

@@ -99,12 +99,8 @@ TEST(SequenceTouchDownSpeed, ThePlanLandsTheFootAsBounded) {
 }
 
 TEST(SequenceTouchDownSpeed, FromTheTaskFileWithItsErrors) {
-  const std::string robot =
-      "robot: " + std::string(JUMPOPT_SOURCE_DIR) + "/robots/two_dof_leg.yaml\n";
-  const std::string phases = "phases:\n  - {contacts: [foot], duration: 0.1, knots: 5}\n"
-                             "  - {contacts: [], duration: 0.2, knots: 5}\n"
-                             "  - {contacts: [foot], duration: 0.1, knots: 5}\n"
-                             "objective: {distance: 1}\n";
+  const std::string robot = test::legRobotLine();
+  const std::string phases = test::kLegJumpPhases;
   const TaskFile file = parseTaskFile(
       robot + phases + "ground: {mu: 1, touch_down_speed: 0.3, touch_down_tangential_speed: 0.1}\n",
       "task.yaml", ".");

@@ -27,9 +27,7 @@ class JointClearance final : public TermOf<JointClearance> {
   template <class S>
   void compute(Evaluation<S>& e, const S* u, S* f, S* /*G*/) const {
     const ModelTpl<S>& model = e.model();
-    const int n = model.dof();
-    const auto kin =
-        forwardKinematics(model, segment(u, 0, n), DofVector<S>(DofVector<S>::Zero(n)));
+    const auto kin = knotPositionKinematics(model, u);
     const double sb = std::sin(slope_), cb = std::cos(slope_);
     for (std::size_t i = 0; i < frames_.size(); ++i)
       f[i] = -sb * kin.origin(0, frames_[i]) + cb * kin.origin(1, frames_[i]);

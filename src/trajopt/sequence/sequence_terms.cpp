@@ -176,9 +176,7 @@ class FootClearance final : public TermOf<FootClearance> {
   template <class S>
   void compute(Evaluation<S>& e, const S* u, S* f, S* /*G*/) const {
     const ModelTpl<S>& model = e.model();
-    const int n = model.dof();
-    const auto kin =
-        forwardKinematics(model, segment(u, 0, n), DofVector<S>(DofVector<S>::Zero(n)));
+    const auto kin = knotPositionKinematics(model, u);
     for (std::size_t i = 0; i < feet_.size(); ++i) {
       const Vec2<S> p = pointPosition(kin, footPoint(model, feet_[i]));
       f[i] = p.y() - tan_slope_ * p.x();  // above the base ground's plane z = x tan β

@@ -11,6 +11,14 @@
 
 namespace jumpopt::trajopt::detail {
 
+/// The kinematics of a knot's positions, q = u[0, n), at zero velocity: the clearance terms read
+/// points only, and their jets then carry no velocity directions.
+template <class S>
+FrameKinematics<S> knotPositionKinematics(const ModelTpl<S>& model, const S* u) {
+  const int n = model.dof();
+  return forwardKinematics(model, segment(u, 0, n), DofVector<S>(DofVector<S>::Zero(n)));
+}
+
 /// The terms and rows of a sequence, in the order of its rows.
 struct SequenceTerms {
   TermList terms;

@@ -59,9 +59,7 @@ class ObstacleClearance final : public TermOf<ObstacleClearance> {
   void compute(Evaluation<S>& e, const S* u, S* f, S* /*G*/) const {
     using std::sqrt;
     const ModelTpl<S>& model = e.model();
-    const int n = model.dof();
-    const auto kin =
-        forwardKinematics(model, segment(u, 0, n), DofVector<S>(DofVector<S>::Zero(n)));
+    const auto kin = knotPositionKinematics(model, u);
     const double shift = 4.0 * width_;
     // The algebraic sigmoid: its derivative, 1 / (2 (1 + s²)^{3/2}), never rounds to zero, so
     // the evaluator's sparsity analysis (two generic points, exact zeros taken as structural)
@@ -97,9 +95,7 @@ class PointPosition final : public TermOf<PointPosition> {
   template <class S>
   void compute(Evaluation<S>& e, const S* u, S* f, S* /*G*/) const {
     const ModelTpl<S>& model = e.model();
-    const int n = model.dof();
-    const auto kin =
-        forwardKinematics(model, segment(u, 0, n), DofVector<S>(DofVector<S>::Zero(n)));
+    const auto kin = knotPositionKinematics(model, u);
     for (std::size_t i = 0; i < outputs_.size(); ++i) {
       const Vec2<S> p = positionOf(model, kin, outputs_[i].point);
       f[i] = outputs_[i].axis == 0 ? p.x() : p.y();
