@@ -158,8 +158,7 @@ const Evaluation& Run::evaluate(const OdeState& x, double t) const {
   const State s = unpack(x);
   e.kin = forwardKinematics(model_, s.q, s.qd);
   // The controller is told the phase's feet, as a robot's contact sensors would tell it.
-  const FootSet feet_down = FootSet::of(constraints_.stanceFeet());
-  e.tau = clampToMotors(model_, controller_->contactTorque(t - phase_start_, s, feet_down), s.qd);
+  e.tau = clampToMotors(model_, controller_->contactTorque(t - phase_start_, s, feet_down_), s.qd);
   e.friction = guideFrictionForces(model_, e.kin, constraints_);
   ConstraintVector<double> desired = ConstraintVector<double>::Zero(constraints_.size());
   if (options_.baumgarte_omega > 0 && constraints_.size() > 0) {
@@ -254,8 +253,7 @@ void Run::run(const State& initial, const std::vector<int>& initial_stance) {
       // A break within rounding of `now` is behind us (a step ended there, up to rounding).
       const double behind = 1e-12 + 16 * std::numeric_limits<double>::epsilon() * std::abs(now);
       const double next_break =
-          phase_start_ + controller_->contactNextBreak(now + behind - phase_start_,
-                                                       FootSet::of(constraints_.stanceFeet()));
+          phase_start_ + controller_->contactNextBreak(now + behind - phase_start_, feet_down_);
       resume_step = 0.0;
       if (next_break < now + step && next_break - now >= kBreakFraction * step) {
         resume_step = step;

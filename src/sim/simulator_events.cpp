@@ -226,10 +226,7 @@ std::string Run::stickingDetail(int foot, BodyAxis axis, double t, const OdeStat
   const State s = unpack(x);
   const FrameKinematics<double> kin = forwardKinematics(model_, s.q, s.qd);
   const ActuatorVector<double> tau =
-      clampToMotors(model_,
-                    controller_->contactTorque(t - phase_start_, s,
-                                               FootSet::of(constraints_.stanceFeet())),
-                    s.qd);
+      clampToMotors(model_, controller_->contactTorque(t - phase_start_, s, feet_down_), s.qd);
   DofVector<double> direction =
       DofVector<double>::Zero(n_);  // the rail's generalized force per newton
   double friction = 0.0;

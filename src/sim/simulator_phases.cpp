@@ -145,6 +145,7 @@ void Run::startPhase(PhaseKind kind, std::vector<int> stance_feet, double t, Ode
                               }),
                stuck_.end());
   constraints_ = ConstraintSet(model_, stance_feet, stuck_);
+  feet_down_ = FootSet::of(stance_feet);
   controller_ = kind == PhaseKind::Stance ? &stance_controller_ : &flight_controller_;
   // The controller's clock runs from the start of a stance (or a flight), not of each phase: a
   // foot that lifts off or lands while others stay down, or a rail that sticks, continues the

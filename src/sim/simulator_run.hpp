@@ -128,6 +128,7 @@ class Run {
   // the current phase
   PhaseKind kind_ = PhaseKind::Stance;
   ConstraintSet constraints_;
+  FootSet feet_down_;  ///< constraints_'s stance feet, as the controller is told them
   ConstraintVector<double> targets_;
   double phase_start_ = 0.0;  ///< when the current stance (or flight) began: the controller's t = 0
   bool phase_started_ = false;  ///< whether a phase has started (the first one sets the clock)
