@@ -99,6 +99,20 @@ TEST(SimulatorTerrain, FootEnteringAKeepOutBoxIsACollision) {
   EXPECT_NEAR(result.events.back().time, std::sqrt(2 * 0.15 / model.gravity), 1e-8);
 }
 
+TEST(SimulatorTerrain, JointStartingInsideTheGroundIsACollisionAtTheStart) {
+  // The hip 0.15 m up, the leg straight down: the knee starts 5 cm inside the ground. Its watch
+  // would arm only above the ground; the run must say so at t = 0, not fall on.
+  const Model model = test::paperLeg(false);
+  const ZeroTorque off(model);
+  const SimulationResult result =
+      simulate(model, fallingLeg(0.0, 0.15, 0.0), {}, off, off, touchdownOptions(Terrain{}));
+  EXPECT_EQ(result.status, SimulationStatus::Collided) << result.message;
+  EXPECT_NE(result.message.find("joint 'knee' starts 50 mm below the ground"), std::string::npos)
+      << result.message;
+  ASSERT_FALSE(result.events.empty());
+  EXPECT_EQ(result.events.back().time, 0.0);
+}
+
 TEST(SimulatorTerrain, StanceFootHasTheFrictionOfTheSurfaceItStandsOn) {
   // test_simulator's SlipIsReportedNotHidden on a platform: the foot far in front, pushing at
   // full torque, leaves a cone of μ = 0.05 at once. On a platform of μ = 0.05 it slips whatever

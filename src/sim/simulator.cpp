@@ -224,7 +224,7 @@ void Run::run(const State& initial, const std::vector<int>& initial_stance) {
   startPhase(initial_stance.empty() ? PhaseKind::Flight : PhaseKind::Stance, initial_stance, t, x,
              {});
   record(t, x);
-  if (!settleAtPhaseStart(t, x)) {
+  if (!startsClearOfTheGround(x) || !settleAtPhaseStart(t, x)) {
     endPhase(t, x);
     result_.rhs_evaluations += evaluations_;
     return;

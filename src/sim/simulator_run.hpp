@@ -103,6 +103,9 @@ class Run {
   }
   std::string forceDetail(const Evaluation& e, int foot) const;
   // The terrain's steps and keep-out boxes (simulator_terrain.cpp).
+  /// False (the run failed: Collided) if a joint or the body point starts inside the ground: its
+  /// collision watch arms only once it is above the ground, so it would go unnoticed.
+  bool startsClearOfTheGround(const OdeState& x);
   /// x of a foot's contact point in state x [m].
   double footX(int foot, const OdeState& x) const;
   /// A GroundCollision watch's value: the frame's height above the terrain, or (foot_point) a

@@ -16,6 +16,12 @@ namespace {
 /// the located instant (cm).
 constexpr double kOnSurface = 1e-6;  // [m]
 
+/// How deep a joint or the body point may start inside the ground [m]. A posture built on the
+/// ground line (a joint placed exactly on it) or a plan's knot (IPOPT's clearance rows hold to
+/// its constraint tolerance, 1e-6 m) is inside by rounding; a plan that ignores a joint is
+/// inside by centimetres (a backflip's knee ran its whole push 13 cm underground).
+constexpr double kStartDepthTolerance = 1e-3;
+
 Vec2<double> watchedPoint(const Model& model, const Watch& watch,
                           const FrameKinematics<double>& k) {
   return watch.foot_point ? pointPosition(k, footPoint(model, watch.foot))
@@ -23,6 +29,24 @@ Vec2<double> watchedPoint(const Model& model, const Watch& watch,
 }
 
 }  // namespace
+
+bool Run::startsClearOfTheGround(const OdeState& x) {
+  const State s = unpack(x);
+  const FrameKinematics<double> k = forwardKinematics(model_, s.q, s.qd);
+  for (int f = 0; f < model_.frameCount(); ++f) {
+    const double depth = -options_.ground.heightAbove(Vec2<double>(k.origin.col(f)));
+    if (!(depth > kStartDepthTolerance)) continue;
+    const std::string what =
+        f == 0 ? "the body point" : "joint '" + model_.joints[f - 1].name + "'";
+    std::ostringstream detail;
+    detail.precision(3);
+    detail << what << " starts " << depth * 1e3 << " mm below the ground";
+    result_.events.push_back({EventKind::GroundCollision, 0.0, f, detail.str()});
+    fail(SimulationStatus::Collided, detail.str() + " at t = 0 s (only feet may touch it)");
+    return false;
+  }
+  return true;
+}
 
 double Run::footX(int foot, const OdeState& x) const {
   const State s = unpack(x);
