@@ -511,11 +511,7 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
       if (!task.isSequence()) f->fail("a sequence's least stance force: needs two or more phases");
       task.min_normal_force = f->nonNegative("N");
     }
-    if (auto c = ground.optional("joint_clearance")) {
-      if (!task.isSequence())
-        c->fail("a sequence's joints over the ground: needs two or more phases");
-      task.joint_clearance = c->nonNegative("m");
-    }
+    if (auto c = ground.optional("joint_clearance")) task.joint_clearance = c->nonNegative("m");
   }
   task.min_takeoff_velocity = map.numberOr("min_takeoff_velocity", 0.0, "m/s");
   if (auto v = map.optional("static_start")) task.static_start = v->choice({"false", "true"}) == 1;

@@ -17,6 +17,7 @@ set(jumpopt_term_sources
   terms/gait.cpp
   terms/cost_of_transport.cpp
   terms/torque_regularization.cpp
+  terms/joint_clearance.cpp
 )
 add_library(jumpopt_trajopt
   ../autodiff/jet_dynamics_small.cpp

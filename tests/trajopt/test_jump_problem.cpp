@@ -92,6 +92,44 @@ int rowsNamed(const JumpProblem& problem, const std::string& prefix) {
   return count;
 }
 
+TEST(JumpProblemJointClearance, RowsAreTheJointsHeightsOverTheSlopeWithExactDerivatives) {
+  // The two-DOF leg on its 10° slope (hip on the body point: rows for the body and the knee) and
+  // the single leg with free link lengths (the rows through the designed model).
+  for (const char* name : {"two_dof_leg_vertical_slope10", "single_leg_design"}) {
+    TaskFile file = loadTaskFile(example(name));
+    file.task.knots = 4;
+    file.task.order = 2;
+    EXPECT_EQ(rowsNamed(JumpProblem(file.task), "joint_clearance["), 0) << name;
+    file.task.joint_clearance = 0.02;
+    JumpProblem problem(file.task);
+    const Model& model = problem.task().model;
+    // The body point and each joint not on it (a hip on the body point would repeat its row).
+    int frames = 1;
+    for (const auto& joint : model.joints)
+      if (joint.parent_frame != 0 || !joint.position.isZero()) ++frames;
+    ASSERT_EQ(rowsNamed(problem, "joint_clearance["), 4 * frames) << name;
+    Eigen::VectorXd x(problem.numVariables()), g(problem.numConstraints());
+    problem.initialPoint(x);
+    problem.constraints(x, g);
+    const double sb = std::sin(file.task.slope), cb = std::cos(file.task.slope);
+    const auto q = problem.trajectory(x).q;
+    for (int r = 0; r < problem.numConstraints(); ++r) {
+      const std::string row = problem.constraintName(r);
+      if (row.rfind("joint_clearance[", 0) != 0) continue;
+      const int k = std::stoi(row.substr(16));
+      const std::string point = row.substr(row.find("].") + 2);
+      int frame = 0;
+      for (std::size_t j = 0; j < model.joints.size(); ++j)
+        if (model.joints[j].name == point) frame = static_cast<int>(j) + 1;
+      EXPECT_TRUE(point == "body" || frame > 0) << row;
+      const auto kin = forwardKinematics(model, q.col(k), DofVector<double>::Zero(model.dof()));
+      // The height along the slope's normal, n · p with n = (−sin β, cos β).
+      EXPECT_NEAR(g[r], -sb * kin.origin(0, frame) + cb * kin.origin(1, frame), 1e-12) << row;
+    }
+    expectExactDerivatives(problem, std::string(name) + ", joint clearance");
+  }
+}
+
 TEST(JumpProblemDerivatives, MotorEnvelopeOfTheRobotDropsTheMirroredBrakingRows) {
   // Held gear ratios (the two-DOF leg, Hermite-Simpson: knots and midpoints) and a free one (the
   // design task's hip), whose rows are a nonlinear term of their own.

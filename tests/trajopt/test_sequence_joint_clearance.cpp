@@ -113,9 +113,10 @@ TEST(SequenceJointClearance, FromTheTaskFileWithItsErrors) {
   const std::string negative = error(robot + phases + "ground: {joint_clearance: -0.01}\n");
   EXPECT_NE(negative.find("task.yaml: ground.joint_clearance"), std::string::npos) << negative;
   EXPECT_NE(negative.find(">= 0"), std::string::npos) << negative;
-  const std::string single = error(robot + "ground: {joint_clearance: 0.03}\n");
-  EXPECT_NE(single.find("ground.joint_clearance"), std::string::npos) << single;
-  EXPECT_NE(single.find("two or more phases"), std::string::npos) << single;
+  // A single stance has the rows too (terms/joint_clearance.cpp).
+  EXPECT_EQ(parseTaskFile(robot + "ground: {joint_clearance: 0.03}\n", "task.yaml", ".")
+                .task.joint_clearance,
+            0.03);
 }
 
 }  // namespace

@@ -36,7 +36,7 @@
 ///                                                # least normal force on each stance foot
 ///                                                # [N], >= 0, at every stance knot but its
 ///                                                # lift-off knot; default 0;
-///                                                # joint_clearance (phases only): the body
+///                                                # joint_clearance: the body
 ///                                                # point and joints at least this high over
 ///                                                # the base plane at every knot [m], >= 0;
 ///                                                # default: no rows

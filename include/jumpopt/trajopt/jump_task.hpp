@@ -317,8 +317,9 @@ struct JumpTask {
   /// free, which a touch-down a fraction of a millisecond off the plan's turns into a slip.
   /// Infinity: no bound.
   double touch_down_tangential_speed = kInfinity;
-  /// A sequence's body point and joints at least this high above the base ground's plane at
-  /// every knot [m] (sequence_joint_clearance.cpp): only feet may touch the ground, and a knee
+  /// The body point and the joints at least this high above the base ground's plane at every
+  /// knot [m] (terms/joint_clearance.cpp for a single stance, sequence_joint_clearance.cpp for a
+  /// sequence): only feet may touch the ground, and a knee
   /// the plan puts below it (a leg folded through the ground in a stance) or a few millimetres
   /// above it at touch-down is a collision for the simulator. Empty: no rows.
   std::optional<double> joint_clearance;

@@ -7,18 +7,17 @@
 // planned touch-down. The margin is room for the tracking run's deviation from the plan between
 // knots. docs/method.md, "The joints above the ground", says why the backflip does not use it
 // yet.
-#include <cmath>
 #include <string>
 #include <vector>
 
+#include "../terms/joint_clearance.hpp"
 #include "sequence_terms.hpp"
 
 namespace jumpopt::trajopt::detail {
 
 namespace {
 
-/// The signed distance of frame origins above the plane z = x tan β, n · p with
-/// n = (−sin β, cos β). u = (q).
+/// u = (q at a knot).
 class JointClearance final : public TermOf<JointClearance> {
  public:
   JointClearance(TermShape shape, std::vector<int> frames, double slope)
@@ -26,33 +25,13 @@ class JointClearance final : public TermOf<JointClearance> {
 
   template <class S>
   void compute(Evaluation<S>& e, const S* u, S* f, S* /*G*/) const {
-    const ModelTpl<S>& model = e.model();
-    const auto kin = knotPositionKinematics(model, u);
-    const double sb = std::sin(slope_), cb = std::cos(slope_);
-    for (std::size_t i = 0; i < frames_.size(); ++i)
-      f[i] = -sb * kin.origin(0, frames_[i]) + cb * kin.origin(1, frames_[i]);
+    frameHeights(knotPositionKinematics(e.model(), u), frames_, slope_, f);
   }
 
  private:
   std::vector<int> frames_;
   double slope_ = 0.0;
 };
-
-/// The body (frame 0) and each joint's frame, but a joint at the body point (a hip on the body's
-/// origin): its row would repeat the body's, and two identical active rows have no unique
-/// multipliers.
-std::vector<int> clearanceFrames(const Model& model) {
-  std::vector<int> frames{0};
-  for (int frame = 1; frame < model.frameCount(); ++frame) {
-    const Joint<double>& joint = model.joints[frame - 1];
-    if (joint.parent_frame != 0 || !joint.position.isZero()) frames.push_back(frame);
-  }
-  return frames;
-}
-
-std::string frameName(const Model& model, int frame) {
-  return frame == 0 ? std::string("body") : model.joints[frame - 1].name;
-}
 
 }  // namespace
 
@@ -66,9 +45,9 @@ void addJointClearance(const JumpTask& task, const SequenceLayout& layout, Seque
     if (phase > 0 && k == layout.knots().firstKnot(phase)) continue;
     TermShape shape;
     for (int frame : frames)
-      shape.rows.push_back(
-          out.rows.add("joint_clearance[" + std::to_string(k) + "]." + frameName(task.model, frame),
-                       *task.joint_clearance, kInfinity));
+      shape.rows.push_back(out.rows.add("joint_clearance[" + std::to_string(k) + "]." +
+                                            clearanceFrameName(task.model, frame),
+                                        *task.joint_clearance, kInfinity));
     for (int i = 0; i < layout.dof(); ++i) shape.nonlinear.push_back(layout.q(k, i));
     out.terms.push_back(std::make_unique<JointClearance>(std::move(shape), frames, task.slope));
   }

@@ -18,6 +18,7 @@ void addEnergyTerms(TermAssembly& assembly);                // energy.cpp
 void addGaitTerms(TermAssembly& assembly);                  // gait.cpp
 void addCostOfTransportTerms(TermAssembly& assembly);       // cost_of_transport.cpp
 void addTorqueRegularizationTerms(TermAssembly& assembly);  // torque_regularization.cpp
+void addJointClearanceTerms(TermAssembly& assembly);        // joint_clearance.cpp
 
 struct TermFamily {
   const char* name;
@@ -36,6 +37,7 @@ inline constexpr TermFamily kTermFamilies[] = {
     {"gait", addGaitTerms},
     {"cost of transport", addCostOfTransportTerms},
     {"torque regularization", addTorqueRegularizationTerms},
+    {"joint clearance", addJointClearanceTerms},
 };
 
 }  // namespace jumpopt::trajopt::detail
