@@ -480,9 +480,9 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.model.body.coordinates[1].friction = v->nonNegative("N");
   }
   if (auto v = map.optional("ground")) {
-    const YamlMap ground =
-        v->map({"slope", "mu", "friction_margin", "lift_off_friction_margin", "touch_down_speed",
-                "touch_down_tangential_speed", "min_normal_force", "joint_clearance"});
+    const YamlMap ground = v->map({"slope", "mu", "friction_margin", "lift_off_friction_margin",
+                                   "touch_down_speed", "touch_down_tangential_speed",
+                                   "min_normal_force", "joint_clearance", "max_touch_down_speed"});
     if (auto s = ground.optional("slope")) {
       task.slope = s->angle();
       if (std::abs(task.slope) >= M_PI / 2) s->fail("expected a slope between -90 and 90 degrees");
@@ -502,6 +502,12 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     if (auto speed = ground.optional("touch_down_speed")) {
       if (!task.isSequence()) speed->fail("a sequence's landing feet: needs two or more phases");
       task.touch_down_speed = speed->nonNegative("m/s");
+    }
+    if (auto speed = ground.optional("max_touch_down_speed")) {
+      if (!task.isSequence()) speed->fail("a sequence's landing feet: needs two or more phases");
+      task.max_touch_down_speed = speed->nonNegative("m/s");
+      if (!(task.max_touch_down_speed >= task.touch_down_speed))
+        speed->fail("expected m/s >= ground.touch_down_speed, the least downward speed");
     }
     if (auto speed = ground.optional("touch_down_tangential_speed")) {
       if (!task.isSequence()) speed->fail("a sequence's landing feet: needs two or more phases");

@@ -312,6 +312,11 @@ struct JumpTask {
   /// that lands tangent to the ground has an impulse of two near-zeros, which the simulator's
   /// slightest deviation tips out of the cone or off the ground again. 0: no bound.
   double touch_down_speed = 0.0;
+  /// ... and at most this fast [m/s]: the distance's optimum otherwise drops the feet in at
+  /// metres a second, and the landing stance's forces right after so hard an impact are as
+  /// sensitive to the simulated post-impact state as the impact is to its instant. Infinity: no
+  /// bound.
+  double max_touch_down_speed = kInfinity;
   /// ... and slide along it at most this fast [m/s] (ground speed matching): the distance's
   /// optimum otherwise swings the leg into the landing and lets the plastic impact stop it for
   /// free, which a touch-down a fraction of a millisecond off the plan's turns into a slip.

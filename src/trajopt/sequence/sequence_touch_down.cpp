@@ -1,10 +1,13 @@
 // The touch-down speed of a sequence's landing feet: each foot that touches down arrives moving
-// into its surface at least JumpTask::touch_down_speed fast, n · ṗ_foot(q⁻, q̇⁻) ≤ −v_n, and
+// into its surface at least JumpTask::touch_down_speed fast, n · ṗ_foot(q⁻, q̇⁻) ≤ −v_n, at most
+// JumpTask::max_touch_down_speed fast, n · ṗ_foot ≥ −v_max (one row with both bounds), and
 // along it at most JumpTask::touch_down_tangential_speed, |t · ṗ_foot| ≤ v_t (ground speed
 // matching). Without them the distance's optimum swings the leg forward at 30-40 rad/s into the
 // landing and lets the plastic impact absorb the swing for free: the impulse is in the plan's
 // cone, but an event a fraction of a millisecond off the plan's meets a foot sliding at metres a
-// second, and the tracked foot slips or bounces off (docs/method.md, "Contact sequences").
+// second, and the tracked foot slips or bounces off (docs/method.md, "Contact sequences"). The
+// upper bound: a foot dropped in at metres a second makes the landing stance's first forces hang
+// on the simulated post-impact state.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -48,7 +51,7 @@ class TouchDownSpeed final : public TermOf<TouchDownSpeed> {
 }  // namespace
 
 void addTouchDownSpeeds(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
-  const bool normal = task.touch_down_speed > 0.0;
+  const bool normal = task.touch_down_speed > 0.0 || std::isfinite(task.max_touch_down_speed);
   const bool tangential = std::isfinite(task.touch_down_tangential_speed);
   if (!normal && !tangential) return;
   const auto& boundaries = layout.boundaries();
@@ -62,7 +65,7 @@ void addTouchDownSpeeds(const JumpTask& task, const SequenceLayout& layout, Sequ
     for (int foot : boundaries[b].touch_down) {
       feet.push_back({foot, footSurfaceSlope(task, after, foot)});
       shape.rows.push_back(out.rows.add("touch_down_speed" + at + task.model.feet[foot].name,
-                                        -kInfinity, -task.touch_down_speed));
+                                        -task.max_touch_down_speed, -task.touch_down_speed));
     }
     if (tangential)
       for (int foot : boundaries[b].touch_down)
