@@ -76,7 +76,11 @@ TEST(SequenceKeepOutLong, BipedOverTheKeepOutBoxSolvesClearOfTheBox) {
 // tracking run lifts off, clears the box and lands 4.5 mm from the plan's points with both feet
 // in one impact, but the simulator contradicts it at that instant: the right foot's force leaves
 // the cone at once (60.8 N normal, 49.0 N tangential: 0.806 against mu = 0.8; bench/README.md,
-// "The biped over the keep-out box"). Run it with --gtest_also_run_disabled_tests.
+// "The biped over the keep-out box"). The plan's own landing starts on its cone's edge (0.43 N a
+// foot at the first landing knot, the tangential force at the plan's mu), after an impact that
+// stops the knees' -79 rad/s; every ground.max_touch_down_speed tried ends locally infeasible
+// or slips in the push (branch keep3, docs/method.md). Run it with
+// --gtest_also_run_disabled_tests.
 TEST(SequenceKeepOutLong, DISABLED_BipedJumpsOverTheKeepOutBoxToItsTarget) {
   const TaskFile file = loadTaskFile(kTask);
   const SequenceResult result = solvedExample(file);
