@@ -29,9 +29,10 @@
 ///                                                # lift_off_friction_margin (phases only):
 ///                                                # the margin at the last loaded knot before
 ///                                                # each lift-off, default 0 (the plain one);
-///                                                # touch_down_speed, _tangential_speed
-///                                                # (phases only): each landing foot's least
-///                                                # approach and largest slide [m/s];
+///                                                # touch_down_speed, _tangential_speed,
+///                                                # max_touch_down_speed (phases only): each
+///                                                # landing foot's least approach, largest
+///                                                # slide and largest approach [m/s];
 ///                                                # min_normal_force (phases only): the
 ///                                                # least normal force on each stance foot
 ///                                                # [N], >= 0, at every stance knot but its
