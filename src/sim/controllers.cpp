@@ -173,12 +173,14 @@ std::string JointPd::describe() const {
 
 PlanTracking::PlanTracking(const Model& model, std::unique_ptr<Controller> feedforward,
                            std::vector<double> knot_time, Eigen::MatrixXd theta,
-                           Eigen::MatrixXd theta_dot, Eigen::VectorXd kp, Eigen::VectorXd kd)
+                           Eigen::MatrixXd theta_dot, Eigen::VectorXd kp, Eigen::VectorXd kd,
+                           Eigen::MatrixXd theta_ddot)
     : model_(&model),
       feedforward_(std::move(feedforward)),
       time_(std::move(knot_time)),
       theta_(std::move(theta)),
       theta_dot_(std::move(theta_dot)),
+      theta_ddot_(std::move(theta_ddot)),
       kp_(std::move(kp)),
       kd_(std::move(kd)) {
   const Eigen::Index na = model.actuatorCount();
@@ -188,6 +190,8 @@ PlanTracking::PlanTracking(const Model& model, std::unique_ptr<Controller> feedf
   if (theta_.rows() != na || theta_dot_.rows() != na || theta_.cols() != knots ||
       theta_dot_.cols() != knots)
     throw std::invalid_argument("plan tracking: expected actuators x knots joint angles and rates");
+  if (theta_ddot_.size() != 0 && (theta_ddot_.rows() != na || theta_ddot_.cols() != knots))
+    throw std::invalid_argument("plan tracking: expected actuators x knots joint accelerations");
   if (kp_.size() != na || kd_.size() != na)
     throw std::invalid_argument("plan tracking: expected one kp and one kd per actuator");
   // As SampledTorque's: a repeated time is a step of the reference (a touch-down's velocity
@@ -208,6 +212,10 @@ void PlanTracking::reference(double t, ActuatorVector<double>& theta,
   const double h = time_[i] - time_[i - 1];
   const double s = (t - time_[i - 1]) / h;
   const double s2 = s * s, s3 = s2 * s;
+  if (theta_ddot_.size() != 0) {
+    quinticReference(i, h, s, theta, theta_dot);
+    return;
+  }
   // Cubic Hermite basis and its derivative in s.
   const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
                h11 = s3 - s2;
@@ -217,6 +225,24 @@ void PlanTracking::reference(double t, ActuatorVector<double>& theta,
           h11 * h * theta_dot_.col(i);
   theta_dot = (d00 * theta_.col(i - 1) + d01 * theta_.col(i)) / h + d10 * theta_dot_.col(i - 1) +
               d11 * theta_dot_.col(i);
+}
+
+void PlanTracking::quinticReference(Eigen::Index i, double h, double s,
+                                    ActuatorVector<double>& theta,
+                                    ActuatorVector<double>& theta_dot) const {
+  const double s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
+  // Quintic Hermite basis (value, rate, acceleration at each end) and its derivative in s.
+  const double p0 = 1 - 10 * s3 + 15 * s4 - 6 * s5, p1 = 10 * s3 - 15 * s4 + 6 * s5;
+  const double v0 = s - 6 * s3 + 8 * s4 - 3 * s5, v1 = -4 * s3 + 7 * s4 - 3 * s5;
+  const double a0 = 0.5 * (s2 - 3 * s3 + 3 * s4 - s5), a1 = 0.5 * (s3 - 2 * s4 + s5);
+  const double dp0 = -30 * s2 + 60 * s3 - 30 * s4, dp1 = -dp0;
+  const double dv0 = 1 - 18 * s2 + 32 * s3 - 15 * s4, dv1 = -12 * s2 + 28 * s3 - 15 * s4;
+  const double da0 = s - 4.5 * s2 + 6 * s3 - 2.5 * s4, da1 = 1.5 * s2 - 4 * s3 + 2.5 * s4;
+  const auto q0 = theta_.col(i - 1), q1 = theta_.col(i);
+  const auto w0 = theta_dot_.col(i - 1), w1 = theta_dot_.col(i);
+  const auto b0 = theta_ddot_.col(i - 1), b1 = theta_ddot_.col(i);
+  theta = p0 * q0 + p1 * q1 + h * (v0 * w0 + v1 * w1) + h * h * (a0 * b0 + a1 * b1);
+  theta_dot = (dp0 * q0 + dp1 * q1) / h + dv0 * w0 + dv1 * w1 + h * (da0 * b0 + da1 * b1);
 }
 
 ActuatorVector<double> PlanTracking::torque(double t, const State& state) const {

@@ -195,9 +195,14 @@ class PlanTracking final : public Controller {
   /// distinct. `theta`,
   /// `theta_dot`: actuators x knots (the actuated joints' rows of the plan). `kp`, `kd`: one gain
   /// per actuator.
+  /// `theta_ddot` (optional, actuators x knots): the knots' joint accelerations; with them the
+  /// reference is the quintic Hermite interpolant (C², exact for the knots' accelerations too),
+  /// which follows a plan whose acceleration changes much within one interval (the backflip's
+  /// last push interval, where the joints' acceleration falls to zero by lift-off: the cubic's
+  /// rate lagged the plan's by 0.09 rad/s, 0.8 N m through the knees' K_d).
   PlanTracking(const Model& model, std::unique_ptr<Controller> feedforward,
                std::vector<double> knot_time, Eigen::MatrixXd theta, Eigen::MatrixXd theta_dot,
-               Eigen::VectorXd kp, Eigen::VectorXd kd);
+               Eigen::VectorXd kp, Eigen::VectorXd kd, Eigen::MatrixXd theta_ddot = {});
   ActuatorVector<double> torque(double phase_time, const State& state) const override;
   std::string describe() const override;
   /// The feed-forward's next break or the next knot (the Hermite reference is only C¹ there).
@@ -207,11 +212,16 @@ class PlanTracking final : public Controller {
                  ActuatorVector<double>& theta_dot) const;
 
  private:
+  /// reference() on the knot interval ending at knot `i`, of length `h`, at its fraction `s`.
+  void quinticReference(Eigen::Index i, double h, double s, ActuatorVector<double>& theta,
+                        ActuatorVector<double>& theta_dot) const;
+
   const Model* model_;
   std::unique_ptr<Controller> feedforward_;
   std::vector<double> time_;
   Eigen::MatrixXd theta_;
   Eigen::MatrixXd theta_dot_;
+  Eigen::MatrixXd theta_ddot_;  ///< empty: the cubic reference
   Eigen::VectorXd kp_;
   Eigen::VectorXd kd_;
 };

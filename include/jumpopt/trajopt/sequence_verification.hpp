@@ -48,6 +48,14 @@ struct SequenceVerificationOptions {
   double kd = std::numeric_limits<double>::quiet_NaN();
   double tracking_bandwidth = 4.0;  ///< ω T_0 [-]
   double tracking_damping = 1.0;    ///< ζ [-]
+  /// Whether the tracking's joint feedback in a stance that closes a chain (two feet down) drops
+  /// the torques that only squeeze the feet (docs/method.md, "Contact sequences"). Off: on the
+  /// backflip it turned the right foot's unloading at lift-off into a slip.
+  bool stance_feedback_without_squeeze = false;
+  /// Whether the tracking's joint reference is the quintic Hermite interpolant through the
+  /// knots' accelerations (detail::knotJointAccelerations) rather than the cubic one. Off: with
+  /// it the forward jump's foot slips 0.3 ms before its lift-off.
+  bool quintic_reference = false;
   /// Simulated past the plan's end [s], the last knot's torque and reference held: a final
   /// stance that holds stays at rest; one that does not (a foot sliding, the body sinking)
   /// shows it in this time.

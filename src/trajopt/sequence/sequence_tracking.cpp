@@ -1,5 +1,7 @@
 #include "sequence_tracking.hpp"
 
+#include "sequence_stance_feedback.hpp"
+
 #include <algorithm>
 #include <limits>
 
@@ -13,12 +15,38 @@ constexpr double kBeforeBoundary = 1e-9;
 
 }  // namespace
 
-ContactView::ContactView(const sim::Controller& law, const JumpTask& task, const SequencePlan& plan)
-    : law_(&law) {
+Eigen::MatrixXd knotJointAccelerations(const JumpTask& task, const SequencePlan& plan) {
+  const Model& model = task.model;
+  const auto knots = static_cast<Eigen::Index>(plan.t.size());
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(model.actuatorCount(), knots);
+  std::vector<ConstraintSet> constraints;
+  for (const ContactPhase& phase : task.phases) constraints.emplace_back(model, phase.contacts);
+  for (Eigen::Index k = 0; k < knots; ++k) {
+    const Acceleration<double> a =
+        forwardDynamics(model, DofVector<double>(plan.q.row(k).transpose()),
+                        DofVector<double>(plan.qd.row(k).transpose()),
+                        ActuatorVector<double>(plan.tau.row(k).transpose()),
+                        constraints[plan.phase[k]]);
+    // A singular stance (a straight leg) keeps the cubic's zero: no better estimate there.
+    if (!a.ok) continue;
+    for (int j = 0; j < model.actuatorCount(); ++j)
+      out(j, k) = a.qdd[model.joints[model.actuatedJoints()[j]].index];
+  }
+  return out;
+}
+
+ContactView::ContactView(const sim::Controller& law, const JumpTask& task, const SequencePlan& plan,
+                         const sim::Controller* feedforward)
+    : law_(&law), feedforward_(feedforward), model_(&task.model) {
   double start = 0.0;
   for (std::size_t p = 0; p < plan.durations.size(); ++p) {
-    spans_.push_back({start, start + plan.durations[p], sim::FootSet::of(task.phases[p].contacts)});
+    const auto& contacts = task.phases[p].contacts;
+    spans_.push_back({start, start + plan.durations[p], sim::FootSet::of(contacts)});
     start += plan.durations[p];
+    if (!contacts.empty()) {
+      spans_.back().stance = static_cast<int>(stances_.size());
+      stances_.emplace_back(task.model, contacts);
+    }
   }
   if (!spans_.empty()) spans_.back().end = std::numeric_limits<double>::infinity();
 }
@@ -63,7 +91,14 @@ ActuatorVector<double> ContactView::torque(double time, const sim::State& state)
 
 ActuatorVector<double> ContactView::contactTorque(double time, const sim::State& state,
                                                   sim::FootSet feet_down) const {
-  return law_->torque(planTime(time, feet_down), state);
+  const double plan_time = planTime(time, feet_down);
+  const ActuatorVector<double> tau = law_->torque(plan_time, state);
+  if (!feedforward_ || spans_.empty()) return tau;
+  const Span& span = spans_[std::min<int>(spanAt(plan_time), static_cast<int>(spans_.size()) - 1)];
+  if (span.stance < 0 || span.feet != feet_down) return tau;
+  const ActuatorVector<double> feedforward = feedforward_->torque(plan_time, state);
+  return feedforward +
+         withoutInternalForce(*model_, stances_[span.stance], state.q, tau - feedforward);
 }
 
 std::string ContactView::describe() const { return law_->describe() + ", phases by contact set"; }

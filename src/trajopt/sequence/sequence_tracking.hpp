@@ -5,11 +5,17 @@
 #include <string>
 #include <vector>
 
+#include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/sim/controllers.hpp"
 #include "jumpopt/trajopt/jump_task.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
 
 namespace jumpopt::trajopt::detail {
+
+/// The actuated joints' accelerations at the plan's knots (actuators x knots), from each knot's
+/// q, q̇, τ and its phase's contacts (the constrained dynamics, eq. 28): the tracking's quintic
+/// reference (sim::PlanTracking) meets them.
+Eigen::MatrixXd knotJointAccelerations(const JumpTask& task, const SequencePlan& plan);
 
 /// `plan`'s control law seen by the feet that are down. At a time the plan spends in a phase
 /// whose contacts are the feet down, the plan's law at that time. Otherwise the law of the
@@ -22,10 +28,16 @@ namespace jumpopt::trajopt::detail {
 /// apart, one of them first) takes the nearest phase of its kind instead (stance or flight),
 /// the plan's own law if it is in one: of the laws the plan has, those were computed for feet
 /// on the ground (or none), and the plan's clock keeps the reference in step.
+///
+/// Given the law's feed-forward part, the view also removes from the rest of the law (the
+/// feedback) the torques that only squeeze the feet (withoutInternalForce,
+/// sequence_stance_feedback.hpp) while the feet down are those of the plan's phase it follows.
 class ContactView final : public sim::Controller {
  public:
-  /// `law`: the plan's torque law in the sequence's time (not owned; outlives this view).
-  ContactView(const sim::Controller& law, const JumpTask& task, const SequencePlan& plan);
+  /// `law`: the plan's torque law in the sequence's time; `feedforward`: its feed-forward part,
+  /// or null to apply `law` unchanged. Neither owned, nor `task`: they outlive this view.
+  ContactView(const sim::Controller& law, const JumpTask& task, const SequencePlan& plan,
+              const sim::Controller* feedforward = nullptr);
   /// The plan's law by the clock (no feet known).
   ActuatorVector<double> torque(double time, const sim::State& state) const override;
   ActuatorVector<double> contactTorque(double time, const sim::State& state,
@@ -42,6 +54,8 @@ class ContactView final : public sim::Controller {
   struct Span {
     double start = 0.0, end = 0.0;  ///< the last span's end is +infinity (the hold after it)
     sim::FootSet feet;              ///< the phase's contacts
+    /// Its constraint rows in stances_ if the view projects its feedback there, else -1.
+    int stance = -1;
   };
   /// The phases whose law the view may take with `feet_down` (those with exactly these feet, or
   /// if there is none, those of its kind) and the nearest of them before and after `here`.
@@ -53,7 +67,12 @@ class ContactView final : public sim::Controller {
   Neighbours neighbours(int here, sim::FootSet feet_down) const;
 
   const sim::Controller* law_;
+  const sim::Controller* feedforward_;
+  const Model* model_;
   std::vector<Span> spans_;  ///< the plan's phases in time order, from t = 0
+  /// The rows of the stances whose feedback the view projects (built here: a controller must not
+  /// allocate).
+  std::vector<ConstraintSet> stances_;
 };
 
 }  // namespace jumpopt::trajopt::detail

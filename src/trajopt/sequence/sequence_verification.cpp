@@ -200,8 +200,14 @@ SequenceVerification verifySequence(const JumpTask& task, const SequencePlan& pl
   // robot's controller switches on contact detection (sequence_tracking.hpp says why).
   const sim::PlanTracking tracking(model, sequenceTorque(plan), runTimes(plan),
                                    jointRows(model, plan.q), jointRows(model, plan.qd), out.kp,
-                                   out.kd);
-  const detail::ContactView by_contact(tracking, task, plan);
+                                   out.kd,
+                                   options.quintic_reference
+                                       ? detail::knotJointAccelerations(task, plan)
+                                       : Eigen::MatrixXd());
+  const std::unique_ptr<sim::Controller> feedforward = sequenceTorque(plan);
+  const detail::ContactView by_contact(tracking, task, plan,
+                                       options.stance_feedback_without_squeeze ? feedforward.get()
+                                                                               : nullptr);
   out.tracking = simulateRun(task, plan, options, by_contact, by_contact, "tracking");
   out.status = out.tracking.verdict.status;
   out.reason = out.tracking.verdict.reason;

@@ -1,0 +1,113 @@
+// The tracking's stance feedback without squeeze (issue 21, backflip): on the biped's two feet
+// (7 coordinates, 4 contact rows, 4 joint motors: a 3-DOF closed chain) the projected feedback
+// moves the robot as the raw one does and changes no internal force; on one foot it is the raw
+// feedback. And the quintic joint reference through the knots' accelerations.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include <Eigen/SVD>
+
+#include "jumpopt/io/robot_file.hpp"
+#include "jumpopt/model/dynamics.hpp"
+#include "jumpopt/sim/controllers.hpp"
+// Internal (src/trajopt/sequence/sequence_stance_feedback.hpp).
+#include "../../src/trajopt/sequence/sequence_stance_feedback.hpp"
+
+namespace jumpopt::trajopt {
+namespace {
+
+const std::string kSource = JUMPOPT_SOURCE_DIR;
+
+/// The backflip's seed posture, perturbed: coordinates x, z, alpha, then the joints.
+DofVector<double> crouch(const Model& model) {
+  DofVector<double> q = DofVector<double>::Zero(model.dof());
+  q[model.bodyIndex(BodyAxis::Z)] = 0.2;
+  q[model.bodyIndex(BodyAxis::Alpha)] = 0.15;
+  const double joints[] = {-1.0, 2.7, 1.0, 1.5};
+  for (int k = 0; k < model.actuatorCount(); ++k)
+    q[model.joints[model.actuatedJoints()[k]].index] = joints[k] + 0.05 * (k + 1);
+  return q;
+}
+
+/// The contact forces' internal direction: forces that put no net force or moment on the body
+/// (Jᵀ d zero in the body's rows), the one direction 4 rows leave after 3 body coordinates.
+Eigen::VectorXd internalForceDirection(const Model& model, const ConstraintMatrix<double>& jac) {
+  Eigen::MatrixXd body_rows(3, jac.rows());
+  const BodyAxis axes[] = {BodyAxis::X, BodyAxis::Z, BodyAxis::Alpha};
+  for (int a = 0; a < 3; ++a) body_rows.row(a) = jac.col(model.bodyIndex(axes[a])).transpose();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(body_rows, Eigen::ComputeFullV);
+  return svd.matrixV().col(jac.rows() - 1);
+}
+
+TEST(SequenceStanceFeedback, TwoFeetFeedbackMovesAsTheRawOneAndSqueezesNothing) {
+  const Model model = loadRobotFile(kSource + "/robots/biped.yaml");
+  ASSERT_EQ(model.dof(), 7);
+  const ConstraintSet both(model, {0, 1});
+  const DofVector<double> q = crouch(model);
+  DofVector<double> qd = DofVector<double>::Zero(model.dof());
+  qd[model.bodyIndex(BodyAxis::Z)] = 0.4;
+  ActuatorVector<double> feedforward(4), feedback(4);
+  feedforward << 6.3, -3.0, 0.1, -1.0;  // the flip's push torques near lift-off [N m]
+  feedback << 0.05, 0.8, -0.02, 0.9;    // its knees' PD against a lagging reference [N m]
+  const ActuatorVector<double> projected = detail::withoutInternalForce(model, both, q, feedback);
+  const auto ff = forwardDynamics(model, q, qd, feedforward, both);
+  const auto raw = forwardDynamics(model, q, qd, feedforward + feedback, both);
+  const auto proj = forwardDynamics(model, q, qd, feedforward + projected, both);
+  ASSERT_TRUE(ff.ok && raw.ok && proj.ok);
+  // The same accelerations: the removed torque lies in null(N B). Accelerations here are
+  // ~10-100 rad/s^2; 1e-9 is round-off through two Cholesky factors of M and J M^-1 J^T.
+  EXPECT_LT((proj.qdd - raw.qdd).norm(), 1e-9 * raw.qdd.norm());
+  const auto kin = forwardKinematics(model, q, qd);
+  const Eigen::VectorXd e = internalForceDirection(model, constraintJacobian(model, kin, both));
+  const Eigen::VectorXd raw_change = raw.force - ff.force, proj_change = proj.force - ff.force;
+  // The raw feedback squeezes the feet (so that the check below can fail: several newtons along
+  // the internal direction), the projected one not at all (round-off of forces ~10 N: 1e-9 N).
+  EXPECT_GT(std::abs(e.dot(raw_change)), 1.0) << raw_change.transpose();
+  EXPECT_LT(std::abs(e.dot(proj_change)), 1e-9) << proj_change.transpose();
+}
+
+TEST(SequenceStanceFeedback, OneFootFeedbackIsUnchanged) {
+  // One foot: 2 rows, 5 DOF left for 4 motors; every torque moves the robot.
+  const Model model = loadRobotFile(kSource + "/robots/biped.yaml");
+  const ConstraintSet left(model, {0});
+  ActuatorVector<double> feedback(4);
+  feedback << 0.05, 0.8, -0.02, 0.9;
+  const ActuatorVector<double> projected =
+      detail::withoutInternalForce(model, left, crouch(model), feedback);
+  EXPECT_EQ(projected, feedback);
+}
+
+TEST(PlanTrackingQuintic, TheReferenceFollowsAQuinticThroughItsKnots) {
+  // θ(t) = t^5 on knots 0, 0.5, 1: the quintic Hermite through values, rates and accelerations
+  // reproduces it (round-off, 1e-12); the cubic through values and rates misses by ~1e-2.
+  const Model model = loadRobotFile(kSource + "/robots/biped.yaml");
+  const std::vector<double> times = {0.0, 0.5, 1.0};
+  Eigen::MatrixXd theta(4, 3), rate(4, 3), accel(4, 3);
+  for (int k = 0; k < 3; ++k) {
+    const double t = times[k];
+    theta.col(k).setConstant(std::pow(t, 5));
+    rate.col(k).setConstant(5 * std::pow(t, 4));
+    accel.col(k).setConstant(20 * std::pow(t, 3));
+  }
+  const Eigen::VectorXd gain = Eigen::VectorXd::Ones(4);
+  const sim::PlanTracking quintic(model, std::make_unique<sim::ZeroTorque>(model), times, theta,
+                                  rate, gain, gain, accel);
+  const sim::PlanTracking cubic(model, std::make_unique<sim::ZeroTorque>(model), times, theta, rate,
+                                gain, gain);
+  ActuatorVector<double> th(4), thd(4);
+  double cubic_error = 0.0;
+  for (double t = 0.05; t < 1.0; t += 0.1) {
+    quintic.reference(t, th, thd);
+    EXPECT_NEAR(th[0], std::pow(t, 5), 1e-12) << t;
+    EXPECT_NEAR(thd[2], 5 * std::pow(t, 4), 1e-12) << t;
+    cubic.reference(t, th, thd);
+    cubic_error = std::max(cubic_error, std::abs(thd[0] - 5 * std::pow(t, 4)));
+  }
+  EXPECT_GT(cubic_error, 1e-2);
+}
+
+}  // namespace
+}  // namespace jumpopt::trajopt
