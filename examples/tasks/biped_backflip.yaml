@@ -22,12 +22,18 @@
 # the flight's torque began, was pressed into the ground and slipped). The neighbours of these
 # values (bench/README.md, "The backflip") slip in the push or at lift-off.
 #
-# Not confirmed: this plan stands the right leg (its foot 8 cm behind the hips, its knee bending
-# one way) with the knee 13 cm below the ground through the push and lands with it 8.7 cm below;
-# the simulator stops the tracking run when the knee, swinging down for the landing, crosses the
-# ground at 0.492 s. ground.joint_clearance keeps every joint above the ground, but with it (and
-# a start that allows it) the NLP stalls on the flight's first-knot foot clearance rows
-# (docs/method.md, "The joints above the ground"), so the file does not use it yet.
+# The joints above the ground (ground.joint_clearance: 0.03; the plan on flat ground otherwise
+# stood the right knee 13 cm below it through the push), without the flight's boundary foot
+# clearance rows (flight_boundary_clearance: false: with them every such variant stalled), and
+# the start of the biped over the keep-out box (feet +-5 cm, body 0.22 m: both knees can then be
+# above the ground with the feet under the hips).
+#
+# Not confirmed yet (docs/method.md, "Contact sequences", "Stance tracking"): in the tracking
+# run the right foot lifts off 21 ms before the plan and touches down again with an impulse
+# outside its cone. With the quintic tracking reference (an option of the verification, off by
+# default) the run flies the turn and lands 4.7 mm and 8.5 mm from the plan's points, 2.4 deg of
+# pitch off, but a foot leaves its cone in the hold after the plan's end: the plan lands both
+# feet on one point, a stance that cannot balance.
 robot: ../../robots/biped.yaml
 phases:
   - {name: push, contacts: [left_foot, right_foot], duration: {min: 0.12, max: 0.4, initial: 0.2},
@@ -39,10 +45,11 @@ phases:
 objective: {energy: 1.0}
 order: 5
 torque_regularization: 1e-4
-feet: {left_foot: {x: 0.08}, right_foot: {x: -0.08}}
-initial_body_height: {initial: 0.1, free: true, bounds: [0.05, 0.35]}
+feet: {left_foot: {x: 0.05}, right_foot: {x: -0.05}}
+initial_body_height: {initial: 0.22, free: true, bounds: [0.05, 0.35]}
 seed_posture: {z: 0.1, left_hip: -1.0, left_knee: 2.7, right_hip: 1.0, right_knee: 1.5}
 ground: {slope: 0 deg, mu: 0.8, friction_margin: 0.4, lift_off_friction_margin: 0.95,
-         min_normal_force: 6}
+         min_normal_force: 6, joint_clearance: 0.03}
+flight_boundary_clearance: false
 continuous_torque: true
 solver: {mu_strategy: adaptive, tolerance: 1e-6, max_iterations: 3000}

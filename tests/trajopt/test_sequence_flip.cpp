@@ -44,14 +44,14 @@ TEST(SequenceFlipGuess, TheHeldGuessTurnsThroughTheFlightAndLandsTurned) {
     EXPECT_NEAR(plan.q(k, ia) - plan.q(0, ia), rotation, 1e-12) << "knot " << k;
 }
 
-// Long: one solve of the biped's 3-phase NLP (281 iterations, 20 s at load 6; bench/README.md,
+// Long: one solve of the biped's 3-phase NLP (288 iterations, 17 s at load 1.4; bench/README.md,
 // "The backflip (issue 21, flip)"), then two simulations. Disabled: the plan solves but the
-// simulator does not confirm it yet. With the least normal force, the wider cone, 12 push knots
-// and a continuous torque the tracking run holds the push and lifts off, but the right knee
-// reaches the ground 27 ms before the planned touch-down: the plan holds that knee below the
-// ground in both stances (docs/method.md, "The joints above the ground"); a failing long test
-// would only stall the stage. Run it with --gtest_also_run_disabled_tests: it fails at the
-// joints' heights and at the verdict.
+// simulator does not confirm it yet. With the joints above the ground (the example's
+// joint_clearance) the plan keeps every joint above it, but in the tracking run the right foot
+// lifts off 21 ms before the plan and touches down again with an impulse outside its cone
+// (docs/method.md, "Stance tracking: the quintic reference, and feedback without squeeze"); a
+// failing long test would only stall the stage. Run it with --gtest_also_run_disabled_tests: it
+// fails at the verdict.
 TEST(SequenceFlipLong, DISABLED_TheBackflipExampleIsConfirmedWithTracking) {
   const TaskFile file = loadTaskFile(kBackflip);
   // As `jumpopt solve` runs it (study::sequenceSolveOptions): the task file's IPOPT options
