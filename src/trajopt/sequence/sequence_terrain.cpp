@@ -40,12 +40,41 @@ Vec2<S> positionOf(const ModelTpl<S>& model, const FrameKinematics<S>& kin, Robo
 /// beyond the smooth wall on, about 4.5 cm from the true one at w = 5 mm.
 constexpr double kTailFloor = 0.01;
 
+/// How far the smooth top may dip below the true one at a riser (and anywhere over [x0, x1]).
+/// With the fixed shift δ = 4 w it dipped (1 − σ(4)) top ≈ 0.015 top, 5 mm for the quadruped's
+/// 0.33 m box, and the plan's front foot passed the corner that low and hit the riser.
+constexpr double kRiserDip = 1e-3;
+
+/// The algebraic sigmoid σ(s) = (1 + s / √(1 + s²)) / 2 inverted: the s with σ(s) = t, 0 < t < 1.
+double sigmoidInverse(double t) {
+  const double r = 2.0 * t - 1.0;
+  return r / std::sqrt(1.0 - r * r);
+}
+
+/// The shift δ / w of the smooth wall outside the true one: the least that keeps the row's
+/// profile top · b̃ at or above top − kRiserDip at x0 and x1, so over all of [x0, x1] (b is least
+/// at the ends). At x0, b = σ(δ / w) σ((x1 − x0 + δ) / w) ≥ σ(δ / w) σ((x1 − x0) / w), so it is
+/// enough that σ(δ / w) ≥ t = (β + (1 − β)(1 − ε / top)) / σ((x1 − x0) / w). σ's tail is
+/// algebraic (1 − σ(s) ≈ 1 / (4 s²)), so δ / w ≈ √(top / (4 ε)): 9.1 for the 0.33 m box (the
+/// smooth wall 4.6 cm outside the riser), 5.5 for the biped's 0.12 m hurdle. Never below main's
+/// 4 (a low obstacle keeps its wall where it was); the price, a little height asked just outside
+/// the obstacle, is conservative.
+double wallShift(const Obstacle& o, double width) {
+  const auto sigma = [](double s) { return 0.5 * (1.0 + s / std::sqrt(1.0 + s * s)); };
+  const double far = sigma((o.x1 - o.x0) / width);
+  const double t = (kTailFloor + (1.0 - kTailFloor) * (1.0 - kRiserDip / o.top)) / far;
+  // An obstacle too narrow for its height at this smoothing: the widest wall considered.
+  constexpr double kMaxShift = 40.0;
+  if (!(t < sigma(kMaxShift))) return kMaxShift * width;
+  return std::max(4.0, sigmoidInverse(t)) * width;
+}
+
 /// For each (point, obstacle) pair a row z_p − top · b̃(x_p) ≥ 0, b̃ the smooth indicator of the
 /// obstacle's interval: b̃ = (b − β) / (1 − β), b(x) = σ((x − x0 + δ) / w) σ((x1 + δ − x) / w)
-/// with σ(s) = (1 + s / √(1 + s²)) / 2, w the terrain's smoothing, δ = 4 w and β = kTailFloor.
-/// b̃ ≤ 1 everywhere, so a point on the top (z = top) meets its row anywhere over [x0, x1];
-/// b̃ ≥ 0.97 over [x0, x1] and b(x0 − δ) = 1/2, so the smooth wall lies outside the true one by
-/// about δ. u = (q).
+/// with σ(s) = (1 + s / √(1 + s²)) / 2, w the terrain's smoothing, δ = wallShift(obstacle) and
+/// β = kTailFloor. b̃ ≤ 1 everywhere, so a point on the top (z = top) meets its row anywhere over
+/// [x0, x1]; top · b̃ ≥ top − kRiserDip over [x0, x1] and b(x0 − δ) = 1/2, so the smooth wall lies
+/// outside the true one by about δ. u = (q).
 class ObstacleClearance final : public TermOf<ObstacleClearance> {
  public:
   struct Pair {
@@ -53,14 +82,15 @@ class ObstacleClearance final : public TermOf<ObstacleClearance> {
     Obstacle obstacle;
   };
   ObstacleClearance(TermShape shape, std::vector<Pair> pairs, double width)
-      : TermOf(std::move(shape)), pairs_(std::move(pairs)), width_(width) {}
+      : TermOf(std::move(shape)), pairs_(std::move(pairs)), width_(width) {
+    for (const Pair& pair : pairs_) shifts_.push_back(wallShift(pair.obstacle, width_));
+  }
 
   template <class S>
   void compute(Evaluation<S>& e, const S* u, S* f, S* /*G*/) const {
     using std::sqrt;
     const ModelTpl<S>& model = e.model();
     const auto kin = knotPositionKinematics(model, u);
-    const double shift = 4.0 * width_;
     // The algebraic sigmoid: its derivative, 1 / (2 (1 + s²)^{3/2}), never rounds to zero, so
     // the evaluator's sparsity analysis (two generic points, exact zeros taken as structural)
     // keeps the row's x-entries wherever the analysis points lie (tanh' is 0.0 in double
@@ -72,6 +102,7 @@ class ObstacleClearance final : public TermOf<ObstacleClearance> {
     for (std::size_t i = 0; i < pairs_.size(); ++i) {
       const Obstacle& o = pairs_[i].obstacle;
       const Vec2<S> p = positionOf(model, kin, pairs_[i].point);
+      const double shift = shifts_[i];
       const S inside = sigma(p.x() - (o.x0 - shift)) * sigma((o.x1 + shift) - p.x());
       f[i] = p.y() - o.top * ((inside - kTailFloor) * (1.0 / (1.0 - kTailFloor)));
     }
@@ -80,6 +111,7 @@ class ObstacleClearance final : public TermOf<ObstacleClearance> {
  private:
   std::vector<Pair> pairs_;
   double width_ = 0.005;
+  std::vector<double> shifts_;  ///< each pair's δ
 };
 
 /// A point's x and z at a knot, for landing targets and a touch-down's interval. u = (q).
