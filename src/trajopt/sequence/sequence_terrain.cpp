@@ -19,6 +19,7 @@ namespace {
 struct Obstacle {
   double x0 = 0.0, x1 = 0.0, top = 0.0;
   std::string name;
+  bool keep_out = false;  ///< a keep-out box, not a step
 };
 
 /// A point of the robot: a foot (its contact point) or a frame's origin (body, joints).
@@ -37,10 +38,10 @@ Vec2<S> positionOf(const ModelTpl<S>& model, const FrameKinematics<S>& kin, Robo
 /// the smooth wall, so without this floor a foot standing on the ground there (z = 0) violated
 /// its row by top · b = 2e-5 m, above IPOPT's tolerance 1e-6, and the biped over the keep-out
 /// box ended locally infeasible. With β = 0.01, b̃ < 0 (the row slack at z = 0) from 4.9 w
-/// beyond the smooth wall on, about 4.5 cm from the true one at w = 5 mm.
+/// beyond the smooth wall on, δ + 4.9 w from the true one (4.5 cm with δ = 4 w, w = 5 mm).
 constexpr double kTailFloor = 0.01;
 
-/// How far the smooth top may dip below the true one at a riser (and anywhere over [x0, x1]).
+/// How far a step's smooth top may dip below the true one at a riser (and anywhere over its top).
 /// With the fixed shift δ = 4 w it dipped (1 − σ(4)) top ≈ 0.015 top, 5 mm for the quadruped's
 /// 0.33 m box, and the plan's front foot passed the corner that low and hit the riser.
 constexpr double kRiserDip = 1e-3;
@@ -58,8 +59,11 @@ double sigmoidInverse(double t) {
 /// algebraic (1 − σ(s) ≈ 1 / (4 s²)), so δ / w ≈ √(top / (4 ε)): 9.1 for the 0.33 m box (the
 /// smooth wall 4.6 cm outside the riser), 5.5 for the biped's 0.12 m hurdle. Never below main's
 /// 4 (a low obstacle keeps its wall where it was); the price, a little height asked just outside
-/// the obstacle, is conservative.
+/// the obstacle, is conservative. A keep-out box keeps main's δ = 4 w: its rows hold the stance
+/// feet too, and with the wider wall (5.5 w) the biped over the keep-out box ended locally
+/// infeasible (1202 iterations).
 double wallShift(const Obstacle& o, double width) {
+  if (o.keep_out) return 4.0 * width;
   const auto sigma = [](double s) { return 0.5 * (1.0 + s / std::sqrt(1.0 + s * s)); };
   const double far = sigma((o.x1 - o.x0) / width);
   const double t = (kTailFloor + (1.0 - kTailFloor) * (1.0 - kRiserDip / o.top)) / far;
@@ -157,7 +161,8 @@ void addObstacleRows(const JumpTask& task, const SequenceLayout& layout, Sequenc
   const Model& model = task.model;
   std::vector<Obstacle> steps, boxes;
   for (const TerrainStep& s : task.terrain.steps) steps.push_back({s.x0, s.x1, s.height, s.name});
-  for (const TerrainBox& b : task.terrain.keep_out) boxes.push_back({b.x0, b.x1, b.z1, b.name});
+  for (const TerrainBox& b : task.terrain.keep_out)
+    boxes.push_back({b.x0, b.x1, b.z1, b.name, true});
   const int feet = static_cast<int>(model.feet.size());
   for (int k = 0; k < layout.knots().totalKnots(); ++k) {
     const std::vector<int>& contacts = task.phases[layout.knots().phaseOf(k)].contacts;
