@@ -19,8 +19,9 @@ terrain:
 # the rear push: with five (44 ms apart) a rear foot slipped in the tracked push at 48 N.
 # Fourteen on the flight (18 ms apart): the clearance rows hold at the knots only, and with five
 # the tracked front a foot, swinging up, hit the box's riser 5 cm below its top between two
-# knots; with fourteen it still grazes the riser 7 mm below the top (bench/README.md, "The
-# quadruped with tracking by contact set").
+# knots. Ten on the front landing (22 ms apart): with five (50 ms) the plan's rear a foot crossed
+# the riser's corner between two knots, 21 cm apart, and the tracked one hit the riser
+# (bench/README.md, "The quadruped with the step's profile at the top").
 phases:
   - {name: crouch, contacts: [front_a_foot, front_b_foot, rear_a_foot, rear_b_foot],
      duration: {min: 0.1, max: 0.25, initial: 0.15}, knots: 5, rotation: 0 deg}
@@ -28,11 +29,11 @@ phases:
      duration: {min: 0.05, max: 0.2, initial: 0.1}, knots: 8}
   - {name: flight, contacts: [], duration: {min: 0.15, max: 0.5, initial: 0.3}, knots: 14}
   - {name: front_land, contacts: [front_a_foot, front_b_foot], surface: box,
-     duration: {min: 0.05, max: 0.2, initial: 0.1}, knots: 5}
+     duration: {min: 0.05, max: 0.2, initial: 0.1}, knots: 10}
   - {name: settle, contacts: [front_a_foot, front_b_foot, rear_a_foot, rear_b_foot], surface: box,
      duration: {min: 0.2, max: 0.5, initial: 0.3}, knots: 5}
 landing_targets:
-  - {point: body, at: crouch, x: 0.0, tolerance: 0.02}
+  - {point: body, at: crouch, x: -0.05, tolerance: 0.02}
   - {point: body, at: end, x: 0.75, tolerance: 0.05}
 objective: {energy: 1.0}
 # S = 3: eight motors on a body of three degrees of freedom leave the torque's distribution
@@ -42,9 +43,12 @@ order: 3
 torque_regularization: 1e-4
 # Each pair's feet 10 cm apart (with both at one point the pair's internal force is free): the
 # a foot 10 cm in front of its hip, the b foot under it. With the b foot 5 cm behind the hip the
-# b knee swung forward and down to the ground in the crouch (the simulator's collision).
-feet: {front_a_foot: {x: 0.30}, front_b_foot: {x: 0.20}, rear_a_foot: {x: -0.10},
-       rear_b_foot: {x: -0.20}}
+# b knee swung forward and down to the ground in the crouch (the simulator's collision). The
+# start (feet and the crouch's body target) 5 cm further from the riser than at first: with the
+# step's profile at its top at the riser (4.6 cm outside it) and the front a foot 15 cm from it,
+# the tracked front pair lifted off late and hit the riser; from 20 cm the front pair clears it.
+feet: {front_a_foot: {x: 0.25}, front_b_foot: {x: 0.15}, rear_a_foot: {x: -0.15},
+       rear_b_foot: {x: -0.25}}
 # The least body height 0.14 m (at every knot) keeps the folded knees off the ground too.
 initial_body_height: {initial: 0.22, free: true, bounds: [0.14, 0.35]}
 # Those feet at 0.22 m, the knees forward (inverse kinematics of a 0.2 + 0.2 m leg).

@@ -19,10 +19,11 @@ namespace {
 
 const std::string kTasks = std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks";
 
-// Disabled until the example is confirmed: it solves (579 IPOPT iterations), every lift-off of
-// the tracking run is on time, and the front a foot then grazes the box's riser at 0.490 s,
-// 7 mm below its top (bench/README.md, "The quadruped with tracking by contact set"); run it
-// with --gtest_also_run_disabled_tests. Through the library as `jumpopt
+// Disabled until the example is confirmed: it solves (848 IPOPT iterations) and its plan clears
+// the risers, the tracked front pair clears the riser too, but the tracked front a foot lifts
+// off 17 ms early, lands 3.4 cm short of the plan and the front b knee then reaches the box's
+// top (bench/README.md, "The quadruped with the step's profile at the top"); run it with
+// --gtest_also_run_disabled_tests. Through the library as `jumpopt
 // solve` does: the task file's options and its default start (the held guess, its flight
 // carried onto the box by guessFlightAdvance), then the simulator's check with tracking.
 TEST(SequenceBoxLong, DISABLED_QuadrupedJumpsOntoTheBox) {
