@@ -5,8 +5,13 @@
 # the end; the tie-break keeps the flight's torques, which the distance hardly sees, from
 # wandering.
 # `jumpopt solve` solves it (trajopt::solveSequence) and checks the plan in the simulator, open
-# loop and with joint tracking (trajopt::verifySequence): the tracking run confirms it (exit 0;
-# docs/method.md, "Contact sequences": "The forward jump, tracked"). What the keys below do:
+# loop and with joint tracking (trajopt::verifySequence). NOT CONFIRMED: the tracked foot leaves
+# the ground at the touch-down instant (the plan lands on a nearly straight leg) and re-touches
+# 0.13 s later with an impulse outside the cone (exit 3; bench/README.md, "The forward jump with
+# the simulator's check"). What the keys below do:
+# the body point and the knee at least 1 cm above the ground at every knot (joint_clearance:
+# without it the optimum sat the body on its 5 cm bound with the knee 122 mm below the ground,
+# which the simulator now stops at t = 0);
 # 20 knots on the 70-90 ms push, whose force the tracking's correction tilts; the push leaving
 # the ground nearly vertically (lift_off_friction_margin: the last loaded knot's cone is
 # mu (1 - 0.8)), so the lift-off is on time; the torque continuous across lift-off and
@@ -30,5 +35,5 @@ feet:
 initial_body_height: {initial: 0.2, free: true, bounds: [0.05, 0.4]}
 seed_posture: {z: 0.2, hip: -0.8, knee: 1.8}
 ground: {slope: 0 deg, mu: 1.0, friction_margin: 0.05, lift_off_friction_margin: 0.8,
-         touch_down_speed: 0.05, touch_down_tangential_speed: 0.1}
+         touch_down_speed: 0.05, touch_down_tangential_speed: 0.1, joint_clearance: 0.01}
 solver: {tolerance: 1e-6, max_iterations: 3000}
