@@ -43,7 +43,8 @@ ContactView::ContactView(const sim::Controller& law, const JumpTask& task, const
     const auto& contacts = task.phases[p].contacts;
     spans_.push_back({start, start + plan.durations[p], sim::FootSet::of(contacts)});
     start += plan.durations[p];
-    if (!contacts.empty()) {
+    // The stance's constraint set serves only the feedback without squeeze.
+    if (feedforward_ && !contacts.empty()) {
       spans_.back().stance = static_cast<int>(stances_.size());
       stances_.emplace_back(task.model, contacts);
     }
