@@ -128,6 +128,9 @@ TEST(SequenceFrictionMargin, ThePlanStaysInsideTheNarrowedCone) {
   // margin, where without it the same jump reaches μ, and the check below could not pass.
   TaskFile file = shortForwardJump();
   file.task.friction_margin = 0.2;
+  // The rows under test are the cone's: without the example's knee clearance (1 cm), whose rows
+  // this 7-knot variant with the margin meets only after IPOPT's 3000 iterations.
+  file.task.joint_clearance.reset();
   const double mu = file.task.friction_mu;
   ASSERT_TRUE(std::isfinite(mu));
   SequenceProblem problem(file.task);
