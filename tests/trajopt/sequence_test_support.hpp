@@ -98,4 +98,24 @@ inline void expectConfirmedByTracking(const trajopt::SequenceResult& result, con
       << tracking.final_stance.max_speed;
 }
 
+/// The bounds of the row named `name`.
+inline Vec2<double> rowBounds(trajopt::SequenceProblem& problem, const std::string& name) {
+  int r = 0;
+  while (problem.constraintName(r) != name) ++r;
+  Eigen::VectorXd lower(problem.numConstraints()), upper(problem.numConstraints());
+  problem.constraintBounds(lower, upper);
+  return {lower[r], upper[r]};
+}
+
+/// Foot 0's velocity along the normal (−sin β, cos β) and the tangent (cos β, sin β) of a
+/// surface tilted by β, at knot k of the plan, from the dynamics' own kinematics.
+inline Vec2<double> footSpeeds(const Model& model, const trajopt::SequencePlan& plan, int k,
+                               double beta) {
+  const auto kin = forwardKinematics(model, DofVector<double>(plan.q.row(k).transpose()),
+                                     DofVector<double>(plan.qd.row(k).transpose()));
+  const Vec2<double> v = pointVelocity(kin, footPoint(model, 0));
+  return {-std::sin(beta) * v.x() + std::cos(beta) * v.y(),
+          std::cos(beta) * v.x() + std::sin(beta) * v.y()};
+}
+
 }  // namespace jumpopt::test

@@ -33,23 +33,6 @@ TaskFile smallForwardJump(double least, double most) {
   return file;
 }
 
-/// The foot's velocity along the surface's normal (−sin β, cos β) at knot k of the plan.
-double normalSpeed(const JumpTask& task, const SequencePlan& plan, int k, double beta) {
-  const auto kin = forwardKinematics(task.model, DofVector<double>(plan.q.row(k).transpose()),
-                                     DofVector<double>(plan.qd.row(k).transpose()));
-  const Vec2<double> v = pointVelocity(kin, footPoint(task.model, 0));
-  return -std::sin(beta) * v.x() + std::cos(beta) * v.y();
-}
-
-/// The bounds of the row named `name`.
-Vec2<double> rowBounds(SequenceProblem& problem, const std::string& name) {
-  int r = 0;
-  while (problem.constraintName(r) != name) ++r;
-  Eigen::VectorXd lower(problem.numConstraints()), upper(problem.numConstraints());
-  problem.constraintBounds(lower, upper);
-  return {lower[r], upper[r]};
-}
-
 // The key alone makes the normal row, bounded by [−v_max, −0]; with the least speed as well,
 // [−v_max, −v_n]. The row's value is the foot's normal velocity (rounding only: 1e-12 on ~1 m/s).
 TEST(SequenceMaxTouchDownSpeed, BoundsTheNormalRowFromBelow) {
@@ -61,11 +44,12 @@ TEST(SequenceMaxTouchDownSpeed, BoundsTheNormalRowFromBelow) {
     const std::map<std::string, double> rows = test::rowsByName(problem, x);
     ASSERT_EQ(rows.count(kNormalRow), 1u);
     const int before = PhaseKnots(file.task.phases).lastKnot(1);
-    EXPECT_NEAR(rows.at(kNormalRow), normalSpeed(file.task, problem.plan(x), before, beta), 1e-12);
-    EXPECT_EQ(rowBounds(problem, kNormalRow), Vec2<double>(-0.8, 0.0));
+    EXPECT_NEAR(rows.at(kNormalRow),
+                test::footSpeeds(file.task.model, problem.plan(x), before, beta)[0], 1e-12);
+    EXPECT_EQ(test::rowBounds(problem, kNormalRow), Vec2<double>(-0.8, 0.0));
   }
   SequenceProblem both(smallForwardJump(0.2, 0.8).task);
-  EXPECT_EQ(rowBounds(both, kNormalRow), Vec2<double>(-0.8, -0.2));
+  EXPECT_EQ(test::rowBounds(both, kNormalRow), Vec2<double>(-0.8, -0.2));
 }
 
 TEST(SequenceMaxTouchDownSpeed, DerivativesAreExact) {
@@ -85,7 +69,7 @@ TEST(SequenceMaxTouchDownSpeed, ThePlanLandsNoFasterThanTheBound) {
     const SolveResult result = solveWithIpopt(problem, file.solver, file.ipopt);
     ASSERT_EQ(result.status, SolveStatus::Success) << result.message;
     const int before = PhaseKnots(file.task.phases).lastKnot(1);
-    const double speed = normalSpeed(file.task, problem.plan(result.x), before, 0.0);
+    const double speed = test::footSpeeds(file.task.model, problem.plan(result.x), before, 0.0)[0];
     std::printf("%s: the foot arrives at %.3f m/s, %d iterations\n", bounded ? "bounded" : "free",
                 speed, result.iterations);
     if (bounded)

@@ -33,26 +33,6 @@ JumpTask smallForwardJump(double normal, double tangential) {
   return task;
 }
 
-/// The foot's velocity along the normal (−sin β, cos β) and the tangent (cos β, sin β) at knot
-/// k of the plan, from the dynamics' own kinematics.
-Vec2<double> footSpeeds(const JumpTask& task, const SequencePlan& plan, int k, double beta) {
-  const Model& model = task.model;
-  const auto kin = forwardKinematics(model, DofVector<double>(plan.q.row(k).transpose()),
-                                     DofVector<double>(plan.qd.row(k).transpose()));
-  const Vec2<double> v = pointVelocity(kin, footPoint(model, 0));
-  return {-std::sin(beta) * v.x() + std::cos(beta) * v.y(),
-          std::cos(beta) * v.x() + std::sin(beta) * v.y()};
-}
-
-/// The bounds of the row named `name`.
-Vec2<double> rowBounds(SequenceProblem& problem, const std::string& name) {
-  int r = 0;
-  while (problem.constraintName(r) != name) ++r;
-  Eigen::VectorXd lower(problem.numConstraints()), upper(problem.numConstraints());
-  problem.constraintBounds(lower, upper);
-  return {lower[r], upper[r]};
-}
-
 // The rows are the landing foot's velocity before the impact, on flat ground and on the slope's
 // plane (its frame tilted by β), bounded by (−∞, −v_n] and [−v_t, v_t]; absent without the keys.
 // Rounding only: 1e-12 on speeds of ~1 m/s.
@@ -66,12 +46,12 @@ TEST(SequenceTouchDownSpeed, RowsAreTheLandingFootsVelocity) {
     ASSERT_EQ(rows.count(kNormalRow), 1u);
     ASSERT_EQ(rows.count(kTangentRow), 1u);
     const int before = PhaseKnots(task.phases).lastKnot(1);
-    const Vec2<double> speeds = footSpeeds(task, problem.plan(x), before, beta);
+    const Vec2<double> speeds = test::footSpeeds(task.model, problem.plan(x), before, beta);
     EXPECT_NEAR(rows.at(kNormalRow), speeds[0], 1e-12);
     EXPECT_NEAR(rows.at(kTangentRow), speeds[1], 1e-12);
-    EXPECT_TRUE(std::isinf(rowBounds(problem, kNormalRow)[0]));
-    EXPECT_EQ(rowBounds(problem, kNormalRow)[1], -0.2);
-    EXPECT_EQ(rowBounds(problem, kTangentRow), Vec2<double>(-0.1, 0.1));
+    EXPECT_TRUE(std::isinf(test::rowBounds(problem, kNormalRow)[0]));
+    EXPECT_EQ(test::rowBounds(problem, kNormalRow)[1], -0.2);
+    EXPECT_EQ(test::rowBounds(problem, kTangentRow), Vec2<double>(-0.1, 0.1));
   }
   SequenceProblem without(smallForwardJump(0.0, kInfinity));
   const std::map<std::string, double> rows = test::rowsByName(without, without.guess());
@@ -93,7 +73,8 @@ TEST(SequenceTouchDownSpeed, ThePlanLandsTheFootAsBounded) {
   const SolveResult result = solveWithIpopt(problem, file.solver, file.ipopt);
   ASSERT_EQ(result.status, SolveStatus::Success) << result.message;
   const int before = PhaseKnots(file.task.phases).lastKnot(1);
-  const Vec2<double> speeds = footSpeeds(file.task, problem.plan(result.x), before, 0.0);
+  const Vec2<double> speeds =
+      test::footSpeeds(file.task.model, problem.plan(result.x), before, 0.0);
   EXPECT_LE(speeds[0], -0.2 + 1e-6);
   EXPECT_LE(std::abs(speeds[1]), 0.1 + 1e-6);
 }
