@@ -6,8 +6,15 @@
 # each leg's knee-forward branch): with both feet at one point the body's pitch is not held by
 # the contacts and the legs' internal force is free, and the open-loop simulation slips. The
 # body starts level (initial_body_pitch, by default the seed posture's alpha). Hermite-Simpson
-# at N = 30 is confirmed by the simulation to 0.001 %; the trapezoid needs N = 60 (0.2 %), and at
+# at N = 30 is confirmed by the simulation to 0.001 %; the trapezoid needs N = 60 (0.2 %); at
 # N = 15 its unloading tail leaves the friction cone (README.md, "Other robots").
+#
+# The knees stay above the ground (joint_clearance, 1 cm): a knee bends one way, so the rear
+# foot, behind the hips, has its knee below the hip-foot line, and crouched to 5 cm the plan
+# stood the right knee 14 cm inside the ground (2.11 m, not a jump this robot can make). The
+# body starts at least 20 cm up (the rear knee then 3.4 cm above the ground): with 15 cm the
+# plan unloads the front foot mid-push, the simulated foot lifts off and the right knee reaches
+# the ground at 23 ms; feet 8 cm apart crouch to 5 cm and jump 1.79 m, but in 909 iterations.
 robot: ../../robots/biped.yaml
 knots: 30
 scheme: hermite_simpson
@@ -15,10 +22,10 @@ order: 5
 objective: {com_height: 1.0}
 height_metric: com
 duration: {initial: 0.09, free: true, bounds: [0.03, 0.2]}
-initial_body_height: {initial: 0.1, free: true, bounds: [0.05, 0.35]}
-seed_posture: {z: 0.1, left_hip: -1.0, left_knee: 2.7, right_hip: 1.0, right_knee: 1.5}
+initial_body_height: {initial: 0.25, free: true, bounds: [0.2, 0.35]}
+seed_posture: {z: 0.25, left_hip: -1.0, left_knee: 2.7, right_hip: 1.0, right_knee: 1.5}
 feet: {left_foot: {x: 0.08}, right_foot: {x: -0.08}}
-ground: {slope: 0 deg, mu: 0.8}
-# IPOPT's adaptive barrier: 71 to 43 iterations, the same optimum; it pays on the biped and
+ground: {slope: 0 deg, mu: 0.8, joint_clearance: 0.01}
+# IPOPT's adaptive barrier: 103 to 48 iterations, the same optimum; it pays on the biped and
 # the quadruped only (bench/README.md, "Solver settings").
 solver: {mu_strategy: adaptive}

@@ -269,11 +269,11 @@ TEST(JumpSolveMultiLeg, BipedConvergesWithItsBodyStartingLevel) {
   ASSERT_EQ(s.result.status, SolveStatus::Success) << s.result.message;
   EXPECT_LT(s.result.iterations, 500);
   EXPECT_EQ(s.trajectory.q(2, 0), 0.0);
-  // Measured 1.9975 m; the trapezoid's confirmed N = 60 optimum is 2.1045 m (simulated
-  // 2.1091 m): the N = 15 trapezoid under-predicts by 5 %, more than the single leg's 3.2 % (the
-  // biped's last interval unloads two feet). 7 % below the N = 60 figure fails a plan that lost
-  // the second leg's push.
-  EXPECT_NEAR(s.trajectory.com_apex, 2.1045, 0.07 * 2.1045);
+  // Measured 1.3132 m; the trapezoid's confirmed N = 60 optimum is 1.3934 m (simulated
+  // 1.3965 m): the N = 15 trapezoid under-predicts by 5.8 %, more than the single leg's 3.2 %
+  // (the biped's last interval unloads two feet). 7 % below the N = 60 figure fails a plan that
+  // lost the second leg's push.
+  EXPECT_NEAR(s.trajectory.com_apex, 1.3934, 0.07 * 1.3934);
 }
 
 // Solves of 2-10 s each in Release: the suite's name ends in "Long", which labels it "long"
@@ -291,7 +291,10 @@ TEST(JumpSolveMultiLegLong, ExampleTasksAreConfirmedBySimulation) {
     TaskFile file =
         loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/" + name + ".yaml");
     ASSERT_EQ(file.task.scheme, trajopt::Scheme::HermiteSimpson) << name;
-    const auto s = trajopt::solveJump(file.task);
+    // The task's own solver options, as `jumpopt solve` runs it: the example is that command.
+    trajopt::JumpSolveOptions options;
+    options.solver = file.solver;
+    const auto s = trajopt::solveJump(file.task, options);
     ASSERT_EQ(s.result.status, SolveStatus::Success) << name << ": " << s.result.message;
     const auto& v = s.verification;
     ASSERT_TRUE(v.ran) << name;
