@@ -291,10 +291,7 @@ TEST(JumpSolveMultiLegLong, ExampleTasksAreConfirmedBySimulation) {
     TaskFile file =
         loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/" + name + ".yaml");
     ASSERT_EQ(file.task.scheme, trajopt::Scheme::HermiteSimpson) << name;
-    // The task's own solver options, as `jumpopt solve` runs it: the example is that command.
-    trajopt::JumpSolveOptions options;
-    options.solver = file.solver;
-    const auto s = trajopt::solveJump(file.task, options);
+    const auto s = trajopt::solveJump(file.task);
     ASSERT_EQ(s.result.status, SolveStatus::Success) << name << ": " << s.result.message;
     const auto& v = s.verification;
     ASSERT_TRUE(v.ran) << name;
