@@ -15,10 +15,12 @@ order: 5
 objective: {com_height: 1.0}
 height_metric: com
 duration: {initial: 0.09, free: true, bounds: [0.03, 0.2]}
-initial_body_height: {initial: 0.1, free: true, bounds: [0.05, 0.35]}
-seed_posture: {z: 0.1, left_hip: -1.0, left_knee: 2.7, right_hip: 1.0, right_knee: 1.5}
+initial_body_height: {initial: 0.25, free: true, bounds: [0.2, 0.35]}
+seed_posture: {z: 0.25, left_hip: -1.0, left_knee: 2.7, right_hip: 1.0, right_knee: 1.5}
 feet: {left_foot: {x: 0.08}, right_foot: {x: -0.08}}
-ground: {slope: 10 deg, mu: 0.8}
+# The knees above the ground and the body starting at least 20 cm up, as biped_vertical_flat.yaml
+# says why (crouched to 5 cm the plan stood the right knee 149 mm inside the ground).
+ground: {slope: 10 deg, mu: 0.8, joint_clearance: 0.01}
 # IPOPT's adaptive barrier: 53 to 39 iterations, the same optimum; it pays on the biped and
 # the quadruped only (bench/README.md, "Solver settings").
 solver: {mu_strategy: adaptive}
