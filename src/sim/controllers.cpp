@@ -211,11 +211,11 @@ void PlanTracking::reference(double t, ActuatorVector<double>& theta,
                                           static_cast<Eigen::Index>(time_.size()) - 1);
   const double h = time_[i] - time_[i - 1];
   const double s = (t - time_[i - 1]) / h;
-  const double s2 = s * s, s3 = s2 * s;
   if (theta_ddot_.size() != 0) {
     quinticReference(i, h, s, theta, theta_dot);
     return;
   }
+  const double s2 = s * s, s3 = s2 * s;
   // Cubic Hermite basis and its derivative in s.
   const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
                h11 = s3 - s2;

@@ -46,7 +46,17 @@ constexpr double kTailFloor = 0.01;
 /// 0.33 m box, and the plan's front foot passed the corner that low and hit the riser.
 constexpr double kRiserDip = 1e-3;
 
-/// The algebraic sigmoid σ(s) = (1 + s / √(1 + s²)) / 2 inverted: the s with σ(s) = t, 0 < t < 1.
+/// The algebraic sigmoid σ(s) = (1 + s / √(1 + s²)) / 2 of the obstacle rows' profile. Its
+/// derivative, 1 / (2 (1 + s²)^{3/2}), never rounds to zero, so the evaluator's sparsity analysis
+/// (two generic points, exact zeros taken as structural) keeps the row's x-entries wherever the
+/// analysis points lie (tanh' is 0.0 in double beyond |s| ≈ 19: entries went missing).
+template <class S>
+S algebraicSigmoid(const S& s) {
+  using std::sqrt;
+  return 0.5 * (1.0 + s / sqrt(1.0 + s * s));
+}
+
+/// σ inverted: the s with σ(s) = t, 0 < t < 1.
 double sigmoidInverse(double t) {
   const double r = 2.0 * t - 1.0;
   return r / std::sqrt(1.0 - r * r);
@@ -57,19 +67,18 @@ double sigmoidInverse(double t) {
 /// at the ends). At x0, b = σ(δ / w) σ((x1 − x0 + δ) / w) ≥ σ(δ / w) σ((x1 − x0) / w), so it is
 /// enough that σ(δ / w) ≥ t = (β + (1 − β)(1 − ε / top)) / σ((x1 − x0) / w). σ's tail is
 /// algebraic (1 − σ(s) ≈ 1 / (4 s²)), so δ / w ≈ √(top / (4 ε)): 9.1 for the 0.33 m box (the
-/// smooth wall 4.6 cm outside the riser), 5.5 for the biped's 0.12 m hurdle. Never below main's
-/// 4 (a low obstacle keeps its wall where it was); the price, a little height asked just outside
-/// the obstacle, is conservative. A keep-out box keeps main's δ = 4 w: its rows hold the stance
-/// feet too, and with the wider wall (5.5 w) the biped over the keep-out box ended locally
-/// infeasible (1202 iterations).
+/// smooth wall 4.6 cm outside the riser), 5.5 for the biped's 0.12 m hurdle. Never below the
+/// former fixed 4 (a low obstacle keeps its wall where it was); the price, a little height asked
+/// just outside the obstacle, is conservative. A keep-out box keeps δ = 4 w: its rows hold the
+/// stance feet too, and with the wider wall (5.5 w) the biped over the keep-out box ended
+/// locally infeasible (1202 iterations).
 double wallShift(const Obstacle& o, double width) {
   if (o.keep_out) return 4.0 * width;
-  const auto sigma = [](double s) { return 0.5 * (1.0 + s / std::sqrt(1.0 + s * s)); };
-  const double far = sigma((o.x1 - o.x0) / width);
+  const double far = algebraicSigmoid((o.x1 - o.x0) / width);
   const double t = (kTailFloor + (1.0 - kTailFloor) * (1.0 - kRiserDip / o.top)) / far;
   // An obstacle too narrow for its height at this smoothing: the widest wall considered.
   constexpr double kMaxShift = 40.0;
-  if (!(t < sigma(kMaxShift))) return kMaxShift * width;
+  if (!(t < algebraicSigmoid(kMaxShift))) return kMaxShift * width;
   return std::max(4.0, sigmoidInverse(t)) * width;
 }
 
@@ -92,17 +101,9 @@ class ObstacleClearance final : public TermOf<ObstacleClearance> {
 
   template <class S>
   void compute(Evaluation<S>& e, const S* u, S* f, S* /*G*/) const {
-    using std::sqrt;
     const ModelTpl<S>& model = e.model();
     const auto kin = knotPositionKinematics(model, u);
-    // The algebraic sigmoid: its derivative, 1 / (2 (1 + s²)^{3/2}), never rounds to zero, so
-    // the evaluator's sparsity analysis (two generic points, exact zeros taken as structural)
-    // keeps the row's x-entries wherever the analysis points lie (tanh' is 0.0 in double
-    // beyond |s| ≈ 19: entries went missing).
-    const auto sigma = [&](const S& d) {
-      const S s = d * (1.0 / width_);
-      return 0.5 * (1.0 + s / sqrt(1.0 + s * s));
-    };
+    const auto sigma = [&](const S& d) { return algebraicSigmoid<S>(d * (1.0 / width_)); };
     for (std::size_t i = 0; i < pairs_.size(); ++i) {
       const Obstacle& o = pairs_[i].obstacle;
       const Vec2<S> p = positionOf(model, kin, pairs_[i].point);

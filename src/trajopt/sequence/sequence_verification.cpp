@@ -204,10 +204,10 @@ SequenceVerification verifySequence(const JumpTask& task, const SequencePlan& pl
                                    options.quintic_reference
                                        ? detail::knotJointAccelerations(task, plan)
                                        : Eigen::MatrixXd());
-  const std::unique_ptr<sim::Controller> feedforward = sequenceTorque(plan);
-  const detail::ContactView by_contact(tracking, task, plan,
-                                       options.stance_feedback_without_squeeze ? feedforward.get()
-                                                                               : nullptr);
+  // The squeeze-free feedback needs the feed-forward torque on its own; without it none is built.
+  const std::unique_ptr<sim::Controller> feedforward =
+      options.stance_feedback_without_squeeze ? sequenceTorque(plan) : nullptr;
+  const detail::ContactView by_contact(tracking, task, plan, feedforward.get());
   out.tracking = simulateRun(task, plan, options, by_contact, by_contact, "tracking");
   out.status = out.tracking.verdict.status;
   out.reason = out.tracking.verdict.reason;
