@@ -283,7 +283,9 @@ void expectExampleConfirmedBySimulation(const char* name) {
   TaskFile file =
       loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/" + name + ".yaml");
   ASSERT_EQ(file.task.scheme, trajopt::Scheme::HermiteSimpson) << name;
-  const auto s = trajopt::solveJump(file.task);
+  // The task file's solver options (mu_strategy, tolerance, starts), as `jumpopt solve` runs it:
+  // with IPOPT's defaults instead the biped and the quadruped reached other optima than the CLI.
+  const auto s = trajopt::solveJump(file.task, solveOptions(file));
   ASSERT_EQ(s.result.status, SolveStatus::Success) << name << ": " << s.result.message;
   const auto& v = s.verification;
   ASSERT_TRUE(v.ran) << name;
