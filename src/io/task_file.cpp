@@ -285,6 +285,19 @@ void readPhases(const YamlValue& value, const YamlMap& root, trajopt::JumpTask& 
   }
   task.phases = std::move(phases);
 }
+
+/// `verification:` of a sequence: how the simulator's tracking run follows the plan.
+TaskVerification parseVerification(const YamlValue& value, const trajopt::JumpTask& task) {
+  if (!task.isSequence())
+    value.fail("the simulator's check of a sequence: needs two or more phases");
+  const YamlMap map = value.map({"quintic_reference", "tracking_bandwidth"});
+  TaskVerification out;
+  if (auto v = map.optional("quintic_reference"))
+    out.quintic_reference = v->choice({"false", "true"}) == 1;
+  if (auto v = map.optional("tracking_bandwidth")) out.tracking_bandwidth = v->positive();
+  return out;
+}
+
 }  // namespace
 
 TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_label,
@@ -321,7 +334,8 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
                                 "motor_envelope",
                                 "phases",
                                 "terrain",
-                                "landing_targets"});
+                                "landing_targets",
+                                "verification"});
   TaskFile out;
   trajopt::JumpTask& task = out.task;
   const YamlValue robot = map.required("robot");
@@ -556,6 +570,7 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   if (auto v = map.optional("landing_targets")) io::readLandingTargets(*v, task);
   if (auto v = map.optional("solver")) parseSolver(*v, out.solver, out.ipopt);
   if (auto v = map.optional("starts")) out.starts = wholeNumber(*v, 1, 10000);
+  if (auto v = map.optional("verification")) out.verification = parseVerification(*v, task);
   return out;
 }
 

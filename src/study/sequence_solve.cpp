@@ -17,6 +17,11 @@ trajopt::SequenceSolveOptions sequenceSolveOptions(const TaskFile& file) {
   options.solver = file.solver;
   options.nlp_solver = std::make_shared<const IpoptNlpSolver>(file.ipopt);
   options.flight_speeds = trajopt::sequenceFlightSpeeds(file.task, file.starts);
+  const TaskVerification& verification = file.verification;
+  if (verification.quintic_reference)
+    options.verification.quintic_reference = *verification.quintic_reference;
+  if (verification.tracking_bandwidth)
+    options.verification.tracking_bandwidth = *verification.tracking_bandwidth;
   return options;
 }
 

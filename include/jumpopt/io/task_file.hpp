@@ -60,6 +60,8 @@
 ///                                              # solution without its multipliers (--warm-start)
 ///              linear_solver_scaling: false}   # MUMPS's own scaling (off: faster here)
 ///     starts: 1                                  # multistart (the CLI's --starts overrides)
+///     verification: {quintic_reference: true,    # phases only: the simulator's tracking run
+///                    tracking_bandwidth: 4}      # (TaskVerification); default: off, 4
 ///     gear_ratio: {hip: {initial: 24, free: true, bounds: [16.8, 31.2]}}   # γ per actuated joint
 ///     link_lengths: {femur: {initial: 0.2, free: true, bounds: [0.14, 0.26]}}  # [m]
 ///
@@ -128,6 +130,7 @@
 /// The task's model is the robot at the initial design (so are the defaults derived from it, such
 /// as a foot's x); `jumpopt solve` reports the optimized values and writes the optimized robot
 /// to OUTDIR/robot.yaml.
+#include <optional>
 #include <string>
 
 #include "jumpopt/solve/ipopt_options.hpp"
@@ -136,6 +139,15 @@
 #include "jumpopt/trajopt/jump_task.hpp"
 
 namespace jumpopt {
+
+/// The `verification:` section of a sequence's task file: how the simulator's tracking run
+/// follows the plan (trajopt::SequenceVerificationOptions; a key left out keeps its default
+/// there). The checker's tolerances and its hold are no keys: a task cannot loosen what
+/// confirms its plan.
+struct TaskVerification {
+  std::optional<bool> quintic_reference;     ///< the joint reference through the accelerations
+  std::optional<double> tracking_bandwidth;  ///< ω T_0 of the tracking gains [-], > 0
+};
 
 /// A task file's contents: the task and how to solve it.
 struct TaskFile {
@@ -148,6 +160,8 @@ struct TaskFile {
   /// linear_solver_scaling): the task is solved with IPOPT.
   IpoptOptions ipopt;
   int starts = 1;
+  /// The simulator's tracking run of a sequence (`verification:`).
+  TaskVerification verification;
 };
 
 /// How the file asks its task to be solved: its solver options, IPOPT with its IpoptOptions,

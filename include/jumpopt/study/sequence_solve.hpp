@@ -13,8 +13,8 @@
 
 namespace jumpopt::study {
 
-/// The task file's solver options (IPOPT with its `solver:` keys) and its `starts` as
-/// trajopt::sequenceFlightSpeeds(task, starts).
+/// The task file's solver options (IPOPT with its `solver:` keys), its `starts` as
+/// trajopt::sequenceFlightSpeeds(task, starts) and its `verification:` keys.
 trajopt::SequenceSolveOptions sequenceSolveOptions(const TaskFile& file);
 
 /// Writes a solved sequence's result folder `dir` (created if missing, claimed while written):
