@@ -28,12 +28,17 @@
 # the start of the biped over the keep-out box (feet +-5 cm, body 0.22 m: both knees can then be
 # above the ground with the feet under the hips).
 #
-# Not confirmed yet (docs/method.md, "Contact sequences", "Stance tracking"): in the tracking
-# run the right foot lifts off 21 ms before the plan and touches down again with an impulse
-# outside its cone. With the quintic tracking reference (an option of the verification, off by
-# default) the run flies the turn and lands 4.7 mm and 8.5 mm from the plan's points, 2.4 deg of
-# pitch off, but a foot leaves its cone in the hold after the plan's end: the plan lands both
-# feet on one point, a stance that cannot balance.
+# The simulator's tracking run follows the quintic joint reference through the knots'
+# accelerations (verification.quintic_reference; with the cubic one the right foot lifts off
+# 21 ms before the plan and touches down again with an impulse outside its cone).
+#
+# Not confirmed yet (docs/method.md, "Contact sequences", "Stance tracking"): the tracking run
+# flies the turn and lands 4.7 mm and 8.5 mm from the plan's points, 2.4 deg of pitch off, but
+# the left foot leaves its cone 0.16 s into the hold after the plan's end: the plan lands both
+# feet on one point with the legs alike, a stance that pivots as one rigid body on that point,
+# which joint tracking cannot see or balance. Landing targets that hold the feet apart move the
+# optimum to other plans whose tracking run slips in the landing stance or lands off
+# (bench/README.md, "The backflip with the quintic reference (issue 21, flip5)").
 robot: ../../robots/biped.yaml
 phases:
   - {name: push, contacts: [left_foot, right_foot], duration: {min: 0.12, max: 0.4, initial: 0.2},
@@ -53,3 +58,4 @@ ground: {slope: 0 deg, mu: 0.8, friction_margin: 0.4, lift_off_friction_margin: 
 flight_boundary_clearance: false
 continuous_torque: true
 solver: {mu_strategy: adaptive, tolerance: 1e-6, max_iterations: 3000}
+verification: {quintic_reference: true}

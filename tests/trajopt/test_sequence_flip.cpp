@@ -10,7 +10,7 @@
 
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/model/dynamics.hpp"
-#include "jumpopt/solve/ipopt_solver.hpp"
+#include "jumpopt/study/sequence_solve.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
 #include "jumpopt/trajopt/sequence_solver.hpp"
@@ -44,23 +44,19 @@ TEST(SequenceFlipGuess, TheHeldGuessTurnsThroughTheFlightAndLandsTurned) {
     EXPECT_NEAR(plan.q(k, ia) - plan.q(0, ia), rotation, 1e-12) << "knot " << k;
 }
 
-// Long: one solve of the biped's 3-phase NLP (288 iterations, 17 s at load 1.4; bench/README.md,
-// "The backflip (issue 21, flip)"), then two simulations. Disabled: the plan solves but the
-// simulator does not confirm it yet. With the joints above the ground (the example's
-// joint_clearance) the plan keeps every joint above it, but in the tracking run the right foot
-// lifts off 21 ms before the plan and touches down again with an impulse outside its cone
-// (docs/method.md, "Stance tracking: the quintic reference, and feedback without squeeze"); a
-// failing long test would only stall the stage. Run it with --gtest_also_run_disabled_tests: it
-// fails at the verdict.
+// Long: one solve of the biped's 3-phase NLP (288 iterations, 22 s at load 7.7; bench/README.md,
+// "The backflip with the quintic reference"), then two simulations. Disabled: the plan solves
+// but the simulator does not confirm it yet. With the quintic tracking reference (the example's
+// `verification:`) the tracking run flies the turn and lands within 4.7 and 8.5 mm and 2.4 deg
+// of the plan, then the left foot leaves its cone 0.16 s into the hold: the plan lands both
+// feet on one point, a stance that pivots (docs/method.md, "The examples"). A failing long test
+// would only stall the stage. Run it with --gtest_also_run_disabled_tests: it fails at the
+// verdict.
 TEST(SequenceFlipLong, DISABLED_TheBackflipExampleIsConfirmedWithTracking) {
   const TaskFile file = loadTaskFile(kBackflip);
-  // As `jumpopt solve` runs it (study::sequenceSolveOptions): the task file's IPOPT options
-  // and its starts.
-  SequenceSolveOptions options;
-  options.solver = file.solver;
-  options.nlp_solver = std::make_shared<const IpoptNlpSolver>(file.ipopt);
-  options.flight_speeds = multistartFlightSpeeds(file.starts);
-  const SequenceResult r = solveSequence(file.task, options);
+  // As `jumpopt solve` runs it: the task file's IPOPT options, its starts and its
+  // `verification:` keys (the quintic reference).
+  const SequenceResult r = solveSequence(file.task, study::sequenceSolveOptions(file));
   ASSERT_TRUE(r.success()) << r.statusText() << ": " << r.result.message;
   ASSERT_TRUE(r.simulation.has_value());
   const SequenceRun& tracking = r.simulation->tracking;
