@@ -16,6 +16,17 @@
 # push and landing stances last at least 0.12 s and 0.3 s, as the backflip's (both least
 # durations were active), and the plan's cone is mu (1 - 0.25) = 0.6 on the simulator's 0.8.
 # With these the tracking run lifts off and lands on time.
+#
+# Not confirmed (branch keep5, bench/README.md "The biped over the keep-out box (branch keep5)").
+# This plan has no ground.joint_clearance: it lands both feet on one point and rests there, a
+# stance that cannot balance, with both knees 1.2 mm inside the ground at its last knot (the
+# tracking run slips at the touch-down before it gets there). Measured on copies of this file:
+# the push slips whenever the plan puts its front foot on the cone (the distance optimum does),
+# because the tracking's derived knee gains (kd 35 N m s/rad) move its force by several
+# newtons; least energy with `rotation: 0 deg` on the flight passes the push and lands 5 mm
+# from the plan, then slips at the impact of the legs' whip; feet landing apart solve only with
+# a one-foot landing stance first (front foot, then both), whose energy optimum starts the push
+# with no force on the feet and falls onto a knee at 35 ms.
 robot: ../../robots/biped.yaml
 terrain:
   keep_out: [{name: hurdle, x: [0.25, 0.35], z: [0.0, 0.12]}]
