@@ -4,8 +4,10 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <map>
 #include <memory>
+#include <string_view>
 #include <utility>
 
 #include "jumpopt/io/names.hpp"
@@ -211,10 +213,41 @@ DesignValue parsePhaseDuration(const YamlValue& value) {
   return out;
 }
 
-/// One entry of `phases:`: {name, contacts, duration, knots, rotation}.
+/// A map from joint names to [lower, upper] angles, per joint of the model (NaN: not given).
+std::vector<std::pair<double, double>> parseJointBounds(const YamlValue& value,
+                                                        const Model& model) {
+  std::vector<std::pair<double, double>> out(model.joints.size(), {std::nan(""), std::nan("")});
+  for (const auto& [key, item] :
+       value.namedEntries("a map from joint names to [lower, upper] angles")) {
+    std::size_t j = 0;
+    while (j < model.joints.size() && model.joints[j].name != key) ++j;
+    if (j == model.joints.size()) item.fail("no joint named '" + key + "'");
+    const auto [lower, upper] = item.anglePair();
+    if (!(lower <= upper)) item.fail("expected [lower, upper] with lower <= upper");
+    out[j] = {lower, upper};
+  }
+  return out;
+}
+
+/// The keys of one entry of `phases:`.
+const std::initializer_list<std::string_view> kPhaseKeys = {"name",          "contacts",
+                                                            "duration",      "knots",
+                                                            "surface",       "rotation",
+                                                            "torque_margin", "touch_down_posture"};
+
+/// A fraction of the motors' limits kept free, in [0, 1).
+double motorMargin(const YamlValue& value) {
+  const double margin = value.nonNegative();
+  if (!(margin < 1.0))
+    value.fail("expected a fraction of the motors' limits in [0, 1): the plan uses (1 - margin)");
+  return margin;
+}
+
+/// One entry of `phases:`: {name, contacts, duration, knots, surface, rotation, torque_margin,
+/// touch_down_posture}.
 trajopt::ContactPhase parsePhase(const YamlValue& value, const Model& model,
                                  const std::string& robot_path) {
-  const YamlMap map = value.map({"name", "contacts", "duration", "knots", "surface", "rotation"});
+  const YamlMap map = value.map(kPhaseKeys);
   trajopt::ContactPhase phase;
   phase.name = map.nameOr("name", "");
   const YamlValue contacts = map.required("contacts");
@@ -234,7 +267,29 @@ trajopt::ContactPhase parsePhase(const YamlValue& value, const Model& model,
       v->fail("a rotation needs the body's pitch alpha as a free coordinate in " + robot_path);
     phase.rotation = v->angle();
   }
+  if (auto v = map.optional("torque_margin")) phase.torque_margin = motorMargin(*v);
+  if (auto v = map.optional("touch_down_posture"))
+    phase.touch_down_joint_bounds = parseJointBounds(*v, model);
   return phase;
+}
+
+/// `final_stance: {static, torque_margin}`: the last knot of a sequence that ends in a stance in
+/// equilibrium, its torque within (1 − margin) of the motors.
+void readFinalStance(const YamlValue& value, trajopt::JumpTask& task) {
+  if (!task.isSequence() || task.phases.back().isFlight())
+    value.fail("the last knot of a sequence's final stance: needs phases ending in a stance");
+  const YamlMap map = value.map({"static", "torque_margin"});
+  if (auto v = map.optional("static")) task.final_static = v->choice({"false", "true"}) == 1;
+  if (auto v = map.optional("torque_margin")) task.final_torque_margin = motorMargin(*v);
+}
+
+/// Whether a foot of phase p is not in contact in phase p − 1 (none for the first phase).
+bool startsWithTouchDown(const std::vector<trajopt::ContactPhase>& phases, std::size_t p) {
+  if (p == 0) return false;
+  for (int foot : phases[p].contacts)
+    if (std::count(phases[p - 1].contacts.begin(), phases[p - 1].contacts.end(), foot) == 0)
+      return true;
+  return false;
 }
 
 /// `phases:`, an ordered list. A sequence starts on the ground, and two flights in a row are one
@@ -260,6 +315,12 @@ std::vector<trajopt::ContactPhase> parsePhases(const YamlValue& value, const Mod
   for (std::size_t p = 1; p < out.size(); ++p)
     if (out[p].isFlight() && out[p - 1].isFlight())
       items[p].fail("two flights in a row: make them one phase");
+  for (std::size_t p = 0; p < out.size(); ++p)
+    if (!out[p].touch_down_joint_bounds.empty() && !startsWithTouchDown(out, p))
+      items[p]
+          .map(kPhaseKeys)
+          .required("touch_down_posture")
+          .fail("no foot touches down at this phase's start: there is no touch-down posture");
   return out;
 }
 
@@ -279,6 +340,12 @@ void readPhases(const YamlValue& value, const YamlMap& root, trajopt::JumpTask& 
   std::vector<trajopt::ContactPhase> phases = parsePhases(value, task.model, robot_path);
   task.stance_feet = phases.front().contacts;
   if (phases.size() == 1) {
+    if (phases.front().torque_margin > 0.0)
+      value.list()
+          .front()
+          .map(kPhaseKeys)
+          .required("torque_margin")
+          .fail("a sequence's phase margin: needs two or more phases");
     task.knots = phases.front().knots;
     task.duration = phases.front().duration;
     return;
@@ -318,6 +385,7 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
                                 "torque_regularization",
                                 "continuous_torque",
                                 "flight_boundary_clearance",
+                                "final_stance",
                                 "motor_envelope",
                                 "phases",
                                 "terrain",
@@ -530,6 +598,7 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.flight_boundary_clearance = v->choice({"false", "true"}) == 1;
     if (!task.isSequence()) v->fail("a sequence's flight clearance rows: needs two or more phases");
   }
+  if (auto v = map.optional("final_stance")) readFinalStance(*v, task);
   if (auto v = map.optional("gait")) {
     const YamlMap gait =
         v->map({"desired_velocity", "min_flight_time", "min_foot_clearance", "touchdown_posture"});
@@ -538,17 +607,8 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.gait.min_flight_time = gait.nonNegativeOr("min_flight_time", 0.0, "s");
     task.gait.min_foot_clearance = gait.nonNegativeOr("min_foot_clearance", 0.0, "m");
     task.gait.touchdown_joint_bounds.assign(model.joints.size(), {std::nan(""), std::nan("")});
-    if (auto posture = gait.optional("touchdown_posture")) {
-      for (const auto& [key, item] :
-           posture->namedEntries("a map from joint names to [lower, upper] angles")) {
-        std::size_t j = 0;
-        while (j < model.joints.size() && model.joints[j].name != key) ++j;
-        if (j == model.joints.size()) item.fail("no joint named '" + key + "'");
-        const auto [lower, upper] = item.anglePair();
-        if (!(lower <= upper)) item.fail("expected [lower, upper] with lower <= upper");
-        task.gait.touchdown_joint_bounds[j] = {lower, upper};
-      }
-    }
+    if (auto posture = gait.optional("touchdown_posture"))
+      task.gait.touchdown_joint_bounds = parseJointBounds(*posture, model);
   }
   // Terrain, surfaces and landing targets (issue 21; task_terrain.cpp).
   if (auto v = map.optional("terrain")) io::readTerrain(*v, task);

@@ -40,6 +40,17 @@ void checkPhase(const Model& model, const ContactPhase& phase, const std::string
       throw InputError("", field + ".contacts",
                        "foot '" + model.feet[foot].name + "' listed twice");
   }
+  if (!(phase.torque_margin >= 0.0 && phase.torque_margin < 1.0))
+    throw InputError("", field + ".torque_margin",
+                     "expected a fraction of the motors' limits in [0, 1), got " +
+                         std::to_string(phase.torque_margin));
+  if (phase.touch_down_joint_bounds.size() > model.joints.size())
+    throw InputError("", field + ".touch_down_posture",
+                     "expected at most one [lower, upper] per joint of the robot");
+  for (const auto& [lower, upper] : phase.touch_down_joint_bounds)
+    if (lower > upper)
+      throw InputError("", field + ".touch_down_posture",
+                       "expected [lower, upper], lower <= upper");
 }
 
 }  // namespace
@@ -66,11 +77,23 @@ void checkSequence(const JumpTask& task) {
     checkPhase(task.model, phases[p], field);
     if (p > 0 && phases[p].isFlight() && phases[p - 1].isFlight())
       throw InputError("", field, "two flights in a row: make them one phase");
+    if (!phases[p].touch_down_joint_bounds.empty() &&
+        (p == 0 || feetLeaving(phases[p], phases[p - 1]).empty()))
+      throw InputError(
+          "", field + ".touch_down_posture",
+          "no foot touches down at this phase's start: there is no touch-down posture");
   }
   if (phases.front().isFlight())
     throw InputError("", "phases[0]",
                      "a sequence starts on the ground: the first phase needs a "
                      "foot in contact");
+  if (!(task.final_torque_margin >= 0.0 && task.final_torque_margin < 1.0))
+    throw InputError("", "final_stance.torque_margin",
+                     "expected a fraction of the motors' limits in [0, 1), got " +
+                         std::to_string(task.final_torque_margin));
+  if ((task.final_torque_margin > 0.0 || task.final_static) && phases.back().isFlight())
+    throw InputError("", "final_stance",
+                     "the last knot of a final stance: the sequence ends in a flight");
   if (task.stance_feet != phases.front().contacts)
     throw InputError("", "stance_feet",
                      "with phases, the first phase's contacts " +

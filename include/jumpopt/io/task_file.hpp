@@ -84,6 +84,11 @@
 ///   and so `jumpopt solve`, rejects them naming `phases`.
 /// - `objective: {distance: w}`: a sequence's objective, w times the body's x at the last knot,
 ///   maximized (an error without phases).
+/// - `phases[i].torque_margin: m` (in [0, 1), default 0): phase i's torques within (1 − m) of
+///   the motor polyhedron at every knot. `final_stance: {static: true, torque_margin: m}` (top
+///   level, a sequence ending in a stance): its last knot in equilibrium (the body's q̈ = 0) and
+///   its torque within (1 − m) of the motors (the holding torque the simulator's hold keeps). `phases[i].touch_down_posture: {knee: [0.3, 180 deg]}`: bounds on the named joints
+///   at the first knot of a phase that starts with a touch-down (an error on one that does not).
 ///
 /// Terrain, keep-out boxes and landing targets of a sequence (issue 21; model/terrain.hpp,
 /// examples/tasks/quadruped_onto_box.yaml, biped_over_keep_out.yaml):

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "jumpopt/model/model.hpp"
@@ -144,6 +145,14 @@ struct ContactPhase {
   /// The body's pitch change over the phase, α at its last knot − α at its first [rad]: for a
   /// flight, from lift-off to touch-down (a backflip is −2π). None: free. Needs α free.
   std::optional<double> rotation;
+  /// Bounds on the joint angles at this phase's first knot, the touch-down posture of a phase
+  /// that starts with a touch-down, per joint of model.joints (NaN: that joint's limits; empty:
+  /// none). A distance optimum lands on a nearly straight leg, where the impact and the first
+  /// stance forces hang on a near-singular leg and the tracked foot bounces off.
+  std::vector<std::pair<double, double>> touch_down_joint_bounds;
+  /// This phase's torques within (1 − margin) of the motor polyhedron (eq. 17) at every knot: room
+  /// for the tracking's correction, which the simulator clamps to the motors. 0: the limits.
+  double torque_margin = 0.0;
 
   bool isFlight() const { return contacts.empty(); }
 };
@@ -349,6 +358,17 @@ struct JumpTask {
   /// over the keep-out box; the forward jump needs them (without them its optimum is one the
   /// simulator contradicts), hence the default.
   bool flight_boundary_clearance = true;
+  /// A sequence ending in a stance: the last knot's torque within (1 − this) of the motor
+  /// polyhedron (eq. 17). The simulator's hold after the plan's end keeps that torque plus the
+  /// tracking's correction, which must not be clamped (FinalStance::torque_within_motors); a
+  /// distance optimum's final crouch otherwise holds a joint at its limit. 0: the limits.
+  double final_torque_margin = 0.0;
+  /// A sequence ending in a stance: q̈ = 0 as well as q̇ = 0 at the last knot, so that the last
+  /// knot's torque holds the robot in equilibrium. Without it the plan is at rest for an
+  /// instant only: a distance optimum ends still accelerating the body forward (the forward
+  /// jump's hip at −8.1 N m where standing still takes −2.6), and the simulator's hold, which
+  /// keeps that torque, slides the foot.
+  bool final_static = false;
 
   int actuatorCount() const { return model.actuatorCount(); }
   bool hasFreeGearRatio() const;

@@ -110,6 +110,8 @@ struct SequenceProblem::Impl {
   double heldFlightAdvance(int phase, const DofVector<double>& posture, double forward,
                            double flight_speed) const;
   void boundStates();
+  void boundTouchDownPostures();
+  void boundStillBody(int k);
   void boundForces();
   int rowCount() const { return terms.rows.size(); }
   double durationOf(int p, const Eigen::Ref<const Eigen::VectorXd>& x) const {
@@ -147,7 +149,8 @@ void SequenceProblem::Impl::bound() {
 }
 
 /// Joint limits and the least body height at every knot (as JumpProblem's), the first knot's
-/// height and pitch, a static start and a final stance at rest.
+/// height and pitch, a static start and a final stance at rest (and, with final_static, in
+/// equilibrium: q̈ = 0 too).
 void SequenceProblem::Impl::boundStates() {
   const Model& model = task.model;
   const int knots = layout.knots().totalKnots();
@@ -169,10 +172,39 @@ void SequenceProblem::Impl::boundStates() {
     lower[layout.q(0, ia)] = a1.free ? boundOrInfinity(a1.lower) : a1.initial;
     upper[layout.q(0, ia)] = a1.free ? boundOrInfinity(a1.upper) : a1.initial;
   }
+  boundTouchDownPostures();
   const bool final_stance = !task.phases.back().isFlight();
+  if (final_stance && task.final_static) boundStillBody(knots - 1);
   for (int i = 0; i < layout.dof(); ++i) {
     if (task.static_start) lower[layout.qd(0, i)] = upper[layout.qd(0, i)] = 0.0;
     if (final_stance) lower[layout.qd(knots - 1, i)] = upper[layout.qd(knots - 1, i)] = 0.0;
+  }
+}
+
+/// The body's accelerations zero at knot k (JumpTask::final_static): with q̇ = 0 there and the
+/// stance feet held by their rows, the legs in contact are still too, so k's torque holds the
+/// robot. Not every q̈: with q̇ = q̈ = 0 held, the contact rows J q̈ + J̇ q̇ = 0 are 0 = 0 in the
+/// free variables, and IPOPT ran into its 3000 iterations on the forward jump with them.
+void SequenceProblem::Impl::boundStillBody(int k) {
+  for (const BodyAxis axis : {BodyAxis::X, BodyAxis::Z, BodyAxis::Alpha}) {
+    const int i = task.model.bodyIndex(axis);
+    const bool free = task.model.body.coordinates[static_cast<int>(axis)].mode ==
+                      CoordinateMode::Free;  // a guided one is held by its own row
+    if (i >= 0 && free) lower[layout.qdd(k, i)] = upper[layout.qdd(k, i)] = 0.0;
+  }
+}
+
+/// Each phase's touch-down posture (ContactPhase::touch_down_joint_bounds) at its first knot,
+/// within the joint limits already set there.
+void SequenceProblem::Impl::boundTouchDownPostures() {
+  const Model& model = task.model;
+  for (int p = 0; p < layout.knots().phaseCount(); ++p) {
+    const auto& bounds = task.phases[p].touch_down_joint_bounds;
+    for (std::size_t j = 0; j < bounds.size() && j < model.joints.size(); ++j) {
+      const int v = layout.q(layout.knots().firstKnot(p), model.joints[j].index);
+      if (!std::isnan(bounds[j].first)) lower[v] = std::max(lower[v], bounds[j].first);
+      if (!std::isnan(bounds[j].second)) upper[v] = std::min(upper[v], bounds[j].second);
+    }
   }
 }
 

@@ -80,7 +80,18 @@ void addContactForces(const JumpTask& task, const SequenceLayout& layout, Linear
   }
 }
 
-/// |τ| ≤ γ τ_max and |τ ± γ b θ̇| ≤ b ω_max with b = γ τ_max / (ω_max − ω_c) at every knot.
+/// The share of the motor polyhedron kept free at knot k: its phase's torque margin, and at the
+/// last knot of a final stance the holding torque's (JumpTask::final_torque_margin).
+double motorMargin(const JumpTask& task, const SequenceLayout& layout, int k) {
+  const int phase = layout.knots().phaseOf(k);
+  double margin = task.phases[phase].torque_margin;
+  const bool holding = k + 1 == layout.knots().totalKnots() && !task.phases[phase].isFlight();
+  if (holding) margin = std::max(margin, task.final_torque_margin);
+  return margin;
+}
+
+/// |τ| ≤ γ τ_max and |τ ± γ b θ̇| ≤ b ω_max with b = γ τ_max / (ω_max − ω_c) at every knot,
+/// their bounds shrunk by the knot's margin (the slope b stays: the same speed-torque line).
 void addMotors(const JumpTask& task, const SequenceLayout& layout, LinearRowsBuilder& rows,
                RowTable& table) {
   const Model& model = task.model;
@@ -91,10 +102,11 @@ void addMotors(const JumpTask& task, const SequenceLayout& layout, LinearRowsBui
       const std::string at = "[" + std::to_string(k) + "]." + joint.name;
       const Combination tau = layout.torqueAt(k, a);
       const double peak = motor.gear_ratio * motor.tau_max;
-      rows.add(table.add("motor_torque" + at, -peak, peak), tau);
+      const double share = 1.0 - motorMargin(task, layout, k);
+      rows.add(table.add("motor_torque" + at, -share * peak, share * peak), tau);
       if (!(motor.omega_max > motor.omega_c)) continue;
       const double b = peak / (motor.omega_max - motor.omega_c);
-      const double limit = b * motor.omega_max;
+      const double limit = share * b * motor.omega_max;
       const Combination speed{{layout.qd(k, joint.index), motor.gear_ratio * b}};
       rows.add(table.add("motor_speed+" + at, -limit, limit), plus(tau, speed));
       const bool mirrored =
