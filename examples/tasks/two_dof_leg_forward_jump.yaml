@@ -8,7 +8,11 @@
 # loop and with joint tracking (trajopt::verifySequence). NOT CONFIRMED: the tracked foot leaves
 # the ground at the touch-down instant (the plan lands on a nearly straight leg) and re-touches
 # 0.13 s later with an impulse outside the cone (exit 3; bench/README.md, "The forward jump with
-# the simulator's check"). What the keys below do:
+# the simulator's check"). With `final_stance: {static: true}` added (the last knot in
+# equilibrium, not only at rest) it solves in 2535 iterations, lands on a bent knee 5.9 mm from
+# the plan without the bounce, and the tracked foot slips 35 ms into the landing on its cone's
+# edge; a wider friction margin with it stops at the iteration limit (bench/README.md, branch
+# fwd5), so the example keeps the keys of its last measured table row. What the keys below do:
 # the body point and the knee at least 1 cm above the ground at every knot (joint_clearance:
 # without it the optimum sat the body on its 5 cm bound with the knee 122 mm below the ground,
 # which the simulator now stops at t = 0);
