@@ -283,15 +283,6 @@ void readFinalStance(const YamlValue& value, trajopt::JumpTask& task) {
   if (auto v = map.optional("torque_margin")) task.final_torque_margin = motorMargin(*v);
 }
 
-/// Whether a foot of phase p is not in contact in phase p − 1 (none for the first phase).
-bool startsWithTouchDown(const std::vector<trajopt::ContactPhase>& phases, std::size_t p) {
-  if (p == 0) return false;
-  for (int foot : phases[p].contacts)
-    if (std::count(phases[p - 1].contacts.begin(), phases[p - 1].contacts.end(), foot) == 0)
-      return true;
-  return false;
-}
-
 /// `phases:`, an ordered list. A sequence starts on the ground, and two flights in a row are one
 /// flight (their boundary would have no event and no knot of its own to give).
 std::vector<trajopt::ContactPhase> parsePhases(const YamlValue& value, const Model& model,
@@ -316,7 +307,7 @@ std::vector<trajopt::ContactPhase> parsePhases(const YamlValue& value, const Mod
     if (out[p].isFlight() && out[p - 1].isFlight())
       items[p].fail("two flights in a row: make them one phase");
   for (std::size_t p = 0; p < out.size(); ++p)
-    if (!out[p].touch_down_joint_bounds.empty() && !startsWithTouchDown(out, p))
+    if (!out[p].touch_down_joint_bounds.empty() && !trajopt::startsWithTouchDown(out, p))
       items[p]
           .map(kPhaseKeys)
           .required("touch_down_posture")
@@ -353,10 +344,16 @@ void readPhases(const YamlValue& value, const YamlMap& root, trajopt::JumpTask& 
   task.phases = std::move(phases);
 }
 
+/// Fails `value`, a key that only a sequence has, unless the task is one; `what` says what the
+/// key is about ("a sequence's landing feet").
+void requireSequence(const trajopt::JumpTask& task, const YamlValue& value,
+                     const std::string& what) {
+  if (!task.isSequence()) value.fail(what + ": needs two or more phases");
+}
+
 /// `verification:` of a sequence: how the simulator's tracking run follows the plan.
 TaskVerification parseVerification(const YamlValue& value, const trajopt::JumpTask& task) {
-  if (!task.isSequence())
-    value.fail("the simulator's check of a sequence: needs two or more phases");
+  requireSequence(task, value, "the simulator's check of a sequence");
   const YamlMap map = value.map({"quintic_reference", "tracking_bandwidth"});
   TaskVerification out;
   if (auto v = map.optional("quintic_reference"))
@@ -576,27 +573,27 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
         m->fail("expected a fraction of mu in [0, 1): the plan uses mu (1 - margin)");
     }
     if (auto m = ground.optional("lift_off_friction_margin")) {
-      if (!task.isSequence()) m->fail("a sequence's margin at lift-off: needs two or more phases");
+      requireSequence(task, *m, "a sequence's margin at lift-off");
       task.lift_off_friction_margin = m->nonNegative();
       if (!(task.lift_off_friction_margin < 1.0))
         m->fail("expected a fraction of mu in [0, 1): the plan uses mu (1 - margin) at lift-off");
     }
     if (auto speed = ground.optional("touch_down_speed")) {
-      if (!task.isSequence()) speed->fail("a sequence's landing feet: needs two or more phases");
+      requireSequence(task, *speed, "a sequence's landing feet");
       task.touch_down_speed = speed->nonNegative("m/s");
     }
     if (auto speed = ground.optional("max_touch_down_speed")) {
-      if (!task.isSequence()) speed->fail("a sequence's landing feet: needs two or more phases");
+      requireSequence(task, *speed, "a sequence's landing feet");
       task.max_touch_down_speed = speed->nonNegative("m/s");
       if (!(task.max_touch_down_speed >= task.touch_down_speed))
         speed->fail("expected m/s >= ground.touch_down_speed, the least downward speed");
     }
     if (auto speed = ground.optional("touch_down_tangential_speed")) {
-      if (!task.isSequence()) speed->fail("a sequence's landing feet: needs two or more phases");
+      requireSequence(task, *speed, "a sequence's landing feet");
       task.touch_down_tangential_speed = speed->nonNegative("m/s");
     }
     if (auto f = ground.optional("min_normal_force")) {
-      if (!task.isSequence()) f->fail("a sequence's least stance force: needs two or more phases");
+      requireSequence(task, *f, "a sequence's least stance force");
       task.min_normal_force = f->nonNegative("N");
     }
     if (auto c = ground.optional("joint_clearance")) task.joint_clearance = c->nonNegative("m");
@@ -605,12 +602,12 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   if (auto v = map.optional("static_start")) task.static_start = v->choice({"false", "true"}) == 1;
   if (auto v = map.optional("continuous_torque")) {
     task.continuous_torque = v->choice({"false", "true"}) == 1;
-    if (task.continuous_torque && !task.isSequence())
-      v->fail("the torque across a sequence's lift-offs and touch-downs: needs two or more phases");
+    if (task.continuous_torque)
+      requireSequence(task, *v, "the torque across a sequence's lift-offs and touch-downs");
   }
   if (auto v = map.optional("flight_boundary_clearance")) {
     task.flight_boundary_clearance = v->choice({"false", "true"}) == 1;
-    if (!task.isSequence()) v->fail("a sequence's flight clearance rows: needs two or more phases");
+    requireSequence(task, *v, "a sequence's flight clearance rows");
   }
   if (auto v = map.optional("final_stance")) readFinalStance(*v, task);
   if (auto v = map.optional("gait")) {

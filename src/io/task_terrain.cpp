@@ -4,6 +4,8 @@
 #include <cmath>
 #include <optional>
 
+#include "jumpopt/trajopt/contact_phases.hpp"
+
 namespace jumpopt::io {
 
 namespace {
@@ -67,14 +69,6 @@ std::optional<YamlValue> surfaceEntry(const YamlValue& phase) {
   return std::nullopt;
 }
 
-/// Whether a foot of phase p (p > 0) was not in contact in phase p − 1.
-bool startsWithTouchDown(const std::vector<trajopt::ContactPhase>& phases, std::size_t p) {
-  for (int foot : phases[p].contacts)
-    if (std::count(phases[p - 1].contacts.begin(), phases[p - 1].contacts.end(), foot) == 0)
-      return true;
-  return false;
-}
-
 }  // namespace
 
 void readPhaseSurfaces(const YamlValue& phases, trajopt::JumpTask& task) {
@@ -86,7 +80,7 @@ void readPhaseSurfaces(const YamlValue& phases, trajopt::JumpTask& task) {
     const int surface = task.terrain.findSurface(value.text());
     if (surface < -1)
       value.fail("no surface named '" + value.text() + "' (\"ground\" or a terrain.steps name)");
-    if (p > 0 && !startsWithTouchDown(task.phases, p))
+    if (!trajopt::startsWithTouchDown(task.phases, p))
       value.fail("no foot touches down at this phase's start: there is nothing to land on it");
     if (task.phases.size() > 1)
       task.phases[p].surface = surface;

@@ -77,8 +77,7 @@ void checkSequence(const JumpTask& task) {
     checkPhase(task.model, phases[p], field);
     if (p > 0 && phases[p].isFlight() && phases[p - 1].isFlight())
       throw InputError("", field, "two flights in a row: make them one phase");
-    if (!phases[p].touch_down_joint_bounds.empty() &&
-        (p == 0 || feetLeaving(phases[p], phases[p - 1]).empty()))
+    if (!phases[p].touch_down_joint_bounds.empty() && !startsWithTouchDown(phases, p))
       throw InputError(
           "", field + ".touch_down_posture",
           "no foot touches down at this phase's start: there is no touch-down posture");
@@ -110,6 +109,10 @@ std::vector<PhaseBoundary> phaseBoundaries(const std::vector<ContactPhase>& phas
     out.push_back(std::move(boundary));
   }
   return out;
+}
+
+bool startsWithTouchDown(const std::vector<ContactPhase>& phases, std::size_t p) {
+  return p > 0 && !feetLeaving(phases[p], phases[p - 1]).empty();
 }
 
 PhaseKnots::PhaseKnots(const std::vector<ContactPhase>& phases) {

@@ -33,6 +33,22 @@ inline constexpr const char* kLegJumpPhases =
     "  - {contacts: [foot], duration: 0.1, knots: 5}\n"
     "objective: {distance: 1}\n";
 
+/// The biped's `robot:` line, and the phases of a small hop of it (push on both feet, flight,
+/// landing on both feet, 4 knots each, the distance objective), the feet and the seed of the
+/// keep-out biped: the start of a task file for the readers' tests of two-foot sequences.
+inline std::string bipedRobotLine() {
+  return "robot: " + std::string(JUMPOPT_SOURCE_DIR) + "/robots/biped.yaml\n";
+}
+inline constexpr const char* kBipedHopPhases =
+    "phases:\n"
+    "  - {contacts: [left_foot, right_foot], duration: 0.2, knots: 4}\n"
+    "  - {contacts: [], duration: 0.3, knots: 4}\n"
+    "  - {contacts: [left_foot, right_foot], duration: 0.3, knots: 4}\n"
+    "objective: {distance: 1}\n"
+    "feet: {left_foot: {x: 0.05}, right_foot: {x: -0.05}}\n"
+    "seed_posture: {z: 0.22, left_hip: 0.3758, left_knee: 1.9431, right_hip: 0.8227,\n"
+    "               right_knee: 1.9431}\n";
+
 /// As test_jump_problem's: central differences with a relative step of 1e-6 leave ≤ 1e-7 on rows
 /// of forces ~10 N and accelerations ~100 m/s²; a wrong term gives ≥ 1e-3.
 inline constexpr double kSequenceDerivativeTolerance = 1e-5;

@@ -11,21 +11,14 @@
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
+#include "sequence_test_support.hpp"
 
 namespace jumpopt::trajopt {
 namespace {
 
-const std::string kRobot = "robot: " + std::string(JUMPOPT_SOURCE_DIR) + "/robots/biped.yaml\n";
+const std::string kRobot = test::bipedRobotLine();
 /// Push on both feet, flight, landing on both feet: 4 knots each.
-const std::string kPhases =
-    "phases:\n"
-    "  - {contacts: [left_foot, right_foot], duration: 0.2, knots: 4}\n"
-    "  - {contacts: [], duration: 0.3, knots: 4}\n"
-    "  - {contacts: [left_foot, right_foot], duration: 0.3, knots: 4}\n"
-    "objective: {distance: 1}\n"
-    "feet: {left_foot: {x: 0.05}, right_foot: {x: -0.05}}\n"
-    "seed_posture: {z: 0.22, left_hip: 0.3758, left_knee: 1.9431, right_hip: 0.8227,\n"
-    "               right_knee: 1.9431}\n";
+const std::string kPhases = test::kBipedHopPhases;
 
 bool hasRow(const SequenceProblem& problem, const std::string& name) {
   for (int r = 0; r < problem.numConstraints(); ++r)

@@ -15,21 +15,14 @@
 #include "jumpopt/trajopt/sequence_problem.hpp"
 #include "jumpopt/trajopt/sequence_solver.hpp"
 #include "jumpopt/trajopt/sequence_verification.hpp"
+#include "sequence_test_support.hpp"
 
 namespace jumpopt::trajopt {
 namespace {
 
-const std::string kRobot = "robot: " + std::string(JUMPOPT_SOURCE_DIR) + "/robots/biped.yaml\n";
+const std::string kRobot = test::bipedRobotLine();
 /// Push on both feet, flight, landing on both feet: 4 knots each.
-const std::string kPhases =
-    "phases:\n"
-    "  - {contacts: [left_foot, right_foot], duration: 0.2, knots: 4}\n"
-    "  - {contacts: [], duration: 0.3, knots: 4}\n"
-    "  - {contacts: [left_foot, right_foot], duration: 0.3, knots: 4}\n"
-    "objective: {distance: 1}\n"
-    "feet: {left_foot: {x: 0.05}, right_foot: {x: -0.05}}\n"
-    "seed_posture: {z: 0.22, left_hip: 0.3758, left_knee: 1.9431, right_hip: 0.8227,\n"
-    "               right_knee: 1.9431}\n";
+const std::string kPhases = test::kBipedHopPhases;
 
 TaskFile parse(const std::string& text) { return parseTaskFile(text, "task.yaml", "."); }
 

@@ -44,6 +44,10 @@ void checkSequence(const JumpTask& task);
 /// The boundaries of a sequence, one per pair of consecutive phases.
 std::vector<PhaseBoundary> phaseBoundaries(const std::vector<ContactPhase>& phases);
 
+/// Whether a foot touches down at the start of phase p: it is in phase p's contacts and not in
+/// phase p − 1's (never for the first phase, which starts on the ground at rest).
+bool startsWithTouchDown(const std::vector<ContactPhase>& phases, std::size_t p);
+
 /// The knots of a sequence in one numbering: phase p's knots are firstKnot(p) ..
 /// firstKnot(p) + phases[p].knots − 1. A boundary has two knots, the last of the earlier phase
 /// and the first of the later one (the state before and after an impact).
