@@ -111,10 +111,6 @@ std::vector<PhaseBoundary> phaseBoundaries(const std::vector<ContactPhase>& phas
   return out;
 }
 
-bool startsWithTouchDown(const std::vector<ContactPhase>& phases, std::size_t p) {
-  return p > 0 && !feetLeaving(phases[p], phases[p - 1]).empty();
-}
-
 PhaseKnots::PhaseKnots(const std::vector<ContactPhase>& phases) {
   first_.push_back(0);
   for (const ContactPhase& phase : phases) {

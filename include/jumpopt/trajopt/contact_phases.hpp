@@ -11,6 +11,8 @@
 /// and not before touches down at the start of the later one (it is on the terrain, and q̇ jumps
 /// by the plastic impact of eq. 35 with the impulse as variables, as in the gait); q is continuous
 /// across every boundary, q̇ across every boundary without a touch-down.
+#include <algorithm>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -45,8 +47,15 @@ void checkSequence(const JumpTask& task);
 std::vector<PhaseBoundary> phaseBoundaries(const std::vector<ContactPhase>& phases);
 
 /// Whether a foot touches down at the start of phase p: it is in phase p's contacts and not in
-/// phase p − 1's (never for the first phase, which starts on the ground at rest).
-bool startsWithTouchDown(const std::vector<ContactPhase>& phases, std::size_t p);
+/// phase p − 1's (never for the first phase, which starts on the ground at rest). Inline: the
+/// task file's reader calls it, and the fuzz harnesses link the readers' sources only.
+inline bool startsWithTouchDown(const std::vector<ContactPhase>& phases, std::size_t p) {
+  if (p == 0) return false;
+  const std::vector<int>& before = phases[p - 1].contacts;
+  for (int foot : phases[p].contacts)
+    if (std::find(before.begin(), before.end(), foot) == before.end()) return true;
+  return false;
+}
 
 /// The knots of a sequence in one numbering: phase p's knots are firstKnot(p) ..
 /// firstKnot(p) + phases[p].knots − 1. A boundary has two knots, the last of the earlier phase
