@@ -7,8 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include "jumpopt/files/format.hpp"
+#include "jumpopt/files/sequence_data.hpp"
 #include "jumpopt/io/atomic_file.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
+#include "jumpopt/trajopt/sequence_forces.hpp"
 #include "objective_text.hpp"
 
 namespace jumpopt::files {
@@ -144,11 +146,18 @@ std::string sequenceKnotsCsv(const trajopt::JumpTask& task, const trajopt::Seque
   for (const auto& c : model.coordinateNames()) out += "," + columnHeader("q." + c, "");
   for (const auto& c : model.coordinateNames()) out += "," + columnHeader("qd." + c, "");
   for (const auto& a : actuatorNames(model)) out += "," + columnHeader("tau." + a, "N m");
+  for (const auto& foot : model.feet)
+    out += "," + columnHeader(kNormalForceColumn + foot.name, "N") + "," +
+           columnHeader(kTangentialForceColumn + foot.name, "N");
   out += "\n";
+  // Each stance foot's force in the simulator's frame, 0 in the air (sequence_forces.hpp).
+  const trajopt::KnotContactForces forces = trajopt::knotContactForces(task, plan);
   for (int k = 0; k < static_cast<int>(plan.t.size()); ++k) {
     out += fmt::format("{:.17g},{}", plan.t[k], plan.phase[k]);
     for (const Eigen::MatrixXd* block : {&plan.q, &plan.qd, &plan.tau})
       for (int i = 0; i < block->cols(); ++i) out += fmt::format(",{:.17g}", (*block)(k, i));
+    for (int i = 0; i < forces.normal.cols(); ++i)
+      out += fmt::format(",{:.17g},{:.17g}", forces.normal(k, i), forces.tangential(k, i));
     out += "\n";
   }
   return out;

@@ -196,9 +196,39 @@ SequenceData readSequenceJson(const std::filesystem::path& file) {
   return detail::guardedRead(file, [&] { return readSequenceJsonUnguarded(file); });
 }
 
+namespace {
+
+/// The force columns: in N, a normal beside each tangential (and the other way round), finite
+/// or NaN (a singular stance); a foot's name is the reader's rule for every column name.
+void checkForceColumns(const CsvTable& table, const std::string& file) {
+  const std::string normal = kNormalForceColumn, tangential = kTangentialForceColumn;
+  for (std::size_t c = 0; c < table.names.size(); ++c) {
+    const std::string& name = table.names[c];
+    const bool is_normal = name.rfind(normal, 0) == 0;
+    if (!is_normal && name.rfind(tangential, 0) != 0) continue;
+    const std::string where = "header, column " + name;
+    const std::string foot = name.substr((is_normal ? normal : tangential).size());
+    if (foot.empty()) throw InputError(file, where, "expected a foot's name after the prefix");
+    if (table.units[c] != "N")
+      throw InputError(file, where, "expected a force in N, got [" + table.units[c] + "]");
+    const std::string pair = (is_normal ? tangential : normal) + foot;
+    if (!table.numbers.count(pair))
+      throw InputError(file, where, "expected its pair, a column '" + pair + "'");
+    const std::vector<double>& values = table.numbers.at(name);
+    for (std::size_t k = 0; k < values.size(); ++k)
+      if (std::isinf(values[k]))
+        throw InputError(file, fmt::format("knot {}, column {}", k, name),
+                         "expected a finite force in N, or nan where the stance is singular");
+  }
+}
+
+}  // namespace
+
 CsvTable readSequenceKnotsCsv(const std::filesystem::path& file) {
-  return parseCsvTable(io::readTextFile(file.string(), io::kMaxResultFileBytes), kSequenceKnotsCsv,
-                       file.string());
+  CsvTable table = parseCsvTable(io::readTextFile(file.string(), io::kMaxResultFileBytes),
+                                 kSequenceKnotsCsv, file.string());
+  checkForceColumns(table, file.string());
+  return table;
 }
 
 }  // namespace jumpopt::files

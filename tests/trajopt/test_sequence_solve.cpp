@@ -21,6 +21,7 @@
 #include "jumpopt/study/sequence_solve.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
 #include "jumpopt/trajopt/jump_solver.hpp"
+#include "jumpopt/trajopt/sequence_forces.hpp"
 #include "jumpopt/trajopt/sequence_solver.hpp"
 #include "sequence_test_support.hpp"
 
@@ -228,6 +229,26 @@ TEST_F(SequenceSolve, ResultFilesReadBackExactly) {
       EXPECT_EQ(csv.column("tau." + name, "")[k], r.plan.tau(k, a));
     }
   }
+  // The feet's forces: the writer's, read back exactly; and, the plan being solved, inside the
+  // cone the NLP held at each stance knot, mu (1 - margin) (the plan's forces are its own d:
+  // 1e-4 N of slack is the solve's 1e-6 tolerance on the dynamics rows through eq. 28).
+  const KnotContactForces forces = knotContactForces(file_->task, r.plan);
+  const std::string foot = model.feet[0].name;
+  const double mu = file_->task.friction_mu * (1.0 - file_->task.friction_margin);
+  int stance_knots = 0;
+  for (int k = 0; k < static_cast<int>(r.plan.t.size()); ++k) {
+    const double fn = forces.normal(k, 0), ft = forces.tangential(k, 0);
+    EXPECT_EQ(csv.column("f_n." + foot, "")[k], fn);
+    EXPECT_EQ(csv.column("f_t." + foot, "")[k], ft);
+    if (file_->task.phases[r.plan.phase[k]].isFlight()) {
+      EXPECT_EQ(fn, 0.0) << k;
+      continue;
+    }
+    ++stance_knots;
+    EXPECT_GT(fn, -1e-4) << k;
+    EXPECT_LE(std::abs(ft), mu * std::max(fn, 0.0) + 1e-4) << k << ": " << fn << ", " << ft;
+  }
+  EXPECT_EQ(stance_knots, 14);
   EXPECT_TRUE(std::filesystem::is_regular_file(dir / "robot.yaml"));
 }
 

@@ -20,7 +20,11 @@ namespace jumpopt::files {
 
 /// The formats of a sequence's files (files/format.hpp says how they are named and checked).
 inline constexpr Format kSequenceJson{"jumpopt-sequence", 1};
-inline constexpr Format kSequenceKnotsCsv{"jumpopt-sequence-knots", 1};
+/// Version 2 added the feet's contact forces (the f_n. and f_t. columns).
+inline constexpr Format kSequenceKnotsCsv{"jumpopt-sequence-knots", 2};
+/// sequence_knots.csv's force columns: "f_n.<foot> [N]" and "f_t.<foot> [N]", a pair per foot.
+inline constexpr const char* kNormalForceColumn = "f_n.";
+inline constexpr const char* kTangentialForceColumn = "f_t.";
 
 /// One phase of the solved sequence.
 struct SequencePhaseData {
@@ -74,7 +78,9 @@ struct SequenceData {
 SequenceData readSequenceJson(const std::filesystem::path& file);
 
 /// sequence_knots.csv: a header t [s], phase, q.<coordinate>, qd.<coordinate>, tau.<actuator>
-/// [N m] and one row per knot. Throws InputError naming the file, the line and the column.
+/// [N m], f_n.<foot> [N], f_t.<foot> [N] and one row per knot. Throws InputError naming the
+/// file, the line and the column; a force column without its pair, in another unit than N, or
+/// holding an infinity is an error naming its column.
 CsvTable readSequenceKnotsCsv(const std::filesystem::path& file);
 
 }  // namespace jumpopt::files

@@ -2,6 +2,8 @@
 
 #include "sequence_stance_feedback.hpp"
 
+#include "jumpopt/trajopt/sequence_forces.hpp"
+
 #include <algorithm>
 #include <limits>
 
@@ -19,14 +21,9 @@ Eigen::MatrixXd knotJointAccelerations(const JumpTask& task, const SequencePlan&
   const Model& model = task.model;
   const auto knots = static_cast<Eigen::Index>(plan.t.size());
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(model.actuatorCount(), knots);
-  std::vector<ConstraintSet> constraints;
-  for (const ContactPhase& phase : task.phases) constraints.emplace_back(model, phase.contacts);
+  const std::vector<Acceleration<double>> dynamics = knotDynamics(task, plan);
   for (Eigen::Index k = 0; k < knots; ++k) {
-    const Acceleration<double> a =
-        forwardDynamics(model, DofVector<double>(plan.q.row(k).transpose()),
-                        DofVector<double>(plan.qd.row(k).transpose()),
-                        ActuatorVector<double>(plan.tau.row(k).transpose()),
-                        constraints[plan.phase[k]]);
+    const Acceleration<double>& a = dynamics[static_cast<std::size_t>(k)];
     // A singular stance (a straight leg) keeps the cubic's zero: no better estimate there.
     if (!a.ok) continue;
     for (int j = 0; j < model.actuatorCount(); ++j)
