@@ -22,4 +22,8 @@ if(TARGET jumpopt::trajopt)
   add_executable(solver_settings solver_settings.cpp)
   target_link_libraries(solver_settings PRIVATE jumpopt::trajopt jumpopt_warnings)
   target_compile_definitions(solver_settings PRIVATE JUMPOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Nor this: a sequence plan's contact forces at and between its knots (bench/README.md, "The
+  # forward jump with the simulator's check", branch forces6).
+  add_executable(sequence_forces sequence_forces.cpp)
+  target_link_libraries(sequence_forces PRIVATE jumpopt::trajopt jumpopt_warnings)
 endif()
