@@ -91,29 +91,39 @@ struct Worst {
   }
 };
 
-/// The plan's feet forces at s in [0, 1] of the interval from knot k to k + 1 (one phase):
-/// eq. 28 at the interpolated state (the cubic's derivative, or with `quintic` the cubic of
-/// (q̇, q̈), as q̇) and the linearly interpolated torque.
-trajopt::FootForces forcesBetween(const trajopt::JumpTask& task, const trajopt::SequencePlan& plan,
-                                  const std::vector<Acceleration<double>>& dynamics, int k,
-                                  double s, bool quintic) {
-  const Model& model = task.model;
-  const ConstraintSet contacts(model, task.phases[plan.phase[k]].contacts);
+/// The plan's state and torque at s in [0, 1] of the interval from knot k to k + 1 (one
+/// phase): q the cubic Hermite of (q, q̇), q̇ its derivative or with `quintic` the cubic of
+/// (q̇, q̈), τ linear.
+struct PlanPoint {
+  DofVector<double> q, qd;
+  ActuatorVector<double> tau;
+};
+PlanPoint pointBetween(const trajopt::JumpTask& task, const trajopt::SequencePlan& plan,
+                       const std::vector<Acceleration<double>>& dynamics, int k, double s,
+                       bool quintic) {
+  const int n = task.model.dof();
   const double h = plan.t[k + 1] - plan.t[k];
-  const int n = model.dof();
-  DofVector<double> q(n), qd(n);
+  PlanPoint out{DofVector<double>(n), DofVector<double>(n),
+                ((1 - s) * plan.tau.row(k) + s * plan.tau.row(k + 1)).transpose()};
   for (int c = 0; c < n; ++c) {
     const Hermite hq =
         hermite(plan.q(k, c), plan.qd(k, c), plan.q(k + 1, c), plan.qd(k + 1, c), h, s);
-    q[c] = hq.value;
-    qd[c] = quintic ? hermite(plan.qd(k, c), dynamics[k].qdd[c], plan.qd(k + 1, c),
-                              dynamics[k + 1].qdd[c], h, s)
-                          .value
-                    : hq.rate;
+    out.q[c] = hq.value;
+    out.qd[c] = quintic ? hermite(plan.qd(k, c), dynamics[k].qdd[c], plan.qd(k + 1, c),
+                                  dynamics[k + 1].qdd[c], h, s)
+                              .value
+                        : hq.rate;
   }
-  const ActuatorVector<double> tau =
-      ((1 - s) * plan.tau.row(k) + s * plan.tau.row(k + 1)).transpose();
-  return trajopt::footForcesAt(task, contacts, q, qd, tau);
+  return out;
+}
+
+/// The plan's feet forces there: eq. 28 at that state and torque.
+trajopt::FootForces forcesBetween(const trajopt::JumpTask& task, const trajopt::SequencePlan& plan,
+                                  const std::vector<Acceleration<double>>& dynamics, int k,
+                                  double s, bool quintic) {
+  const PlanPoint x = pointBetween(task, plan, dynamics, k, s, quintic);
+  const ConstraintSet contacts(task.model, task.phases[plan.phase[k]].contacts);
+  return trajopt::footForcesAt(task, contacts, x.q, x.qd, x.tau);
 }
 
 void printInterval(const trajopt::JumpTask& task, const trajopt::SequencePlan& plan,
@@ -150,8 +160,9 @@ int intervalAt(const trajopt::SequencePlan& plan, int p, double t) {
 
 /// The simulated run's forces (the simulator's own, in its frame; the cone use |f_t|/f_n in
 /// brackets) against the plan's at the same time in phase p, the forces the plan's torque alone
-/// would give at the run's state (eq. 28 there), and the applied torque's departure from the
-/// plan's: what the tracking's feedback adds. Every `spacing` seconds of the history, from the phase's start to the run's end.
+/// would give at the run's state (eq. 28 there), the applied torque's departure from the plan's
+/// (what the tracking's feedback adds) and the joints' errors from the plan's cubic, every
+/// `spacing` seconds of the history in the phase.
 void printRun(const trajopt::JumpTask& task, const trajopt::SequencePlan& plan,
               const std::vector<Acceleration<double>>& dynamics, const trajopt::SequenceRun& run,
               int p, double spacing) {
@@ -167,9 +178,9 @@ void printRun(const trajopt::JumpTask& task, const trajopt::SequencePlan& plan,
     const int k = intervalAt(plan, p, sample.time);
     if (k < 0) continue;
     const double s = (sample.time - plan.t[k]) / (plan.t[k + 1] - plan.t[k]);
+    const PlanPoint x = pointBetween(task, plan, dynamics, k, s, false);
     const trajopt::FootForces planned = forcesBetween(task, plan, dynamics, k, s, false);
-    const ActuatorVector<double> tau =
-        ((1 - s) * plan.tau.row(k) + s * plan.tau.row(k + 1)).transpose();
+    const ActuatorVector<double>& tau = x.tau;
     // The run's state under the plan's torque alone: what the feedback did not add.
     const trajopt::FootForces unfed =
         trajopt::footForcesAt(task, ConstraintSet(model, task.phases[p].contacts), sample.q,
@@ -186,7 +197,13 @@ void printRun(const trajopt::JumpTask& task, const trajopt::SequencePlan& plan,
                   unfed.tangential[f], coneUse(unfed.normal[f], unfed.tangential[f]));
       for (int a = 0; a < model.actuatorCount(); ++a)
         std::printf(" %+7.3f", sample.tau[a] - tau[a]);
-      std::printf(" N m\n");
+      std::printf(" N m; joints - plan's");
+      for (int a = 0; a < model.actuatorCount(); ++a) {
+        const int j = model.joints[model.actuatedJoints()[a]].index;
+        std::printf(" %+6.1f mrad %+6.3f rad/s", 1e3 * (sample.q[j] - x.q[j]),
+                    sample.qd[j] - x.qd[j]);
+      }
+      std::printf("\n");
     }
   }
 }
@@ -237,6 +254,9 @@ int run(int argc, char** argv) {
     printRun(task, plan, dynamics, v.open_loop, p, spacing);
     printRun(task, plan, dynamics, v.tracking, p, spacing);
   }
+  for (Eigen::Index a = 0; a < v.kp.size(); ++a)
+    std::printf("tracking gains of %s: kp %.3f N m/rad, kd %.4f N m s/rad\n",
+                task.model.joints[task.model.actuatedJoints()[a]].name.c_str(), v.kp[a], v.kd[a]);
   std::printf("%s\n%s\nverdict %s: %s\n", trajopt::describe(v.open_loop).c_str(),
               trajopt::describe(v.tracking).c_str(), trajopt::toString(v.status), v.reason.c_str());
   return 0;
