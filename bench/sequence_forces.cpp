@@ -158,6 +158,61 @@ int intervalAt(const trajopt::SequencePlan& plan, int p, double t) {
   return -1;
 }
 
+/// Each interval of phase p integrated alone from its first knot (RK4, 400 steps, the phase's
+/// constrained dynamics under the torque linear between its knots) against its second knot: the
+/// joints' error [mrad] and rate error [rad/s] the plan's transcription leaves over one interval,
+/// what a tracking controller has to correct there.
+void printIntervalDefects(const trajopt::JumpTask& task, const trajopt::SequencePlan& plan, int p) {
+  const Model& model = task.model;
+  const ConstraintSet contacts(model, task.phases[p].contacts);
+  const int n = model.dof(), count = static_cast<int>(plan.t.size());
+  constexpr int kSteps = 400;
+  for (int k = 0; k + 1 < count; ++k) {
+    if (plan.phase[k] != p || plan.phase[k + 1] != p) continue;
+    const double h = (plan.t[k + 1] - plan.t[k]) / kSteps;
+    Eigen::VectorXd x(2 * n);
+    x << plan.q.row(k).transpose(), plan.qd.row(k).transpose();
+    const auto rate = [&](const Eigen::VectorXd& y, double s) {
+      const ActuatorVector<double> tau =
+          ((1 - s) * plan.tau.row(k) + s * plan.tau.row(k + 1)).transpose();
+      const Acceleration<double> a = forwardDynamics(model, DofVector<double>(y.head(n)),
+                                                     DofVector<double>(y.tail(n)), tau, contacts);
+      Eigen::VectorXd out(2 * n);
+      out << y.tail(n), Eigen::VectorXd(a.qdd);
+      return out;
+    };
+    for (int i = 0; i < kSteps; ++i) {
+      const double s0 = static_cast<double>(i) / kSteps, ds = 1.0 / kSteps;
+      const Eigen::VectorXd k1 = rate(x, s0), k2 = rate(x + 0.5 * h * k1, s0 + 0.5 * ds);
+      const Eigen::VectorXd k3 = rate(x + 0.5 * h * k2, s0 + 0.5 * ds),
+                            k4 = rate(x + h * k3, s0 + ds);
+      x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    std::printf("  interval %3d-%3d  %.4f-%.4f s  integrated - knot:", k, k + 1, plan.t[k],
+                plan.t[k + 1]);
+    for (int a = 0; a < model.actuatorCount(); ++a) {
+      const int j = model.joints[model.actuatedJoints()[a]].index;
+      std::printf("  %s %+7.1f mrad %+7.3f rad/s",
+                  model.joints[model.actuatedJoints()[a]].name.c_str(),
+                  1e3 * (x[j] - plan.q(k + 1, j)), x[n + j] - plan.qd(k + 1, j));
+    }
+    std::printf("\n");
+  }
+}
+
+/// The applied torque less the plan's and the joints' errors from the plan's point `x`, a line's
+/// end.
+void printFeedback(const Model& model, const sim::Sample& sample, const PlanPoint& x) {
+  std::printf("tau - plan's");
+  for (int a = 0; a < model.actuatorCount(); ++a) std::printf(" %+7.3f", sample.tau[a] - x.tau[a]);
+  std::printf(" N m; joints - plan's");
+  for (int a = 0; a < model.actuatorCount(); ++a) {
+    const int j = model.joints[model.actuatedJoints()[a]].index;
+    std::printf(" %+6.1f mrad %+6.3f rad/s", 1e3 * (sample.q[j] - x.q[j]), sample.qd[j] - x.qd[j]);
+  }
+  std::printf("\n");
+}
+
 /// The simulated run's forces (the simulator's own, in its frame; the cone use |f_t|/f_n in
 /// brackets) against the plan's at the same time in phase p, the forces the plan's torque alone
 /// would give at the run's state (eq. 28 there), the applied torque's departure from the plan's
@@ -190,20 +245,16 @@ void printRun(const trajopt::JumpTask& task, const trajopt::SequencePlan& plan,
       const Vec2<double> force(sample.foot_forces[2 * foot], sample.foot_forces[2 * foot + 1]);
       const double fn = ground.normal().dot(force), ft = ground.tangent().dot(force);
       std::printf("  %8.4f  %-10s  run f_n %7.3f f_t %7.3f (%5.3f)  plan %7.3f %7.3f (%5.3f)  "
-                  "run's state, plan's tau %7.3f %7.3f (%5.3f)  tau - plan's",
+                  "run's state, plan's tau %7.3f %7.3f (%5.3f)  ",
                   sample.time, model.feet[f].name.c_str(), fn, ft, coneUse(fn, ft),
                   planned.normal[f], planned.tangential[f],
                   coneUse(planned.normal[f], planned.tangential[f]), unfed.normal[f],
                   unfed.tangential[f], coneUse(unfed.normal[f], unfed.tangential[f]));
-      for (int a = 0; a < model.actuatorCount(); ++a)
-        std::printf(" %+7.3f", sample.tau[a] - tau[a]);
-      std::printf(" N m; joints - plan's");
-      for (int a = 0; a < model.actuatorCount(); ++a) {
-        const int j = model.joints[model.actuatedJoints()[a]].index;
-        std::printf(" %+6.1f mrad %+6.3f rad/s", 1e3 * (sample.q[j] - x.q[j]),
-                    sample.qd[j] - x.qd[j]);
-      }
-      std::printf("\n");
+      printFeedback(model, sample, x);
+    }
+    if (task.phases[p].isFlight()) {
+      std::printf("  %8.4f  (flight)  ", sample.time);
+      printFeedback(model, sample, x);
     }
   }
 }
@@ -250,7 +301,9 @@ int run(int argc, char** argv) {
   const trajopt::SequenceVerification v = trajopt::verifySequence(task, plan, options.verification);
   for (int p = 0; p < static_cast<int>(task.phases.size()); ++p) {
     const std::string name = trajopt::phaseLabel(task.phases, p);
-    if (task.phases[p].isFlight() || (!only.empty() && name != only)) continue;
+    // A flight's run only when it is named: its joints' errors, no forces.
+    if ((task.phases[p].isFlight() && only != name) || (!only.empty() && name != only)) continue;
+    printIntervalDefects(task, plan, p);
     printRun(task, plan, dynamics, v.open_loop, p, spacing);
     printRun(task, plan, dynamics, v.tracking, p, spacing);
   }
