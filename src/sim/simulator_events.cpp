@@ -29,10 +29,8 @@ double Run::watchValue(const Watch& watch, const OdeState& x, const Evaluation& 
                                                      constraints_.stanceFeet().end(), watch.foot) -
                                            constraints_.stanceFeet().begin());
       const Vec2<double> force(e.acc.force[row], e.acc.force[row + 1]);
-      const double normal = ground.normal().dot(force);
-      if (watch.kind == EventKind::LiftOff) return normal;
-      const double mu = ground.muAt(pointPosition(e.kin, footPoint(model_, watch.foot)).x());
-      return mu * normal - std::abs(ground.tangent().dot(force));
+      if (watch.kind == EventKind::LiftOff) return ground.groundComponents(force).y();
+      return ground.frictionConeMargin(pointPosition(e.kin, footPoint(model_, watch.foot)), force);
     }
     case EventKind::TouchDown:
       return ground.heightAbove(pointPosition(e.kin, footPoint(model_, watch.foot)));

@@ -36,6 +36,7 @@
 /// Watches that cross within the event tolerance of each other are all handled, the ones that only
 /// record (apex, friction reversal) before the one that changes the phase.
 
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -69,6 +70,17 @@ struct Ground {
   }
   /// μ of the surface under x.
   double muAt(double x) const { return terrain.steps.empty() ? mu : terrain.frictionAt(x, mu); }
+  /// A stance foot's contact force (world x, z) [N] in the ground's frame: (tangential, normal),
+  /// the components the friction cone is judged by.
+  Vec2<double> groundComponents(const Vec2<double>& force) const {
+    return {tangent().dot(force), normal().dot(force)};
+  }
+  /// How far inside its friction cone the force of a foot at `foot` is: μ f_n − |f_t| [N], at
+  /// the μ under the foot; negative outside the cone (the simulator's slip).
+  double frictionConeMargin(const Vec2<double>& foot, const Vec2<double>& force) const {
+    const Vec2<double> c = groundComponents(force);
+    return muAt(foot.x()) * c.y() - std::abs(c.x());
+  }
 };
 
 enum class StopAt {
