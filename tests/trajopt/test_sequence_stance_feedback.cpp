@@ -1,18 +1,21 @@
 // The tracking's stance feedback without squeeze (issue 21, backflip): on the biped's two feet
 // (7 coordinates, 4 contact rows, 4 joint motors: a 3-DOF closed chain) the projected feedback
 // moves the robot as the raw one does and changes no internal force; on one foot it is the raw
-// feedback. And the quintic joint reference through the knots' accelerations.
+// feedback. The feedback kept within the friction cone, on the two-DOF leg standing on its foot.
+// And the quintic joint reference through the knots' accelerations.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <memory>
 #include <string>
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 
 #include "jumpopt/io/robot_file.hpp"
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/sim/controllers.hpp"
+#include "jumpopt/sim/simulator.hpp"
 // Internal (src/trajopt/sequence/sequence_stance_feedback.hpp).
 #include "../../src/trajopt/sequence/sequence_stance_feedback.hpp"
 
@@ -78,6 +81,120 @@ TEST(SequenceStanceFeedback, OneFootFeedbackIsUnchanged) {
   const ActuatorVector<double> projected =
       detail::withoutInternalForce(model, left, crouch(model), feedback);
   EXPECT_EQ(projected, feedback);
+}
+
+/// The two-DOF leg (x, z, hip, knee) standing on its foot at rest, bent at hip 1.0 and knee
+/// 1.2 rad, and the torque that holds it there (q̈ = 0 on the stance: B τ + Jᵀ d = g, solved
+/// for τ and d): its foot's force is the weight, straight up.
+struct StandingLeg {
+  Model model = loadRobotFile(kSource + "/robots/two_dof_leg.yaml");
+  ConstraintSet foot{model, {0}};
+  sim::State state;
+  ActuatorVector<double> holding;
+  sim::Ground ground;
+  StandingLeg() {
+    state.q = DofVector<double>::Zero(model.dof());
+    state.q << 0.0, 0.33, 1.0, 1.2;
+    state.qd = DofVector<double>::Zero(model.dof());
+    const auto kin = forwardKinematics(model, state.q, state.qd);
+    Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
+    a.leftCols(2) = actuationMatrix(model);
+    a.rightCols(2) = constraintJacobian(model, kin, foot).transpose();
+    const Eigen::Vector4d x = a.partialPivLu().solve(Eigen::Vector4d(gravityForces(model, kin)));
+    holding = x.head(2);
+    ground.mu = 0.3;
+  }
+  /// The foot's force for a torque request, as the simulator applies it (clamped to the motors)
+  /// or unclamped, from the forward dynamics alone: (tangential, normal) on flat ground are
+  /// (x, z).
+  Eigen::Vector2d force(const ActuatorVector<double>& request, bool clamped = true) const {
+    const auto acc =
+        forwardDynamics(model, state.q, state.qd,
+                        clamped ? sim::clampToMotors(model, request, state.qd) : request, foot);
+    EXPECT_TRUE(acc.ok);
+    return {acc.force[0], acc.force[1]};
+  }
+  double coneMargin(const ActuatorVector<double>& request) const {
+    const Eigen::Vector2d f = force(request);
+    return ground.mu * f.y() - std::abs(f.x());
+  }
+  double weight() const { return model.totalMass() * model.gravity; }
+};
+
+TEST(SequenceFeedbackWithinCone, ALargeFeedbackStopsAtTheConesEdge) {
+  const StandingLeg leg;
+  // The holding torque's force is the weight, straight up: well inside the cone.
+  const Eigen::Vector2d held = leg.force(leg.holding);
+  EXPECT_NEAR(held.x(), 0.0, 1e-9);
+  EXPECT_NEAR(held.y(), leg.weight(), 1e-9);
+  // A hip feedback of 4 N m (within the motors' 10 N m) pushes the foot sideways out of the
+  // cone: the test fails unless there is something to bound.
+  ActuatorVector<double> feedback(2);
+  feedback << 4.0, 0.0;
+  ASSERT_LT(leg.coneMargin(leg.holding + feedback), -1.0);
+  const detail::ScaledFeedback out =
+      detail::feedbackWithinCone(leg.model, leg.foot, leg.ground, leg.state, leg.holding, feedback);
+  EXPECT_GT(out.scale, 0.0);
+  EXPECT_LT(out.scale, 1.0);
+  EXPECT_TRUE(out.torque.isApprox(leg.holding + out.scale * feedback, 1e-14));
+  // On the cone's edge, inside by the stated margin (1e-4 of the weight, 1 mN): a smaller s
+  // than the largest would leave more, a larger one would leave the cone.
+  const double margin = leg.coneMargin(out.torque);
+  EXPECT_GE(margin, 0.0);
+  EXPECT_NEAR(margin, 1e-4 * leg.weight(), 1e-9 * leg.weight());
+  EXPECT_GT(leg.force(out.torque).y(), 0.0);
+}
+
+TEST(SequenceFeedbackWithinCone, ASmallFeedbackPassesUnchanged) {
+  const StandingLeg leg;
+  ActuatorVector<double> feedback(2);
+  feedback << 0.05, -0.03;
+  ASSERT_GT(leg.coneMargin(leg.holding + feedback), 0.1);
+  const detail::ScaledFeedback out =
+      detail::feedbackWithinCone(leg.model, leg.foot, leg.ground, leg.state, leg.holding, feedback);
+  EXPECT_EQ(out.scale, 1.0);
+  EXPECT_EQ(out.torque, leg.holding + feedback);
+}
+
+TEST(SequenceFeedbackWithinCone, AFeedForwardOutsideTheConeTakesTheFeedbackThatHelpsMost) {
+  // The feed-forward pushes the foot out of the cone and the feedback back: the largest s that
+  // brings the force inside is taken, and none of it if the feedback pushes further out.
+  const StandingLeg leg;
+  ActuatorVector<double> push(2);
+  push << 4.0, 0.0;
+  const ActuatorVector<double> outside = leg.holding + push;
+  ASSERT_LT(leg.coneMargin(outside), -1.0);
+  const detail::ScaledFeedback back =
+      detail::feedbackWithinCone(leg.model, leg.foot, leg.ground, leg.state, outside, -push);
+  EXPECT_GE(leg.coneMargin(back.torque), 0.0);
+  EXPECT_EQ(back.scale, 1.0);  // s = 1 is the holding torque
+  const detail::ScaledFeedback further =
+      detail::feedbackWithinCone(leg.model, leg.foot, leg.ground, leg.state, outside, push);
+  EXPECT_EQ(further.scale, 0.0);
+}
+
+TEST(SequenceFeedbackWithinCone, TheMotorClampIsTheForcesTorque) {
+  // Per newton metre the hip moves the foot's force by about (3.1, 4.4) N, the knee by
+  // (-0.1, -8.8) N. A feedback of (9, -30) N m presses the foot down with the knee while the
+  // hip pushes it sideways: unclamped it stays in the cone (μ = 0.2) for every s, but the knee's
+  // motor saturates at s ≈ 0.3 (10.08 N m) and beyond it the hip alone tips the force out. The
+  // bound must judge the clamped torque the simulator applies: s < 1, on the cone's edge.
+  StandingLeg leg;
+  leg.ground.mu = 0.2;
+  ActuatorVector<double> feedback(2);
+  feedback << 9.0, -30.0;
+  const ActuatorVector<double> all = leg.holding + feedback;
+  ASSERT_NE(sim::clampToMotors(leg.model, all, leg.state.qd), all);
+  const Eigen::Vector2d unclamped = leg.force(all, false);
+  ASSERT_GT(leg.ground.mu * unclamped.y() - std::abs(unclamped.x()), 1.0);
+  ASSERT_LT(leg.coneMargin(all), -1.0);
+  const detail::ScaledFeedback out =
+      detail::feedbackWithinCone(leg.model, leg.foot, leg.ground, leg.state, leg.holding, feedback);
+  EXPECT_GT(out.scale, 0.3);
+  EXPECT_LT(out.scale, 1.0);
+  // The request is returned unclamped: the final stance's check of the motors sees it whole.
+  EXPECT_TRUE(out.torque.isApprox(leg.holding + out.scale * feedback, 1e-14));
+  EXPECT_NEAR(leg.coneMargin(out.torque), 1e-4 * leg.weight(), 1e-9 * leg.weight());
 }
 
 TEST(PlanTrackingQuintic, TheReferenceFollowsAQuinticThroughItsKnots) {

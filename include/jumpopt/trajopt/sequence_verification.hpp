@@ -56,6 +56,14 @@ struct SequenceVerificationOptions {
   /// knots' accelerations (detail::knotJointAccelerations) rather than the cubic one. Off: with
   /// it the forward jump's foot slips 0.3 ms before its lift-off.
   bool quintic_reference = false;
+  /// Whether the tracking's joint feedback in a stance is scaled down, feet by feet, so that
+  /// the contact forces it asks for stay in their friction cones, as a legged robot's stance
+  /// controller never asks for a force outside the cone (detail::feedbackWithinCone,
+  /// docs/method.md "Contact sequences"). Off by default: it changes what the tracking run
+  /// tests (the plan with a feedback that gives way where it would make a foot slip rather than
+  /// plain joint PD), and the shipped examples were measured without it (bench/README.md,
+  /// "Tracking within the friction cone").
+  bool feedback_within_cone = false;
   /// Simulated past the plan's end [s], the last knot's torque and reference held: a final
   /// stance that holds stays at rest; one that does not (a foot sliding, the body sinking)
   /// shows it in this time.

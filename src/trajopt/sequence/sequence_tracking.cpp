@@ -3,7 +3,10 @@
 #include "sequence_stance_feedback.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace jumpopt::trajopt::detail {
 
@@ -12,6 +15,10 @@ namespace {
 /// Just before a boundary: its two knots share a time and the plan's law takes the later one's
 /// there. 1 ns of the earlier phase's last interval moves its linear law by ~1e-7 of a step.
 constexpr double kBeforeBoundary = 1e-9;
+
+/// The most feet whose every subset the cone bound prepares rows for (256 sets); the robots
+/// have at most 4.
+constexpr int kMaxConeFeet = 8;
 
 }  // namespace
 
@@ -36,20 +43,41 @@ Eigen::MatrixXd knotJointAccelerations(const JumpTask& task, const SequencePlan&
 }
 
 ContactView::ContactView(const sim::Controller& law, const JumpTask& task, const SequencePlan& plan,
-                         const sim::Controller* feedforward)
-    : law_(&law), feedforward_(feedforward), model_(&task.model) {
+                         StanceFeedback stance)
+    : law_(&law), stance_(stance), model_(&task.model) {
+  if (!stance_.feedforward) stance_ = {};
   double start = 0.0;
   for (std::size_t p = 0; p < plan.durations.size(); ++p) {
     const auto& contacts = task.phases[p].contacts;
     spans_.push_back({start, start + plan.durations[p], sim::FootSet::of(contacts)});
     start += plan.durations[p];
     // The stance's constraint set serves only the feedback without squeeze.
-    if (feedforward_ && !contacts.empty()) {
+    if (stance_.without_squeeze && !contacts.empty()) {
       spans_.back().stance = static_cast<int>(stances_.size());
       stances_.emplace_back(task.model, contacts);
     }
   }
   if (!spans_.empty()) spans_.back().end = std::numeric_limits<double>::infinity();
+  if (stance_.cone_ground) buildFeetSets(task.model);
+}
+
+void ContactView::buildFeetSets(const Model& model) {
+  const int feet = static_cast<int>(model.feet.size());
+  if (feet > kMaxConeFeet)
+    throw std::invalid_argument("the feedback within the friction cones handles at most " +
+                                std::to_string(kMaxConeFeet) + " feet, the robot has " +
+                                std::to_string(feet));
+  feet_sets_.resize(std::size_t{1} << feet);
+  for (std::uint32_t bits = 1; bits < feet_sets_.size(); ++bits) {
+    std::vector<int> down;
+    for (int f = 0; f < feet; ++f)
+      if ((bits >> f) & 1U) down.push_back(f);
+    // A set with more rows than the dynamics hold is one the simulator cannot hold down either.
+    try {
+      feet_sets_[bits] = ConstraintSet(model, down);
+    } catch (const std::invalid_argument&) {
+    }
+  }
 }
 
 int ContactView::spanAt(double time) const {
@@ -94,12 +122,18 @@ ActuatorVector<double> ContactView::contactTorque(double time, const sim::State&
                                                   sim::FootSet feet_down) const {
   const double plan_time = planTime(time, feet_down);
   const ActuatorVector<double> tau = law_->torque(plan_time, state);
-  if (!feedforward_ || spans_.empty()) return tau;
+  if (!stance_.feedforward || spans_.empty() || feet_down.empty()) return tau;
   const Span& span = spans_[std::min<int>(spanAt(plan_time), static_cast<int>(spans_.size()) - 1)];
-  if (span.stance < 0 || span.feet != feet_down) return tau;
-  const ActuatorVector<double> feedforward = feedforward_->torque(plan_time, state);
-  return feedforward +
-         withoutInternalForce(*model_, stances_[span.stance], state.q, tau - feedforward);
+  const bool squeeze = span.stance >= 0 && span.feet == feet_down;
+  if (!squeeze && !stance_.cone_ground) return tau;
+  const ActuatorVector<double> feedforward = stance_.feedforward->torque(plan_time, state);
+  ActuatorVector<double> feedback = tau - feedforward;
+  if (squeeze) feedback = withoutInternalForce(*model_, stances_[span.stance], state.q, feedback);
+  if (!stance_.cone_ground) return feedforward + feedback;
+  const ConstraintSet& down = feet_sets_[feet_down.bits()];
+  if (down.stanceFeet().empty()) return feedforward + feedback;
+  return feedbackWithinCone(*model_, down, *stance_.cone_ground, state, feedforward, feedback)
+      .torque;
 }
 
 std::string ContactView::describe() const { return law_->describe() + ", phases by contact set"; }

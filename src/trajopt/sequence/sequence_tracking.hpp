@@ -7,6 +7,7 @@
 
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/sim/controllers.hpp"
+#include "jumpopt/sim/simulator.hpp"
 #include "jumpopt/trajopt/jump_task.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
 
@@ -16,6 +17,16 @@ namespace jumpopt::trajopt::detail {
 /// q, q̇, τ and its phase's contacts (the constrained dynamics, eq. 28): the tracking's quintic
 /// reference (sim::PlanTracking) meets them.
 Eigen::MatrixXd knotJointAccelerations(const JumpTask& task, const SequencePlan& plan);
+
+/// What ContactView does to the law's feedback in a stance. Nothing is owned: the feed-forward
+/// law and the ground outlive the view.
+struct StanceFeedback {
+  /// The law's feed-forward part; null: the law is applied unchanged.
+  const sim::Controller* feedforward = nullptr;
+  bool without_squeeze = false;  ///< drop the torques that only squeeze the feet
+  /// The ground whose friction cones bound the feedback; null: no bound.
+  const sim::Ground* cone_ground = nullptr;
+};
 
 /// `plan`'s control law seen by the feet that are down. At a time the plan spends in a phase
 /// whose contacts are the feet down, the plan's law at that time. Otherwise the law of the
@@ -29,15 +40,17 @@ Eigen::MatrixXd knotJointAccelerations(const JumpTask& task, const SequencePlan&
 /// the plan's own law if it is in one: of the laws the plan has, those were computed for feet
 /// on the ground (or none), and the plan's clock keeps the reference in step.
 ///
-/// Given the law's feed-forward part, the view also removes from the rest of the law (the
-/// feedback) the torques that only squeeze the feet (withoutInternalForce,
-/// sequence_stance_feedback.hpp) while the feet down are those of the plan's phase it follows.
+/// Given the law's feed-forward part, the view can also change the rest of the law (the
+/// feedback) in a stance: remove the torques that only squeeze the feet (withoutInternalForce,
+/// sequence_stance_feedback.hpp) while the feet down are those of the plan's phase it follows,
+/// and scale it down so that the feet down keep their contact forces in their friction cones
+/// (feedbackWithinCone), with whichever feet are down.
 class ContactView final : public sim::Controller {
  public:
-  /// `law`: the plan's torque law in the sequence's time; `feedforward`: its feed-forward part,
-  /// or null to apply `law` unchanged. Neither owned, nor `task`: they outlive this view.
+  /// `law`: the plan's torque law in the sequence's time. Not owned, nor `task`: they outlive
+  /// this view. Throws std::invalid_argument for a cone bound on a robot of more than 8 feet.
   ContactView(const sim::Controller& law, const JumpTask& task, const SequencePlan& plan,
-              const sim::Controller* feedforward = nullptr);
+              StanceFeedback stance = {});
   /// The plan's law by the clock (no feet known).
   ActuatorVector<double> torque(double time, const sim::State& state) const override;
   ActuatorVector<double> contactTorque(double time, const sim::State& state,
@@ -66,13 +79,20 @@ class ContactView final : public sim::Controller {
   int spanAt(double time) const;
   Neighbours neighbours(int here, sim::FootSet feet_down) const;
 
+  /// feet_sets_ for every subset of the model's feet; throws std::invalid_argument for more
+  /// feet than it prepares sets for.
+  void buildFeetSets(const Model& model);
+
   const sim::Controller* law_;
-  const sim::Controller* feedforward_;
+  StanceFeedback stance_;
   const Model* model_;
   std::vector<Span> spans_;  ///< the plan's phases in time order, from t = 0
   /// The rows of the stances whose feedback the view projects (built here: a controller must not
   /// allocate).
   std::vector<ConstraintSet> stances_;
+  /// With a cone bound: the rows of every set of feet that may be down, by FootSet::bits()
+  /// (the simulator holds the feet down by these rows), empty for a set too large to hold.
+  std::vector<ConstraintSet> feet_sets_;
 };
 
 }  // namespace jumpopt::trajopt::detail

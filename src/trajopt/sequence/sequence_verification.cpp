@@ -136,17 +136,24 @@ double plannedBodyApex(const JumpTask& task, const SequencePlan& plan) {
   return apex;
 }
 
+/// The task's ground: its slope and μ, and its steps and keep-out boxes: a foot, the body or a
+/// joint that enters a box ends the run as a collision (the NLP's clearance rows hold at the
+/// knots only).
+sim::Ground taskGround(const JumpTask& task) {
+  sim::Ground ground;
+  ground.slope = task.slope;
+  ground.mu = task.friction_mu;
+  ground.terrain = task.terrain;
+  return ground;
+}
+
 SequenceRun simulateRun(const JumpTask& task, const SequencePlan& plan,
                         const SequenceVerificationOptions& options, const sim::Controller& stance,
                         const sim::Controller& flight, std::string name) {
   sim::SimulationOptions o = options.base;
   o.stop = sim::StopAt::Time;
   o.end_time = plan.t.back() - plan.t.front() + options.hold_time;
-  o.ground.slope = task.slope;
-  o.ground.mu = task.friction_mu;
-  // The task's steps and keep-out boxes: a foot, the body or a joint that enters a box ends the
-  // run as a collision (the NLP's clearance rows hold at the knots only).
-  o.ground.terrain = task.terrain;
+  o.ground = taskGround(task);
   o.restart_controller_clock = false;
   const sim::State start{plan.q.row(0).transpose(), plan.qd.row(0).transpose()};
   SequenceRun run;
@@ -204,10 +211,14 @@ SequenceVerification verifySequence(const JumpTask& task, const SequencePlan& pl
                                    options.quintic_reference
                                        ? detail::knotJointAccelerations(task, plan)
                                        : Eigen::MatrixXd());
-  // The squeeze-free feedback needs the feed-forward torque on its own; without it none is built.
-  const std::unique_ptr<sim::Controller> feedforward =
-      options.stance_feedback_without_squeeze ? sequenceTorque(plan) : nullptr;
-  const detail::ContactView by_contact(tracking, task, plan, feedforward.get());
+  // The squeeze-free feedback and the feedback within the cones need the feed-forward torque
+  // on its own; without them none is built.
+  const bool split = options.stance_feedback_without_squeeze || options.feedback_within_cone;
+  const std::unique_ptr<sim::Controller> feedforward = split ? sequenceTorque(plan) : nullptr;
+  const sim::Ground ground = taskGround(task);
+  const detail::ContactView by_contact(tracking, task, plan,
+                                       {feedforward.get(), options.stance_feedback_without_squeeze,
+                                        options.feedback_within_cone ? &ground : nullptr});
   out.tracking = simulateRun(task, plan, options, by_contact, by_contact, "tracking");
   out.status = out.tracking.verdict.status;
   out.reason = out.tracking.verdict.reason;
