@@ -354,11 +354,14 @@ void requireSequence(const trajopt::JumpTask& task, const YamlValue& value,
 /// `verification:` of a sequence: how the simulator's tracking run follows the plan.
 TaskVerification parseVerification(const YamlValue& value, const trajopt::JumpTask& task) {
   requireSequence(task, value, "the simulator's check of a sequence");
-  const YamlMap map = value.map({"quintic_reference", "tracking_bandwidth"});
+  const YamlMap map =
+      value.map({"quintic_reference", "tracking_bandwidth", "feedback_within_cone"});
   TaskVerification out;
   if (auto v = map.optional("quintic_reference"))
     out.quintic_reference = v->choice({"false", "true"}) == 1;
   if (auto v = map.optional("tracking_bandwidth")) out.tracking_bandwidth = v->positive();
+  if (auto v = map.optional("feedback_within_cone"))
+    out.feedback_within_cone = v->choice({"false", "true"}) == 1;
   return out;
 }
 

@@ -22,6 +22,8 @@ trajopt::SequenceSolveOptions sequenceSolveOptions(const TaskFile& file) {
     options.verification.quintic_reference = *verification.quintic_reference;
   if (verification.tracking_bandwidth)
     options.verification.tracking_bandwidth = *verification.tracking_bandwidth;
+  if (verification.feedback_within_cone)
+    options.verification.feedback_within_cone = *verification.feedback_within_cone;
   return options;
 }
 

@@ -1,11 +1,13 @@
 // The task key `verification:` of a contact sequence (issue 21): how the simulator's tracking
-// run follows the plan (quintic_reference, tracking_bandwidth), read from the task file,
-// carried by study::sequenceSolveOptions to solveSequence and from there to verifySequence.
+// run follows the plan (quintic_reference, tracking_bandwidth, feedback_within_cone), read from
+// the task file, carried by study::sequenceSolveOptions to solveSequence and from there to
+// verifySequence.
 // The backflip needs the quintic reference: with the cubic one its right foot lifts off 21 ms
 // early (docs/method.md, "Stance tracking").
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <random>
 #include <string>
 
 #include "../test_support.hpp"
@@ -47,6 +49,13 @@ TEST(SequenceVerificationKeys, TheSectionReachesTheSolveOptions) {
   const SequenceSolveOptions options = study::sequenceSolveOptions(file);
   EXPECT_TRUE(options.verification.quintic_reference);
   EXPECT_EQ(options.verification.tracking_bandwidth, 2.0);
+  // Off by default, on when asked (the test fails if the key is not carried).
+  EXPECT_FALSE(plain.verification.feedback_within_cone.has_value());
+  EXPECT_EQ(untouched.verification.feedback_within_cone, defaults.feedback_within_cone);
+  const TaskFile cone = parse(
+      kRobot + kPhases + "verification: {feedback_within_cone: true, tracking_bandwidth: 40}\n");
+  EXPECT_EQ(cone.verification.feedback_within_cone, true);
+  EXPECT_TRUE(study::sequenceSolveOptions(cone).verification.feedback_within_cone);
   // A key left out keeps its default; an explicit false is false.
   const TaskFile off = parse(kRobot + kPhases + "verification: {quintic_reference: false}\n");
   EXPECT_EQ(off.verification.quintic_reference, false);
@@ -59,6 +68,9 @@ TEST(SequenceVerificationKeys, ErrorsNameTheFieldAndWhatWasExpected) {
   EXPECT_NE(boolean.find("task.yaml: verification.quintic_reference"), std::string::npos)
       << boolean;
   EXPECT_NE(boolean.find("true"), std::string::npos) << boolean;
+  const std::string cone = errorOf(kRobot + kPhases + "verification: {feedback_within_cone: on}\n");
+  EXPECT_NE(cone.find("task.yaml: verification.feedback_within_cone"), std::string::npos) << cone;
+  EXPECT_NE(cone.find("true"), std::string::npos) << cone;
   const std::string bandwidth =
       errorOf(kRobot + kPhases + "verification: {tracking_bandwidth: 0}\n");
   EXPECT_NE(bandwidth.find("task.yaml: verification.tracking_bandwidth"), std::string::npos)
@@ -114,6 +126,47 @@ TEST(SequenceVerificationKeys, SolveSequenceVerifiesWithTheTasksOptions) {
   const SequenceVerification other = verifySequence(file.task, r.plan, cubic);
   const auto& cubic_run = other.tracking.simulation.history;
   EXPECT_TRUE(cubic_run.size() != made.size() || cubic_run.back().q != made.back().q);
+}
+
+/// The guess moved by up to 2 % of each variable (at least 0.02), as solved: a plan whose knots
+/// do not meet its dynamics, so that the tracking's feedback works hard from the start.
+class PerturbedGuess : public NlpSolver {
+ public:
+  SolveResult solve(NlpProblem& problem, const SolverOptions& /*options*/) const override {
+    SolveResult result;
+    result.status = SolveStatus::Success;
+    result.x.resize(problem.numVariables());
+    problem.initialPoint(result.x);
+    std::mt19937 random(11);
+    std::uniform_real_distribution<double> noise(-0.02, 0.02);
+    for (Eigen::Index i = 0; i < result.x.size(); ++i)
+      result.x[i] += noise(random) * std::max(1.0, std::abs(result.x[i]));
+    problem.finalizeSolution(result);
+    return result;
+  }
+};
+
+TEST(SequenceVerificationKeys, TheFeedbackWithinTheConesReachesTheTrackingRun) {
+  const TaskFile file = parse(test::legRobotLine() + test::kLegJumpPhases + "ground: {mu: 0.5}\n" +
+                              "verification: {feedback_within_cone: true}\n");
+  SequenceSolveOptions options = study::sequenceSolveOptions(file);
+  ASSERT_TRUE(options.verification.feedback_within_cone);
+  options.nlp_solver = std::make_shared<const PerturbedGuess>();
+  const SequenceResult r = solveSequence(file.task, options);
+  ASSERT_TRUE(r.simulation.has_value());
+  const SequenceVerification asked = verifySequence(file.task, r.plan, options.verification);
+  const auto& made = r.simulation->tracking.simulation.history;
+  const auto& same = asked.tracking.simulation.history;
+  ASSERT_FALSE(made.empty());
+  ASSERT_EQ(made.size(), same.size());
+  EXPECT_EQ(made.back().q, same.back().q);
+  // Without the bound the run differs (measured: the bound scales the feedback down in a third
+  // of the stance's evaluations, and the body reaches the ground 9 ms later).
+  SequenceVerificationOptions unbounded = options.verification;
+  unbounded.feedback_within_cone = false;
+  const SequenceVerification without = verifySequence(file.task, r.plan, unbounded);
+  const auto& plain = without.tracking.simulation.history;
+  EXPECT_TRUE(plain.size() != made.size() || plain.back().q != made.back().q);
 }
 
 }  // namespace

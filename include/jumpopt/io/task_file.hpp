@@ -61,7 +61,8 @@
 ///              linear_solver_scaling: false}   # MUMPS's own scaling (off: faster here)
 ///     starts: 1                                  # multistart (the CLI's --starts overrides)
 ///     verification: {quintic_reference: true,    # phases only: the simulator's tracking run
-///                    tracking_bandwidth: 4}      # (TaskVerification); default: off, 4
+///                    tracking_bandwidth: 4,      # (TaskVerification); default: off, 4, off
+///                    feedback_within_cone: true}
 ///     gear_ratio: {hip: {initial: 24, free: true, bounds: [16.8, 31.2]}}   # γ per actuated joint
 ///     link_lengths: {femur: {initial: 0.2, free: true, bounds: [0.14, 0.26]}}  # [m]
 ///
@@ -152,6 +153,7 @@ namespace jumpopt {
 struct TaskVerification {
   std::optional<bool> quintic_reference;     ///< the joint reference through the accelerations
   std::optional<double> tracking_bandwidth;  ///< ω T_0 of the tracking gains [-], > 0
+  std::optional<bool> feedback_within_cone;  ///< stance feedback scaled into the friction cones
 };
 
 /// A task file's contents: the task and how to solve it.
