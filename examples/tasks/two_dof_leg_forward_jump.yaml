@@ -5,14 +5,15 @@
 # the end; the tie-break keeps the flight's torques, which the distance hardly sees, from
 # wandering.
 # `jumpopt solve` solves it (trajopt::solveSequence) and checks the plan in the simulator, open
-# loop and with joint tracking (trajopt::verifySequence). NOT CONFIRMED: the tracked foot leaves
-# the ground at the touch-down instant (the plan lands on a nearly straight leg) and re-touches
-# 0.13 s later with an impulse outside the cone (exit 3; bench/README.md, "The forward jump with
-# the simulator's check"). With `final_stance: {static: true}` added (the last knot in
-# equilibrium, not only at rest) it solves in 2535 iterations, lands on a bent knee 5.9 mm from
-# the plan without the bounce, and the tracked foot slips 35 ms into the landing on its cone's
-# edge; a wider friction margin with it stops at the iteration limit (bench/README.md, branch
-# fwd5), so the example keeps the keys of its last measured table row. What the keys below do:
+# loop and with joint tracking (trajopt::verifySequence). CONFIRMED by the tracking run (branch
+# cone6, bench/README.md "Tracking within the friction cone"): the plan lands on a bent knee
+# 4.3 mm from its point and stays at rest through the hold. Two keys made it: the last knot in
+# equilibrium (final_stance static: without it the plan lands on a nearly straight leg, its
+# last torque pushes on, and the tracked foot bounces, or with the cone bound slips 41 ms into
+# the hold), and the tracking's stance feedback kept within the foot's friction cone
+# (verification.feedback_within_cone: without it the joint PD tips the landing foot's force out
+# of its cone 35 ms into the landing and it slips). The open loop is not confirmed (its knee
+# reaches the ground 55 ms into the landing). What the keys below do:
 # the body point and the knee at least 1 cm above the ground at every knot (joint_clearance:
 # without it the optimum sat the body on its 5 cm bound with the knee 122 mm below the ground,
 # which the simulator now stops at t = 0);
@@ -40,4 +41,8 @@ initial_body_height: {initial: 0.2, free: true, bounds: [0.05, 0.4]}
 seed_posture: {z: 0.2, hip: -0.8, knee: 1.8}
 ground: {slope: 0 deg, mu: 1.0, friction_margin: 0.05, lift_off_friction_margin: 0.8,
          touch_down_speed: 0.05, touch_down_tangential_speed: 0.1, joint_clearance: 0.01}
+final_stance: {static: true}   # the last knot in equilibrium: the hold keeps its torque
+# The tracking run's stance feedback kept within the foot's friction cone, and its gains at
+# bandwidth 8 (confirmed from 4.5 to 16; at the default 4 the hold ends at |q'| 0.069, above 0.05).
+verification: {feedback_within_cone: true, tracking_bandwidth: 8}
 solver: {tolerance: 1e-6, max_iterations: 3000}

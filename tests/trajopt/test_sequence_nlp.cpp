@@ -145,12 +145,11 @@ double lowestJointHeight(const Model& model, const Eigen::VectorXd& q) {
   return kin.origin.row(1).minCoeff();
 }
 
-// DISABLED_: the example, its knee now held above the ground (joint_clearance), solves but is
-// contradicted by the tracking run (the foot leaves the ground at the touch-down instant, the
-// plan landing on a nearly straight leg, and re-touches 0.13 s later outside the cone; bench/
-// README.md, "The forward jump with the simulator's check"). Its old confirmation had the knee
-// 122 mm below the ground, which the simulator now stops at t = 0.
-TEST(SequenceNlpLong, DISABLED_TwoDofLegJumpsForwardLandsAndComesToRest) {
+// The example as shipped (its knee held above the ground, its last knot static, the tracking's
+// stance feedback within the foot's cone at bandwidth 8): solved and confirmed (bench/README.md,
+// "Tracking within the friction cone"). Without `feedback_within_cone` the tracked foot slips
+// 35 ms into the landing, so the verdict check below fails.
+TEST(SequenceNlpLong, TwoDofLegJumpsForwardLandsAndComesToRest) {
   // The shipped example as `jumpopt solve` solves it: solveSequence with the file's options,
   // then the simulator's check, whose verdict is the tracking run's.
   const TaskFile file = loadTaskFile(kExample);
@@ -202,10 +201,10 @@ TEST(SequenceNlpLong, DISABLED_TwoDofLegJumpsForwardLandsAndComesToRest) {
     EXPECT_LE(plan.tau.col(a).cwiseAbs().maxCoeff(), motor.gear_ratio * motor.tau_max + kRow);
   }
   // The simulator's check with tracking, the acceptance: the contact order is the
-  // plan's, lift-off and touch-down within 1 ms of the plan's times (measured 0.2 ms and
-  // 0.0 ms), the landing within 2 cm of the plan's point (measured 1.2 mm), no slip, and the
-  // final stance at rest through the hold after the plan's end (max |q'| 1.4e-4, below the
-  // verification's rest speed).
+  // plan's, lift-off and touch-down within 1 ms of the plan's times (measured within 0.1 ms),
+  // the landing within 2 cm of the plan's point (measured 4.3 mm), no slip, and the final
+  // stance at rest through the hold after the plan's end (max |q'| 1.8e-2, below the
+  // verification's rest speed 0.05).
   ASSERT_TRUE(r.simulation.has_value());
   const SequenceVerification& v = *r.simulation;
   std::printf("%s%s", describe(v.open_loop).c_str(), describe(v.tracking).c_str());

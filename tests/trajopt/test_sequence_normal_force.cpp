@@ -22,6 +22,9 @@ TaskFile shortForwardJump() {
   TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) +
                                "/examples/tasks/two_dof_leg_forward_jump.yaml");
   for (ContactPhase& phase : file.task.phases) phase.knots = 7;
+  // Without the example's static last knot, as this test was measured: with it the optimum's
+  // least stance force is 5.9 N, above the bound below, which would then bind nothing.
+  file.task.final_static = false;
   return file;
 }
 
