@@ -5,9 +5,13 @@
 // And the quintic joint reference through the knots' accelerations.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
+#include <new>
 #include <string>
+#include <vector>
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -18,6 +22,23 @@
 #include "jumpopt/sim/simulator.hpp"
 // Internal (src/trajopt/sequence/sequence_stance_feedback.hpp).
 #include "../../src/trajopt/sequence/sequence_stance_feedback.hpp"
+
+// Every allocation of this test binary counted, so that a test can tell a controller's call
+// allocates nothing (controllers run at every stage of every integration step). GCC takes the
+// replaced operator delete's free() for a mismatch with new wherever it inlines both.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+namespace {
+std::atomic<long> allocations{0};
+}  // namespace
+void* operator new(std::size_t size) {
+  ++allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace jumpopt::trajopt {
 namespace {
@@ -143,6 +164,22 @@ TEST(SequenceFeedbackWithinCone, ALargeFeedbackStopsAtTheConesEdge) {
   EXPECT_GE(margin, 0.0);
   EXPECT_NEAR(margin, 1e-4 * leg.weight(), 1e-9 * leg.weight());
   EXPECT_GT(leg.force(out.torque).y(), 0.0);
+}
+
+TEST(SequenceFeedbackWithinCone, AllocatesNothing) {
+  StandingLeg leg;
+  leg.ground.mu = 0.2;
+  ActuatorVector<double> feedback(2);
+  feedback << 9.0, -30.0;  // through the motor clamp's breakpoints to the cone's edge
+  const long before = allocations.load();
+  const detail::ScaledFeedback out =
+      detail::feedbackWithinCone(leg.model, leg.foot, leg.ground, leg.state, leg.holding, feedback);
+  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_LT(out.scale, 1.0);
+  // The counter counts: a vector's buffer is one allocation.
+  const long counted = allocations.load();
+  std::vector<double> one(4);
+  EXPECT_EQ(allocations.load() - counted, 1);
 }
 
 TEST(SequenceFeedbackWithinCone, ASmallFeedbackPassesUnchanged) {
