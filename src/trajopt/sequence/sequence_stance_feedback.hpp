@@ -36,7 +36,9 @@ struct ScaledFeedback {
 /// too), with the torque clamped to the motors as the simulator clamps it: affine in s between
 /// the s where an actuator reaches its limit, d(τ) = d(τ₀) + G (τ − τ₀), so the worst margin is
 /// piecewise linear in s and its best s lies at one of its breakpoints, all of which are checked.
-/// Feet on a rail and a ground without a cone (μ infinite) bound nothing. Allocates nothing.
+/// Feet on a rail and a ground without a cone (μ infinite) bound nothing. The rows are those of
+/// `constraints` (the feet down and the guides): a rail the simulator holds stuck by its static
+/// friction adds a row the controller does not know of. Allocates nothing.
 ///
 /// The margin is what the controller cannot know of the simulator's forces: its drift
 /// stabilization (Baumgarte, ~1e-6 m/s² of constraint acceleration at its tolerances, ~1e-6 N
