@@ -273,14 +273,21 @@ trajopt::ContactPhase parsePhase(const YamlValue& value, const Model& model,
   return phase;
 }
 
-/// `final_stance: {static, torque_margin}`: the last knot of a sequence that ends in a stance in
-/// equilibrium, its torque within (1 − margin) of the motors.
+/// `final_stance: {static, torque_margin, support_margin}`: the last knot of a sequence that ends
+/// in a stance in equilibrium, its torque within (1 − margin) of the motors, its CoM at least
+/// support_margin inside its back and front feet (two feet or more).
 void readFinalStance(const YamlValue& value, trajopt::JumpTask& task) {
   if (!task.isSequence() || task.phases.back().isFlight())
     value.fail("the last knot of a sequence's final stance: needs phases ending in a stance");
-  const YamlMap map = value.map({"static", "torque_margin"});
+  const YamlMap map = value.map({"static", "torque_margin", "support_margin"});
   if (auto v = map.optional("static")) task.final_static = v->choice({"false", "true"}) == 1;
   if (auto v = map.optional("torque_margin")) task.final_torque_margin = motorMargin(*v);
+  if (auto v = map.optional("support_margin")) {
+    if (task.phases.back().contacts.size() < 2)
+      v->fail("the CoM between the final stance's back and front feet needs two feet in it, got " +
+              std::to_string(task.phases.back().contacts.size()));
+    task.final_support_margin = v->positive("m");
+  }
 }
 
 /// `phases:`, an ordered list. A sequence starts on the ground, and two flights in a row are one

@@ -32,6 +32,7 @@ add_library(jumpopt_trajopt
   sequence/sequence_terrain.cpp
   sequence/sequence_touch_down.cpp
   sequence/sequence_joint_clearance.cpp
+  sequence/sequence_support.cpp
   sequence/sequence_stance_feedback.cpp
   sequence/sequence_tracking.cpp
   sequence/sequence_problem.cpp

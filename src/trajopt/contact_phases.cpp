@@ -53,6 +53,22 @@ void checkPhase(const Model& model, const ContactPhase& phase, const std::string
                        "expected [lower, upper], lower <= upper");
 }
 
+/// A support margin needs a final stance with a back foot and a front foot.
+void checkFinalSupport(const JumpTask& task) {
+  const double margin = task.final_support_margin;
+  if (!(margin >= 0.0 && margin < kInfinity))
+    throw InputError("", "final_stance.support_margin",
+                     "expected a distance >= 0 in m, got " + std::to_string(margin));
+  if (margin == 0.0) return;
+  if (task.phases.back().isFlight())
+    throw InputError("", "final_stance.support_margin",
+                     "the CoM inside a final stance's feet: the sequence ends in a flight");
+  if (task.phases.back().contacts.size() < 2)
+    throw InputError("", "final_stance.support_margin",
+                     "the CoM between a final stance's back and front feet: the final stance "
+                     "has one foot, a point with no interval to be inside");
+}
+
 }  // namespace
 
 void checkSequence(const JumpTask& task) {
@@ -93,6 +109,7 @@ void checkSequence(const JumpTask& task) {
   if ((task.final_torque_margin > 0.0 || task.final_static) && phases.back().isFlight())
     throw InputError("", "final_stance",
                      "the last knot of a final stance: the sequence ends in a flight");
+  checkFinalSupport(task);
   if (task.stance_feet != phases.front().contacts)
     throw InputError("", "stance_feet",
                      "with phases, the first phase's contacts " +

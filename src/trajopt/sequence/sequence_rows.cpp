@@ -197,6 +197,7 @@ SequenceTerms sequenceTerms(const JumpTask& task, const SequenceLayout& layout) 
   addSequenceTorqueRegularization(task, layout, out);
   addSequenceTerrain(task, layout, out);
   addJointClearance(task, layout, out);
+  addFinalSupport(task, layout, out);
   return out;
 }
 

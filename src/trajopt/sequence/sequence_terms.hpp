@@ -42,6 +42,16 @@ void addTouchDownSpeeds(const JumpTask& task, const SequenceLayout& layout, Sequ
 /// The body point and the joints at least JumpTask::joint_clearance above the base ground's
 /// plane at every knot (sequence_joint_clearance.cpp; none when it is empty).
 void addJointClearance(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
+/// The final stance's support ends: its feet with the least and the greatest start x (task.foot_x
+/// for a foot of the first stance, the seed posture's for another), ties in the model's foot
+/// order (sequence_support.cpp).
+struct SupportEnds {
+  int back = -1, front = -1;
+};
+SupportEnds finalSupportEnds(const JumpTask& task);
+/// The CoM's x at least JumpTask::final_support_margin inside [x_back, x_front] of the final
+/// stance's feet at the last knot (none when the margin is 0).
+void addFinalSupport(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
 /// The linear rows (sequence_rows.cpp): continuity, contact forces, motors, the objective.
 void addSequenceLinearRows(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
 
