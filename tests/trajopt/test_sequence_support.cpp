@@ -1,6 +1,7 @@
 // The final stance's support margin (`final_stance: {support_margin: m}`, issue 21): the CoM's
-// x at least m inside the interval between the final stance's back and front feet at the last
-// knot; its rows' values, their exact derivatives, the reader's errors and a short biped hop.
+// x at least m inside the interval between the final stance's back and front feet at its knots
+// but the first; its rows' values, their exact derivatives, the reader's errors and a short
+// biped hop.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,18 +48,22 @@ double comAheadOf(const Model& model, const DofVector<double>& q, int foot) {
   return comPosition(model, kin).x() - pointPosition(kin, footPoint(model, foot)).x();
 }
 
-// Two rows at the last knot only, x_c − x_right and x_left − x_c (the right foot starts behind,
-// at −5 cm), bounded below by the margin; at the guess's last posture, and at the guess with
-// every variable moved by up to 5 %, each equals the model's CoM and feet. Fails if the rows read the body's x rather than the CoM's, swap the
-// feet, sit at another knot or ignore the margin. Rounding only: 1e-12 on ~0.1 m.
-TEST(SequenceSupport, RowsAreTheCoMsDistanceInsideTheOuterFeetAtTheLastKnot) {
+// Two rows at each knot of the landing stance but its first (the touch-down), x_c − x_right and
+// x_left − x_c (the right foot starts behind, at −5 cm), bounded below by the margin; at the
+// guess and at the guess with every variable moved by up to 5 %, each equals the model's CoM
+// and feet at that knot. Fails if the rows read the body's x rather than the CoM's (checked by
+// that mutation), swap the feet, sit at other knots or ignore the margin. Rounding only: 1e-12
+// on ~0.1 m.
+TEST(SequenceSupport, RowsAreTheCoMsDistanceInsideTheOuterFeetAfterTheTouchDown) {
   TaskFile file = bipedHop(4, "support_margin: 0.02");
   const Model& model = file.task.model;
   const int left = model.findFoot("left_foot"), right = model.findFoot("right_foot");
   SequenceProblem problem(file.task);
-  const int last = PhaseKnots(file.task.phases).totalKnots() - 1;
-  const std::string at = "support[" + std::to_string(last) + "].";
-  const std::string behind = at + "behind_com.right_foot", ahead = at + "ahead_of_com.left_foot";
+  const PhaseKnots knots(file.task.phases);
+  const int landing = knots.phaseCount() - 1;
+  const auto rowName = [](int k, const std::string& what) {
+    return "support[" + std::to_string(k) + "]." + what;
+  };
   Eigen::VectorXd x = problem.guess();
   for (int moved = 0; moved < 2; ++moved) {
     if (moved == 1) {
@@ -67,12 +72,19 @@ TEST(SequenceSupport, RowsAreTheCoMsDistanceInsideTheOuterFeetAtTheLastKnot) {
       for (int i = 0; i < x.size(); ++i) x[i] += noise(random) * std::max(1.0, std::abs(x[i]));
     }
     const std::map<std::string, double> rows = supportRows(problem, x);
-    ASSERT_EQ(rows.size(), 2u);
-    const DofVector<double> q = problem.plan(x).q.row(last).transpose();
-    EXPECT_NEAR(rows.at(behind), comAheadOf(model, q, right), 1e-12) << moved;
-    EXPECT_NEAR(rows.at(ahead), -comAheadOf(model, q, left), 1e-12) << moved;
+    ASSERT_EQ(rows.size(), 2u * (file.task.phases[landing].knots - 1));
+    const SequencePlan plan = problem.plan(x);
+    for (int k = knots.firstKnot(landing) + 1; k <= knots.lastKnot(landing); ++k) {
+      const DofVector<double> q = plan.q.row(k).transpose();
+      EXPECT_NEAR(rows.at(rowName(k, "behind_com.right_foot")), comAheadOf(model, q, right), 1e-12)
+          << moved << " " << k;
+      EXPECT_NEAR(rows.at(rowName(k, "ahead_of_com.left_foot")), -comAheadOf(model, q, left), 1e-12)
+          << moved << " " << k;
+    }
   }
-  for (const std::string& name : {behind, ahead}) {
+  const int last = knots.lastKnot(landing);
+  for (const std::string& name :
+       {rowName(last, "behind_com.right_foot"), rowName(last, "ahead_of_com.left_foot")}) {
     EXPECT_EQ(test::rowBounds(problem, name).x(), 0.02) << name;
     EXPECT_TRUE(std::isinf(test::rowBounds(problem, name).y())) << name;
   }
@@ -84,7 +96,7 @@ TEST(SequenceSupport, RowsAreTheCoMsDistanceInsideTheOuterFeetAtTheLastKnot) {
 // The biped's hop at 3 knots a phase (the smallest sequence with a two-foot final stance).
 TEST(SequenceSupport, DerivativesAreExact) {
   SequenceProblem problem(bipedHop(3, "support_margin: 0.03").task);
-  ASSERT_EQ(supportRows(problem, problem.guess()).size(), 2u);
+  ASSERT_EQ(supportRows(problem, problem.guess()).size(), 4u);  // two knots after the touch-down
   test::expectExactDerivatives(problem, problem.guess(), 23);
 }
 
@@ -124,7 +136,7 @@ TEST(SequenceSupport, TheReaderAndTheCheckNameTheField) {
   expectIn(in_code, "one foot");
 }
 
-// Long (9 s for both solves): the hop solves with the margin, and its last CoM is inside the
+// Long (8-9 s for both solves): the hop solves with the margin, and its last CoM is inside the
 // feet by at least the margin (1e-6: IPOPT's tolerance on the rows); without it the distance's
 // optimum ends with both feet on one point and the CoM 0.36 m ahead of them (at rest for an
 // instant only), so the test fails if the rows are not in the NLP.

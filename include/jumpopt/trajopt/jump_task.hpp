@@ -371,8 +371,8 @@ struct JumpTask {
   bool final_static = false;
   /// A sequence ending in a stance on two or more feet: the CoM's x (gravity's horizontal, also
   /// on a slope) at least this far inside the interval between the final stance's back and front
-  /// feet [m] at the last knot (docs/method.md, "Contact sequences"). The back and front feet are
-  /// those of the final stance with the least and the greatest start x (foot_x, or the seed
+  /// feet [m] at its knots but the first (docs/method.md, "Contact sequences"). The back, front
+  /// feet: those of the final stance with the least and the greatest start x (foot_x, or the seed
   /// posture's; a tie: the model's foot order). Two feet on one point are a pivot, an inverted
   /// pendulum that the hold tips over. 0: no rows.
   double final_support_margin = 0.0;

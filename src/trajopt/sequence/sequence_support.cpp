@@ -6,12 +6,17 @@
 // criterion of legged robots is the CoM over the support polygon with a margin; in the plane the
 // polygon is the interval between the outermost feet.
 //
-// The rows hold at the last knot only. The stance's feet do not move (its rows hold them on the
-// ground where they touched down), so the interval is the same at every knot of the stance; what
-// the hold needs is the posture it starts from, the last knot's, at rest (q̇ = 0 there). Before
-// it, the landing is dynamic: the CoM may be ahead of the front foot while the stance brakes it,
-// and the contact forces' own rows (f_n ≥ 0, the cone) already say what the ground can do then.
-// bench/README.md, "The final stance's support margin", measures both choices.
+// The rows hold at every knot of the final stance but its first. On the backflip (margins
+// 1-4 cm, with and without final_stance.static) rows at the last knot alone solved 3 of 8
+// variants: at 1 cm a pivot on feet 2.5-3.4 cm apart, crouched to the body's least height with
+// the CoM on the margin over the back foot (whose tracking slipped 20-40 ms into the landing),
+// at 2 cm feet 27 cm apart but the front one drifting 3 cm into the ground by the last knot
+// (the stance holds its feet at the acceleration level). Rows at every knot after the
+// touch-down solved 5 of 6, landing the feet 21-26 cm apart and standing, the body's turn
+// absorbed at the hips with the CoM between the feet throughout (bench/README.md, "The final
+// stance's support margin"). The first knot is left out: its posture is the flight's last (a
+// touch-down) or the phase before's, which the stance cannot change; with it, the 1 cm variant
+// ended infeasible and the 2 cm one at the iteration limit.
 #include <algorithm>
 #include <numeric>
 #include <string>
@@ -70,15 +75,17 @@ SupportEnds finalSupportEnds(const JumpTask& task) {
 void addFinalSupport(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
   if (task.final_support_margin <= 0.0) return;
   const SupportEnds ends = finalSupportEnds(task);
-  const int k = layout.knots().totalKnots() - 1;
-  const std::string at = "support[" + std::to_string(k) + "].";
-  TermShape shape;
-  shape.rows = {out.rows.add(at + "behind_com." + task.model.feet[ends.back].name,
-                             task.final_support_margin, kInfinity),
-                out.rows.add(at + "ahead_of_com." + task.model.feet[ends.front].name,
-                             task.final_support_margin, kInfinity)};
-  for (int i = 0; i < layout.dof(); ++i) shape.nonlinear.push_back(layout.q(k, i));
-  out.terms.push_back(std::make_unique<SupportMargin>(std::move(shape), ends));
+  const int last = layout.knots().phaseCount() - 1;
+  for (int k = layout.knots().firstKnot(last) + 1; k <= layout.knots().lastKnot(last); ++k) {
+    const std::string at = "support[" + std::to_string(k) + "].";
+    TermShape shape;
+    shape.rows = {out.rows.add(at + "behind_com." + task.model.feet[ends.back].name,
+                               task.final_support_margin, kInfinity),
+                  out.rows.add(at + "ahead_of_com." + task.model.feet[ends.front].name,
+                               task.final_support_margin, kInfinity)};
+    for (int i = 0; i < layout.dof(); ++i) shape.nonlinear.push_back(layout.q(k, i));
+    out.terms.push_back(std::make_unique<SupportMargin>(std::move(shape), ends));
+  }
 }
 
 }  // namespace jumpopt::trajopt::detail

@@ -50,7 +50,7 @@ struct SupportEnds {
 };
 SupportEnds finalSupportEnds(const JumpTask& task);
 /// The CoM's x at least JumpTask::final_support_margin inside [x_back, x_front] of the final
-/// stance's feet at the last knot (none when the margin is 0).
+/// stance's feet at each of its knots but the first (none when the margin is 0).
 void addFinalSupport(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
 /// The linear rows (sequence_rows.cpp): continuity, contact forces, motors, the objective.
 void addSequenceLinearRows(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
