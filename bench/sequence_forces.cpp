@@ -200,8 +200,9 @@ void printIntervalDefects(const trajopt::JumpTask& task, const trajopt::Sequence
   }
 }
 
-/// The applied torque less the plan's and the joints' errors from the plan's point `x`, a line's
-/// end.
+/// The applied torque less the plan's, the joints' errors and the body's (its free coordinates,
+/// first in q: x and z in mm, the pitch in mrad) from the plan's point `x`, a line's end. The
+/// body's error is what joint feedback cannot correct in a flight: where a landing ends up.
 void printFeedback(const Model& model, const sim::Sample& sample, const PlanPoint& x) {
   std::printf("tau - plan's");
   for (int a = 0; a < model.actuatorCount(); ++a) std::printf(" %+7.3f", sample.tau[a] - x.tau[a]);
@@ -210,6 +211,12 @@ void printFeedback(const Model& model, const sim::Sample& sample, const PlanPoin
     const int j = model.joints[model.actuatedJoints()[a]].index;
     std::printf(" %+6.1f mrad %+6.3f rad/s", 1e3 * (sample.q[j] - x.q[j]), sample.qd[j] - x.qd[j]);
   }
+  const std::vector<std::string> names = model.coordinateNames();
+  const int body_coordinates = model.dof() - static_cast<int>(model.joints.size());
+  std::printf("; body - plan's");
+  for (int c = 0; c < body_coordinates; ++c)
+    std::printf(" %s %+6.1f %+6.3f/s", names[static_cast<std::size_t>(c)].c_str(),
+                1e3 * (sample.q[c] - x.q[c]), sample.qd[c] - x.qd[c]);
   std::printf("\n");
 }
 
