@@ -86,18 +86,42 @@ TEST(SequenceVerificationKeys, ErrorsNameTheFieldAndWhatWasExpected) {
 }
 
 /// An NLP "solver" that returns the problem's initial point (the guess) as solved, so that
-/// solveSequence goes on to verify a plan in milliseconds.
+/// solveSequence goes on to verify a plan in milliseconds. With a `perturbation` p, each
+/// variable moved by up to p of itself (at least p): a plan whose knots do not meet its
+/// dynamics, so that the tracking's feedback works hard from the start.
 class GuessAsSolution : public NlpSolver {
  public:
+  explicit GuessAsSolution(double perturbation = 0.0) : perturbation_(perturbation) {}
   SolveResult solve(NlpProblem& problem, const SolverOptions& /*options*/) const override {
     SolveResult result;
     result.status = SolveStatus::Success;
     result.x.resize(problem.numVariables());
     problem.initialPoint(result.x);
+    std::mt19937 random(11);
+    std::uniform_real_distribution<double> noise(-perturbation_, perturbation_);
+    if (perturbation_ > 0.0)
+      for (Eigen::Index i = 0; i < result.x.size(); ++i)
+        result.x[i] += noise(random) * std::max(1.0, std::abs(result.x[i]));
     problem.finalizeSolution(result);
     return result;
   }
+
+ private:
+  double perturbation_;
 };
+
+/// The tracking run solveSequence made in `r` is `asked`'s (the same history to its last state)
+/// and not `other`'s, verified with one option changed: the option reached the run.
+void expectTheRunAskedFor(const SequenceResult& r, const SequenceVerification& asked,
+                          const SequenceVerification& other) {
+  const auto& made = r.simulation->tracking.simulation.history;
+  const auto& same = asked.tracking.simulation.history;
+  ASSERT_FALSE(made.empty());
+  ASSERT_EQ(made.size(), same.size());
+  EXPECT_EQ(made.back().q, same.back().q);
+  const auto& changed = other.tracking.simulation.history;
+  EXPECT_TRUE(changed.size() != made.size() || changed.back().q != made.back().q);
+}
 
 TEST(SequenceVerificationKeys, SolveSequenceVerifiesWithTheTasksOptions) {
   const TaskFile file =
@@ -115,58 +139,26 @@ TEST(SequenceVerificationKeys, SolveSequenceVerifiesWithTheTasksOptions) {
   // kp = I ω² with ω = bandwidth / T_0: half the default bandwidth is a quarter of its gain.
   EXPECT_NEAR(r.simulation->kp[0], 0.25 * defaults.kp[0], 1e-12 * defaults.kp[0]);
   // The quintic reference changes the tracking run (the guess's accelerations are not zero):
-  // the run solveSequence made is the one asked for, not the default's.
-  const auto& made = r.simulation->tracking.simulation.history;
-  const auto& same = asked.tracking.simulation.history;
-  ASSERT_FALSE(made.empty());
-  ASSERT_EQ(made.size(), same.size());
-  EXPECT_EQ(made.back().q, same.back().q);
+  // the run solveSequence made is the one asked for, not the cubic's.
   SequenceVerificationOptions cubic = options.verification;
   cubic.quintic_reference = false;
-  const SequenceVerification other = verifySequence(file.task, r.plan, cubic);
-  const auto& cubic_run = other.tracking.simulation.history;
-  EXPECT_TRUE(cubic_run.size() != made.size() || cubic_run.back().q != made.back().q);
+  expectTheRunAskedFor(r, asked, verifySequence(file.task, r.plan, cubic));
 }
-
-/// The guess moved by up to 2 % of each variable (at least 0.02), as solved: a plan whose knots
-/// do not meet its dynamics, so that the tracking's feedback works hard from the start.
-class PerturbedGuess : public NlpSolver {
- public:
-  SolveResult solve(NlpProblem& problem, const SolverOptions& /*options*/) const override {
-    SolveResult result;
-    result.status = SolveStatus::Success;
-    result.x.resize(problem.numVariables());
-    problem.initialPoint(result.x);
-    std::mt19937 random(11);
-    std::uniform_real_distribution<double> noise(-0.02, 0.02);
-    for (Eigen::Index i = 0; i < result.x.size(); ++i)
-      result.x[i] += noise(random) * std::max(1.0, std::abs(result.x[i]));
-    problem.finalizeSolution(result);
-    return result;
-  }
-};
 
 TEST(SequenceVerificationKeys, TheFeedbackWithinTheConesReachesTheTrackingRun) {
   const TaskFile file = parse(test::legRobotLine() + test::kLegJumpPhases + "ground: {mu: 0.5}\n" +
                               "verification: {feedback_within_cone: true}\n");
   SequenceSolveOptions options = study::sequenceSolveOptions(file);
   ASSERT_TRUE(options.verification.feedback_within_cone);
-  options.nlp_solver = std::make_shared<const PerturbedGuess>();
+  options.nlp_solver = std::make_shared<const GuessAsSolution>(0.02);
   const SequenceResult r = solveSequence(file.task, options);
   ASSERT_TRUE(r.simulation.has_value());
   const SequenceVerification asked = verifySequence(file.task, r.plan, options.verification);
-  const auto& made = r.simulation->tracking.simulation.history;
-  const auto& same = asked.tracking.simulation.history;
-  ASSERT_FALSE(made.empty());
-  ASSERT_EQ(made.size(), same.size());
-  EXPECT_EQ(made.back().q, same.back().q);
   // Without the bound the run differs (measured: the bound scales the feedback down in a third
   // of the stance's evaluations, and the body reaches the ground 9 ms later).
   SequenceVerificationOptions unbounded = options.verification;
   unbounded.feedback_within_cone = false;
-  const SequenceVerification without = verifySequence(file.task, r.plan, unbounded);
-  const auto& plain = without.tracking.simulation.history;
-  EXPECT_TRUE(plain.size() != made.size() || plain.back().q != made.back().q);
+  expectTheRunAskedFor(r, asked, verifySequence(file.task, r.plan, unbounded));
 }
 
 }  // namespace
