@@ -130,9 +130,12 @@ def test_a_changed_task_solves_as_the_cli_with_set(tmp_path):
 
 
 def test_a_solve_releases_the_gil():
-    # A second thread notes the time as it runs while the main thread solves (N = 60: about half
-    # a second). With the GIL held through the C++ call it could not run between the call's
-    # start plus one switch interval (5 ms) and the call's end; released, it runs all along.
+    # A second thread notes the time as it runs while the main thread solves. With the GIL held
+    # through the C++ call it could not run between a call's start plus one switch interval
+    # (5 ms) and the call's end; released, it runs all along. A solve (N = 60) takes 75 ms on an
+    # idle machine and half a second on a loaded one, so the test solves until the calls' inner
+    # windows (each call less 4 switch intervals at either end) add up to 0.1 s: a sample seen
+    # inside a window is one the second thread took while a call ran.
     import sys
     import threading
     import time
@@ -146,16 +149,20 @@ def test_a_solve_releases_the_gil():
             seen.append(time.perf_counter())
             time.sleep(0.001)
 
+    margin = 4 * sys.getswitchinterval()
+    windows = []
     thread = threading.Thread(target=note_times)
     thread.start()
     try:
-        start = time.perf_counter()
-        result = jumpopt.solve(task, verify=False)
-        end = time.perf_counter()
+        while sum(b - a for a, b in windows) < 0.1 and len(windows) < 100:
+            start = time.perf_counter()
+            result = jumpopt.solve(task, verify=False)
+            end = time.perf_counter()
+            assert result.success
+            if end - start > 2 * margin:
+                windows.append((start + margin, end - margin))
     finally:
         done.set()
         thread.join()
-    assert result.success
-    margin = 4 * sys.getswitchinterval()
-    inside = [t for t in seen if start + margin < t < end - margin]
-    assert end - start > 4 * margin and len(inside) >= 10
+    inside = [t for t in seen if any(a < t < b for a, b in windows)]
+    assert sum(b - a for a, b in windows) >= 0.1 and len(inside) >= 10
