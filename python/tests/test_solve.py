@@ -150,11 +150,14 @@ def test_a_solve_releases_the_gil():
             time.sleep(0.001)
 
     margin = 4 * sys.getswitchinterval()
-    windows = []
+    windows, calls = [], 0
     thread = threading.Thread(target=note_times)
     thread.start()
     try:
-        while sum(b - a for a, b in windows) < 0.1 and len(windows) < 100:
+        # At most 100 calls: on a machine where every call is shorter than two margins no window
+        # opens, and the assertion below fails rather than the loop running on.
+        while sum(b - a for a, b in windows) < 0.1 and calls < 100:
+            calls += 1
             start = time.perf_counter()
             result = jumpopt.solve(task, verify=False)
             end = time.perf_counter()
