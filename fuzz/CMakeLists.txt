@@ -23,7 +23,7 @@ set(jumpopt_fuzzed_sources
   files/format.cpp files/csv_table.cpp files/solution_reader.cpp files/simulation_files.cpp
   files/search_files.cpp files/sequence_reader.cpp files/sweep_files.cpp files/torque_samples.cpp
   report/results.cpp
-  trajopt/design.cpp
+  trajopt/contact_phases.cpp trajopt/design.cpp
   urdf/urdf_import.cpp urdf/planar_tree.cpp urdf/urdf_xml.cpp urdf/import_report.cpp
 )
 list(TRANSFORM jumpopt_fuzzed_sources PREPEND ${PROJECT_SOURCE_DIR}/src/)

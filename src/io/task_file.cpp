@@ -214,6 +214,7 @@ DesignValue parsePhaseDuration(const YamlValue& value) {
 }
 
 /// A map from joint names to [lower, upper] angles, per joint of the model (NaN: not given).
+/// Their order is the caller's to check: a phase's is checkSequence's rule.
 std::vector<std::pair<double, double>> parseJointBounds(const YamlValue& value,
                                                         const Model& model) {
   std::vector<std::pair<double, double>> out(model.joints.size(), {std::nan(""), std::nan("")});
@@ -222,9 +223,7 @@ std::vector<std::pair<double, double>> parseJointBounds(const YamlValue& value,
     std::size_t j = 0;
     while (j < model.joints.size() && model.joints[j].name != key) ++j;
     if (j == model.joints.size()) item.fail("no joint named '" + key + "'");
-    const auto [lower, upper] = item.anglePair();
-    if (!(lower <= upper)) item.fail("expected [lower, upper] with lower <= upper");
-    out[j] = {lower, upper};
+    out[j] = item.anglePair();
   }
   return out;
 }
@@ -235,16 +234,9 @@ const std::initializer_list<std::string_view> kPhaseKeys = {"name",          "co
                                                             "surface",       "rotation",
                                                             "torque_margin", "touch_down_posture"};
 
-/// A fraction of the motors' limits kept free, in [0, 1).
-double motorMargin(const YamlValue& value) {
-  const double margin = value.nonNegative();
-  if (!(margin < 1.0))
-    value.fail("expected a fraction of the motors' limits in [0, 1): the plan uses (1 - margin)");
-  return margin;
-}
-
 /// One entry of `phases:`: {name, contacts, duration, knots, surface, rotation, torque_margin,
-/// touch_down_posture}.
+/// touch_down_posture}. The values are read here; the rules between them (a foot listed twice, a
+/// margin in [0, 1), a posture's lower <= upper and its touch-down) are checkSequence's.
 trajopt::ContactPhase parsePhase(const YamlValue& value, const Model& model,
                                  const std::string& robot_path) {
   const YamlMap map = value.map(kPhaseKeys);
@@ -256,8 +248,6 @@ trajopt::ContactPhase parsePhase(const YamlValue& value, const Model& model,
   for (const YamlValue& item : contacts.list()) {
     const int foot = model.findFoot(item.text());
     if (foot < 0) item.fail("no foot named '" + item.text() + "' in " + robot_path);
-    if (std::count(phase.contacts.begin(), phase.contacts.end(), foot) > 0)
-      item.fail("foot listed twice");
     phase.contacts.push_back(foot);
   }
   phase.duration = parsePhaseDuration(map.required("duration"));
@@ -267,59 +257,65 @@ trajopt::ContactPhase parsePhase(const YamlValue& value, const Model& model,
       v->fail("a rotation needs the body's pitch alpha as a free coordinate in " + robot_path);
     phase.rotation = v->angle();
   }
-  if (auto v = map.optional("torque_margin")) phase.torque_margin = motorMargin(*v);
+  if (auto v = map.optional("torque_margin")) phase.torque_margin = v->number();
   if (auto v = map.optional("touch_down_posture"))
     phase.touch_down_joint_bounds = parseJointBounds(*v, model);
   return phase;
 }
 
-/// `final_stance: {static, torque_margin, support_margin}`: the last knot of a sequence that ends
-/// in a stance in equilibrium, its torque within (1 − margin) of the motors, its CoM at least
-/// support_margin inside its back and front feet (two feet or more).
-void readFinalStance(const YamlValue& value, trajopt::JumpTask& task) {
-  if (!task.isSequence() || task.phases.back().isFlight())
-    value.fail("the last knot of a sequence's final stance: needs phases ending in a stance");
-  const YamlMap map = value.map({"static", "torque_margin", "support_margin"});
-  if (auto v = map.optional("static")) task.final_static = v->choice({"false", "true"}) == 1;
-  if (auto v = map.optional("torque_margin")) task.final_torque_margin = motorMargin(*v);
-  if (auto v = map.optional("support_margin")) {
-    if (task.phases.back().contacts.size() < 2)
-      v->fail("the CoM between the final stance's back and front feet needs two feet in it, got " +
-              std::to_string(task.phases.back().contacts.size()));
-    task.final_support_margin = v->positive("m");
-  }
+/// Fails `value`, a key that only a sequence has, unless the task is one; `what` says what the
+/// key is about ("a sequence's landing feet").
+void requireSequence(const trajopt::JumpTask& task, const YamlValue& value,
+                     const std::string& what) {
+  if (!task.isSequence()) value.fail(what + ": needs two or more phases");
 }
 
-/// `phases:`, an ordered list. A sequence starts on the ground, and two flights in a row are one
-/// flight (their boundary would have no event and no knot of its own to give).
+/// `final_stance: {static, torque_margin, support_margin}`: the last knot of a sequence that ends
+/// in a stance in equilibrium, its torque within (1 − margin) of the motors, its CoM at least
+/// support_margin inside its back and front feet (two feet or more). What the values must be,
+/// and that the sequence ends in a stance, are checkSequence's rules.
+void readFinalStance(const YamlValue& value, trajopt::JumpTask& task) {
+  requireSequence(task, value, "the last knot of a sequence's final stance");
+  const YamlMap map = value.map({"static", "torque_margin", "support_margin"});
+  if (auto v = map.optional("static")) task.final_static = v->choice({"false", "true"}) == 1;
+  if (auto v = map.optional("torque_margin")) task.final_torque_margin = v->number();
+  if (auto v = map.optional("support_margin")) task.final_support_margin = v->number("m");
+}
+
+/// `phases:`, an ordered list of at least one phase. What makes it a sequence (it starts on the
+/// ground, no two flights in a row, its caps) is checkSequence's to say.
 std::vector<trajopt::ContactPhase> parsePhases(const YamlValue& value, const Model& model,
                                                const std::string& robot_path) {
   std::vector<trajopt::ContactPhase> out;
   const std::vector<YamlValue> items = value.list();
   if (items.empty()) value.fail("expected at least one phase");
-  if (items.size() > static_cast<std::size_t>(trajopt::kMaxSequencePhases))
-    value.fail("expected at most " + std::to_string(trajopt::kMaxSequencePhases) + " phases, got " +
-               std::to_string(items.size()));
-  int total_knots = 0;
-  for (const YamlValue& item : items) {
-    out.push_back(parsePhase(item, model, robot_path));
-    total_knots += out.back().knots;
-  }
-  if (total_knots > trajopt::kMaxSequenceKnots)
-    value.fail("expected at most " + std::to_string(trajopt::kMaxSequenceKnots) +
-               " knots over all phases, got " + std::to_string(total_knots));
-  if (out.front().isFlight())
-    items.front().fail("a sequence starts on the ground: the first phase needs a foot in contact");
-  for (std::size_t p = 1; p < out.size(); ++p)
-    if (out[p].isFlight() && out[p - 1].isFlight())
-      items[p].fail("two flights in a row: make them one phase");
-  for (std::size_t p = 0; p < out.size(); ++p)
-    if (!out[p].touch_down_joint_bounds.empty() && !trajopt::startsWithTouchDown(out, p))
-      items[p]
-          .map(kPhaseKeys)
-          .required("touch_down_posture")
-          .fail("no foot touches down at this phase's start: there is no touch-down posture");
+  for (const YamlValue& item : items) out.push_back(parsePhase(item, model, robot_path));
   return out;
+}
+
+/// A single stance's feet (`stance_feet`, or a one-phase list's contacts) each once, `items` the
+/// list they were read from. Only the reader checks them (checkSequence sees a sequence's).
+/// The first repeat comes by the (feet + 1)-th entry, so a long list costs little.
+void requireDistinctFeet(const std::vector<YamlValue>& items, const std::vector<int>& feet) {
+  for (std::size_t i = 1; i < feet.size(); ++i)
+    if (std::find(feet.begin(), feet.begin() + i, feet[i]) != feet.begin() + i)
+      items[i].fail("foot listed twice");
+}
+
+/// A one-phase `phases:` as today's single stance: its contacts, knots and duration. checkSequence
+/// never sees it (the task has no sequence), so the reader checks what a single stance cannot
+/// take: a sequence's keys, and the feet its duplicate would be.
+void readSinglePhase(const YamlValue& item, const trajopt::ContactPhase& phase,
+                     trajopt::JumpTask& task) {
+  const YamlMap map = item.map(kPhaseKeys);
+  if (phase.torque_margin != 0.0)
+    map.required("torque_margin").fail("a sequence's phase margin: needs two or more phases");
+  if (map.has("touch_down_posture"))
+    map.required("touch_down_posture")
+        .fail("no foot touches down at this phase's start: there is no touch-down posture");
+  requireDistinctFeet(map.required("contacts").list(), phase.contacts);
+  task.knots = phase.knots;
+  task.duration = phase.duration;
 }
 
 /// Reads `phases:` into the task. One phase is today's single stance: its contacts, knots and
@@ -338,24 +334,20 @@ void readPhases(const YamlValue& value, const YamlMap& root, trajopt::JumpTask& 
   std::vector<trajopt::ContactPhase> phases = parsePhases(value, task.model, robot_path);
   task.stance_feet = phases.front().contacts;
   if (phases.size() == 1) {
-    if (phases.front().torque_margin > 0.0)
-      value.list()
-          .front()
-          .map(kPhaseKeys)
-          .required("torque_margin")
-          .fail("a sequence's phase margin: needs two or more phases");
-    task.knots = phases.front().knots;
-    task.duration = phases.front().duration;
+    readSinglePhase(value.list().front(), phases.front(), task);
     return;
   }
   task.phases = std::move(phases);
 }
 
-/// Fails `value`, a key that only a sequence has, unless the task is one; `what` says what the
-/// key is about ("a sequence's landing feet").
-void requireSequence(const trajopt::JumpTask& task, const YamlValue& value,
-                     const std::string& what) {
-  if (!task.isSequence()) value.fail(what + ": needs two or more phases");
+/// The sequence's rules (trajopt::checkSequence, the one place they are written, which a task
+/// built in code meets too), a broken one reported at its field's line in the file.
+void checkSequenceAt(const YamlValue& root, const trajopt::JumpTask& task) {
+  try {
+    trajopt::checkSequence(task);
+  } catch (const InputError& e) {
+    root.failAt(e.field(), e.message());
+  }
 }
 
 /// `verification:` of a sequence: how the simulator's tracking run follows the plan.
@@ -486,17 +478,19 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
   if (auto v = map.optional("phases")) {
     readPhases(*v, map, task, out.robot_path);
   } else if (auto v = map.optional("stance_feet")) {
-    for (const YamlValue& item : v->list()) {
+    const std::vector<YamlValue> items = v->list();
+    for (const YamlValue& item : items) {
       const int foot = model.findFoot(item.text());
       if (foot < 0) item.fail("no foot named '" + item.text() + "' in " + out.robot_path);
-      if (std::count(task.stance_feet.begin(), task.stance_feet.end(), foot) > 0)
-        item.fail("foot listed twice");
       task.stance_feet.push_back(foot);
     }
+    requireDistinctFeet(items, task.stance_feet);
     if (task.stance_feet.empty()) v->fail("expected at least one foot");
   } else {
     for (int f = 0; f < static_cast<int>(model.feet.size()); ++f) task.stance_feet.push_back(f);
   }
+  if (auto v = map.optional("final_stance")) readFinalStance(*v, task);
+  checkSequenceAt(root, task);
   if (task.stance_feet.empty()) root.fail("the robot has no foot to stand on");
 
   // Feet x positions: default where the robot's seed posture puts them.
@@ -619,7 +613,6 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.flight_boundary_clearance = v->choice({"false", "true"}) == 1;
     requireSequence(task, *v, "a sequence's flight clearance rows");
   }
-  if (auto v = map.optional("final_stance")) readFinalStance(*v, task);
   if (auto v = map.optional("gait")) {
     const YamlMap gait =
         v->map({"desired_velocity", "min_flight_time", "min_foot_clearance", "touchdown_posture"});
@@ -628,8 +621,13 @@ TaskFile parseTaskFile(const std::string& yaml_text, const std::string& file_lab
     task.gait.min_flight_time = gait.nonNegativeOr("min_flight_time", 0.0, "s");
     task.gait.min_foot_clearance = gait.nonNegativeOr("min_foot_clearance", 0.0, "m");
     task.gait.touchdown_joint_bounds.assign(model.joints.size(), {std::nan(""), std::nan("")});
-    if (auto posture = gait.optional("touchdown_posture"))
+    if (auto posture = gait.optional("touchdown_posture")) {
       task.gait.touchdown_joint_bounds = parseJointBounds(*posture, model);
+      // A gait's posture is the reader's alone to check (checkSequence sees a sequence's).
+      for (const auto& [joint, item] : posture->namedEntries("a map from joint names"))
+        if (const auto [lower, upper] = item.anglePair(); !(lower <= upper))
+          item.fail("expected [lower, upper] with lower <= upper");
+    }
   }
   // Terrain, surfaces and landing targets (issue 21; task_terrain.cpp).
   if (auto v = map.optional("terrain")) io::readTerrain(*v, task);

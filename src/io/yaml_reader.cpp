@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -65,6 +67,44 @@ std::string formatMark(const YAML::Mark& mark) {
   return fmt::format("line {}, column {}", mark.line + 1, mark.column + 1);
 }
 
+/// The child of `node` that `rest` (a field path: "key", "[3]", "key.more", "[3].more") begins
+/// with, `rest` then advanced past it and its '.'; nullopt if the node has no such child. A map
+/// key is matched whole, the longest first (a name may hold a '.'). The nodes are copied, never
+/// assigned: a YAML::Node's assignment writes through to the document.
+std::optional<YAML::Node> childAlong(const YAML::Node& node, std::string_view& rest) {
+  std::optional<YAML::Node> out;
+  std::size_t used = 0;
+  if (rest.starts_with('[') && node.IsSequence()) {
+    const std::size_t close = rest.find(']');
+    if (close == std::string_view::npos) return std::nullopt;
+    std::size_t index = 0;
+    const char* end = rest.data() + close;
+    if (std::from_chars(rest.data() + 1, end, index).ptr != end || index >= node.size())
+      return std::nullopt;
+    auto it = node.begin();
+    for (std::size_t i = 0; i < index; ++i) ++it;
+    out.emplace(static_cast<const YAML::Node&>(*it));
+    used = close + 1;
+  } else if (node.IsMap()) {
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (!it->first.IsScalar()) continue;
+      const std::string& key = it->first.Scalar();
+      const bool whole =
+          rest.starts_with(key) &&
+          (rest.size() == key.size() || rest[key.size()] == '.' || rest[key.size()] == '[');
+      if (whole && key.size() > used) {
+        out.reset();
+        out.emplace(it->second);
+        used = key.size();
+      }
+    }
+  }
+  if (!out) return std::nullopt;
+  rest.remove_prefix(used);
+  if (rest.starts_with('.')) rest.remove_prefix(1);
+  return out;
+}
+
 }  // namespace
 
 // --- YamlValue --------------------------------------------------------------------------------
@@ -72,6 +112,20 @@ std::string formatMark(const YAML::Mark& mark) {
 void YamlValue::fail(const std::string& message) const {
   const std::string where = node_.IsDefined() ? formatMark(node_.Mark()) : std::string();
   throw InputError(*file_, path_, where.empty() ? message : message + " (" + where + ")");
+}
+
+void YamlValue::failAt(std::string_view field, const std::string& message) const {
+  std::optional<YAML::Node> deepest(node_);
+  std::string_view rest = field;
+  while (!rest.empty()) {
+    std::optional<YAML::Node> child = childAlong(*deepest, rest);
+    if (!child) break;
+    deepest.reset();  // not assigned: that would write into the document
+    deepest.emplace(*child);
+  }
+  const std::string path = path_.empty() || field.empty() ? path_ + std::string(field)
+                                                          : path_ + "." + std::string(field);
+  YamlValue(*deepest, path, *file_).fail(message);
 }
 
 std::string YamlValue::describe() const {

@@ -66,6 +66,10 @@ class YamlValue {
 
   /// Throws InputError for this field, adding the line and column when known.
   [[noreturn]] void fail(const std::string& message) const;
+  /// Throws InputError for `field`, a path below this node as the library's checks name a
+  /// task's fields ("phases[2].touch_down_posture.knee"), at the line and column of the deepest
+  /// node of that path the document holds (a field left at its default has none of its own).
+  [[noreturn]] void failAt(std::string_view field, const std::string& message) const;
   /// A short description of what the node holds, for "expected X, got Y" messages.
   std::string describe() const;
 

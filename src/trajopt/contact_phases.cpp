@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <sstream>
 
 #include "jumpopt/input_error.hpp"
 
@@ -22,6 +23,51 @@ std::vector<int> feetLeaving(const ContactPhase& from, const ContactPhase& to) {
   return out;
 }
 
+/// A number as a reader writes it: "0.25", "1", "-0.01".
+std::string numberText(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+/// A margin kept free of the motors' limits: the plan uses (1 − margin) of them.
+void checkMotorMargin(double margin, const std::string& field) {
+  if (!(margin >= 0.0 && margin < 1.0))
+    throw InputError("", field,
+                     "expected a fraction of the motors' limits in [0, 1) (the plan uses 1 - "
+                     "margin), got " +
+                         numberText(margin));
+}
+
+/// Each foot of the model at most once; "contacts[1]" names the entry (the file's list order).
+void checkContacts(const Model& model, const ContactPhase& phase, const std::string& field) {
+  std::vector<bool> listed(model.feet.size(), false);
+  for (std::size_t i = 0; i < phase.contacts.size(); ++i) {
+    const int foot = phase.contacts[i];
+    const std::string entry = field + ".contacts[" + std::to_string(i) + "]";
+    if (foot < 0 || foot >= static_cast<int>(model.feet.size()))
+      throw InputError("", entry,
+                       "foot index " + std::to_string(foot) + " is not a foot of the robot");
+    if (listed[foot])
+      throw InputError("", entry, "foot '" + model.feet[foot].name + "' listed twice");
+    listed[foot] = true;
+  }
+}
+
+/// At most one [lower, upper] per joint (NaN: not bounded), each named by its joint.
+void checkTouchDownPosture(const Model& model, const ContactPhase& phase,
+                           const std::string& field) {
+  const auto& bounds = phase.touch_down_joint_bounds;
+  if (bounds.size() > model.joints.size())
+    throw InputError("", field + ".touch_down_posture",
+                     "expected at most one [lower, upper] per joint of the robot");
+  for (std::size_t j = 0; j < bounds.size(); ++j)
+    if (bounds[j].first > bounds[j].second)
+      throw InputError("", field + ".touch_down_posture." + model.joints[j].name,
+                       "expected [lower, upper] with lower <= upper, got [" +
+                           numberText(bounds[j].first) + ", " + numberText(bounds[j].second) + "]");
+}
+
 void checkPhase(const Model& model, const ContactPhase& phase, const std::string& field) {
   if (phase.knots < 2)
     throw InputError("", field + ".knots",
@@ -31,26 +77,9 @@ void checkPhase(const Model& model, const ContactPhase& phase, const std::string
                                          t.initial <= t.upper && t.upper < kInfinity)))
     throw InputError("", field + ".duration",
                      "expected a positive duration, free within finite bounds 0 < lower <= upper");
-  for (std::size_t i = 0; i < phase.contacts.size(); ++i) {
-    const int foot = phase.contacts[i];
-    if (foot < 0 || foot >= static_cast<int>(model.feet.size()))
-      throw InputError("", field + ".contacts",
-                       "foot index " + std::to_string(foot) + " is not a foot of the robot");
-    if (std::count(phase.contacts.begin(), phase.contacts.begin() + i, foot) > 0)
-      throw InputError("", field + ".contacts",
-                       "foot '" + model.feet[foot].name + "' listed twice");
-  }
-  if (!(phase.torque_margin >= 0.0 && phase.torque_margin < 1.0))
-    throw InputError("", field + ".torque_margin",
-                     "expected a fraction of the motors' limits in [0, 1), got " +
-                         std::to_string(phase.torque_margin));
-  if (phase.touch_down_joint_bounds.size() > model.joints.size())
-    throw InputError("", field + ".touch_down_posture",
-                     "expected at most one [lower, upper] per joint of the robot");
-  for (const auto& [lower, upper] : phase.touch_down_joint_bounds)
-    if (lower > upper)
-      throw InputError("", field + ".touch_down_posture",
-                       "expected [lower, upper], lower <= upper");
+  checkContacts(model, phase, field);
+  checkMotorMargin(phase.torque_margin, field + ".torque_margin");
+  checkTouchDownPosture(model, phase, field);
 }
 
 /// A support margin needs a final stance with a back foot and a front foot.
@@ -58,15 +87,15 @@ void checkFinalSupport(const JumpTask& task) {
   const double margin = task.final_support_margin;
   if (!(margin >= 0.0 && margin < kInfinity))
     throw InputError("", "final_stance.support_margin",
-                     "expected a distance >= 0 in m, got " + std::to_string(margin));
+                     "expected a distance >= 0 in m, got " + numberText(margin));
   if (margin == 0.0) return;
   if (task.phases.back().isFlight())
     throw InputError("", "final_stance.support_margin",
                      "the CoM inside a final stance's feet: the sequence ends in a flight");
   if (task.phases.back().contacts.size() < 2)
     throw InputError("", "final_stance.support_margin",
-                     "the CoM between a final stance's back and front feet: the final stance "
-                     "has one foot, a point with no interval to be inside");
+                     "the CoM between the final stance's back and front feet needs two feet in "
+                     "it; it has one foot, a point with no interval to be inside");
 }
 
 }  // namespace
@@ -80,13 +109,13 @@ void checkSequence(const JumpTask& task) {
                      "duration");
   if (phases.size() > static_cast<std::size_t>(kMaxSequencePhases))
     throw InputError("", "phases",
-                     "at most " + std::to_string(kMaxSequencePhases) + " phases, got " +
+                     "expected at most " + std::to_string(kMaxSequencePhases) + " phases, got " +
                          std::to_string(phases.size()));
   long total_knots = 0;
   for (const ContactPhase& phase : phases) total_knots += phase.knots;
   if (total_knots > kMaxSequenceKnots)
     throw InputError("", "phases",
-                     "at most " + std::to_string(kMaxSequenceKnots) +
+                     "expected at most " + std::to_string(kMaxSequenceKnots) +
                          " knots over all phases, got " + std::to_string(total_knots));
   for (std::size_t p = 0; p < phases.size(); ++p) {
     const std::string field = "phases[" + std::to_string(p) + "]";
@@ -102,10 +131,7 @@ void checkSequence(const JumpTask& task) {
     throw InputError("", "phases[0]",
                      "a sequence starts on the ground: the first phase needs a "
                      "foot in contact");
-  if (!(task.final_torque_margin >= 0.0 && task.final_torque_margin < 1.0))
-    throw InputError("", "final_stance.torque_margin",
-                     "expected a fraction of the motors' limits in [0, 1), got " +
-                         std::to_string(task.final_torque_margin));
+  checkMotorMargin(task.final_torque_margin, "final_stance.torque_margin");
   if ((task.final_torque_margin > 0.0 || task.final_static) && phases.back().isFlight())
     throw InputError("", "final_stance",
                      "the last knot of a final stance: the sequence ends in a flight");

@@ -143,6 +143,46 @@ TEST(PhasesFile, ErrorsNameTheFieldAndWhatWasExpected) {
                  "line 4");
 }
 
+// The sequence's rules are checkSequence's alone; the reader places each of its errors at the
+// field's line and column in the file. Fails if the reader drops the location (no line), places
+// it at another node (another line) or checks a rule on its own with another message.
+TEST(PhasesFile, TheLibrarysRulesAreReportedAtTheirLine) {
+  const std::string head = kLeg + "phases:\n"                                // lines 1-2
+                                  "  - {contacts: [foot], duration: 0.1}\n"  // line 3
+                                  "  - {contacts: [], duration: 0.2}\n"      // line 4
+                                  "  - contacts: [foot]\n"                   // line 5
+                                  "    duration: 0.1\n";                     // line 6
+  const std::pair<std::string, std::string> cases[] = {
+      {head + "    torque_margin: 1\n",
+       "task.yaml: phases[2].torque_margin: expected a fraction of the motors' limits in [0, 1) "
+       "(the plan uses 1 - margin), got 1 (line 7, column 20)"},
+      {head + "    touch_down_posture:\n      knee: [2, 1]\n",
+       "task.yaml: phases[2].touch_down_posture.knee: expected [lower, upper] with lower <= "
+       "upper, got [2, 1] (line 8, column 13)"},
+      {kLeg + "phases:\n  - {contacts: [foot], duration: 0.1}\n"
+              "  - {contacts: [], duration: 0.2, touch_down_posture: {knee: [0, 1]}}\n",
+       "task.yaml: phases[1].touch_down_posture: no foot touches down at this phase's start: "
+       "there is no touch-down posture (line 4, column 55)"},
+      {kLeg + "phases:\n  - {contacts: [foot, foot], duration: 0.1}\n"
+              "  - {contacts: [], duration: 0.2}\n",
+       "task.yaml: phases[0].contacts[1]: foot 'foot' listed twice (line 3, column 23)"},
+      {head + "final_stance:\n  torque_margin: -0.5\n",
+       "task.yaml: final_stance.torque_margin: expected a fraction of the motors' limits in "
+       "[0, 1) (the plan uses 1 - margin), got -0.5 (line 8, column 18)"},
+      {head + "final_stance: {support_margin: -0.01}\n",
+       "task.yaml: final_stance.support_margin: expected a distance >= 0 in m, got -0.01 (line 7, "
+       "column 32)"},
+      {head + "final_stance: {support_margin: 0.02}\n",
+       "task.yaml: final_stance.support_margin: the CoM between the final stance's back and "
+       "front feet needs two feet in it; it has one foot"},
+      {kLeg + "phases:\n  - {contacts: [foot], duration: 0.1}\n"
+              "  - {contacts: [], duration: 0.2}\nfinal_stance: {static: true}\n",
+       "task.yaml: final_stance: the last knot of a final stance: the sequence ends in a flight "
+       "(line 5, column 15)"},
+  };
+  for (const auto& [text, expected] : cases) expectContains(taskError(text), expected);
+}
+
 TEST(PhasesBoundaries, FollowFromTheContactSets) {
   // The quadruped onto a box: all four -> rear pair -> flight -> front pair -> all four.
   const std::string text = "robot: quadruped.yaml\nphases:\n"
@@ -219,11 +259,15 @@ TEST(PhasesProblem, ASequenceIsCheckedAndNotAJumpProblem) {
   JumpTask huge = task;
   huge.phases[1].knots = kMaxSequenceKnots;
   expectContains(test::errorOf([&] { JumpProblem problem(huge); }),
-                 "phases: at most 2000 knots over all phases, got");
+                 "phases: expected at most 2000 knots over all phases, got");
   JumpTask stray = task;
   stray.phases[0].contacts = {3};
   expectContains(test::errorOf([&] { JumpProblem problem(stray); }),
-                 "phases[0].contacts: foot index 3 is not a foot of the robot");
+                 "phases[0].contacts[0]: foot index 3 is not a foot of the robot");
+  JumpTask twice = task;
+  twice.phases[2].contacts = {0, 0};
+  expectContains(test::errorOf([&] { JumpProblem problem(twice); }),
+                 "phases[2].contacts[1]: foot 'foot' listed twice");
   JumpTask one = task;
   one.phases.resize(1);
   expectContains(test::errorOf([&] { JumpProblem problem(one); }),

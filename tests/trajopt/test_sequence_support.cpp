@@ -109,8 +109,10 @@ TEST(SequenceSupport, TheReaderAndTheCheckNameTheField) {
   const auto expectIn = [](const std::string& message, const std::string& part) {
     EXPECT_NE(message.find(part), std::string::npos) << message;
   };
-  for (const auto& [bad, expected] : {std::pair{"-0.01", "> 0"}, std::pair{"0", "> 0"},
-                                      std::pair{"wide", "number"}, std::pair{"[0.01]", "number"}}) {
+  // 0 is the default, no rows; a negative margin is checkSequence's error, placed in the file.
+  EXPECT_EQ(bipedHop(4, "support_margin: 0").task.final_support_margin, 0.0);
+  for (const auto& [bad, expected] :
+       {std::pair{"-0.01", ">= 0"}, std::pair{"wide", "number"}, std::pair{"[0.01]", "number"}}) {
     const std::string message = error(std::string("support_margin: ") + bad);
     expectIn(message, "task.yaml");
     expectIn(message, "final_stance.support_margin");

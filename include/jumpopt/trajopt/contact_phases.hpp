@@ -36,19 +36,22 @@ struct PhaseBoundary {
 inline constexpr int kMaxSequencePhases = 32;
 inline constexpr int kMaxSequenceKnots = 2000;
 
-/// Checks a task's sequence as JumpProblem needs it (tasks filled in code meet the task file's
-/// rules too): at least two phases or none, at most kMaxSequencePhases phases and
-/// kMaxSequenceKnots knots in all, each with 2 or more knots, a positive duration and
-/// distinct feet of the model; the first a stance; no two flights in a row; stance_feet the first
-/// phase's contacts. Throws InputError naming the field ("phases[2].knots").
+/// Checks a task's sequence as JumpProblem needs it, the one place its rules are written: at
+/// least two phases or none, at most kMaxSequencePhases phases and kMaxSequenceKnots knots in
+/// all, each with 2 or more knots, a positive duration and distinct feet of the model, a
+/// torque_margin in [0, 1) and a touch-down posture (lower <= upper) only where a foot touches
+/// down; the first a stance; no two flights in a row; the final stance's torque_margin in
+/// [0, 1), its keys only on a sequence ending in a stance, a support_margin >= 0 needing two
+/// feet; stance_feet the first phase's contacts. Throws InputError naming the field as the task
+/// file's path to it ("phases[2].touch_down_posture.knee"), which the file's reader, calling
+/// this, locates at its line.
 void checkSequence(const JumpTask& task);
 
 /// The boundaries of a sequence, one per pair of consecutive phases.
 std::vector<PhaseBoundary> phaseBoundaries(const std::vector<ContactPhase>& phases);
 
 /// Whether a foot touches down at the start of phase p: it is in phase p's contacts and not in
-/// phase p − 1's (never for the first phase, which starts on the ground at rest). Inline: the
-/// task file's reader calls it, and the fuzz harnesses link the readers' sources only.
+/// phase p − 1's (never for the first phase, which starts on the ground at rest).
 inline bool startsWithTouchDown(const std::vector<ContactPhase>& phases, std::size_t p) {
   if (p == 0) return false;
   const std::vector<int>& before = phases[p - 1].contacts;
