@@ -120,6 +120,35 @@ TEST(SequenceForces, OnASlopeTheForcesAreInTheGroundsFrame) {
   EXPECT_NEAR(f.tangential(0, 0), weight * std::sin(slope), kRelative * weight);
 }
 
+// One ground for the checker's runs and the forces' frame: taskGround keeps every field of the
+// task's ground (fails if it drops the slope, μ, a step or a box), and footForces' components
+// are its groundComponents (fails if footForces builds a frame of its own that differs).
+TEST(SequenceForces, TheTasksGroundIsTheSimulatorsAndTheForcesFrame) {
+  const Model model = loadRobotFile(kSource + "/robots/two_dof_leg.yaml");
+  StandingPlan s = standing("two_dof_leg.yaml", {0}, legCrouch(model), 0.2);
+  s.task.friction_mu = 0.7;
+  s.task.terrain.steps.push_back({"box", 0.3, 0.6, 0.1, 0.5});
+  s.task.terrain.keep_out.push_back({"wall", 0.8, 0.0, 0.9, 0.4});
+  const sim::Ground ground = taskGround(s.task);
+  EXPECT_EQ(ground.slope, 0.2);
+  EXPECT_EQ(ground.mu, 0.7);
+  ASSERT_EQ(ground.terrain.steps.size(), 1u);
+  EXPECT_EQ(ground.terrain.steps[0].mu, 0.5);
+  ASSERT_EQ(ground.terrain.keep_out.size(), 1u);
+  EXPECT_EQ(ground.terrain.keep_out[0].x1, 0.9);
+  const ConstraintSet contacts(model, {0});
+  const Acceleration<double> a = knotDynamics(s.task, s.plan)[0];
+  ASSERT_TRUE(a.ok);
+  ASSERT_EQ(contacts.size(), 2);  // the foot's rows x, z, in that order
+  ASSERT_EQ(contacts.rows()[0].axis, BodyAxis::X);
+  ASSERT_EQ(contacts.rows()[1].axis, BodyAxis::Z);
+  const Vec2<double> world(a.force[0], a.force[1]);
+  const Vec2<double> components = ground.groundComponents(world);
+  const FootForces f = footForces(s.task, contacts, a);
+  EXPECT_EQ(f.tangential[0], components.x());
+  EXPECT_EQ(f.normal[0], components.y());
+}
+
 TEST(SequenceForces, TwoFeetShareTheWeightAndNoNetTangentialForce) {
   // The biped on both feet: whatever their internal squeeze, the normals sum to m g and the
   // tangential forces cancel.

@@ -10,17 +10,24 @@
 #include <Eigen/Core>
 
 #include "jumpopt/model/dynamics.hpp"
+#include "jumpopt/sim/simulator.hpp"
 #include "jumpopt/trajopt/jump_task.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
 
 namespace jumpopt::trajopt {
 
+/// The task's ground as the simulator sees it: the base plane's slope and μ, and its steps and
+/// keep-out boxes (a foot, the body or a joint that enters a box ends a run as a collision; the
+/// NLP's clearance rows hold at the knots only). The checker simulates on it, and footForces
+/// gives forces in its frame.
+sim::Ground taskGround(const JumpTask& task);
+
 /// The constrained dynamics (eq. 28) at each knot of `plan` with its phase's contacts: q̈ and
 /// the constraint forces d (ok false where the stance is singular, a straight leg).
 std::vector<Acceleration<double>> knotDynamics(const JumpTask& task, const SequencePlan& plan);
 
-/// Each foot's force on the robot in the frame the simulator judges a slip in (sim::Ground of
-/// the task's slope: its normal and its tangent, +x up the slope; a step's top shares the base
+/// Each foot's force on the robot in the frame the simulator judges a slip in (taskGround's:
+/// the base plane's normal and its tangent, +x up the slope; a step's top shares the base
 /// plane's frame there), one entry per foot of the model: 0 for a foot not in `contacts`, NaN
 /// for a stance foot where the dynamics are singular.
 struct FootForces {

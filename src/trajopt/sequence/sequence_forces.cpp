@@ -4,8 +4,6 @@
 
 #include <limits>
 
-#include "jumpopt/sim/simulator.hpp"
-
 namespace jumpopt::trajopt {
 
 namespace {
@@ -18,6 +16,14 @@ std::vector<ConstraintSet> phaseConstraints(const JumpTask& task) {
 }
 
 }  // namespace
+
+sim::Ground taskGround(const JumpTask& task) {
+  sim::Ground ground;
+  ground.slope = task.slope;
+  ground.mu = task.friction_mu;
+  ground.terrain = task.terrain;
+  return ground;
+}
 
 std::vector<Acceleration<double>> knotDynamics(const JumpTask& task, const SequencePlan& plan) {
   const Model& model = task.model;
@@ -40,8 +46,7 @@ FootForces footForces(const JumpTask& task, const ConstraintSet& contacts,
   FootForces out{std::vector<double>(feet, 0.0), std::vector<double>(feet, 0.0)};
   // The simulator's frame (simulator_events.cpp, the slip watch): the base plane's normal and
   // tangent for every foot, the force the world coordinates' rows x, z of the foot carry.
-  sim::Ground ground;
-  ground.slope = task.slope;
+  const sim::Ground ground = taskGround(task);
   for (int foot : contacts.stanceFeet()) {
     Vec2<double> force(0.0, 0.0);
     for (int r = 0; r < contacts.size(); ++r) {

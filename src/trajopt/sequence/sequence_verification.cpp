@@ -9,6 +9,7 @@
 #include "jumpopt/model/dynamics.hpp"
 #include "jumpopt/sim/gait.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
+#include "jumpopt/trajopt/sequence_forces.hpp"
 #include "sequence_tracking.hpp"
 
 namespace jumpopt::trajopt {
@@ -134,17 +135,6 @@ double plannedBodyApex(const JumpTask& task, const SequencePlan& plan) {
     if (task.phases[plan.phase[k]].contacts.empty())
       apex = std::isnan(apex) ? plan.q(k, z) : std::max(apex, plan.q(k, z));
   return apex;
-}
-
-/// The task's ground: its slope and μ, and its steps and keep-out boxes: a foot, the body or a
-/// joint that enters a box ends the run as a collision (the NLP's clearance rows hold at the
-/// knots only).
-sim::Ground taskGround(const JumpTask& task) {
-  sim::Ground ground;
-  ground.slope = task.slope;
-  ground.mu = task.friction_mu;
-  ground.terrain = task.terrain;
-  return ground;
 }
 
 SequenceRun simulateRun(const JumpTask& task, const SequencePlan& plan,
