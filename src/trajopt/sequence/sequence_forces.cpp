@@ -15,6 +15,22 @@ std::vector<ConstraintSet> phaseConstraints(const JumpTask& task) {
   return out;
 }
 
+/// knotDynamics with each phase's constraint rows given (phaseConstraints).
+std::vector<Acceleration<double>> knotDynamics(const JumpTask& task, const SequencePlan& plan,
+                                               const std::vector<ConstraintSet>& constraints) {
+  const Model& model = task.model;
+  std::vector<Acceleration<double>> out;
+  out.reserve(plan.t.size());
+  for (std::size_t k = 0; k < plan.t.size(); ++k) {
+    const auto row = static_cast<Eigen::Index>(k);
+    out.push_back(forwardDynamics(model, DofVector<double>(plan.q.row(row).transpose()),
+                                  DofVector<double>(plan.qd.row(row).transpose()),
+                                  ActuatorVector<double>(plan.tau.row(row).transpose()),
+                                  constraints[plan.phase[k]]));
+  }
+  return out;
+}
+
 }  // namespace
 
 sim::Ground taskGround(const JumpTask& task) {
@@ -26,18 +42,7 @@ sim::Ground taskGround(const JumpTask& task) {
 }
 
 std::vector<Acceleration<double>> knotDynamics(const JumpTask& task, const SequencePlan& plan) {
-  const Model& model = task.model;
-  const std::vector<ConstraintSet> constraints = phaseConstraints(task);
-  std::vector<Acceleration<double>> out;
-  out.reserve(plan.t.size());
-  for (std::size_t k = 0; k < plan.t.size(); ++k) {
-    const auto row = static_cast<Eigen::Index>(k);
-    out.push_back(forwardDynamics(model, DofVector<double>(plan.q.row(row).transpose()),
-                                  DofVector<double>(plan.qd.row(row).transpose()),
-                                  ActuatorVector<double>(plan.tau.row(row).transpose()),
-                                  constraints[plan.phase[k]]));
-  }
-  return out;
+  return knotDynamics(task, plan, phaseConstraints(task));
 }
 
 FootForces footForces(const JumpTask& task, const ConstraintSet& contacts,
@@ -71,8 +76,9 @@ KnotContactForces knotContactForces(const JumpTask& task, const SequencePlan& pl
   const auto knots = static_cast<Eigen::Index>(plan.t.size());
   const auto feet = static_cast<Eigen::Index>(task.model.feet.size());
   KnotContactForces out{Eigen::MatrixXd::Zero(knots, feet), Eigen::MatrixXd::Zero(knots, feet)};
-  const std::vector<Acceleration<double>> dynamics = knotDynamics(task, plan);
+  // One set of rows per phase, for the dynamics and to map their forces to the feet.
   const std::vector<ConstraintSet> constraints = phaseConstraints(task);
+  const std::vector<Acceleration<double>> dynamics = knotDynamics(task, plan, constraints);
   for (Eigen::Index k = 0; k < knots; ++k) {
     const FootForces f = footForces(task, constraints[plan.phase[static_cast<std::size_t>(k)]],
                                     dynamics[static_cast<std::size_t>(k)]);
