@@ -140,6 +140,52 @@ TEST(SequenceVerification, EventsAreMatchedToTheBoundariesInOrder) {
   EXPECT_NEAR(bounce.events[3].simulated_time, 0.4, 0);
 }
 
+// A foot that re-touches 0.2 ms after its lift-off and leaves again (chatter) has not landed:
+// the plan's touch-down is matched to the landing near its time, so the landing check measures
+// that one, and the re-touch is reported as a contact the plan does not have. Fails if the
+// re-touch is taken as the landing (its simulated time 0.1002 s, the landing measured from the
+// lift-off point) or if the run passes as in order.
+TEST(SequenceVerification, AReTouchAfterALiftOffIsNotTheLanding) {
+  const Model model = loadRobotFile(kSource + "/robots/two_dof_leg.yaml");
+  const EventMatch chatter = matchSequenceEvents(model, hopPhases(), kHopDurations,
+                                                 {event(sim::EventKind::TakeOff, 0.1),
+                                                  event(sim::EventKind::TouchDown, 0.1002),
+                                                  event(sim::EventKind::TakeOff, 0.1004),
+                                                  event(sim::EventKind::TouchDown, 0.301)});
+  ASSERT_EQ(chatter.events.size(), 4u);
+  EXPECT_EQ(chatter.events[0].simulated_time, 0.1);  // the plan's lift-off
+  EXPECT_EQ(chatter.events[1].kind, sim::EventKind::TouchDown);
+  EXPECT_EQ(chatter.events[1].simulated_time, 0.301);  // the plan's landing, not the re-touch
+  EXPECT_EQ(chatter.events[2].boundary, -1);           // the re-touch and its lift-off: extra
+  EXPECT_EQ(chatter.events[2].simulated_time, 0.1002);
+  EXPECT_EQ(chatter.events[3].boundary, -1);
+  EXPECT_EQ(chatter.events[3].kind, sim::EventKind::LiftOff);
+  EXPECT_FALSE(chatter.order_matches);
+  EXPECT_NE(chatter.mismatch.find("at t = 0.1002 s foot 'foot' re-touches the ground"),
+            std::string::npos)
+      << chatter.mismatch;
+  EXPECT_NE(chatter.mismatch.find("before its landing at t = 0.3010 s (planned 0.3000 s)"),
+            std::string::npos)
+      << chatter.mismatch;
+  // Twice: the landing is still the one near the plan's time.
+  const EventMatch twice = matchSequenceEvents(
+      model, hopPhases(), kHopDurations,
+      {event(sim::EventKind::TakeOff, 0.1), event(sim::EventKind::TouchDown, 0.1002),
+       event(sim::EventKind::TakeOff, 0.1004), event(sim::EventKind::TouchDown, 0.1006),
+       event(sim::EventKind::TakeOff, 0.1008), event(sim::EventKind::TouchDown, 0.299)});
+  ASSERT_EQ(twice.events.size(), 6u);
+  EXPECT_EQ(twice.events[1].simulated_time, 0.299);
+  for (std::size_t i = 2; i < 6; ++i) EXPECT_EQ(twice.events[i].boundary, -1) << i;
+  // A bounce after the landing is not a re-touch: the landing is nearer the plan's time.
+  const EventMatch bounce = matchSequenceEvents(model, hopPhases(), kHopDurations,
+                                                {event(sim::EventKind::TakeOff, 0.1),
+                                                 event(sim::EventKind::TouchDown, 0.3002),
+                                                 event(sim::EventKind::TakeOff, 0.3004),
+                                                 event(sim::EventKind::TouchDown, 0.3006)});
+  EXPECT_EQ(bounce.events[1].simulated_time, 0.3002);
+  EXPECT_EQ(bounce.mismatch.find("re-touches"), std::string::npos) << bounce.mismatch;
+}
+
 TEST(SequenceVerification, SimultaneousEventsMatchInEitherOrder) {
   const Model model = loadRobotFile(kSource + "/robots/biped.yaml");
   std::vector<ContactPhase> phases(3);

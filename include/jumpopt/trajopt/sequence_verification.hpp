@@ -100,7 +100,12 @@ struct EventMatch {
 
 /// Matches the simulated lift-offs (take-offs) and touch-downs to the boundaries of `phases`
 /// with the given durations. Every simulated event is reported: one the plan does not have, in
-/// the wrong order or late, makes the order differ and is described, not fatal.
+/// the wrong order or late, makes the order differ and is described, not fatal. A planned
+/// touch-down is the foot's simulated touch-down nearest its time along the foot's own contact
+/// changes: a re-touch just after a lift-off that leaves again before the landing is a contact
+/// the plan does not have (the order differs, described as a re-touch), and the landing after
+/// it is the plan's, the one the landing check measures; a bounce after the landing is the
+/// extra contact there.
 EventMatch matchSequenceEvents(const Model& model, const std::vector<ContactPhase>& phases,
                                const std::vector<double>& durations,
                                const std::vector<sim::Event>& simulated);

@@ -18,11 +18,14 @@ bool isLiftOff(sim::EventKind kind) {
   return kind == sim::EventKind::LiftOff || kind == sim::EventKind::TakeOff;
 }
 
+std::string footName(const Model& model, int foot) {
+  return foot >= 0 && foot < static_cast<int>(model.feet.size()) ? model.feet[foot].name
+                                                                 : std::to_string(foot);
+}
+
 std::string eventText(const Model& model, sim::EventKind kind, int foot) {
-  const std::string name = foot >= 0 && foot < static_cast<int>(model.feet.size())
-                               ? model.feet[foot].name
-                               : std::to_string(foot);
-  return fmt::format("{} of foot '{}'", isLiftOff(kind) ? "lift-off" : "touch-down", name);
+  return fmt::format("{} of foot '{}'", isLiftOff(kind) ? "lift-off" : "touch-down",
+                     footName(model, foot));
 }
 
 /// The plan's events, boundary by boundary (lift-offs first, then touch-downs, by foot).
@@ -38,6 +41,38 @@ std::vector<MatchedEvent> plannedEvents(const std::vector<ContactPhase>& phases,
   return out;
 }
 
+/// Where the foot of the touch-down simulated[i], due at the plan's `planned_time`, lands: a foot
+/// can re-touch the ground just after its lift-off and leave it again (chatter, within a
+/// millisecond) before the landing the plan has. Along the foot's own events from i (touch-down,
+/// lift-off, touch-down, ...), the touch-down nearest the planned time; i when none is nearer. A
+/// bounce after the landing stays a bounce: the landing is the nearer.
+std::size_t nearestLanding(const std::vector<sim::Event>& simulated, std::size_t i,
+                           double planned_time) {
+  const int foot = simulated[i].foot;
+  const auto distance = [&](std::size_t j) { return std::abs(simulated[j].time - planned_time); };
+  std::size_t best = i;
+  bool lifted = false;
+  for (std::size_t j = i + 1; j < simulated.size(); ++j) {
+    const sim::Event& e = simulated[j];
+    if (e.foot != foot || (!isLiftOff(e.kind) && e.kind != sim::EventKind::TouchDown)) continue;
+    if (isLiftOff(e.kind) == lifted) break;  // not the alternation of one foot's contact
+    lifted = isLiftOff(e.kind);
+    if (lifted) continue;
+    // Times ascend: past a touch-down no nearer than the best, every later one is farther.
+    if (!(distance(j) < distance(best))) break;
+    best = j;
+  }
+  return best;
+}
+
+std::string retouchText(const Model& model, const sim::Event& retouch, double landing,
+                        double planned_landing) {
+  return fmt::format(
+      "at t = {:.4f} s foot '{}' re-touches the ground and leaves it again, a contact the plan "
+      "does not have, before its landing at t = {:.4f} s (planned {:.4f} s)",
+      retouch.time, footName(model, retouch.foot), landing, planned_landing);
+}
+
 }  // namespace
 
 EventMatch matchSequenceEvents(const Model& model, const std::vector<ContactPhase>& phases,
@@ -47,13 +82,24 @@ EventMatch matchSequenceEvents(const Model& model, const std::vector<ContactPhas
   out.events = plannedEvents(phases, durations);
   const std::size_t planned = out.events.size();
   std::size_t group = 0;  // first planned event of the boundary being matched
-  for (const sim::Event& e : simulated) {
+  bool matching = true;   // until the first departure from the plan's order
+  // A premature re-touch's touch-down and lift-off, seen from its touch-down (nearestLanding).
+  std::vector<bool> retouch(simulated.size(), false);
+  const auto extra = [&](sim::EventKind kind, const sim::Event& e) {
+    out.events.push_back({kind, e.foot, -1, std::numeric_limits<double>::quiet_NaN(), e.time});
+  };
+  for (std::size_t index = 0; index < simulated.size(); ++index) {
+    const sim::Event& e = simulated[index];
     if (!isLiftOff(e.kind) && e.kind != sim::EventKind::TouchDown) continue;
     const sim::EventKind kind = isLiftOff(e.kind) ? sim::EventKind::LiftOff : e.kind;
+    if (retouch[index]) {
+      extra(kind, e);
+      continue;
+    }
     // An event of the current boundary not yet seen matches, in any order within it; all else
     // (an event of a later boundary, one the plan does not have) departs from the plan's order.
     std::size_t match = planned;
-    if (out.mismatch.empty())
+    if (matching)
       for (std::size_t i = group;
            i < planned && out.events[i].boundary == out.events[group].boundary; ++i)
         if (out.events[i].kind == kind && out.events[i].foot == e.foot &&
@@ -61,6 +107,19 @@ EventMatch matchSequenceEvents(const Model& model, const std::vector<ContactPhas
           match = i;
           break;
         }
+    if (match != planned && kind == sim::EventKind::TouchDown) {
+      // A re-touch before the landing is a contact the plan does not have, reported as one;
+      // the landing it precedes is the plan's, so the landing check measures that one.
+      const std::size_t landing = nearestLanding(simulated, index, out.events[match].planned_time);
+      if (landing != index) {
+        if (out.mismatch.empty())
+          out.mismatch =
+              retouchText(model, e, simulated[landing].time, out.events[match].planned_time);
+        for (std::size_t j = index; j < landing; ++j) retouch[j] = simulated[j].foot == e.foot;
+        extra(kind, e);
+        continue;
+      }
+    }
     if (match == planned) {
       if (out.mismatch.empty())
         out.mismatch =
@@ -71,7 +130,8 @@ EventMatch matchSequenceEvents(const Model& model, const std::vector<ContactPhas
                                                                 out.events[group].foot),
                                                       out.events[group].planned_time)
                                         : std::string("no more events"));
-      out.events.push_back({kind, e.foot, -1, std::numeric_limits<double>::quiet_NaN(), e.time});
+      matching = false;
+      extra(kind, e);
       continue;
     }
     out.events[match].simulated_time = e.time;
