@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <string_view>
 
 #include "jumpopt/trajopt/contact_phases.hpp"
 
@@ -46,15 +47,11 @@ void readTerrain(const YamlValue& value, trajopt::JumpTask& task) {
   try {
     checkTerrain(terrain, value.file());
   } catch (const InputError& e) {
-    // The same rule, reported at its entry's line: "terrain.steps[1].x" -> steps[1]
-    const std::string& field = e.field();
-    for (std::size_t i = 0; i < steps.size(); ++i)
-      if (field.rfind("terrain.steps[" + std::to_string(i) + "]", 0) == 0)
-        steps[i].fail(e.message());
-    for (std::size_t i = 0; i < boxes.size(); ++i)
-      if (field.rfind("terrain.keep_out[" + std::to_string(i) + "]", 0) == 0)
-        boxes[i].fail(e.message());
-    throw;
+    // The library's rule, reported at its field's line ("terrain.steps[1].x": that x).
+    constexpr std::string_view kPrefix = "terrain.";
+    const std::string_view field = e.field();
+    if (!field.starts_with(kPrefix)) throw;
+    value.failAt(field.substr(kPrefix.size()), e.message());
   }
   task.terrain = std::move(terrain);
 }

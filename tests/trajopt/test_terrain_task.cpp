@@ -83,6 +83,11 @@ TEST(Terrain, TaskFileErrorsNameTheFieldAndWhatWasExpected) {
   expectError(steps("[{name: a, x: [0.0, 0.5], height: 0.1}, {name: box, x: [0.4, 0.8], "
                     "height: 0.2}]"),
               "terrain.steps[1]", "not overlap");
+  // The library's rules (checkTerrain) are placed at their field's line and column.
+  expectError(steps("[{name: a, x: [0.0, 0.5], height: 0.1}, {name: box, x: [0.4, 0.8], "
+                    "height: 0.2}]"),
+              "terrain.steps[1].x", ", column 65)");
+  expectError(platformTask("terrain:\n  smoothing: -1\n"), "terrain.smoothing", "(line ");
   expectError(steps("[{name: box, x: [0.5, 0.5], height: 0.1}]"), "terrain.steps[0]",
               "lower < upper");
   expectError(steps("[{name: box, x: [0.1, 0.5], height: 0.1, mu: -0.2}]"), "terrain.steps[0].mu",
