@@ -304,7 +304,7 @@ void requireDistinctFeet(const std::vector<YamlValue>& items, const std::vector<
 
 /// A one-phase `phases:` as today's single stance: its contacts, knots and duration. checkSequence
 /// never sees it (the task has no sequence), so the reader checks what a single stance cannot
-/// take: a sequence's keys, and the feet its duplicate would be.
+/// take: a sequence's per-phase keys, and a foot listed twice.
 void readSinglePhase(const YamlValue& item, const trajopt::ContactPhase& phase,
                      trajopt::JumpTask& task) {
   const YamlMap map = item.map(kPhaseKeys);
