@@ -3,6 +3,7 @@
 // is today's single stance to the last number.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "../test_support.hpp"
@@ -268,6 +269,30 @@ TEST(PhasesProblem, ASequenceIsCheckedAndNotAJumpProblem) {
   twice.phases[2].contacts = {0, 0};
   expectContains(test::errorOf([&] { JumpProblem problem(twice); }),
                  "phases[2].contacts[1]: foot 'foot' listed twice");
+  // The rules the reader no longer checks itself (TheLibrarysRulesAreReportedAtTheirLine):
+  // a task built in code meets each, named by the same field.
+  JumpTask margin = task;
+  margin.phases[2].torque_margin = 1.0;
+  expectContains(test::errorOf([&] { JumpProblem problem(margin); }),
+                 "phases[2].torque_margin: expected a fraction of the motors' limits in [0, 1)");
+  JumpTask posture = task;
+  posture.phases[2].touch_down_joint_bounds = {{std::nan(""), std::nan("")}, {2.0, 1.0}};
+  expectContains(test::errorOf([&] { JumpProblem problem(posture); }),
+                 "phases[2].touch_down_posture." + task.model.joints[1].name +
+                     ": expected [lower, upper] with lower <= upper, got [2, 1]");
+  JumpTask push_posture = task;
+  push_posture.phases[0].touch_down_joint_bounds = {{0.0, 1.0}};
+  expectContains(test::errorOf([&] { JumpProblem problem(push_posture); }),
+                 "phases[0].touch_down_posture: no foot touches down");
+  JumpTask final_margin = task;
+  final_margin.final_torque_margin = -0.5;
+  expectContains(test::errorOf([&] { JumpProblem problem(final_margin); }),
+                 "final_stance.torque_margin: expected a fraction");
+  JumpTask flight_end = task;
+  flight_end.phases.pop_back();
+  flight_end.final_static = true;
+  expectContains(test::errorOf([&] { JumpProblem problem(flight_end); }),
+                 "final_stance: the last knot of a final stance: the sequence ends in a flight");
   JumpTask one = task;
   one.phases.resize(1);
   expectContains(test::errorOf([&] { JumpProblem problem(one); }),
