@@ -25,6 +25,7 @@ add_library(jumpopt_trajopt
   contact_phases.cpp
   sequence/sequence_layout.cpp
   sequence/sequence_terms.cpp
+  sequence/sequence_midpoints.cpp
   sequence/sequence_flight.cpp
   sequence/sequence_goals.cpp
   sequence/sequence_guess.cpp

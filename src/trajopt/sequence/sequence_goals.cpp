@@ -6,8 +6,9 @@
 //   −w (z_c + ż_c² / 2g) of the CoM (eq. 10, the flight's apex exactly, since the CoM is a
 //   projectile), with the vertical velocity held ≥ 0 there (the apex formula assumes the body
 //   rises);
-// - energy: eq. (13) over all phases, Σ_p h_p Σ_k w_k Σ_a (P⁺ + P⁻) with the trapezoid's w_k and
-//   the smooth split τ θ̇ = P⁺ − P⁻, P⁺, P⁻ ≥ 0 (as EnergyModel::Mechanical in one stance).
+// - energy: eq. (13) over all phases, Σ_p h_p Σ_k w_k Σ_a (P⁺ + P⁻) with the trapezoid's w_k
+//   (Hermite–Simpson: Simpson's on knots and midpoints) and the smooth split τ θ̇ = P⁺ − P⁻,
+//   P⁺, P⁻ ≥ 0 (as EnergyModel::Mechanical in one stance).
 #include <string>
 
 #include "../terms/linear_rows.hpp"
@@ -123,23 +124,36 @@ void addHeights(const JumpTask& task, const SequenceLayout& layout, SequenceTerm
   }
 }
 
-void addPowerBalance(const JumpTask& task, const SequenceLayout& layout, int k,
+void addPowerBalance(const JumpTask& task, const SequenceLayout& layout, SequencePoint p,
                      SequenceTerms& out) {
   const Model& model = task.model;
   for (int a = 0; a < layout.actuators(); ++a) {
     const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
     TermShape shape;
-    shape.rows = {out.rows.add("power[" + std::to_string(k) + "]." + joint.name, 0.0, 0.0)};
-    shape.nonlinear = {layout.qd(k, joint.index)};
+    shape.rows = {out.rows.add("power[" + SequenceLayout::label(p) + "]." + joint.name, 0.0, 0.0)};
+    shape.nonlinear = {layout.qdAt(p, joint.index)};
     std::vector<double> weights;
-    for (const auto& [variable, weight] : layout.torqueAt(k, a)) {
+    for (const auto& [variable, weight] : layout.torqueAt(p, a)) {
       shape.linear.push_back(variable);
       weights.push_back(weight);
     }
-    shape.linear.push_back(layout.power(k, a, false));
-    shape.linear.push_back(layout.power(k, a, true));
+    shape.linear.push_back(layout.powerAt(p, a, false));
+    shape.linear.push_back(layout.powerAt(p, a, true));
     out.terms.push_back(std::make_unique<KnotPower>(std::move(shape), std::move(weights)));
   }
+}
+
+/// The weight of point p in its phase's ∫ P dt in units of h_p: the trapezoid's on the knots, or
+/// with Hermite–Simpson Simpson's rule on knots and midpoints, h/6 (P_k + 4 P_m + P_k+1), the rule
+/// the dynamics are integrated with (as Layout::quadratureWeight in one stance: the knots'
+/// trapezoid with Simpson's dynamics would let power move to where it is not counted).
+double quadratureWeight(const SequenceLayout& layout, SequencePoint p) {
+  const PhaseKnots& knots = layout.knots();
+  const int phase = layout.phaseOf(p);
+  const bool end = p.k == knots.firstKnot(phase) || p.k == knots.lastKnot(phase);
+  if (!layout.hasMidpoints()) return end ? 0.5 : 1.0;
+  if (p.midpoint) return 2.0 / 3.0;
+  return end ? 1.0 / 6.0 : 1.0 / 3.0;
 }
 
 /// Phase p's Σ_k w_k Σ_a (P⁺ + P⁻) times h_p: linear with a held T_p, else a product with it.
@@ -151,10 +165,11 @@ void addEnergyQuadrature(const JumpTask& task, const SequenceLayout& layout, int
   const bool free_duration = layout.duration(p) >= 0;
   const double step = free_duration ? 1.0 : task.phases[p].duration.initial;
   Combination sum;
-  for (int k = first; k <= last; ++k) {
-    const double w = (k == first || k == last ? 0.5 : 1.0) * per_duration * step;
+  for (const SequencePoint point : layout.points()) {
+    if (point.k < first || point.k > last) continue;
+    const double w = quadratureWeight(layout, point) * per_duration * step;
     for (int a = 0; a < layout.actuators(); ++a)
-      for (const bool minus : {false, true}) sum.emplace_back(layout.power(k, a, minus), w);
+      for (const bool minus : {false, true}) sum.emplace_back(layout.powerAt(point, a, minus), w);
   }
   if (!free_duration) {
     rows.add(kObjectiveRow, sum);
@@ -180,7 +195,7 @@ void addSequenceGoals(const JumpTask& task, const SequenceLayout& layout, Sequen
   addTime(task, layout, rows);
   addHeights(task, layout, out);
   if (task.objective.energy != 0.0) {
-    for (int k = 0; k < layout.knots().totalKnots(); ++k) addPowerBalance(task, layout, k, out);
+    for (const SequencePoint p : layout.points()) addPowerBalance(task, layout, p, out);
     for (int p = 0; p < layout.knots().phaseCount(); ++p)
       addEnergyQuadrature(task, layout, p, rows, out);
   }
@@ -194,10 +209,10 @@ double guessPitch(const JumpTask& task, int phase, double s) {
 }
 
 void boundSequenceGoals(const SequenceLayout& layout, Eigen::VectorXd& lower) {
-  for (int k = 0; k < layout.knots().totalKnots(); ++k)
+  for (const SequencePoint p : layout.points())
     for (int a = 0; a < layout.actuators(); ++a)
       for (const bool minus : {false, true})
-        if (const int v = layout.power(k, a, minus); v >= 0) lower[v] = 0.0;
+        if (const int v = layout.powerAt(p, a, minus); v >= 0) lower[v] = 0.0;
 }
 
 }  // namespace jumpopt::trajopt::detail

@@ -38,17 +38,17 @@ class JointClearance final : public TermOf<JointClearance> {
 void addJointClearance(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
   if (!task.joint_clearance) return;
   const std::vector<int> frames = clearanceFrames(task.model);
-  for (int k = 0; k < layout.knots().totalKnots(); ++k) {
+  for (const SequencePoint p : layout.points()) {  // with Hermite–Simpson the midpoints too
     // A phase's first knot after a boundary has the q of the one before it (continuity_q):
     // its rows would repeat theirs.
-    const int phase = layout.knots().phaseOf(k);
-    if (phase > 0 && k == layout.knots().firstKnot(phase)) continue;
+    const int phase = layout.phaseOf(p);
+    if (!p.midpoint && phase > 0 && p.k == layout.knots().firstKnot(phase)) continue;
     TermShape shape;
     for (int frame : frames)
-      shape.rows.push_back(out.rows.add("joint_clearance[" + std::to_string(k) + "]." +
+      shape.rows.push_back(out.rows.add("joint_clearance[" + SequenceLayout::label(p) + "]." +
                                             clearanceFrameName(task.model, frame),
                                         *task.joint_clearance, kInfinity));
-    for (int i = 0; i < layout.dof(); ++i) shape.nonlinear.push_back(layout.q(k, i));
+    for (int i = 0; i < layout.dof(); ++i) shape.nonlinear.push_back(layout.qAt(p, i));
     out.terms.push_back(std::make_unique<JointClearance>(std::move(shape), frames, task.slope));
   }
 }

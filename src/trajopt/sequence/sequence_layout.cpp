@@ -32,7 +32,53 @@ SequenceLayout::SequenceLayout(const JumpTask& task, const std::vector<Constrain
     power_ = next;
     next += 2 * actuators_ * knots_.totalKnots();
   }
+  if (task.scheme == Scheme::HermiteSimpson) placeMidpoints(task, next);
   size_ = next;
+}
+
+/// Per interval q_m, q̇_m, q̈_m and d_m, then (with a power split) the midpoints' P⁺, P⁻.
+void SequenceLayout::placeMidpoints(const JumpTask& task, int& next) {
+  int intervals = 0;
+  for (int k = 0; k < knots_.totalKnots(); ++k) {
+    const bool last = k == knots_.lastKnot(knots_.phaseOf(k));
+    midpoint_.push_back(last ? -1 : next);
+    interval_.push_back(last ? -1 : intervals++);
+    if (!last) next += 3 * n_ + contactsAt(k).size();
+  }
+  if (task.objective.energy != 0.0) {
+    midpoint_power_ = next;
+    next += 2 * actuators_ * intervals;
+  }
+}
+
+std::vector<SequencePoint> SequenceLayout::points() const {
+  std::vector<SequencePoint> out;
+  for (int k = 0; k < knots_.totalKnots(); ++k) out.push_back({k, false});
+  for (int k = 0; k < static_cast<int>(midpoint_.size()); ++k)
+    if (midpoint_[k] >= 0) out.push_back({k, true});
+  return out;
+}
+
+Combination SequenceLayout::torqueAt(SequencePoint p, int a) const {
+  if (!p.midpoint) return torqueAt(p.k, a);
+  Combination out;
+  for (const int k : {p.k, p.k + 1})
+    for (const auto& [variable, weight] : torqueAt(k, a)) {
+      // A polynomial's coefficients appear at both knots: one entry each.
+      const auto same = std::find_if(out.begin(), out.end(),
+                                     [v = variable](const auto& e) { return e.first == v; });
+      if (same == out.end())
+        out.emplace_back(variable, 0.5 * weight);
+      else
+        same->second += 0.5 * weight;
+    }
+  return out;
+}
+
+int SequenceLayout::powerAt(SequencePoint p, int a, bool minus) const {
+  if (!p.midpoint) return power(p.k, a, minus);
+  if (midpoint_power_ < 0) return -1;
+  return midpoint_power_ + (interval_[p.k] * actuators_ + a) * 2 + (minus ? 1 : 0);
 }
 
 Combination SequenceLayout::torqueAt(int k, int a) const {

@@ -6,7 +6,10 @@
 // polynomial of order S = min(task.order, N_p − 1) in t / T_p (S = N_p − 1: one value per knot);
 // then each phase's T when free; then per touch-down boundary the impulse ξ of the later phase's
 // ConstraintSet; then the first phase's free foot positions; then, with an energy objective, the
-// power split P⁺, P⁻ per knot and actuator.
+// power split P⁺, P⁻ per knot and actuator; last, with Hermite–Simpson, per interval of every
+// phase the midpoint's q, q̇, q̈ and d (its phase's set), then with an energy objective the
+// midpoints' P⁺, P⁻.
+#include <string>
 #include <vector>
 
 #include "../layout.hpp"
@@ -15,6 +18,13 @@
 #include "jumpopt/trajopt/jump_task.hpp"
 
 namespace jumpopt::trajopt::detail {
+
+/// Where a sequence's path rows hold: a knot, or with Hermite–Simpson the midpoint of the
+/// interval k → k + 1 inside k's phase (sequence_midpoints.cpp).
+struct SequencePoint {
+  int k = 0;
+  bool midpoint = false;
+};
 
 class SequenceLayout {
  public:
@@ -52,7 +62,35 @@ class SequenceLayout {
     return power_ < 0 ? -1 : power_ + (k * actuators_ + a) * 2 + (minus ? 1 : 0);
   }
 
+  /// Hermite–Simpson (task.scheme): every interval has midpoint variables.
+  bool hasMidpoints() const { return !midpoint_.empty(); }
+  /// The knots, then with Hermite–Simpson the intervals' midpoints (in knot order).
+  std::vector<SequencePoint> points() const;
+  /// The phase of point p (a midpoint's is its interval's).
+  int phaseOf(SequencePoint p) const { return knots_.phaseOf(p.k); }
+  int qAt(SequencePoint p, int i) const { return p.midpoint ? midpoint_[p.k] + i : q(p.k, i); }
+  int qdAt(SequencePoint p, int i) const {
+    return p.midpoint ? midpoint_[p.k] + n_ + i : qd(p.k, i);
+  }
+  int qddAt(SequencePoint p, int i) const {
+    return p.midpoint ? midpoint_[p.k] + 2 * n_ + i : qdd(p.k, i);
+  }
+  int forceAt(SequencePoint p, int r) const {
+    return p.midpoint ? midpoint_[p.k] + 3 * n_ + r : force(p.k, r);
+  }
+  /// τ_a at p; at a midpoint the mean of its two knots' τ, the linear interpolation the
+  /// verification replays between knots.
+  Combination torqueAt(SequencePoint p, int a) const;
+  /// P⁺ or P⁻ of actuator a at p (-1 without an energy objective).
+  int powerAt(SequencePoint p, int a, bool minus) const;
+  /// "k" for a knot, "k.5" for a midpoint: the index in a row's name.
+  static std::string label(SequencePoint p) {
+    return std::to_string(p.k) + (p.midpoint ? ".5" : "");
+  }
+
  private:
+  void placeMidpoints(const JumpTask& task, int& next);
+
   int n_ = 0, actuators_ = 0;
   PhaseKnots knots_;
   std::vector<PhaseBoundary> boundaries_;
@@ -61,6 +99,10 @@ class SequenceLayout {
   std::vector<int> torque_, order_;  ///< per phase: first torque variable, S_p
   std::vector<int> torque_variables_;
   int power_ = -1;  ///< first P⁺, -1 without an energy objective
+  /// Hermite–Simpson: per knot the first variable of the midpoint of the interval it starts (-1
+  /// for a phase's last knot), and its interval's number among all intervals; empty without.
+  std::vector<int> midpoint_, interval_;
+  int midpoint_power_ = -1;  ///< the midpoints' first P⁺, -1 without
   int size_ = 0;
 };
 

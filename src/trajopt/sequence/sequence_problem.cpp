@@ -57,8 +57,6 @@ void checkSupported(const JumpTask& task) {
   const auto reject = [](bool unsupported, const char* field, const char* message) {
     if (unsupported) throw InputError("", field, message);
   };
-  reject(task.scheme != Scheme::Trapezoidal, "scheme",
-         "a sequence is transcribed with the trapezoidal scheme so far");
   reject(task.transcription != Transcription::AccelerationLevel, "transcription",
          "a sequence is transcribed at acceleration level (the default) only");
   reject(task.gait.enabled, "gait", "a gait is its own sequence: it takes no phases");
@@ -110,6 +108,7 @@ struct SequenceProblem::Impl {
   double heldFlightAdvance(int phase, const DofVector<double>& posture, double forward,
                            double flight_speed) const;
   void boundStates();
+  void boundMidpoints();
   void boundTouchDownPostures();
   void boundStillBody(int k);
   void boundForces();
@@ -172,12 +171,28 @@ void SequenceProblem::Impl::boundStates() {
     lower[layout.q(0, ia)] = a1.free ? boundOrInfinity(a1.lower) : a1.initial;
     upper[layout.q(0, ia)] = a1.free ? boundOrInfinity(a1.upper) : a1.initial;
   }
+  boundMidpoints();
   boundTouchDownPostures();
   const bool final_stance = !task.phases.back().isFlight();
   if (final_stance && task.final_static) boundStillBody(knots - 1);
   for (int i = 0; i < layout.dof(); ++i) {
     if (task.static_start) lower[layout.qd(0, i)] = upper[layout.qd(0, i)] = 0.0;
     if (final_stance) lower[layout.qd(knots - 1, i)] = upper[layout.qd(knots - 1, i)] = 0.0;
+  }
+}
+
+/// The knots' joint limits and least body height at the Hermite–Simpson midpoints too (as the
+/// single stance's boundMidpoints).
+void SequenceProblem::Impl::boundMidpoints() {
+  const Model& model = task.model;
+  const int iz = model.bodyIndex(BodyAxis::Z);
+  for (const detail::SequencePoint p : layout.points()) {
+    if (!p.midpoint) continue;
+    for (const auto& joint : model.joints) {
+      lower[layout.qAt(p, joint.index)] = boundOrInfinity(joint.lower_limit);
+      upper[layout.qAt(p, joint.index)] = boundOrInfinity(joint.upper_limit);
+    }
+    if (iz >= 0) lower[layout.qAt(p, iz)] = task.initial_body_height.lower;
   }
 }
 
@@ -300,6 +315,7 @@ Eigen::VectorXd SequenceProblem::Impl::heldPostureGuess(double flight_speed) con
   }
   for (std::size_t s = 0; s < p.task.foot_x.size(); ++s)
     if (const int v = layout.footX(static_cast<int>(s)); v >= 0) x[v] = p.task.foot_x[s].initial;
+  detail::fillMidpoints(p.task, layout, x);
   return x.cwiseMax(p.lower).cwiseMin(p.upper);
 }
 
@@ -319,7 +335,9 @@ double SequenceProblem::Impl::heldFlightAdvance(int phase, const DofVector<doubl
 Eigen::VectorXd SequenceProblem::guess(const SequenceGuessOptions& options) const {
   const Impl& p = *impl_;
   if (!options.key_postures) return p.heldPostureGuess(options.flight_speed);
-  return detail::sequenceGuess(p.task, p.layout, options).cwiseMax(p.lower).cwiseMin(p.upper);
+  Eigen::VectorXd x = detail::sequenceGuess(p.task, p.layout, options);
+  detail::fillMidpoints(p.task, p.layout, x);
+  return x.cwiseMax(p.lower).cwiseMin(p.upper);
 }
 
 Eigen::VectorXd SequenceProblem::guess(double flight_speed) const {

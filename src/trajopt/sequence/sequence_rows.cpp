@@ -49,23 +49,26 @@ double coneMargin(const JumpTask& task, const SequenceLayout& layout, int k, int
                          : task.friction_margin;
 }
 
+/// At every knot and (Hermite–Simpson) midpoint; a midpoint takes the margin of the knot that
+/// starts its interval (the lift-off margin in the last loaded interval).
 void addContactForces(const JumpTask& task, const SequenceLayout& layout, LinearRowsBuilder& rows,
                       RowTable& table) {
   const Model& model = task.model;
-  for (int k = 0; k < layout.knots().totalKnots(); ++k) {
-    const ConstraintSet& contacts = layout.contactsAt(k);
+  for (const SequencePoint p : layout.points()) {
+    const int k = p.k;
+    const ConstraintSet& contacts = layout.contacts(layout.phaseOf(p));
     for (int foot : contacts.stanceFeet()) {
-      if (liftsOffAt(layout, k, foot)) continue;
+      if (!p.midpoint && liftsOffAt(layout, k, foot)) continue;
       // The cone of the surface the foot stands on (sequence_terrain.cpp).
-      const double surface_mu = footFriction(task, layout.knots().phaseOf(k), foot);
+      const double surface_mu = footFriction(task, layout.phaseOf(p), foot);
       const double mu = surface_mu * (1.0 - coneMargin(task, layout, k, foot));
       int rx = -1, rz = -1;
       for (int r = 0; r < contacts.size(); ++r)
         if (contacts.rows()[r].kind == ConstraintRow::Kind::FootContact &&
             contacts.rows()[r].foot == foot)
           (contacts.rows()[r].axis == BodyAxis::X ? rx : rz) = r;
-      const std::string at = "[" + std::to_string(k) + "]." + model.feet[foot].name;
-      const int dx = layout.force(k, rx), dz = layout.force(k, rz);
+      const std::string at = "[" + SequenceLayout::label(p) + "]." + model.feet[foot].name;
+      const int dx = layout.forceAt(p, rx), dz = layout.forceAt(p, rz);
       // Normal and tangential force on the surface's plane (eq. 20 with β; a step's top is flat).
       const double beta = footSurfaceSlope(task, layout.knots().phaseOf(k), foot);
       const double sb = std::sin(beta), cb = std::cos(beta);
@@ -90,24 +93,25 @@ double motorMargin(const JumpTask& task, const SequenceLayout& layout, int k) {
   return margin;
 }
 
-/// |τ| ≤ γ τ_max and |τ ± γ b θ̇| ≤ b ω_max with b = γ τ_max / (ω_max − ω_c) at every knot,
+/// |τ| ≤ γ τ_max and |τ ± γ b θ̇| ≤ b ω_max with b = γ τ_max / (ω_max − ω_c) at every knot
+/// (and Hermite–Simpson midpoint),
 /// their bounds shrunk by the knot's margin (the slope b stays: the same speed-torque line).
 void addMotors(const JumpTask& task, const SequenceLayout& layout, LinearRowsBuilder& rows,
                RowTable& table) {
   const Model& model = task.model;
-  for (int k = 0; k < layout.knots().totalKnots(); ++k)
+  for (const SequencePoint p : layout.points())  // a midpoint: its interval's first knot's margin
     for (int a = 0; a < layout.actuators(); ++a) {
       const Joint<double>& joint = model.joints[model.actuatedJoints()[a]];
       const Motor& motor = *joint.motor;
-      const std::string at = "[" + std::to_string(k) + "]." + joint.name;
-      const Combination tau = layout.torqueAt(k, a);
+      const std::string at = "[" + SequenceLayout::label(p) + "]." + joint.name;
+      const Combination tau = layout.torqueAt(p, a);
       const double peak = motor.gear_ratio * motor.tau_max;
-      const double share = 1.0 - motorMargin(task, layout, k);
+      const double share = 1.0 - motorMargin(task, layout, p.k);
       rows.add(table.add("motor_torque" + at, -share * peak, share * peak), tau);
       if (!(motor.omega_max > motor.omega_c)) continue;
       const double b = peak / (motor.omega_max - motor.omega_c);
       const double limit = share * b * motor.omega_max;
-      const Combination speed{{layout.qd(k, joint.index), motor.gear_ratio * b}};
+      const Combination speed{{layout.qdAt(p, joint.index), motor.gear_ratio * b}};
       rows.add(table.add("motor_speed+" + at, -limit, limit), plus(tau, speed));
       const bool mirrored =
           task.motor_envelope == MotorEnvelope::Paper || motor.braking == MotorBraking::Mirrored;

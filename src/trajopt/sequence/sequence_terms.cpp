@@ -216,23 +216,25 @@ void appendState(const SequenceLayout& layout, int k, int (SequenceLayout::*part
 void addSequenceDynamics(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
   const Model& model = task.model;
   const std::vector<std::string> coordinates = model.coordinateNames();
-  for (int k = 0; k < layout.knots().totalKnots(); ++k) {
-    const ConstraintSet& contacts = layout.contactsAt(k);
+  // At every knot, and with Hermite–Simpson at every interval's midpoint too.
+  for (const SequencePoint p : layout.points()) {
+    const ConstraintSet& contacts = layout.contacts(layout.phaseOf(p));
+    const std::string dynamics = "dynamics[" + SequenceLayout::label(p) + "].";
+    const std::string acceleration = "acceleration[" + SequenceLayout::label(p) + "].";
     TermShape shape;
-    for (const std::string& c : coordinates)
-      shape.rows.push_back(out.rows.add(at("dynamics", k) + c, 0, 0));
+    for (const std::string& c : coordinates) shape.rows.push_back(out.rows.add(dynamics + c, 0, 0));
     for (const ConstraintRow& row : contacts.rows())
-      shape.rows.push_back(out.rows.add(at("acceleration", k) + row.label(model), 0, 0));
-    appendState(layout, k, &SequenceLayout::q, shape.nonlinear);
-    appendState(layout, k, &SequenceLayout::qd, shape.nonlinear);
-    appendState(layout, k, &SequenceLayout::qdd, shape.linear);
+      shape.rows.push_back(out.rows.add(acceleration + row.label(model), 0, 0));
+    for (int i = 0; i < layout.dof(); ++i) shape.nonlinear.push_back(layout.qAt(p, i));
+    for (int i = 0; i < layout.dof(); ++i) shape.nonlinear.push_back(layout.qdAt(p, i));
+    for (int i = 0; i < layout.dof(); ++i) shape.linear.push_back(layout.qddAt(p, i));
     std::vector<KnotDynamics::TorqueColumn> torque;
     for (int a = 0; a < layout.actuators(); ++a)
-      for (const auto& [variable, weight] : layout.torqueAt(k, a)) {
+      for (const auto& [variable, weight] : layout.torqueAt(p, a)) {
         shape.linear.push_back(variable);
         torque.push_back({model.joints[model.actuatedJoints()[a]].index, weight});
       }
-    for (int r = 0; r < contacts.size(); ++r) shape.linear.push_back(layout.force(k, r));
+    for (int r = 0; r < contacts.size(); ++r) shape.linear.push_back(layout.forceAt(p, r));
     out.terms.push_back(std::make_unique<KnotDynamics>(std::move(shape), contacts, torque));
   }
 }
@@ -249,16 +251,11 @@ bool ballisticFlight(const JumpTask& task, const SequenceLayout& layout, int p) 
 
 void addInterval(const JumpTask& task, const SequenceLayout& layout, int p, int k,
                  SequenceTerms& out) {
-  const Model& model = task.model;
-  const std::vector<std::string> names = model.coordinateNames();
+  const std::vector<std::string> names = task.model.coordinateNames();
   const ContactPhase& phase = task.phases[p];
-  const bool ballistic = ballisticFlight(task, layout, p);
   DurationInput duration;
   duration.held = phase.duration.initial;
-  std::vector<int> coordinates;
-  for (int i = 0; i < layout.dof(); ++i)
-    if (!ballistic || (i != model.bodyIndex(BodyAxis::X) && i != model.bodyIndex(BodyAxis::Z)))
-      coordinates.push_back(i);
+  const std::vector<int> coordinates = defectCoordinates(task, layout, p);
   TermShape shape;
   for (int i : coordinates) shape.rows.push_back(out.rows.add(at("defect_q", k) + names[i], 0, 0));
   for (int i : coordinates) shape.rows.push_back(out.rows.add(at("defect_qd", k) + names[i], 0, 0));
@@ -278,11 +275,24 @@ void addInterval(const JumpTask& task, const SequenceLayout& layout, int p, int 
 
 }  // namespace
 
+std::vector<int> defectCoordinates(const JumpTask& task, const SequenceLayout& layout, int p) {
+  const Model& model = task.model;
+  const bool ballistic = ballisticFlight(task, layout, p);
+  std::vector<int> coordinates;
+  for (int i = 0; i < layout.dof(); ++i)
+    if (!ballistic || (i != model.bodyIndex(BodyAxis::X) && i != model.bodyIndex(BodyAxis::Z)))
+      coordinates.push_back(i);
+  return coordinates;
+}
+
 void addSequenceDefects(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
   const PhaseKnots& knots = layout.knots();
   for (int p = 0; p < knots.phaseCount(); ++p) {
     for (int k = knots.firstKnot(p); k < knots.lastKnot(p); ++k)
-      addInterval(task, layout, p, k, out);
+      if (layout.hasMidpoints())
+        addHermiteSimpsonInterval(task, layout, p, k, out);  // sequence_midpoints.cpp
+      else
+        addInterval(task, layout, p, k, out);
     // The body's x and z defects replaced by the CoM's, per knot (sequence_flight.cpp).
     if (ballisticFlight(task, layout, p)) addFlightCentreOfMass(task, layout, p, out);
   }
@@ -410,21 +420,22 @@ bool footOnTheGroundByOtherRows(const JumpTask& task, const PhaseKnots& knots, i
 
 void addSequenceClearance(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
   const Model& model = task.model;
-  for (int k = 0; k < layout.knots().totalKnots(); ++k) {
-    const ContactPhase& phase = task.phases[layout.knots().phaseOf(k)];
+  for (const SequencePoint p : layout.points()) {  // with Hermite–Simpson the midpoints too
+    const ContactPhase& phase = task.phases[layout.phaseOf(p)];
     std::vector<int> airborne;
     TermShape shape;
     for (int foot = 0; foot < static_cast<int>(model.feet.size()); ++foot) {
       if (hasContact(phase, foot)) continue;
-      if (!task.flight_boundary_clearance &&
-          footOnTheGroundByOtherRows(task, layout.knots(), k, foot))
+      if (!task.flight_boundary_clearance && !p.midpoint &&
+          footOnTheGroundByOtherRows(task, layout.knots(), p.k, foot))
         continue;
       airborne.push_back(foot);
       shape.rows.push_back(
-          out.rows.add(at("clearance", k) + model.feet[foot].name, 0.0, kInfinity));
+          out.rows.add("clearance[" + SequenceLayout::label(p) + "]." + model.feet[foot].name, 0.0,
+                       kInfinity));
     }
     if (airborne.empty()) continue;
-    appendState(layout, k, &SequenceLayout::q, shape.nonlinear);
+    for (int i = 0; i < layout.dof(); ++i) shape.nonlinear.push_back(layout.qAt(p, i));
     out.terms.push_back(std::make_unique<FootClearance>(std::move(shape), std::move(airborne),
                                                         std::tan(task.slope)));
   }

@@ -31,6 +31,16 @@ SequenceTerms sequenceTerms(const JumpTask& task, const SequenceLayout& layout);
 /// The nonlinear terms (sequence_terms.cpp), added to `out`.
 void addSequenceDynamics(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
 void addSequenceDefects(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);
+/// The coordinates phase p's defects integrate: all, but in a free flight its body x and z,
+/// whose CoM rows stand in for them (addFlightCentreOfMass).
+std::vector<int> defectCoordinates(const JumpTask& task, const SequenceLayout& layout, int p);
+/// Hermite–Simpson's rows of interval k → k + 1 of phase p in place of the trapezoid's: the
+/// midpoint's q, q̇ on the Hermite cubic and Simpson's defects (sequence_midpoints.cpp).
+void addHermiteSimpsonInterval(const JumpTask& task, const SequenceLayout& layout, int p, int k,
+                               SequenceTerms& out);
+/// With Hermite–Simpson, each midpoint's variables in `x` from its interval's knots: q, q̇ on the
+/// Hermite cubic, q̈ and d their knots' means (sequence_midpoints.cpp). Nothing without.
+void fillMidpoints(const JumpTask& task, const SequenceLayout& layout, Eigen::VectorXd& x);
 void addSequenceContactStarts(const JumpTask& task, const SequenceLayout& layout,
                               SequenceTerms& out);
 void addSequenceClearance(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out);

@@ -155,7 +155,7 @@ std::string knotField(const char* what, int k) {
   return std::string(what) + "[" + std::to_string(k) + "].";
 }
 
-/// Every knot's clearance rows: the feet in the air over each step, the body and the joints over
+/// Every knot's (and Hermite–Simpson midpoint's) clearance rows: the feet in the air over each step, the body and the joints over
 /// each step, and every foot, the body and the joints over each keep-out box (a box's
 /// x-interval with its top: under a box nothing passes).
 void addObstacleRows(const JumpTask& task, const SequenceLayout& layout, SequenceTerms& out) {
@@ -165,14 +165,14 @@ void addObstacleRows(const JumpTask& task, const SequenceLayout& layout, Sequenc
   for (const TerrainBox& b : task.terrain.keep_out)
     boxes.push_back({b.x0, b.x1, b.z1, b.name, true});
   const int feet = static_cast<int>(model.feet.size());
-  for (int k = 0; k < layout.knots().totalKnots(); ++k) {
-    const std::vector<int>& contacts = task.phases[layout.knots().phaseOf(k)].contacts;
+  for (const SequencePoint at : layout.points()) {  // with Hermite–Simpson the midpoints too
+    const std::vector<int>& contacts = task.phases[layout.phaseOf(at)].contacts;
     std::vector<ObstacleClearance::Pair> pairs;
     TermShape shape;
+    const std::string field = "obstacle[" + SequenceLayout::label(at) + "].";
     const auto add = [&](RobotPoint point, const Obstacle& o, const std::string& label) {
       pairs.push_back({point, o});
-      shape.rows.push_back(
-          out.rows.add(knotField("obstacle", k) + label + "." + o.name, 0.0, kInfinity));
+      shape.rows.push_back(out.rows.add(field + label + "." + o.name, 0.0, kInfinity));
     };
     for (int foot = 0; foot < feet; ++foot) {
       if (!contains(contacts, foot))
@@ -186,7 +186,7 @@ void addObstacleRows(const JumpTask& task, const SequenceLayout& layout, Sequenc
       for (const Obstacle& o : boxes) add({-1, frame}, o, name);
     }
     if (pairs.empty()) continue;
-    appendQ(layout, k, shape.nonlinear);
+    for (int i = 0; i < layout.dof(); ++i) shape.nonlinear.push_back(layout.qAt(at, i));
     out.terms.push_back(std::make_unique<ObstacleClearance>(std::move(shape), std::move(pairs),
                                                             task.terrain.smoothing));
   }

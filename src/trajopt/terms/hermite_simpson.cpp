@@ -8,76 +8,12 @@
 
 #include "dynamics.hpp"
 #include "families.hpp"
+#include "hermite_simpson_defect.hpp"
 #include "interval_states.hpp"
 
 namespace jumpopt::trajopt::detail {
 
 namespace {
-
-/// The rows of interval k → k + 1, h = T / (N − 1), n each:
-///   q_m − (q_k + q_{k+1}) / 2 − h/8 (q̇_k − q̇_{k+1}) = 0        (the Hermite midpoint state)
-///   q̇_m − (q̇_k + q̇_{k+1}) / 2 − h/8 (q̈_k − q̈_{k+1}) = 0
-///   q_{k+1} − q_k − h/6 (q̇_k + 4 q̇_m + q̇_{k+1}) = 0             (the Simpson defects)
-///   q̇_{k+1} − q̇_k − h/6 (q̈_k + 4 q̈_m + q̈_{k+1}) = 0
-/// Every variable enters linearly; only T (the nonlinear input, if free) multiplies some.
-class HermiteSimpsonDefect final : public TermOf<HermiteSimpsonDefect> {
- public:
-  HermiteSimpsonDefect(TermShape shape, std::vector<DefectInput> inputs, DurationInput duration,
-                       int knots)
-      : TermOf(std::move(shape)), inputs_(std::move(inputs)), duration_(duration), knots_(knots) {}
-
-  template <class S>
-  void compute(Evaluation<S>& e, const S* u, S* /*f*/, S* G) const {
-    const int n = e.model().dof();
-    const int lin = linearCount();
-    const S step = duration_.at(u) * (1.0 / (knots_ - 1));
-    const S eighth = step * 0.125;
-    const S sixth = step * (1.0 / 6.0);
-    const int interp_q = 0, interp_v = n, defect_q = 2 * n, defect_v = 3 * n;
-    const auto g = [&](int row, int j) -> S& { return G[row * lin + j]; };
-    using K = DefectInput::Kind;
-    for (int j = 0; j < lin; ++j) {
-      const DefectInput& input = inputs_[j];
-      const int i = input.index;
-      switch (input.kind) {
-        case K::Q0:
-        case K::Q1:
-          g(interp_q + i, j) = S(-0.5);
-          g(defect_q + i, j) = S(input.kind == K::Q1 ? 1.0 : -1.0);
-          break;
-        case K::V0:
-        case K::V1:
-          g(interp_q + i, j) = input.kind == K::V0 ? -eighth : eighth;
-          g(interp_v + i, j) = S(-0.5);
-          g(defect_q + i, j) = -sixth;
-          g(defect_v + i, j) = S(input.kind == K::V1 ? 1.0 : -1.0);
-          break;
-        case K::A0:
-        case K::A1:
-          g(interp_v + i, j) = input.kind == K::A0 ? -eighth : eighth;
-          g(defect_v + i, j) = -sixth;
-          break;
-        case K::QM:
-          g(interp_q + i, j) = S(1.0);
-          break;
-        case K::VM:
-          g(interp_v + i, j) = S(1.0);
-          g(defect_q + i, j) = sixth * -4.0;
-          break;
-        case K::AM:
-          g(defect_v + i, j) = sixth * -4.0;
-          break;
-        default:
-          break;
-      }
-    }
-  }
-
- private:
-  std::vector<DefectInput> inputs_;
-  DurationInput duration_;
-  int knots_ = 2;
-};
 
 /// The midpoint's dynamics term of interval k.
 void addMidpointDynamics(TermAssembly& assembly, int k) {

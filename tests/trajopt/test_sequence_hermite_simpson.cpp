@@ -1,0 +1,156 @@
+// Hermite–Simpson for a contact sequence (issue 21, branch hs7): exact derivatives of the
+// midpoints' rows, the interval's rows exact on a cubic where the trapezoid's are not, and the
+// path rows at the midpoints (τ_m the mean of its knots').
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "../../src/trajopt/sequence/sequence_layout.hpp"
+#include "../test_support.hpp"
+#include "jumpopt/io/task_file.hpp"
+#include "jumpopt/trajopt/contact_phases.hpp"
+#include "jumpopt/trajopt/sequence_problem.hpp"
+#include "sequence_test_support.hpp"
+
+namespace jumpopt::trajopt {
+namespace {
+
+const std::string kExample =
+    std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_forward_jump.yaml";
+
+/// The forward jump with 4 knots a phase (S = 3 < N − 1 stays a polynomial in a 5-knot phase:
+/// the landing gets 5) and Hermite–Simpson.
+JumpTask smallJump(Scheme scheme) {
+  JumpTask task = loadTaskFile(kExample).task;
+  task.order = 3;
+  for (ContactPhase& phase : task.phases) phase.knots = 4;
+  task.phases.back().knots = 5;
+  task.scheme = scheme;
+  return task;
+}
+
+// Fails when a midpoint term's derivative is wrong (a sign in the Hermite rows with a free T,
+// the midpoint's torque combination, the energy's Simpson weights times T).
+TEST(SequenceHermiteSimpson, DerivativesAreExact) {
+  JumpTask task = smallJump(Scheme::HermiteSimpson);
+  SequenceProblem problem(task);
+  test::expectExactDerivatives(problem, problem.guess(), 11);
+  task.objective.energy = 0.3;  // the power split at the midpoints and Simpson's quadrature
+  SequenceProblem energy(task);
+  test::expectExactDerivatives(energy, energy.guess(), 12);
+}
+
+// Per interval of every phase: n midpoint dynamics rows, n Hermite rows for q_m and q̇_m each, and
+// Simpson's defects where the trapezoid had its own (the free flight's body x and z: CoM rows).
+// Fails when a midpoint or an interval's row is missing or doubled.
+TEST(SequenceHermiteSimpson, AddsTheMidpointsRowsAndVariables) {
+  const JumpTask trapezoid = smallJump(Scheme::Trapezoidal);
+  const JumpTask hs = smallJump(Scheme::HermiteSimpson);
+  SequenceProblem a(trapezoid), b(hs);
+  const int n = trapezoid.model.dof();  // x, z, hip, knee
+  const int m = 2;                      // the foot's x and z rows in a stance
+  const int intervals = 3 + 3 + 4;
+  const int stance_intervals = 3 + 4;
+  EXPECT_EQ(b.numVariables() - a.numVariables(), intervals * 3 * n + stance_intervals * m);
+  // Rows added per interval: dynamics (n, + m in a stance) and 2 n Hermite rows; the Simpson
+  // rows replace the trapezoid's one for one. At the midpoints: the motor rows (2 motors x
+  // torque, speed+ and with the Paper envelope speed-), the stance cone (normal, ±friction), the
+  // flight's foot clearance (1) and the joint clearance (body and knee).
+  const std::map<std::string, double> rows = test::rowsByName(b, b.guess());
+  for (const char* name :
+       {"dynamics[0.5].x", "acceleration[0.5].foot.z", "hermite_q[0].hip", "hermite_qd[0].x",
+        "simpson_q[0].x", "simpson_qd[0].knee", "normal_force[0.5].foot", "friction+[0.5].foot",
+        "motor_torque[0.5].hip", "motor_speed+[0.5].knee", "clearance[4.5].foot",
+        "dynamics[4.5].hip", "hermite_q[4].x", "simpson_q[4].hip"})
+    EXPECT_EQ(rows.count(name), 1u) << name;
+  // The flight (knots 4–7) integrates its body x and z by the CoM rows, as the trapezoid does.
+  EXPECT_EQ(rows.count("simpson_q[4].x"), 0u);
+  EXPECT_EQ(rows.count("acceleration[4.5].foot.z"), 0u);
+  EXPECT_EQ(rows.count("dynamics[3.5].x"), 0u);  // a phase's last knot starts no interval
+}
+
+/// The layout SequenceProblem numbers task's variables by (the same constructor, the same sets).
+struct LayoutOf {
+  explicit LayoutOf(const JumpTask& task) : sets(setsOf(task)), layout(task, sets) {}
+  LayoutOf(const LayoutOf&) = delete;  // layout points into sets
+  static std::vector<ConstraintSet> setsOf(const JumpTask& task) {
+    std::vector<ConstraintSet> out;
+    for (const ContactPhase& phase : task.phases) out.emplace_back(task.model, phase.contacts);
+    return out;
+  }
+  std::vector<ConstraintSet> sets;
+  detail::SequenceLayout layout;
+};
+
+// q = c t³ is a cubic: Hermite's midpoint and Simpson's rule are exact for it (and for its
+// q̇ = 3 c t², q̈ = 6 c t), the trapezoid's q defect of the first interval is −c h³ / 2. Fails on
+// a wrong coefficient or sign in the interval's rows, or a wrong h (T / (N − 1)).
+TEST(SequenceHermiteSimpson, IntervalRowsAreExactOnACubic) {
+  const double c = 40.0;
+  for (const Scheme scheme : {Scheme::HermiteSimpson, Scheme::Trapezoidal}) {
+    const JumpTask task = smallJump(scheme);
+    SequenceProblem problem(task);
+    const LayoutOf of(task);
+    const detail::SequenceLayout& layout = of.layout;
+    ASSERT_EQ(layout.variables(), problem.numVariables());
+    Eigen::VectorXd x = problem.guess();
+    const int hip = 2;  // x, z, hip, knee
+    ASSERT_EQ(task.model.coordinateNames()[hip], "hip");
+    const int knots = task.phases[0].knots;
+    const double h = problem.plan(x).durations[0] / (knots - 1);
+    for (const detail::SequencePoint p : layout.points()) {
+      if (layout.phaseOf(p) != 0) continue;
+      const double t = (p.k + (p.midpoint ? 0.5 : 0.0)) * h;
+      x[layout.qAt(p, hip)] = c * t * t * t;
+      x[layout.qdAt(p, hip)] = 3.0 * c * t * t;
+      x[layout.qddAt(p, hip)] = 6.0 * c * t;
+    }
+    const std::map<std::string, double> rows = test::rowsByName(problem, x);
+    if (scheme == Scheme::Trapezoidal) {
+      EXPECT_NEAR(rows.at("defect_q[0].hip"), -0.5 * c * h * h * h, 1e-12);
+      continue;
+    }
+    for (int k = 0; k + 1 < knots; ++k)
+      for (const char* block : {"hermite_q[", "hermite_qd[", "simpson_q[", "simpson_qd["}) {
+        const std::string name = block + std::to_string(k) + "].hip";
+        ASSERT_EQ(rows.count(name), 1u) << name;
+        EXPECT_NEAR(rows.at(name), 0.0, 1e-12) << name;
+      }
+    // A midpoint off its cubic by δ: its Hermite row says δ.
+    x[layout.qAt({1, true}, hip)] += 1e-3;
+    EXPECT_NEAR(test::rowsByName(problem, x).at("hermite_q[1].hip"), 1e-3, 1e-12);
+  }
+}
+
+// The guess puts each midpoint on its interval's Hermite cubic, and τ_m is the mean of its two
+// knots' τ at any x (the linear interpolation the verification replays). Fails when the guess
+// leaves the midpoints at 0 or τ_m is the polynomial's value at the midpoint's time.
+TEST(SequenceHermiteSimpson, GuessOnTheCubicAndMidpointTorqueTheKnotsMean) {
+  const JumpTask task = smallJump(Scheme::HermiteSimpson);
+  SequenceProblem problem(task);
+  Eigen::VectorXd x = problem.guess();
+  std::map<std::string, double> rows = test::rowsByName(problem, x);
+  int hermite = 0;
+  for (const auto& [name, value] : rows)
+    if (name.rfind("hermite_", 0) == 0) {
+      ++hermite;
+      EXPECT_NEAR(value, 0.0, 1e-9) << name;
+    }
+  EXPECT_EQ(hermite, 2 * 4 * (3 + 3 + 4));
+  for (int i = 0; i < x.size(); ++i) x[i] += 0.01 * std::sin(7.0 * i) * (1.0 + std::abs(x[i]));
+  rows = test::rowsByName(problem, x);
+  for (const char* joint : {"hip", "knee"})
+    for (const int k : {0, 2, 4, 8, 10}) {  // push, flight, landing (the last of 5 knots: 11)
+      const auto tau = [&](const std::string& at) {
+        return rows.at("motor_torque[" + at + "]." + joint);
+      };
+      EXPECT_NEAR(tau(std::to_string(k) + ".5"),
+                  0.5 * (tau(std::to_string(k)) + tau(std::to_string(k + 1))), 1e-9)
+          << joint << " " << k;
+    }
+}
+
+}  // namespace
+}  // namespace jumpopt::trajopt
