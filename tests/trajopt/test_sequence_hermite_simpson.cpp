@@ -55,14 +55,14 @@ TEST(SequenceHermiteSimpson, AddsTheMidpointsRowsAndVariables) {
   const int stance_intervals = 3 + 4;
   EXPECT_EQ(b.numVariables() - a.numVariables(), intervals * 3 * n + stance_intervals * m);
   // Rows added per interval: dynamics (n, + m in a stance) and 2 n Hermite rows; the Simpson
-  // rows replace the trapezoid's one for one. At the midpoints: the motor rows (2 motors x
-  // torque, speed+ and with the Paper envelope speed-), the stance cone (normal, ±friction), the
-  // flight's foot clearance (1) and the joint clearance (body and knee).
+  // rows replace the trapezoid's one for one. At the midpoints: the motors' speed rows (not
+  // |τ| ≤ peak, which the knots' imply), the stance cone (normal, ±friction), the flight's foot
+  // clearance and the joint clearance.
   const std::map<std::string, double> rows = test::rowsByName(b, b.guess());
   for (const char* name :
        {"dynamics[0.5].x", "acceleration[0.5].foot.z", "hermite_q[0].hip", "hermite_qd[0].x",
         "simpson_q[0].x", "simpson_qd[0].knee", "normal_force[0.5].foot", "friction+[0.5].foot",
-        "motor_torque[0.5].hip", "motor_speed+[0.5].knee", "clearance[4.5].foot",
+        "motor_speed+[0.5].hip", "motor_speed+[0.5].knee", "clearance[4.5].foot",
         "dynamics[4.5].hip", "hermite_q[4].x", "simpson_q[4].hip"})
     EXPECT_EQ(rows.count(name), 1u) << name;
   // The flight (knots 4–7) integrates its body x and z by the CoM rows, as the trapezoid does.
@@ -140,12 +140,20 @@ TEST(SequenceHermiteSimpson, GuessOnTheCubicAndMidpointTorqueTheKnotsMean) {
     }
   EXPECT_EQ(hermite, 2 * 4 * (3 + 3 + 4));
   for (int i = 0; i < x.size(); ++i) x[i] += 0.01 * std::sin(7.0 * i) * (1.0 + std::abs(x[i]));
+  // The joints still (at knots and midpoints): each motor_speed+ row is then its point's τ.
+  const LayoutOf of(task);
+  for (const detail::SequencePoint p : of.layout.points())
+    for (const int joint : {2, 3}) x[of.layout.qdAt(p, joint)] = 0.0;
   rows = test::rowsByName(problem, x);
+  // |τ_m| ≤ peak follows from the knots' rows: none at a midpoint.
+  EXPECT_EQ(rows.count("motor_torque[0.5].hip"), 0u);
   for (const char* joint : {"hip", "knee"})
-    for (const int k : {0, 2, 4, 8, 10}) {  // push, flight, landing (the last of 5 knots: 11)
+    for (const int k : {0, 2, 4, 8, 10}) {  // push, flight, landing (the last of 5 knots: 12)
       const auto tau = [&](const std::string& at) {
-        return rows.at("motor_torque[" + at + "]." + joint);
+        return rows.at("motor_speed+[" + at + "]." + joint);
       };
+      EXPECT_NEAR(tau(std::to_string(k)),
+                  rows.at("motor_torque[" + std::to_string(k) + "]." + joint), 1e-12);
       EXPECT_NEAR(tau(std::to_string(k) + ".5"),
                   0.5 * (tau(std::to_string(k)) + tau(std::to_string(k + 1))), 1e-9)
           << joint << " " << k;

@@ -107,7 +107,9 @@ void addMotors(const JumpTask& task, const SequenceLayout& layout, LinearRowsBui
       const Combination tau = layout.torqueAt(p, a);
       const double peak = motor.gear_ratio * motor.tau_max;
       const double share = 1.0 - motorMargin(task, layout, p.k);
-      rows.add(table.add("motor_torque" + at, -share * peak, share * peak), tau);
+      // At a midpoint |τ_m| ≤ peak follows from its knots' rows (τ_m is their mean), and where
+      // both knots saturate it would be active too, a linear combination of theirs: no row.
+      if (!p.midpoint) rows.add(table.add("motor_torque" + at, -share * peak, share * peak), tau);
       if (!(motor.omega_max > motor.omega_c)) continue;
       const double b = peak / (motor.omega_max - motor.omega_c);
       const double limit = share * b * motor.omega_max;
