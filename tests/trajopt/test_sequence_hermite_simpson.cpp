@@ -160,5 +160,32 @@ TEST(SequenceHermiteSimpson, GuessOnTheCubicAndMidpointTorqueTheKnotsMean) {
     }
 }
 
+// The keep-out boxes "with Hermite–Simpson, at the midpoints" too: every point's
+// obstacle rows (feet, body and joints against each box), at the 13 knots and 10 midpoints, and
+// the midpoints' clearance rows exact in their derivatives. Fails when a midpoint's obstacle
+// rows are missing.
+TEST(SequenceHermiteSimpson, KeepOutBoxesHoldAtTheMidpoints) {
+  int rows_of[2] = {0, 0};
+  for (const Scheme scheme : {Scheme::Trapezoidal, Scheme::HermiteSimpson}) {
+    JumpTask task = smallJump(scheme);
+    TerrainBox box;
+    box.name = "wall";
+    box.x0 = 0.3;
+    box.x1 = 0.35;
+    box.z1 = 0.05;
+    task.terrain.keep_out.push_back(box);
+    SequenceProblem problem(task);
+    for (int r = 0; r < problem.numConstraints(); ++r)
+      rows_of[scheme == Scheme::HermiteSimpson] +=
+          problem.constraintName(r).rfind("obstacle", 0) == 0;
+    if (scheme == Scheme::HermiteSimpson) {
+      EXPECT_EQ(test::rowsByName(problem, problem.guess()).count("obstacle[4.5].foot.wall"), 1u);
+      test::expectExactDerivatives(problem, problem.guess(), 13);
+    }
+  }
+  ASSERT_GT(rows_of[0], 0);
+  EXPECT_EQ(rows_of[1] * 13, rows_of[0] * (13 + 10));
+}
+
 }  // namespace
 }  // namespace jumpopt::trajopt
