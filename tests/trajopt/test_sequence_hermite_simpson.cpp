@@ -187,5 +187,32 @@ TEST(SequenceHermiteSimpson, KeepOutBoxesHoldAtTheMidpoints) {
   EXPECT_EQ(rows_of[1] * 13, rows_of[0] * (13 + 10));
 }
 
+// The energy objective is Simpson's rule on knots and midpoints, h/6 (P_k + 4 P_m + P_k+1) per
+// interval: with P⁺ = 1 at every midpoint alone it is (2/3) Σ_p T_p per actuator, at every knot
+// alone (1/3) Σ_p T_p (the trapezoid's weights would give Σ_p T_p). Fails when the midpoints'
+// power is left out or the knots keep the trapezoid's weights.
+TEST(SequenceHermiteSimpson, EnergyIsSimpsonsRuleOnKnotsAndMidpoints) {
+  JumpTask task = smallJump(Scheme::HermiteSimpson);
+  task.objective.distance = 0.0;
+  task.objective.energy = 1.0;
+  task.torque_regularization = 0.0;
+  SequenceProblem problem(task);
+  const LayoutOf of(task);
+  const detail::SequenceLayout& layout = of.layout;
+  Eigen::VectorXd x = problem.guess();
+  double total = 0.0;
+  for (const double T : problem.plan(x).durations) total += T;
+  const int actuators = layout.actuators();
+  for (const bool at_midpoints : {true, false}) {
+    for (const detail::SequencePoint p : layout.points())
+      for (int a = 0; a < actuators; ++a) {
+        x[layout.powerAt(p, a, false)] = p.midpoint == at_midpoints ? 1.0 : 0.0;
+        x[layout.powerAt(p, a, true)] = 0.0;
+      }
+    const double expected = (at_midpoints ? 2.0 / 3.0 : 1.0 / 3.0) * total * actuators;
+    EXPECT_NEAR(problem.objective(x), expected, 1e-12) << at_midpoints;
+  }
+}
+
 }  // namespace
 }  // namespace jumpopt::trajopt
