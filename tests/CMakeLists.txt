@@ -7,7 +7,7 @@ set(JUMPOPT_LONG_TESTS test_gait_nlp test_jump_energy test_sequence_keep_out tes
 set(JUMPOPT_MIXED_TESTS test_jump_solve test_jump_problem test_sweep test_sequence_nlp
     test_sequence_verification test_sequence_solve test_sequence_terrain
     test_sequence_goals test_sequence_slope test_sequence_flip test_sequence_normal_force
-    test_sequence_motor_margin test_sequence_support)
+    test_sequence_motor_margin test_sequence_support test_sequence_hermite_simpson)
 # Executables the sanitized stage does not build: those of long tests only (it runs no long
 # test), and the browser test, whose time (19 s there) is Chromium's, which is not instrumented,
 # rendering a page that the other report tests write under the sanitizers.

@@ -4,14 +4,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 
 #include "../../src/trajopt/sequence/sequence_layout.hpp"
 #include "../test_support.hpp"
 #include "jumpopt/io/task_file.hpp"
+#include "jumpopt/study/sequence_solve.hpp"
 #include "jumpopt/trajopt/contact_phases.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
+#include "jumpopt/trajopt/sequence_solver.hpp"
 #include "sequence_test_support.hpp"
 
 namespace jumpopt::trajopt {
@@ -212,6 +215,36 @@ TEST(SequenceHermiteSimpson, EnergyIsSimpsonsRuleOnKnotsAndMidpoints) {
     const double expected = (at_midpoints ? 2.0 / 3.0 : 1.0 / 3.0) * total * actuators;
     EXPECT_NEAR(problem.objective(x), expected, 1e-12) << at_midpoints;
   }
+}
+
+// About 30–50 s (1696 iterations): the acceptance for the forward jump with HS at
+// 6/10/6 knots (bench/README.md, "Hermite–Simpson for sequences"): solved and confirmed by the
+// tracking run at bandwidth 2 (measured: landing 0.3 mm from the plan, the hold at max |q̇|
+// 3.2e-3), and longer than the trapezoid's 1.01 m at 20/20/10 (measured 1.66 m). Fails if a
+// midpoint row the plan needs is missing (the open loop and the tracking leave the plan) or the
+// scheme loses its accuracy (the trapezoid at these knots under-resolves the flight).
+TEST(SequenceHermiteSimpsonLong, ForwardJumpAtHalfTheKnotsIsConfirmed) {
+  TaskFile file = loadTaskFile(kExample);
+  file.task.scheme = Scheme::HermiteSimpson;
+  const int knots[] = {6, 10, 6};
+  for (int p = 0; p < 3; ++p) file.task.phases[p].knots = knots[p];
+  file.verification.tracking_bandwidth = 2.0;
+  const SequenceResult r = solveSequence(file.task, study::sequenceSolveOptions(file));
+  ASSERT_TRUE(r.success()) << r.statusText() << ": " << r.result.message;
+  EXPECT_GT(r.figures.distance, 1.2);
+  // test::expectConfirmedByTracking without the rotation (the leg has no pitch: NaN).
+  ASSERT_TRUE(r.simulation.has_value());
+  const SequenceRun& tracking = r.simulation->tracking;
+  std::printf("%s", describe(tracking).c_str());
+  EXPECT_EQ(r.verification, VerificationStatus::Verified) << r.verification_reason;
+  EXPECT_TRUE(tracking.events.order_matches) << tracking.events.mismatch;
+  ASSERT_EQ(tracking.landings.size(), 1u);
+  EXPECT_LT(tracking.landings[0].error, 0.02);
+  EXPECT_TRUE(tracking.slips.empty());
+  EXPECT_TRUE(tracking.final_stance.holds(SequenceTolerances{}.rest_speed))
+      << tracking.final_stance.max_speed;
+  std::printf("HS forward jump: %.4f m, %d iterations, %.2f s\n", r.figures.distance,
+              r.result.iterations, r.result.wall_time);
 }
 
 }  // namespace
