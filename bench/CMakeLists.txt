@@ -26,4 +26,8 @@ if(TARGET jumpopt::trajopt)
   # forward jump with the simulator's check", branch forces6).
   add_executable(sequence_forces sequence_forces.cpp)
   target_link_libraries(sequence_forces PRIVATE jumpopt::trajopt jumpopt_warnings)
+  # Nor this: the rows a sequence's solve ends on, by name (bench/README.md, "The bipeds'
+  # landings").
+  add_executable(sequence_rows sequence_rows.cpp)
+  target_link_libraries(sequence_rows PRIVATE jumpopt::trajopt jumpopt_warnings)
 endif()
