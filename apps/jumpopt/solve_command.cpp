@@ -108,8 +108,8 @@ int runSolve(const SolveArgs& args) {
   study::applySettings(file, args.sets, "--set");
   if (task.isSequence())
     return runSequenceSolve(file,
-                            {args.output, args.starts, args.print_level, !args.warm_start.empty(),
-                             args.mat, args.no_report, args.no_verify, args.accept_unverified});
+                            {args.output, args.starts, args.print_level, args.warm_start, args.mat,
+                             args.no_report, args.no_verify, args.accept_unverified});
   study::VerifiedSolveOptions verified = study::optionsFor(file);
   trajopt::JumpSolveOptions& options = verified.solve;
   if (args.print_level != cli::kNotGiven)
@@ -172,7 +172,8 @@ void addSolveCommand(CLI::App& app, Action& action) {
   cmd->add_option(
       "--motor-envelope", args->motor_envelope,
       "paper (eq. 17: braking limited like driving) or robot (each motor's braking, as simulated)");
-  cmd->add_option("--warm-start", args->warm_start, "Start from a previous solution.json");
+  cmd->add_option("--warm-start", args->warm_start,
+                  "Start from a previous solution.json (a sequence: its sequence.json)");
   cmd->add_option("--print-level", args->print_level, "IPOPT output level (0-12)");
   cmd->add_flag("--no-verify", args->no_verify, "Skip the open-loop simulation");
   cmd->add_flag("--no-report", args->no_report, "Do not write report.html");

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "jumpopt/files/sequence_files.hpp"
 #include "jumpopt/input_error.hpp"
 #include "jumpopt/io/folder_lock.hpp"
 #include "jumpopt/study/sequence_solve.hpp"
@@ -17,8 +18,6 @@ namespace jumpopt::cli {
 int runSequenceSolve(const TaskFile& file, const SequenceSolveArgs& args) {
   // What a single jump's solve has and a sequence's not yet: an error naming the flag, not a
   // flag silently ignored.
-  if (args.warm_start)
-    throw InputError("--warm-start", "", "a sequence is solved from its phases' guesses only");
   if (args.mat) throw InputError("--mat", "", "a sequence's .mat file is not written yet");
   trajopt::SequenceSolveOptions options = study::sequenceSolveOptions(file);
   if (args.print_level != kNotGiven)
@@ -29,6 +28,8 @@ int runSequenceSolve(const TaskFile& file, const SequenceSolveArgs& args) {
         trajopt::sequenceFlightSpeeds(file.task,
                                       study::checkedWholeNumber("--starts", args.starts, 1, 100));
   options.verify = !args.no_verify;
+  if (!args.warm_start.empty())
+    options.warm_start = files::readSequenceWarmStart(args.warm_start, file.task);
   const std::filesystem::path dir(args.output);
   const io::FolderLock claim = io::FolderLock::claim(dir);  // before minutes of solving
   const trajopt::SequenceResult result = trajopt::solveSequence(file.task, options);

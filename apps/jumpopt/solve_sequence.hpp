@@ -9,9 +9,9 @@ namespace jumpopt::cli {
 /// The solve flags a sequence reads (the others are refused or do not apply).
 struct SequenceSolveArgs {
   std::string output;
-  int starts = 0;           ///< kNotGiven: the task file's
-  int print_level = 0;      ///< kNotGiven: the task file's
-  bool warm_start = false;  ///< --warm-start given
+  int starts = 0;          ///< kNotGiven: the task file's
+  int print_level = 0;     ///< kNotGiven: the task file's
+  std::string warm_start;  ///< --warm-start: a previous sequence.json, "" none
   bool mat = false;
   bool no_report = false;
   bool no_verify = false;

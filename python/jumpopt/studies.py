@@ -29,35 +29,40 @@ def solve(task, starts=None, verify=True, *, processes=None, threads=0, print_le
     multistart's starts (None: the task's); ``verify``: simulate the optimized torque open loop
     to the apex (``result.simulation``); ``processes``/``threads``: workers for the starts (None
     and 0: the task's and all cores, as the CLI's defaults); ``print_level``: IPOPT's output
-    (0-12); ``warm_start``: a previous solution.json to start from.
+    (0-12); ``warm_start``: a previous solution.json to start from (a sequence: its
+    sequence.json).
 
     Returns a jumpopt.Result, also when the solve fails (see ``result.status``). Raises
     InputError for a task or an argument the transcription rejects. Releases the GIL while it
     solves.
 
     A task of two or more phases (a contact sequence) is solved by solve_sequence(), with
-    ``starts`` and ``print_level``; the single jump's other arguments do not apply to it.
+    ``starts``, ``print_level`` and ``warm_start``; the single jump's other arguments do not
+    apply to it.
     """
     handle = as_task(task)._handle
-    if _jumpopt._is_sequence(handle):
-        if warm_start is not None or processes is not None or threads != 0:
-            raise ValueError("a sequence task takes starts and print_level only "
-                             "(no warm_start, processes or threads)")
-        return _jumpopt._solve_sequence(handle, starts, print_level)
     warm = os.fspath(warm_start) if warm_start is not None else ""
+    if _jumpopt._is_sequence(handle):
+        if processes is not None or threads != 0:
+            raise ValueError("a sequence task takes starts, print_level and warm_start only "
+                             "(no processes or threads)")
+        return _jumpopt._solve_sequence(handle, starts, print_level, warm)
     return _jumpopt._solve(handle, starts, verify, processes, threads, print_level, warm)
 
 
-def solve_sequence(task, starts=None, *, print_level=None):
+def solve_sequence(task, starts=None, *, print_level=None, warm_start=None):
     """Solves a task of two or more phases (a contact sequence), as ``jumpopt solve`` does.
 
     ``starts``: the multistart's guesses, flying at 0.5, 1.0, 1.5, ... m/s (None: the task's
-    ``starts``); ``print_level``: IPOPT's output (0-12). Returns a jumpopt.SequenceResult, also
+    ``starts``); ``print_level``: IPOPT's output (0-12); ``warm_start``: a previous
+    sequence.json of the same phases and knot counts, the first start's point instead of its
+    guess (``jumpopt solve --warm-start``). Returns a jumpopt.SequenceResult, also
     when the solve fails (see ``result.status``); its arrays have one row per knot of the whole
     sequence and ``result.phase`` says each knot's phase. The simulator's check of a sequence is
     not run yet. Raises InputError for a task the transcription rejects.
     """
-    return _jumpopt._solve_sequence(as_task(task)._handle, starts, print_level)
+    warm = os.fspath(warm_start) if warm_start is not None else ""
+    return _jumpopt._solve_sequence(as_task(task)._handle, starts, print_level, warm)
 
 
 def simulate(robot, *, p=None, z1=None, q=None, seed=None, torque="max", flight="zero", kp=10.0,

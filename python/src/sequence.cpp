@@ -20,13 +20,15 @@ struct SequenceHandle {
 };
 
 SequenceHandle solveSequenceTask(const TaskHandle& task, std::optional<int> starts,
-                                 std::optional<int> print_level) {
+                                 std::optional<int> print_level, const std::string& warm_start) {
   trajopt::SequenceSolveOptions options = study::sequenceSolveOptions(task.file);
   if (print_level)
     options.solver.print_level = study::checkedWholeNumber("print_level", *print_level, 0, 12);
   if (starts)
     options.flight_speeds =
         trajopt::multistartFlightSpeeds(study::checkedWholeNumber("starts", *starts, 1, 100));
+  if (!warm_start.empty())
+    options.warm_start = files::readSequenceWarmStart(warm_start, task.file.task);
   SequenceHandle handle{task, {}};
   py::gil_scoped_release release;  // seconds to minutes; nothing here touches Python
   handle.result = trajopt::solveSequence(task.file.task, options);
@@ -160,7 +162,9 @@ void bindSequence(py::module_& m) {
   bindOutcome(result);
   bindPlan(result);
   m.def("_solve_sequence", &solveSequenceTask, py::arg("task"), py::arg("starts"),
-        py::arg("print_level"), "trajopt::solveSequence on a checked task (jumpopt.solve's).");
+        py::arg("print_level"), py::arg("warm_start"),
+        "trajopt::solveSequence on a checked task (jumpopt.solve's); warm_start: a previous "
+        "sequence.json, \"\" none.");
   m.def(
       "_is_sequence", [](const TaskHandle& t) { return t.file.task.isSequence(); }, py::arg("task"),
       "Whether the task has two or more phases.");

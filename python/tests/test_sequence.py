@@ -75,8 +75,27 @@ def test_the_cli_solves_the_same_sequence(result, tmp_path):
     assert cli["summary"]["objective"] == pytest.approx(result.objective, rel=1e-9)
 
 
+def test_a_warm_start_from_the_saved_sequence_ends_at_once_at_its_objective(result, tmp_path):
+    # As `jumpopt solve --warm-start`: start 0 from the saved plan, not from its guess.
+    result.save(tmp_path)
+    warm = jumpopt.solve(short_forward_jump(), starts=1, warm_start=tmp_path / "sequence.json")
+    assert warm.success
+    assert warm.iterations < result.iterations / 5
+    assert warm.objective == pytest.approx(result.objective, rel=1e-6)
+
+
+def test_a_warm_start_of_other_knots_is_refused_naming_the_field(result, tmp_path):
+    result.save(tmp_path)
+    task = short_forward_jump()
+    phases = task["phases"]
+    phases[1]["knots"] = 8
+    task["phases"] = phases
+    with pytest.raises(jumpopt.InputError, match=r"phases\[1\]\.knots: is 7"):
+        jumpopt.solve_sequence(task, warm_start=tmp_path / "sequence.json")
+
+
 def test_a_single_jumps_arguments_are_refused_for_a_sequence():
     with pytest.raises(ValueError, match="sequence"):
-        jumpopt.solve(short_forward_jump(), warm_start="solution.json")
+        jumpopt.solve(short_forward_jump(), processes=2)
     with pytest.raises(jumpopt.InputError, match="starts"):
         jumpopt.solve_sequence(short_forward_jump(), starts=0)

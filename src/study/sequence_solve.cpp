@@ -34,6 +34,18 @@ void writeSequenceFolder(const std::filesystem::path& dir, const TaskFile& file,
   files::copyRobotFile(file.robot_path, dir);
 }
 
+namespace {
+
+/// Where the best start began: its guess's flight speed, or the warm start.
+std::string bestStartOrigin(const trajopt::SequenceResult& s) {
+  if (s.starts.empty()) return "no start";
+  const trajopt::SequenceStart& best = s.starts[s.best_start];
+  if (best.warm_start) return "warm start";
+  return fmt::format("flight speed {:g} m/s", best.flight_speed);
+}
+
+}  // namespace
+
 std::vector<SummaryLine> sequenceSummaryLines(const TaskFile& file,
                                               const trajopt::SequenceResult& s) {
   const trajopt::JumpTask& task = file.task;
@@ -64,10 +76,9 @@ std::vector<SummaryLine> sequenceSummaryLines(const TaskFile& file,
   }
   out.push_back(
       {"starts",
-       fmt::format("{} of {} converged{}, best start {} (flight speed {:g} m/s)",
-                   s.converged_starts, s.starts.size(),
+       fmt::format("{} of {} converged{}, best start {} ({})", s.converged_starts, s.starts.size(),
                    s.simulation ? fmt::format(", {} confirmed", s.confirmed_starts) : "",
-                   s.best_start, s.starts.empty() ? 0.0 : s.starts[s.best_start].flight_speed)});
+                   s.best_start, bestStartOrigin(s))});
   if (s.simulation) {
     for (const trajopt::SequenceRun* run : {&s.simulation->open_loop, &s.simulation->tracking}) {
       std::istringstream lines(trajopt::describe(*run));

@@ -28,6 +28,7 @@ add_library(jumpopt_trajopt
   sequence/sequence_flight.cpp
   sequence/sequence_goals.cpp
   sequence/sequence_guess.cpp
+  sequence/sequence_warm_start.cpp
   sequence/sequence_rows.cpp
   sequence/sequence_terrain.cpp
   sequence/sequence_touch_down.cpp
@@ -52,6 +53,7 @@ add_library(jumpopt_trajopt
   sweep.cpp
   ../files/solution_files.cpp
   ../files/sequence_files.cpp
+  ../files/sequence_warm_start.cpp
   ../study/verified_solve.cpp
   ../study/sweep_runner.cpp
   ../study/design_points.cpp

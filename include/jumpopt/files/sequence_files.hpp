@@ -27,4 +27,11 @@ std::string sequenceKnotsCsv(const trajopt::JumpTask& task, const trajopt::Seque
 void writeSequenceFiles(const std::filesystem::path& dir, const trajopt::JumpTask& task,
                         const trajopt::SequenceResult& result);
 
+/// A previous sequence.json as a warm start for `task` (SequenceSolveOptions::warm_start): read
+/// by readSequenceJson (its checks of a file from anyone), then its robot's coordinates and
+/// actuators, its phases' feet and knot counts must be the task's, and every q, q̇ and τ finite.
+/// Throws InputError naming the file and the field that does not fit.
+trajopt::SequencePlan readSequenceWarmStart(const std::filesystem::path& file,
+                                            const trajopt::JumpTask& task);
+
 }  // namespace jumpopt::files

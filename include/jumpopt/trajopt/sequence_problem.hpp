@@ -74,6 +74,12 @@ class SequenceProblem final : public NlpProblem {
   Eigen::VectorXd guess(const SequenceGuessOptions& options) const;
   /// The guess with the default options but the flight speed [m/s].
   Eigen::VectorXd guess(double flight_speed = 0.5) const;
+  /// The point of a previous plan of this task's phases and knot counts (a warm start), within
+  /// the variables' bounds: q, q̇, τ and the durations as the plan has them, the rest rebuilt
+  /// from the NLP's rows at the plan (sequence_warm_start.hpp), so that a solved plan gives back
+  /// its optimum. Throws std::invalid_argument for a plan of other knots, phases or columns
+  /// (files::readSequenceWarmStart checks a result file against the task first).
+  Eigen::VectorXd initialGuessFrom(const SequencePlan& plan) const;
   void setInitialPoint(Eigen::VectorXd x);
   SequencePlan plan(const Eigen::Ref<const Eigen::VectorXd>& x) const;
   std::string constraintName(int r) const;

@@ -31,6 +31,12 @@ struct SequenceSolveOptions {
   /// One start per entry: SequenceProblem::guess(flight_speed) [m/s], solved one after the
   /// other (IPOPT with Debian's MUMPS is one solve at a time per process). Must not be empty.
   std::vector<double> flight_speeds{0.5};
+  /// A previous plan of this task's phases and knot counts to start from (jumpopt solve
+  /// --warm-start: files::readSequenceWarmStart): start 0 is solved from it
+  /// (SequenceProblem::initialGuessFrom) instead of its flight speed's guess, with
+  /// SolverOptions::primal_warm_start (IPOPT's barrier starts at primal_warm_start_mu_init), so
+  /// that a plan solved before stays near where it was; the other starts are unchanged.
+  std::optional<SequencePlan> warm_start;
   /// Check a solved plan in the simulator (verifySequence) with these options.
   bool verify = true;
   SequenceVerificationOptions verification;
@@ -65,7 +71,8 @@ SequenceFigures sequenceFigures(const JumpTask& task, const SequencePlan& plan);
 
 /// One start of a multistart.
 struct SequenceStart {
-  double flight_speed = 0.0;  ///< its guess's [m/s]
+  double flight_speed = 0.0;  ///< its guess's [m/s] (unused when `warm_start`)
+  bool warm_start = false;    ///< solved from SequenceSolveOptions::warm_start
   SolveStatus status = SolveStatus::NotSolved;
   int iterations = 0;
   double wall_time = 0.0;  ///< [s]

@@ -13,6 +13,7 @@
 #include "jumpopt/trajopt/contact_phases.hpp"
 #include "sequence_guess.hpp"
 #include "sequence_terms.hpp"
+#include "sequence_warm_start.hpp"
 
 namespace jumpopt::trajopt {
 
@@ -326,6 +327,11 @@ Eigen::VectorXd SequenceProblem::guess(double flight_speed) const {
   SequenceGuessOptions options;
   options.flight_speed = flight_speed;
   return guess(options);
+}
+
+Eigen::VectorXd SequenceProblem::initialGuessFrom(const SequencePlan& plan) const {
+  const Impl& p = *impl_;
+  return detail::sequenceWarmStart(p.task, p.layout, plan).cwiseMax(p.lower).cwiseMin(p.upper);
 }
 
 std::string SequenceProblem::constraintName(int r) const { return impl_->terms.rows.names.at(r); }

@@ -82,11 +82,16 @@ SequenceResult solveSequence(const JumpTask& task, const SequenceSolveOptions& o
   std::vector<SolveResult> results;
   for (std::size_t s = 0; s < options.flight_speeds.size(); ++s) {
     const double speed = options.flight_speeds[s];
-    problem.setInitialPoint(problem.guess(speed));
-    SolveResult result = options.nlp_solver->solve(problem, options.solver);
-    // A solve that never produced a point (an invalid option) keeps its guess as its plan.
-    if (result.x.size() != problem.numVariables()) result.x = problem.guess(speed);
-    out.starts.push_back({speed, result.status, result.iterations, result.wall_time,
+    const bool warm = s == 0 && options.warm_start;
+    const Eigen::VectorXd start =
+        warm ? problem.initialGuessFrom(*options.warm_start) : problem.guess(speed);
+    problem.setInitialPoint(start);
+    SolverOptions solver = options.solver;
+    solver.primal_warm_start = solver.primal_warm_start || warm;
+    SolveResult result = options.nlp_solver->solve(problem, solver);
+    // A solve that never produced a point (an invalid option) keeps its start as its plan.
+    if (result.x.size() != problem.numVariables()) result.x = start;
+    out.starts.push_back({speed, warm, result.status, result.iterations, result.wall_time,
                           result.objective, result.constraint_violation});
     if (result.success()) ++out.converged_starts;
     results.push_back(std::move(result));
