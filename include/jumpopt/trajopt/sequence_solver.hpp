@@ -33,10 +33,9 @@ struct SequenceSolveOptions {
   std::vector<double> flight_speeds{0.5};
   /// A previous plan of this task's phases and knot counts to start from (jumpopt solve
   /// --warm-start: files::readSequenceWarmStart): start 0 is solved from it
-  /// (SequenceProblem::initialGuessFrom) instead of its flight speed's guess, as a
-  /// SolverOptions::warm_start with zero multipliers (IPOPT: the plan kept within
-  /// warm_start_bound_push of its active bounds, the barrier from warm_start_mu_init), so that a
-  /// plan solved before stays near where it was; the other starts are unchanged.
+  /// (SequenceProblem::initialGuessFrom) instead of its flight speed's guess, with
+  /// SolverOptions::primal_warm_start (IPOPT's barrier starts at primal_warm_start_mu_init), so
+  /// that a plan solved before stays near where it was; the other starts are unchanged.
   std::optional<SequencePlan> warm_start;
   /// Check a solved plan in the simulator (verifySequence) with these options.
   bool verify = true;

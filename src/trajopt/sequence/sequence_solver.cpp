@@ -40,21 +40,6 @@ bool better(const SolveResult& a, const SolveResult& b) {
   return a.objective < b.objective;
 }
 
-/// The solver's options for a start from a previous plan: a warm start with zero multipliers
-/// (SolverOptions::warm_start with empty vectors; IPOPT's warm_start_init_point), which moves the
-/// plan off its active bounds by IpoptOptions::warm_start_bound_push (1e-9) and starts the
-/// barrier at warm_start_mu_init. A primal warm start (bound_push 1e-2, barrier 1e-4) left the
-/// short forward jump's optimum 0.56 infeasible and took 42 iterations back to it, against 12;
-/// from the full forward jump's optimum it ran into the 3000-iteration limit (bench/README.md,
-/// branch quad7).
-SolverOptions fromPreviousPlan(SolverOptions solver) {
-  solver.warm_start = true;
-  solver.warm_start_lambda.resize(0);
-  solver.warm_start_z_lower.resize(0);
-  solver.warm_start_z_upper.resize(0);
-  return solver;
-}
-
 }  // namespace
 
 std::vector<double> multistartFlightSpeeds(int starts) {
@@ -101,7 +86,13 @@ SequenceResult solveSequence(const JumpTask& task, const SequenceSolveOptions& o
     const Eigen::VectorXd start =
         warm ? problem.initialGuessFrom(*options.warm_start) : problem.guess(speed);
     problem.setInitialPoint(start);
-    const SolverOptions solver = warm ? fromPreviousPlan(options.solver) : options.solver;
+    // A primal warm start (IPOPT's bound push 1e-2, barrier primal_warm_start_mu_init), as the
+    // single stance's: from the quadruped's optimum with one bound added it took 109 iterations,
+    // where IPOPT's warm start with zero multipliers (bound push 1e-9, barrier 1e-6) took 735 to
+    // a worse plan, although that one is faster back to an unchanged task's optimum (12 against
+    // 42 iterations on the short forward jump; bench/README.md, branch quad7).
+    SolverOptions solver = options.solver;
+    solver.primal_warm_start = solver.primal_warm_start || warm;
     SolveResult result = options.nlp_solver->solve(problem, solver);
     // A solve that never produced a point (an invalid option) keeps its start as its plan.
     if (result.x.size() != problem.numVariables()) result.x = start;
