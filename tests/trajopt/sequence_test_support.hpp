@@ -12,6 +12,7 @@
 #include <random>
 #include <string>
 
+#include "../../src/trajopt/sequence/sequence_layout.hpp"
 #include "../test_support.hpp"
 #include "jumpopt/files/sequence_data.hpp"
 #include "jumpopt/solve/derivative_check.hpp"
@@ -80,6 +81,20 @@ inline std::string sequenceJsonErrorOfEdited(const std::filesystem::path& good,
   std::ofstream(bad, std::ios::binary) << text;
   return errorOf([&] { files::readSequenceJson(bad); });
 }
+
+/// The layout SequenceProblem numbers task's variables by (the same constructor, the same sets).
+struct LayoutOf {
+  explicit LayoutOf(const trajopt::JumpTask& task) : sets(setsOf(task)), layout(task, sets) {}
+  LayoutOf(const LayoutOf&) = delete;  // layout points into sets
+  static std::vector<ConstraintSet> setsOf(const trajopt::JumpTask& task) {
+    std::vector<ConstraintSet> out;
+    for (const trajopt::ContactPhase& phase : task.phases)
+      out.emplace_back(task.model, phase.contacts);
+    return out;
+  }
+  std::vector<ConstraintSet> sets;
+  trajopt::detail::SequenceLayout layout;
+};
 
 /// Every row's value at x, by name.
 inline std::map<std::string, double> rowsByName(trajopt::SequenceProblem& problem,

@@ -8,7 +8,6 @@
 #include <map>
 #include <string>
 
-#include "../../src/trajopt/sequence/sequence_layout.hpp"
 #include "../test_support.hpp"
 #include "jumpopt/io/task_file.hpp"
 #include "jumpopt/study/sequence_solve.hpp"
@@ -74,19 +73,6 @@ TEST(SequenceHermiteSimpson, AddsTheMidpointsRowsAndVariables) {
   EXPECT_EQ(rows.count("dynamics[3.5].x"), 0u);  // a phase's last knot starts no interval
 }
 
-/// The layout SequenceProblem numbers task's variables by (the same constructor, the same sets).
-struct LayoutOf {
-  explicit LayoutOf(const JumpTask& task) : sets(setsOf(task)), layout(task, sets) {}
-  LayoutOf(const LayoutOf&) = delete;  // layout points into sets
-  static std::vector<ConstraintSet> setsOf(const JumpTask& task) {
-    std::vector<ConstraintSet> out;
-    for (const ContactPhase& phase : task.phases) out.emplace_back(task.model, phase.contacts);
-    return out;
-  }
-  std::vector<ConstraintSet> sets;
-  detail::SequenceLayout layout;
-};
-
 // q = c t³ is a cubic: Hermite's midpoint and Simpson's rule are exact for it (and for its
 // q̇ = 3 c t², q̈ = 6 c t), the trapezoid's q defect of the first interval is −c h³ / 2. Fails on
 // a wrong coefficient or sign in the interval's rows, or a wrong h (T / (N − 1)).
@@ -95,7 +81,7 @@ TEST(SequenceHermiteSimpson, IntervalRowsAreExactOnACubic) {
   for (const Scheme scheme : {Scheme::HermiteSimpson, Scheme::Trapezoidal}) {
     const JumpTask task = smallJump(scheme);
     SequenceProblem problem(task);
-    const LayoutOf of(task);
+    const test::LayoutOf of(task);
     const detail::SequenceLayout& layout = of.layout;
     ASSERT_EQ(layout.variables(), problem.numVariables());
     Eigen::VectorXd x = problem.guess();
@@ -144,7 +130,7 @@ TEST(SequenceHermiteSimpson, GuessOnTheCubicAndMidpointTorqueTheKnotsMean) {
   EXPECT_EQ(hermite, 2 * 4 * (3 + 3 + 4));
   for (int i = 0; i < x.size(); ++i) x[i] += 0.01 * std::sin(7.0 * i) * (1.0 + std::abs(x[i]));
   // The joints still (at knots and midpoints): each motor_speed+ row is then its point's τ.
-  const LayoutOf of(task);
+  const test::LayoutOf of(task);
   for (const detail::SequencePoint p : of.layout.points())
     for (const int joint : {2, 3}) x[of.layout.qdAt(p, joint)] = 0.0;
   rows = test::rowsByName(problem, x);
@@ -200,7 +186,7 @@ TEST(SequenceHermiteSimpson, EnergyIsSimpsonsRuleOnKnotsAndMidpoints) {
   task.objective.energy = 1.0;
   task.torque_regularization = 0.0;
   SequenceProblem problem(task);
-  const LayoutOf of(task);
+  const test::LayoutOf of(task);
   const detail::SequenceLayout& layout = of.layout;
   Eigen::VectorXd x = problem.guess();
   double total = 0.0;

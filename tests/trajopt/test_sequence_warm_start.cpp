@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "../test_support.hpp"
 #include "jumpopt/files/sequence_files.hpp"
@@ -15,6 +17,7 @@
 #include "jumpopt/study/sequence_solve.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
 #include "jumpopt/trajopt/sequence_solver.hpp"
+#include "sequence_test_support.hpp"
 
 namespace jumpopt::trajopt {
 namespace {
@@ -106,6 +109,37 @@ TEST_F(SequenceWarmStart, ASolveFromTheSavedOptimumEndsAtOnceAtItsObjective) {
   for (const study::SummaryLine& line : study::sequenceSummaryLines(*file_, warm))
     if (line.label == "starts") starts_line = line.text;
   EXPECT_NE(starts_line.find("best start 0 (warm start)"), std::string::npos) << starts_line;
+}
+
+// A plan keeps its knots only: a warm start into a Hermite–Simpson problem puts each midpoint on
+// its interval's cubic through the rebuilt knots, so every Hermite row holds at the start where
+// the cubic stays inside the variable's bounds (the start is clipped to them). Fails when the
+// warm start leaves the midpoints at 0 (the rows are then the knots' means).
+TEST_F(SequenceWarmStart, AWarmStartWithHermiteSimpsonPutsTheMidpointsOnTheCubic) {
+  ASSERT_TRUE(cold_->success()) << cold_->result.message;
+  JumpTask task = file_->task;
+  task.scheme = Scheme::HermiteSimpson;
+  SequenceProblem problem(task);
+  const Eigen::VectorXd x = problem.initialGuessFrom(cold_->plan);
+  Eigen::VectorXd lower(x.size()), upper(x.size());
+  problem.variableBounds(lower, upper);
+  const test::LayoutOf of(task);
+  const std::map<std::string, double> rows = test::rowsByName(problem, x);
+  const std::vector<std::string> names = task.model.coordinateNames();
+  int inside = 0;
+  for (const detail::SequencePoint p : of.layout.points()) {
+    if (!p.midpoint) continue;
+    for (int i = 0; i < of.layout.dof(); ++i) {
+      const int v = of.layout.qAt(p, i);
+      if (!(lower[v] < x[v] && x[v] < upper[v])) continue;
+      // A flight's body x and z have the CoM's rows instead (no Hermite row).
+      const std::string row = "hermite_q[" + std::to_string(p.k) + "]." + names[i];
+      if (rows.count(row) == 0) continue;
+      ++inside;
+      EXPECT_NEAR(rows.at(row), 0.0, 1e-9) << row;
+    }
+  }
+  EXPECT_GT(inside, 0);
 }
 
 TEST_F(SequenceWarmStart, AResultOfOtherKnotsIsRefusedNamingTheField) {

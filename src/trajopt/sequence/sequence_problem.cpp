@@ -349,7 +349,11 @@ Eigen::VectorXd SequenceProblem::guess(double flight_speed) const {
 
 Eigen::VectorXd SequenceProblem::initialGuessFrom(const SequencePlan& plan) const {
   const Impl& p = *impl_;
-  return detail::sequenceWarmStart(p.task, p.layout, plan).cwiseMax(p.lower).cwiseMin(p.upper);
+  Eigen::VectorXd x = detail::sequenceWarmStart(p.task, p.layout, plan);
+  // The plan keeps the knots only: with Hermite–Simpson each midpoint goes on its interval's
+  // cubic through the rebuilt knots, as in the cold guess.
+  detail::fillMidpoints(p.task, p.layout, x);
+  return x.cwiseMax(p.lower).cwiseMin(p.upper);
 }
 
 std::string SequenceProblem::constraintName(int r) const { return impl_->terms.rows.names.at(r); }
