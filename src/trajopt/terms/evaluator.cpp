@@ -52,6 +52,30 @@ void evaluateJets(Evaluation<J>& e, const Term& term, const Eigen::VectorXd& x, 
     }
 }
 
+/// A term without nonlinear inputs (the linear rows) evaluated in double: its f and G do not
+/// depend on x, its Jacobian is G and its Hessian zero. Its G in jets took rows x linear inputs
+/// LargeJets of 2.6 kB each, though each row reads a few of them: the sequence's one term of
+/// linear rows (both counts growing with the knots) made most of the quadruped's 5.1 GB at 48
+/// knots (bench/README.md, "The sequence NLP's memory").
+struct ConstantTerm {
+  std::vector<double> rows, g;
+};
+
+void evaluateConstant(Evaluation<double>& e, const Term& term, ConstantTerm& out) {
+  out.rows.assign(term.rowCount(), 0.0);
+  out.g.assign(static_cast<std::size_t>(term.rowCount()) * term.linearCount(), 0.0);
+  term.evaluate(e, nullptr, out.rows.data(), out.g.data());
+}
+
+/// A constant term's Jacobian entry: G's coefficient of a linear input (it has no other input).
+double entryValue(const Term& term, const ConstantTerm& c, const JacobianEntry& e) {
+  return c.g[e.local_row * term.linearCount() + e.input];
+}
+/// It has no second derivatives (and no Hessian entry asks: it has no nonlinear direction).
+double entryValue(const Term& /*term*/, const ConstantTerm& /*c*/, const HessianEntry& /*e*/) {
+  return 0.0;
+}
+
 /// A Jacobian entry from the term's jets: ∂row/∂u, or G's coefficient of a linear input.
 template <class J>
 double entryValue(const Term& term, const TermJets<J>& jets, const JacobianEntry& e) {
@@ -72,36 +96,28 @@ class JetEngine final : public DerivativeEngine {
  public:
   JetEngine(const Model& model, const ConstraintSet& constraints,
             std::vector<LinkScaling> free_links)
-      : model_(model.cast<J>()), constraints_(constraints), free_links_(std::move(free_links)) {}
+      : plain_model_(model),
+        model_(model.cast<J>()),
+        constraints_(constraints),
+        free_links_(std::move(free_links)) {}
 
   void analyze(const TermList& terms, const Eigen::VectorXd& x1, const Eigen::VectorXd& x2,
                std::vector<TermEntries>& entries) const override {
     Evaluation<J> e(model_, constraints_, free_links_);
+    Evaluation<double> d(plain_model_, constraints_, free_links_);
     TermJets<J> a, b;
+    ConstantTerm constant;
     entries.assign(terms.size(), {});
     for (std::size_t t = 0; t < terms.size(); ++t) {
       const Term& term = *terms[t];
+      if (term.nonlinearCount() == 0) {  // G is the same at both points
+        evaluateConstant(d, term, constant);
+        findEntries(term, constant, constant, entries[t]);
+        continue;
+      }
       evaluateJets(e, term, x1, a);
       evaluateJets(e, term, x2, b);
-      const auto nonzero = [&](const auto& entry) {  // at either point
-        return entryValue(term, a, entry) != 0.0 || entryValue(term, b, entry) != 0.0;
-      };
-      const int k = term.nonlinearCount();
-      const int lin = term.linearCount();
-      TermEntries& out = entries[t];
-      for (int r = 0; r < term.rowCount(); ++r) {
-        for (int input = 0; input < k + lin; ++input)
-          if (const JacobianEntry entry{-1, r, input}; nonzero(entry))
-            out.jacobian.push_back(entry);
-        for (int i = 0; i < k; ++i) {
-          for (int j = 0; j <= i; ++j)
-            if (const HessianEntry entry{-1, r, i, j, false, 1.0}; nonzero(entry))
-              out.hessian.push_back(entry);
-          for (int j = 0; j < lin; ++j)
-            if (const HessianEntry entry{-1, r, i, j, true, 1.0}; nonzero(entry))
-              out.hessian.push_back(entry);
-        }
-      }
+      findEntries(term, a, b, entries[t]);
     }
   }
 
@@ -115,23 +131,60 @@ class JetEngine final : public DerivativeEngine {
     // quadruped's knot in LargeJet), and allocating it afresh each call spent most of an
     // iteration in the kernel's page faults (bench/README.md, "Sequences on terrain").
     thread_local TermJets<J> jets;
+    thread_local ConstantTerm constant;
+    Evaluation<double> d(plain_model_, constraints_, free_links_);
     for (std::size_t t = 0; t < terms.size(); ++t) {
       const Term& term = *terms[t];
       const TermEntries& out = entries[t];
-      evaluateJets(e, term, x, jets);
-      for (const JacobianEntry& entry : out.jacobian) {
-        const double value = entryValue(term, jets, entry);
-        if (term.shape().rows[entry.local_row] == kObjectiveRow)
-          gradient[entry.slot] += value;
-        else
-          jacobian[entry.slot] += value;
+      if (term.nonlinearCount() == 0) {
+        evaluateConstant(d, term, constant);
+        addJacobian(term, constant, out, jacobian, gradient);
+        continue;
       }
+      evaluateJets(e, term, x, jets);
+      addJacobian(term, jets, out, jacobian, gradient);
       for (std::size_t i = 0; i < out.hessian.size(); ++i)
         hessian[out.hessian_offset + i] = entryValue(term, jets, out.hessian[i]);
     }
   }
 
  private:
+  /// The term's structurally nonzero entries: those nonzero at either point, a or b.
+  template <class Values>
+  static void findEntries(const Term& term, const Values& a, const Values& b, TermEntries& out) {
+    const auto nonzero = [&](const auto& entry) {
+      return entryValue(term, a, entry) != 0.0 || entryValue(term, b, entry) != 0.0;
+    };
+    const int k = term.nonlinearCount();
+    const int lin = term.linearCount();
+    for (int r = 0; r < term.rowCount(); ++r) {
+      for (int input = 0; input < k + lin; ++input)
+        if (const JacobianEntry entry{-1, r, input}; nonzero(entry)) out.jacobian.push_back(entry);
+      for (int i = 0; i < k; ++i) {
+        for (int j = 0; j <= i; ++j)
+          if (const HessianEntry entry{-1, r, i, j, false, 1.0}; nonzero(entry))
+            out.hessian.push_back(entry);
+        for (int j = 0; j < lin; ++j)
+          if (const HessianEntry entry{-1, r, i, j, true, 1.0}; nonzero(entry))
+            out.hessian.push_back(entry);
+      }
+    }
+  }
+
+  /// The term's Jacobian values added to the constraints' Jacobian or the objective's gradient.
+  template <class Values>
+  static void addJacobian(const Term& term, const Values& values, const TermEntries& out,
+                          Eigen::VectorXd& jacobian, Eigen::VectorXd& gradient) {
+    for (const JacobianEntry& entry : out.jacobian) {
+      const double value = entryValue(term, values, entry);
+      if (term.shape().rows[entry.local_row] == kObjectiveRow)
+        gradient[entry.slot] += value;
+      else
+        jacobian[entry.slot] += value;
+    }
+  }
+
+  const Model& plain_model_;  ///< the terms without nonlinear inputs are evaluated in double
   const ModelTpl<J> model_;
   const ConstraintSet& constraints_;
   const std::vector<LinkScaling> free_links_;
