@@ -113,6 +113,7 @@ class JetEngine final : public DerivativeEngine {
       if (term.nonlinearCount() == 0) {  // G is the same at both points
         evaluateConstant(d, term, constant);
         findEntries(term, constant, constant, entries[t]);
+        keepConstantValues(term, constant, entries[t]);
         continue;
       }
       evaluateJets(e, term, x1, a);
@@ -127,18 +128,15 @@ class JetEngine final : public DerivativeEngine {
     jacobian.setZero();
     gradient.setZero();
     Evaluation<J> e(model_, constraints_, free_links_);
-    // Kept between calls: a term's G holds rows x linear-inputs jets (megabytes for a
-    // quadruped's knot in LargeJet), and allocating it afresh each call spent most of an
-    // iteration in the kernel's page faults (bench/README.md, "Sequences on terrain").
+    // Kept between calls: a term's G holds rows x linear-inputs jets, and allocating it afresh
+    // each call spent most of an iteration in the kernel's page faults (bench/README.md,
+    // "Sequences on terrain"; most of it was the linear rows' G, now constant_jacobian).
     thread_local TermJets<J> jets;
-    thread_local ConstantTerm constant;
-    Evaluation<double> d(plain_model_, constraints_, free_links_);
     for (std::size_t t = 0; t < terms.size(); ++t) {
       const Term& term = *terms[t];
       const TermEntries& out = entries[t];
-      if (term.nonlinearCount() == 0) {
-        evaluateConstant(d, term, constant);
-        addJacobian(term, constant, out, jacobian, gradient);
+      if (out.constant) {
+        addConstantJacobian(term, out, jacobian, gradient);
         continue;
       }
       evaluateJets(e, term, x, jets);
@@ -172,16 +170,31 @@ class JetEngine final : public DerivativeEngine {
   }
 
   /// The term's Jacobian values added to the constraints' Jacobian or the objective's gradient.
-  template <class Values>
-  static void addJacobian(const Term& term, const Values& values, const TermEntries& out,
+  static void addJacobian(const Term& term, const TermJets<J>& jets, const TermEntries& out,
                           Eigen::VectorXd& jacobian, Eigen::VectorXd& gradient) {
-    for (const JacobianEntry& entry : out.jacobian) {
-      const double value = entryValue(term, values, entry);
-      if (term.shape().rows[entry.local_row] == kObjectiveRow)
-        gradient[entry.slot] += value;
-      else
-        jacobian[entry.slot] += value;
-    }
+    for (const JacobianEntry& entry : out.jacobian)
+      addEntry(term, entry, entryValue(term, jets, entry), jacobian, gradient);
+  }
+  static void addConstantJacobian(const Term& term, const TermEntries& out,
+                                  Eigen::VectorXd& jacobian, Eigen::VectorXd& gradient) {
+    for (std::size_t i = 0; i < out.jacobian.size(); ++i)
+      addEntry(term, out.jacobian[i], out.constant_jacobian[i], jacobian, gradient);
+  }
+  static void addEntry(const Term& term, const JacobianEntry& entry, double value,
+                       Eigen::VectorXd& jacobian, Eigen::VectorXd& gradient) {
+    if (term.shape().rows[entry.local_row] == kObjectiveRow)
+      gradient[entry.slot] += value;
+    else
+      jacobian[entry.slot] += value;
+  }
+
+  /// A constant term's f and its Jacobian entries' values, kept so that no call evaluates it
+  /// again (its G is dense: rows x linear inputs, a few of them nonzero in each row).
+  static void keepConstantValues(const Term& term, const ConstantTerm& c, TermEntries& out) {
+    out.constant = true;
+    out.constant_rows = c.rows;
+    for (const JacobianEntry& entry : out.jacobian)
+      out.constant_jacobian.push_back(entryValue(term, c, entry));
   }
 
   const Model& plain_model_;  ///< the terms without nonlinear inputs are evaluated in double
@@ -276,7 +289,12 @@ void TermEvaluator::values(const Eigen::VectorXd& x, ValueWorkspace& workspace, 
   g.setZero(rows);
   f = 0.0;
   Evaluation<double> e(*model_, *constraints_, free_links_);
-  for (const auto& term : *terms_) {
+  for (std::size_t t = 0; t < terms_->size(); ++t) {
+    const auto& term = (*terms_)[t];
+    if (entries_[t].constant) {
+      addConstantValues(*term, entries_[t], x, workspace, f, g);
+      continue;
+    }
     const TermShape& shape = term->shape();
     const int k = term->nonlinearCount();
     const int lin = term->linearCount();
@@ -296,6 +314,25 @@ void TermEvaluator::values(const Eigen::VectorXd& x, ValueWorkspace& workspace, 
       else
         g[shape.rows[r]] += value;
     }
+  }
+}
+
+/// f + G w of a constant term from its kept values, each row summed in the order of the full
+/// evaluation (its G's columns in turn, the zeros left out).
+void TermEvaluator::addConstantValues(const Term& term, const TermEntries& entries,
+                                      const Eigen::VectorXd& x, ValueWorkspace& workspace,
+                                      double& f, Eigen::VectorXd& g) {
+  const TermShape& shape = term.shape();
+  workspace.rows.assign(entries.constant_rows.begin(), entries.constant_rows.end());
+  for (std::size_t i = 0; i < entries.jacobian.size(); ++i) {
+    const JacobianEntry& entry = entries.jacobian[i];
+    workspace.rows[entry.local_row] += entries.constant_jacobian[i] * x[shape.linear[entry.input]];
+  }
+  for (int r = 0; r < term.rowCount(); ++r) {
+    if (shape.rows[r] == kObjectiveRow)
+      f += workspace.rows[r];
+    else
+      g[shape.rows[r]] += workspace.rows[r];
   }
 }
 

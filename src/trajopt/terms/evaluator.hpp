@@ -39,6 +39,10 @@ struct TermEntries {
   std::vector<JacobianEntry> jacobian;
   std::vector<HessianEntry> hessian;
   int hessian_offset = 0;  ///< position of the term's coefficients among all of them
+  /// A term without nonlinear inputs (the linear rows) is constant: its f per row and the value
+  /// of each Jacobian entry, found once by the analysis; both empty for the other terms.
+  bool constant = false;
+  std::vector<double> constant_rows, constant_jacobian;
 };
 
 /// Buffers of the value evaluation, kept by the caller so that warm calls allocate nothing.
@@ -78,6 +82,9 @@ class TermEvaluator {
 
  private:
   void assignSlots();
+  static void addConstantValues(const Term& term, const TermEntries& entries,
+                                const Eigen::VectorXd& x, ValueWorkspace& workspace, double& f,
+                                Eigen::VectorXd& g);
 
   const TermList* terms_;
   const Model* model_;
