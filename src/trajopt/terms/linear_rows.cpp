@@ -4,19 +4,27 @@ namespace jumpopt::trajopt::detail {
 
 namespace {
 
-/// G w with G constant, row-major in `coefficients`.
+/// One coefficient of G: its place in G (row-major) and its weight.
+struct Coefficient {
+  std::size_t index;
+  double weight;
+};
+
+/// G w with G constant, its coefficients listed: each row reads a few of the term's linear
+/// inputs, and G whole (rows x inputs, both growing with the knots) took 25.5 MB of the
+/// quadruped's 84-knot NLP (bench/README.md, "The sequence NLP's memory"). G arrives zeroed.
 class LinearRows final : public TermOf<LinearRows> {
  public:
-  LinearRows(TermShape shape, std::vector<double> coefficients)
+  LinearRows(TermShape shape, std::vector<Coefficient> coefficients)
       : TermOf(std::move(shape)), coefficients_(std::move(coefficients)) {}
 
   template <class S>
   void compute(Evaluation<S>& /*e*/, const S* /*u*/, S* /*f*/, S* G) const {
-    for (std::size_t i = 0; i < coefficients_.size(); ++i) G[i] = S(coefficients_[i]);
+    for (const Coefficient& c : coefficients_) G[c.index] = S(c.weight);
   }
 
  private:
-  std::vector<double> coefficients_;
+  std::vector<Coefficient> coefficients_;
 };
 
 }  // namespace
@@ -46,9 +54,10 @@ std::unique_ptr<Term> LinearRowsBuilder::finish() {
       if (column.emplace(var, static_cast<int>(shape.linear.size())).second)
         shape.linear.push_back(var);
   const std::size_t lin = shape.linear.size();
-  std::vector<double> coefficients(entries_.size() * lin, 0.0);
+  std::vector<Coefficient> coefficients;
   for (std::size_t r = 0; r < entries_.size(); ++r)
-    for (const auto& [var, weight] : entries_[r]) coefficients[r * lin + column[var]] = weight;
+    for (const auto& [var, weight] : entries_[r])
+      coefficients.push_back({r * lin + column[var], weight});
   return std::make_unique<LinearRows>(std::move(shape), std::move(coefficients));
 }
 
