@@ -64,7 +64,7 @@ long peakBytesOf(Work&& work) {
 // The backflip: 28 knots, 483 linear rows over 298 variables (the continuity, force, motor and
 // goal rows, one term). Its linear rows' coefficients in LargeJets (2.6 kB each) took
 // 2 x 377 MB while the sparsity was found: this test measured 757 MB so; in doubles they take
-// 1.2 MB, and the whole build and one evaluation of every derivative 6.8 MB. 64 MB leaves room
+// 1.2 MB, and the whole build and one evaluation of every derivative 5.7 MB. 64 MB leaves room
 // for other growth and still fails on the jets.
 TEST(SequenceMemory, TheBackflipsNlpAndItsDerivativesHoldLessThan64MB) {
   const JumpTask task = loadTaskFile(kBackflip).task;
