@@ -52,6 +52,30 @@ void evaluateJets(Evaluation<J>& e, const Term& term, const Eigen::VectorXd& x, 
     }
 }
 
+/// A term without nonlinear inputs (the linear rows) evaluated in double: its f and G do not
+/// depend on x, its Jacobian is G and its Hessian zero. Its G in jets took rows x linear inputs
+/// LargeJets of 2.6 kB each, though each row reads a few of them: the sequence's one term of
+/// linear rows (both counts growing with the knots) made most of the quadruped's 5.1 GB at 48
+/// knots (bench/README.md, "The sequence NLP's memory").
+struct ConstantTerm {
+  std::vector<double> rows, g;
+};
+
+void evaluateConstant(Evaluation<double>& e, const Term& term, ConstantTerm& out) {
+  out.rows.assign(term.rowCount(), 0.0);
+  out.g.assign(static_cast<std::size_t>(term.rowCount()) * term.linearCount(), 0.0);
+  term.evaluate(e, nullptr, out.rows.data(), out.g.data());
+}
+
+/// A constant term's Jacobian entry: G's coefficient of a linear input (it has no other input).
+double entryValue(const Term& term, const ConstantTerm& c, const JacobianEntry& e) {
+  return c.g[e.local_row * term.linearCount() + e.input];
+}
+/// It has no second derivatives (and no Hessian entry asks: it has no nonlinear direction).
+double entryValue(const Term& /*term*/, const ConstantTerm& /*c*/, const HessianEntry& /*e*/) {
+  return 0.0;
+}
+
 /// A Jacobian entry from the term's jets: ∂row/∂u, or G's coefficient of a linear input.
 template <class J>
 double entryValue(const Term& term, const TermJets<J>& jets, const JacobianEntry& e) {
@@ -72,36 +96,29 @@ class JetEngine final : public DerivativeEngine {
  public:
   JetEngine(const Model& model, const ConstraintSet& constraints,
             std::vector<LinkScaling> free_links)
-      : model_(model.cast<J>()), constraints_(constraints), free_links_(std::move(free_links)) {}
+      : plain_model_(model),
+        model_(model.cast<J>()),
+        constraints_(constraints),
+        free_links_(std::move(free_links)) {}
 
   void analyze(const TermList& terms, const Eigen::VectorXd& x1, const Eigen::VectorXd& x2,
                std::vector<TermEntries>& entries) const override {
     Evaluation<J> e(model_, constraints_, free_links_);
+    Evaluation<double> d(plain_model_, constraints_, free_links_);
     TermJets<J> a, b;
+    ConstantTerm constant;
     entries.assign(terms.size(), {});
     for (std::size_t t = 0; t < terms.size(); ++t) {
       const Term& term = *terms[t];
+      if (term.nonlinearCount() == 0) {  // G is the same at both points
+        evaluateConstant(d, term, constant);
+        findEntries(term, constant, constant, entries[t]);
+        keepConstantValues(term, constant, entries[t]);
+        continue;
+      }
       evaluateJets(e, term, x1, a);
       evaluateJets(e, term, x2, b);
-      const auto nonzero = [&](const auto& entry) {  // at either point
-        return entryValue(term, a, entry) != 0.0 || entryValue(term, b, entry) != 0.0;
-      };
-      const int k = term.nonlinearCount();
-      const int lin = term.linearCount();
-      TermEntries& out = entries[t];
-      for (int r = 0; r < term.rowCount(); ++r) {
-        for (int input = 0; input < k + lin; ++input)
-          if (const JacobianEntry entry{-1, r, input}; nonzero(entry))
-            out.jacobian.push_back(entry);
-        for (int i = 0; i < k; ++i) {
-          for (int j = 0; j <= i; ++j)
-            if (const HessianEntry entry{-1, r, i, j, false, 1.0}; nonzero(entry))
-              out.hessian.push_back(entry);
-          for (int j = 0; j < lin; ++j)
-            if (const HessianEntry entry{-1, r, i, j, true, 1.0}; nonzero(entry))
-              out.hessian.push_back(entry);
-        }
-      }
+      findEntries(term, a, b, entries[t]);
     }
   }
 
@@ -111,27 +128,76 @@ class JetEngine final : public DerivativeEngine {
     jacobian.setZero();
     gradient.setZero();
     Evaluation<J> e(model_, constraints_, free_links_);
-    // Kept between calls: a term's G holds rows x linear-inputs jets (megabytes for a
-    // quadruped's knot in LargeJet), and allocating it afresh each call spent most of an
-    // iteration in the kernel's page faults (bench/README.md, "Sequences on terrain").
+    // Kept between calls: a term's G holds rows x linear-inputs jets, and allocating it afresh
+    // each call spent most of an iteration in the kernel's page faults (bench/README.md,
+    // "Sequences on terrain"; most of it was the linear rows' G, now constant_jacobian).
     thread_local TermJets<J> jets;
     for (std::size_t t = 0; t < terms.size(); ++t) {
       const Term& term = *terms[t];
       const TermEntries& out = entries[t];
-      evaluateJets(e, term, x, jets);
-      for (const JacobianEntry& entry : out.jacobian) {
-        const double value = entryValue(term, jets, entry);
-        if (term.shape().rows[entry.local_row] == kObjectiveRow)
-          gradient[entry.slot] += value;
-        else
-          jacobian[entry.slot] += value;
+      if (out.constant) {
+        addConstantJacobian(term, out, jacobian, gradient);
+        continue;
       }
+      evaluateJets(e, term, x, jets);
+      addJacobian(term, jets, out, jacobian, gradient);
       for (std::size_t i = 0; i < out.hessian.size(); ++i)
         hessian[out.hessian_offset + i] = entryValue(term, jets, out.hessian[i]);
     }
   }
 
  private:
+  /// The term's structurally nonzero entries: those nonzero at either point, a or b.
+  template <class Values>
+  static void findEntries(const Term& term, const Values& a, const Values& b, TermEntries& out) {
+    const auto nonzero = [&](const auto& entry) {
+      return entryValue(term, a, entry) != 0.0 || entryValue(term, b, entry) != 0.0;
+    };
+    const int k = term.nonlinearCount();
+    const int lin = term.linearCount();
+    for (int r = 0; r < term.rowCount(); ++r) {
+      for (int input = 0; input < k + lin; ++input)
+        if (const JacobianEntry entry{-1, r, input}; nonzero(entry)) out.jacobian.push_back(entry);
+      for (int i = 0; i < k; ++i) {
+        for (int j = 0; j <= i; ++j)
+          if (const HessianEntry entry{-1, r, i, j, false, 1.0}; nonzero(entry))
+            out.hessian.push_back(entry);
+        for (int j = 0; j < lin; ++j)
+          if (const HessianEntry entry{-1, r, i, j, true, 1.0}; nonzero(entry))
+            out.hessian.push_back(entry);
+      }
+    }
+  }
+
+  /// The term's Jacobian values added to the constraints' Jacobian or the objective's gradient.
+  static void addJacobian(const Term& term, const TermJets<J>& jets, const TermEntries& out,
+                          Eigen::VectorXd& jacobian, Eigen::VectorXd& gradient) {
+    for (const JacobianEntry& entry : out.jacobian)
+      addEntry(term, entry, entryValue(term, jets, entry), jacobian, gradient);
+  }
+  static void addConstantJacobian(const Term& term, const TermEntries& out,
+                                  Eigen::VectorXd& jacobian, Eigen::VectorXd& gradient) {
+    for (std::size_t i = 0; i < out.jacobian.size(); ++i)
+      addEntry(term, out.jacobian[i], out.constant_jacobian[i], jacobian, gradient);
+  }
+  static void addEntry(const Term& term, const JacobianEntry& entry, double value,
+                       Eigen::VectorXd& jacobian, Eigen::VectorXd& gradient) {
+    if (term.shape().rows[entry.local_row] == kObjectiveRow)
+      gradient[entry.slot] += value;
+    else
+      jacobian[entry.slot] += value;
+  }
+
+  /// A constant term's f and its Jacobian entries' values, kept so that no call evaluates it
+  /// again (its G is dense: rows x linear inputs, a few of them nonzero in each row).
+  static void keepConstantValues(const Term& term, const ConstantTerm& c, TermEntries& out) {
+    out.constant = true;
+    out.constant_rows = c.rows;
+    for (const JacobianEntry& entry : out.jacobian)
+      out.constant_jacobian.push_back(entryValue(term, c, entry));
+  }
+
+  const Model& plain_model_;  ///< the terms without nonlinear inputs are evaluated in double
   const ModelTpl<J> model_;
   const ConstraintSet& constraints_;
   const std::vector<LinkScaling> free_links_;
@@ -223,7 +289,12 @@ void TermEvaluator::values(const Eigen::VectorXd& x, ValueWorkspace& workspace, 
   g.setZero(rows);
   f = 0.0;
   Evaluation<double> e(*model_, *constraints_, free_links_);
-  for (const auto& term : *terms_) {
+  for (std::size_t t = 0; t < terms_->size(); ++t) {
+    const auto& term = (*terms_)[t];
+    if (entries_[t].constant) {
+      addConstantValues(*term, entries_[t], x, workspace, f, g);
+      continue;
+    }
     const TermShape& shape = term->shape();
     const int k = term->nonlinearCount();
     const int lin = term->linearCount();
@@ -243,6 +314,25 @@ void TermEvaluator::values(const Eigen::VectorXd& x, ValueWorkspace& workspace, 
       else
         g[shape.rows[r]] += value;
     }
+  }
+}
+
+/// f + G w of a constant term from its kept values, each row summed in the order of the full
+/// evaluation (its G's columns in turn, the zeros left out).
+void TermEvaluator::addConstantValues(const Term& term, const TermEntries& entries,
+                                      const Eigen::VectorXd& x, ValueWorkspace& workspace,
+                                      double& f, Eigen::VectorXd& g) {
+  const TermShape& shape = term.shape();
+  workspace.rows.assign(entries.constant_rows.begin(), entries.constant_rows.end());
+  for (std::size_t i = 0; i < entries.jacobian.size(); ++i) {
+    const JacobianEntry& entry = entries.jacobian[i];
+    workspace.rows[entry.local_row] += entries.constant_jacobian[i] * x[shape.linear[entry.input]];
+  }
+  for (int r = 0; r < term.rowCount(); ++r) {
+    if (shape.rows[r] == kObjectiveRow)
+      f += workspace.rows[r];
+    else
+      g[shape.rows[r]] += workspace.rows[r];
   }
 }
 
