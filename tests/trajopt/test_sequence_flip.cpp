@@ -44,15 +44,13 @@ TEST(SequenceFlipGuess, TheHeldGuessTurnsThroughTheFlightAndLandsTurned) {
     EXPECT_NEAR(plan.q(k, ia) - plan.q(0, ia), rotation, 1e-12) << "knot " << k;
 }
 
-// Long: one solve of the biped's 3-phase NLP (288 iterations, 22 s at load 7.7; bench/README.md,
-// "The backflip with the quintic reference"), then two simulations. Disabled: the plan solves
-// but the simulator does not confirm it yet. With the quintic tracking reference (the example's
-// `verification:`) the tracking run flies the turn and lands within 4.7 and 8.5 mm and 2.4 deg
-// of the plan, then the left foot leaves its cone 0.16 s into the hold: the plan lands both
-// feet on one point, a stance that pivots (docs/method.md, "The examples"). A failing long test
-// would only stall the stage. Run it with --gtest_also_run_disabled_tests: it fails at the
-// verdict.
-TEST(SequenceFlipLong, DISABLED_TheBackflipExampleIsConfirmedWithTracking) {
+// Long: one solve of the biped's 3-phase NLP (Hermite–Simpson, 8/10/6 knots: 212 iterations,
+// 10.4 s at load 1.2; bench/README.md, "Hermite–Simpson for sequences"), then two simulations.
+// The acceptance: the tracking run (the example's `verification:`: the quintic
+// reference, the stance feedback within the cones, bandwidth 16) lands each foot within 2 cm and
+// 5° of the plan, no slip, and the final stance at rest through the hold. It fails on the plans
+// before it: with both feet landing on one point the robot toppled over it in the hold.
+TEST(SequenceFlipLong, TheBackflipExampleIsConfirmedWithTracking) {
   const TaskFile file = loadTaskFile(kBackflip);
   // As `jumpopt solve` runs it: the task file's IPOPT options, its starts and its
   // `verification:` keys (the quintic reference).

@@ -21,9 +21,11 @@ const std::string kBackflip =
 const std::string kForwardJump =
     std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/two_dof_leg_forward_jump.yaml";
 
-/// The backflip at 4 knots a phase: small enough for the derivative check.
+/// The backflip at 4 knots a phase: small enough for the derivative check. With the trapezoid
+/// (the example's scheme is Hermite–Simpson): the rows under test are the knots'.
 JumpTask smallBackflip(std::optional<double> clearance) {
   JumpTask task = loadTaskFile(kBackflip).task;
+  task.scheme = Scheme::Trapezoidal;
   task.order = 3;
   for (ContactPhase& phase : task.phases) phase.knots = 4;
   task.joint_clearance = clearance;
