@@ -15,6 +15,7 @@
 #include "../../src/trajopt/sequence/sequence_layout.hpp"
 #include "../test_support.hpp"
 #include "jumpopt/files/sequence_data.hpp"
+#include "jumpopt/io/task_file.hpp"
 #include "jumpopt/solve/derivative_check.hpp"
 #include "jumpopt/trajopt/sequence_problem.hpp"
 #include "jumpopt/trajopt/sequence_solver.hpp"
@@ -95,6 +96,15 @@ struct LayoutOf {
   std::vector<ConstraintSet> sets;
   trajopt::detail::SequenceLayout layout;
 };
+
+/// The forward jump with 7 knots a phase (S = 5 < N − 1 still): the same sequence, small
+/// enough to solve in seconds.
+inline TaskFile shortForwardJump() {
+  TaskFile file = loadTaskFile(std::string(JUMPOPT_SOURCE_DIR) +
+                               "/examples/tasks/two_dof_leg_forward_jump.yaml");
+  for (trajopt::ContactPhase& phase : file.task.phases) phase.knots = 7;
+  return file;
+}
 
 /// Every row's value at x, by name.
 inline std::map<std::string, double> rowsByName(trajopt::SequenceProblem& problem,

@@ -30,19 +30,11 @@ namespace {
 
 const std::string kExamples = std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/";
 
-/// The forward jump with 7 knots a phase (S = 5 < N − 1 still): the same sequence, small
-/// enough to solve in seconds.
-TaskFile shortForwardJump() {
-  TaskFile file = loadTaskFile(kExamples + "two_dof_leg_forward_jump.yaml");
-  for (ContactPhase& phase : file.task.phases) phase.knots = 7;
-  return file;
-}
-
 /// One solve of the short forward jump, from two starts, shared by the tests below.
 class SequenceSolve : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    file_ = new TaskFile(shortForwardJump());
+    file_ = new TaskFile(test::shortForwardJump());
     SequenceSolveOptions options = study::sequenceSolveOptions(*file_);
     options.flight_speeds = multistartFlightSpeeds(2);
     result_ = new SequenceResult(solveSequence(file_->task, options));
@@ -127,7 +119,7 @@ TEST(SequenceFrictionMargin, ThePlanStaysInsideTheNarrowedCone) {
   // simulator keeps μ. The forward jump presses against its cone (the push is as flat as the
   // friction allows), so the largest ratio is the plan's cone itself: μ (1 − m) with the
   // margin, where without it the same jump reaches μ, and the check below could not pass.
-  TaskFile file = shortForwardJump();
+  TaskFile file = test::shortForwardJump();
   file.task.friction_margin = 0.2;
   // The rows under test are the cone's: without the example's knee clearance (1 cm), whose rows
   // this 7-knot variant with the margin meets only after IPOPT's 3000 iterations.
@@ -159,7 +151,7 @@ TEST(SequencePlanFigures, EnergyIsTheTrapezoidRulePhaseByPhase) {
   // A plan with known values: one actuator at τ = 2 N m, its joint at θ̇ = 3 rad/s in the first
   // phase and 0 in the second: |τ θ̇| = 6 W for the first phase's T = 0.1 s, so 0.6 J exactly
   // (up to rounding of the sum), and nothing from the second phase or across the boundary.
-  TaskFile file = shortForwardJump();
+  TaskFile file = test::shortForwardJump();
   const JumpTask& task = file.task;
   const PhaseKnots knots(task.phases);
   SequencePlan plan;
@@ -333,7 +325,7 @@ TEST(SequenceExitCode, FollowsTheStatusAndTheVerdict) {
 }
 
 TEST(SequenceOptions, FromTheTaskFile) {
-  TaskFile file = shortForwardJump();
+  TaskFile file = test::shortForwardJump();
   file.starts = 3;
   const SequenceSolveOptions options = study::sequenceSolveOptions(file);
   EXPECT_EQ(options.flight_speeds, (std::vector<double>{0.5, 1.0, 1.5}));

@@ -24,13 +24,6 @@ namespace {
 
 const std::string kExamples = std::string(JUMPOPT_SOURCE_DIR) + "/examples/tasks/";
 
-/// The forward jump with 7 knots a phase (test_sequence_solve's): a sequence solved in seconds.
-TaskFile shortForwardJump() {
-  TaskFile file = loadTaskFile(kExamples + "two_dof_leg_forward_jump.yaml");
-  for (ContactPhase& phase : file.task.phases) phase.knots = 7;
-  return file;
-}
-
 SequenceSolveOptions oneStartWithoutSimulation(const TaskFile& file) {
   SequenceSolveOptions options = study::sequenceSolveOptions(file);
   options.flight_speeds = {options.flight_speeds.front()};
@@ -42,7 +35,7 @@ SequenceSolveOptions oneStartWithoutSimulation(const TaskFile& file) {
 class SequenceWarmStart : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    file_ = new TaskFile(shortForwardJump());
+    file_ = new TaskFile(test::shortForwardJump());
     cold_ = new SequenceResult(solveSequence(file_->task, oneStartWithoutSimulation(*file_)));
     dir_ = new std::filesystem::path(test::freshDir("sequence_warm_start"));
     study::writeSequenceFolder(*dir_, *file_, *cold_);
@@ -143,7 +136,7 @@ TEST_F(SequenceWarmStart, AWarmStartWithHermiteSimpsonPutsTheMidpointsOnTheCubic
 }
 
 TEST_F(SequenceWarmStart, AResultOfOtherKnotsIsRefusedNamingTheField) {
-  TaskFile other = shortForwardJump();
+  TaskFile other = test::shortForwardJump();
   other.task.phases[1].knots = 8;
   const std::string error =
       test::errorOf([&] { files::readSequenceWarmStart(json(), other.task); });
@@ -153,13 +146,13 @@ TEST_F(SequenceWarmStart, AResultOfOtherKnotsIsRefusedNamingTheField) {
 }
 
 TEST_F(SequenceWarmStart, AResultOfOtherPhasesOrAnotherRobotIsRefused) {
-  TaskFile fewer = shortForwardJump();
+  TaskFile fewer = test::shortForwardJump();
   fewer.task.phases.pop_back();
   EXPECT_NE(test::errorOf([&] {
               files::readSequenceWarmStart(json(), fewer.task);
             }).find("phases: has 3 phases, the task 2"),
             std::string::npos);
-  TaskFile other_feet = shortForwardJump();
+  TaskFile other_feet = test::shortForwardJump();
   other_feet.task.phases[2].contacts.clear();
   EXPECT_NE(test::errorOf([&] {
               files::readSequenceWarmStart(json(), other_feet.task);
